@@ -1,0 +1,72 @@
+cmake_minimum_required(VERSION 3.25)
+project(marionette VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "" FORCE)
+endif()
+
+option(MARIONETTE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(MARIONETTE_TESTS "Build the tests" ON)
+
+add_compile_options(-Wall -Wextra)
+if(MARIONETTE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(PkgConfig REQUIRED)
+find_package(glm REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(glfw3 3.3 REQUIRED)
+find_package(Threads REQUIRED)
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+
+# ---- core: math, skeleton, motion, body, io (no GL, GLFW or ImGui) ----
+file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS core/*.cpp)
+file(GLOB_RECURSE ASSET_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/assets/*.json)
+set(ASSETS_CPP ${CMAKE_BINARY_DIR}/generated/embedded_assets.cpp)
+add_custom_command(
+  OUTPUT ${ASSETS_CPP}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${ASSETS_CPP} "-DFILES=${ASSET_FILES}" -DBASE=${CMAKE_SOURCE_DIR}/assets
+          -DNAMESPACE=mar -DFUNC=embeddedAsset -P ${CMAKE_SOURCE_DIR}/cmake/embed_files.cmake
+  DEPENDS ${ASSET_FILES} ${CMAKE_SOURCE_DIR}/cmake/embed_files.cmake
+  COMMENT "Embedding assets")
+add_library(marionette_core STATIC ${CORE_SOURCES} ${ASSETS_CPP})
+target_include_directories(marionette_core PUBLIC ${CMAKE_SOURCE_DIR})
+target_compile_definitions(marionette_core PUBLIC GLM_ENABLE_EXPERIMENTAL GLM_FORCE_CTOR_INIT)
+target_link_libraries(marionette_core PUBLIC glm::glm nlohmann_json::nlohmann_json ZLIB::ZLIB)
+
+# ---- shaders embedded into the binary at build time ----
+file(GLOB SHADER_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/shaders/*.glsl)
+set(SHADER_CPP ${CMAKE_BINARY_DIR}/generated/embedded_shaders.cpp)
+add_custom_command(
+  OUTPUT ${SHADER_CPP}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${SHADER_CPP} "-DFILES=${SHADER_FILES}" -DBASE=${CMAKE_SOURCE_DIR}/shaders
+          -DNAMESPACE=mar::render -DFUNC=embeddedShader -P ${CMAKE_SOURCE_DIR}/cmake/embed_files.cmake
+  DEPENDS ${SHADER_FILES} ${CMAKE_SOURCE_DIR}/cmake/embed_files.cmake
+  COMMENT "Embedding shaders")
+
+# ---- render: GL 3.3 core renderer and its three contexts (no ImGui) ----
+file(GLOB RENDER_SOURCES CONFIGURE_DEPENDS render/*.cpp)
+add_library(marionette_render STATIC ${RENDER_SOURCES} ${SHADER_CPP})
+target_link_libraries(marionette_render PUBLIC marionette_core glfw ${CMAKE_DL_LIBS})
+
+# ---- ui: the editor (Dear ImGui) ----
+file(GLOB UI_SOURCES CONFIGURE_DEPENDS ui/*.cpp)
+add_library(marionette_ui STATIC ${UI_SOURCES})
+target_link_libraries(marionette_ui PUBLIC marionette_render PkgConfig::IMGUI Threads::Threads)
+
+# ---- app ----
+file(GLOB APP_SOURCES CONFIGURE_DEPENDS app/*.cpp bench/*.cpp)
+add_executable(marionette ${APP_SOURCES})
+target_link_libraries(marionette PRIVATE marionette_ui)
+
+if(MARIONETTE_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,1 @@
+namespace mar::render { int renderPlaceholder() { return 0; } }

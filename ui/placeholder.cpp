@@ -1,0 +1,1 @@
+namespace mar::ui { int uiPlaceholder() { return 0; } }
