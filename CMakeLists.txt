@@ -25,6 +25,7 @@ find_package(ZLIB REQUIRED)
 find_package(glfw3 3.3 REQUIRED)
 find_package(Threads REQUIRED)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 
 # ---- core: math, skeleton, motion, body, io (no GL, GLFW or ImGui) ----
 file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS core/*.cpp)
@@ -54,7 +55,7 @@ add_custom_command(
 # ---- render: GL 3.3 core renderer and its three contexts (no ImGui) ----
 file(GLOB RENDER_SOURCES CONFIGURE_DEPENDS render/*.cpp)
 add_library(marionette_render STATIC ${RENDER_SOURCES} ${SHADER_CPP})
-target_link_libraries(marionette_render PUBLIC marionette_core glfw ${CMAKE_DL_LIBS})
+target_link_libraries(marionette_render PUBLIC marionette_core glfw PkgConfig::STB ${CMAKE_DL_LIBS})
 
 # ---- ui: the editor (Dear ImGui) ----
 file(GLOB UI_SOURCES CONFIGURE_DEPENDS ui/*.cpp)

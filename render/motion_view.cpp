@@ -1,0 +1,98 @@
+#include "render/motion_view.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+
+namespace mar::render {
+
+BodyDraw bodyAt(const BodyMesh& mesh, int meshHandle, const Motion& m, int f) {
+    BodyDraw b;
+    b.mesh = meshHandle;
+    Pose p = m.frames.empty() ? Pose::rest(mesh.skeleton) : m.frames[std::clamp(f, 0, m.numFrames() - 1)];
+    // The mesh has its own rest skeleton (mannequin or a user's SMPL body): pose it with the
+    // motion's rotations, and the motion's root path shifted by the difference in pelvis height.
+    p.root += mesh.skeleton.offsets[0] - m.skeleton.offsets[0];
+    b.skin = skinningMatrices(mesh.skeleton, p);
+    b.joints = jointPositions(mesh.skeleton, p);
+    b.partColor = defaultPartColors();
+    return b;
+}
+
+OrbitCamera cameraFor(const Motion& m, int f, float aspect, const ViewOptions& v) {
+    OrbitCamera cam;
+    cam.yaw = v.yaw;
+    cam.pitch = v.pitch;
+    vec3 lo(0.0f, 0.0f, 0.0f), hi(0.0f, 1.8f, 0.0f);
+    if (!m.frames.empty()) {
+        auto j = jointPositions(m.skeleton, m.frames[std::clamp(f, 0, m.numFrames() - 1)]);
+        lo = hi = j[0];
+        for (const vec3& p : j) {
+            lo = glm::min(lo, p);
+            hi = glm::max(hi, p);
+        }
+        lo -= vec3(0.15f);
+        hi += vec3(0.15f, 0.25f, 0.15f);
+        lo.y = std::min(lo.y, 0.0f);
+        // Keep a standing-height frame so crouches do not zoom in.
+        hi.y = std::max(hi.y, lo.y + 1.9f);
+    }
+    cam.frame(lo, hi, aspect);
+    return cam;
+}
+
+Scene sceneAt(const BodyMesh& mesh, int meshHandle, const Motion& m, int f, float aspect, const ViewOptions& v) {
+    Scene s;
+    s.camera = cameraFor(m, f, aspect, v);
+    s.bodies.push_back(bodyAt(mesh, meshHandle, m, f));
+    s.skeleton = v.skeleton;
+    s.grid = v.grid;
+    s.shadow = v.shadow;
+    return s;
+}
+
+Result<std::vector<int>> parseFrameRange(const std::string& spec, int n) {
+    using R = Result<std::vector<int>>;
+    if (n <= 0) return R::error("motion has no frames");
+    std::vector<std::string> parts;
+    size_t start = 0;
+    for (;;) {
+        size_t c = spec.find(':', start);
+        parts.push_back(spec.substr(start, c == std::string::npos ? std::string::npos : c - start));
+        if (c == std::string::npos) break;
+        start = c + 1;
+    }
+    if (parts.size() > 3) return R::error("frame range '" + spec + "' must look like a:b:step");
+    auto num = [&](const std::string& s, long def, long& out) -> bool {
+        if (s.empty()) { out = def; return true; }
+        char* end = nullptr;
+        long v = std::strtol(s.c_str(), &end, 10);
+        if (!end || *end != '\0' || std::labs(v) > 100000000L) return false;
+        out = v;
+        return true;
+    };
+    long a = 0, b = n - 1, step = 1;
+    if (!num(parts[0], 0, a) || (parts.size() > 1 && !num(parts[1], n - 1, b)) || (parts.size() > 2 && !num(parts[2], 1, step)))
+        return R::error("frame range '" + spec + "' has a part that is not an integer");
+    if (parts.size() == 1) b = a;
+    if (a < 0) a += n;
+    if (b < 0) b += n;
+    if (step <= 0) return R::error("frame range step must be positive");
+    if (a < 0 || a >= n || b < 0 || b >= n)
+        return R::error("frame range '" + spec + "' is outside the motion's frames 0.." + std::to_string(n - 1));
+    if (b < a) return R::error("frame range '" + spec + "' ends before it starts");
+    std::vector<int> out;
+    for (long i = a; i <= b; i += step) out.push_back(static_cast<int>(i));
+    if (out.size() > 400) return R::error("frame range selects " + std::to_string(out.size()) + " frames; at most 400 fit a sheet");
+    return out;
+}
+
+Image contactSheet(OffscreenRenderer& r, const BodyMesh& mesh, int meshHandle, const Motion& m,
+                   const std::vector<int>& frames, int cols, const ViewOptions& v) {
+    std::vector<Image> tiles;
+    float aspect = static_cast<float>(r.width()) / static_cast<float>(std::max(1, r.height()));
+    for (int f : frames) tiles.push_back(r.render(sceneAt(mesh, meshHandle, m, f, aspect, v)));
+    return tile(tiles, cols);
+}
+
+}  // namespace mar::render

@@ -1,1 +1,0 @@
-namespace mar::render { int renderPlaceholder() { return 0; } }
