@@ -30,27 +30,29 @@ pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 # ---- core: math, skeleton, motion, body, io (no GL, GLFW or ImGui) ----
 file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS core/*.cpp)
 file(GLOB_RECURSE ASSET_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/assets/*.json)
+list(JOIN ASSET_FILES "|" ASSET_FILES_ARG)  # a ';' list would split into separate arguments
 set(ASSETS_CPP ${CMAKE_BINARY_DIR}/generated/embedded_assets.cpp)
 add_custom_command(
   OUTPUT ${ASSETS_CPP}
-  COMMAND ${CMAKE_COMMAND} -DOUT=${ASSETS_CPP} "-DFILES=${ASSET_FILES}" -DBASE=${CMAKE_SOURCE_DIR}/assets
+  COMMAND ${CMAKE_COMMAND} -DOUT=${ASSETS_CPP} "-DFILES=${ASSET_FILES_ARG}" -DBASE=${CMAKE_SOURCE_DIR}/assets
           -DNAMESPACE=mar -DFUNC=embeddedAsset -P ${CMAKE_SOURCE_DIR}/cmake/embed_files.cmake
   DEPENDS ${ASSET_FILES} ${CMAKE_SOURCE_DIR}/cmake/embed_files.cmake
-  COMMENT "Embedding assets")
+  COMMENT "Embedding assets" VERBATIM)
 add_library(marionette_core STATIC ${CORE_SOURCES} ${ASSETS_CPP})
 target_include_directories(marionette_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_definitions(marionette_core PUBLIC GLM_ENABLE_EXPERIMENTAL GLM_FORCE_CTOR_INIT)
 target_link_libraries(marionette_core PUBLIC glm::glm nlohmann_json::nlohmann_json ZLIB::ZLIB)
 
 # ---- shaders embedded into the binary at build time ----
-file(GLOB SHADER_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/shaders/*.glsl)
+file(GLOB SHADER_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/shaders/*.vert ${CMAKE_SOURCE_DIR}/shaders/*.frag)
+list(JOIN SHADER_FILES "|" SHADER_FILES_ARG)
 set(SHADER_CPP ${CMAKE_BINARY_DIR}/generated/embedded_shaders.cpp)
 add_custom_command(
   OUTPUT ${SHADER_CPP}
-  COMMAND ${CMAKE_COMMAND} -DOUT=${SHADER_CPP} "-DFILES=${SHADER_FILES}" -DBASE=${CMAKE_SOURCE_DIR}/shaders
+  COMMAND ${CMAKE_COMMAND} -DOUT=${SHADER_CPP} "-DFILES=${SHADER_FILES_ARG}" -DBASE=${CMAKE_SOURCE_DIR}/shaders
           -DNAMESPACE=mar::render -DFUNC=embeddedShader -P ${CMAKE_SOURCE_DIR}/cmake/embed_files.cmake
   DEPENDS ${SHADER_FILES} ${CMAKE_SOURCE_DIR}/cmake/embed_files.cmake
-  COMMENT "Embedding shaders")
+  COMMENT "Embedding shaders" VERBATIM)
 
 # ---- render: GL 3.3 core renderer and its three contexts (no ImGui) ----
 file(GLOB RENDER_SOURCES CONFIGURE_DEPENDS render/*.cpp)

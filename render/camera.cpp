@@ -35,11 +35,16 @@ void OrbitCamera::zoom(float factor) {
 }
 
 void OrbitCamera::frame(const vec3& lo, const vec3& hi, float aspect) {
+    // Fit the box's height and its widest horizontal extent seen from any yaw, so orbiting
+    // never clips the figure; the depth extent is added so the near side still fits.
     target = 0.5f * (lo + hi);
-    float radius = 0.5f * glm::length(hi - lo);
-    float half = 0.5f * fovY;
-    float halfH = std::atan(std::tan(half) * std::min(aspect, 1.0f));
-    distance = std::clamp(radius / std::sin(std::min(half, halfH)) * 1.05f, 0.5f, 150.0f);
+    vec3 ext = hi - lo;
+    float halfV = 0.5f * fovY;
+    float halfH = std::atan(std::tan(halfV) * std::max(aspect, 0.1f));
+    float halfHeight = 0.5f * ext.y * std::cos(pitch) + 0.5f * std::max(ext.x, ext.z) * std::sin(std::fabs(pitch));
+    float halfWidth = 0.5f * std::sqrt(ext.x * ext.x + ext.z * ext.z);
+    float d = std::max(halfHeight / std::tan(halfV), halfWidth / std::tan(halfH)) + 0.4f * halfWidth;
+    distance = std::clamp(d * 1.04f, 0.5f, 150.0f);
 }
 
 }  // namespace mar::render

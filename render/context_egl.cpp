@@ -105,10 +105,13 @@ Result<std::unique_ptr<Context>> createEGLContext() {
     if (dpy == EGL_NO_DISPLAY) return R::error("no surfaceless EGL display (EGL_MESA_platform_surfaceless missing)");
     EGLint major = 0, minor = 0;
     if (!lib->initialize(dpy, &major, &minor)) return R::error(eglErr(lib, "eglInitialize"));
-    const EGLint cfgAttr[] = {EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
+    // Surfaceless displays offer no window configs: ask for pbuffer-capable (or any) configs.
+    const EGLint cfgAttr[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
+    const EGLint anyAttr[] = {EGL_SURFACE_TYPE, 0, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
     EGLConfig cfg = nullptr;
     EGLint n = 0;
-    if (!lib->chooseConfig(dpy, cfgAttr, &cfg, 1, &n) || n < 1) return R::error(eglErr(lib, "eglChooseConfig for desktop OpenGL"));
+    if ((!lib->chooseConfig(dpy, cfgAttr, &cfg, 1, &n) || n < 1) && (!lib->chooseConfig(dpy, anyAttr, &cfg, 1, &n) || n < 1))
+        return R::error(eglErr(lib, "eglChooseConfig for desktop OpenGL"));
     if (!lib->bindApi(EGL_OPENGL_API)) return R::error(eglErr(lib, "eglBindAPI(OpenGL)"));
     const EGLint ctxAttr[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 3,
                               EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT, EGL_NONE};

@@ -31,11 +31,11 @@ OrbitCamera cameraFor(const Motion& m, int f, float aspect, const ViewOptions& v
             lo = glm::min(lo, p);
             hi = glm::max(hi, p);
         }
-        lo -= vec3(0.15f);
-        hi += vec3(0.15f, 0.25f, 0.15f);
-        lo.y = std::min(lo.y, 0.0f);
+        lo -= vec3(0.12f, 0.0f, 0.12f);
+        hi += vec3(0.12f, 0.24f, 0.12f);   // the crown is ~0.2 m above the head joint
+        lo.y = std::min(lo.y, 0.0f) - 0.05f;
         // Keep a standing-height frame so crouches do not zoom in.
-        hi.y = std::max(hi.y, lo.y + 1.9f);
+        hi.y = std::max(hi.y, lo.y + 1.85f);
     }
     cam.frame(lo, hi, aspect);
     return cam;

@@ -12,7 +12,7 @@ namespace mar::render {
 struct BodyDraw {
     int mesh = 0;                          // handle from Renderer::addMesh
     JointMatrices skin;                    // skinningMatrices() of the pose
-    vec3 color{0.78f, 0.70f, 0.60f};       // linear RGB
+    vec3 color{0.62f, 0.50f, 0.38f};       // linear RGB (warm wood-like mannequin)
     float alpha = 1.0f;                    // < 1 draws blended after opaque bodies (ghosts)
     bool partColors = false;
     std::array<vec3, kNumParts> partColor{};

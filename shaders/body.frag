@@ -23,12 +23,12 @@ void main() {
     vec3 keyDir = normalize(vec3(0.55, 0.8, 0.65));
     vec3 fillDir = normalize(vec3(-0.7, 0.35, 0.45));
     vec3 rimDir = normalize(vec3(-0.2, 0.5, -0.9));
-    vec3 keyCol = vec3(1.0, 0.96, 0.9) * 2.1;
+    vec3 keyCol = vec3(1.0, 0.95, 0.88) * 1.6;
     vec3 fillCol = vec3(0.65, 0.75, 1.0) * 0.55;
     vec3 rimCol = vec3(1.0, 1.0, 1.0) * 0.9;
 
     float hemi = 0.5 + 0.5 * n.y;
-    vec3 ambient = mix(vec3(0.16, 0.14, 0.12), vec3(0.34, 0.38, 0.45), hemi);
+    vec3 ambient = mix(vec3(0.10, 0.09, 0.08), vec3(0.30, 0.34, 0.40), hemi);
     // Cheap ambient occlusion towards the ground: the soles and lower legs sit in shade.
     float ao = mix(0.55, 1.0, smoothstep(0.0, 0.5, vWorldPos.y));
 
@@ -40,5 +40,5 @@ void main() {
     float rim = pow(1.0 - max(dot(n, v), 0.0), 3.0);
     col += rimCol * rim * max(dot(n, rimDir) + 0.35, 0.0) * 0.45;
 
-    fragColor = vec4(toSrgb(col * 0.75), uAlpha);
+    fragColor = vec4(toSrgb(col * 0.8), uAlpha);
 }

@@ -48,8 +48,8 @@ void main() {
     if (uGrid != 0) {
         float minor = gridLine(p, 0.25, 1.0);
         float major = gridLine(p, 1.0, 1.5);
-        col = mix(col, col * 0.78, minor * 0.5);
-        col = mix(col, col * 0.6, major * 0.8);
+        col = mix(col, col * 0.86, minor * 0.6);
+        col = mix(col, col * 0.72, major * 0.8);
         // Axis hints: +X reddish, +Z bluish (left and forward of the rest pose).
         float ax = 1.0 - smoothstep(0.0, fwidth(p.y) * 1.5, abs(p.y));
         float az = 1.0 - smoothstep(0.0, fwidth(p.x) * 1.5, abs(p.x));
@@ -59,7 +59,7 @@ void main() {
     if (uShadow != 0) {
         float occ = 0.0;
         for (int i = 0; i < uNumBones; ++i) occ = max(occ, boneShadow(p, uBoneA[i], uBoneB[i], uBoneR[i]));
-        col *= 1.0 - 0.62 * clamp(occ, 0.0, 1.0);
+        col *= 1.0 - 0.7 * clamp(occ, 0.0, 1.0);
     }
     // Fade into the horizon colour with distance from the character.
     float dist = length(p - uGridCenter.xz);

@@ -1,0 +1,126 @@
+// marionette bench: prints median timings; never fails because of a figure.
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <functional>
+#include <random>
+
+#include "app/cli.h"
+#include "app/commands.h"
+#include "core/body/mannequin.h"
+#include "core/motion/demo_motion.h"
+#include "render/motion_view.h"
+
+namespace mar::app {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Median of `runs` timings of fn(), in milliseconds.
+double medianMs(int runs, const std::function<void()>& fn) {
+    std::vector<double> t;
+    for (int i = 0; i < runs; ++i) {
+        auto a = Clock::now();
+        fn();
+        t.push_back(std::chrono::duration<double, std::milli>(Clock::now() - a).count());
+    }
+    std::sort(t.begin(), t.end());
+    return t[t.size() / 2];
+}
+
+long peakRssKiB() {
+    rusage ru{};
+    getrusage(RUSAGE_SELF, &ru);
+    return ru.ru_maxrss;
+}
+
+// A mesh with SMPL's vertex count (6,890) and random 4-joint weights: skinning cost depends
+// only on the vertex count and weights per vertex.
+BodyMesh smplSizedMesh() {
+    BodyMesh m = buildMannequin();
+    std::mt19937 rng(7);
+    std::uniform_int_distribution<int> joint(0, kNumJoints - 1);
+    size_t n = 6890;
+    m.positions.resize(n, vec3(0, 1, 0));
+    m.normals.resize(n, vec3(0, 1, 0));
+    m.joints.resize(n);
+    m.weights.resize(n);
+    for (size_t i = 0; i < n; ++i) {
+        m.joints[i] = {uint8_t(joint(rng)), uint8_t(joint(rng)), uint8_t(joint(rng)), uint8_t(joint(rng))};
+        m.weights[i] = vec4(0.4f, 0.3f, 0.2f, 0.1f);
+    }
+    m.indices.resize((n / 3) * 3);
+    for (size_t i = 0; i < m.indices.size(); ++i) m.indices[i] = static_cast<uint32_t>(i);
+    return m;
+}
+
+const std::vector<OptionSpec> kBenchOptions = {
+    {"--quick", false, "fewer repetitions"},
+    {"--help", false, "show this help"},
+};
+
+}  // namespace
+
+int cmdBench(const ArgList& argv) {
+    auto args = parseArgs(argv, kBenchOptions);
+    if (!args) return fail(args.message());
+    if (args->has("--help")) {
+        std::printf("usage: marionette bench [--quick]\nPrints median timings of the hot paths.\n\n%s", formatOptions(kBenchOptions).c_str());
+        return 0;
+    }
+    if (!args->positional.empty()) return fail("bench takes no positional arguments");
+    const int reps = args->has("--quick") ? 5 : 25;
+    std::printf("marionette bench (median of %d runs)\n", reps);
+
+    BodyMesh mannequin;
+    double buildMs = medianMs(3, [&] { mannequin = buildMannequin(); });
+    std::printf("  mannequin build                 %8.2f ms  (%zu vertices, %zu triangles)\n", buildMs,
+                mannequin.numVertices(), mannequin.numTriangles());
+    Motion demo = demoMotion(4.0f);
+    std::vector<vec3> out, nrm;
+    int f = 0;
+    for (const BodyMesh* m : {&mannequin}) {
+        double ms = medianMs(reps * 4, [&] {
+            skinCPU(*m, skinningMatrices(m->skeleton, demo.frames[f++ % demo.numFrames()]), out, &nrm);
+        });
+        std::printf("  CPU skinning, mannequin         %8.3f ms/frame  (%zu vertices)\n", ms, m->numVertices());
+    }
+    BodyMesh smpl = smplSizedMesh();
+    double smplMs = medianMs(reps * 4, [&] {
+        skinCPU(smpl, skinningMatrices(smpl.skeleton, demo.frames[f++ % demo.numFrames()]), out, &nrm);
+    });
+    std::printf("  CPU skinning, 6,890-vertex mesh %8.3f ms/frame\n", smplMs);
+
+    for (render::Backend b : {render::Backend::OSMesa, render::Backend::EGL}) {
+        auto ctx = b == render::Backend::OSMesa ? render::createOSMesaContext() : render::createEGLContext();
+        if (!ctx) {
+            std::printf("  render %-7s unavailable: %s\n", render::backendName(b), ctx.message().c_str());
+            continue;
+        }
+        ctx->reset();
+        render::OffscreenRenderer r;
+        if (Status s = r.init(b, 480, 270, 0); !s) {
+            std::printf("  render %-7s unavailable: %s\n", render::backendName(b), s.message().c_str());
+            continue;
+        }
+        auto h = r.addMesh(mannequin);
+        if (!h) continue;
+        std::printf("  render backend %s\n", r.context().description().c_str());
+        for (auto [w, hh] : {std::pair{480, 270}, std::pair{1280, 720}}) {
+            r.resize(w, hh, 0);
+            float aspect = static_cast<float>(w) / hh;
+            r.render(render::sceneAt(mannequin, *h, demo, 0, aspect, {}));  // warm-up
+            double ms = medianMs(reps, [&] {
+                r.render(render::sceneAt(mannequin, *h, demo, f++ % demo.numFrames(), aspect, {}));
+            });
+            std::printf("  render %-7s %4dx%-4d         %8.2f ms/frame = %6.1f fps (incl. readback)\n",
+                        render::backendName(b), w, hh, ms, 1000.0 / ms);
+        }
+    }
+    std::printf("  peak memory (max RSS)           %8.1f MiB\n", peakRssKiB() / 1024.0);
+    return 0;
+}
+
+}  // namespace mar::app

@@ -1,0 +1,35 @@
+#include "core/io/motion_file.h"
+
+#include <algorithm>
+#include <cctype>
+
+#include "core/io/bvh.h"
+#include "core/io/motion_json.h"
+
+namespace mar {
+
+std::string fileExtension(const std::filesystem::path& p) {
+    std::string e = p.extension().string();
+    if (!e.empty() && e[0] == '.') e.erase(0, 1);
+    std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return e;
+}
+
+Result<Motion> readMotionFile(const std::filesystem::path& path) {
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec)) return Result<Motion>::error("no such file: " + path.string());
+    if (std::filesystem::is_directory(path, ec)) return Result<Motion>::error(path.string() + " is a directory, not a motion file");
+    std::string ext = fileExtension(path);
+    if (ext == "json") return readMotionJson(path);
+    if (ext == "bvh") return readBvh(path);
+    return Result<Motion>::error("cannot read motion from '" + path.string() + "': unsupported extension (use .json or .bvh)");
+}
+
+Status writeMotionFile(const Motion& m, const std::filesystem::path& path) {
+    std::string ext = fileExtension(path);
+    if (ext == "json") return writeMotionJson(m, path, -1);
+    if (ext == "bvh") return writeBvh(m, path);
+    return Status::error("cannot write motion to '" + path.string() + "': unsupported extension (use .json or .bvh)");
+}
+
+}  // namespace mar

@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# Sets up, builds and runs the whole test suite: the normal build, then the ASan+UBSan build.
+# MARIONETTE_SKIP_ASAN=1 runs only the normal build (quicker local iterations).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+jobs=$(nproc 2>/dev/null || echo 2)
+bash scripts/build.sh release
+ctest --test-dir build --output-on-failure -j"$jobs"
+if [ "${MARIONETTE_SKIP_ASAN:-0}" != "1" ]; then
+  bash scripts/build.sh asan
+  ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    ctest --test-dir build-asan --output-on-failure -j"$jobs"
+fi

@@ -1,1 +1,0 @@
-namespace mar::ui { int uiPlaceholder() { return 0; } }
