@@ -1,0 +1,38 @@
+// The action catalog (assets/actions/catalog.json): every action id the library can
+// generate, with its body parts, default duration and BABEL category. The parser maps words
+// onto these ids; the synthesiser implements each one.
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/text/action_plan.h"
+
+namespace mar {
+
+struct ActionInfo {
+    std::string id;
+    PartSet parts = 0;               // parts besides the arms for side-dependent actions
+    bool sideParts = false;          // the arm(s) named by the side are added to `parts`
+    Side defaultSide = Side::Right;
+    float duration = 2.0f;           // natural default duration, seconds
+    std::string category;
+    std::string description;
+};
+
+class ActionCatalog {
+public:
+    static Result<ActionCatalog> fromJson(const std::string& text);
+    const std::vector<ActionInfo>& actions() const { return actions_; }
+    const ActionInfo* find(const std::string& id) const;
+    // Parts the action drives given the side the prompt asked for (or its default side).
+    PartSet partsFor(const ActionInfo& a, std::optional<Side> side) const;
+
+private:
+    std::vector<ActionInfo> actions_;
+};
+
+// The embedded catalog, parsed once (it is part of the binary; a broken one is a build bug).
+const ActionCatalog& actionCatalog();
+
+}  // namespace mar
