@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/text/action_plan.h"
+#include "core/util/result.h"
 
 namespace mar {
 
