@@ -1,0 +1,154 @@
+#include "core/synth/foot_contact.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/synth/rig.h"
+
+namespace mar::synth {
+namespace {
+
+struct FootTrack {
+    std::vector<SolePoints> sole;  // per frame
+};
+
+std::array<FootTrack, 2> trackFeet(const Motion& m) {
+    std::array<FootTrack, 2> t;
+    for (const Pose& p : m.frames) {
+        auto j = jointPositions(m.skeleton, p);
+        auto g = globalRotations(p);
+        t[0].sole.push_back(solePoints(m.skeleton, j, g, Side::Left));
+        t[1].sole.push_back(solePoints(m.skeleton, j, g, Side::Right));
+    }
+    return t;
+}
+
+vec3 soleMid(const SolePoints& s) { return 0.5f * (s.heel + s.toe); }
+
+}  // namespace
+
+std::vector<FootContact> detectContacts(const Motion& m, const ContactOptions& opt) {
+    std::vector<FootContact> c(m.frames.size(), FootContact{false, false});
+    if (m.frames.empty()) return c;
+    auto tracks = trackFeet(m);
+    for (int side = 0; side < 2; ++side) {
+        const auto& s = tracks[side].sole;
+        for (size_t f = 0; f < s.size(); ++f) {
+            size_t a = f == 0 ? 0 : f - 1, b = std::min(f + 1, s.size() - 1);
+            float dt = (b - a) / m.fps;
+            float low = std::min(s[f].heel.y, s[f].toe.y);
+            // Speed of the lower sole point: a heel-off roll keeps the toe still.
+            const vec3& pa = s[a].heel.y < s[a].toe.y ? s[a].heel : s[a].toe;
+            const vec3& pb = s[b].heel.y < s[b].toe.y ? s[b].heel : s[b].toe;
+            float speed = dt > 0 ? glm::length(vec2(pb.x - pa.x, pb.z - pa.z)) / dt : 0.0f;
+            c[f][side] = low < opt.maxHeight && speed < opt.maxSpeed;
+        }
+        // Drop contacts shorter than minFrames.
+        for (size_t f = 0; f < c.size();) {
+            if (!c[f][side]) { ++f; continue; }
+            size_t e = f;
+            while (e < c.size() && c[e][side]) ++e;
+            if (static_cast<int>(e - f) < opt.minFrames)
+                for (size_t k = f; k < e; ++k) c[k][side] = false;
+            f = e;
+        }
+    }
+    return c;
+}
+
+float lockFeet(Motion& m, int blendFrames) {
+    if (m.frames.empty()) return 0.0f;
+    if (!m.hasContacts()) m.contacts = detectContacts(m);
+    const int n = m.numFrames();
+    float total = 0.0f;
+    int count = 0;
+    for (int side = 0; side < 2; ++side) {
+        Side sd = side == 0 ? Side::Left : Side::Right;
+        int ankle = sd == Side::Left ? LeftAnkle : RightAnkle;
+        // Desired ankle offset per frame (zero outside contacts, blended after them).
+        std::vector<vec3> offset(n, vec3(0.0f));
+        std::vector<float> weight(n, 0.0f);
+        for (int f = 0; f < n;) {
+            if (!m.contacts[f][side]) { ++f; continue; }
+            int e = f;
+            while (e < n && m.contacts[e][side]) ++e;
+            // Pin the sole's lower point where the contact starts; its height to the floor.
+            SolePoints s0 = solePoints(m.skeleton, m.frames[f], sd);
+            vec3 pin = s0.heel.y < s0.toe.y ? s0.heel : s0.toe;
+            pin.y = 0.0f;
+            vec3 lastOff(0.0f);
+            for (int k = f; k < e; ++k) {
+                SolePoints s = solePoints(m.skeleton, m.frames[k], sd);
+                vec3 cur = s.heel.y < s.toe.y ? s.heel : s.toe;
+                vec3 off = pin - cur;
+                // Only pull the contact point horizontally and down to the floor, never lift it
+                // off a point that is already lower (the ground clamp handles that).
+                off.y = -cur.y;
+                offset[k] = off;
+                weight[k] = 1.0f;
+                lastOff = off;
+            }
+            for (int k = e; k < std::min(n, e + blendFrames); ++k) {
+                if (m.contacts[k][side]) break;
+                float w = 1.0f - static_cast<float>(k - e + 1) / (blendFrames + 1);
+                offset[k] = lastOff;
+                weight[k] = std::max(weight[k], w);
+            }
+            f = e;
+        }
+        for (int f = 0; f < n; ++f) {
+            if (weight[f] <= 0.0f) continue;
+            vec3 off = offset[f] * weight[f];
+            if (glm::length(off) < 1e-5f) continue;
+            Pose& p = m.frames[f];
+            auto j = jointPositions(m.skeleton, p);
+            auto g = globalRotations(p);
+            quat footG = g[ankle];
+            vec3 fwd = g[Pelvis] * vec3(0, 0, 1);
+            fwd.y = 0;
+            vec3 kneeDir = glm::length(fwd) > 1e-6f ? glm::normalize(fwd) : vec3(0, 0, 1);
+            legIK(m.skeleton, p, sd, j[ankle] + off, kneeDir + vec3(0, 0.2f, 0));
+            // Keep the foot's world orientation through the IK change.
+            auto g2 = globalRotations(p);
+            p.rot[ankle] = normalizeSafe(glm::inverse(g2[ankle - 3]) * footG);
+            total += glm::length(off);
+            ++count;
+        }
+    }
+    return count ? total / count : 0.0f;
+}
+
+void clampToGround(Motion& m) {
+    for (Pose& p : m.frames) {
+        float low = lowestSole(m.skeleton, p);
+        if (low < 0.0f) p.root.y -= low;
+    }
+}
+
+float meanFootSlide(const Motion& m) {
+    if (m.numFrames() < 2) return 0.0f;
+    std::vector<FootContact> c = m.hasContacts() ? m.contacts : detectContacts(m);
+    auto tracks = trackFeet(m);
+    double sum = 0;
+    int n = 0;
+    for (int side = 0; side < 2; ++side)
+        for (int f = 1; f < m.numFrames(); ++f)
+            if (c[f][side] && c[f - 1][side]) {
+                const SolePoints& a = tracks[side].sole[f - 1];
+                const SolePoints& b = tracks[side].sole[f];
+                // The lower sole point is the one on the floor.
+                vec3 pa = a.heel.y < a.toe.y ? a.heel : a.toe;
+                vec3 pb = a.heel.y < a.toe.y ? b.heel : b.toe;
+                sum += glm::length(vec2(pb.x - pa.x, pb.z - pa.z));
+                ++n;
+            }
+    return n ? static_cast<float>(sum / n) : 0.0f;
+}
+
+float maxPenetration(const Motion& m) {
+    float worst = 0.0f;
+    for (const Pose& p : m.frames) worst = std::max(worst, -lowestSole(m.skeleton, p));
+    return worst;
+}
+
+}  // namespace mar::synth

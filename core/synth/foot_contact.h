@@ -1,0 +1,31 @@
+// Foot contacts and the ground: detection from joint motion, foot locking with two-bone IK
+// during contacts, and keeping the soles on or above the floor (y = 0). Shared by the action
+// library and the timeline composer (which must not add foot sliding at blend boundaries).
+#pragma once
+#include "core/motion/motion.h"
+
+namespace mar::synth {
+
+struct ContactOptions {
+    float maxHeight = 0.035f;     // sole point height (m) below which a foot may be in contact
+    float maxSpeed = 0.30f;       // sole horizontal speed (m/s) below which it may be in contact
+    int minFrames = 3;            // shorter contacts are ignored
+};
+
+// Per-frame contact flags from sole heights and speeds.
+std::vector<FootContact> detectContacts(const Motion& m, const ContactOptions& opt = {});
+
+// For every contact interval, pins the foot where the interval starts (the ankle is moved back
+// with two-bone IK, the sole kept on the floor), blending out over `blendFrames` after it ends.
+// Uses m.contacts (detects them first when absent). Returns the mean correction applied (m).
+float lockFeet(Motion& m, int blendFrames = 4);
+
+// Lifts the root on frames where a sole point is below the floor, so nothing penetrates.
+void clampToGround(Motion& m);
+
+// Mean horizontal sole speed during contact, metres per frame (the foot-slide metric).
+float meanFootSlide(const Motion& m);
+// Deepest sole penetration below the floor over the motion (m, >= 0).
+float maxPenetration(const Motion& m);
+
+}  // namespace mar::synth

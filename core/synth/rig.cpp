@@ -1,0 +1,160 @@
+#include "core/synth/rig.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/synth/anatomy.h"
+
+namespace mar::synth {
+
+float clamp01(float t) { return std::clamp(std::isfinite(t) ? t : 0.0f, 0.0f, 1.0f); }
+float minJerk(float t) {
+    t = clamp01(t);
+    return t * t * t * (10.0f + t * (-15.0f + 6.0f * t));
+}
+float smooth(float t) {
+    t = clamp01(t);
+    return t * t * (3.0f - 2.0f * t);
+}
+float envelope(float t, float a0, float a1, float r0, float r1) {
+    float in = a1 > a0 ? minJerk((t - a0) / (a1 - a0)) : (t >= a0 ? 1.0f : 0.0f);
+    float out = r1 > r0 ? 1.0f - minJerk((t - r0) / (r1 - r0)) : (t <= r0 ? 1.0f : 0.0f);
+    return std::min(in, out);
+}
+float window(float t, float a, float b, float r) { return envelope(t, a, a + r, b - r, b); }
+
+float Variation::uniform(float lo, float hi) { return std::uniform_real_distribution<float>(lo, hi)(rng); }
+float Variation::jitter(float c, float s) { return c * (1.0f + uniform(-s, s)); }
+void Variation::roll() {
+    amp = uniform(0.86f, 1.14f);
+    tempo = uniform(0.9f, 1.1f);
+    asym = uniform(-1.0f, 1.0f);
+    phase = uniform(0.0f, 1.0f);
+}
+
+const char* postureName(Posture p) {
+    switch (p) {
+        case Posture::Standing: return "standing";
+        case Posture::Sitting: return "sitting";
+        case Posture::Crouching: return "crouching";
+        case Posture::Kneeling: return "kneeling";
+        case Posture::Lying: return "lying";
+    }
+    return "?";
+}
+
+Posture classifyPosture(const Skeleton& s, const Pose& p) {
+    auto j = jointPositions(s, p);
+    float h0 = s.offsets[0].y;
+    float floorY = std::min(j[LeftAnkle].y, j[RightAnkle].y) - s.restPositions()[LeftAnkle].y;
+    float h = (j[Pelvis].y - floorY) / std::max(h0, 0.1f);
+    vec3 trunk = j[Neck] - j[Pelvis];
+    float trunkUp = glm::length(trunk) > 1e-6f ? glm::normalize(trunk).y : 1.0f;
+    if (trunkUp < 0.45f && h < 0.45f) return Posture::Lying;
+    float kneeLow = std::min(j[LeftKnee].y, j[RightKnee].y) - floorY;
+    if (kneeLow < 0.14f * h0 / 0.95f && h < 0.75f) return Posture::Kneeling;
+    if (h > 0.82f) return Posture::Standing;
+    // Thighs horizontal with the pelvis behind the knees: sitting; else a crouch/squat.
+    vec3 thighL = j[LeftKnee] - j[LeftHip], thighR = j[RightKnee] - j[RightHip];
+    float thighFlat = 0.5f * (std::fabs(glm::normalize(thighL).y) + std::fabs(glm::normalize(thighR).y));
+    if (h > 0.45f && thighFlat < 0.45f) return Posture::Sitting;
+    return Posture::Crouching;
+}
+
+int sideJoint(Side s, int leftJoint) { return s == Side::Right ? mirrorJoint(leftJoint) : leftJoint; }
+
+SolePoints solePoints(const Skeleton& s, const JointPositions& j, const std::array<quat, kNumJoints>& g, Side side) {
+    auto rest = s.restPositions();
+    int ankle = sideJoint(side, LeftAnkle), foot = sideJoint(side, LeftFoot);
+    float len = glm::length(rest[foot] - rest[ankle]);
+    SolePoints sp;
+    sp.heel = j[ankle] + g[ankle] * vec3(0.0f, -rest[ankle].y, -0.45f * len);
+    sp.toe = j[foot] + g[foot] * vec3(0.0f, -rest[foot].y, 0.4f * len);
+    return sp;
+}
+
+SolePoints solePoints(const Skeleton& s, const Pose& p, Side side) {
+    return solePoints(s, jointPositions(s, p), globalRotations(p), side);
+}
+
+float lowestSole(const Skeleton& s, const Pose& p) {
+    auto j = jointPositions(s, p);
+    auto g = globalRotations(p);
+    float low = 1e9f;
+    for (Side sd : {Side::Left, Side::Right}) {
+        SolePoints sp = solePoints(s, j, g, sd);
+        low = std::min({low, sp.heel.y, sp.toe.y});
+    }
+    return low;
+}
+
+void setFootOrientation(Pose& p, Side side, float heading, float pitchDeg, float rollDeg) {
+    int ankle = sideJoint(side, LeftAnkle), knee = sideJoint(side, LeftKnee);
+    auto g = globalRotations(p);
+    quat want = yawRotation(heading) * glm::angleAxis(deg2rad(-pitchDeg), vec3(1, 0, 0)) *
+                glm::angleAxis(deg2rad(rollDeg), vec3(0, 0, 1));
+    p.rot[ankle] = normalizeSafe(glm::inverse(g[knee]) * want);
+}
+
+float legIK(const Skeleton& s, Pose& p, Side side, const vec3& ankle, const vec3& kneeDir) {
+    int hip = sideJoint(side, LeftHip);
+    return solveTwoBoneIK(s, p, hip, hip + 3, hip + 6, ankle, kneeDir);
+}
+
+float armIK(const Skeleton& s, Pose& p, Side side, const vec3& wrist, const vec3& elbowDir) {
+    int sh = sideJoint(side, LeftShoulder);
+    return solveTwoBoneIK(s, p, sh, sh + 2, sh + 4, wrist, elbowDir);
+}
+
+void setHandDirection(const Skeleton& s, Pose& p, Side side, const vec3& dir) {
+    int wr = sideJoint(side, LeftWrist), hand = sideJoint(side, LeftHand);
+    if (glm::length(dir) < 1e-6f) return;
+    auto g = globalRotations(p);
+    vec3 cur = glm::normalize(g[wr] * s.offsets[hand]);
+    vec3 want = glm::normalize(dir);
+    float d = glm::clamp(glm::dot(cur, want), -1.0f, 1.0f);
+    vec3 ax = glm::cross(cur, want);
+    if (glm::length(ax) < 1e-6f) return;
+    float ang = std::min(std::acos(d), deg2rad(70.0f));  // wrists bend ~70 degrees at most
+    quat delta = glm::angleAxis(ang, glm::normalize(ax));
+    int elbow = sideJoint(side, LeftElbow);
+    p.rot[wr] = normalizeSafe(glm::inverse(g[elbow]) * delta * g[wr]);
+}
+
+mat4 chestFrame(const Skeleton& s, const Pose& p) { return forwardKinematics(s, p)[Spine3]; }
+
+vec3 inChest(const Skeleton& s, const Pose& p, const vec3& local) { return vec3(chestFrame(s, p) * vec4(local, 1.0f)); }
+
+void relaxArm(Pose& p, Side side, float swingDeg, float elbowDeg) {
+    int col = sideJoint(side, LeftCollar), sh = col + 3, el = sh + 2, wr = el + 2;
+    p.rot[col] = quat(1, 0, 0, 0);
+    p.rot[sh] = glm::angleAxis(deg2rad(-swingDeg), vec3(1, 0, 0)) * anat::rot(sh, anat::Dof::Abduction, -76.0f);
+    p.rot[el] = anat::rot(el, anat::Dof::Flexion, elbowDeg);
+    p.rot[wr] = anat::rot(wr, anat::Dof::Flexion, 6.0f);
+}
+
+Pose neutralStance(const Skeleton& s) {
+    Pose p = Pose::rest(s);
+    relaxArm(p, Side::Left);
+    relaxArm(p, Side::Right);
+    for (Side sd : {Side::Left, Side::Right}) {
+        int hip = sideJoint(sd, LeftHip);
+        p.rot[hip] = anat::joint3(hip, 2.0f, 2.0f, -4.0f);
+        p.rot[hip + 3] = anat::rot(hip + 3, anat::Dof::Flexion, 4.0f);
+        p.rot[hip + 6] = anat::rot(hip + 6, anat::Dof::Flexion, 2.0f);
+    }
+    p.rot[Neck] = anat::rot(Neck, anat::Dof::Flexion, 4.0f);
+    p.root.y -= lowestSole(s, p);
+    return p;
+}
+
+void copyParts(Pose& dst, const Pose& src, PartSet parts) {
+    for (int i = 0; i < kNumParts; ++i) {
+        Part part = static_cast<Part>(i);
+        if (!(parts & partBit(part))) continue;
+        for (int j : partJoints(part)) dst.rot[j] = src.rot[j];
+        if (part == Part::Root) dst.root = src.root;
+    }
+}
+
+}  // namespace mar::synth

@@ -1,0 +1,150 @@
+#include "core/synth/synth.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "core/synth/anatomy.h"
+#include "core/synth/catalog.h"
+#include "core/synth/foot_contact.h"
+
+namespace mar::synth {
+namespace {
+
+const std::map<std::string, Generator>& registry() {
+    static const std::map<std::string, Generator> reg = [] {
+        std::vector<std::pair<std::string, Generator>> all;
+        registerLocomotion(all);
+        registerLowerBody(all);
+        registerUpperBody(all);
+        std::map<std::string, Generator> m;
+        for (auto& [id, g] : all) m[id] = std::move(g);
+        return m;
+    }();
+    return reg;
+}
+
+// Moves a world pose into the canonical frame of (heading h, ground position p) and back.
+Pose toFrame(const Pose& w, float h, const vec3& p) {
+    Pose c = w;
+    quat inv = yawRotation(-h);
+    c.root = inv * (w.root - vec3(p.x, 0.0f, p.z));
+    c.rot[0] = normalizeSafe(inv * w.rot[0]);
+    return c;
+}
+Pose fromFrame(const Pose& c, float h, const vec3& p) {
+    Pose w = c;
+    quat r = yawRotation(h);
+    w.root = r * c.root + vec3(p.x, 0.0f, p.z);
+    w.rot[0] = normalizeSafe(r * c.rot[0]);
+    return w;
+}
+
+// Small breathing motion on the spine and head for parts an action leaves alone.
+void breathe(Pose& p, float t, float phase) {
+    float b = std::sin(2.0f * kPi * (t / 4.2f + phase));
+    p.rot[Spine3] = normalizeSafe(p.rot[Spine3] * anat::rot(Spine3, anat::Dof::Flexion, -0.8f * b));
+    p.rot[Neck] = normalizeSafe(p.rot[Neck] * anat::rot(Neck, anat::Dof::Flexion, 0.6f * b));
+}
+
+}  // namespace
+
+const Generator* findGenerator(const std::string& id) {
+    auto it = registry().find(id);
+    return it == registry().end() ? nullptr : &it->second;
+}
+
+std::vector<std::string> generatorIds() {
+    std::vector<std::string> ids;
+    for (const auto& [id, g] : registry()) ids.push_back(id);
+    return ids;
+}
+
+float defaultDuration(const ActionSpec& spec) {
+    const ActionInfo* info = actionCatalog().find(spec.action);
+    float d = info ? info->duration : 2.0f;
+    const ActionParams& p = spec.params;
+    if (p.durationS && std::isfinite(*p.durationS)) return std::clamp(*p.durationS, 0.3f, 120.0f);
+    float speed = p.speed && *p.speed > 0.05f ? std::clamp(*p.speed, 0.25f, 4.0f) : 1.0f;
+    if (p.count && *p.count > 0) {
+        int n = std::min(*p.count, 200);
+        const std::string& a = spec.action;
+        float per = 0.0f;
+        if (a == "walk" || a == "march" || a == "sneak" || a == "limp" || a == "climb_stairs") per = 0.55f;
+        else if (a == "run" || a == "jog" || a == "skip") per = 0.36f;
+        else if (a == "side_step" || a == "step") per = 0.8f;
+        else if (a == "jump") per = 1.0f;
+        else if (a == "hop") per = 0.55f;
+        else if (a == "jumping_jacks") per = 1.0f;
+        else if (a == "squat" || a == "lunge" || a == "push_up" || a == "sit_up") per = 2.0f;
+        else if (a == "clap") per = 0.45f;
+        else if (a == "punch" || a == "kick" || a == "nod" || a == "shake_head" || a == "knock") per = 0.7f;
+        else if (a == "wave") per = 0.6f;
+        else if (a == "spin" || a == "turn") per = 1.2f;
+        if (per > 0) return std::clamp((n * per + 1.0f) / speed, 0.5f, 120.0f);
+    }
+    return std::clamp(d / speed, 0.3f, 120.0f);
+}
+
+Result<SynthOutput> synthesize(const SynthRequest& req) {
+    using R = Result<SynthOutput>;
+    const ActionInfo* info = actionCatalog().find(req.spec.action);
+    const Generator* gen = findGenerator(req.spec.action);
+    if (!info || !gen) return R::error("unknown action '" + req.spec.action + "'");
+    float duration = req.duration ? *req.duration : defaultDuration(req.spec);
+    if (!std::isfinite(duration) || duration < 0.1f || duration > 600.0f)
+        return R::error("duration must be between 0.1 and 600 seconds");
+    const Skeleton& skel = defaultSkeleton();
+    Pose startW = req.start ? *req.start : neutralStance(skel);
+    for (const quat& q : startW.rot)
+        if (!isFinite(q)) return R::error("start pose has a non-finite rotation");
+    if (!isFinite(startW.root)) return R::error("start pose has a non-finite root");
+    for (quat& q : startW.rot) q = normalizeSafe(q);
+
+    float heading = headingOf(startW.rot[0]);
+    vec3 origin = startW.root;
+    Pose start = toFrame(startW, heading, origin);
+
+    GenContext ctx{req.spec, skel, start, classifyPosture(skel, start), duration,
+                   static_cast<int>(std::lround(duration * kDefaultFps)) + 1, kDefaultFps, Variation(req.seed), {}};
+    ctx.var.roll();
+
+    Motion m;
+    m.fps = kDefaultFps;
+    m.skeleton = skel;
+    (*gen)(ctx, m);
+    if (m.numFrames() != ctx.frames) m.frames.resize(ctx.frames, m.frames.empty() ? start : m.frames.back());
+
+    PartSet parts = actionCatalog().partsFor(*info, req.spec.params.side);
+    if (req.spec.parts) parts = req.spec.parts;
+    // Undriven parts hold the start pose (with breathing when the spine is free); driven ones
+    // leave it over the blend-in.
+    int blend = std::clamp(static_cast<int>(std::lround(req.blendIn * m.fps)), 0, m.numFrames() - 1);
+    for (int f = 0; f < m.numFrames(); ++f) {
+        Pose& p = m.frames[f];
+        Pose held = start;
+        if (!(parts & partBit(Part::Spine))) breathe(held, ctx.t(f), ctx.var.phase);
+        copyParts(p, held, kAllParts & ~parts);
+        if (f < blend) {
+            float w = minJerk(static_cast<float>(f + 1) / (blend + 1));
+            Pose b = lerpPose(start, p, w);
+            copyParts(p, b, parts);
+        }
+    }
+    sanitize(m);
+    if (parts & kLegsAndRoot) {
+        m.contacts = detectContacts(m);
+        lockFeet(m);
+    }
+    clampToGround(m);
+    for (Pose& p : m.frames) p = fromFrame(p, heading, origin);
+    sanitize(m);
+    m.contacts = detectContacts(m);
+    SynthOutput out;
+    out.motion = std::move(m);
+    out.parts = parts;
+    out.notes = std::move(ctx.notes);
+    return out;
+}
+
+}  // namespace mar::synth
