@@ -23,8 +23,6 @@ std::array<FootTrack, 2> trackFeet(const Motion& m) {
     return t;
 }
 
-vec3 soleMid(const SolePoints& s) { return 0.5f * (s.heel + s.toe); }
-
 }  // namespace
 
 std::vector<FootContact> detectContacts(const Motion& m, const ContactOptions& opt) {
@@ -40,7 +38,7 @@ std::vector<FootContact> detectContacts(const Motion& m, const ContactOptions& o
             // Speed of the lower sole point: a heel-off roll keeps the toe still.
             const vec3& pa = s[a].heel.y < s[a].toe.y ? s[a].heel : s[a].toe;
             const vec3& pb = s[b].heel.y < s[b].toe.y ? s[b].heel : s[b].toe;
-            float speed = dt > 0 ? glm::length(vec2(pb.x - pa.x, pb.z - pa.z)) / dt : 0.0f;
+            float speed = dt > 0 ? glm::length(glm::vec2(pb.x - pa.x, pb.z - pa.z)) / dt : 0.0f;
             c[f][side] = low < opt.maxHeight && speed < opt.maxSpeed;
         }
         // Drop contacts shorter than minFrames.
@@ -139,7 +137,7 @@ float meanFootSlide(const Motion& m) {
                 // The lower sole point is the one on the floor.
                 vec3 pa = a.heel.y < a.toe.y ? a.heel : a.toe;
                 vec3 pb = a.heel.y < a.toe.y ? b.heel : b.toe;
-                sum += glm::length(vec2(pb.x - pa.x, pb.z - pa.z));
+                sum += glm::length(glm::vec2(pb.x - pa.x, pb.z - pa.z));
                 ++n;
             }
     return n ? static_cast<float>(sum / n) : 0.0f;
