@@ -64,6 +64,7 @@ int cmdMain(const ArgList& argv) {
             "usage: marionette [options]            open the editor (headless demo without a display)\n"
             "       marionette COMMAND --help       help on a command\n\n"
             "commands:\n"
+            "  generate text (or one action) to motion: .json, .bvh or a .png contact sheet\n"
             "  render   render a motion to a PNG frame or contact sheet, headless\n"
             "  bench    print performance figures\n\noptions:\n%s",
             formatOptions(kMainOptions).c_str());

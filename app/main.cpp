@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
         std::string cmd = args[0];
         ArgList rest(args.begin() + 1, args.end());
         if (cmd == "render") return cmdRender(rest);
+        if (cmd == "generate") return cmdGenerate(rest);
         if (cmd == "bench") return cmdBench(rest);
         return fail("unknown command '" + cmd + "' (see marionette --help)");
     }

@@ -12,6 +12,7 @@ namespace mar {
 using glm::mat3;
 using glm::mat4;
 using glm::quat;
+using glm::vec2;
 using glm::vec3;
 using glm::vec4;
 

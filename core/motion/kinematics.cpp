@@ -119,4 +119,84 @@ float solveTwoBoneIK(const Skeleton& s, Pose& p, int a, int b, int c, const vec3
     return glm::length(jointPositions(s, p)[c] - target);
 }
 
+namespace {
+// Swing `a` so c lies on the ray a->target, then twist about that ray so the bend faces the
+// pole. With a hinge, the twist aligns the hinge axis with pole x (a->target), which is defined
+// even when the chain is straight (the midpoint method is not).
+void aimChain(const Skeleton& s, Pose& p, int a, int b, int c, const vec3& target, const vec3& pole,
+              const vec3* hingeLocal = nullptr) {
+    auto pos = jointPositions(s, p);
+    auto gr = globalRotations(p);
+    vec3 pa = pos[a];
+    vec3 dirC = pos[c] - pa, dirT = target - pa;
+    quat parentG = a == 0 ? quat(1, 0, 0, 0) : gr[jointParent(a)];
+    if (glm::length(dirC) > 1e-6f && glm::length(dirT) > 1e-6f) {
+        quat swing = rotationBetween(glm::normalize(dirC), glm::normalize(dirT));
+        p.rot[a] = normalizeSafe(glm::inverse(parentG) * swing * gr[a]);
+    }
+    pos = jointPositions(s, p);
+    gr = globalRotations(p);
+    if (glm::length(dirT) < 1e-6f) return;
+    vec3 axisT = glm::normalize(dirT);
+    vec3 cur, want;
+    if (hingeLocal) {
+        cur = gr[a] * *hingeLocal;
+        want = glm::cross(pole, axisT);
+    } else {
+        cur = pos[b] - pa;
+        want = pole;
+    }
+    vec3 curPerp = cur - glm::dot(cur, axisT) * axisT;
+    vec3 wantPerp = want - glm::dot(want, axisT) * axisT;
+    if (glm::length(curPerp) > 1e-5f && glm::length(wantPerp) > 1e-6f) {
+        curPerp = glm::normalize(curPerp);
+        wantPerp = glm::normalize(wantPerp);
+        float ang = std::atan2(glm::dot(glm::cross(curPerp, wantPerp), axisT), glm::dot(curPerp, wantPerp));
+        p.rot[a] = normalizeSafe(glm::inverse(parentG) * glm::angleAxis(ang, axisT) * gr[a]);
+    }
+}
+}  // namespace
+
+float solveTwoBoneIKHinge(const Skeleton& s, Pose& p, int a, int b, int c, const vec3& target, const vec3& pole,
+                          const vec3& hingeAxisLocal, float minDeg, float maxDeg) {
+    if (jointParent(b) != a || jointParent(c) != b || !isFinite(target) || !isFinite(pole)) return INFINITY;
+    // In a's frame, c - a = ab + R(theta) bc (ab, bc: rest offsets). Splitting bc along the hinge
+    // axis (fixed) and across it (rotating): |c - a|^2 = K + 2 (A cos theta + B sin theta).
+    vec3 ax = glm::normalize(hingeAxisLocal);
+    vec3 ab = s.offsets[b];
+    vec3 bc = s.offsets[c];
+    vec3 bcPar = glm::dot(bc, ax) * ax, bcPerp = bc - bcPar;
+    vec3 abPerp = ab - glm::dot(ab, ax) * ax;
+    float K = glm::dot(ab, ab) + glm::dot(bc, bc) + 2.0f * glm::dot(ab, bcPar);
+    // R(theta) v = v cos + (ax x v) sin (v perpendicular to ax)
+    float A = glm::dot(abPerp, bcPerp), B = glm::dot(abPerp, glm::cross(ax, bcPerp));
+    float R = std::sqrt(A * A + B * B);
+    vec3 pa = jointPositions(s, p)[a];
+    float d = glm::length(target - pa);
+    float lo = deg2rad(minDeg), hi = deg2rad(maxDeg);
+    float theta = lo;
+    if (R > 1e-9f) {
+        float phi = std::atan2(B, A);  // A cos + B sin = R cos(theta - phi)
+        float want = glm::clamp((d * d - K) / (2.0f * R), -1.0f, 1.0f);
+        float base = std::acos(want);
+        // Candidates theta = phi +- base; pick the one inside the range (prefer the smaller bend).
+        float best = INFINITY;
+        for (float cand : {phi + base, phi - base, phi + base - 2 * kPi, phi - base + 2 * kPi, phi + base + 2 * kPi, phi - base - 2 * kPi}) {
+            float cl = glm::clamp(cand, lo, hi);
+            auto lenAt = [&](float t) {
+                vec3 v = ab + bcPar + bcPerp * std::cos(t) + glm::cross(ax, bcPerp) * std::sin(t);
+                return glm::length(v);
+            };
+            float err = std::fabs(lenAt(cl) - d);
+            if (err < best - 1e-6f) {
+                best = err;
+                theta = cl;
+            }
+        }
+    }
+    p.rot[b] = glm::angleAxis(theta, ax);
+    aimChain(s, p, a, b, c, target, pole, &ax);
+    return glm::length(jointPositions(s, p)[c] - target);
+}
+
 }  // namespace mar

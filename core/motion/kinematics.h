@@ -28,4 +28,10 @@ std::vector<JointPositions> motionJointPositions(const Motion& m);
 // Returns the remaining distance from c to the target, metres.
 float solveTwoBoneIK(const Skeleton& s, Pose& p, int a, int b, int c, const vec3& target, const vec3& pole);
 
+// The same for a hinge middle joint (knee, elbow): b only rotates about `hingeAxisLocal` (its
+// local axis, unit), by an angle in [minDeg, maxDeg] chosen so a->c has the target length; a then
+// swings and twists so c reaches the target with the bend plane facing `pole`.
+float solveTwoBoneIKHinge(const Skeleton& s, Pose& p, int a, int b, int c, const vec3& target, const vec3& pole,
+                          const vec3& hingeAxisLocal, float minDeg, float maxDeg);
+
 }  // namespace mar

@@ -8,13 +8,14 @@
 namespace mar::anat {
 namespace {
 
-enum class Kind { Leg, Knee, Ankle, Axial, Shoulder, Elbow, Collar, Wrist, Pelvis };
+enum class Kind { Leg, Knee, Ankle, Toe, Axial, Shoulder, Elbow, Collar, Wrist, Pelvis };
 
 Kind kindOf(int j) {
     switch (j) {
         case LeftHip: case RightHip: return Kind::Leg;
         case LeftKnee: case RightKnee: return Kind::Knee;
-        case LeftAnkle: case RightAnkle: case LeftFoot: case RightFoot: return Kind::Ankle;
+        case LeftAnkle: case RightAnkle: return Kind::Ankle;
+        case LeftFoot: case RightFoot: return Kind::Toe;
         case LeftShoulder: case RightShoulder: return Kind::Shoulder;
         case LeftElbow: case RightElbow: return Kind::Elbow;
         case LeftCollar: case RightCollar: return Kind::Collar;
@@ -44,6 +45,7 @@ vec3 axis(int j, Dof d) {
             if (d == Dof::Rotation) return {0, -s, 0};
             return {0, 0, s};
         case Kind::Ankle:
+        case Kind::Toe:
             if (d == Dof::Flexion) return {-1, 0, 0};   // dorsiflexion (toes up) positive
             if (d == Dof::Abduction) return {0, 0, s};  // eversion-ish
             return {0, -s, 0};
@@ -99,6 +101,7 @@ const JointLimits& limits(int j) {
     static const JointLimits leg{{-30, 125}, {-30, 50}, {-45, 45}};
     static const JointLimits knee{{-2, 140}, {-10, 10}, {-30, 30}};
     static const JointLimits ankle{{-50, 25}, {-25, 25}, {-30, 30}};
+    static const JointLimits toe{{-30, 70}, {-15, 15}, {-15, 15}};     // toes extend far when the heel rises
     static const JointLimits spine{{-30, 45}, {-30, 30}, {-30, 30}};    // per spine joint (three share the trunk range)
     static const JointLimits neck{{-45, 50}, {-40, 40}, {-70, 70}};
     static const JointLimits shoulder{{-60, 180}, {-100, 95}, {-95, 95}};  // elevation from T-pose: -90 = arm down
@@ -110,6 +113,7 @@ const JointLimits& limits(int j) {
         case Kind::Leg: return leg;
         case Kind::Knee: return knee;
         case Kind::Ankle: return ankle;
+        case Kind::Toe: return toe;
         case Kind::Shoulder: return shoulder;
         case Kind::Elbow: return elbow;
         case Kind::Collar: return collar;
@@ -122,6 +126,23 @@ const JointLimits& limits(int j) {
 
 std::string limitViolation(int j, const quat& q, float margin) {
     if (j == Pelvis) return "";
+    if (kindOf(j) == Kind::Shoulder) {
+        // The shoulder is a ball joint whose Euler angles depend on the order; judge it by where
+        // the upper arm points in the torso frame: not more than 60 degrees behind the frontal
+        // plane (extension) and not more than 50 degrees across the midline (adduction).
+        float side = isLeft(j) ? 1.0f : -1.0f;
+        vec3 d = normalizeSafe(q) * vec3(side, 0, 0);
+        char buf[128];
+        if (d.z < -std::sin(deg2rad(60.0f + margin))) {
+            std::snprintf(buf, sizeof buf, "%s extension %.0f deg beyond 60", jointName(j), rad2deg(std::asin(-d.z)));
+            return buf;
+        }
+        if (d.x * side < -std::sin(deg2rad(50.0f + margin))) {
+            std::snprintf(buf, sizeof buf, "%s adduction %.0f deg across the midline", jointName(j), rad2deg(std::asin(-d.x * side)));
+            return buf;
+        }
+        return "";
+    }
     Angles a = decompose(j, q);
     const JointLimits& l = limits(j);
     auto check = [&](float v, Range r, const char* what) -> std::string {

@@ -48,6 +48,8 @@ struct JointLimits {
 };
 const JointLimits& limits(int joint);
 // Names the first limit a local rotation breaks ("left_knee flexion -12 deg < 0"), or "".
+// Shoulders are judged by the upper arm's direction (extension behind the frontal plane <= 60,
+// adduction across the midline <= 50), since their Euler angles depend on the order.
 std::string limitViolation(int joint, const quat& q, float marginDeg = 5.0f);
 
 }  // namespace mar::anat

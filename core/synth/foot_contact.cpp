@@ -35,10 +35,11 @@ std::vector<FootContact> detectContacts(const Motion& m, const ContactOptions& o
             size_t a = f == 0 ? 0 : f - 1, b = std::min(f + 1, s.size() - 1);
             float dt = (b - a) / m.fps;
             float low = std::min(s[f].heel.y, s[f].toe.y);
-            // Speed of the lower sole point: a heel-off roll keeps the toe still.
-            const vec3& pa = s[a].heel.y < s[a].toe.y ? s[a].heel : s[a].toe;
-            const vec3& pb = s[b].heel.y < s[b].toe.y ? s[b].heel : s[b].toe;
-            float speed = dt > 0 ? glm::length(glm::vec2(pb.x - pa.x, pb.z - pa.z)) / dt : 0.0f;
+            // Speed of the stiller sole point, heel or toe (a heel-off roll keeps the toe still);
+            // each compared with itself, never heel with toe.
+            auto hs = [](const vec3& p, const vec3& q) { return glm::length(glm::vec2(q.x - p.x, q.z - p.z)); };
+            float d = std::min(hs(s[a].heel, s[b].heel), hs(s[a].toe, s[b].toe));
+            float speed = dt > 0 ? d / dt : 0.0f;
             c[f][side] = low < opt.maxHeight && speed < opt.maxSpeed;
         }
         // Drop contacts shorter than minFrames.
@@ -70,18 +71,18 @@ float lockFeet(Motion& m, int blendFrames) {
             if (!m.contacts[f][side]) { ++f; continue; }
             int e = f;
             while (e < n && m.contacts[e][side]) ++e;
-            // Pin the sole's lower point where the contact starts; its height to the floor.
+            // Pin the sole point (heel or toe, whichever is lower when the contact starts) and
+            // track that same point through the contact.
             SolePoints s0 = solePoints(m.skeleton, m.frames[f], sd);
-            vec3 pin = s0.heel.y < s0.toe.y ? s0.heel : s0.toe;
+            bool heel = s0.heel.y <= s0.toe.y;
+            vec3 pin = heel ? s0.heel : s0.toe;
             pin.y = 0.0f;
             vec3 lastOff(0.0f);
             for (int k = f; k < e; ++k) {
                 SolePoints s = solePoints(m.skeleton, m.frames[k], sd);
-                vec3 cur = s.heel.y < s.toe.y ? s.heel : s.toe;
+                vec3 cur = heel ? s.heel : s.toe;
                 vec3 off = pin - cur;
-                // Only pull the contact point horizontally and down to the floor, never lift it
-                // off a point that is already lower (the ground clamp handles that).
-                off.y = -cur.y;
+                off.y = -cur.y;  // and onto the floor
                 offset[k] = off;
                 weight[k] = 1.0f;
                 lastOff = off;
@@ -134,10 +135,10 @@ float meanFootSlide(const Motion& m) {
             if (c[f][side] && c[f - 1][side]) {
                 const SolePoints& a = tracks[side].sole[f - 1];
                 const SolePoints& b = tracks[side].sole[f];
-                // The lower sole point is the one on the floor.
-                vec3 pa = a.heel.y < a.toe.y ? a.heel : a.toe;
-                vec3 pb = a.heel.y < a.toe.y ? b.heel : b.toe;
-                sum += glm::length(glm::vec2(pb.x - pa.x, pb.z - pa.z));
+                // The stiller of heel and toe is the one on the floor (a rolling foot pivots on it).
+                float dh = glm::length(glm::vec2(b.heel.x - a.heel.x, b.heel.z - a.heel.z));
+                float dt = glm::length(glm::vec2(b.toe.x - a.toe.x, b.toe.z - a.toe.z));
+                sum += std::min(dh, dt);
                 ++n;
             }
     return n ? static_cast<float>(sum / n) : 0.0f;

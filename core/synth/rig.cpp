@@ -23,6 +23,29 @@ float envelope(float t, float a0, float a1, float r0, float r1) {
 }
 float window(float t, float a, float b, float r) { return envelope(t, a, a + r, b - r, b); }
 
+float keyframes(float t, std::initializer_list<std::pair<float, float>> keys) {
+    if (keys.size() == 0) return 0.0f;
+    const auto* k = keys.begin();
+    if (t <= k->first) return k->second;
+    for (const auto* n = k + 1; n != keys.end(); ++k, ++n) {
+        if (t <= n->first) {
+            float span = n->first - k->first;
+            float w = span > 1e-6f ? minJerk((t - k->first) / span) : 1.0f;
+            return k->second + (n->second - k->second) * w;
+        }
+    }
+    return (keys.end() - 1)->second;
+}
+
+float liftBump(float phi, float peakAt) {
+    phi = clamp01(phi);
+    // Warp w = phi + a phi (1 - phi) puts w = 0.5 at phi = peakAt; then 16 w^2 (1-w)^2.
+    float pk = std::clamp(peakAt, 0.2f, 0.8f);
+    float a = (0.5f - pk) / (pk * (1.0f - pk));
+    float w = clamp01(phi + a * phi * (1.0f - phi));
+    return 16.0f * w * w * (1.0f - w) * (1.0f - w);
+}
+
 float Variation::uniform(float lo, float hi) { return std::uniform_real_distribution<float>(lo, hi)(rng); }
 float Variation::jitter(float c, float s) { return c * (1.0f + uniform(-s, s)); }
 void Variation::roll() {
@@ -98,12 +121,12 @@ void setFootOrientation(Pose& p, Side side, float heading, float pitchDeg, float
 
 float legIK(const Skeleton& s, Pose& p, Side side, const vec3& ankle, const vec3& kneeDir) {
     int hip = sideJoint(side, LeftHip);
-    return solveTwoBoneIK(s, p, hip, hip + 3, hip + 6, ankle, kneeDir);
+    return solveTwoBoneIKHinge(s, p, hip, hip + 3, hip + 6, ankle, kneeDir, anat::axis(hip + 3, anat::Dof::Flexion), 0.0f, 140.0f);
 }
 
 float armIK(const Skeleton& s, Pose& p, Side side, const vec3& wrist, const vec3& elbowDir) {
     int sh = sideJoint(side, LeftShoulder);
-    return solveTwoBoneIK(s, p, sh, sh + 2, sh + 4, wrist, elbowDir);
+    return solveTwoBoneIKHinge(s, p, sh, sh + 2, sh + 4, wrist, elbowDir, anat::axis(sh + 2, anat::Dof::Flexion), 0.0f, 150.0f);
 }
 
 void setHandDirection(const Skeleton& s, Pose& p, Side side, const vec3& dir) {

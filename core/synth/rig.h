@@ -3,6 +3,7 @@
 // pelvis above the origin, facing +Z; synthesize() moves the result to where the body is.
 #pragma once
 #include <cstdint>
+#include <initializer_list>
 #include <random>
 
 #include "core/motion/kinematics.h"
@@ -18,6 +19,12 @@ float smooth(float t);                        // 3t^2 - 2t^3
 float envelope(float t, float a0, float a1, float r0, float r1);
 // Smooth "on" between a and b with ramp length r at each end (t in seconds or any unit).
 float window(float t, float a, float b, float r);
+
+// Piecewise minimum-jerk interpolation through (time, value) keys sorted by time: zero velocity
+// and acceleration at every key, so curves built from keys never pop. Clamped outside.
+float keyframes(float t, std::initializer_list<std::pair<float, float>> keys);
+// Smooth early-peaking bump on [0,1] (0 at both ends, finite slopes): peak near `peakAt`.
+float liftBump(float phi, float peakAt = 0.5f);
 
 // ---- seeded variation: what makes two seeds visibly different but both valid ----
 struct Variation {

@@ -73,7 +73,7 @@ float defaultDuration(const ActionSpec& spec) {
         if (a == "walk" || a == "march" || a == "sneak" || a == "limp" || a == "climb_stairs") per = 0.55f;
         else if (a == "run" || a == "jog" || a == "skip") per = 0.36f;
         else if (a == "side_step" || a == "step") per = 0.8f;
-        else if (a == "jump") per = 1.0f;
+        else if (a == "jump") per = 1.5f;
         else if (a == "hop") per = 0.55f;
         else if (a == "jumping_jacks") per = 1.0f;
         else if (a == "squat" || a == "lunge" || a == "push_up" || a == "sit_up") per = 2.0f;

@@ -1,0 +1,77 @@
+#include "core/compose/plan_motion.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/compose/teach.h"
+#include "core/synth/synth.h"
+
+namespace mar::compose {
+
+Result<PlanMotion> motionFromPlan(const ActionPlan& plan, const PlanOptions& opt) {
+    using R = Result<PlanMotion>;
+    if (plan.steps.empty()) return R::error("the plan has no steps");
+    if (opt.totalDuration && !(std::isfinite(*opt.totalDuration) && *opt.totalDuration >= 0.2f && *opt.totalDuration <= 600.0f))
+        return R::error("duration must be between 0.2 and 600 seconds");
+    // Step durations: explicit ones kept, others natural; a requested total scales the natural ones.
+    std::vector<float> dur;
+    float fixed = 0, natural = 0;
+    for (const auto& step : plan.steps) {
+        if (step.empty()) return R::error("a plan step has no actions");
+        float d = 0;
+        bool explicitD = false;
+        for (const auto& a : step) {
+            d = std::max(d, synth::defaultDuration(a));
+            explicitD = explicitD || a.params.durationS.has_value();
+        }
+        dur.push_back(d);
+        (explicitD ? fixed : natural) += d;
+    }
+    if (opt.totalDuration && natural > 0) {
+        float k = std::max(0.05f, (*opt.totalDuration - fixed) / natural);
+        for (size_t i = 0; i < dur.size(); ++i) {
+            bool explicitD = std::any_of(plan.steps[i].begin(), plan.steps[i].end(), [](const ActionSpec& a) { return a.params.durationS.has_value(); });
+            if (!explicitD) dur[i] = std::max(0.3f, dur[i] * k);
+        }
+    }
+    PlanMotion out;
+    std::optional<Pose> start = opt.start;
+    for (size_t si = 0; si < plan.steps.size(); ++si) {
+        const auto& step = plan.steps[si];
+        std::vector<Motion> motions;
+        std::vector<PartMotion> parts;
+        motions.reserve(step.size());
+        for (size_t ai = 0; ai < step.size(); ++ai) {
+            synth::SynthRequest req;
+            req.spec = step[ai];
+            req.duration = dur[si];
+            req.seed = opt.seed * 7919u + static_cast<uint32_t>(si * 31 + ai);
+            req.start = start;
+            if (!out.motion.frames.empty()) {
+                int n = out.motion.numFrames();
+                for (int k = std::max(0, n - 5); k < n; ++k) req.past.push_back(out.motion.frames[k]);
+            }
+            auto r = synth::synthesize(req);
+            if (!r) return r.status();
+            for (auto& note : r->notes) out.notes.push_back(step[ai].action + ": " + note);
+            motions.push_back(std::move(r->motion));
+            parts.push_back({nullptr, r->parts, step[ai].action});
+        }
+        for (size_t i = 0; i < parts.size(); ++i) parts[i].motion = &motions[i];
+        StitchResult st = stitchAll(parts);
+        for (auto& c : st.conflicts) out.conflicts.push_back(c);
+        PlanMotion::StepInfo info;
+        for (const auto& a : step) info.actions.push_back(a.action);
+        for (const auto& p : parts) info.parts |= p.parts;
+        AppendReport rep = appendTeach(out.motion, st.motion, si == 0 ? 0 : opt.transitionFrames, true);
+        info.firstFrame = rep.boundaryFrame;
+        info.numFrames = st.motion.numFrames();
+        info.transitionBefore = rep.distanceBefore;
+        info.transitionAfter = rep.distanceAfter;
+        out.steps.push_back(info);
+        start = out.motion.frames.back();
+    }
+    return out;
+}
+
+}  // namespace mar::compose

@@ -1,0 +1,35 @@
+// Turning a parsed ActionPlan into one motion: each step's simultaneous actions are generated
+// from the same start pose and stitched by SINC; steps follow each other by TEACH.
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/compose/sinc.h"
+#include "core/text/action_plan.h"
+
+namespace mar::compose {
+
+struct PlanOptions {
+    uint32_t seed = 1;
+    std::optional<float> totalDuration;   // stretch/split the plan to this length (seconds)
+    int transitionFrames = 8;
+    std::optional<Pose> start;            // continue from this pose
+};
+
+struct PlanMotion {
+    Motion motion;
+    struct StepInfo {
+        int firstFrame = 0, numFrames = 0;
+        std::vector<std::string> actions;
+        PartSet parts = 0;
+        float transitionBefore = 0, transitionAfter = 0;   // TEACH distances at the step's start
+    };
+    std::vector<StepInfo> steps;
+    std::vector<Conflict> conflicts;
+    std::vector<std::string> notes;
+};
+
+Result<PlanMotion> motionFromPlan(const ActionPlan& plan, const PlanOptions& opt = {});
+
+}  // namespace mar::compose

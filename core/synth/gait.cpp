@@ -1,0 +1,308 @@
+#include "core/synth/gait.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/synth/anatomy.h"
+
+namespace mar::synth {
+namespace {
+
+using anat::Dof;
+
+struct PathSample {
+    vec3 pos;        // pelvis ground position (y = 0)
+    float heading;
+    float speed01;   // 0..1 fraction of cruise speed (drives bob and arm swing)
+};
+
+// Pelvis path sampled finely in time; s(t) follows a smooth speed window.
+class PathTable {
+public:
+    PathTable(const GaitPlan& plan, float tA, float tB, float duration, float distance, float startHeading) {
+        dt_ = 1.0f / 240.0f;
+        int n = static_cast<int>(std::ceil(duration / dt_)) + 2;
+        float ramp = std::clamp(0.35f * (tB - tA), 0.05f, 0.6f);
+        std::vector<float> v(n);
+        double area = 0;
+        for (int i = 0; i < n; ++i) {
+            v[i] = window(i * dt_, tA, tB, ramp);
+            area += v[i] * dt_;
+        }
+        float scale = area > 1e-6 ? static_cast<float>(distance / area) : 0.0f;
+        vec3 local(0, 0, 1);
+        switch (plan.dir) {
+            case MoveDir::Forward: local = {0, 0, 1}; break;
+            case MoveDir::Backward: local = {0, 0, -1}; break;
+            case MoveDir::Left: local = {1, 0, 0}; break;
+            case MoveDir::Right: local = {-1, 0, 0}; break;
+        }
+        samples_.resize(n);
+        vec3 pos(0.0f);
+        float s = 0.0f;
+        double acc = 0;  // fraction of the speed window elapsed (drives on-the-spot turns)
+        for (int i = 0; i < n; ++i) {
+            float sv = v[i] * scale;
+            acc += v[i] * dt_;
+            float h = distance > 1e-6f ? startHeading + plan.turnRate * s
+                                       : startHeading + plan.turnTotal * static_cast<float>(area > 1e-6 ? acc / area : 0.0);
+            samples_[i] = {pos, h, v[i]};
+            pos += yawRotation(h) * local * (sv * dt_);
+            s += sv * dt_;
+        }
+    }
+    PathSample at(float t) const {
+        float x = std::clamp(t / dt_, 0.0f, static_cast<float>(samples_.size() - 1));
+        int i = static_cast<int>(x);
+        int j = std::min(i + 1, static_cast<int>(samples_.size()) - 1);
+        float w = x - i;
+        const PathSample& a = samples_[i];
+        const PathSample& b = samples_[j];
+        return {glm::mix(a.pos, b.pos, w), a.heading + (b.heading - a.heading) * w, a.speed01 + (b.speed01 - a.speed01) * w};
+    }
+
+private:
+    float dt_;
+    std::vector<PathSample> samples_;
+};
+
+struct Plant {
+    vec3 ankle;      // flat ankle position (world, canonical)
+    float heading;   // foot heading
+    float tLand;     // time the foot lands here
+    float tLift;     // time it lifts off again (inf = never)
+};
+
+struct FootGeom {
+    float ankleH, ballH, len;
+    vec3 ankleToBall;  // rest offset from ankle to the foot (ball) joint
+};
+
+vec3 lateralAxis(float h) { return yawRotation(h) * vec3(1, 0, 0); }
+
+// Rotation by `pitch` (deg, + = toes up) about the foot's lateral axis.
+quat pitchRot(float heading, float pitchDeg) {
+    return yawRotation(heading) * glm::angleAxis(deg2rad(-pitchDeg), vec3(1, 0, 0)) * yawRotation(-heading);
+}
+
+// Ankle position for a foot planted at `pl` pitched by `pitch`: pivots about the heel when the
+// toes are up, about the ball when the heel is up, so the contact point stays fixed.
+vec3 pivotAnkle(const Plant& pl, const FootGeom& g, float pitch) {
+    quat r = pitchRot(pl.heading, pitch);
+    vec3 fwd = yawRotation(pl.heading) * vec3(0, 0, 1);
+    if (pitch >= 0.0f) {
+        vec3 heel = pl.ankle + vec3(0, -g.ankleH, 0) - fwd * (0.45f * g.len);
+        return heel + r * (pl.ankle - heel);
+    }
+    vec3 ball = pl.ankle + yawRotation(pl.heading) * g.ankleToBall;
+    return ball + r * (pl.ankle - ball);
+}
+
+}  // namespace
+
+void generateGait(GenContext& ctx, const GaitPlan& plan, Motion& m) {
+    const Skeleton& sk = ctx.skel;
+    const GaitStyle& st = plan.style;
+    const auto rest = sk.restPositions();
+    FootGeom fg;
+    fg.ankleH = rest[LeftAnkle].y;
+    fg.ballH = rest[LeftFoot].y;
+    fg.ankleToBall = sk.offsets[LeftFoot];
+    fg.len = glm::length(fg.ankleToBall);
+
+    const float D = ctx.duration;
+    float Ts = 60.0f / std::max(st.cadence, 30.0f) / std::clamp(ctx.var.tempo, 0.8f, 1.25f);
+    const float t0 = 0.12f;
+    const float endPad = 0.25f;
+    float Tsw = st.swingFrac * 2.0f * Ts;
+    int N = plan.steps;
+    if (N < 0) N = std::max(1, static_cast<int>(std::floor((D - t0 - endPad - Tsw) / Ts)));
+    N = std::clamp(N, 1, 400);
+    // Fit the schedule into the duration: the closing step (k = N) must land before the end.
+    if (t0 + N * Ts + Tsw > D - endPad) {
+        Ts = std::max(0.22f, (D - t0 - endPad) / (N + 2.0f * st.swingFrac));
+        Tsw = st.swingFrac * 2.0f * Ts;
+    }
+    const bool flight = st.swingFrac > 0.5f;
+    const float stanceT = 2.0f * Ts - Tsw;
+    const float delta = flight ? 0.5f * stanceT : 0.5f * Ts;
+    float stepLen = st.speed * Ts * ctx.var.jitter(1.0f, 0.05f);
+    const float distance = stepLen * N;
+    const float tA = t0, tB = t0 + N * Ts + Tsw;
+
+    // Start pose: feet where they are, heading 0, pelvis height from the body's standing height.
+    Pose start = ctx.start;
+    auto sj = jointPositions(sk, start);
+    const float standY = sk.offsets[0].y;  // pelvis height standing (rest)
+    GaitPlan pathPlan = plan;
+    if (plan.pathTurn != 0.0f && distance > 1e-3f) pathPlan.turnRate = plan.pathTurn / distance;
+    PathTable path(pathPlan, tA, tB, D + 0.5f, distance, 0.0f);
+
+    std::array<std::vector<Plant>, 2> plants;
+    for (int s = 0; s < 2; ++s) {
+        int ankle = s == 0 ? LeftAnkle : RightAnkle;
+        vec3 a = sj[ankle];
+        a.y = fg.ankleH;
+        auto g = globalRotations(start);
+        plants[s].push_back({a, headingOf(g[ankle]), -1.0f, INFINITY});
+    }
+    const float width = std::max(st.stepWidth, plan.dir == MoveDir::Left || plan.dir == MoveDir::Right ? 0.17f : 0.0f);
+    for (int k = 0; k <= N; ++k) {
+        bool left = (k % 2 == 0) == plan.firstLeft;
+        int s = left ? 0 : 1;
+        float tLift = t0 + k * Ts;
+        float tLand = tLift + Tsw;
+        float tp = k == N ? tB : tLand + delta;
+        PathSample ps = path.at(tp);
+        float side = left ? 1.0f : -1.0f;
+        vec3 a = ps.pos + lateralAxis(ps.heading) * (side * width);
+        a.y = fg.ankleH + st.rise * (k + 1);
+        float toeOut = side * deg2rad(4.0f);
+        plants[s].back().tLift = tLift;
+        plants[s].push_back({a, ps.heading + toeOut, tLand, INFINITY});
+    }
+
+    m.frames.clear();
+    m.contacts.clear();
+    const float h = standY - st.pelvisDrop * ctx.var.jitter(1.0f, 0.1f);
+    std::vector<float> swayHist;
+    float swaySmoothed = 0.0f;
+    for (int f = 0; f < ctx.frames; ++f) {
+        float t = ctx.t(f);
+        PathSample ps = path.at(t);
+        Pose p = start;
+        FootContact contact{false, false};
+        vec3 ankleT[2];
+        float pitch[2], footHead[2];
+        bool toePivot[2] = {false, false};
+        for (int s = 0; s < 2; ++s) {
+            const auto& pl = plants[s];
+            // Find the plant in stance, or the swing between two plants.
+            size_t i = 0;
+            while (i + 1 < pl.size() && t >= pl[i + 1].tLand) ++i;
+            const Plant& cur = pl[i];
+            bool moving = (i + 1 < pl.size()) && t >= cur.tLift;
+            if (!moving) {
+                float stance = (std::isinf(cur.tLift) ? 1e9f : cur.tLift) - std::max(cur.tLand, 0.0f);
+                float since = t - cur.tLand;
+                float until = cur.tLift - t;
+                float pch = 0.0f;
+                if (cur.tLand >= 0.0f && since < 0.15f * stance) pch = st.heelStrike * (1.0f - minJerk(since / (0.15f * stance)));
+                float roll = std::min(0.3f * stance, Ts * 0.55f);
+                if (!std::isinf(cur.tLift) && until < roll) pch = -st.toeOff * minJerk(1.0f - until / roll);
+                ankleT[s] = pivotAnkle(cur, fg, pch);
+                pitch[s] = pch;
+                footHead[s] = cur.heading;
+                toePivot[s] = pch < 0.0f;
+                contact[s] = true;
+            } else {
+                const Plant& nxt = pl[i + 1];
+                float phi = clamp01((t - cur.tLift) / std::max(nxt.tLand - cur.tLift, 1e-3f));
+                vec3 from = pivotAnkle(cur, fg, -st.toeOff);
+                vec3 to = pivotAnkle(nxt, fg, st.heelStrike);
+                float e = minJerk(phi);
+                vec3 a = glm::mix(from, to, e);
+                // Running folds the swing leg early (heel towards the buttock), walking peaks mid-swing.
+                float lift = liftBump(phi, flight ? 0.32f : 0.42f);
+                a.y += (st.clearance + st.kneeLift) * lift;
+                if (flight) {  // heel kicks up behind in running
+                    vec3 back = -(yawRotation(cur.heading) * vec3(0, 0, 1));
+                    a += back * (0.18f * liftBump(phi, 0.3f));
+                }
+                ankleT[s] = a;
+                pitch[s] = glm::mix(-st.toeOff, st.heelStrike, minJerk(phi)) + 12.0f * liftBump(phi) * (flight ? -0.5f : 0.6f);
+                footHead[s] = cur.heading + (nxt.heading - cur.heading) * e;
+            }
+        }
+        // Pelvis: path position, weight shift towards the stance foot, vertical bob.
+        vec3 lat = lateralAxis(ps.heading);
+        float stanceLat = 0.0f;
+        int nStance = 0;
+        for (int s = 0; s < 2; ++s)
+            if (contact[s]) {
+                stanceLat += glm::dot(ankleT[s] - ps.pos, lat);
+                ++nStance;
+            }
+        float swayTarget = nStance ? 0.22f * stanceLat / nStance : 0.0f;
+        swaySmoothed += (swayTarget - swaySmoothed) * 0.35f;
+        float psi = (t - t0) / Ts;
+        float lowPhase = flight ? (2.0f * st.swingFrac + (1.0f - st.swingFrac)) : 2.0f * st.swingFrac;
+        float activity = std::max(ps.speed01, plan.turnTotal != 0.0f || st.speed < 0.05f ? window(t, tA, tB, 0.2f) * 0.5f : 0.0f);
+        float bob = -st.bob * std::cos(2.0f * kPi * (psi - lowPhase)) * activity;
+        float riseY = st.rise > 0 ? st.rise * clamp01((t - t0) / std::max(N * Ts + Tsw, 1e-3f)) * (N + 1) : 0.0f;
+        float y = glm::mix(start.root.y, h + bob + riseY, window(t, 0.0f, D + 10.0f, 0.25f));
+        p.root = ps.pos + lat * swaySmoothed + vec3(0, y, 0);
+
+        // Pelvis rotation: heading, transverse rotation with the legs, small list and tilt.
+        vec3 fwd = yawRotation(ps.heading) * vec3(0, 0, 1);
+        float dz = glm::dot(ankleT[0] - ankleT[1], fwd);
+        float yawOff = std::clamp(-deg2rad(7.0f) * dz, deg2rad(-7.0f), deg2rad(7.0f)) * (plan.dir == MoveDir::Forward ? 1.0f : 0.5f);
+        float list = std::clamp(deg2rad(3.0f) * (contact[0] ? -1.0f : 0.0f) + deg2rad(3.0f) * (contact[1] ? 1.0f : 0.0f), -0.06f, 0.06f) * activity;
+        // Anterior pelvic tilt (~5-10 degrees in gait) keeps the trailing hip's extension in range.
+        quat tilt = glm::angleAxis(deg2rad(0.6f * st.trunkLean + (flight ? 12.0f : 6.0f)) * window(t, 0, D + 10, 0.3f), vec3(1, 0, 0)) *
+                    glm::angleAxis(list, vec3(0, 0, 1));
+        p.rot[Pelvis] = yawRotation(ps.heading + yawOff) * tilt;
+
+        // Legs by IK, feet oriented by their plant / swing pitch, toes flat during heel-off.
+        for (int s = 0; s < 2; ++s) {
+            Side sd = s == 0 ? Side::Left : Side::Right;
+            vec3 kneeDir = yawRotation(footHead[s]) * vec3(0.05f * (s == 0 ? 1.0f : -1.0f), 0.0f, 1.0f);
+            legIK(sk, p, sd, ankleT[s], kneeDir);
+            setFootOrientation(p, sd, footHead[s], pitch[s]);
+            // The ankle dorsiflexes ~20 degrees at most: past that the heel must come up
+            // (pivoting on the ball), as it does in late stance.
+            int ankleJ = s == 0 ? LeftAnkle : RightAnkle;
+            for (int it = 0; it < 4 && contact[s]; ++it) {
+                float dorsi = anat::decompose(ankleJ, p.rot[ankleJ]).flex;
+                if (dorsi <= 18.0f) break;
+                size_t i = 0;
+                const auto& pl = plants[s];
+                while (i + 1 < pl.size() && t >= pl[i + 1].tLand) ++i;
+                pitch[s] -= dorsi - 18.0f;
+                ankleT[s] = pivotAnkle(pl[i], fg, pitch[s]);
+                toePivot[s] = pitch[s] < 0.0f;
+                legIK(sk, p, sd, ankleT[s], kneeDir);
+                setFootOrientation(p, sd, footHead[s], pitch[s]);
+            }
+            if (!contact[s]) {  // in the air the foot keeps within the ankle's range
+                anat::Angles an = anat::decompose(ankleJ, p.rot[ankleJ]);
+                an.flex = std::clamp(an.flex, -45.0f, 18.0f);
+                an.abd = std::clamp(an.abd, -15.0f, 15.0f);
+                an.rot = std::clamp(an.rot, -20.0f, 20.0f);
+                p.rot[ankleJ] = anat::joint3(ankleJ, an.flex, an.abd, an.rot);
+            }
+            int foot = s == 0 ? LeftFoot : RightFoot;
+            if (toePivot[s]) {
+                auto g = globalRotations(p);
+                p.rot[foot] = normalizeSafe(glm::inverse(g[foot - 3]) * yawRotation(footHead[s]));
+            } else {
+                p.rot[foot] = quat(1, 0, 0, 0);
+            }
+        }
+
+        // Trunk: lean, counter-rotation against the pelvis, head stabilised on the heading.
+        float lean = st.trunkLean * window(t, 0, D + 10, 0.3f);
+        float counter = -rad2deg(yawOff) * 0.8f;
+        p.rot[Spine1] = anat::joint3(Spine1, 0.3f * lean - (flight ? 12.0f : 6.0f) * window(t, 0, D + 10, 0.3f), 0.0f, 0.3f * counter);
+        p.rot[Spine2] = anat::joint3(Spine2, 0.2f * lean, 0.0f, 0.35f * counter);
+        p.rot[Spine3] = anat::joint3(Spine3, 0.1f * lean, 0.0f, 0.35f * counter);
+        float headPitch = -0.5f * lean + 4.0f;
+        p.rot[Neck] = anat::joint3(Neck, 0.5f * headPitch, 0.0f, -0.2f * rad2deg(yawOff));
+        p.rot[Head] = anat::joint3(Head, 0.5f * headPitch, 0.0f, -0.2f * rad2deg(yawOff));
+
+        // Arms swing against the legs: the left arm goes forward with the right foot.
+        float half = std::max(stepLen * 0.5f, 0.15f);
+        for (int s = 0; s < 2; ++s) {
+            Side sd = s == 0 ? Side::Left : Side::Right;
+            float rel = glm::dot(ankleT[s] - p.root, fwd) / half;  // + when this foot is ahead
+            float sw = std::clamp(-rel, -1.2f, 1.2f) * st.armSwing * ctx.var.amp * activity;
+            if (plan.dir == MoveDir::Left || plan.dir == MoveDir::Right) sw *= 0.3f;
+            float el = st.elbowBase + st.elbowSwing * std::max(0.0f, sw / std::max(st.armSwing, 1.0f));
+            relaxArm(p, sd, sw, el);
+        }
+        m.frames.push_back(p);
+        m.contacts.push_back(contact);
+    }
+}
+
+}  // namespace mar::synth

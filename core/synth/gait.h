@@ -1,0 +1,47 @@
+// The gait planner behind every stepping action (walk, run, jog, march, sneak, limp, skip,
+// side steps, stairs, turning on the spot). It plans a pelvis path and a footstep schedule,
+// then poses the legs with IK so planted feet stay exactly where they landed, the swing foot
+// clears the floor, heels strike and toes push off. Canonical frame (start at the origin,
+// facing +Z).
+#pragma once
+#include "core/synth/synth.h"
+
+namespace mar::synth {
+
+struct GaitStyle {
+    float speed = 1.25f;          // m/s along the path (0 for turning on the spot)
+    float cadence = 110.0f;       // steps per minute
+    float swingFrac = 0.38f;      // swing duration / stride duration (>0.5 gives a flight phase)
+    float clearance = 0.07f;      // ankle lift above its stance height at mid-swing (m)
+    float pelvisDrop = 0.045f;    // mean pelvis lowering from standing height (m)
+    float bob = 0.018f;           // pelvis vertical oscillation amplitude (m)
+    float trunkLean = 4.0f;       // forward trunk lean (deg)
+    float armSwing = 18.0f;       // shoulder swing amplitude (deg)
+    float elbowBase = 18.0f;      // elbow flexion (deg)
+    float elbowSwing = 10.0f;
+    float heelStrike = 14.0f;     // toes-up pitch at landing (deg)
+    float toeOff = 28.0f;         // heel-off pitch before lift (deg)
+    float stepWidth = 0.085f;     // lateral foot offset from the path (m)
+    float kneeLift = 0.0f;        // extra knee lift in swing (march), metres of ankle height
+    float rise = 0.0f;            // height gained per step (stairs, m)
+    float limp = 0.0f;            // 0..1, shortens the stance of one leg
+    Side limpSide = Side::Right;
+};
+
+enum class MoveDir { Forward, Backward, Left, Right };
+
+struct GaitPlan {
+    GaitStyle style;
+    MoveDir dir = MoveDir::Forward;
+    float turnRate = 0.0f;        // path curvature: heading change per metre (rad/m), + = left
+    float turnTotal = 0.0f;       // for turning on the spot: total heading change (rad), + = left
+    float pathTurn = 0.0f;        // heading change spread evenly along the whole path (circles), rad
+    int steps = -1;               // footsteps excluding the closing step; -1 = fill the duration
+    bool firstLeft = true;
+};
+
+// Poses ctx.frames frames of gait into m (legs, pelvis, spine counter-rotation, arm swing)
+// and fills m.contacts from the schedule.
+void generateGait(GenContext& ctx, const GaitPlan& plan, Motion& m);
+
+}  // namespace mar::synth
