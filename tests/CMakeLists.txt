@@ -12,3 +12,11 @@ foreach(src ${TEST_SOURCES})
   add_test(NAME ${name} COMMAND marionette_tests --source-file=*${name}.cpp --no-intro=true)
   set_tests_properties(${name} PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
 endforeach()
+
+# The command line: bad files, options and numbers give a one-line reason and a non-zero exit.
+add_test(NAME cli_errors COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:marionette>
+         -DWORK=${CMAKE_BINARY_DIR}/test-output/cli -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_errors.cmake)
+set_tests_properties(cli_errors PROPERTIES TIMEOUT 600)
+add_test(NAME cli_smoke COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:marionette>
+         -DWORK=${CMAKE_BINARY_DIR}/test-output/smoke -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_smoke.cmake)
+set_tests_properties(cli_smoke PROPERTIES TIMEOUT 900)

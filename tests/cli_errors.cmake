@@ -1,0 +1,56 @@
+# Runs the marionette binary with bad files, options and numbers: each must exit non-zero with
+# a one-line "marionette: ..." reason on stderr, and never crash (signals give no exit code).
+# Usage: cmake -DEXE=path/to/marionette -DWORK=dir -P cli_errors.cmake
+file(MAKE_DIRECTORY ${WORK})
+file(WRITE ${WORK}/bad.json "{ \"fps\": 30, \"frames\": [ ")
+file(WRITE ${WORK}/truncated.bvh "HIERARCHY\nROOT pelvis\n{\n OFFSET 0 0.9 0\n CHANNELS 6 Xposition")
+file(WRITE ${WORK}/empty.json "")
+file(WRITE ${WORK}/notes.txt "hello")
+set(cases
+  "render|${WORK}/bad.json|-o|${WORK}/x.png"
+  "render|${WORK}/truncated.bvh|-o|${WORK}/x.png"
+  "render|${WORK}/empty.json|-o|${WORK}/x.png"
+  "render|${WORK}/missing.json|-o|${WORK}/x.png"
+  "render|${WORK}/notes.txt|-o|${WORK}/x.png"
+  "render|${WORK}|-o|${WORK}/x.png"
+  "render|${WORK}/bad.json"
+  "render|${WORK}/bad.json|-o|${WORK}/x.jpg"
+  "render|a.json|b.json|-o|x.png"
+  "render|--size|0x100|a.json|-o|x.png"
+  "render|--size|banana|a.json|-o|x.png"
+  "render|--backend|vulkan|a.json|-o|x.png"
+  "render|--frame|1e99|a.json|-o|x.png"
+  "render|--bogus"
+  "generate"
+  "generate|--action|walk"
+  "generate|--action|moonwalk|-o|${WORK}/x.json"
+  "generate|--action|walk|--count|-3|-o|${WORK}/x.json"
+  "generate|--action|walk|--duration|nan|-o|${WORK}/x.json"
+  "generate|--action|walk|--seed|abc|-o|${WORK}/x.json"
+  "generate|--action|walk|-o|${WORK}/x.mp3"
+  "bench|extra"
+  "frobnicate"
+  "--no-such-option"
+)
+set(failures "")
+foreach(c ${cases})
+  string(REPLACE "|" ";" args "${c}")
+  execute_process(COMMAND ${EXE} ${args} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 120)
+  string(STRIP "${err}" err)
+  string(FIND "${err}" "\n" nl)
+  if(NOT rc MATCHES "^[0-9]+$")
+    list(APPEND failures "[${c}] crashed or timed out: ${rc}")
+  elseif(rc EQUAL 0)
+    list(APPEND failures "[${c}] exited 0")
+  elseif(NOT err MATCHES "^marionette: ")
+    list(APPEND failures "[${c}] no 'marionette:' reason: '${err}'")
+  elseif(NOT nl EQUAL -1)
+    list(APPEND failures "[${c}] reason is not one line: '${err}'")
+  endif()
+endforeach()
+list(LENGTH cases n)
+if(failures)
+  string(REPLACE ";" "\n" msg "${failures}")
+  message(FATAL_ERROR "CLI error handling failed:\n${msg}")
+endif()
+message(STATUS "all ${n} bad invocations exit non-zero with a one-line reason")
