@@ -9,6 +9,7 @@ bash scripts/build.sh release
 ctest --test-dir build --output-on-failure -j"$jobs"
 if [ "${MARIONETTE_SKIP_ASAN:-0}" != "1" ]; then
   bash scripts/build.sh asan
-  ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 LSAN_OPTIONS=suppressions=$PWD/tests/lsan.supp \
+    UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir build-asan --output-on-failure -j"$jobs"
 fi

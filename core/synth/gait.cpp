@@ -170,6 +170,9 @@ void generateGait(GenContext& ctx, const GaitPlan& plan, Motion& m) {
     for (int f = 0; f < ctx.frames; ++f) {
         float t = ctx.t(f);
         PathSample ps = path.at(t);
+        // 1 while stepping, easing to 0 once the closing step has landed: posture (drop, lean,
+        // tilt, bent running arms) returns to a relaxed stance when the body stops.
+        const float moving = window(t, 0.0f, tB + 0.45f, 0.4f);
         Pose p = start;
         FootContact contact{false, false};
         vec3 ankleT[2];
@@ -230,7 +233,9 @@ void generateGait(GenContext& ctx, const GaitPlan& plan, Motion& m) {
         float activity = std::max(ps.speed01, plan.turnTotal != 0.0f || st.speed < 0.05f ? window(t, tA, tB, 0.2f) * 0.5f : 0.0f);
         float bob = -st.bob * std::cos(2.0f * kPi * (psi - lowPhase)) * activity;
         float riseY = st.rise > 0 ? st.rise * clamp01((t - t0) / std::max(N * Ts + Tsw, 1e-3f)) * (N + 1) : 0.0f;
-        float y = glm::mix(start.root.y, h + bob + riseY, window(t, 0.0f, D + 10.0f, 0.25f));
+        float stopY = standY - 0.01f + st.rise * (N + 1);
+        float y = t < tA ? glm::mix(start.root.y, h + bob + riseY, minJerk(t / std::max(tA, 1e-3f)))
+                         : glm::mix(stopY, h + bob + riseY, moving);
         p.root = ps.pos + lat * swaySmoothed + vec3(0, y, 0);
 
         // Pelvis rotation: heading, transverse rotation with the legs, small list and tilt.
@@ -239,7 +244,7 @@ void generateGait(GenContext& ctx, const GaitPlan& plan, Motion& m) {
         float yawOff = std::clamp(-deg2rad(7.0f) * dz, deg2rad(-7.0f), deg2rad(7.0f)) * (plan.dir == MoveDir::Forward ? 1.0f : 0.5f);
         float list = std::clamp(deg2rad(3.0f) * (contact[0] ? -1.0f : 0.0f) + deg2rad(3.0f) * (contact[1] ? 1.0f : 0.0f), -0.06f, 0.06f) * activity;
         // Anterior pelvic tilt (~5-10 degrees in gait) keeps the trailing hip's extension in range.
-        quat tilt = glm::angleAxis(deg2rad(0.6f * st.trunkLean + (flight ? 12.0f : 6.0f)) * window(t, 0, D + 10, 0.3f), vec3(1, 0, 0)) *
+        quat tilt = glm::angleAxis(deg2rad(0.6f * st.trunkLean + (flight ? 12.0f : 6.0f)) * moving, vec3(1, 0, 0)) *
                     glm::angleAxis(list, vec3(0, 0, 1));
         p.rot[Pelvis] = yawRotation(ps.heading + yawOff) * tilt;
 
@@ -281,9 +286,9 @@ void generateGait(GenContext& ctx, const GaitPlan& plan, Motion& m) {
         }
 
         // Trunk: lean, counter-rotation against the pelvis, head stabilised on the heading.
-        float lean = st.trunkLean * window(t, 0, D + 10, 0.3f);
+        float lean = st.trunkLean * moving;
         float counter = -rad2deg(yawOff) * 0.8f;
-        p.rot[Spine1] = anat::joint3(Spine1, 0.3f * lean - (flight ? 12.0f : 6.0f) * window(t, 0, D + 10, 0.3f), 0.0f, 0.3f * counter);
+        p.rot[Spine1] = anat::joint3(Spine1, 0.3f * lean - (flight ? 12.0f : 6.0f) * moving, 0.0f, 0.3f * counter);
         p.rot[Spine2] = anat::joint3(Spine2, 0.2f * lean, 0.0f, 0.35f * counter);
         p.rot[Spine3] = anat::joint3(Spine3, 0.1f * lean, 0.0f, 0.35f * counter);
         float headPitch = -0.5f * lean + 4.0f;
@@ -297,7 +302,7 @@ void generateGait(GenContext& ctx, const GaitPlan& plan, Motion& m) {
             float rel = glm::dot(ankleT[s] - p.root, fwd) / half;  // + when this foot is ahead
             float sw = std::clamp(-rel, -1.2f, 1.2f) * st.armSwing * ctx.var.amp * activity;
             if (plan.dir == MoveDir::Left || plan.dir == MoveDir::Right) sw *= 0.3f;
-            float el = st.elbowBase + st.elbowSwing * std::max(0.0f, sw / std::max(st.armSwing, 1.0f));
+            float el = glm::mix(12.0f, st.elbowBase, moving) + st.elbowSwing * std::max(0.0f, sw / std::max(st.armSwing, 1.0f));
             relaxArm(p, sd, sw, el);
         }
         m.frames.push_back(p);

@@ -49,7 +49,7 @@ GaitStyle runStyle(GenContext& c, float speedMul, bool jog) {
     s.clearance = jog ? 0.22f : 0.34f;
     s.pelvisDrop = jog ? 0.07f : 0.08f;
     s.bob = jog ? 0.03f : 0.035f;
-    s.trunkLean = jog ? 8.0f : 12.0f;
+    s.trunkLean = jog ? 9.0f : 15.0f;
     s.armSwing = c.var.jitter(jog ? 30.0f : 38.0f, 0.15f);
     s.elbowBase = jog ? 80.0f : 88.0f;
     s.elbowSwing = 12.0f;
