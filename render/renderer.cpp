@@ -199,6 +199,20 @@ void Renderer::drawGround(const Scene& s, const mat4& viewProj) {
         }
     }
     gl::Uniform1i(loc(groundProg_, "uShadow"), s.shadow && !a.empty() ? 1 : 0);
+    if (!a.empty()) {
+        // Footprint bound: shadows spread ~0.35 m per metre of height plus the bone radius.
+        glm::vec2 lo(1e9f), hi(-1e9f);
+        float reach = 0.0f;
+        for (size_t i = 0; i < a.size(); ++i)
+            for (const vec3& q : {a[i], bb[i]}) {
+                lo = glm::min(lo, glm::vec2(q.x, q.z));
+                hi = glm::max(hi, glm::vec2(q.x, q.z));
+                reach = std::max(reach, r[i] + 0.35f * std::max(q.y, 0.0f) + 0.1f);
+            }
+        glm::vec2 c = 0.5f * (lo + hi);
+        float rad = 0.5f * glm::length(hi - lo) + reach;
+        gl::Uniform4fv(loc(groundProg_, "uShadowBounds"), 1, glm::value_ptr(vec4(c.x, c.y, rad, 0.0f)));
+    }
     gl::Uniform1i(loc(groundProg_, "uNumBones"), static_cast<int>(a.size()));
     if (!a.empty()) {
         gl::Uniform3fv(loc(groundProg_, "uBoneA"), static_cast<GLsizei>(a.size()), glm::value_ptr(a[0]));

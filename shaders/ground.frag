@@ -14,6 +14,7 @@ uniform vec3 uBoneA[48];
 uniform vec3 uBoneB[48];
 uniform float uBoneR[48];
 uniform int uShadow;
+uniform vec4 uShadowBounds;   // xz centre and radius of the casters' footprint (skip the loop outside)
 uniform int uGrid;
 
 out vec4 fragColor;
@@ -56,7 +57,7 @@ void main() {
         col = mix(col, vec3(0.62, 0.33, 0.30), ax * step(0.0, p.x) * 0.7);
         col = mix(col, vec3(0.30, 0.40, 0.62), az * step(0.0, p.y) * 0.7);
     }
-    if (uShadow != 0) {
+    if (uShadow != 0 && length(p - uShadowBounds.xy) < uShadowBounds.z) {
         float occ = 0.0;
         for (int i = 0; i < uNumBones; ++i) occ = max(occ, boneShadow(p, uBoneA[i], uBoneB[i], uBoneR[i]));
         col *= 1.0 - 0.7 * clamp(occ, 0.0, 1.0);
