@@ -11,6 +11,8 @@
 #include "app/commands.h"
 #include "core/body/mannequin.h"
 #include "core/motion/demo_motion.h"
+#include "core/synth/catalog.h"
+#include "core/synth/synth.h"
 #include "render/motion_view.h"
 
 namespace mar::app {
@@ -92,6 +94,32 @@ int cmdBench(const ArgList& argv) {
         skinCPU(smpl, skinningMatrices(smpl.skeleton, demo.frames[f++ % demo.numFrames()]), out, &nrm);
     });
     std::printf("  CPU skinning, 6,890-vertex mesh %8.3f ms/frame\n", smplMs);
+
+    // Text-to-motion generation: a 10 s clip per action (target < 5 ms median).
+    {
+        std::vector<double> all;
+        double walkMs = 0, worst = 0;
+        std::string worstId;
+        for (const auto& a : actionCatalog().actions()) {
+            uint32_t seed = 1;
+            double ms = medianMs(std::max(3, reps / 5), [&] {
+                synth::SynthRequest r;
+                r.spec.action = a.id;
+                r.duration = 10.0f;
+                r.seed = seed++;
+                (void)synth::synthesize(r);
+            });
+            all.push_back(ms);
+            if (a.id == "walk") walkMs = ms;
+            if (ms > worst) {
+                worst = ms;
+                worstId = a.id;
+            }
+        }
+        std::sort(all.begin(), all.end());
+        std::printf("  generate a 10 s clip: walk      %8.2f ms; median over %zu actions %.2f ms; slowest %s %.2f ms\n",
+                    walkMs, all.size(), all[all.size() / 2], worstId.c_str(), worst);
+    }
 
     for (render::Backend b : {render::Backend::OSMesa, render::Backend::EGL}) {
         auto ctx = b == render::Backend::OSMesa ? render::createOSMesaContext() : render::createEGLContext();
