@@ -1,0 +1,148 @@
+// TEACH (in time) and SINC (in space) composition rules, as DESIGN §4.3-4.4 state them.
+#include <doctest/doctest.h>
+
+#include "core/compose/plan_motion.h"
+#include "core/compose/teach.h"
+#include "synth_checks.h"
+
+using namespace mar;
+using namespace mar::compose;
+using namespace mar::test;
+
+namespace {
+// A motion whose every joint rotation is a distinct constant, so ownership is visible.
+Motion tagged(float angle, int frames, vec3 root = vec3(0, 0.95f, 0)) {
+    Motion m;
+    Pose p = Pose::rest();
+    p.root = root;
+    for (int j = 0; j < kNumJoints; ++j) p.rot[j] = axisAngle(vec3(0, 1, 0), angle);
+    m.frames.assign(frames, p);
+    return m;
+}
+float tagOf(const Pose& p, int j) { return 2.0f * std::atan2(p.rot[j].y, p.rot[j].w); }
+}  // namespace
+
+TEST_CASE("invalid compositions are handled") {
+    StitchResult r = stitchAll({});
+    CHECK(r.motion.frames.empty());
+    ActionPlan empty;
+    CHECK_FALSE(motionFromPlan(empty));
+    ActionPlan unknown;
+    unknown.steps = {{spec("no_such_action")}};
+    CHECK_FALSE(motionFromPlan(unknown));
+    ActionPlan p;
+    p.steps = {{spec("walk")}};
+    PlanOptions o;
+    o.totalDuration = -3.0f;
+    CHECK_FALSE(motionFromPlan(p, o));
+    Motion seq;
+    appendTeach(seq, Motion{});
+    CHECK(seq.frames.empty());
+}
+
+TEST_CASE("SINC pair: B (fewer parts) overwrites its parts, A supplies the rest, trimmed to the shorter") {
+    Motion walk = tagged(0.1f, 40), wave = tagged(0.2f, 30);
+    PartSet walkParts = kLegsAndRoot | partBit(Part::Spine) | partBit(Part::LeftArm) | partBit(Part::RightArm);
+    StitchResult r = stitchPair({&walk, walkParts, "walk"}, {&wave, partBit(Part::RightArm), "wave"});
+    REQUIRE(r.motion.numFrames() == 30);
+    CHECK(tagOf(r.motion.frames[5], RightShoulder) == doctest::Approx(0.2f));
+    CHECK(tagOf(r.motion.frames[5], LeftShoulder) == doctest::Approx(0.1f));
+    CHECK(tagOf(r.motion.frames[5], LeftHip) == doctest::Approx(0.1f));
+    CHECK(tagOf(r.motion.frames[5], Head) == doctest::Approx(0.1f));  // nobody asked: A supplies it
+    // The walk lost its right arm: reported.
+    REQUIRE(r.conflicts.size() == 1);
+    CHECK(r.conflicts[0].loser == "walk");
+    CHECK(r.conflicts[0].parts == partBit(Part::RightArm));
+}
+
+TEST_CASE("SINC pair: when B involves a leg or the root, B supplies both legs, root rotation and translation") {
+    Motion wave = tagged(0.3f, 20, vec3(5, 1, 5)), kick = tagged(0.4f, 20, vec3(-1, 0.9f, 2));
+    PartSet waveParts = partBit(Part::RightArm) | partBit(Part::LeftArm) | partBit(Part::Spine) | partBit(Part::Head);
+    PartSet kickParts = partBit(Part::RightLeg);
+    StitchResult r = stitchPair({&wave, waveParts, "arms"}, {&kick, kickParts, "kick"});
+    const Pose& p = r.motion.frames[0];
+    CHECK(tagOf(p, LeftHip) == doctest::Approx(0.4f));   // both legs from B
+    CHECK(tagOf(p, RightKnee) == doctest::Approx(0.4f));
+    CHECK(tagOf(p, Pelvis) == doctest::Approx(0.4f));    // root rotation from B
+    CHECK(p.root.x == doctest::Approx(-1.0f));           // translation from B
+    CHECK(tagOf(p, RightShoulder) == doctest::Approx(0.3f));
+}
+
+TEST_CASE("SINC many: the base is the one with legs/root; fewer parts wins a conflict") {
+    Motion a = tagged(0.1f, 10), b = tagged(0.2f, 10), c = tagged(0.3f, 10);
+    PartSet walk = kLegsAndRoot | partBit(Part::LeftArm) | partBit(Part::RightArm) | partBit(Part::Spine);
+    PartSet twoArms = partBit(Part::LeftArm) | partBit(Part::RightArm) | partBit(Part::Head);  // e.g. clap + look
+    PartSet oneArm = partBit(Part::RightArm);                                                 // wave
+    StitchResult r = stitchAll({{&b, twoArms, "clap"}, {&a, walk, "walk"}, {&c, oneArm, "wave"}});
+    const Pose& p = r.motion.frames[0];
+    CHECK(tagOf(p, LeftHip) == doctest::Approx(0.1f));        // walk is the base (legs)
+    CHECK(tagOf(p, LeftShoulder) == doctest::Approx(0.2f));   // clap takes the left arm from the walk
+    CHECK(tagOf(p, RightShoulder) == doctest::Approx(0.3f));  // wave (1 part) beats clap (3) for the right arm
+    CHECK(tagOf(p, Head) == doctest::Approx(0.2f));
+    bool clapLost = false;
+    for (const auto& cf : r.conflicts) clapLost |= cf.loser == "clap" && cf.winner == "wave" && cf.parts == partBit(Part::RightArm);
+    CHECK(clapLost);
+    // Ownership without motions: without any legs, the most parts is the base.
+    auto owner = assignParts({oneArm, twoArms});
+    CHECK(owner[static_cast<int>(Part::LeftLeg)] == 1);
+    CHECK(owner[static_cast<int>(Part::RightArm)] == 0);
+}
+
+TEST_CASE("TEACH alignment rotates by the heading difference and translates to the last position") {
+    Motion prev = tagged(0.0f, 5, vec3(2, 0.95f, 3));
+    prev.frames.back().rot[0] = yawRotation(deg2rad(90));
+    Motion next = tagged(0.0f, 10, vec3(0, 0.9f, 0));
+    for (int f = 0; f < 10; ++f) next.frames[f].root.z = 0.1f * f;  // walks along +Z
+    Motion al = alignTo(prev.frames.back(), next);
+    CHECK(al.frames[0].root.x == doctest::Approx(2.0f));
+    CHECK(al.frames[0].root.z == doctest::Approx(3.0f));
+    CHECK(al.frames[0].root.y == doctest::Approx(0.9f));  // height kept
+    CHECK(al.frames[9].root.x == doctest::Approx(2.9f));  // +Z turned by +90 degrees is +X
+    CHECK(headingOf(al.frames[0].rot[0]) == doctest::Approx(deg2rad(90)));
+}
+
+TEST_CASE("TEACH Slerp transition: 8 frames, end points excluded, length unchanged, small transition distance") {
+    Motion walk = synthOrDie(spec("walk"));
+    Motion wave = synthOrDie(spec("wave"), 2);  // independently generated: starts far from the walk's end
+    Motion seq = walk;
+    AppendReport rep = appendTeach(seq, wave);
+    CHECK(seq.numFrames() == walk.numFrames() + wave.numFrames());
+    CHECK(rep.distanceAfter < rep.distanceBefore + 1e-6f);
+    CHECK(rep.distanceAfter < 0.02f);  // issue 4 target: < 2 cm after blending
+    // Frames after the transition are the (aligned) wave's own.
+    Motion al = alignTo(walk.frames.back(), wave);
+    CHECK(transitionDistance(seq.skeleton, seq.frames[rep.boundaryFrame + 8], al.frames[8]) < 1e-5f);
+    // Weights strictly inside (0,1): the first transition frame is not the previous last pose.
+    CHECK(transitionDistance(seq.skeleton, seq.frames[rep.boundaryFrame], walk.frames.back()) > 0.0f);
+}
+
+TEST_CASE("a two-step plan continues from where the first action ends") {
+    ActionPlan plan;
+    ActionSpec w = spec("walk");
+    w.params.count = 3;
+    plan.steps = {{w}, {spec("turn")}};
+    auto pm = motionFromPlan(plan);
+    REQUIRE(pm);
+    REQUIRE(pm->steps.size() == 2);
+    const auto& s1 = pm->steps[1];
+    CHECK(s1.transitionAfter < 0.02f);
+    // The turn happens where the walk stopped (about 2 m ahead), not back at the origin.
+    CHECK(pm->motion.frames.back().root.z > 1.4f);
+    Plausibility p = checkPlausibility(pm->motion);
+    CHECK(p.footSlide < kMaxFootSlide);
+    CHECK(p.penetration < kMaxPenetration);
+}
+
+TEST_CASE("a simultaneous step stitches a wave onto a walk") {
+    ActionPlan plan;
+    plan.steps = {{spec("walk"), spec("wave")}};
+    auto pm = motionFromPlan(plan);
+    REQUIRE(pm);
+    const Motion& m = pm->motion;
+    auto pos = motionJointPositions(m);
+    int above = 0;
+    for (const auto& j : pos) above += j[RightWrist].y > j[RightShoulder].y;
+    CHECK(above > static_cast<int>(pos.size()) / 2);           // the wave's arm
+    CHECK(m.frames.back().root.z - m.frames.front().root.z > 1.0f);  // the walk's legs
+    CHECK_FALSE(pm->conflicts.empty());                          // the walk's right arm swing was overridden
+}
