@@ -1,0 +1,88 @@
+// Retargeting BVH clips from foreign skeletons (CMU, Bandai Namco, Mixamo, generic rigs) onto the
+// SMPL skeleton (DESIGN §4.7), so real captures can be viewed, compared and edited.
+//
+// Pipeline, in this order:
+// 1. Mapping. The pelvis is the first joint (from the file's root down) where at least three
+//    chains branch; its two longest side-named branches are the legs and the one with the most
+//    leaves is the spine. The chest is the first branching joint of the spine; its side-named
+//    branches are the arms, the remaining one the neck/head. Along each chain, joints are found by
+//    name keywords (knee/shin/calf/lowerleg/"Leg", forearm/lowerarm/elbow, head, case-insensitive,
+//    with left/right/l/r/.L/_R prefixes or suffixes) anchored on one joint, the neighbours by
+//    position (zero-length segments are collapsed, and the deepest joint of such a group is the
+//    one whose rotation orients the next bone); without usable names the two longest consecutive
+//    segments are the thigh/shin or upper arm/forearm. Source joints between mapped ones (CMU
+//    LHipJoint, Neck, fingers) are folded: their rotations reach SMPL through the global rotation
+//    of the next mapped joint. SMPL joints without a source joint: spine2 (and the neck) share
+//    the bend of the joint below evenly (half each, by slerp), the collars, hands and toes get
+//    the identity. Skeletons without hips, two legs, a spine with two arms and a head fail with an
+//    error naming what is missing.
+// 2. Units: stature from bone lengths (leg + spine + neck chains, pose-independent) picks the unit
+//    (m, cm, mm, inches or CMU's 1/0.45 inch) that gives the most plausible adult (~1.7 m).
+// 3. Rest-pose correction. A reference pose is the file's rest pose (zero rotations) when that is
+//    a standing figure (legs down, spine up), else frame 0 (Bandai-style rigs whose zero pose is
+//    folded up); a warning says so. For every mapped SMPL joint j with source joint s, the
+//    reference global rotation G_ref(j) is the parent's G_ref followed by the shortest-arc
+//    rotation that turns the SMPL rest bone direction (to the next mapped joint) onto the source
+//    bone direction in the reference pose; the pelvis and chest use full two-axis frames (up +
+//    left-right). The per-bone correction is C_j = Q_ref(s)^-1 * G_ref(j) (for a rest-pose
+//    reference Q_ref = identity, so C_j rotates the SMPL rest direction onto the source rest
+//    direction). Each frame: G(j) = W * Q(s) * C_j with Q the source global rotation by FK, then
+//    SMPL locals = G(parent)^-1 * G(j).
+// 4. World: up axis from the mean head-over-ankles vector over the clip (Z-up files are turned
+//    with Rx(-90 deg), other axes by the matching proper rotation; never an axis swap), then a yaw
+//    about +Y so that the figure faces +Z at frame 0 (forward = lateral x up, lateral = left minus
+//    right hips plus shoulders). The SMPL skeleton is the default one scaled uniformly so its leg
+//    length equals the source's; Pose.root puts the SMPL hip midpoint on the source's.
+// 5. Floor and placement: the root is shifted horizontally so the pelvis starts above the origin,
+//    and vertically so the lowest sole point (ankle or toe joint height above its rest height)
+//    over the first second is at y = 0. Finally the clip is resampled by time to targetFps.
+//
+// Position channels are used from the file's root down to the pelvis only; on other joints they
+// are ignored (bone lengths are fixed) with a warning.
+#pragma once
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/io/bvh.h"
+#include "core/motion/motion.h"
+#include "core/util/result.h"
+
+namespace mar {
+
+struct RetargetOptions {
+    float unitScale = 0.0f;       // file units per metre (100 = cm); 0 = detect from the stature
+    float targetFps = kDefaultFps;  // resampled by time; 0 keeps the file's rate
+    bool scaleSkeleton = true;    // scale the SMPL skeleton to the source's leg length (else default size)
+    bool faceForward = true;      // yaw the clip so the figure faces +Z at frame 0
+    bool centerRoot = true;       // pelvis starts at x = z = 0
+    bool groundFeet = true;       // lowest sole over the first second at y = 0
+    int referenceFrame = -1;      // calibration pose: -1 = rest pose if standing, else frame 0; >= 0 = that frame
+    Status validate() const;
+};
+
+struct RetargetReport {
+    std::string skeletonKind;             // "cmu", "bandai", "mixamo", "smpl" or "generic"
+    std::map<int, std::string> mapping;   // SMPL joint index -> source joint name (mapped joints only)
+    float unitScale = 1.0f;               // file units per metre used
+    std::string upAxis;                   // source up axis: "Y", "Z", "-Z", "X", "-X" or "-Y"
+    std::string forwardAxis;              // source axis the figure faced at frame 0 (nearest of +-X, +-Z, ...)
+    float facingYawDeg = 0.0f;            // yaw applied about +Y after the up-axis rotation, degrees
+    float statureM = 0.0f;                // stature of the source estimated from bone lengths, metres
+    float skeletonScale = 1.0f;           // scale applied to the default SMPL skeleton
+    std::string referencePose;            // "rest" or "frame N"
+    std::vector<std::string> warnings;    // things the user may want to know (ignored channels, guesses)
+};
+
+// Retargets any humanoid BVH clip onto the SMPL skeleton. Errors (one line): not humanoid
+// (naming the missing part), no frames, invalid options.
+Result<Motion> retargetBvh(const BvhClip& clip, const RetargetOptions& opt = {}, RetargetReport* report = nullptr);
+
+// Reads a BVH file; a clip on Marionette's own SMPL skeleton goes through bvhToMotion (exact),
+// anything else through retargetBvh. `report` (optional) says which path was taken
+// (skeletonKind "smpl" for the direct one).
+Result<Motion> importBvhFile(const std::filesystem::path& path, RetargetReport* report = nullptr,
+                             const RetargetOptions& opt = {});
+
+}  // namespace mar

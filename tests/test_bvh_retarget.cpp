@@ -1,0 +1,473 @@
+// BVH retargeting: foreign skeletons are rejected with the missing part named; our own motions
+// exported as CMU- and Mixamo-style BVHs with another rest pose (arms 60 degrees down), other
+// units, channel orders and up axis come back with the same bone directions; the real captures in
+// the shared data folder import as plausible, upright, grounded figures facing +Z.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <random>
+#include <set>
+
+#include "core/io/bvh_retarget.h"
+#include "core/motion/demo_motion.h"
+#include "core/motion/kinematics.h"
+#include "support.h"
+
+using namespace mar;
+
+namespace {
+
+bool contains(const std::string& s, const char* what) { return s.find(what) != std::string::npos; }
+
+// A hierarchy from (name, parent, offset) triples, every joint with 3 rotation channels (root 6),
+// one End Site on leaves, `frames` frames of zero rotations with the root at its OFFSET.
+std::string chainBvh(const std::vector<std::tuple<std::string, int, vec3>>& joints, int frames = 2) {
+    std::vector<std::vector<int>> kids(joints.size());
+    for (size_t i = 1; i < joints.size(); ++i) kids[std::get<1>(joints[i])].push_back(static_cast<int>(i));
+    std::string out = "HIERARCHY\n";
+    int channels = 0;
+    auto emit = [&](auto&& self, int j) -> void {
+        const auto& [name, parent, off] = joints[j];
+        out += (parent < 0 ? "ROOT " : "JOINT ") + name + "\n{\nOFFSET " + std::to_string(off.x) + " " + std::to_string(off.y) + " " +
+               std::to_string(off.z) + "\n";
+        out += parent < 0 ? "CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+                          : "CHANNELS 3 Zrotation Xrotation Yrotation\n";
+        channels += parent < 0 ? 6 : 3;
+        for (int k : kids[j]) self(self, k);
+        vec3 e = 0.2f * off;  // End Sites continue the bone
+        if (kids[j].empty()) out += "End Site\n{\nOFFSET " + std::to_string(e.x) + " " + std::to_string(e.y) + " " + std::to_string(e.z) + "\n}\n";
+        out += "}\n";
+    };
+    emit(emit, 0);
+    out += "MOTION\nFrames: " + std::to_string(frames) + "\nFrame Time: 0.0333333\n";
+    for (int f = 0; f < frames; ++f) {
+        const vec3& r = std::get<2>(joints[0]);
+        for (int c = 0; c < channels; ++c) out += (c < 3 ? std::to_string(r[c]) : std::string("0")) + " ";
+        out += "\n";
+    }
+    return out;
+}
+
+std::string retargetError(const std::string& text) {
+    Result<BvhClip> clip = parseBvh(text);
+    REQUIRE_MESSAGE(clip.isOk(), clip.message());
+    Result<Motion> m = retargetBvh(*clip);
+    return m ? std::string() : m.message();
+}
+
+// A humanoid in centimetres (T-pose, facing +Z); parts can be left out.
+std::vector<std::tuple<std::string, int, vec3>> humanoid(bool legs, bool arms, bool head) {
+    std::vector<std::tuple<std::string, int, vec3>> j = {{"Hips", -1, {0, 95, 0}}, {"Spine", 0, {0, 12, 0}}, {"Chest", 1, {0, 25, 0}}};
+    if (head) {
+        j.push_back({"Neck", 2, {0, 20, 0}});
+        j.push_back({"Head", 3, {0, 10, 0}});
+    }
+    if (arms)
+        for (int s : {1, -1}) {
+            std::string side = s > 0 ? "Left" : "Right";
+            int base = static_cast<int>(j.size());
+            j.push_back({side + "Shoulder", 2, {s * 5.0f, 15, 0}});
+            j.push_back({side + "Arm", base, {s * 12.0f, 0, 0}});
+            j.push_back({side + "ForeArm", base + 1, {s * 27.0f, 0, 0}});
+            j.push_back({side + "Hand", base + 2, {s * 25.0f, 0, 0}});
+        }
+    if (legs)
+        for (int s : {1, -1}) {
+            std::string side = s > 0 ? "Left" : "Right";
+            int base = static_cast<int>(j.size());
+            j.push_back({side + "UpLeg", 0, {s * 9.0f, -8, 0}});
+            j.push_back({side + "Leg", base, {0, -40, 0}});
+            j.push_back({side + "Foot", base + 1, {0, -40, 0}});
+            j.push_back({side + "ToeBase", base + 2, {0, -6, 12}});
+        }
+    return j;
+}
+
+// ---- a synthetic foreign BVH made from one of our motions -----------------------------------------
+
+struct ForeignStyle {
+    std::array<std::string, kNumJoints> names;
+    bool cmuExtras = false;       // zero-length LHipJoint/RHipJoint above the hips, a Neck1 halfway up the neck
+    float armsDownDeg = 60.0f;    // rest pose: arms this far below the T-pose
+    float unitsPerMetre = 1.0f;
+    bool zUp = false;
+    std::string order = "ZXY";
+};
+
+ForeignStyle cmuStyle() {
+    ForeignStyle s;
+    s.names = {"Hips", "LeftUpLeg", "RightUpLeg", "LowerBack", "LeftLeg", "RightLeg", "Spine", "LeftFoot",
+               "RightFoot", "Spine1", "LeftToeBase", "RightToeBase", "Neck", "LeftShoulder", "RightShoulder", "Head",
+               "LeftArm", "RightArm", "LeftForeArm", "RightForeArm", "LeftHand", "RightHand", "LFingers", "RFingers"};
+    s.cmuExtras = true;
+    s.unitsPerMetre = 100.0f;
+    s.order = "ZYX";
+    return s;
+}
+
+ForeignStyle mixamoStyle() {
+    ForeignStyle s;
+    const char* n[kNumJoints] = {"Hips", "LeftUpLeg", "RightUpLeg", "Spine", "LeftLeg", "RightLeg", "Spine1", "LeftFoot",
+                                 "RightFoot", "Spine2", "LeftToeBase", "RightToeBase", "Neck", "LeftShoulder", "RightShoulder",
+                                 "Head", "LeftArm", "RightArm", "LeftForeArm", "RightForeArm", "LeftHand", "RightHand",
+                                 "LeftHandMiddle1", "RightHandMiddle1"};
+    for (int j = 0; j < kNumJoints; ++j) s.names[j] = std::string("mixamorig:") + n[j];
+    s.zUp = true;
+    s.order = "XYZ";
+    return s;
+}
+
+bool inLeftArm(int j) { return j == LeftShoulder || j == LeftElbow || j == LeftWrist || j == LeftHand; }
+bool inRightArm(int j) { return j == RightShoulder || j == RightElbow || j == RightWrist || j == RightHand; }
+
+void appendVec(std::string& out, const vec3& v) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "%.7g %.7g %.7g", static_cast<double>(v.x), static_cast<double>(v.y), static_cast<double>(v.z));
+    out += buf;
+}
+
+// Writes `m` as a BVH whose rest pose has the arms `armsDownDeg` below the T-pose: the arm
+// offsets are rotated and every arm joint's rotation is compensated, so posed world positions are
+// those of `m` (times the units, turned to Z up when asked).
+std::string foreignBvh(const Motion& m, const ForeignStyle& st) {
+    struct J { std::string name; int parent; int smpl; vec3 offset; std::vector<vec3> ends; };
+    const float a = deg2rad(st.armsDownDeg);
+    const quat downL = axisAngle(vec3(0, 0, 1), -a), downR = axisAngle(vec3(0, 0, 1), a);
+    auto restRot = [&](int j) { return inLeftArm(j) ? downL : inRightArm(j) ? downR : quat(1, 0, 0, 0); };
+    const auto& off = m.skeleton.offsets;
+    std::vector<J> js;
+    std::array<int, kNumJoints> at{};
+    std::array<std::vector<int>, kNumJoints> kids;
+    for (int j = 1; j < kNumJoints; ++j) kids[jointParent(j)].push_back(j);
+    auto add = [&](auto&& self, int j, int parentIdx) -> void {
+        int par = jointParent(j);
+        vec3 o = j == 0 ? off[0] : off[j];
+        // Offsets live in the parent's rest frame: a rotated parent (arm joints) rotates them.
+        if (par >= 0) o = restRot(par) * o;
+        if (st.cmuExtras && (j == LeftHip || j == RightHip)) {
+            js.push_back({j == LeftHip ? "LHipJoint" : "RHipJoint", parentIdx, -1, vec3(0.0f), {}});
+            parentIdx = static_cast<int>(js.size()) - 1;
+        }
+        if (st.cmuExtras && j == Head) {
+            js.push_back({"Neck1", parentIdx, -1, 0.5f * o, {}});
+            parentIdx = static_cast<int>(js.size()) - 1;
+            o *= 0.5f;
+        }
+        js.push_back({st.names[j], parentIdx, j, o, {}});
+        int me = static_cast<int>(js.size()) - 1;
+        at[j] = me;
+        if (kids[j].empty()) {
+            vec3 e = j == Head ? vec3(0, 0.2f, 0) : (j == LeftFoot || j == RightFoot) ? vec3(0, 0, 0.05f) : 0.1f * glm::normalize(off[j]);
+            js[me].ends.push_back(restRot(j) * e);
+        }
+        for (int k : kids[j]) self(self, k, me);
+    };
+    add(add, 0, -1);
+
+    const quat M = st.zUp ? axisAngle(vec3(1, 0, 0), deg2rad(90.0f)) : quat(1, 0, 0, 0);  // Y up -> Z up
+    const float u = st.unitsPerMetre;
+    const auto order = *parseRotationOrder(st.order);
+    std::string rc;
+    for (int ax : order) rc += std::string(" ") + static_cast<char>('X' + ax) + "rotation";
+
+    std::string out = "HIERARCHY\n";
+    std::vector<std::vector<int>> jk(js.size());
+    for (size_t i = 1; i < js.size(); ++i) jk[js[i].parent].push_back(static_cast<int>(i));
+    auto emit = [&](auto&& self, int i) -> void {
+        out += (i == 0 ? "ROOT " : "JOINT ") + js[i].name + "\n{\n\tOFFSET ";
+        appendVec(out, M * js[i].offset * u);
+        out += std::string("\n\tCHANNELS ") + (i == 0 ? "6 Xposition Yposition Zposition" : "3") + rc + "\n";
+        for (int k : jk[i]) self(self, k);
+        for (const vec3& e : js[i].ends) {
+            out += "\tEnd Site\n\t{\n\t\tOFFSET ";
+            appendVec(out, M * e * u);
+            out += "\n\t}\n";
+        }
+        out += "}\n";
+    };
+    emit(emit, 0);
+    out += "MOTION\nFrames: " + std::to_string(m.numFrames()) + "\nFrame Time: " + std::to_string(1.0 / m.fps) + "\n";
+    for (const Pose& p : m.frames) {
+        auto G = globalRotations(p);
+        std::vector<quat> Q(js.size());
+        for (size_t i = 0; i < js.size(); ++i) {
+            int s = js[i].smpl;
+            // Source global = ours, less the rest rotation its offsets already carry; extras follow their parent.
+            Q[i] = s >= 0 ? M * G[s] * glm::inverse(restRot(s)) * glm::inverse(M) : Q[js[i].parent];
+        }
+        appendVec(out, M * p.root * u);
+        for (size_t i = 0; i < js.size(); ++i) {
+            quat local = js[i].parent < 0 ? Q[i] : glm::inverse(Q[js[i].parent]) * Q[i];
+            out += ' ';
+            appendVec(out, quatToEulerDegrees(local, order));
+        }
+        out += "\r\n";  // CRLF, as many exporters write
+    }
+    return out;
+}
+
+// Random poses around an upright stance (each joint within ~35 degrees), walking forward slowly.
+Motion uprightRandomMotion(int frames, unsigned seed) {
+    std::mt19937 rng(seed);
+    std::normal_distribution<float> n(0.0f, 0.35f);
+    Motion m;
+    for (int f = 0; f < frames; ++f) {
+        Pose p;
+        p.root = vec3(0.01f * f, 0.93f, 0.02f * f);
+        for (int j = 0; j < kNumJoints; ++j) p.rot[j] = fromRotationVector(vec3(n(rng), n(rng), n(rng)));
+        p.rot[0] = fromRotationVector(0.3f * vec3(n(rng), n(rng), n(rng)));
+        m.frames.push_back(p);
+    }
+    return m;
+}
+
+float angleDeg(const vec3& a, const vec3& b) {
+    return rad2deg(std::acos(std::clamp(glm::dot(glm::normalize(a), glm::normalize(b)), -1.0f, 1.0f)));
+}
+float angleDeg(const quat& a, const quat& b) { return rad2deg(2.0f * std::acos(std::min(1.0f, std::fabs(glm::dot(a, b))))); }
+
+void checkRoundTrip(const Motion& orig, const ForeignStyle& st, const char* kind) {
+    std::string text = foreignBvh(orig, st);
+    Result<BvhClip> clip = parseBvh(text);
+    REQUIRE_MESSAGE(clip.isOk(), clip.message());
+    RetargetReport rep;
+    Result<Motion> rt = retargetBvh(*clip, {}, &rep);
+    REQUIRE_MESSAGE(rt.isOk(), rt.message());
+    CHECK(rep.skeletonKind == kind);
+    CHECK(rep.unitScale == doctest::Approx(st.unitsPerMetre));
+    CHECK(rep.upAxis == (st.zUp ? "Z" : "Y"));
+    CHECK(rep.referencePose == "rest");
+    CHECK(rep.mapping.size() == static_cast<size_t>(kNumJoints));
+    CHECK(rep.mapping[LeftShoulder] == st.names[LeftShoulder]);
+    CHECK(rep.skeletonScale == doctest::Approx(1.0f).epsilon(1e-3));
+    REQUIRE(rt->numFrames() == orig.numFrames());
+
+    // Compare in our world: the importer turned the clip about +Y to face +Z.
+    const quat yaw = yawRotation(deg2rad(rep.facingYawDeg));
+    float worstDir = 0.0f, worstRot = 0.0f, worstRoot = 0.0f;
+    for (int f = 0; f < orig.numFrames(); ++f) {
+        JointPositions pa = jointPositions(orig.skeleton, orig.frames[f]);
+        JointPositions pb = jointPositions(rt->skeleton, rt->frames[f]);
+        auto ga = globalRotations(orig.frames[f]);
+        auto gb = globalRotations(rt->frames[f]);
+        for (int j = 1; j < kNumJoints; ++j) {
+            int p = jointParent(j);
+            worstDir = std::max(worstDir, angleDeg(yaw * (pa[j] - pa[p]), pb[j] - pb[p]));
+        }
+        for (int j = 0; j < kNumJoints; ++j) worstRot = std::max(worstRot, angleDeg(yaw * ga[j], gb[j]));
+        vec3 da = yaw * (orig.frames[f].root - orig.frames[0].root), db = rt->frames[f].root - rt->frames[0].root;
+        worstRoot = std::max(worstRoot, glm::length(da - db));
+    }
+    CHECK(worstDir < 2.0f);
+    // Full orientations also agree up to the twist about the arm bones that the shortest-arc rest
+    // correction leaves (the arm bones are not quite perpendicular to the 60-degree rest rotation).
+    CHECK(worstRot < 6.0f);
+    CHECK(worstRoot < 0.01f);
+    // Placement: starts above the origin with the lowest sole of the first second on the floor.
+    CHECK(std::fabs(rt->frames[0].root.x) < 1e-4f);
+    CHECK(std::fabs(rt->frames[0].root.z) < 1e-4f);
+}
+
+// ---- measurements on imported clips -------------------------------------------------------------
+
+float soleHeight(const Motion& m, const JointPositions& p) {
+    auto r = m.skeleton.restPositions();
+    float lo = FLT_MAX;
+    for (int j : {LeftAnkle, RightAnkle, LeftFoot, RightFoot}) lo = std::min(lo, p[j].y - r[j].y);
+    return lo;
+}
+
+vec3 facing(const JointPositions& p) {
+    vec3 lat = (p[LeftHip] - p[RightHip]) + (p[LeftShoulder] - p[RightShoulder]);
+    lat.y = 0.0f;
+    return glm::normalize(glm::cross(lat, vec3(0, 1, 0)));
+}
+
+float pathLength(const std::vector<JointPositions>& P, int j) {
+    float l = 0.0f;
+    for (size_t f = 1; f < P.size(); ++f) l += glm::length(P[f][j] - P[f - 1][j]);
+    return l;
+}
+
+}  // namespace
+
+TEST_CASE("BVH retarget: skeletons that are not humanoid are rejected, naming what is missing") {
+    CHECK(contains(retargetError(chainBvh({{"a", -1, {0, 0, 0}}, {"b", 0, {0, 10, 0}}, {"c", 1, {0, 10, 0}}})), "missing legs"));
+    CHECK(contains(retargetError(chainBvh(humanoid(false, true, true))), "missing legs"));
+    CHECK(contains(retargetError(chainBvh(humanoid(true, false, true))), "missing arms"));
+    CHECK(contains(retargetError(chainBvh(humanoid(true, true, false))), "missing head"));
+    // One leg only.
+    auto oneLeg = humanoid(true, true, true);
+    oneLeg.resize(oneLeg.size() - 4);
+    CHECK(contains(retargetError(chainBvh(oneLeg)), "legs"));
+    for (const std::string& e : {retargetError(chainBvh(humanoid(false, true, true))), retargetError(chainBvh(oneLeg))}) {
+        CHECK(contains(e, "not humanoid"));
+        CHECK(e.find('\n') == std::string::npos);
+    }
+    // The complete humanoid passes; without frames it is refused.
+    CHECK(retargetError(chainBvh(humanoid(true, true, true))).empty());
+    CHECK(contains(retargetError(chainBvh(humanoid(true, true, true), 0)), "no frames"));
+
+    // Bad options.
+    Result<BvhClip> clip = parseBvh(chainBvh(humanoid(true, true, true)));
+    REQUIRE(clip.isOk());
+    RetargetOptions o;
+    o.unitScale = -1.0f;
+    CHECK(contains(retargetBvh(*clip, o).message(), "unit scale"));
+    o = {};
+    o.targetFps = NAN;
+    CHECK(!retargetBvh(*clip, o).isOk());
+    o = {};
+    o.referenceFrame = 5;
+    CHECK(contains(retargetBvh(*clip, o).message(), "reference frame"));
+
+    // Files: missing, garbage, truncated.
+    auto dir = test::outputDir() / "bvh_retarget";
+    std::filesystem::create_directories(dir);
+    CHECK(contains(importBvhFile(dir / "does_not_exist.bvh").message(), "cannot read"));
+    {
+        std::ofstream(dir / "garbage.bvh", std::ios::binary) << "\x01\x02 not a bvh \xff";
+    }
+    Result<Motion> g = importBvhFile(dir / "garbage.bvh");
+    CHECK(!g.isOk());
+    CHECK(contains(g.message(), "garbage.bvh: BVH line 1"));
+    std::string full = chainBvh(humanoid(true, true, true), 3);
+    {
+        std::ofstream(dir / "truncated.bvh", std::ios::binary) << full.substr(0, full.size() - 20);
+    }
+    CHECK(contains(importBvhFile(dir / "truncated.bvh").message(), "truncated"));
+}
+
+TEST_CASE("BVH retarget: names of CMU, Bandai, Mixamo and generic rigs map onto SMPL joints") {
+    // Generic lower-case names with .L/.R, _l/_r and l/r prefixes, and an unmapped extra joint.
+    std::vector<std::tuple<std::string, int, vec3>> j = {
+        {"root", -1, {0, 0, 0}},        {"pelvis", 0, {0, 0.95f, 0}}, {"spine_01", 1, {0, 0.12f, 0}}, {"chest", 2, {0, 0.25f, 0}},
+        {"neck", 3, {0, 0.2f, 0}},      {"head", 4, {0, 0.1f, 0}},    {"clavicle.L", 3, {0.05f, 0.15f, 0}},
+        {"upperarm.L", 6, {0.12f, 0, 0}}, {"lowerarm.L", 7, {0.27f, 0, 0}}, {"hand.L", 8, {0.25f, 0, 0}},
+        {"clavicle.R", 3, {-0.05f, 0.15f, 0}}, {"upperarm.R", 10, {-0.12f, 0, 0}}, {"lowerarm.R", 11, {-0.27f, 0, 0}},
+        {"hand.R", 12, {-0.25f, 0, 0}}, {"thigh_l", 1, {0.09f, -0.08f, 0}}, {"calf_l", 14, {0, -0.4f, 0}},
+        {"foot_l", 15, {0, -0.4f, 0}},  {"ball_l", 16, {0, -0.06f, 0.12f}}, {"thigh_r", 1, {-0.09f, -0.08f, 0}},
+        {"calf_r", 18, {0, -0.4f, 0}},  {"foot_r", 19, {0, -0.4f, 0}}, {"ball_r", 20, {0, -0.06f, 0.12f}},
+    };
+    Result<BvhClip> clip = parseBvh(chainBvh(j));
+    REQUIRE(clip.isOk());
+    RetargetReport rep;
+    Result<Motion> m = retargetBvh(*clip, {}, &rep);
+    REQUIRE_MESSAGE(m.isOk(), m.message());
+    CHECK(rep.skeletonKind == "generic");
+    CHECK(rep.unitScale == 1.0f);
+    const std::map<int, std::string> expect = {
+        {Pelvis, "pelvis"},          {Spine1, "spine_01"},       {Spine3, "chest"},         {Neck, "neck"},
+        {Head, "head"},              {LeftCollar, "clavicle.L"}, {LeftShoulder, "upperarm.L"}, {LeftElbow, "lowerarm.L"},
+        {LeftWrist, "hand.L"},       {RightCollar, "clavicle.R"}, {RightElbow, "lowerarm.R"}, {LeftHip, "thigh_l"},
+        {LeftKnee, "calf_l"},        {LeftAnkle, "foot_l"},      {LeftFoot, "ball_l"},      {RightHip, "thigh_r"},
+        {RightKnee, "calf_r"},       {RightFoot, "ball_r"}};
+    for (const auto& [joint, name] : expect) {
+        CAPTURE(jointName(joint));
+        CHECK(rep.mapping[joint] == name);
+    }
+    CHECK(rep.mapping.count(Spine2) == 0);  // only one spine joint below the chest
+    // The T-pose at rest stands upright, facing +Z, on the floor, with spine2 sharing the bend.
+    JointPositions p = jointPositions(m->skeleton, m->frames[0]);
+    CHECK(p[Head].y > p[Pelvis].y + 0.4f);
+    CHECK(p[LeftWrist].x > 0.5f);
+    CHECK(p[RightWrist].x < -0.5f);
+    CHECK(std::fabs(soleHeight(*m, p)) < 1e-3f);
+}
+
+TEST_CASE("BVH retarget: our motion through a CMU-style BVH (cm, arms-down rest, CRLF) comes back") {
+    checkRoundTrip(uprightRandomMotion(40, 11), cmuStyle(), "cmu");
+    checkRoundTrip(demoMotion(2.0f), cmuStyle(), "cmu");
+}
+
+TEST_CASE("BVH retarget: our motion through a Mixamo-style Z-up BVH comes back") {
+    checkRoundTrip(demoMotion(3.0f), mixamoStyle(), "mixamo");
+    ForeignStyle s = mixamoStyle();
+    s.armsDownDeg = -20.0f;  // arms above the T-pose, another rotation order
+    s.order = "YXZ";
+    checkRoundTrip(uprightRandomMotion(30, 5), s, "mixamo");
+}
+
+TEST_CASE("BVH retarget: a clip on our own skeleton goes through the exact importer") {
+    Motion d = demoMotion(1.0f);
+    auto dir = test::outputDir() / "bvh_retarget";
+    std::filesystem::create_directories(dir);
+    REQUIRE(writeBvh(d, dir / "own.bvh", {}).isOk());
+    RetargetReport rep;
+    Result<Motion> m = importBvhFile(dir / "own.bvh", &rep);
+    REQUIRE_MESSAGE(m.isOk(), m.message());
+    CHECK(rep.skeletonKind == "smpl");
+    REQUIRE(m->numFrames() == d.numFrames());
+    JointPositions a = jointPositions(d.skeleton, d.frames[10]), b = jointPositions(m->skeleton, m->frames[10]);
+    for (int j = 0; j < kNumJoints; ++j) CHECK(glm::length(a[j] - b[j]) < 1e-4f);
+}
+
+TEST_CASE("BVH retarget: real captures import as plausible figures") {
+    auto data = test::sharedDataDir();
+    if (!data || !std::filesystem::is_directory(*data / "bvh")) {
+        MESSAGE("shared BVH data not found; skipping the real-capture checks");
+        return;
+    }
+    std::vector<std::filesystem::path> files;
+    for (const auto& e : std::filesystem::directory_iterator(*data / "bvh"))
+        if (e.path().extension() == ".bvh") files.push_back(e.path());
+    std::sort(files.begin(), files.end());
+    CHECK(files.size() >= 13);
+    auto dir = test::outputDir() / "bvh_retarget";
+    std::filesystem::create_directories(dir);
+    for (const auto& path : files) {
+        const std::string name = path.stem().string();
+        CAPTURE(name);
+        RetargetReport rep;
+        Result<Motion> r = importBvhFile(path, &rep);
+        REQUIRE_MESSAGE(r.isOk(), r.message());
+        const Motion& m = *r;
+        CHECK(m.fps == 30.0f);
+        CHECK(m.validate().isOk());
+        CHECK(rep.skeletonKind == (name.rfind("cmu", 0) == 0 ? "cmu" : "bandai"));
+        CHECK(rep.upAxis == "Y");
+        std::vector<JointPositions> P = motionJointPositions(m);
+
+        // Height of the standing figure at the start: head joint plus the crown (0.2 m at our scale).
+        float height = P[0][Head].y + 0.2f * rep.skeletonScale - soleHeight(m, P[0]);
+        CHECK(height > 1.4f);
+        CHECK(height < 2.1f);
+        // Feet on the ground: the lowest sole over the clip within a few cm of the floor.
+        float lo = FLT_MAX;
+        for (const auto& p : P) lo = std::min(lo, soleHeight(m, p));
+        CHECK(lo > -0.05f);
+        CHECK(lo < 0.03f);
+        // Facing +Z at the start.
+        CHECK(angleDeg(facing(P[0]), vec3(0, 0, 1)) < 30.0f);
+
+        vec3 disp = m.frames.back().root - m.frames.front().root;
+        bool walk = contains(name, "walk_") || contains(name, "08_01") || contains(name, "131_01") || contains(name, "131_02");
+        if (walk) {
+            CHECK(disp.z > 1.0f);
+            CHECK(disp.z > 2.0f * std::fabs(disp.x));
+        }
+        if (contains(name, "walk-back")) {
+            CHECK(disp.z < -0.5f);
+            CHECK(-disp.z > 2.0f * std::fabs(disp.x));
+        }
+        if (contains(name, "wave-right-hand")) {
+            CHECK(pathLength(P, RightWrist) > 2.0f * pathLength(P, LeftWrist));
+            int above = 0;
+            for (const auto& p : P) above += p[RightWrist].y > p[RightShoulder].y ? 1 : 0;
+            CHECK(above > static_cast<int>(P.size()) / 3);
+            for (const auto& p : P) CHECK(p[LeftWrist].y < p[LeftShoulder].y);
+        }
+        if (contains(name, "raise-up-left-hand")) {
+            float best = -FLT_MAX, other = -FLT_MAX;
+            for (const auto& p : P) {
+                best = std::max(best, p[LeftWrist].y - p[Head].y);
+                other = std::max(other, p[RightWrist].y - p[Head].y);
+            }
+            CHECK(best > 0.0f);
+            CHECK(other < -0.3f);
+        }
+    }
+}
