@@ -8,10 +8,7 @@
 #include "core/compose/plan_motion.h"
 #include "core/io/motion_file.h"
 #include "core/synth/catalog.h"
-#if __has_include("core/text/prompt_parser.h")
 #include "core/text/prompt_parser.h"
-#define MAR_HAVE_PARSER 1
-#endif
 #include "render/motion_view.h"
 
 namespace mar::app {
@@ -121,11 +118,7 @@ int cmdGenerate(const ArgList& argv) {
         plan.steps = {{spec}};
     } else {
         if (args->positional.size() != 1) return fail("generate needs one prompt in quotes (or --action ID)");
-#ifdef MAR_HAVE_PARSER
         plan = parsePrompt(args->positional[0]);
-#else
-        return fail("prompt parsing is not built in yet; use --action");
-#endif
         if (!plan.understood) {
             std::string sugg;
             for (const auto& s : plan.suggestions) sugg += (sugg.empty() ? "" : ", ") + s;

@@ -65,6 +65,7 @@ int cmdMain(const ArgList& argv) {
             "       marionette COMMAND --help       help on a command\n\n"
             "commands:\n"
             "  generate text (or one action) to motion: .json, .bvh or a .png contact sheet\n"
+            "  parse    explain how a prompt is understood (--json, --stdin)\n"
             "  render   render a motion to a PNG frame or contact sheet, headless\n"
             "  bench    print performance figures\n\noptions:\n%s",
             formatOptions(kMainOptions).c_str());

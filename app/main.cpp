@@ -2,6 +2,7 @@
 #include <string>
 #include <vector>
 
+#include "app/cmd_parse.h"
 #include "app/commands.h"
 
 namespace mar::app {
@@ -19,6 +20,7 @@ int main(int argc, char** argv) {
         ArgList rest(args.begin() + 1, args.end());
         if (cmd == "render") return cmdRender(rest);
         if (cmd == "generate") return cmdGenerate(rest);
+        if (cmd == "parse") return cmdParse(rest);
         if (cmd == "bench") return cmdBench(rest);
         return fail("unknown command '" + cmd + "' (see marionette --help)");
     }

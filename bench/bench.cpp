@@ -8,6 +8,7 @@
 #include <random>
 
 #include "app/cli.h"
+#include "app/cmd_parse.h"
 #include "app/commands.h"
 #include "core/body/mannequin.h"
 #include "core/motion/demo_motion.h"
@@ -60,6 +61,7 @@ BodyMesh smplSizedMesh() {
 
 const std::vector<OptionSpec> kBenchOptions = {
     {"--quick", false, "fewer repetitions"},
+    {"--prompts", true, "prompt coverage of a text file (one prompt per line) instead of the timings"},
     {"--help", false, "show this help"},
 };
 
@@ -73,6 +75,7 @@ int cmdBench(const ArgList& argv) {
         return 0;
     }
     if (!args->positional.empty()) return fail("bench takes no positional arguments");
+    if (auto p = args->get("--prompts")) return runPromptCoverage(*p);
     const int reps = args->has("--quick") ? 5 : 25;
     std::printf("marionette bench (median of %d runs)\n", reps);
 
