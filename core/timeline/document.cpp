@@ -1,0 +1,64 @@
+#include "core/timeline/document.h"
+
+#include <algorithm>
+
+namespace mar::timeline {
+
+const Version* Clip::version(VersionId v) const {
+    for (const auto& x : versions)
+        if (x.id == v) return &x;
+    return nullptr;
+}
+
+Lane* Document::lane(LaneId id) {
+    for (auto& l : lanes)
+        if (l.id == id) return &l;
+    return nullptr;
+}
+const Lane* Document::lane(LaneId id) const { return const_cast<Document*>(this)->lane(id); }
+Clip* Document::clip(ClipId id) {
+    for (auto& c : clips)
+        if (c.id == id) return &c;
+    return nullptr;
+}
+const Clip* Document::clip(ClipId id) const { return const_cast<Document*>(this)->clip(id); }
+
+std::vector<const Clip*> Document::clipsOnLane(LaneId id) const {
+    std::vector<const Clip*> out;
+    for (const auto& c : clips)
+        if (c.lane == id) out.push_back(&c);
+    std::stable_sort(out.begin(), out.end(), [](const Clip* a, const Clip* b) { return a->start < b->start; });
+    return out;
+}
+
+double Document::duration() const {
+    double d = 0.0;
+    for (const auto& c : clips) d = std::max(d, c.end());
+    return d;
+}
+
+Lane& addLane(Document& d, const std::string& name) {
+    Lane l;
+    l.id = d.newId();
+    l.name = name;
+    l.order = static_cast<int>(d.lanes.size());
+    d.lanes.push_back(l);
+    return d.lanes.back();
+}
+
+Clip& addClip(Document& d, LaneId lane, double start, double duration, const std::string& prompt) {
+    Clip c;
+    c.id = d.newId();
+    c.lane = lane;
+    c.start = start;
+    c.duration = duration;
+    c.prompt = prompt;
+    Version root;
+    root.id = d.newId();
+    c.versions.push_back(root);
+    c.currentVersion = root.id;
+    d.clips.push_back(c);
+    return d.clips.back();
+}
+
+}  // namespace mar::timeline

@@ -1,0 +1,88 @@
+// The editable timeline document (DESIGN §6): lanes, clips and each clip's version tree.
+// Plain data with stable integer ids; the composer (timeline/composer.h) turns it into one
+// baked Motion, and every change goes through a Command (timeline/commands.h) for undo/redo.
+// Units: seconds for times and durations; parts as PartSet bit masks.
+#pragma once
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/motion/motion.h"
+#include "core/text/action_plan.h"
+
+namespace mar::timeline {
+
+using LaneId = int64_t;
+using ClipId = int64_t;
+using VersionId = int64_t;
+constexpr int64_t kNoId = -1;
+
+struct Lane {
+    LaneId id = kNoId;
+    std::string name;
+    uint32_t color = 0x4C8BF5FFu;   // RGBA
+    bool mute = false;
+    bool solo = false;
+    int order = 0;                  // display order, top to bottom
+    bool operator==(const Lane&) const = default;
+};
+
+// One version of a clip: the root version comes from the prompt (or an imported source motion);
+// every text edit makes a child whose parent is the version it edited.
+struct Version {
+    VersionId id = kNoId;
+    VersionId parent = kNoId;       // kNoId for the root
+    std::string editText;           // empty for the root
+    float editStrength = 1.0f;      // 0..2: how far the edit moves from its parent
+    std::optional<Motion> source;   // an imported motion (root versions of "source" clips); none = generated
+    bool operator==(const Version& o) const {
+        return id == o.id && parent == o.parent && editText == o.editText && editStrength == o.editStrength &&
+               source.has_value() == o.source.has_value();
+    }
+};
+
+struct Clip {
+    ClipId id = kNoId;
+    LaneId lane = kNoId;
+    double start = 0.0;             // seconds from the timeline start, >= 0
+    double duration = 3.0;          // seconds, > 0
+    std::string prompt;
+    std::optional<PartSet> partsOverride;  // none = parts from the text
+    uint32_t seed = 1;
+    double transitionIn = 8.0 / 30.0;      // TEACH Slerp transition length, seconds
+    double blendOverlap = 0.5;             // SINC/STMC crossfade per part, seconds
+    double speed = 1.0;                    // playback speed multiplier of the generated motion
+    int repeat = 1;                        // the action repeated this many times within the clip
+    bool mute = false;
+    std::vector<Version> versions;         // versions[0] is the root
+    VersionId currentVersion = kNoId;
+    double end() const { return start + duration; }
+    const Version* version(VersionId v) const;
+    const Version* current() const { return version(currentVersion); }
+    bool operator==(const Clip&) const = default;
+};
+
+struct Document {
+    std::string name = "untitled";
+    double fps = 30.0;
+    std::vector<Lane> lanes;
+    std::vector<Clip> clips;
+    int64_t nextId = 1;             // ids are never reused within a document
+
+    int64_t newId() { return nextId++; }
+    Lane* lane(LaneId id);
+    const Lane* lane(LaneId id) const;
+    Clip* clip(ClipId id);
+    const Clip* clip(ClipId id) const;
+    // Clips on a lane sorted by start time.
+    std::vector<const Clip*> clipsOnLane(LaneId id) const;
+    double duration() const;        // end of the last clip (0 when empty)
+    bool operator==(const Document&) const = default;
+};
+
+// Helpers that build valid objects (ids assigned from the document).
+Lane& addLane(Document& d, const std::string& name);
+Clip& addClip(Document& d, LaneId lane, double start, double duration, const std::string& prompt);
+
+}  // namespace mar::timeline
