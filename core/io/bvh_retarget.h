@@ -2,20 +2,27 @@
 // SMPL skeleton (DESIGN §4.7), so real captures can be viewed, compared and edited.
 //
 // Pipeline, in this order:
-// 1. Mapping. The pelvis is the first joint (from the file's root down) where at least three
-//    chains branch; its two longest side-named branches are the legs and the one with the most
-//    leaves is the spine. The chest is the first branching joint of the spine; its side-named
-//    branches are the arms, the remaining one the neck/head. Along each chain, joints are found by
-//    name keywords (knee/shin/calf/lowerleg/"Leg", forearm/lowerarm/elbow, head, case-insensitive,
-//    with left/right/l/r/.L/_R prefixes or suffixes) anchored on one joint, the neighbours by
-//    position (zero-length segments are collapsed, and the deepest joint of such a group is the
-//    one whose rotation orients the next bone); without usable names the two longest consecutive
-//    segments are the thigh/shin or upper arm/forearm. Source joints between mapped ones (CMU
-//    LHipJoint, Neck, fingers) are folded: their rotations reach SMPL through the global rotation
-//    of the next mapped joint. SMPL joints without a source joint: spine2 (and the neck) share
-//    the bend of the joint below evenly (half each, by slerp), the collars, hands and toes get
-//    the identity. Skeletons without hips, two legs, a spine with two arms and a head fail with an
-//    error naming what is missing.
+// 1. Mapping, by structure plus name keywords (case-insensitive; "mixamorig:" prefixes dropped;
+//    left/right as words, l/r/L/R prefixes or suffixes, .L/_r, glued "lhand"). The pelvis is the
+//    first joint with two leg branches (thigh/upleg/knee/shin/calf/leg/foot/ankle/toe words, no arm
+//    or head words) and a branch holding the arms and the head; the chest is the common ancestor
+//    of all arm joints (shoulder/collar/clavicle/arm/elbow/hand/wrist words); the head is the first
+//    joint named head above it. The first two joints between pelvis and chest drive spine1 and
+//    spine2; the neck is the joint whose bone ends at the head. Along each limb chain the knee
+//    (knee/shin/calf/lowerleg or exactly "Leg") or elbow (forearm/lowerarm/elbow) is found by name
+//    (else the foot/hand by name, else the two longest consecutive bones), and the neighbours by
+//    position: hip/shoulder the joint before, ankle/wrist and toe/hand the ones after, the collar
+//    the one before the shoulder. Zero-length segments are collapsed; the deepest joint of such a
+//    group is the one whose rotation orients the next bone. Source joints between mapped ones
+//    (CMU LHipJoint, Neck, finger bases) are folded: their rotations reach SMPL through the global
+//    rotation of the next mapped joint. SMPL joints without a source joint: on the spine/neck
+//    chain (spine1, spine2, neck) they take even slerp shares of the rotation between their mapped
+//    neighbours, so a two-joint source spine bends over three SMPL joints and the chest keeps its
+//    orientation; collars, hands and toes without a source get the identity. Skeletons without
+//    hips, two legs, two arms or a head fail with an error naming what is missing.
+//    Caveat: a single bone direction leaves the twist about the bone open; the shortest arc is
+//    used, so limbs whose rest pose differs from SMPL's by a rotation not perpendicular to the
+//    bone come back with a few degrees of twist (directions are exact).
 // 2. Units: stature from bone lengths (leg + spine + neck chains, pose-independent) picks the unit
 //    (m, cm, mm, inches or CMU's 1/0.45 inch) that gives the most plausible adult (~1.7 m).
 // 3. Rest-pose correction. A reference pose is the file's rest pose (zero rotations) when that is
