@@ -9,6 +9,7 @@
 
 #include "app/cli.h"
 #include "app/cmd_parse.h"
+#include "app/mocap_reference.h"
 #include "app/commands.h"
 #include "core/body/mannequin.h"
 #include "core/motion/demo_motion.h"
@@ -62,6 +63,7 @@ BodyMesh smplSizedMesh() {
 const std::vector<OptionSpec> kBenchOptions = {
     {"--quick", false, "fewer repetitions"},
     {"--prompts", true, "prompt coverage of a text file (one prompt per line) instead of the timings"},
+    {"--mocap", true, "reference figures (speed, cadence, bob, wave rate, part activity) of the BVH files in a folder"},
     {"--help", false, "show this help"},
 };
 
@@ -76,6 +78,7 @@ int cmdBench(const ArgList& argv) {
     }
     if (!args->positional.empty()) return fail("bench takes no positional arguments");
     if (auto p = args->get("--prompts")) return runPromptCoverage(*p);
+    if (auto d = args->get("--mocap")) return runMocapReference(*d);
     const int reps = args->has("--quick") ? 5 : 25;
     std::printf("marionette bench (median of %d runs)\n", reps);
 

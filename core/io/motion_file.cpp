@@ -4,6 +4,7 @@
 #include <cctype>
 
 #include "core/io/bvh.h"
+#include "core/io/bvh_retarget.h"
 #include "core/io/motion_json.h"
 
 namespace mar {
@@ -21,7 +22,7 @@ Result<Motion> readMotionFile(const std::filesystem::path& path) {
     if (std::filesystem::is_directory(path, ec)) return Result<Motion>::error(path.string() + " is a directory, not a motion file");
     std::string ext = fileExtension(path);
     if (ext == "json") return readMotionJson(path);
-    if (ext == "bvh") return readBvh(path);
+    if (ext == "bvh") return importBvhFile(path);  // our skeleton, or retargeted from CMU/Mixamo/...
     return Result<Motion>::error("cannot read motion from '" + path.string() + "': unsupported extension (use .json or .bvh)");
 }
 
