@@ -1,0 +1,358 @@
+#include "core/timeline/composer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "core/compose/plan_motion.h"
+#include "core/compose/sinc.h"
+#include "core/synth/foot_contact.h"
+#include "core/synth/rig.h"
+#include "core/text/prompt_parser.h"
+
+namespace mar::timeline {
+namespace {
+
+constexpr double kFps = 30.0;
+
+// FNV-1a over the bytes of the fields that determine a clip's generated motion.
+struct Hasher {
+    uint64_t h = 1469598103934665603ull;
+    void bytes(const void* p, size_t n) {
+        const auto* b = static_cast<const unsigned char*>(p);
+        for (size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
+    }
+    template <class T>
+    void pod(const T& v) { bytes(&v, sizeof v); }
+    void str(const std::string& s) {
+        pod(s.size());
+        bytes(s.data(), s.size());
+    }
+};
+
+// A placement: yaw about +Y then a ground offset, applied to a canonical motion's root.
+struct Placement {
+    float yaw = 0.0f;
+    vec3 offset{0.0f};
+};
+
+Pose place(const Pose& c, const Placement& pl) {
+    Pose w = c;
+    quat r = yawRotation(pl.yaw);
+    w.root = r * c.root + pl.offset;
+    w.rot[0] = normalizeSafe(r * c.rot[0]);
+    return w;
+}
+
+// Placement that puts canonical pose `c` at the ground position and heading of `target`.
+Placement anchorTo(const Pose& c, const Pose& target) {
+    Placement pl;
+    pl.yaw = headingOf(target.rot[0]) - headingOf(c.rot[0]);
+    vec3 rc = yawRotation(pl.yaw) * c.root;
+    pl.offset = vec3(target.root.x - rc.x, 0.0f, target.root.z - rc.z);
+    return pl;
+}
+
+Pose canonical(const Pose& w) {
+    Pose c = w;
+    float h = headingOf(w.rot[0]);
+    quat inv = yawRotation(-h);
+    c.root = inv * (w.root - vec3(w.root.x, 0.0f, w.root.z)) + vec3(0, 0, 0);
+    c.root.y = w.root.y;
+    c.rot[0] = normalizeSafe(inv * w.rot[0]);
+    return c;
+}
+
+struct Placed {
+    const Clip* clip;
+    const void* entry;      // Composer::Entry*
+    const Motion* motion;   // canonical
+    PartSet parts;
+    int f0, f1;             // frames [f0, f1)
+    bool followsLanePrev;   // starts where its lane predecessor ends
+    std::vector<std::pair<int, Placement>> anchors;  // (frame, placement) in frame order
+    Pose at(int f) const {
+        int k = std::clamp(f - f0, 0, motion->numFrames() - 1);
+        const Placement* pl = &anchors.front().second;
+        for (const auto& a : anchors)
+            if (a.first <= f) pl = &a.second;
+        return place(motion->frames[k], *pl);
+    }
+};
+
+void copyPart(Pose& dst, const Pose& src, int part) {
+    for (int j : partJoints(static_cast<Part>(part))) dst.rot[j] = src.rot[j];
+    if (part == static_cast<int>(Part::Root)) dst.root = src.root;
+}
+
+void blendPart(Pose& dst, const Pose& a, const Pose& b, int part, float w) {
+    for (int j : partJoints(static_cast<Part>(part))) dst.rot[j] = slerpShortest(a.rot[j], b.rot[j], w);
+    if (part == static_cast<int>(Part::Root)) dst.root = glm::mix(a.root, b.root, w);
+}
+
+}  // namespace
+
+const ClipResult* Composition::result(ClipId id) const {
+    for (const auto& r : clips)
+        if (r.clip == id) return &r;
+    return nullptr;
+}
+
+PartSet clipParts(const Clip& c) {
+    if (c.partsOverride) return *c.partsOverride & kAllParts;
+    ActionPlan plan = parsePrompt(c.prompt);
+    PartSet p = 0;
+    for (const auto& step : plan.steps)
+        for (const auto& a : step) p |= a.parts;
+    return p ? p : kAllParts;
+}
+
+void Composer::trimCache() {
+    for (auto it = cache_.begin(); it != cache_.end();)
+        it = it->second.lastUse + 2 < tick_ ? cache_.erase(it) : std::next(it);
+}
+
+Composition Composer::compose(const Document& doc, const ComposeOptions& opt) {
+    ++tick_;
+    Composition out;
+    const Skeleton& skel = defaultSkeleton();
+    double total = std::isfinite(doc.duration()) ? std::clamp(doc.duration(), 0.0, 3600.0) : 0.0;
+    const int N = std::max(1, static_cast<int>(std::lround(total * kFps)));
+    bool anySolo = std::any_of(doc.lanes.begin(), doc.lanes.end(), [](const Lane& l) { return l.solo; });
+    std::vector<const Lane*> lanes;
+    for (const auto& l : doc.lanes)
+        if (!l.mute && (!anySolo || l.solo)) lanes.push_back(&l);
+    std::stable_sort(lanes.begin(), lanes.end(), [](const Lane* a, const Lane* b) { return a->order < b->order; });
+
+    // 1) Generate (or fetch) every clip in its lane's order, conditioned on its predecessor.
+    std::vector<Placed> placed;
+    for (const Lane* lane : lanes) {
+        uint64_t prevKey = 0;
+        std::optional<Pose> prevEnd;
+        int prevEndFrame = -1000;
+        for (const Clip* c : doc.clipsOnLane(lane->id)) {
+            if (c->mute || !(c->duration > 0) || !std::isfinite(c->start) || !std::isfinite(c->duration) || c->start < 0) continue;
+            int f0 = static_cast<int>(std::lround(c->start * kFps));
+            int f1 = std::max(f0 + 1, static_cast<int>(std::lround(c->end() * kFps)));
+            f1 = std::min(f1, N + 1);
+            if (f0 >= N) continue;
+            int frames = f1 - f0;
+            double speed = std::isfinite(c->speed) ? std::clamp(c->speed, 0.1, 10.0) : 1.0;
+            int repeat = std::clamp(c->repeat, 1, 100);
+            const Version* cur = c->current();
+            Hasher h;
+            h.str(c->prompt);
+            h.pod(c->seed);
+            h.pod(frames);
+            h.pod(speed);
+            h.pod(repeat);
+            h.pod(c->partsOverride.value_or(0xFFFFFFFFu));
+            for (VersionId v = c->currentVersion; v != kNoId;) {  // the edit chain to the root
+                const Version* ver = c->version(v);
+                if (!ver) break;
+                h.str(ver->editText);
+                h.pod(ver->editStrength);
+                h.pod(ver->source.has_value() ? reinterpret_cast<uintptr_t>(&*ver->source) : 0);
+                v = ver->parent;
+            }
+            h.pod(prevKey);
+            uint64_t key = h.h;
+            auto it = cache_.find(key);
+            bool hit = it != cache_.end();
+            if (!hit) {
+                Entry e;
+                const Version* root = c->versions.empty() ? nullptr : &c->versions.front();
+                (void)cur;
+                if (root && root->source) {
+                    // An imported source motion: canonicalised and fitted to the clip's length.
+                    Motion src = *root->source;
+                    Motion m;
+                    m.fps = static_cast<float>(kFps);
+                    m.skeleton = src.skeleton;
+                    for (int f = 0; f < frames; ++f) m.frames.push_back(src.sample(static_cast<float>(f / kFps * speed)));
+                    Pose c0 = canonical(m.frames.front());
+                    Placement pl = anchorTo(m.frames.front(), c0);
+                    for (Pose& p : m.frames) p = place(p, pl);
+                    e.motion = std::move(m);
+                    e.parts = c->partsOverride.value_or(kAllParts);
+                } else {
+                    ActionPlan plan = parsePrompt(c->prompt);
+                    e.fallback = !plan.understood || plan.fallback;
+                    e.unused = plan.unused;
+                    e.notes = plan.notes;
+                    if (repeat > 1) {
+                        auto steps = plan.steps;
+                        for (int r = 1; r < repeat; ++r) plan.steps.insert(plan.steps.end(), steps.begin(), steps.end());
+                    }
+                    compose::PlanOptions po;
+                    po.seed = c->seed;
+                    po.totalDuration = static_cast<float>(std::clamp(frames / kFps * speed, 0.2, 600.0));
+                    po.start = prevEnd;
+                    auto pm = compose::motionFromPlan(plan, po);
+                    if (!pm) {
+                        e.error = pm.message();
+                        Motion hold;
+                        hold.frames.assign(frames, prevEnd.value_or(synth::neutralStance(skel)));
+                        e.motion = std::move(hold);
+                        e.parts = 0;
+                    } else {
+                        Motion gen = std::move(pm->motion);
+                        Motion m;
+                        m.fps = static_cast<float>(kFps);
+                        m.skeleton = gen.skeleton;
+                        for (int f = 0; f < frames; ++f) m.frames.push_back(gen.sample(static_cast<float>(f / kFps * speed)));
+                        Pose c0 = canonical(m.frames.front());
+                        Placement pl = anchorTo(m.frames.front(), c0);
+                        for (Pose& p : m.frames) p = place(p, pl);
+                        e.motion = std::move(m);
+                        PartSet parts = 0;
+                        for (const auto& st : pm->steps) parts |= st.parts;
+                        e.parts = c->partsOverride ? (*c->partsOverride & kAllParts) : (parts ? parts : kAllParts);
+                        for (const auto& n : pm->notes) e.notes.push_back(n);
+                    }
+                }
+                sanitize(e.motion);
+                it = cache_.emplace(key, std::move(e)).first;
+                ++out.generated;
+            } else {
+                ++out.reused;
+            }
+            Entry& e = it->second;
+            e.lastUse = tick_;
+            Placed p{c, &e, &e.motion, e.parts, f0, f1, f0 <= prevEndFrame + 1, {}};
+            placed.push_back(std::move(p));
+            ClipResult r;
+            r.clip = c->id;
+            r.ok = e.error.empty();
+            r.fallback = e.fallback;
+            r.error = e.error;
+            r.unused = e.unused;
+            r.notes = e.notes;
+            r.parts = e.parts;
+            r.firstFrame = f0;
+            r.endFrame = f1;
+            r.cached = hit;
+            out.clips.push_back(r);
+            out.boundaries.push_back(f0);
+            prevKey = key;
+            prevEnd = canonical(e.motion.frames.back());
+            prevEndFrame = f1;
+        }
+    }
+    if (cache_.size() > 4 * placed.size() + 64) trimCache();
+    std::sort(out.boundaries.begin(), out.boundaries.end());
+    out.boundaries.erase(std::unique(out.boundaries.begin(), out.boundaries.end()), out.boundaries.end());
+
+    // 2) Ownership per piece between consecutive clip boundaries (SINC/STMC rules).
+    std::vector<int> cuts{0, N};
+    for (const auto& p : placed) {
+        cuts.push_back(p.f0);
+        cuts.push_back(std::min(p.f1, N));
+    }
+    std::sort(cuts.begin(), cuts.end());
+    cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
+    std::vector<std::array<int, kNumParts>> ownerIdx(N);  // index into placed, -1 = hold
+    for (size_t k = 0; k + 1 < cuts.size(); ++k) {
+        int a = cuts[k], b = cuts[k + 1];
+        if (a >= N) break;
+        std::vector<int> active;
+        for (size_t i = 0; i < placed.size(); ++i)
+            if (placed[i].f0 <= a && placed[i].f1 >= b && placed[i].parts) active.push_back(static_cast<int>(i));
+        std::array<int, kNumParts> own;
+        own.fill(-1);
+        if (!active.empty()) {
+            std::vector<PartSet> parts;
+            std::vector<std::string> labels;
+            for (int i : active) {
+                parts.push_back(placed[i].parts);
+                labels.push_back(std::to_string(i));
+            }
+            std::vector<compose::Conflict> cf;
+            auto o = compose::assignParts(parts, &cf, &labels);
+            for (int p = 0; p < kNumParts; ++p) own[p] = o[p] >= 0 ? active[o[p]] : -1;
+            for (const auto& c : cf) {
+                ClipId w = placed[std::stoi(c.winner)].clip->id, l = placed[std::stoi(c.loser)].clip->id;
+                double t0 = a / kFps, t1 = b / kFps;
+                auto& list = out.conflicts;
+                if (!list.empty() && list.back().winner == w && list.back().loser == l && list.back().parts == c.parts &&
+                    std::fabs(list.back().end - t0) < 1e-9)
+                    list.back().end = t1;
+                else
+                    list.push_back({w, l, c.parts, t0, t1});
+            }
+        }
+        for (int f = a; f < std::min(b, N); ++f) ownerIdx[f] = own;
+    }
+
+    // 3) Raw composition frame by frame; clips are anchored where the body is when they start
+    //    and again whenever they take over the root.
+    std::vector<Pose> raw(N);
+    Pose prev = synth::neutralStance(skel);
+    for (int f = 0; f < N; ++f) {
+        for (auto& p : placed) {
+            if (f == p.f0 || (f > p.f0 && f < p.f1 && ownerIdx[f][0] == static_cast<int>(&p - &placed[0]) &&
+                              ownerIdx[f - 1][0] != static_cast<int>(&p - &placed[0]))) {
+                int k = std::clamp(f - p.f0, 0, p.motion->numFrames() - 1);
+                p.anchors.push_back({f, anchorTo(p.motion->frames[k], prev)});
+            }
+        }
+        Pose cur = prev;
+        for (int part = 0; part < kNumParts; ++part) {
+            int o = ownerIdx[f][part];
+            if (o >= 0) copyPart(cur, placed[o].at(f), part);
+        }
+        raw[f] = cur;
+        prev = cur;
+    }
+
+    // 4) Handovers: TEACH Slerp after a lane predecessor, else a crossfade around the boundary.
+    std::vector<Pose> frames = raw;
+    for (int part = 0; part < kNumParts; ++part) {
+        for (int b = 1; b < N; ++b) {
+            int from = ownerIdx[b - 1][part], to = ownerIdx[b][part];
+            if (from == to) continue;
+            auto srcPose = [&](int idx, int f) { return idx >= 0 ? placed[idx].at(f) : raw[std::clamp(f, 0, N - 1)]; };
+            const Placed* tp = to >= 0 ? &placed[to] : nullptr;
+            const Placed* fp = from >= 0 ? &placed[from] : nullptr;
+            bool teach = tp && fp && tp->clip->lane == fp->clip->lane && tp->f0 == b;
+            if (teach) {
+                int n = std::clamp(static_cast<int>(std::lround(tp->clip->transitionIn * kFps)), 0, std::max(0, tp->f1 - b - 1));
+                if (n <= 0) continue;
+                Pose last = raw[b - 1];
+                Pose target = srcPose(to, b + n);
+                for (int i = 0; i < n && b + i < N; ++i) {
+                    float w = static_cast<float>(i + 1) / static_cast<float>(n + 1);
+                    blendPart(frames[b + i], last, target, part, w);
+                }
+            } else {
+                double ov = tp ? tp->clip->blendOverlap : (fp ? fp->clip->blendOverlap : 0.5);
+                int half = std::clamp(static_cast<int>(std::lround(std::clamp(ov, 0.0, 5.0) * kFps * 0.5)), 0, 90);
+                if (half == 0) continue;
+                for (int f = std::max(0, b - half); f < std::min(N, b + half); ++f) {
+                    float w = synth::smooth(static_cast<float>(f - (b - half) + 0.5f) / (2.0f * half));
+                    // Before the boundary "to" may not have started and after it "from" may have
+                    // ended: sources clamp to their ends, so the fade stays continuous.
+                    blendPart(frames[f], srcPose(from, f), srcPose(to, f), part, w);
+                }
+            }
+        }
+    }
+
+    Motion& m = out.motion;
+    m.fps = static_cast<float>(kFps);
+    m.skeleton = skel;
+    m.frames = std::move(frames);
+    sanitize(m);
+    if (opt.footLock) {
+        m.contacts = synth::detectContacts(m);
+        synth::lockFeet(m);
+    }
+    if (opt.groundClamp) synth::clampToGround(m);
+    m.contacts = synth::detectContacts(m);
+    out.owner.resize(N);
+    for (int f = 0; f < N; ++f)
+        for (int p = 0; p < kNumParts; ++p) out.owner[f][p] = ownerIdx[f][p] >= 0 ? placed[ownerIdx[f][p]].clip->id : kNoId;
+    return out;
+}
+
+}  // namespace mar::timeline

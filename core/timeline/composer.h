@@ -1,0 +1,87 @@
+// The timeline composer (DESIGN §4.3-4.5): clips on lanes -> one baked Motion.
+//
+// - Within a lane, clips run in order; each is generated from the previous clip's end pose on
+//   that lane (past conditioning, canonical frame: heading and ground position removed) and
+//   placed where the body actually is at its start (TEACH alignment in position and heading).
+// - Across lanes, the timeline is cut at every clip boundary; in each piece the base is the
+//   active clip with legs or root (else the one with most parts) and owns every part, the others
+//   take their parts in decreasing part count, so fewer parts wins a conflict (SINC/STMC).
+//   Conflicts are reported with the clip that lost, the parts and the time span.
+// - Handovers: when a part changes owner, a clip that directly follows its lane predecessor
+//   gets the TEACH Slerp transition (transitionIn), any other handover a crossfade over the
+//   clip's blend overlap, centred on the boundary. Parts nobody owns continue the last pose.
+// - Post-process: foot locking (two-bone IK) during contacts and ground contact, over the whole
+//   motion, so blend boundaries add no foot sliding.
+// - Deterministic for a given document; generated clips are cached by content (prompt, seed,
+//   timing, parts, edits, and the conditioning pose), so changing one clip regenerates only it
+//   and the clips after it on its lane; moving a clip in time regenerates nothing.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "core/timeline/document.h"
+
+namespace mar::timeline {
+
+struct ClipResult {
+    ClipId clip = kNoId;
+    bool ok = false;                  // generated (possibly as a fallback)
+    bool fallback = false;            // the prompt was not understood: neutral idle
+    std::string error;                // why generation failed (ok = false)
+    std::vector<std::string> unused;  // prompt words that did not contribute
+    std::vector<std::string> notes;
+    PartSet parts = 0;                // parts it asked for
+    int firstFrame = 0, endFrame = 0; // [first, end) in the composed motion
+    bool cached = false;              // served from the cache this time
+};
+
+struct ComposeConflict {
+    ClipId winner = kNoId, loser = kNoId;
+    PartSet parts = 0;
+    double start = 0, end = 0;        // seconds
+};
+
+struct Composition {
+    Motion motion;                                   // 30 fps, at least one frame
+    std::vector<std::array<ClipId, kNumParts>> owner;  // per frame: clip driving each part (kNoId = held)
+    std::vector<ClipResult> clips;                   // one per clip that took part
+    std::vector<ComposeConflict> conflicts;
+    std::vector<int> boundaries;                     // frames where a clip starts (for metrics)
+    int generated = 0, reused = 0;                   // cache statistics of this call
+    const ClipResult* result(ClipId id) const;
+};
+
+struct ComposeOptions {
+    bool footLock = true;
+    bool groundClamp = true;
+};
+
+// Holds the generation cache between calls (an explicit context object; one per worker).
+class Composer {
+public:
+    Composition compose(const Document& doc, const ComposeOptions& opt = {});
+    size_t cacheSize() const { return cache_.size(); }
+    void clearCache() { cache_.clear(); }
+    // Drops entries not used by the last compose() (called automatically past a size limit).
+    void trimCache();
+
+private:
+    struct Entry {
+        Motion motion;                // canonical: starts at the origin facing +Z
+        PartSet parts = 0;
+        bool fallback = false;
+        std::vector<std::string> unused, notes;
+        std::string error;
+        uint64_t lastUse = 0;
+    };
+    std::map<uint64_t, Entry> cache_;
+    uint64_t tick_ = 0;
+};
+
+// Parts a clip drives: its override, or the union of its prompt's actions' parts.
+PartSet clipParts(const Clip& c);
+
+}  // namespace mar::timeline

@@ -1,0 +1,149 @@
+// The timeline composer: TEACH within a lane, SINC/STMC across lanes, handovers, caching.
+#include <doctest/doctest.h>
+
+#include "core/compose/teach.h"
+#include "core/timeline/composer.h"
+#include "synth_checks.h"
+
+using namespace mar;
+using namespace mar::timeline;
+using namespace mar::test;
+
+namespace {
+float wristAboveShoulder(const Motion& m, int from, int to) {
+    int n = 0, above = 0;
+    for (int f = from; f < to && f < m.numFrames(); ++f, ++n) {
+        auto j = jointPositions(m.skeleton, m.frames[f]);
+        above += j[RightWrist].y > j[RightShoulder].y;
+    }
+    return n ? static_cast<float>(above) / n : 0.0f;
+}
+}  // namespace
+
+TEST_CASE("degenerate documents compose to something valid") {
+    Composer c;
+    Document empty;
+    Composition e = c.compose(empty);
+    CHECK(e.motion.numFrames() >= 1);
+    CHECK(e.motion.validate());
+    Document bad;
+    LaneId l = addLane(bad, "lane").id;
+    ClipId k = addClip(bad, l, NAN, 2.0, "walk").id;
+    (void)k;
+    addClip(bad, l, 0.0, -1.0, "walk");
+    addClip(bad, 999, 0.0, 1.0, "walk");  // unknown lane: ignored
+    Composition r = c.compose(bad);
+    CHECK(r.motion.validate());
+    Document unknown;
+    LaneId u = addLane(unknown, "lane").id;
+    addClip(unknown, u, 0.0, 2.0, "xylophone quantum");
+    Composition ur = c.compose(unknown);
+    REQUIRE(ur.clips.size() == 1);
+    CHECK(ur.clips[0].fallback);
+}
+
+TEST_CASE("TEACH within a lane: continuity, small transition distance, no acceleration spike") {
+    Document d;
+    LaneId l = addLane(d, "body").id;
+    addClip(d, l, 0.0, 4.0, "walk forward");
+    addClip(d, l, 4.0, 3.0, "turn left");
+    addClip(d, l, 7.0, 3.0, "walk forward");
+    Composer c;
+    Composition r = c.compose(d);
+    const Motion& m = r.motion;
+    REQUIRE(m.numFrames() == 300);
+    for (int b : {120, 210}) {
+        float dist = compose::transitionDistance(m.skeleton, m.frames[b - 1], m.frames[b]);
+        CHECK(dist < 0.02f);
+    }
+    Plausibility p = checkPlausibility(m);
+    CHECK(p.footSlide < kMaxFootSlide);
+    CHECK(p.penetration < kMaxPenetration);
+    CHECK(p.maxJerk < kMaxJerk);
+    // The second walk continues from where the turn left the body: it ends far from the origin,
+    // heading about +90 degrees (to the left).
+    CHECK(headingOf(m.frames.back().rot[0]) == doctest::Approx(deg2rad(90)).epsilon(0.25));
+    CHECK(m.frames.back().root.x > 1.0f);
+}
+
+TEST_CASE("SINC across lanes: a wave over a walk takes the right arm, the walk keeps the legs") {
+    Document d;
+    LaneId a = addLane(d, "legs").id;
+    LaneId b = addLane(d, "arms").id;
+    ClipId walk = addClip(d, a, 0.0, 5.0, "walk forward").id;
+    ClipId wave = addClip(d, b, 1.0, 3.0, "wave with the right hand").id;
+    Composer c;
+    Composition r = c.compose(d);
+    const Motion& m = r.motion;
+    CHECK(wristAboveShoulder(m, 45, 105) > 0.6f);   // waving inside the clip (after the fade in)
+    CHECK(wristAboveShoulder(m, 130, 150) < 0.2f);  // arm back down after it
+    CHECK(m.frames.back().root.z > 2.0f);           // the walk carried the body forward
+    CHECK(r.owner[60][static_cast<int>(Part::RightArm)] == wave);
+    CHECK(r.owner[60][static_cast<int>(Part::LeftLeg)] == walk);
+    CHECK(r.owner[10][static_cast<int>(Part::RightArm)] == walk);
+    bool reported = false;
+    for (const auto& cf : r.conflicts)
+        reported |= cf.loser == walk && cf.winner == wave && (cf.parts & partBit(Part::RightArm)) && cf.start == doctest::Approx(1.0);
+    CHECK(reported);
+    Plausibility p = checkPlausibility(m);
+    CHECK(p.footSlide < kMaxFootSlide);
+    CHECK(p.maxJerk < kMaxJerk);
+}
+
+TEST_CASE("three overlapping lanes and a nested clip: ownership follows the rules") {
+    Document d;
+    LaneId l1 = addLane(d, "1").id;
+    LaneId l2 = addLane(d, "2").id;
+    LaneId l3 = addLane(d, "3").id;
+    ClipId walk = addClip(d, l1, 0.0, 6.0, "walk forward").id;
+    ClipId wave = addClip(d, l2, 1.0, 4.0, "wave with the right hand").id;
+    ClipId look = addClip(d, l3, 2.0, 1.5, "look left").id;   // nested inside the wave
+    Composer c;
+    Composition r = c.compose(d);
+    auto own = [&](int f, Part p) { return r.owner[f][static_cast<int>(p)]; };
+    CHECK(own(75, Part::Head) == look);
+    CHECK(own(75, Part::RightArm) == wave);
+    CHECK(own(75, Part::LeftLeg) == walk);
+    CHECK(own(120, Part::Head) == walk);   // look over: the base gets the head back
+    CHECK(own(160, Part::RightArm) == walk);
+    CHECK(r.motion.validate());
+}
+
+TEST_CASE("gaps continue the last pose; muted and solo lanes; deterministic") {
+    Document d;
+    LaneId l = addLane(d, "1").id;
+    addClip(d, l, 0.0, 2.0, "walk forward");
+    addClip(d, l, 4.0, 2.0, "jump");
+    Composer c;
+    Composition r = c.compose(d);
+    // In the gap (2-4 s) the body stands where the walk ended.
+    vec3 a = r.motion.frames[70].root, b = r.motion.frames[110].root;
+    CHECK(glm::length(vec2(a.x - b.x, a.z - b.z)) < 0.05f);
+    Composer c2;
+    Composition r2 = c2.compose(d);
+    CHECK(maxJointDifference(r.motion, r2.motion) == 0.0f);
+    d.lanes[0].mute = true;
+    Composition muted = c.compose(d);
+    CHECK(muted.clips.empty());
+}
+
+TEST_CASE("incremental: moving a clip regenerates nothing, editing one regenerates it and its lane successors") {
+    Document d;
+    LaneId l1 = addLane(d, "1").id;
+    LaneId l2 = addLane(d, "2").id;
+    addClip(d, l1, 0.0, 3.0, "walk forward");
+    ClipId mid = addClip(d, l1, 3.0, 2.0, "turn right").id;
+    addClip(d, l1, 5.0, 3.0, "walk forward");
+    ClipId wave = addClip(d, l2, 1.0, 3.0, "wave").id;
+    Composer c;
+    Composition first = c.compose(d);
+    CHECK(first.generated == 4);
+    Composition again = c.compose(d);
+    CHECK(again.generated == 0);
+    d.clip(wave)->start = 2.0;  // a drag
+    Composition moved = c.compose(d);
+    CHECK(moved.generated == 0);
+    d.clip(mid)->prompt = "turn left";
+    Composition edited = c.compose(d);
+    CHECK(edited.generated == 2);  // the turn and the walk after it
+}
