@@ -15,6 +15,7 @@
 #include "core/motion/demo_motion.h"
 #include "core/synth/catalog.h"
 #include "core/synth/synth.h"
+#include "core/timeline/composer.h"
 #include "render/motion_view.h"
 
 namespace mar::app {
@@ -60,9 +61,78 @@ BodyMesh smplSizedMesh() {
     return m;
 }
 
+// A synthetic project: half the clips back to back on lane 1 (whole-body actions), the rest as
+// upper-body overlays with gaps on the other lanes.
+timeline::Document benchDocument(double seconds, int lanes, int clipsPerMinute) {
+    static const char* body[] = {"walk forward", "turn left", "jog forward", "walk backwards", "jump", "turn right",
+                                 "side step to the left", "sit down", "stand up", "squat"};
+    static const char* upper[] = {"wave with the right hand", "clap", "look left", "raise the left arm", "point forward",
+                                  "shrug", "nod", "punch with the right hand", "scratch head", "drink"};
+    timeline::Document d;
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u01(0.0, 1.0);
+    const int total = std::max(lanes, static_cast<int>(clipsPerMinute * seconds / 60.0));
+    const int bodyClips = total / 2, perOverlay = (total - bodyClips) / std::max(1, lanes - 1);
+    for (int l = 0; l < lanes; ++l) {
+        timeline::LaneId id = timeline::addLane(d, "lane " + std::to_string(l + 1)).id;
+        int n = l == 0 ? bodyClips : perOverlay;
+        double slot = seconds / std::max(1, n);
+        for (int k = 0; k < n; ++k) {
+            // Lane 1 is covered back to back; overlays sit inside their slot with gaps around.
+            double dur = l == 0 ? slot : slot * (0.4 + 0.4 * u01(rng));
+            double t = l == 0 ? k * slot : k * slot + (slot - dur) * u01(rng);
+            const char* p = l == 0 ? body[k % 10] : upper[(k + 3 * l) % 10];
+            timeline::Clip& c = timeline::addClip(d, id, t, dur, p);
+            c.seed = static_cast<uint32_t>(k + 1);
+        }
+    }
+    return d;
+}
+
+int benchTimeline(int reps) {
+    timeline::Document d = benchDocument(60.0, 4, 30);
+    std::printf("timeline composition (%zu clips on %zu lanes, %.0f s)\n", d.clips.size(), d.lanes.size(), d.duration());
+    double cold = medianMs(std::max(3, reps / 5), [&] {
+        timeline::Composer c;
+        (void)c.compose(d);
+    });
+    timeline::Composer warm;
+    (void)warm.compose(d);
+    double cached = medianMs(reps, [&] { (void)warm.compose(d); });
+    // Editing one clip: change the prompt of the last clip on lane 2 (regenerates it only).
+    timeline::Clip* last = nullptr;
+    for (auto& c : d.clips)
+        if (c.lane == d.lanes[1].id) last = &c;
+    int flip = 0;
+    double edited = medianMs(reps, [&] {
+        last->seed = 1000 + flip++;
+        (void)warm.compose(d);
+    });
+    // Dragging a clip (moving it in time): nothing regenerates.
+    double dragged = medianMs(reps, [&] {
+        last->start += (flip++ % 2) ? 0.1 : -0.1;
+        (void)warm.compose(d);
+    });
+    std::printf("  cold compose                    %8.2f ms  (target < 50)\n", cold);
+    std::printf("  recompose, nothing changed      %8.2f ms\n", cached);
+    std::printf("  recompose after editing 1 clip  %8.2f ms  (target < 5)\n", edited);
+    std::printf("  recompose after dragging 1 clip %8.2f ms\n", dragged);
+    for (double minutes : {1.0, 5.0, 10.0}) {
+        timeline::Document big = benchDocument(minutes * 60.0, 4, 30);
+        auto a = Clock::now();
+        timeline::Composer c;
+        auto r = c.compose(big);
+        double ms = std::chrono::duration<double, std::milli>(Clock::now() - a).count();
+        std::printf("  %4.0f min timeline (%4zu clips)  %8.1f ms cold, %d frames\n", minutes, big.clips.size(), ms, r.motion.numFrames());
+    }
+    std::printf("  peak memory (max RSS)           %8.1f MiB\n", peakRssKiB() / 1024.0);
+    return 0;
+}
+
 const std::vector<OptionSpec> kBenchOptions = {
     {"--quick", false, "fewer repetitions"},
     {"--prompts", true, "prompt coverage of a text file (one prompt per line) instead of the timings"},
+    {"--timeline", false, "timeline composition figures only (cold, after one edit, 1/5/10 minute timelines)"},
     {"--mocap", true, "reference figures (speed, cadence, bob, wave rate, part activity) of the BVH files in a folder"},
     {"--help", false, "show this help"},
 };
@@ -79,6 +149,7 @@ int cmdBench(const ArgList& argv) {
     if (!args->positional.empty()) return fail("bench takes no positional arguments");
     if (auto p = args->get("--prompts")) return runPromptCoverage(*p);
     if (auto d = args->get("--mocap")) return runMocapReference(*d);
+    if (args->has("--timeline")) return benchTimeline(args->has("--quick") ? 5 : 15);
     const int reps = args->has("--quick") ? 5 : 25;
     std::printf("marionette bench (median of %d runs)\n", reps);
 
@@ -153,8 +224,8 @@ int cmdBench(const ArgList& argv) {
                         render::backendName(b), w, hh, ms, 1000.0 / ms);
         }
     }
-    std::printf("  peak memory (max RSS)           %8.1f MiB\n", peakRssKiB() / 1024.0);
-    return 0;
+    std::printf("  peak memory (max RSS)           %8.1f MiB\n\n", peakRssKiB() / 1024.0);
+    return benchTimeline(reps);
 }
 
 }  // namespace mar::app

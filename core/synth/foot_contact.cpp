@@ -55,7 +55,7 @@ std::vector<FootContact> detectContacts(const Motion& m, const ContactOptions& o
     return c;
 }
 
-float lockFeet(Motion& m, int blendFrames) {
+float lockFeet(Motion& m, int blendFrames, const std::vector<uint8_t>* only) {
     if (m.frames.empty()) return 0.0f;
     if (!m.hasContacts()) m.contacts = detectContacts(m);
     const int n = m.numFrames();
@@ -97,8 +97,9 @@ float lockFeet(Motion& m, int blendFrames) {
         }
         for (int f = 0; f < n; ++f) {
             if (weight[f] <= 0.0f) continue;
+            if (only && (f >= static_cast<int>(only->size()) || !(*only)[f])) continue;
             vec3 off = offset[f] * weight[f];
-            if (glm::length(off) < 1e-5f) continue;
+            if (glm::length(off) < 5e-4f) continue;
             Pose& p = m.frames[f];
             auto j = jointPositions(m.skeleton, p);
             auto g = globalRotations(p);

@@ -18,7 +18,9 @@ std::vector<FootContact> detectContacts(const Motion& m, const ContactOptions& o
 // For every contact interval, pins the foot where the interval starts (the ankle is moved back
 // with two-bone IK, the sole kept on the floor), blending out over `blendFrames` after it ends.
 // Uses m.contacts (detects them first when absent). Returns the mean correction applied (m).
-float lockFeet(Motion& m, int blendFrames = 4);
+// `only` (optional, one flag per frame) limits the corrections to flagged frames; contact
+// intervals and pins are still found over the whole motion. Corrections under 0.5 mm are skipped.
+float lockFeet(Motion& m, int blendFrames = 4, const std::vector<uint8_t>* only = nullptr);
 
 // Lifts the root on frames where a sole point is below the floor, so nothing penetrates.
 void clampToGround(Motion& m);

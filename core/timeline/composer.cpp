@@ -344,8 +344,19 @@ Composition Composer::compose(const Document& doc, const ComposeOptions& opt) {
     m.frames = std::move(frames);
     sanitize(m);
     if (opt.footLock) {
+        // Clips arrive with planted feet; sliding can only appear where the legs or the root
+        // change hands or a clip is re-anchored, so the lock works around those frames.
+        std::vector<uint8_t> near(N, 0);
+        auto mark = [&](int b) {
+            for (int f = std::max(0, b - 24); f < std::min(N, b + 24); ++f) near[f] = 1;
+        };
+        for (int f = 1; f < N; ++f)
+            for (Part p : {Part::Root, Part::LeftLeg, Part::RightLeg})
+                if (ownerIdx[f][static_cast<int>(p)] != ownerIdx[f - 1][static_cast<int>(p)]) mark(f);
+        for (const auto& p : placed)
+            for (const auto& a : p.anchors) mark(a.first);
         m.contacts = synth::detectContacts(m);
-        synth::lockFeet(m);
+        synth::lockFeet(m, 4, &near);
     }
     if (opt.groundClamp) synth::clampToGround(m);
     m.contacts = synth::detectContacts(m);
