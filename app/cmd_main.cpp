@@ -40,8 +40,9 @@ int runDemo(const BodyMesh& body, render::Backend backend, const std::filesystem
     for (const auto& l : log) std::fprintf(stderr, "marionette: %s; trying the next backend\n", l.c_str());
     auto h = r.addMesh(body);
     if (!h) return fail(h.message());
+    // Eight frames a third of a second apart: different phases of the steps and the wave.
     std::vector<int> frames;
-    for (int i = 0; i < 8; ++i) frames.push_back(i * (m.numFrames() - 1) / 8);
+    for (int i = 0; i < 8; ++i) frames.push_back(std::min(m.numFrames() - 1, i * 10));
     render::Image sheet = render::contactSheet(r, body, *h, m, frames, 4, {});
     auto png = dir / "demo_sheet.png", json = dir / "demo_motion.json", bvh = dir / "demo_motion.bvh";
     if (Status s = render::writePng(png, sheet); !s) return fail(s.message());

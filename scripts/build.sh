@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# Configures and builds one configuration. Usage: scripts/build.sh [release|asan]
+# Configures and builds one configuration. Usage: scripts/build.sh [release|asan] [TARGET...]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 kind=${1:-release}
+shift || true
 jobs=$(nproc 2>/dev/null || echo 2)
 case "$kind" in
   release) dir=build; flags=(-DCMAKE_BUILD_TYPE=RelWithDebInfo) ;;
@@ -10,4 +11,6 @@ case "$kind" in
   *) echo "usage: scripts/build.sh [release|asan]" >&2; exit 2 ;;
 esac
 cmake -S . -B "$dir" "${flags[@]}" >/dev/null
-cmake --build "$dir" -j"$jobs"
+targets=()
+for t in "$@"; do targets+=(--target "$t"); done
+cmake --build "$dir" -j"$jobs" "${targets[@]}"
