@@ -1,0 +1,182 @@
+#include "core/synth/pose_body.h"
+
+#include <algorithm>
+
+#include "core/synth/anatomy.h"
+
+namespace mar::synth::keys {
+
+Pose buildPose(const BodyAngles& b) {
+    Pose p = Pose::rest();
+    p.root = vec3(0.0f);
+    p.rot[Pelvis] = pb::pelvis(b.pitch, b.roll, b.yaw);
+    pb::spine(p, b.spineFlex, b.spineBend, b.spineTwist);
+    pb::neck(p, b.neckFlex, b.neckTwist, b.neckBend);
+    for (int i = 0; i < 2; ++i) {
+        Side s = i == 0 ? Side::Left : Side::Right;
+        const LegAngles& l = b.leg[i];
+        pb::leg(p, s, l.hip, l.knee, l.ankle, l.abd, l.rot);
+        int foot = sideJoint(s, LeftFoot);
+        p.rot[foot] = anat::rot(foot, anat::Dof::Flexion, l.toe);
+        const ArmAngles& a = b.arm[i];
+        if (a.relaxed) relaxArm(p, s, a.swing, a.elbow);
+        else pb::arm(p, s, a.dir, a.elbow, a.twist, a.wrist);
+    }
+    for (int i = 0; i < 2; ++i)
+        if (b.leg[i].flat) pb::footFlat(p, i == 0 ? Side::Left : Side::Right, b.leg[i].footPitch, b.yaw);
+    return p;
+}
+
+BodyAngles standAngles() { return BodyAngles{}; }
+
+BodyAngles chairSitAngles() {
+    BodyAngles b;
+    b.pitch = -4.0f;
+    b.spineFlex = 6.0f;
+    b.neckFlex = 6.0f;
+    for (LegAngles& l : b.leg) {
+        l.hip = 86.0f;
+        l.knee = 92.0f;
+        l.abd = 6.0f;
+        l.rot = -6.0f;
+    }
+    return b;
+}
+
+BodyAngles squatAngles(float d) {
+    d = std::clamp(d, 0.0f, 1.0f);
+    BodyAngles b;
+    float knee = 118.0f * d;
+    b.pitch = 24.0f * d;
+    b.spineFlex = 14.0f * d;
+    b.neckFlex = 4.0f - 14.0f * d;  // keep looking ahead as the trunk leans
+    for (LegAngles& l : b.leg) {
+        l.knee = std::max(4.0f, knee);
+        l.hip = std::max(2.0f, knee + b.pitch - 26.0f * d);
+        l.abd = 2.0f + 8.0f * d;
+        l.rot = -4.0f - 6.0f * d;
+    }
+    return b;
+}
+
+BodyAngles floorSitAngles() {
+    BodyAngles b;
+    b.pitch = -24.0f;
+    b.spineFlex = 12.0f;
+    b.neckFlex = 10.0f;
+    for (int i = 0; i < 2; ++i) {
+        LegAngles& l = b.leg[i];
+        l.hip = 104.0f;
+        l.knee = 100.0f;
+        l.abd = 10.0f;
+        l.rot = -6.0f;
+        ArmAngles& a = b.arm[i];
+        a.relaxed = false;
+        a.dir = vec3(i == 0 ? 0.35f : -0.35f, -0.85f, -0.45f);
+        a.elbow = 8.0f;
+    }
+    return b;
+}
+
+BodyAngles supineAngles(bool kneesUp) {
+    BodyAngles b;
+    b.pitch = -82.0f;
+    b.spineFlex = -8.0f;
+    b.neckFlex = 10.0f;
+    for (int i = 0; i < 2; ++i) {
+        LegAngles& l = b.leg[i];
+        if (kneesUp) {
+            l.hip = 50.0f;
+            l.knee = 100.0f;
+            l.abd = 6.0f;
+            l.rot = -4.0f;
+        } else {
+            l.hip = 12.0f;  // level legs: the pelvis is tilted and the knee relaxed
+            l.knee = 4.0f;
+            l.ankle = -25.0f;
+            l.flat = false;
+            l.abd = 6.0f;
+            l.rot = -10.0f;
+        }
+        ArmAngles& a = b.arm[i];
+        a.relaxed = false;
+        a.dir = vec3(i == 0 ? 0.32f : -0.32f, -1.0f, 0.02f);
+        a.elbow = 10.0f;
+    }
+    return b;
+}
+
+BodyAngles tallKneelAngles() {
+    BodyAngles b;
+    b.pitch = 2.0f;
+    b.spineFlex = 2.0f;
+    for (LegAngles& l : b.leg) {
+        l.hip = 2.0f;
+        l.knee = 84.0f;
+        l.ankle = -45.0f;  // tops of the feet on the floor, soles up
+        l.flat = false;
+        l.abd = 4.0f;
+        l.rot = 0.0f;
+    }
+    return b;
+}
+
+BodyAngles halfKneelAngles(Side kneeling) {
+    BodyAngles b = tallKneelAngles();
+    b.pitch = 4.0f;
+    LegAngles& f = b.L(kneeling == Side::Left ? Side::Right : Side::Left);
+    f.hip = 86.0f;
+    f.knee = 88.0f;
+    f.flat = true;
+    f.abd = 6.0f;
+    f.rot = -4.0f;
+    b.L(kneeling).hip = -6.0f;
+    return b;
+}
+
+BodyAngles quadrupedAngles() {
+    BodyAngles b;
+    b.pitch = 84.0f;
+    b.spineFlex = -6.0f;
+    b.neckFlex = -34.0f;
+    for (int i = 0; i < 2; ++i) {
+        LegAngles& l = b.leg[i];
+        l.hip = 84.0f;
+        l.knee = 82.0f;
+        l.ankle = -48.0f;
+        l.flat = false;
+        l.abd = 4.0f;
+        l.rot = 0.0f;
+        ArmAngles& a = b.arm[i];
+        a.relaxed = false;
+        a.dir = vec3(i == 0 ? 0.12f : -0.12f, 0.05f, 1.0f);
+        a.elbow = 6.0f;
+        a.twist = i == 0 ? -20.0f : 20.0f;
+    }
+    return b;
+}
+
+BodyAngles plankAngles(float elbow) {
+    float e = std::clamp(elbow / 90.0f, 0.0f, 1.2f);
+    BodyAngles b;
+    b.pitch = 68.0f + 14.0f * e;
+    b.spineFlex = 0.0f;
+    b.neckFlex = -22.0f;
+    for (int i = 0; i < 2; ++i) {
+        LegAngles& l = b.leg[i];
+        l.hip = 0.0f;
+        l.knee = -1.0f;  // locked straight; bends away from the floor if anything (IK poles)
+        l.ankle = 18.0f;
+        l.flat = false;
+        l.abd = 3.0f;
+        l.rot = 0.0f;
+        ArmAngles& a = b.arm[i];
+        a.relaxed = false;
+        a.dir = vec3(i == 0 ? 0.2f + 0.3f * e : -0.2f - 0.3f * e, -0.3f * e, 1.0f);
+        a.elbow = elbow;
+        a.twist = i == 0 ? -20.0f : 20.0f;
+    }
+    return b;
+}
+
+}  // namespace mar::synth::keys
