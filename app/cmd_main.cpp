@@ -9,7 +9,9 @@
 #include "app/commands.h"
 #include "core/io/bvh.h"
 #include "core/io/motion_json.h"
+#include "core/compose/plan_motion.h"
 #include "core/motion/demo_motion.h"
+#include "core/text/prompt_parser.h"
 #include "render/motion_view.h"
 #include "ui/viewer.h"
 
@@ -28,8 +30,17 @@ const std::vector<OptionSpec> kMainOptions = {
     {"--help", false, "show this help"},
 };
 
+// The motion the editor opens with and the demo exports: a short prompt through the embedded
+// model (falls back to the hand-authored test motion if generation ever fails).
+const char* kShowcasePrompt = "walk in a circle, then wave with the right hand";
+
+Motion showcaseMotion() {
+    auto pm = compose::motionFromPlan(parsePrompt(kShowcasePrompt));
+    return pm ? pm->motion : demoMotion(4.0f);
+}
+
 int runDemo(const BodyMesh& body, render::Backend backend, const std::filesystem::path& dir) {
-    Motion m = demoMotion(4.0f);
+    Motion m = showcaseMotion();
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
     if (ec) return fail("cannot create output directory '" + dir.string() + "': " + ec.message());
@@ -40,15 +51,14 @@ int runDemo(const BodyMesh& body, render::Backend backend, const std::filesystem
     for (const auto& l : log) std::fprintf(stderr, "marionette: %s; trying the next backend\n", l.c_str());
     auto h = r.addMesh(body);
     if (!h) return fail(h.message());
-    // Eight frames a third of a second apart: different phases of the steps and the wave.
     std::vector<int> frames;
-    for (int i = 0; i < 8; ++i) frames.push_back(std::min(m.numFrames() - 1, i * 10));
+    for (int i = 0; i < 8; ++i) frames.push_back(i * (m.numFrames() - 1) / 7);
     render::Image sheet = render::contactSheet(r, body, *h, m, frames, 4, {});
     auto png = dir / "demo_sheet.png", json = dir / "demo_motion.json", bvh = dir / "demo_motion.bvh";
     if (Status s = render::writePng(png, sheet); !s) return fail(s.message());
     if (Status s = writeMotionJson(m, json); !s) return fail(s.message());
     if (Status s = writeBvh(m, bvh); !s) return fail(s.message());
-    std::printf("Marionette headless demo (%s)\n", r.context().description().c_str());
+    std::printf("Marionette headless demo: \"%s\" (%s)\n", kShowcasePrompt, r.context().description().c_str());
     std::printf("  contact sheet : %s\n  motion (JSON) : %s\n  motion (BVH)  : %s\n",
                 std::filesystem::absolute(png).c_str(), std::filesystem::absolute(json).c_str(),
                 std::filesystem::absolute(bvh).c_str());
@@ -67,6 +77,7 @@ int cmdMain(const ArgList& argv) {
             "commands:\n"
             "  generate text (or one action) to motion: .json, .bvh or a .png contact sheet\n"
             "  parse    explain how a prompt is understood (--json, --stdin)\n"
+            "  metrics  transition distance, foot slide, jerk, limits, part activity of a motion\n"
             "  render   render a motion to a PNG frame or contact sheet, headless\n"
             "  bench    print performance figures\n\noptions:\n%s",
             formatOptions(kMainOptions).c_str());
@@ -101,7 +112,7 @@ int cmdMain(const ArgList& argv) {
     bool display = (disp && *disp) || (way && *way);
     bool wantWindow = !args->has("--demo") && (backend == render::Backend::Window || (backend == render::Backend::Auto && display));
     if (wantWindow) {
-        int rc = ui::runViewer(*body, demoMotion(4.0f), vo);
+        int rc = ui::runViewer(*body, showcaseMotion(), vo);
         if (rc == 0) return 0;
         std::fprintf(stderr, "marionette: the window cannot open; running the headless demo instead\n");
     } else if (!display && !args->has("--demo")) {

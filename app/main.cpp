@@ -2,6 +2,7 @@
 #include <string>
 #include <vector>
 
+#include "app/cmd_metrics.h"
 #include "app/cmd_parse.h"
 #include "app/commands.h"
 
@@ -21,6 +22,7 @@ int main(int argc, char** argv) {
         if (cmd == "render") return cmdRender(rest);
         if (cmd == "generate") return cmdGenerate(rest);
         if (cmd == "parse") return cmdParse(rest);
+        if (cmd == "metrics") return cmdMetrics(rest);
         if (cmd == "bench") return cmdBench(rest);
         return fail("unknown command '" + cmd + "' (see marionette --help)");
     }

@@ -29,6 +29,11 @@ set(cases
   "generate|--action|walk|--seed|abc|-o|${WORK}/x.json"
   "generate|--action|walk|-o|${WORK}/x.mp3"
   "bench|extra"
+  "metrics"
+  "metrics|${WORK}/bad.json"
+  "metrics|${WORK}/missing.bvh|--json"
+  "metrics|--boundaries|x,y|${WORK}/bad.json"
+  "parse"
   "frobnicate"
   "--no-such-option"
 )
