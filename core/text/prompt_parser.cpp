@@ -144,8 +144,8 @@ void readNumbers(Ctx& c) {
 
 // A phrase word written inflected ("right handed") only matches that inflection.
 bool suffixOk(const Phrase& p, size_t k, const W& x) {
-    if (k >= p.suffix.size() || p.suffix[k].empty()) return true;
-    return p.suffix[k] == "=" ? x.suffix.empty() : x.suffix == p.suffix[k];
+    if (k >= p.exact.size() || p.exact[k].empty()) return true;
+    return x.surface == p.exact[k] || x.corrected == p.exact[k];
 }
 
 // Two passes: phrases that rewrite words one for one ("left food" -> left foot) first, so
@@ -177,6 +177,8 @@ void mergePhrases(Ctx& c, bool rewriteOnly) {
                     else ok = false;
                 }
                 if (!ok || (rewrite && gaps > 0)) continue;
+                // "hand on hip height" is a height, not hands on hips.
+                if (j < w.size() && V.heightMarkers.count(w[j].key) && V.heights.count(p.words.back())) continue;
                 // "to the right hand" is a hand, not a direction.
                 if (p.keys.size() == 1 && j < w.size() && V.parts.count(w[j].key) && V.directions.count(p.keys[0]) &&
                     (p.words.back() == "left" || p.words.back() == "right"))
@@ -265,12 +267,27 @@ std::vector<Segment> splitClauses(Ctx& c) {
             k = x.surface == "/" ? ConnectiveKind::Or : ConnectiveKind::Sequence;
         } else if (auto it = c.V.connectives.find(x.key); it != c.V.connectives.end()) {
             k = it->second;
-            // "after two steps", "before five seconds": a time offset, not a reordering.
+            // "after two steps", "after a few meters": an offset that still describes the previous
+            // clause, then a plain sequence (no reordering).
             if ((*k == ConnectiveKind::After || *k == ConnectiveKind::Before) && i + 1 < c.w.size() &&
-                (c.w[i + 1].number || c.V.quantities.count(c.w[i + 1].key) || c.w[i + 1].key == "some" || c.w[i + 1].key == "a"))
+                (c.w[i + 1].number || c.V.quantities.count(c.w[i + 1].key) || c.w[i + 1].key == "some" || c.w[i + 1].key == "a")) {
+                size_t u = i + 1;
+                while (u < c.w.size() && u <= i + 4 && !c.w[u].brk && !c.V.units.count(c.w[u].key)) ++u;
+                x.role = WordRole::Connective;
+                x.detail = "sequence (after an amount)";
+                if (u < c.w.size() && u <= i + 4 && c.V.units.count(c.w[u].key) && (!cur.toks.empty() || !segs.empty())) {
+                    std::vector<int>& into = cur.toks.empty() ? segs.back().toks : cur.toks;
+                    for (size_t q = i; q <= u; ++q) into.push_back(static_cast<int>(q));
+                    i = u;
+                    flush();
+                    if (!hasPending) pending = ConnectiveKind::Sequence;
+                    hasPending = true;
+                    continue;
+                }
                 k = ConnectiveKind::Sequence;
+            }
             x.role = WordRole::Connective;
-            x.detail = linkName(*k);
+            if (x.detail.empty()) x.detail = linkName(*k);
         }
         if (k) {
             flush();
@@ -362,6 +379,7 @@ struct Analyzer {
     const std::vector<int>& idx;  // the clause's tokens
     std::vector<bool> used;       // per position in idx: consumed as part of another word's meaning
     std::vector<bool> comboWord;
+    int ignoreAfter = -1;         // words after a dropped comparison ("kneels like a dog") are not parameters
 
     Analyzer(Ctx& ctx, const std::vector<int>& t) : c(ctx), V(ctx.V), cat(actionCatalog()), idx(t), used(t.size()), comboWord(t.size()) {}
 
@@ -438,6 +456,11 @@ struct Analyzer {
             a.combo = true;
             a.opposite = cb.oppositeSide;
             a.anchor = idx[pick[0]];
+            // "arm up" (hands_up) keeps what its own word implies when it names the same action.
+            if (auto aw = V.actions.find(key(pick[0])); aw != V.actions.end() && aw->second.action == cb.action) {
+                a.p = aw->second.defaults;
+                if (a.p.direction) a.dirPrio = -1;
+            }
             std::string words;
             for (size_t k = 1; k < pick.size(); ++k) words += (words.empty() ? "" : " + ") + at(pick[k]).surface;
             a.how = cb.action + " (with " + words + ")";
@@ -472,6 +495,7 @@ struct Analyzer {
         if (aw.nounOnly && !nounUse(p)) return std::nullopt;
         if (V.units.count(k) && numberBefore(p)) return std::nullopt;
         if ((x.suffix == "ing" || x.suffix == "ed") && subjectAfter(p) && nounUse(p)) return std::nullopt;  // "a standing person"
+        if (x.suffix == "ing" && p > 0 && key(p - 1) == "from") return std::nullopt;  // "gets up from kneeling": the start posture
         a.id = aw.action;
         a.weak = aw.weak;
         a.p = aw.defaults;
@@ -648,6 +672,10 @@ struct Analyzer {
                 continue;
             }
             if (used[p]) continue;
+            if (ignoreAfter >= 0 && tok > ignoreAfter && !V.fillers.count(k)) {
+                mark(p, WordRole::Unused, "in a comparison");
+                continue;
+            }
             bool isAnchor = std::any_of(acts.begin(), acts.end(), [&](const Act& a) { return a.anchor == tok; });
             // Numbers and the units they count.
             if (x.number || V.quantities.count(k)) {
@@ -850,7 +878,8 @@ struct Analyzer {
                 continue;
             }
             if (isAnchor) continue;
-            if (V.actions.count(k) && (x.suffix == "ing" || x.suffix == "ed") && subjectAfter(p) && nounUse(p)) {
+            if (V.actions.count(k) && (((x.suffix == "ing" || x.suffix == "ed") && subjectAfter(p) && nounUse(p)) ||
+                                       (x.suffix == "ing" && p > 0 && key(p - 1) == "from"))) {
                 mark(p, WordRole::Filler, "describes the subject or posture");
                 continue;
             }
@@ -1031,6 +1060,7 @@ struct Analyzer {
         std::set<int> anchors;
         for (const auto& a : acts) anchors.insert(a.anchor);
         reduce(acts, cmpPos);
+        if (cmpPos >= 0 && std::none_of(acts.begin(), acts.end(), [&](const Act& a) { return a.anchor > cmpPos; })) ignoreAfter = cmpPos;
         // Anchors absorbed by another action stay explained ("part of walk"); dropped
         // comparisons were marked unused by reduce().
         for (size_t p = 0; p < idx.size(); ++p)
@@ -1147,7 +1177,7 @@ ActionSpec finish(Ctx& c, Act a) {
                 p.side = m.side;
                 break;
             }
-        if (!p.side && want != "arm")
+        if (!p.side && want.empty())
             for (const auto& m : a.mentions)
                 if (m.side && (m.cls == "arm" || m.cls == "leg")) {
                     p.side = m.side;

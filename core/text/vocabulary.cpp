@@ -300,6 +300,9 @@ struct Loader {
         std::sort(sorted.begin(), sorted.end());
         for (const auto& k : sorted) {
             if (!isPlainWord(k)) continue;
+            // Function words have no inflections ("to" must not make "toes").
+            if (auto f = v.fillers.find(k); f != v.fillers.end() && f->second != "subject" && f->second != "generic" && f->second != "light_verb")
+                continue;
             std::vector<std::pair<std::string, std::string>> fs;
             if (verbKeys.count(k)) fs = verbForms(k);
             else if (k.size() >= 2) fs.push_back({sForm(k), "s"});
@@ -330,7 +333,7 @@ struct Loader {
                             if (!v.keys.count(form) && !v.lemmas.count(form)) v.forms.emplace(form, Vocabulary::Form{w, suffix});
                 }
                 ph.words.push_back(l.key);
-                ph.suffix.push_back(l.key == w ? std::string() : (l.suffix.empty() ? std::string("=") : l.suffix));
+                ph.exact.push_back(l.key == w ? std::string() : w);
             }
             ph.keys = keys;
             for (const auto& k : keys)

@@ -37,7 +37,8 @@ struct Combo {
 
 struct Phrase {
     std::vector<std::string> words;  // lemmas
-    std::vector<std::string> suffix; // per word: "" = any inflection; else written inflected ("right handed") and must match
+    std::vector<std::string> exact;  // per word: "" = any inflection; else it was written inflected
+                                     // ("right handed") and only that word matches
     std::vector<std::string> keys;   // what the phrase becomes (one or more keys)
 };
 
