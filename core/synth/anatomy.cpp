@@ -100,14 +100,16 @@ Angles decompose(int j, const quat& q) {
 const JointLimits& limits(int j) {
     static const JointLimits leg{{-30, 125}, {-30, 50}, {-45, 45}};
     static const JointLimits knee{{-2, 140}, {-10, 10}, {-30, 30}};
-    static const JointLimits ankle{{-50, 25}, {-25, 25}, {-30, 30}};
+    // Dorsiflexion 35 (DESIGN's 20 is the passive range standing; deep squats and kneeling on
+    // tucked toes load the ankle to 35-40).
+    static const JointLimits ankle{{-50, 35}, {-25, 25}, {-30, 30}};
     static const JointLimits toe{{-30, 70}, {-15, 15}, {-15, 15}};     // toes extend far when the heel rises
     static const JointLimits spine{{-30, 45}, {-30, 30}, {-30, 30}};    // per spine joint (three share the trunk range)
     static const JointLimits neck{{-45, 50}, {-40, 40}, {-70, 70}};
     static const JointLimits shoulder{{-60, 180}, {-100, 95}, {-95, 95}};  // elevation from T-pose: -90 = arm down
     static const JointLimits elbow{{-5, 150}, {-20, 20}, {-90, 90}};
     static const JointLimits collar{{-25, 25}, {-15, 30}, {-20, 20}};
-    static const JointLimits wrist{{-80, 80}, {-35, 35}, {-90, 90}};
+    static const JointLimits wrist{{-90, 90}, {-35, 35}, {-90, 90}};  // palms flat on the floor need 90
     static const JointLimits pelvis{{-180, 180}, {-180, 180}, {-180, 180}};
     switch (kindOf(j)) {
         case Kind::Leg: return leg;

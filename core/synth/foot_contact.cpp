@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/synth/anatomy.h"
 #include "core/synth/rig.h"
 
 namespace mar::synth {
@@ -71,18 +72,20 @@ float lockFeet(Motion& m, int blendFrames, const std::vector<uint8_t>* only) {
             if (!m.contacts[f][side]) { ++f; continue; }
             int e = f;
             while (e < n && m.contacts[e][side]) ++e;
-            // Pin the sole point (heel or toe, whichever is lower when the contact starts) and
-            // track that same point through the contact.
+            // Pin heel and toe where the contact starts. Each frame the lower of the two is the
+            // contact point: it is held at its pin horizontally and its height brought to the
+            // floor (a heel rising in a roll-off then pivots on the pinned toe, never dragging
+            // the toe under the floor).
             SolePoints s0 = solePoints(m.skeleton, m.frames[f], sd);
-            bool heel = s0.heel.y <= s0.toe.y;
-            vec3 pin = heel ? s0.heel : s0.toe;
-            pin.y = 0.0f;
+            vec3 heelPin = s0.heel, toePin = s0.toe;
             vec3 lastOff(0.0f);
             for (int k = f; k < e; ++k) {
                 SolePoints s = solePoints(m.skeleton, m.frames[k], sd);
+                bool heel = s.heel.y <= s.toe.y + 0.005f;
                 vec3 cur = heel ? s.heel : s.toe;
+                vec3 pin = heel ? heelPin : toePin;
                 vec3 off = pin - cur;
-                off.y = -cur.y;  // and onto the floor
+                off.y = -std::min(s.heel.y, s.toe.y);
                 offset[k] = off;
                 weight[k] = 1.0f;
                 lastOff = off;
@@ -104,10 +107,14 @@ float lockFeet(Motion& m, int blendFrames, const std::vector<uint8_t>* only) {
             auto j = jointPositions(m.skeleton, p);
             auto g = globalRotations(p);
             quat footG = g[ankle];
-            vec3 fwd = g[Pelvis] * vec3(0, 0, 1);
-            fwd.y = 0;
-            vec3 kneeDir = glm::length(fwd) > 1e-6f ? glm::normalize(fwd) : vec3(0, 0, 1);
-            legIK(m.skeleton, p, sd, j[ankle] + off, kneeDir + vec3(0, 0.2f, 0));
+            // Keep the leg's own twist: the pole that reproduces the knee hinge's current
+            // world axis (pole = leg axis x hinge), defined even for a straight leg.
+            int hip = ankle - 6;
+            vec3 legAxis = j[ankle] - j[hip];
+            vec3 hinge = g[hip] * anat::axis(ankle - 3, anat::Dof::Flexion);
+            vec3 kneeDir = glm::length(legAxis) > 1e-6f ? glm::cross(glm::normalize(legAxis), hinge) : footG * vec3(0, 0, 1);
+            if (glm::length(kneeDir) < 1e-4f) kneeDir = footG * vec3(0, 0, 1);
+            legIK(m.skeleton, p, sd, j[ankle] + off, glm::normalize(kneeDir));
             // Keep the foot's world orientation through the IK change.
             auto g2 = globalRotations(p);
             p.rot[ankle] = normalizeSafe(glm::inverse(g2[ankle - 3]) * footG);

@@ -495,7 +495,7 @@ void genLieDown(GenContext& c, Motion& m) {
     }
     if (c.posture == Posture::Sitting) standUpKeys(q), c.notes.push_back("started sitting: stood up first");
     else if (c.posture == Posture::Kneeling) standFirst(q);
-    q.pace = q.fit(3.4f, 0.3f);
+    q.pace = q.fit(3.4f * c.var.jitter(1.0f, 0.15f), 0.3f);  // seeded timing
     standToFloorSit(q);
     floorSitToSupine(q, false);
     q.finish(m);

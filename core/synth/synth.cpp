@@ -66,6 +66,15 @@ float defaultDuration(const ActionSpec& spec) {
     const ActionParams& p = spec.params;
     if (p.durationS && std::isfinite(*p.durationS)) return std::clamp(*p.durationS, 0.3f, 120.0f);
     float speed = p.speed && *p.speed > 0.05f ? std::clamp(*p.speed, 0.25f, 4.0f) : 1.0f;
+    // Circles: a comfortable radius (1.3 m walking, 2.5 m running), so the feet never cross.
+    bool circle = p.direction == Direction::Clockwise || p.direction == Direction::CounterClockwise;
+    bool gaitAction = spec.action == "walk" || spec.action == "run" || spec.action == "jog" || spec.action == "march";
+    if (circle && gaitAction && !(p.count && *p.count > 0)) {
+        float turns = p.angleDeg ? std::clamp(*p.angleDeg / 360.0f, 0.1f, 10.0f) : 1.0f;
+        bool fast = spec.action == "run" || spec.action == "jog";
+        float radius = fast ? 2.5f : 1.3f, v = (fast ? 2.6f : 1.2f) * speed;
+        return std::clamp(2.0f * kPi * radius * turns / v + 1.2f, 0.5f, 120.0f);
+    }
     if (p.count && *p.count > 0) {
         int n = std::min(*p.count, 200);
         const std::string& a = spec.action;
