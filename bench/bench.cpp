@@ -89,6 +89,43 @@ timeline::Document benchDocument(double seconds, int lanes, int clipsPerMinute) 
     return d;
 }
 
+// The procedural counterparts of the real reference clips, measured the same way.
+int compareWithMocap(const std::string& dir) {
+    int rc = runMocapReference(dir);
+    struct Item {
+        const char* label;
+        ActionSpec spec;
+    };
+    auto mk = [](const char* id, std::optional<Direction> d = std::nullopt, std::optional<Side> s = std::nullopt) {
+        ActionSpec a;
+        a.action = id;
+        a.params.direction = d;
+        a.params.side = s;
+        return a;
+    };
+    std::vector<Item> items = {{"walk", mk("walk")},
+                               {"run", mk("run")},
+                               {"walk backwards", mk("walk", Direction::Backward)},
+                               {"wave right hand", mk("wave", std::nullopt, Side::Right)},
+                               {"raise left hand", mk("raise_arm", Direction::Up, Side::Left)},
+                               {"bow", mk("bow")},
+                               {"kick (right)", mk("kick", std::nullopt, Side::Right)},
+                               {"punch (right)", mk("punch", std::nullopt, Side::Right)}};
+    std::printf("\nprocedural actions, measured the same way (seed 1, natural duration)\n");
+    std::printf("  %-16s %6s %8s %8s %6s %7s %12s %12s\n", "action", "dur s", "v m/s", "cadence", "bob cm", "wave Hz",
+                "wrist L/R m", "ankle L/R m");
+    for (auto& it : items) {
+        synth::SynthRequest r;
+        r.spec = it.spec;
+        auto out = synth::synthesize(r);
+        if (!out) continue;
+        MotionFigures f = measureMotion(out->motion);
+        std::printf("  %-16s %6.2f %8.2f %8.0f %6.1f %7.2f %5.2f/%5.2f %5.2f/%5.2f\n", it.label, f.duration, f.netSpeed,
+                    f.cadence, f.bobCm, f.waveHz, f.wristPeak[0], f.wristPeak[1], f.ankleFloor[0], f.ankleFloor[1]);
+    }
+    return rc;
+}
+
 int benchTimeline(int reps) {
     timeline::Document d = benchDocument(60.0, 4, 30);
     std::printf("timeline composition (%zu clips on %zu lanes, %.0f s)\n", d.clips.size(), d.lanes.size(), d.duration());
@@ -148,7 +185,7 @@ int cmdBench(const ArgList& argv) {
     }
     if (!args->positional.empty()) return fail("bench takes no positional arguments");
     if (auto p = args->get("--prompts")) return runPromptCoverage(*p);
-    if (auto d = args->get("--mocap")) return runMocapReference(*d);
+    if (auto d = args->get("--mocap")) return compareWithMocap(*d);
     if (args->has("--timeline")) return benchTimeline(args->has("--quick") ? 5 : 15);
     const int reps = args->has("--quick") ? 5 : 25;
     std::printf("marionette bench (median of %d runs)\n", reps);

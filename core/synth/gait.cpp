@@ -210,7 +210,7 @@ void generateGait(GenContext& ctx, const GaitPlan& plan, Motion& m) {
                 a.y += (st.clearance + st.kneeLift) * lift;
                 if (flight) {  // heel kicks up behind in running
                     vec3 back = -(yawRotation(cur.heading) * vec3(0, 0, 1));
-                    a += back * (0.18f * liftBump(phi, 0.3f));
+                    a += back * (0.12f * liftBump(phi, 0.3f));
                 }
                 ankleT[s] = a;
                 pitch[s] = glm::mix(-st.toeOff, st.heelStrike, minJerk(phi)) + 12.0f * liftBump(phi) * (flight ? -0.5f : 0.6f);

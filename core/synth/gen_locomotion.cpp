@@ -46,7 +46,7 @@ GaitStyle runStyle(GenContext& c, float speedMul, bool jog) {
     s.speed = (jog ? 2.1f : 2.9f) * k * c.var.jitter(1.0f, 0.05f);
     s.cadence = (jog ? 158.0f : 170.0f) * std::pow(k, 0.3f);
     s.swingFrac = jog ? 0.62f : 0.7f;
-    s.clearance = jog ? 0.22f : 0.34f;
+    s.clearance = jog ? 0.17f : 0.24f;  // real runs keep the ankle ~0.65 m below the pelvis
     s.pelvisDrop = jog ? 0.07f : 0.08f;
     s.bob = jog ? 0.03f : 0.035f;
     s.trunkLean = jog ? 9.0f : 15.0f;
@@ -79,7 +79,7 @@ void walk(GenContext& c, Motion& m) {
     p.style = walkStyle(c, speedParam(c));
     p.dir = moveDir(c);
     if (p.dir == MoveDir::Backward) {
-        p.style.speed *= 0.6f;
+        p.style.speed *= 0.85f;  // real backward walking (Bandai capture): ~1.1-1.2 m/s
         p.style.cadence *= 0.92f;
         p.style.heelStrike = -6.0f;
         p.style.toeOff = 8.0f;

@@ -715,11 +715,12 @@ void genKick(GenContext& c, Motion& m) {
         BodyAngles ex = ch;
         if (!sideKick) {
             ch.pitch = -6.0f;
-            ch.L(k).hip = 75.0f * a;
-            ch.L(k).knee = 105.0f;
+            // Real front kicks (Bandai capture) bring the ankle to about pelvis height.
+            ch.L(k).hip = std::min(88.0f * a, 110.0f);
+            ch.L(k).knee = 110.0f;
             ch.L(k).ankle = -20.0f;
             ex.pitch = -12.0f;
-            ex.L(k).hip = std::min(66.0f * a, 100.0f);
+            ex.L(k).hip = std::min(84.0f * a, 108.0f);
             ex.L(k).knee = 6.0f;
             ex.L(k).ankle = -35.0f;
         } else {

@@ -353,7 +353,9 @@ void genWave(Kit& k, Motion& m) {
     float hz = std::clamp(n / std::max(win, 0.1f), 0.6f, 3.2f);
     float A = std::clamp(24.0f * k.amp, 8.0f, 45.0f);
     float lift = k.height() == TargetHeight::Overhead ? 35.0f : 0.0f;
-    float elev = k.c.var.uniform(-10.0f, 2.0f) + lift;  // upper arm below/above horizontal
+    // Upper arm above horizontal: real waves (Bandai capture) hold the wrist ~0.45 m above the
+    // shoulder; 12-28 degrees of elevation with the forearm up puts it ~0.3-0.4 m above.
+    float elev = k.c.var.uniform(12.0f, 28.0f) + lift;
     float fwd = k.c.var.uniform(18.0f, 32.0f);          // upper arm forward of the frontal plane
     float lean = k.c.var.uniform(6.0f, 16.0f);          // forearm tilted forward of vertical
     float L1 = upperArmLen(k), L2 = forearmLen(k);
