@@ -34,10 +34,11 @@ std::optional<int> jointFromName(std::string_view name) {
 }
 
 int mirrorJoint(int j) {
-    std::string n = jointName(j);
-    if (n.rfind("left_", 0) == 0) return *jointFromName("right_" + n.substr(5));
-    if (n.rfind("right_", 0) == 0) return *jointFromName("left_" + n.substr(6));
-    return j;
+    static const int table[kNumJoints] = {Pelvis, RightHip, LeftHip, Spine1, RightKnee, LeftKnee, Spine2, RightAnkle,
+                                          LeftAnkle, Spine3, RightFoot, LeftFoot, Neck, RightCollar, LeftCollar, Head,
+                                          RightShoulder, LeftShoulder, RightElbow, LeftElbow, RightWrist, LeftWrist,
+                                          RightHand, LeftHand};
+    return (j >= 0 && j < kNumJoints) ? table[j] : j;
 }
 
 const char* partName(Part p) {

@@ -26,8 +26,11 @@ Kind kindOf(int j) {
 }
 
 bool isLeft(int j) {
-    std::string n = jointName(j);
-    return n.rfind("left_", 0) == 0;
+    switch (j) {
+        case LeftHip: case LeftKnee: case LeftAnkle: case LeftFoot: case LeftCollar: case LeftShoulder:
+        case LeftElbow: case LeftWrist: case LeftHand: return true;
+        default: return false;
+    }
 }
 
 }  // namespace
