@@ -9,6 +9,13 @@
 #include "core/io/motion_file.h"
 #include "core/synth/catalog.h"
 #include "core/text/prompt_parser.h"
+#include "core/timeline/composer.h"
+#include "core/timeline/project_json.h"
+#include "core/timeline/stmc_text.h"
+#include "core/timeline/validate.h"
+
+#include <fstream>
+#include <sstream>
 #include "render/motion_view.h"
 
 namespace mar::app {
@@ -19,6 +26,7 @@ const std::vector<OptionSpec> kGenerateOptions = {
     {"--duration", true, "total duration in seconds (default: natural duration of the actions)"},
     {"--seed", true, "variation seed (default 1); the same seed gives the same motion"},
     {"--action", true, "generate one catalog action directly instead of parsing a prompt"},
+    {"--timeline", true, "compose a timeline: STMC text (.txt) or a project (.json)"},
     {"--side", true, "with --action: left, right or both"},
     {"--direction", true, "with --action: forward, backward, left, right, up, down, clockwise, counterclockwise, around"},
     {"--count", true, "with --action: steps or repetitions"},
@@ -54,6 +62,7 @@ int cmdGenerate(const ArgList& argv) {
         std::printf(
             "usage: marionette generate \"PROMPT\" -o out.(json|bvh|png) [--duration S] [--seed N]\n"
             "       marionette generate --action ID [--side S] [--direction D] [--count N] -o out\n"
+            "       marionette generate --timeline FILE.(txt|json) -o out\n"
             "Text to motion with the embedded procedural model. A .png output is a contact sheet.\n\n%s",
             formatOptions(kGenerateOptions).c_str());
         return 0;
@@ -79,8 +88,44 @@ int cmdGenerate(const ArgList& argv) {
         if (!v) return fail(v.message());
         po.totalDuration = static_cast<float>(*v);
     }
+    std::optional<Motion> composed;
+    if (auto tl = args->get("--timeline")) {
+        if (!args->positional.empty() || args->has("--action")) return fail("give either --timeline, --action or a prompt");
+        std::string ext2 = fileExtension(*tl);
+        Result<timeline::Document> doc = Result<timeline::Document>::error("");
+        if (ext2 == "json") {
+            std::vector<std::string> warnings;
+            doc = timeline::loadProject(*tl, &warnings);
+            for (const auto& w : warnings) std::fprintf(stderr, "marionette: warning: %s\n", w.c_str());
+        } else if (ext2 == "txt") {
+            std::ifstream in(*tl, std::ios::binary);
+            if (!in) return fail("cannot read timeline '" + *tl + "'");
+            std::stringstream ss;
+            ss << in.rdbuf();
+            std::vector<timeline::StmcIssue> issues;
+            doc = timeline::importStmc(ss.str(), &issues);
+            // A failed import gives one line with its first problem; otherwise every issue is shown.
+            if (!doc) return fail(doc.message() + (issues.empty() ? "" : " (" + issues.front().message + ")"));
+            for (const auto& i : issues)
+                std::fprintf(stderr, "marionette: %s: %s\n", tl->c_str(), i.message.c_str());
+        } else {
+            return fail("timeline files are .txt (STMC) or .json (project), got '" + *tl + "'");
+        }
+        if (!doc) return fail(doc.message());
+        for (const auto& issue : timeline::validate(*doc))
+            if (issue.error) return fail("invalid timeline: " + issue.message);
+        timeline::Composer composer;
+        timeline::Composition c = composer.compose(*doc);
+        for (const auto& cf : c.conflicts)
+            std::fprintf(stderr, "marionette: clip %lld lost %s to clip %lld (%.2f-%.2f s)\n", static_cast<long long>(cf.loser),
+                         partSetToString(cf.parts).c_str(), static_cast<long long>(cf.winner), cf.start, cf.end);
+        for (const auto& r : c.clips)
+            if (r.fallback) std::fprintf(stderr, "marionette: clip %lld: prompt not understood, neutral idle used\n", static_cast<long long>(r.clip));
+        composed = std::move(c.motion);
+    }
     ActionPlan plan;
-    if (auto id = args->get("--action")) {
+    if (composed) {
+    } else if (auto id = args->get("--action")) {
         if (!args->positional.empty()) return fail("give either a prompt or --action, not both");
         const ActionInfo* info = actionCatalog().find(*id);
         if (!info) return fail("unknown action '" + *id + "' (see --list-actions)");
@@ -126,10 +171,17 @@ int cmdGenerate(const ArgList& argv) {
                          sugg.empty() ? "" : (" (closest actions: " + sugg + ")").c_str());
         }
     }
-    auto pm = compose::motionFromPlan(plan, po);
-    if (!pm) return fail(pm.message());
-    for (const auto& c : pm->conflicts)
-        std::fprintf(stderr, "marionette: %s lost %s to %s\n", c.loser.c_str(), partSetToString(c.parts).c_str(), c.winner.c_str());
+    compose::PlanMotion planned;
+    if (composed) {
+        planned.motion = std::move(*composed);
+    } else {
+        auto pm = compose::motionFromPlan(plan, po);
+        if (!pm) return fail(pm.message());
+        for (const auto& c : pm->conflicts)
+            std::fprintf(stderr, "marionette: %s lost %s to %s\n", c.loser.c_str(), partSetToString(c.parts).c_str(), c.winner.c_str());
+        planned = std::move(*pm);
+    }
+    auto* pm = &planned;
     if (ext == "png") {
         int w = 240, h = 320;
         if (auto s = args->get("--size")) {
@@ -171,8 +223,9 @@ int cmdGenerate(const ArgList& argv) {
         return fail(s.message());
     }
     if (!args->has("--quiet"))
-        std::printf("wrote %s (%d frames, %.2f s, %zu step%s)\n", out->c_str(), pm->motion.numFrames(), pm->motion.duration(),
-                    pm->steps.size(), pm->steps.size() == 1 ? "" : "s");
+        std::printf("wrote %s (%d frames, %.2f s%s)\n", out->c_str(), pm->motion.numFrames(), pm->motion.duration(),
+                    composed ? ", composed timeline"
+                             : (", " + std::to_string(pm->steps.size()) + (pm->steps.size() == 1 ? " step" : " steps")).c_str());
     return 0;
 }
 

@@ -4,6 +4,7 @@
 
 #include "app/cmd_metrics.h"
 #include "app/cmd_parse.h"
+#include "app/cmd_validate.h"
 #include "app/commands.h"
 
 namespace mar::app {
@@ -23,6 +24,7 @@ int main(int argc, char** argv) {
         if (cmd == "generate") return cmdGenerate(rest);
         if (cmd == "parse") return cmdParse(rest);
         if (cmd == "metrics") return cmdMetrics(rest);
+        if (cmd == "validate") return cmdValidate(rest);
         if (cmd == "bench") return cmdBench(rest);
         return fail("unknown command '" + cmd + "' (see marionette --help)");
     }

@@ -34,6 +34,11 @@ set(cases
   "metrics|${WORK}/missing.bvh|--json"
   "metrics|--boundaries|x,y|${WORK}/bad.json"
   "parse"
+  "validate"
+  "validate|${WORK}/bad.json"
+  "generate|--timeline|${WORK}/notes.txt|-o|${WORK}/x.json"
+  "generate|--timeline|${WORK}/bad.json|-o|${WORK}/x.json"
+  "generate|--timeline|${WORK}/x.bvh|-o|${WORK}/x.json"
   "frobnicate"
   "--no-such-option"
 )
