@@ -2,6 +2,7 @@
 #include <doctest/doctest.h>
 
 #include "core/compose/teach.h"
+#include "core/metrics/metrics.h"
 #include "core/timeline/composer.h"
 #include "synth_checks.h"
 
@@ -60,6 +61,20 @@ TEST_CASE("TEACH within a lane: continuity, small transition distance, no accele
     CHECK(p.footSlide < kMaxFootSlide);
     CHECK(p.penetration < kMaxPenetration);
     CHECK(p.maxJerk < kMaxJerk);
+    // No acceleration spike at the boundaries: within +/-8 frames of each, the peak joint
+    // acceleration stays under 150 m/s^2 (walking itself peaks ~100-130 at the knees; a pop of
+    // 5 cm in one frame alone would show ~45,000).
+    metrics::MetricsOptions mo;
+    mo.boundaries = r.boundaries;
+    mo.boundaries.erase(std::remove(mo.boundaries.begin(), mo.boundaries.end(), 0), mo.boundaries.end());
+    auto mm = metrics::computeMetrics(m, mo);
+    REQUIRE(mm);
+    REQUIRE(mm->boundaries.size() == 2);
+    for (const auto& b : mm->boundaries) {
+        CAPTURE(b.frame);
+        CHECK(b.accel.value < 150.0f);
+        CHECK(b.transitionDistanceAfter < 0.05f);  // one frame of walking moves joints ~4.6 cm
+    }
     // The second walk continues from where the turn left the body: it ends far from the origin,
     // heading about +90 degrees (to the left).
     CHECK(headingOf(m.frames.back().rot[0]) == doctest::Approx(deg2rad(90)).epsilon(0.25));
