@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/compose/teach.h"
+#include "core/synth/foot_contact.h"
 #include "core/synth/synth.h"
 
 namespace mar::compose {
@@ -71,6 +72,19 @@ Result<PlanMotion> motionFromPlan(const ActionPlan& plan, const PlanOptions& opt
         out.steps.push_back(info);
         start = out.motion.frames.back();
     }
+    // The Slerp transitions interpolate joint angles, which can dip a foot or knee into the floor
+    // or slide a planted foot: lock the feet around the boundaries and keep everything above y = 0.
+    Motion& m = out.motion;
+    if (out.steps.size() > 1) {
+        std::vector<uint8_t> near(m.numFrames(), 0);
+        for (const auto& st : out.steps)
+            for (int f = std::max(0, st.firstFrame - 12); f < std::min(m.numFrames(), st.firstFrame + opt.transitionFrames + 12); ++f)
+                near[f] = 1;
+        m.contacts = synth::detectContacts(m);
+        synth::lockFeet(m, 4, &near);
+    }
+    synth::clampToGround(m);
+    m.contacts = synth::detectContacts(m);
     return out;
 }
 
