@@ -12,7 +12,7 @@ JointMatrices forwardKinematics(const Skeleton& s, const Pose& p) {
         mat4 local = glm::mat4_cast(p.rot[j]);
         vec3 t = j == 0 ? p.root : s.offsets[j];
         local[3] = vec4(t, 1.0f);
-        g[j] = j == 0 ? local : g[jointParent(j)] * local;
+        g[j] = j == 0 ? local : g[kJointParents[j]] * local;
     }
     return g;
 }
@@ -21,7 +21,7 @@ JointPositions jointPositions(const Skeleton& s, const Pose& p) {
     JointPositions pos;
     std::array<quat, kNumJoints> gr;
     for (int j = 0; j < kNumJoints; ++j) {
-        int par = jointParent(j);
+        int par = kJointParents[j];
         if (par < 0) {
             gr[j] = p.rot[0];
             pos[j] = p.root;
@@ -35,7 +35,7 @@ JointPositions jointPositions(const Skeleton& s, const Pose& p) {
 
 std::array<quat, kNumJoints> globalRotations(const Pose& p) {
     std::array<quat, kNumJoints> gr;
-    for (int j = 0; j < kNumJoints; ++j) gr[j] = j == 0 ? p.rot[0] : gr[jointParent(j)] * p.rot[j];
+    for (int j = 0; j < kNumJoints; ++j) gr[j] = j == 0 ? p.rot[0] : gr[kJointParents[j]] * p.rot[j];
     return gr;
 }
 

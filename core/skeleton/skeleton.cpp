@@ -11,8 +11,7 @@ constexpr const char* kNames[kNumJoints] = {
     "left_ankle", "right_ankle", "spine3", "left_foot", "right_foot", "neck", "left_collar",
     "right_collar", "head", "left_shoulder", "right_shoulder", "left_elbow", "right_elbow",
     "left_wrist", "right_wrist", "left_hand", "right_hand"};
-constexpr int kParents[kNumJoints] = {-1, 0, 0, 0, 1, 2, 3, 4, 5, 6, 7, 8,
-                                      9, 9, 9, 12, 13, 14, 16, 17, 18, 19, 20, 21};
+constexpr const int* kParents = kJointParents;
 constexpr const char* kPartNames[kNumParts] = {"root", "spine", "head", "left_arm",
                                                "right_arm", "left_leg", "right_leg"};
 

@@ -19,8 +19,12 @@ enum Joint : int {
     LeftElbow, RightElbow, LeftWrist, RightWrist, LeftHand, RightHand
 };
 
+// Parent of each joint (-1 for the pelvis), for tight loops that index it directly.
+inline constexpr int kJointParents[kNumJoints] = {-1, 0, 0, 0, 1, 2, 3, 4, 5, 6, 7, 8,
+                                                  9, 9, 9, 12, 13, 14, 16, 17, 18, 19, 20, 21};
+
 const char* jointName(int j);                       // "pelvis", "left_hip", ...
-int jointParent(int j);                             // -1 for the pelvis
+int jointParent(int j);                             // -1 for the pelvis (and for invalid indices)
 std::optional<int> jointFromName(std::string_view name);
 // The same joint on the other side of the body (left_hip <-> right_hip); centre joints map to themselves.
 int mirrorJoint(int j);

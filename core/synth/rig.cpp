@@ -87,12 +87,14 @@ Posture classifyPosture(const Skeleton& s, const Pose& p) {
 int sideJoint(Side s, int leftJoint) { return s == Side::Right ? mirrorJoint(leftJoint) : leftJoint; }
 
 SolePoints solePoints(const Skeleton& s, const JointPositions& j, const std::array<quat, kNumJoints>& g, Side side) {
-    auto rest = s.restPositions();
     int ankle = sideJoint(side, LeftAnkle), foot = sideJoint(side, LeftFoot);
-    float len = glm::length(rest[foot] - rest[ankle]);
+    // Rest heights of the ankle and the ball above the soles (the chain pelvis-hip-knee-ankle).
+    float ankleY = s.offsets[0].y + s.offsets[ankle - 6].y + s.offsets[ankle - 3].y + s.offsets[ankle].y;
+    float footY = ankleY + s.offsets[foot].y;
+    float len = glm::length(s.offsets[foot]);
     SolePoints sp;
-    sp.heel = j[ankle] + g[ankle] * vec3(0.0f, -rest[ankle].y, -0.45f * len);
-    sp.toe = j[foot] + g[foot] * vec3(0.0f, -rest[foot].y, 0.4f * len);
+    sp.heel = j[ankle] + g[ankle] * vec3(0.0f, -ankleY, -0.45f * len);
+    sp.toe = j[foot] + g[foot] * vec3(0.0f, -footY, 0.4f * len);
     return sp;
 }
 
