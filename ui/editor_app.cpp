@@ -1,0 +1,508 @@
+// [SECTION] index: EditorApp (init, frame, layout) | window host | headless harness |
+// screenshot | benchmark
+#include "ui/editor_app.h"
+
+#include <imgui.h>
+#include <backends/imgui_impl_glfw.h>
+
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <thread>
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+
+#include "core/body/mannequin.h"
+#include "render/gl_api.h"
+#include "ui/editor_app_impl.h"
+
+namespace mar::ui {
+
+// [SECTION] EditorApp
+
+EditorApp::EditorApp(EditorOptions opt) : state_(std::make_unique<EditorState>(std::move(opt))), impl_(std::make_unique<Impl>()) {}
+
+EditorApp::~EditorApp() {
+    if (imgui_) {
+        ImGui::SetCurrentContext(imgui_);
+        impl_->gui.shutdown();
+        impl_->view.release();
+        impl_.reset();  // the 3D renderer's GL objects go while the context is still current
+        ImGui::DestroyContext(imgui_);
+        imgui_ = nullptr;
+    }
+}
+
+Status EditorApp::init(float contentScale) {
+    if (!(contentScale > 0.25f && contentScale < 8.0f)) contentScale = 1.0f;
+    impl_->contentScale = contentScale;
+    imgui_ = ImGui::CreateContext();
+    ImGui::SetCurrentContext(imgui_);
+    ImGuiIO& io = ImGui::GetIO();
+    io.IniFilename = nullptr;  // the layout is computed from the window size every frame
+    io.LogFilename = nullptr;
+    // Key indices are GLFW key codes, as the GLFW backend sets them; the harness uses the same.
+    io.KeyMap[ImGuiKey_Tab] = GLFW_KEY_TAB;
+    io.KeyMap[ImGuiKey_LeftArrow] = GLFW_KEY_LEFT;
+    io.KeyMap[ImGuiKey_RightArrow] = GLFW_KEY_RIGHT;
+    io.KeyMap[ImGuiKey_UpArrow] = GLFW_KEY_UP;
+    io.KeyMap[ImGuiKey_DownArrow] = GLFW_KEY_DOWN;
+    io.KeyMap[ImGuiKey_PageUp] = GLFW_KEY_PAGE_UP;
+    io.KeyMap[ImGuiKey_PageDown] = GLFW_KEY_PAGE_DOWN;
+    io.KeyMap[ImGuiKey_Home] = GLFW_KEY_HOME;
+    io.KeyMap[ImGuiKey_End] = GLFW_KEY_END;
+    io.KeyMap[ImGuiKey_Insert] = GLFW_KEY_INSERT;
+    io.KeyMap[ImGuiKey_Delete] = GLFW_KEY_DELETE;
+    io.KeyMap[ImGuiKey_Backspace] = GLFW_KEY_BACKSPACE;
+    io.KeyMap[ImGuiKey_Space] = GLFW_KEY_SPACE;
+    io.KeyMap[ImGuiKey_Enter] = GLFW_KEY_ENTER;
+    io.KeyMap[ImGuiKey_Escape] = GLFW_KEY_ESCAPE;
+    io.KeyMap[ImGuiKey_KeyPadEnter] = GLFW_KEY_KP_ENTER;
+    io.KeyMap[ImGuiKey_A] = GLFW_KEY_A;
+    io.KeyMap[ImGuiKey_C] = GLFW_KEY_C;
+    io.KeyMap[ImGuiKey_V] = GLFW_KEY_V;
+    io.KeyMap[ImGuiKey_X] = GLFW_KEY_X;
+    io.KeyMap[ImGuiKey_Y] = GLFW_KEY_Y;
+    io.KeyMap[ImGuiKey_Z] = GLFW_KEY_Z;
+
+    ImFontConfig cfg;
+    cfg.SizePixels = 13.0f * contentScale;
+    io.Fonts->AddFontDefault(&cfg);
+    ImGui::StyleColorsDark();
+    ImGuiStyle& style = ImGui::GetStyle();
+    style.WindowRounding = 0;
+    style.FrameRounding = 3;
+    style.WindowBorderSize = 1;
+    style.ScaleAllSizes(contentScale);
+
+    if (Status s = impl_->gui.init(); !s) return s;
+    if (Status s = impl_->renderer.init(); !s) return s;
+    impl_->mesh = buildMannequin();
+    auto h = impl_->renderer.addMesh(impl_->mesh);
+    if (!h) return h.status();
+    impl_->meshHandle = *h;
+    return Status::ok();
+}
+
+void EditorApp::requestQuit() {
+    if (state_->dirty()) {
+        impl_->afterConfirm = AfterConfirm::Quit;
+        impl_->openConfirm = true;
+    } else {
+        quit_ = true;
+    }
+}
+
+void EditorApp::frame(int fbWidth, int fbHeight, const std::function<void()>& bindTarget) {
+    ImGui::SetCurrentContext(imgui_);
+    ImGuiIO& io = ImGui::GetIO();
+    if (!(io.DeltaTime > 0)) io.DeltaTime = 1.0f / 60.0f;
+    state_->update(io.DeltaTime);
+    ImGui::NewFrame();
+    shortcuts();
+    menuBar();
+
+    const float W = io.DisplaySize.x, H = io.DisplaySize.y;
+    const float top = ImGui::GetFrameHeight();
+    const float s = impl_->contentScale;
+    const float timelineH = std::clamp(H * 0.34f, 150.0f * s, 420.0f * s);
+    const float rightW = std::clamp(W * 0.30f, 260.0f * s, 520.0f * s);
+    const float midH = std::max(50.0f, H - top - timelineH);
+    const float viewW = std::max(50.0f, W - rightW);
+    const ImGuiWindowFlags fixed = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
+                                   ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoBringToFrontOnFocus;
+
+    ImGui::SetNextWindowPos(ImVec2(0, top));
+    ImGui::SetNextWindowSize(ImVec2(viewW, midH));
+    ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(2, 2));
+    if (ImGui::Begin("Viewport", nullptr, fixed | ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse)) viewportPanel();
+    ImGui::End();
+    ImGui::PopStyleVar();
+
+    ImGui::SetNextWindowPos(ImVec2(viewW, top));
+    ImGui::SetNextWindowSize(ImVec2(W - viewW, midH * 0.58f));
+    if (ImGui::Begin("Inspector", nullptr, fixed)) inspectorPanel();
+    ImGui::End();
+
+    ImGui::SetNextWindowPos(ImVec2(viewW, top + midH * 0.58f));
+    ImGui::SetNextWindowSize(ImVec2(W - viewW, midH * 0.42f));
+    if (ImGui::Begin("##side", nullptr, fixed | ImGuiWindowFlags_NoTitleBar)) {
+        if (ImGui::BeginTabBar("##sidetabs")) {
+            if (ImGui::BeginTabItem("Edit & versions")) {
+                versionsPanel();
+                ImGui::EndTabItem();
+            }
+            size_t problems = state_->issues().size();
+            for (const auto& m : state_->messages) problems += m.level == Message::Level::Error;
+            std::string label = problems ? "Messages (" + std::to_string(problems) + ")###msgs" : std::string("Messages###msgs");
+            if (ImGui::BeginTabItem(label.c_str())) {
+                messagesPanel();
+                ImGui::EndTabItem();
+            }
+            ImGui::EndTabBar();
+        }
+    }
+    ImGui::End();
+
+    ImGui::SetNextWindowPos(ImVec2(0, top + midH));
+    ImGui::SetNextWindowSize(ImVec2(W, H - top - midH));
+    if (ImGui::Begin("Timeline", nullptr, fixed | ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse)) drawTimeline(*state_, timeline_);
+    ImGui::End();
+
+    modals();
+    ImGui::Render();
+    bindTarget();
+    gl::Viewport(0, 0, fbWidth, fbHeight);
+    gl::ClearColor(0.1f, 0.1f, 0.11f, 1.0f);
+    gl::Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    impl_->gui.render(ImGui::GetDrawData(), fbWidth, fbHeight);
+}
+
+// [SECTION] window host
+
+int runEditor(const std::optional<std::filesystem::path>& project) {
+    render::ContextOptions co;
+    co.backend = render::Backend::Window;
+    co.width = 1600;
+    co.height = 900;
+    co.title = "Marionette";
+    auto ctx = render::createWindowContext(co);
+    if (!ctx) {
+        std::fprintf(stderr, "marionette: cannot open the editor window: %s (headless: marionette --screenshot out.png)\n",
+                     ctx.message().c_str());
+        return 1;
+    }
+    GLFWwindow* win = (*ctx)->window();
+    float xs = 1, ys = 1;
+    glfwGetWindowContentScale(win, &xs, &ys);
+    EditorApp app;
+    if (Status s = app.init(std::max(xs, ys)); !s) {
+        std::fprintf(stderr, "marionette: %s\n", s.message().c_str());
+        return 1;
+    }
+    ImGui_ImplGlfw_InitForOpenGL(win, true);
+    if (project) app.state().open(*project);
+    bool lastDirty = !app.state().dirty();
+    std::string lastName;
+    while (!app.quitConfirmed()) {
+        glfwPollEvents();
+        if (glfwWindowShouldClose(win)) {
+            glfwSetWindowShouldClose(win, GLFW_FALSE);
+            app.requestQuit();
+        }
+        int fbw = 0, fbh = 0;
+        glfwGetFramebufferSize(win, &fbw, &fbh);
+        if (fbw <= 0 || fbh <= 0) {  // minimised
+            glfwWaitEventsTimeout(0.1);
+            continue;
+        }
+        ImGui_ImplGlfw_NewFrame();
+        app.frame(fbw, fbh, [] { gl::BindFramebuffer(GL_FRAMEBUFFER, 0); });
+        (*ctx)->swapBuffers();
+        std::string name = app.state().projectPath.empty() ? "untitled" : app.state().projectPath.filename().string();
+        if (app.state().dirty() != lastDirty || name != lastName) {
+            lastDirty = app.state().dirty();
+            lastName = name;
+            glfwSetWindowTitle(win, ("Marionette - " + name + (lastDirty ? " *" : "")).c_str());
+        }
+    }
+    ImGui_ImplGlfw_Shutdown();
+    return 0;
+}
+
+// [SECTION] headless harness
+
+EditorOptions EditorHarness::defaultOptions() {
+    EditorOptions o;
+    o.autosave = false;
+    return o;
+}
+
+EditorHarness::EditorHarness(int width, int height, EditorOptions opt, render::Backend backend)
+    : w_(std::clamp(width, 64, 8192)), h_(std::clamp(height, 64, 8192)) {
+    render::ContextOptions co;
+    co.backend = backend == render::Backend::Window ? render::Backend::Auto : backend;
+    co.headless = true;
+    co.width = w_;
+    co.height = h_;
+    std::vector<std::string> log;
+    auto ctx = render::createContext(co, &log);
+    if (!ctx) {
+        status_ = ctx.status();
+        return;
+    }
+    ctx_ = std::move(*ctx);
+    if (Status s = target_.create(w_, h_, 0); !s) {
+        status_ = s;
+        return;
+    }
+    app_ = std::make_unique<EditorApp>(std::move(opt));
+    if (Status s = app_->init(1.0f); !s) {
+        status_ = s;
+        return;
+    }
+    frame();
+}
+
+EditorHarness::~EditorHarness() {
+    if (ctx_) (void)ctx_->makeCurrent();
+    app_.reset();
+    target_.destroy();
+}
+
+void EditorHarness::frame(int n) {
+    if (!status_ || !app_) return;
+    for (int i = 0; i < n; ++i) {
+        auto t0 = std::chrono::steady_clock::now();
+        ImGui::SetCurrentContext(app_->imgui());
+        ImGuiIO& io = ImGui::GetIO();
+        io.DisplaySize = ImVec2(static_cast<float>(w_), static_cast<float>(h_));
+        io.DisplayFramebufferScale = ImVec2(1, 1);
+        io.DeltaTime = 1.0f / 60.0f;
+        io.MousePos = mx_ < 0 ? ImVec2(-FLT_MAX, -FLT_MAX) : ImVec2(mx_, my_);
+        for (int b = 0; b < 3; ++b) io.MouseDown[b] = down_[b];
+        io.KeyCtrl = ctrl_;
+        io.KeyShift = shift_;
+        for (bool& k : io.KeysDown) k = false;
+        if (pressedKey_ >= 0 && pressedKey_ < static_cast<int>(IM_ARRAYSIZE(io.KeysDown))) io.KeysDown[pressedKey_] = true;
+        app_->frame(w_, h_, [this] { target_.bind(); });
+        gl::Finish();
+        lastFrameSeconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        ImGui::GetIO().MouseWheel = 0;
+    }
+}
+
+void EditorHarness::moveMouse(float x, float y) {
+    mx_ = x;
+    my_ = y;
+    frame();
+}
+
+void EditorHarness::click(float x, float y, int button) {
+    moveMouse(x, y);
+    down_[button] = true;
+    frame();
+    down_[button] = false;
+    frame();
+}
+
+void EditorHarness::doubleClick(float x, float y) {
+    moveMouse(x, y);
+    for (int i = 0; i < 2; ++i) {
+        down_[0] = true;
+        frame();
+        down_[0] = false;
+        frame();
+    }
+}
+
+void EditorHarness::drag(float x0, float y0, float x1, float y1, int steps, int button) {
+    moveMouse(x0, y0);
+    down_[button] = true;
+    frame();
+    steps = std::max(1, steps);
+    for (int i = 1; i <= steps; ++i) {
+        float t = static_cast<float>(i) / static_cast<float>(steps);
+        mx_ = x0 + (x1 - x0) * t;
+        my_ = y0 + (y1 - y0) * t;
+        frame();
+    }
+    down_[button] = false;
+    frame();
+}
+
+void EditorHarness::scroll(float x, float y, float dy, bool ctrl) {
+    mx_ = x;
+    my_ = y;
+    ctrl_ = ctrl;
+    if (app_) {
+        ImGui::SetCurrentContext(app_->imgui());
+        ImGui::GetIO().MouseWheel = dy;
+    }
+    frame();
+    ctrl_ = false;
+}
+
+void EditorHarness::type(const std::string& utf8) {
+    if (!app_) return;
+    ImGui::SetCurrentContext(app_->imgui());
+    ImGui::GetIO().AddInputCharactersUTF8(utf8.c_str());
+    frame();
+}
+
+void EditorHarness::key(int glfwKey, bool ctrl, bool shift) {
+    ctrl_ = ctrl;
+    shift_ = shift;
+    pressedKey_ = glfwKey;
+    frame();
+    pressedKey_ = -1;
+    frame();
+    ctrl_ = shift_ = false;
+}
+
+bool EditorHarness::waitForComposition(double timeoutSeconds) {
+    if (!app_) return false;
+    auto t0 = std::chrono::steady_clock::now();
+    for (;;) {
+        frame();
+        if (app_->state().upToDate()) {
+            frame();  // draw once with the result
+            return true;
+        }
+        if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > timeoutSeconds) return false;
+        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+}
+
+render::Image EditorHarness::capture() {
+    if (!status_ || !app_) return {};
+    return target_.read();
+}
+
+Status EditorHarness::screenshot(const std::filesystem::path& path) {
+    if (!status_) return status_;
+    render::Image img = capture();
+    return render::writePng(path, img);
+}
+
+// [SECTION] screenshot
+
+namespace {
+
+timeline::Document demoDocument() {
+    timeline::Document d;
+    d.name = "demo";
+    timeline::Lane& a = timeline::addLane(d, "Body");
+    timeline::Lane& b = timeline::addLane(d, "Arms");
+    b.color = 0xF5A04CFFu;
+    LaneId la = a.id, lb = b.id;
+    timeline::addClip(d, la, 0.0, 3.0, "walk forward");
+    timeline::addClip(d, la, 3.0, 2.5, "sit down");
+    timeline::addClip(d, lb, 1.0, 2.5, "wave with the right hand");
+    return d;
+}
+
+}  // namespace
+
+int runEditorScreenshot(const std::filesystem::path& out, int width, int height, const std::optional<std::filesystem::path>& project) {
+    if (width < 64 || height < 64 || width > 8192 || height > 8192) {
+        std::fprintf(stderr, "marionette: --size must be between 64x64 and 8192x8192 (got %dx%d)\n", width, height);
+        return 1;
+    }
+    EditorHarness h(width, height);
+    if (!h.status()) {
+        std::fprintf(stderr, "marionette: no headless GL context: %s\n", h.status().message().c_str());
+        return 1;
+    }
+    EditorState& st = h.state();
+    if (project) {
+        if (!st.open(*project)) {
+            std::fprintf(stderr, "marionette: %s\n", st.messages.empty() ? "cannot open the project" : st.messages.back().text.c_str());
+            return 1;
+        }
+    } else {
+        st.replaceDocument(demoDocument(), {});
+    }
+    if (!st.doc.clips.empty()) st.select(st.doc.clips.back().id, false);
+    if (!h.waitForComposition(120.0)) {
+        std::fprintf(stderr, "marionette: the composition did not finish in 120 s\n");
+        return 1;
+    }
+    st.playhead = std::min(2.0, st.duration() * 0.4);
+    h.frame(3);
+    if (Status s = h.screenshot(out); !s) {
+        std::fprintf(stderr, "marionette: %s\n", s.message().c_str());
+        return 1;
+    }
+    std::printf("wrote %s (%dx%d)\n", out.string().c_str(), width, height);
+    return 0;
+}
+
+// [SECTION] benchmark
+
+namespace {
+
+double percentile(std::vector<double> v, double q) {
+    if (v.empty()) return 0;
+    std::sort(v.begin(), v.end());
+    size_t i = static_cast<size_t>(q * static_cast<double>(v.size() - 1) + 0.5);
+    return v[std::min(i, v.size() - 1)];
+}
+
+timeline::Document benchDocument() {
+    timeline::Document d;
+    d.name = "bench 4 lanes 60 s";
+    const char* body[] = {"walk forward", "turn left", "jog in place", "sit down", "stand up", "walk backwards",
+                          "jump", "squat", "walk to the right", "stand still", "kick with the left leg", "walk forward slowly"};
+    const char* arms[] = {"wave with the right hand", "clap", "raise both arms", "point forward with the left hand"};
+    const char* head[] = {"look left", "nod", "look up", "shake the head"};
+    const char* spine[] = {"bend forward", "lean to the left", "twist the torso", "stretch"};
+    LaneId l0 = timeline::addLane(d, "Body").id, l1 = timeline::addLane(d, "Arms").id;
+    LaneId l2 = timeline::addLane(d, "Head").id, l3 = timeline::addLane(d, "Spine").id;
+    for (int i = 0; i < 12; ++i) timeline::addClip(d, l0, i * 5.0, 5.0, body[i]);
+    for (int i = 0; i < 8; ++i) timeline::addClip(d, l1, i * 7.5 + 1.0, 3.0, arms[i % 4]);
+    for (int i = 0; i < 6; ++i) timeline::addClip(d, l2, i * 10.0 + 4.0, 2.5, head[i % 4]);
+    for (int i = 0; i < 5; ++i) timeline::addClip(d, l3, i * 12.0 + 6.0, 3.0, spine[i % 4]);
+    return d;
+}
+
+}  // namespace
+
+int runEditorBench() {
+    EditorHarness h(1280, 720, EditorHarness::defaultOptions(), render::Backend::OSMesa);
+    if (!h.status()) {
+        std::fprintf(stderr, "marionette: bench --editor: no OSMesa context: %s\n", h.status().message().c_str());
+        return 1;
+    }
+    EditorState& st = h.state();
+    auto t0 = std::chrono::steady_clock::now();
+    st.replaceDocument(benchDocument(), {});
+    if (!h.waitForComposition(600.0)) {
+        std::fprintf(stderr, "marionette: bench --editor: composition timed out\n");
+        return 1;
+    }
+    double cold = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("editor bench: 1280x720, %zu lanes, %zu clips, %.1f s (OSMesa)\n", st.doc.lanes.size(), st.doc.clips.size(), st.duration());
+    std::printf("  first composition (cold, incl. UI frames): %.0f ms\n", cold * 1000.0);
+
+    st.select(st.doc.clips[3].id, false);
+    st.playing = true;
+    h.frame(10);
+    std::vector<double> times;
+    for (int i = 0; i < 120; ++i) {
+        h.frame();
+        times.push_back(h.frameSeconds());
+    }
+    st.playing = false;
+    std::printf("  UI frame (playing, full editor): median %.1f ms, p95 %.1f ms over %zu frames\n", percentile(times, 0.5) * 1000.0,
+                percentile(times, 0.95) * 1000.0, times.size());
+
+    // Typing a prompt into a new clip -> motion on screen. Lane 4 has a gap at 0..6 s.
+    std::vector<double> lat;
+    for (int rep = 0; rep < 3; ++rep) {
+        TimelineView& tv = h.timeline();
+        tv.scrollSeconds = 0;
+        tv.pixelsPerSecond = 60;
+        h.frame();
+        float x = tv.xAt(0.5 + rep * 1.6), y = tv.laneCenterY(3);
+        h.doubleClick(x, y);
+        const char* prompts[] = {"raise the right arm", "bow", "look right"};
+        h.type(prompts[rep]);
+        auto k0 = std::chrono::steady_clock::now();
+        h.key(GLFW_KEY_ENTER);
+        h.waitForComposition(120.0);
+        lat.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - k0).count());
+        h.frame();
+    }
+    std::printf("  prompt typed -> motion shown: median %.0f ms (3 runs: %.0f, %.0f, %.0f ms)\n", percentile(lat, 0.5) * 1000.0,
+                lat[0] * 1000.0, lat[1] * 1000.0, lat[2] * 1000.0);
+    rusage ru{};
+    getrusage(RUSAGE_SELF, &ru);
+    std::printf("  peak memory (RSS): %.0f MiB\n", static_cast<double>(ru.ru_maxrss) / 1024.0);
+    return 0;
+}
+
+}  // namespace mar::ui

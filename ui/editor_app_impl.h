@@ -1,0 +1,61 @@
+// EditorApp's private parts, shared by editor_app.cpp (hosts, frame loop) and editor_panels.cpp
+// (the panels). Not a public header.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "core/body/body_mesh.h"
+#include "core/text/prompt_parser.h"
+#include "render/renderer.h"
+#include "ui/editor_app.h"
+#include "ui/imgui_renderer.h"
+
+namespace mar::ui {
+
+// A colour texture + depth renderbuffer the 3D view is drawn into, then shown as an ImGui image.
+struct ViewFbo {
+    unsigned fbo = 0, tex = 0, depth = 0;
+    int w = 0, h = 0;
+    bool ensure(int width, int height);
+    void release();
+};
+
+enum class FileAction { None, Open, SaveAs, ImportMotion, ImportStmc, ExportMotion, ExportPng };
+enum class AfterConfirm { None, New, Open, Quit };
+
+struct EditorApp::Impl {
+    ImGuiGlRenderer gui;
+    render::Renderer renderer;
+    BodyMesh mesh;
+    int meshHandle = -1;
+    ViewFbo view;
+    float contentScale = 1.0f;
+
+    FileAction fileAction = FileAction::None;
+    bool openFileDialog = false;
+    std::string pathText;
+
+    AfterConfirm afterConfirm = AfterConfirm::None;
+    bool openConfirm = false;
+    bool recoveryChecked = false;
+    bool openRecovery = false;
+
+    std::string editText;
+    float editStrength = 1.0f;
+
+    ClipId promptClip = kNoId;
+    std::string promptText;
+    std::string analyzedPrompt;
+    bool analysisValid = false;
+    text::PromptAnalysis analysis;
+
+    // Joint positions of the shown composition (trajectories), rebuilt when it changes.
+    const void* positionsOf = nullptr;
+    uint64_t positionsRevision = static_cast<uint64_t>(-1);
+    std::vector<JointPositions> positions;
+
+    size_t messagesSeen = 0;
+    bool viewportDragging = false;
+};
+
+}  // namespace mar::ui

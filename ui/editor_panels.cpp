@@ -1,0 +1,834 @@
+// [SECTION] index: helpers | scene | viewport + playback | inspector | versions + edit box |
+// messages | menu bar | shortcuts | modals and file actions
+#include <imgui.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+
+#include "core/motion/kinematics.h"
+#include "render/gl_api.h"
+#include "render/motion_view.h"
+#include "ui/editor_app_impl.h"
+
+#if __has_include("core/edit/operators.h")
+#define MAR_HAVE_EDIT_ENGINE 1
+#else
+#define MAR_HAVE_EDIT_ENGINE 0
+#endif
+
+namespace mar::ui {
+namespace {
+
+// [SECTION] helpers
+
+vec3 laneLinear(uint32_t rgba) {
+    auto ch = [&](int shift) { return std::pow(((rgba >> shift) & 255) / 255.0f, 2.2f); };
+    return vec3(ch(24), ch(16), ch(8));
+}
+
+std::string printable(const std::string& s, size_t maxBytes) {
+    std::string out;
+    for (size_t i = 0; i < s.size() && out.size() < maxBytes; ++i) {
+        unsigned char c = static_cast<unsigned char>(s[i]);
+        out.push_back(c < 32 || c == 127 ? ' ' : static_cast<char>(c));
+    }
+    if (out.size() < s.size()) out += "...";
+    return out;
+}
+
+const ImVec4 kRed(1.0f, 0.42f, 0.38f, 1.0f), kAmber(1.0f, 0.78f, 0.3f, 1.0f), kGreen(0.5f, 0.9f, 0.5f, 1.0f),
+    kDim(0.65f, 0.65f, 0.68f, 1.0f), kBlue(0.55f, 0.75f, 1.0f, 1.0f);
+
+// Words laid out left to right with wrapping, each in its own colour.
+void wordFlow(const std::vector<std::pair<std::string, ImVec4>>& words) {
+    float avail = ImGui::GetContentRegionAvail().x, used = 0;
+    bool first = true;
+    for (const auto& [w, col] : words) {
+        float ww = ImGui::CalcTextSize(w.c_str()).x + ImGui::GetStyle().ItemSpacing.x;
+        if (!first && used + ww < avail) ImGui::SameLine();
+        else used = 0;
+        ImGui::TextColored(col, "%s", w.c_str());
+        used += ww;
+        first = false;
+    }
+}
+
+uint32_t nextSeed(uint32_t s) {
+    uint32_t x = s * 2654435761u + 0x9E3779B9u;
+    x ^= x >> 15;
+    x *= 0x85EBCA77u;
+    x ^= x >> 13;
+    return x == 0 ? 1 : x;
+}
+
+}  // namespace
+
+// [SECTION] scene
+
+bool ViewFbo::ensure(int width, int height) {
+    if (width <= 0 || height <= 0) return false;
+    if (fbo && width == w && height == h) return true;
+    release();
+    gl::GenFramebuffers(1, &fbo);
+    gl::GenTextures(1, &tex);
+    gl::GenRenderbuffers(1, &depth);
+    gl::BindTexture(GL_TEXTURE_2D, tex);
+    gl::TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, width, height, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+    gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+    gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+    gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+    gl::BindTexture(GL_TEXTURE_2D, 0);
+    gl::BindRenderbuffer(GL_RENDERBUFFER, depth);
+    gl::RenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH24_STENCIL8, width, height);
+    gl::BindFramebuffer(GL_FRAMEBUFFER, fbo);
+    gl::FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, tex, 0);
+    gl::FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, depth);
+    bool ok = gl::CheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
+    gl::BindFramebuffer(GL_FRAMEBUFFER, 0);
+    if (!ok) {
+        release();
+        return false;
+    }
+    w = width;
+    h = height;
+    return true;
+}
+
+void ViewFbo::release() {
+    if (fbo) gl::DeleteFramebuffers(1, &fbo);
+    if (tex) gl::DeleteTextures(1, &tex);
+    if (depth) gl::DeleteRenderbuffers(1, &depth);
+    fbo = tex = depth = 0;
+    w = h = 0;
+}
+
+namespace {
+
+render::Scene buildScene(EditorState& st, EditorApp::Impl& im, float aspect) {
+    render::Scene scene;
+    const timeline::Composition* comp = st.composition();
+    render::ViewOptions vo;
+    if (comp && comp->motion.numFrames() > 0 && im.meshHandle >= 0) {
+        const Motion& m = comp->motion;
+        const int f = st.frame();
+        if (st.frameRequest) {
+            st.camera = render::cameraFor(m, f, aspect, vo);
+            st.frameRequest = false;
+        }
+        render::BodyDraw body = render::bodyAt(im.mesh, im.meshHandle, m, f);
+        if (st.view.partColors && f < static_cast<int>(comp->owner.size())) {
+            body.partColors = true;
+            for (int p = 0; p < kNumParts; ++p) {
+                ClipId owner = comp->owner[static_cast<size_t>(f)][static_cast<size_t>(p)];
+                const timeline::Clip* c = st.doc.clip(owner);
+                const timeline::Lane* l = c ? st.doc.lane(c->lane) : nullptr;
+                body.partColor[static_cast<size_t>(p)] = l ? laneLinear(l->color) * 0.85f + vec3(0.08f) : vec3(0.45f, 0.42f, 0.40f);
+            }
+        }
+        scene.bodies.push_back(body);
+        if (st.view.ghosts) {
+            for (int d : {-20, -10, 10, 20}) {
+                int g = f + d;
+                if (g < 0 || g >= m.numFrames()) continue;
+                render::BodyDraw gb = render::bodyAt(im.mesh, im.meshHandle, m, g);
+                gb.alpha = 0.22f;
+                gb.castShadow = false;
+                gb.color = d < 0 ? vec3(0.35f, 0.55f, 0.95f) : vec3(0.95f, 0.55f, 0.35f);
+                scene.bodies.push_back(gb);
+            }
+        }
+        if (st.view.trajectories || st.view.contacts) {
+            if (im.positionsOf != comp || im.positionsRevision != st.compositionRevision()) {
+                im.positions = motionJointPositions(m);
+                im.positionsOf = comp;
+                im.positionsRevision = st.compositionRevision();
+            }
+        }
+        const auto& P = im.positions;
+        if (st.view.trajectories && P.size() == static_cast<size_t>(m.numFrames())) {
+            auto path = [&](int joint, vec4 col, bool ground) {
+                for (size_t i = 2; i < P.size(); i += 2) {
+                    vec3 a = P[i - 2][static_cast<size_t>(joint)], b = P[i][static_cast<size_t>(joint)];
+                    if (ground) a.y = b.y = 0.005f;
+                    scene.lines.push_back({a, col});
+                    scene.lines.push_back({b, col});
+                }
+            };
+            path(0, vec4(1.0f, 0.85f, 0.2f, 0.9f), true);
+            path(20, vec4(0.3f, 0.9f, 1.0f, 0.6f), false);
+            path(21, vec4(1.0f, 0.4f, 0.8f, 0.6f), false);
+        }
+        if (st.view.contacts && m.hasContacts() && P.size() == static_cast<size_t>(m.numFrames())) {
+            for (int foot = 0; foot < 2; ++foot) {
+                const size_t j = foot == 0 ? 10 : 11;
+                for (int i = 0; i < m.numFrames(); ++i) {
+                    bool on = m.contacts[static_cast<size_t>(i)][static_cast<size_t>(foot)];
+                    bool prev = i > 0 && m.contacts[static_cast<size_t>(i - 1)][static_cast<size_t>(foot)];
+                    bool now = i == f && on;
+                    if (!(on && !prev) && !now) continue;
+                    vec3 c = P[static_cast<size_t>(i)][j];
+                    c.y = 0.01f;
+                    float r = now ? 0.09f : 0.05f;
+                    vec4 col = now ? vec4(0.2f, 1.0f, 0.3f, 1.0f) : vec4(0.1f, 0.6f, 0.2f, 0.8f);
+                    scene.lines.push_back({c - vec3(r, 0, 0), col});
+                    scene.lines.push_back({c + vec3(r, 0, 0), col});
+                    scene.lines.push_back({c - vec3(0, 0, r), col});
+                    scene.lines.push_back({c + vec3(0, 0, r), col});
+                }
+            }
+        }
+    }
+    scene.camera = st.camera;
+    scene.grid = st.view.grid;
+    scene.skeleton = st.view.skeleton;
+    return scene;
+}
+
+}  // namespace
+
+render::Image EditorApp::renderViewportImage(int width, int height) {
+    render::RenderTarget rt;
+    if (!rt.create(width, height, 0)) return {};
+    rt.bind();
+    render::Scene s = buildScene(*state_, *impl_, static_cast<float>(width) / static_cast<float>(height));
+    impl_->renderer.render(s, width, height);
+    return rt.read();
+}
+
+// [SECTION] viewport + playback
+
+void EditorApp::viewportPanel() {
+    EditorState& st = *state_;
+    ImGuiIO& io = ImGui::GetIO();
+    ImVec2 avail = ImGui::GetContentRegionAvail();
+    float barH = ImGui::GetFrameHeightWithSpacing() + 4;
+    ImVec2 size(std::max(1.0f, avail.x), std::max(1.0f, avail.y - barH));
+    int pw = std::max(1, static_cast<int>(size.x * io.DisplayFramebufferScale.x));
+    int ph = std::max(1, static_cast<int>(size.y * io.DisplayFramebufferScale.y));
+    ImVec2 pos = ImGui::GetCursorScreenPos();
+    viewportX = pos.x;
+    viewportY = pos.y;
+    viewportW = size.x;
+    viewportH = size.y;
+    if (impl_->view.ensure(pw, ph)) {
+        gl::BindFramebuffer(GL_FRAMEBUFFER, impl_->view.fbo);
+        render::Scene s = buildScene(st, *impl_, size.x / size.y);
+        impl_->renderer.render(s, pw, ph);
+        gl::BindFramebuffer(GL_FRAMEBUFFER, 0);
+        ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(impl_->view.tex)), size, ImVec2(0, 1), ImVec2(1, 0));
+    } else {
+        ImGui::Dummy(size);
+    }
+    // Camera: left drag orbits, right/middle drag pans, wheel zooms.
+    bool hovered = ImGui::IsItemHovered();
+    if (hovered && (ImGui::IsMouseClicked(0) || ImGui::IsMouseClicked(1) || ImGui::IsMouseClicked(2))) impl_->viewportDragging = true;
+    if (!ImGui::IsMouseDown(0) && !ImGui::IsMouseDown(1) && !ImGui::IsMouseDown(2)) impl_->viewportDragging = false;
+    if (impl_->viewportDragging) {
+        ImVec2 d = io.MouseDelta;
+        if (ImGui::IsMouseDown(0)) st.camera.orbit(-d.x * 0.008f, d.y * 0.008f);
+        else st.camera.pan(d.x * 0.0015f, d.y * 0.0015f);
+    }
+    if (hovered && io.MouseWheel != 0) st.camera.zoom(io.MouseWheel > 0 ? 0.9f : 1.1f);
+
+    // Overlay: status in the image's corner.
+    ImDrawList* dl = ImGui::GetWindowDrawList();
+    const timeline::Composition* comp = st.composition();
+    char buf[160];
+    if (!comp) std::snprintf(buf, sizeof buf, "generating...");
+    else if (st.generating()) std::snprintf(buf, sizeof buf, "generating... (showing the previous result)");
+    else std::snprintf(buf, sizeof buf, "%d frames, composed in %.0f ms (%d generated, %d reused)", comp->motion.numFrames(),
+                       st.lastComposeSeconds() * 1000.0, comp->generated, comp->reused);
+    dl->AddText(ImVec2(pos.x + 8, pos.y + 6), st.generating() ? IM_COL32(255, 210, 90, 255) : IM_COL32(235, 235, 235, 220), buf);
+    if (st.doc.clips.empty())
+        dl->AddText(ImVec2(pos.x + 8, pos.y + 24), IM_COL32(235, 235, 235, 220),
+                    "Double-click a lane in the timeline to add a clip, then type a prompt (e.g. \"walk forward then sit down\").");
+    playbackBar();
+}
+
+void EditorApp::playbackBar() {
+    EditorState& st = *state_;
+    ImGui::SetCursorPosY(ImGui::GetCursorPosY() + 2);
+    if (ImGui::Button("|<")) st.playhead = 0;
+    ImGui::SameLine();
+    if (ImGui::Button("<")) st.stepFrames(-1);
+    ImGui::SameLine();
+    if (ImGui::Button(st.playing ? "Pause" : " Play ", ImVec2(60 * impl_->contentScale, 0))) st.playing = !st.playing;
+    ImGui::SameLine();
+    if (ImGui::Button(">")) st.stepFrames(1);
+    ImGui::SameLine();
+    if (ImGui::Button(">|")) st.playhead = st.duration();
+    ImGui::SameLine();
+    ImGui::Checkbox("Loop", &st.loop);
+    ImGui::SameLine();
+    ImGui::SetNextItemWidth(110 * impl_->contentScale);
+    ImGui::SliderFloat("##speed", &st.speed, 0.1f, 4.0f, "speed %.2fx", ImGuiSliderFlags_Logarithmic);
+    ImGui::SameLine();
+    const timeline::Composition* comp = st.composition();
+    int frames = comp ? comp->motion.numFrames() : 0;
+    ImGui::Text("%6.2f / %.2f s   frame %d / %d", st.playhead, st.duration(), st.frame(), std::max(0, frames - 1));
+    if (st.generating()) {
+        ImGui::SameLine();
+        const char spin[] = "|/-\\";
+        ImGui::TextColored(kAmber, "generating %c", spin[(ImGui::GetFrameCount() / 8) % 4]);
+    }
+}
+
+// [SECTION] inspector
+
+void EditorApp::inspectorPanel() {
+    EditorState& st = *state_;
+    Impl& im = *impl_;
+    const ClipId id = st.primarySelection();
+    const timeline::Clip* c = st.doc.clip(id);
+    if (!c) {
+        ImGui::TextColored(kDim, "No clip selected.");
+        ImGui::TextWrapped("Project \"%s\": %zu lanes, %zu clips, %.2f s.", printable(st.doc.name, 60).c_str(), st.doc.lanes.size(),
+                           st.doc.clips.size(), st.doc.duration());
+        if (const timeline::Lane* l = st.doc.lane(st.currentLane)) {
+            ImGui::Separator();
+            ImGui::Text("Lane: %s", printable(l->name, 60).c_str());
+            float col[4] = {((l->color >> 24) & 255) / 255.0f, ((l->color >> 16) & 255) / 255.0f, ((l->color >> 8) & 255) / 255.0f,
+                            (l->color & 255) / 255.0f};
+            if (ImGui::ColorEdit4("Colour", col, ImGuiColorEditFlags_NoInputs)) {
+                auto to8 = [](float v) { return static_cast<uint32_t>(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f); };
+                auto cmd = std::make_unique<timeline::SetLaneColor>(l->id, to8(col[0]) << 24 | to8(col[1]) << 16 | to8(col[2]) << 8 | to8(col[3]));
+                cmd->setMergeId(0x1A4E000000ull + static_cast<uint64_t>(l->id));
+                st.execute(std::move(cmd));
+            }
+        }
+        ImGui::TextColored(kDim, "Double-click on a lane to create a clip.");
+        return;
+    }
+    const timeline::Lane* lane = st.doc.lane(c->lane);
+    ImGui::Text("Clip %lld on %s", static_cast<long long>(c->id), lane ? printable(lane->name, 40).c_str() : "?");
+    ImGui::SameLine();
+    ImGui::TextColored(kDim, "%.2f-%.2f s", c->start, c->end());
+
+    // Prompt.
+    if (im.promptClip != id || (!ImGui::IsAnyItemActive() && im.promptText != c->prompt)) {
+        im.promptClip = id;
+        im.promptText = c->prompt;
+    }
+    ImGui::TextUnformatted("Prompt");
+    inputStringMultiline("##prompt", &im.promptText, -1, ImGui::GetTextLineHeight() * 3.2f);
+    if (ImGui::IsItemDeactivatedAfterEdit() && im.promptText != c->prompt) {
+        st.execute(timeline::setPrompt(id, im.promptText));
+        c = st.doc.clip(id);
+        if (!c) return;
+    }
+
+    // Parse explanation: every word with its role; unused words in red.
+    if (!im.analysisValid || im.analyzedPrompt != c->prompt) {
+        im.analysis = text::analyzePrompt(c->prompt);
+        im.analyzedPrompt = c->prompt;
+        im.analysisValid = true;
+    }
+    if (ImGui::CollapsingHeader("What the parser understood", ImGuiTreeNodeFlags_DefaultOpen)) {
+        std::vector<std::pair<std::string, ImVec4>> words;
+        for (const auto& w : im.analysis.words) {
+            if (words.size() >= 200) break;
+            ImVec4 col = kDim;
+            switch (w.role) {
+                case text::WordRole::Action: col = kGreen; break;
+                case text::WordRole::Part: col = kBlue; break;
+                case text::WordRole::Parameter: col = ImVec4(0.8f, 0.7f, 1.0f, 1.0f); break;
+                case text::WordRole::Unused: col = kRed; break;
+                default: break;
+            }
+            std::string label = printable(w.word, 40);
+            if (!w.corrected.empty()) label += "->" + printable(w.corrected, 30);
+            words.emplace_back(label, col);
+        }
+        if (!words.empty()) wordFlow(words);
+        const ActionPlan& plan = im.analysis.plan;
+        int stepNo = 1;
+        for (const auto& step : plan.steps) {
+            if (stepNo > 12) break;
+            std::string line = std::to_string(stepNo++) + ". ";
+            for (size_t i = 0; i < step.size(); ++i) {
+                if (i) line += " + ";
+                line += step[i].action + " (" + partSetToString(step[i].parts) + ")";
+            }
+            ImGui::TextWrapped("%s", line.c_str());
+        }
+        if (plan.fallback) ImGui::TextColored(kAmber, "Not understood: a neutral idle is used.");
+        if (!plan.unused.empty()) {
+            std::string u;
+            for (const auto& w : plan.unused) u += (u.empty() ? "" : ", ") + printable(w, 30);
+            ImGui::TextColored(kRed, "Unused words: %s", u.c_str());
+        }
+        if (!plan.suggestions.empty()) {
+            std::string s;
+            for (const auto& w : plan.suggestions) s += (s.empty() ? "" : ", ") + w;
+            ImGui::TextColored(kDim, "Did you mean: %s", s.c_str());
+        }
+        for (size_t i = 0; i < plan.notes.size() && i < 6; ++i) ImGui::TextColored(kDim, "note: %s", printable(plan.notes[i], 120).c_str());
+        if (const timeline::Composition* comp = st.composition())
+            if (const timeline::ClipResult* r = comp->result(id))
+                if (!r->error.empty()) ImGui::TextColored(kRed, "Generation failed: %s", r->error.c_str());
+    }
+
+    // Parts.
+    if (ImGui::CollapsingHeader("Parts", ImGuiTreeNodeFlags_DefaultOpen)) {
+        unsigned parts = c->partsOverride ? *c->partsOverride : timeline::clipParts(*c);
+        for (int p = 0; p < kNumParts; ++p) {
+            bool on = parts & (1u << p);
+            if (p % 4) ImGui::SameLine();
+            if (ImGui::Checkbox(partName(static_cast<Part>(p)), &on)) {
+                unsigned np = on ? parts | (1u << p) : parts & ~(1u << p);
+                st.execute(timeline::setPartsOverride(id, np));
+            }
+        }
+        if (c->partsOverride) {
+            ImGui::TextColored(kAmber, "Overridden.");
+            ImGui::SameLine();
+            if (ImGui::SmallButton("Use parts from the text")) st.execute(timeline::setPartsOverride(id, std::nullopt));
+        } else {
+            ImGui::TextColored(kDim, "From the text.");
+        }
+    }
+    c = st.doc.clip(id);
+    if (!c) return;
+
+    // Generation settings.
+    if (ImGui::CollapsingHeader("Generation", ImGuiTreeNodeFlags_DefaultOpen)) {
+        static_assert(sizeof(int) == 4);
+        int seed = static_cast<int>(c->seed);
+        ImGui::SetNextItemWidth(120);
+        if (ImGui::InputInt("Seed", &seed, 1, 10, ImGuiInputTextFlags_EnterReturnsTrue)) st.execute(timeline::setSeed(id, static_cast<uint32_t>(seed)));
+        ImGui::SameLine();
+        if (ImGui::Button("New variation")) st.execute(timeline::setSeed(id, nextSeed(c->seed)));
+        auto slider = [&](const char* label, double value, float lo, float hi, const char* fmt, auto make) {
+            float v = static_cast<float>(value);
+            ImGui::SetNextItemWidth(-110);
+            bool changed = ImGui::DragFloat(label, &v, 0.01f, lo, hi, fmt, ImGuiSliderFlags_AlwaysClamp);
+            if (ImGui::IsItemActivated()) ++gestureCounter_;
+            if (changed) {
+                timeline::CommandPtr cmd = make(static_cast<double>(v));
+                cmd->setMergeId(0x51D0000000ull + gestureCounter_);
+                st.execute(std::move(cmd));
+            }
+        };
+        slider("Transition in", c->transitionIn, 0.0f, static_cast<float>(std::min(c->duration, timeline::kMaxTransitionIn)), "%.2f s",
+               [&](double v) { return timeline::setTransitionIn(id, v); });
+        slider("Blend overlap", c->blendOverlap, 0.0f, static_cast<float>(timeline::kMaxBlendOverlap), "%.2f s",
+               [&](double v) { return timeline::setBlendOverlap(id, v); });
+        slider("Speed", c->speed, static_cast<float>(timeline::kMinSpeed), static_cast<float>(timeline::kMaxSpeed), "%.2fx",
+               [&](double v) { return timeline::setSpeed(id, v); });
+        c = st.doc.clip(id);
+        if (!c) return;
+        int rep = c->repeat;
+        ImGui::SetNextItemWidth(-110);
+        if (ImGui::InputInt("Repeat", &rep) && rep >= 1 && rep <= timeline::kMaxRepeat) st.execute(timeline::setRepeat(id, rep));
+        bool mute = c->mute;
+        if (ImGui::Checkbox("Mute clip", &mute)) st.execute(timeline::setClipMute(id, mute));
+    }
+
+    // Conflicts the composer resolved for this clip.
+    if (const timeline::Composition* comp = st.composition()) {
+        bool header = false;
+        for (const auto& k : comp->conflicts) {
+            if (k.winner != id && k.loser != id) continue;
+            if (!header) {
+                ImGui::Separator();
+                ImGui::TextColored(kAmber, "Conflicts");
+                header = true;
+            }
+            ClipId other = k.winner == id ? k.loser : k.winner;
+            const timeline::Clip* oc = st.doc.clip(other);
+            ImGui::TextWrapped("%s %s, %.2f-%.2f s (against \"%s\")", k.winner == id ? "Wins" : "Loses",
+                               partSetToString(k.parts).c_str(), k.start, k.end, oc ? printable(oc->prompt, 40).c_str() : "?");
+        }
+    }
+}
+
+// [SECTION] versions + edit box
+
+void EditorApp::versionsPanel() {
+    EditorState& st = *state_;
+    Impl& im = *impl_;
+    const ClipId id = st.primarySelection();
+    const timeline::Clip* c = st.doc.clip(id);
+    if (!c) {
+        ImGui::TextColored(kDim, "Select a clip to edit it with text (\"faster, and higher\").");
+        return;
+    }
+    ImGui::TextUnformatted("Edit the selected clip");
+    ImGui::SetNextItemWidth(-80);
+    bool enter = inputString("##edittext", &im.editText, ImGuiInputTextFlags_EnterReturnsTrue);
+    ImGui::SameLine();
+    bool apply = ImGui::Button("Apply") || enter;
+    ImGui::SetNextItemWidth(-80);
+    ImGui::SliderFloat("Strength", &im.editStrength, timeline::kMinEditStrength, timeline::kMaxEditStrength, "%.2f");
+    if (apply) {
+        bool blank = std::all_of(im.editText.begin(), im.editText.end(), [](char ch) { return ch == ' ' || ch == '\t'; });
+        if (blank) st.warn("Edit: type what to change first (e.g. \"faster, and higher\")");
+        else if (st.execute(std::make_unique<timeline::AddVersion>(id, im.editText, im.editStrength))) {
+            st.info("New version of clip " + std::to_string(id) + ": \"" + printable(im.editText, 60) + "\"" +
+                    (MAR_HAVE_EDIT_ENGINE ? "" : " (edits are applied when the edit engine lands)"));
+            im.editText.clear();
+        }
+        c = st.doc.clip(id);
+        if (!c) return;
+    }
+    if (!MAR_HAVE_EDIT_ENGINE) ImGui::TextColored(kDim, "Versions are recorded; edits are applied when the edit engine lands.");
+
+    ImGui::Separator();
+    ImGui::Text("Versions (%zu)", c->versions.size());
+    // Depth-first over the tree, children in creation order.
+    std::vector<std::pair<const timeline::Version*, int>> order;
+    std::vector<std::pair<const timeline::Version*, int>> stack;
+    for (auto it = c->versions.rbegin(); it != c->versions.rend(); ++it)
+        if (it->parent == kNoId) stack.emplace_back(&*it, 0);
+    while (!stack.empty() && order.size() < 5000) {
+        auto [v, depth] = stack.back();
+        stack.pop_back();
+        order.emplace_back(v, depth);
+        for (auto it = c->versions.rbegin(); it != c->versions.rend(); ++it)
+            if (it->parent == v->id && depth < 200) stack.emplace_back(&*it, depth + 1);
+    }
+    VersionId switchTo = kNoId, remove = kNoId;
+    ImGui::BeginChild("##versions", ImVec2(0, 0), false);
+    for (size_t i = 0; i < order.size(); ++i) {
+        const auto* v = order[i].first;
+        std::string label = v->parent == kNoId ? std::string(v->source ? "original (imported)" : "original (from prompt)")
+                                               : "\"" + printable(v->editText, 80) + "\"";
+        char tail[48];
+        std::snprintf(tail, sizeof tail, "  v%lld", static_cast<long long>(v->id));
+        label += tail;
+        if (v->parent != kNoId) {
+            char s[24];
+            std::snprintf(s, sizeof s, "  x%.2f", v->editStrength);
+            label += s;
+        }
+        ImGui::PushID(static_cast<int>(v->id));
+        ImGui::Indent(static_cast<float>(order[i].second) * 14.0f + 1.0f);
+        if (ImGui::Selectable(label.c_str(), v->id == c->currentVersion)) switchTo = v->id;
+        if (v->parent != kNoId && ImGui::BeginPopupContextItem("##vmenu")) {
+            if (ImGui::MenuItem("Delete version")) remove = v->id;
+            ImGui::EndPopup();
+        }
+        ImGui::Unindent(static_cast<float>(order[i].second) * 14.0f + 1.0f);
+        ImGui::PopID();
+    }
+    ImGui::EndChild();
+    if (switchTo != kNoId && switchTo != c->currentVersion) st.execute(std::make_unique<timeline::SetCurrentVersion>(id, switchTo));
+    if (remove != kNoId) st.execute(std::make_unique<timeline::DeleteVersion>(id, remove));
+}
+
+// [SECTION] messages
+
+void EditorApp::messagesPanel() {
+    EditorState& st = *state_;
+    if (ImGui::SmallButton("Clear log")) st.messages.clear();
+    ImGui::SameLine();
+    ImGui::TextColored(kDim, "%zu document issues", st.issues().size());
+    ImGui::BeginChild("##msgs", ImVec2(0, 0), false, ImGuiWindowFlags_HorizontalScrollbar);
+    size_t shown = 0;
+    for (const auto& i : st.issues()) {
+        if (++shown > 200) break;
+        ImGui::TextColored(i.error ? kRed : kAmber, "%s [%s] %s", i.error ? "error" : "warning", i.rule.c_str(), printable(i.message, 200).c_str());
+    }
+    if (const timeline::Composition* comp = st.composition()) {
+        for (const auto& r : comp->clips) {
+            const timeline::Clip* c = st.doc.clip(r.clip);
+            std::string who = c ? timeline::describeClip(*c) : "clip " + std::to_string(r.clip);
+            who = printable(who, 80);
+            if (!r.error.empty()) ImGui::TextColored(kRed, "%s: %s", who.c_str(), r.error.c_str());
+            else if (r.fallback) ImGui::TextColored(kAmber, "%s: not understood, neutral idle used", who.c_str());
+            if (!r.unused.empty()) {
+                std::string u;
+                for (const auto& w : r.unused) u += (u.empty() ? "" : ", ") + printable(w, 30);
+                ImGui::TextColored(kAmber, "%s: unused words: %s", who.c_str(), printable(u, 200).c_str());
+            }
+        }
+        for (const auto& k : comp->conflicts) {
+            const timeline::Clip* w = st.doc.clip(k.winner);
+            const timeline::Clip* l = st.doc.clip(k.loser);
+            ImGui::TextColored(kAmber, "conflict %.2f-%.2f s: %s takes %s from %s", k.start, k.end, w ? printable(w->prompt, 30).c_str() : "?",
+                               partSetToString(k.parts).c_str(), l ? printable(l->prompt, 30).c_str() : "?");
+        }
+    }
+    ImGui::Separator();
+    for (const auto& m : st.messages) {
+        ImVec4 col = m.level == Message::Level::Error ? kRed : m.level == Message::Level::Warning ? kAmber : kDim;
+        ImGui::TextColored(col, "%s", printable(m.text, 400).c_str());
+    }
+    if (st.messages.size() != impl_->messagesSeen) {
+        ImGui::SetScrollHereY(1.0f);
+        impl_->messagesSeen = st.messages.size();
+    }
+    ImGui::EndChild();
+}
+
+// [SECTION] menu bar
+
+void EditorApp::menuBar() {
+    EditorState& st = *state_;
+    Impl& im = *impl_;
+    auto askFile = [&](FileAction a, std::string def) {
+        im.fileAction = a;
+        im.pathText = std::move(def);
+        im.openFileDialog = true;
+    };
+    auto guarded = [&](AfterConfirm a) {
+        if (st.dirty()) {
+            im.afterConfirm = a;
+            im.openConfirm = true;
+        } else if (a == AfterConfirm::New) st.newDocument();
+        else if (a == AfterConfirm::Open) askFile(FileAction::Open, st.projectPath.string());
+        else if (a == AfterConfirm::Quit) quit_ = true;
+    };
+    if (!ImGui::BeginMainMenuBar()) return;
+    if (ImGui::BeginMenu("File")) {
+        if (ImGui::MenuItem("New", "Ctrl+N")) guarded(AfterConfirm::New);
+        if (ImGui::MenuItem("Open...", "Ctrl+O")) guarded(AfterConfirm::Open);
+        if (ImGui::MenuItem("Save", "Ctrl+S")) {
+            if (st.projectPath.empty()) askFile(FileAction::SaveAs, "project.json");
+            else st.save(st.projectPath);
+        }
+        if (ImGui::MenuItem("Save As...")) askFile(FileAction::SaveAs, st.projectPath.empty() ? "project.json" : st.projectPath.string());
+        ImGui::Separator();
+        if (ImGui::MenuItem("Import BVH / motion JSON...")) askFile(FileAction::ImportMotion, "");
+        if (ImGui::MenuItem("Import STMC timeline...")) askFile(FileAction::ImportStmc, "timeline.txt");
+        ImGui::Separator();
+        if (ImGui::MenuItem("Export motion JSON / BVH...")) askFile(FileAction::ExportMotion, "motion.bvh");
+        if (ImGui::MenuItem("Export PNG (viewport)...")) askFile(FileAction::ExportPng, "frame.png");
+        ImGui::Separator();
+        if (ImGui::MenuItem("Quit", "Ctrl+Q")) requestQuit();
+        ImGui::EndMenu();
+    }
+    if (ImGui::BeginMenu("Edit")) {
+        std::string u = st.history.undoLabel(), r = st.history.redoLabel();
+        if (ImGui::MenuItem(("Undo " + printable(u, 40)).c_str(), "Ctrl+Z", false, st.history.canUndo())) st.undo();
+        if (ImGui::MenuItem(("Redo " + printable(r, 40)).c_str(), "Ctrl+Shift+Z", false, st.history.canRedo())) st.redo();
+        ImGui::Separator();
+        bool any = st.primarySelection() != kNoId;
+        if (ImGui::MenuItem("Delete", "Del", false, any)) {
+            st.history.beginGroup("Delete clips");
+            for (ClipId c : std::vector<ClipId>(st.selection)) st.execute(std::make_unique<timeline::RemoveClip>(c));
+            st.history.endGroup();
+        }
+        if (ImGui::MenuItem("Duplicate", "Ctrl+D", false, any)) st.execute(std::make_unique<timeline::DuplicateClip>(st.primarySelection()));
+        if (ImGui::MenuItem("Split at playhead", nullptr, false, any)) st.execute(std::make_unique<timeline::SplitClip>(st.primarySelection(), st.playhead));
+        ImGui::EndMenu();
+    }
+    if (ImGui::BeginMenu("View")) {
+        ImGui::MenuItem("Part colours (by lane)", nullptr, &st.view.partColors);
+        ImGui::MenuItem("Ghosts (onion skin)", nullptr, &st.view.ghosts);
+        ImGui::MenuItem("Trajectories", nullptr, &st.view.trajectories);
+        ImGui::MenuItem("Foot contacts", nullptr, &st.view.contacts);
+        ImGui::MenuItem("Skeleton", nullptr, &st.view.skeleton);
+        ImGui::MenuItem("Grid", nullptr, &st.view.grid);
+        ImGui::Separator();
+        if (ImGui::MenuItem("Frame the body", "F")) st.frameRequest = true;
+        ImGui::EndMenu();
+    }
+    std::string title = (st.projectPath.empty() ? std::string("untitled") : st.projectPath.filename().string()) + (st.dirty() ? " *" : "");
+    float tw = ImGui::CalcTextSize(title.c_str()).x;
+    ImGui::SameLine(ImGui::GetWindowWidth() - tw - 16);
+    ImGui::TextColored(kDim, "%s", printable(title, 80).c_str());
+    ImGui::EndMainMenuBar();
+}
+
+// [SECTION] shortcuts
+
+void EditorApp::shortcuts() {
+    EditorState& st = *state_;
+    ImGuiIO& io = ImGui::GetIO();
+    if (io.WantTextInput) return;
+    auto pressed = [](int k, bool repeat = false) { return ImGui::IsKeyPressed(k, repeat); };
+    if (pressed(GLFW_KEY_SPACE)) st.playing = !st.playing;
+    if (io.KeyCtrl) {
+        if (pressed(GLFW_KEY_Z, true)) io.KeyShift ? st.redo() : st.undo();
+        if (pressed(GLFW_KEY_Y, true)) st.redo();
+        if (pressed(GLFW_KEY_D) && st.primarySelection() != kNoId) {
+            auto cmd = std::make_unique<timeline::DuplicateClip>(st.primarySelection());
+            auto* raw = cmd.get();
+            if (st.execute(std::move(cmd))) st.select(raw->createdId(), false);
+        }
+        if (pressed(GLFW_KEY_S)) {
+            if (st.projectPath.empty()) {
+                impl_->fileAction = FileAction::SaveAs;
+                impl_->pathText = "project.json";
+                impl_->openFileDialog = true;
+            } else st.save(st.projectPath);
+        }
+        if (pressed(GLFW_KEY_O)) {
+            if (st.dirty()) {
+                impl_->afterConfirm = AfterConfirm::Open;
+                impl_->openConfirm = true;
+            } else {
+                impl_->fileAction = FileAction::Open;
+                impl_->pathText = st.projectPath.string();
+                impl_->openFileDialog = true;
+            }
+        }
+        if (pressed(GLFW_KEY_N)) {
+            if (st.dirty()) {
+                impl_->afterConfirm = AfterConfirm::New;
+                impl_->openConfirm = true;
+            } else st.newDocument();
+        }
+        if (pressed(GLFW_KEY_Q)) requestQuit();
+        return;
+    }
+    if ((pressed(GLFW_KEY_DELETE) || pressed(GLFW_KEY_BACKSPACE)) && !st.selection.empty()) {
+        st.history.beginGroup("Delete clips");
+        for (ClipId c : std::vector<ClipId>(st.selection)) st.execute(std::make_unique<timeline::RemoveClip>(c));
+        st.history.endGroup();
+    }
+    if (pressed(GLFW_KEY_HOME)) st.playhead = 0;
+    if (pressed(GLFW_KEY_END)) st.playhead = st.duration();
+    if (pressed(GLFW_KEY_LEFT, true)) st.stepFrames(-1);
+    if (pressed(GLFW_KEY_RIGHT, true)) st.stepFrames(1);
+    if (pressed(GLFW_KEY_F)) st.frameRequest = true;
+}
+
+// [SECTION] modals and file actions
+
+void EditorApp::runFileAction() {
+    EditorState& st = *state_;
+    Impl& im = *impl_;
+    std::filesystem::path p = im.pathText;
+    bool ok = false;
+    switch (im.fileAction) {
+        case FileAction::Open: ok = st.open(p); break;
+        case FileAction::SaveAs: ok = st.save(p); break;
+        case FileAction::ImportMotion: ok = st.importMotion(p); break;
+        case FileAction::ImportStmc: ok = st.open(p); break;
+        case FileAction::ExportMotion: ok = st.exportMotion(p); break;
+        case FileAction::ExportPng: {
+            render::Image img = renderViewportImage(1280, 720);
+            Status s = img.width ? render::writePng(p, img) : Status::error("could not render the viewport");
+            if (s) st.info("Wrote " + p.string());
+            else st.error("Cannot write " + p.string() + ": " + s.message());
+            ok = static_cast<bool>(s);
+            break;
+        }
+        case FileAction::None: break;
+    }
+    FileAction done = im.fileAction;
+    im.fileAction = FileAction::None;
+    // Continue a New/Open/Quit that waited for this save.
+    if (ok && done == FileAction::SaveAs && im.afterConfirm != AfterConfirm::None) {
+        AfterConfirm a = im.afterConfirm;
+        im.afterConfirm = AfterConfirm::None;
+        if (a == AfterConfirm::New) st.newDocument();
+        else if (a == AfterConfirm::Quit) quit_ = true;
+        else if (a == AfterConfirm::Open) {
+            im.fileAction = FileAction::Open;
+            im.pathText = st.projectPath.string();
+            im.openFileDialog = true;
+        }
+    }
+}
+
+void EditorApp::modals() {
+    EditorState& st = *state_;
+    Impl& im = *impl_;
+    if (!im.recoveryChecked) {
+        im.recoveryChecked = true;
+        im.openRecovery = st.recoveryAvailable();
+    }
+    if (im.openRecovery) {
+        ImGui::OpenPopup("Recover unsaved work?");
+        im.openRecovery = false;
+    }
+    if (ImGui::BeginPopupModal("Recover unsaved work?", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+        ImGui::Text("An autosave from an earlier session exists:\n%s", st.autosavePath().string().c_str());
+        if (ImGui::Button("Recover")) {
+            st.recover();
+            ImGui::CloseCurrentPopup();
+        }
+        ImGui::SameLine();
+        if (ImGui::Button("Discard")) {
+            st.discardRecovery();
+            ImGui::CloseCurrentPopup();
+        }
+        ImGui::EndPopup();
+    }
+
+    if (im.openConfirm) {
+        ImGui::OpenPopup("Unsaved changes");
+        im.openConfirm = false;
+    }
+    if (ImGui::BeginPopupModal("Unsaved changes", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+        ImGui::Text("The project has unsaved changes. Save them first?");
+        auto proceed = [&] {
+            AfterConfirm a = im.afterConfirm;
+            im.afterConfirm = AfterConfirm::None;
+            if (a == AfterConfirm::New) st.newDocument();
+            else if (a == AfterConfirm::Quit) {
+                st.discardRecovery();
+                quit_ = true;
+            } else if (a == AfterConfirm::Open) {
+                im.fileAction = FileAction::Open;
+                im.pathText = st.projectPath.string();
+                im.openFileDialog = true;
+            }
+        };
+        if (ImGui::Button("Save")) {
+            ImGui::CloseCurrentPopup();
+            if (st.projectPath.empty()) {
+                im.fileAction = FileAction::SaveAs;
+                im.pathText = "project.json";
+                im.openFileDialog = true;  // continues after the save
+            } else if (st.save(st.projectPath)) proceed();
+            else im.afterConfirm = AfterConfirm::None;
+        }
+        ImGui::SameLine();
+        if (ImGui::Button("Discard changes")) {
+            ImGui::CloseCurrentPopup();
+            st.history.clear();
+            proceed();
+        }
+        ImGui::SameLine();
+        if (ImGui::Button("Cancel") || ImGui::IsKeyPressed(GLFW_KEY_ESCAPE)) {
+            im.afterConfirm = AfterConfirm::None;
+            ImGui::CloseCurrentPopup();
+        }
+        ImGui::EndPopup();
+    }
+
+    if (im.openFileDialog) {
+        ImGui::OpenPopup("File");
+        im.openFileDialog = false;
+    }
+    ImGui::SetNextWindowSize(ImVec2(560 * im.contentScale, 0));
+    if (ImGui::BeginPopupModal("File", nullptr, ImGuiWindowFlags_NoResize)) {
+        const char* what = "";
+        switch (im.fileAction) {
+            case FileAction::Open: what = "Open project (.json) or STMC timeline (.txt)"; break;
+            case FileAction::SaveAs: what = "Save project as"; break;
+            case FileAction::ImportMotion: what = "Import motion (.bvh or motion .json) onto the current lane"; break;
+            case FileAction::ImportStmc: what = "Import STMC timeline text (replaces the project)"; break;
+            case FileAction::ExportMotion: what = "Export the composed motion (.json or .bvh)"; break;
+            case FileAction::ExportPng: what = "Export the viewport as PNG (1280x720)"; break;
+            case FileAction::None: break;
+        }
+        ImGui::TextUnformatted(what);
+        if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
+        ImGui::SetNextItemWidth(-1);
+        bool enter = inputString("##path", &im.pathText, ImGuiInputTextFlags_EnterReturnsTrue);
+        ImGui::TextColored(kDim, "Path relative to %s", std::filesystem::current_path().string().c_str());
+        if (ImGui::Button("OK") || enter) {
+            ImGui::CloseCurrentPopup();
+            runFileAction();
+        }
+        ImGui::SameLine();
+        if (ImGui::Button("Cancel") || ImGui::IsKeyPressed(GLFW_KEY_ESCAPE)) {
+            im.fileAction = FileAction::None;
+            im.afterConfirm = AfterConfirm::None;
+            ImGui::CloseCurrentPopup();
+        }
+        ImGui::EndPopup();
+    }
+}
+
+}  // namespace mar::ui

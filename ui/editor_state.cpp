@@ -1,0 +1,355 @@
+#include "ui/editor_state.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "core/io/motion_file.h"
+#include "core/timeline/project_json.h"
+#include "core/timeline/stmc_text.h"
+
+namespace mar::ui {
+
+// ---- ComposeWorker ------------------------------------------------------------------------
+
+ComposeWorker::ComposeWorker() : thread_([this] { loop(); }) {}
+
+ComposeWorker::~ComposeWorker() {
+    {
+        std::lock_guard<std::mutex> lk(m_);
+        quit_ = true;
+    }
+    cv_.notify_all();
+    thread_.join();
+}
+
+void ComposeWorker::post(const timeline::Document& doc, uint64_t revision) {
+    {
+        std::lock_guard<std::mutex> lk(m_);
+        pending_.emplace(doc, revision);
+    }
+    cv_.notify_all();
+}
+
+std::optional<timeline::Composition> ComposeWorker::take(uint64_t wantRevision, double* seconds) {
+    std::lock_guard<std::mutex> lk(m_);
+    if (!done_) return std::nullopt;
+    if (done_->second != wantRevision) {  // the document changed meanwhile: stale
+        done_.reset();
+        return std::nullopt;
+    }
+    std::optional<timeline::Composition> out(std::move(done_->first));
+    if (seconds) *seconds = doneSeconds_;
+    done_.reset();
+    return out;
+}
+
+bool ComposeWorker::busy() const {
+    std::lock_guard<std::mutex> lk(m_);
+    return pending_.has_value() || running_;
+}
+
+void ComposeWorker::loop() {
+    for (;;) {
+        std::pair<timeline::Document, uint64_t> job;
+        {
+            std::unique_lock<std::mutex> lk(m_);
+            cv_.wait(lk, [&] { return quit_ || pending_.has_value(); });
+            if (quit_) return;
+            job = std::move(*pending_);
+            pending_.reset();
+            running_ = true;
+        }
+        auto t0 = std::chrono::steady_clock::now();
+        timeline::Composition c;
+        try {
+            c = composer_.compose(job.first);
+        } catch (const std::exception& e) {
+            // compose() should not throw; keep the UI alive if it does.
+            c = timeline::Composition{};
+            c.motion.frames.resize(1);
+            timeline::ClipResult r;
+            r.error = std::string("composer failed: ") + e.what();
+            c.clips.push_back(r);
+        }
+        double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        {
+            std::lock_guard<std::mutex> lk(m_);
+            done_.emplace(std::move(c), job.second);
+            doneSeconds_ = secs;
+            running_ = false;
+        }
+    }
+}
+
+// ---- EditorState --------------------------------------------------------------------------
+
+EditorState::EditorState(EditorOptions opt) : opt_(std::move(opt)) {
+    doc.name = "untitled";
+    savedRevision_ = autosavedRevision_ = history.revision();
+}
+
+bool EditorState::isSelected(ClipId c) const { return std::find(selection.begin(), selection.end(), c) != selection.end(); }
+
+void EditorState::select(ClipId c, bool additive) {
+    if (!additive) selection.clear();
+    auto it = std::find(selection.begin(), selection.end(), c);
+    if (it != selection.end()) {
+        if (additive) selection.erase(it);
+        return;
+    }
+    if (c != kNoId) selection.push_back(c);
+    if (const timeline::Clip* cl = doc.clip(c)) currentLane = cl->lane;
+}
+
+ClipId EditorState::primarySelection() const {
+    for (auto it = selection.rbegin(); it != selection.rend(); ++it)
+        if (doc.clip(*it)) return *it;
+    return kNoId;
+}
+
+double EditorState::duration() const {
+    double d = doc.duration();
+    if (composition_ && composition_->motion.numFrames() > 0)
+        d = std::max(d, (composition_->motion.numFrames() - 1) / static_cast<double>(composition_->motion.fps));
+    return d;
+}
+
+int EditorState::frame() const {
+    if (!composition_ || composition_->motion.numFrames() == 0) return 0;
+    int f = static_cast<int>(std::floor(playhead * composition_->motion.fps + 1e-6));
+    return std::clamp(f, 0, composition_->motion.numFrames() - 1);
+}
+
+void EditorState::stepFrames(int n) {
+    playing = false;
+    double fps = composition_ ? composition_->motion.fps : doc.fps;
+    playhead = std::clamp((frame() + n) / fps, 0.0, duration());
+}
+
+bool EditorState::execute(timeline::CommandPtr cmd) {
+    std::string label = cmd ? cmd->label() : "";
+    Status s = history.execute(std::move(cmd));
+    if (!s) {
+        error(label + ": " + s.message());
+        return false;
+    }
+    return true;
+}
+
+bool EditorState::undo() {
+    std::string l = history.undoLabel();
+    if (!history.undo()) return false;
+    info("Undo: " + l);
+    return true;
+}
+
+bool EditorState::redo() {
+    std::string l = history.redoLabel();
+    if (!history.redo()) return false;
+    info("Redo: " + l);
+    return true;
+}
+
+void EditorState::update(double dt) {
+    const uint64_t rev = history.revision();
+    if (rev != postedRevision_) {
+        worker_.post(doc, rev);
+        postedRevision_ = rev;
+    }
+    double secs = 0;
+    if (auto c = worker_.take(rev, &secs)) {
+        composition_ = std::move(*c);
+        compositionRevision_ = rev;
+        composeSeconds_ = secs;
+    }
+    if (issuesRevision_ != rev) {
+        issues_ = timeline::validate(doc);
+        issuesRevision_ = rev;
+    }
+    // Selection ids of removed clips are dropped lazily.
+    selection.erase(std::remove_if(selection.begin(), selection.end(), [&](ClipId c) { return !doc.clip(c); }), selection.end());
+    if (currentLane != kNoId && !doc.lane(currentLane)) currentLane = kNoId;
+
+    if (playing && std::isfinite(dt) && dt > 0) {
+        playhead += dt * speed;
+        double d = duration();
+        if (playhead > d) {
+            if (loop && d > 0) playhead = std::fmod(playhead, d);
+            else {
+                playhead = d;
+                playing = false;
+            }
+        }
+    }
+    playhead = std::clamp(playhead, 0.0, std::max(0.0, duration()));
+
+    if (opt_.autosave && std::isfinite(dt)) {
+        sinceAutosave_ += dt;
+        if (sinceAutosave_ >= opt_.autosaveInterval && dirty() && autosavedRevision_ != rev) {
+            sinceAutosave_ = 0;
+            std::error_code ec;
+            std::filesystem::create_directories(autosavePath().parent_path(), ec);
+            if (Status s = timeline::saveProject(doc, autosavePath()); s) autosavedRevision_ = rev;
+            else warn("Autosave failed: " + s.message());
+        }
+    }
+}
+
+void EditorState::afterLoad() {
+    history.setDocument(doc);
+    savedRevision_ = autosavedRevision_ = history.revision();
+    selection.clear();
+    currentLane = doc.lanes.empty() ? kNoId : doc.lanes.front().id;
+    playhead = 0;
+    frameRequest = true;
+}
+
+void EditorState::replaceDocument(timeline::Document d, const std::filesystem::path& path) {
+    doc = std::move(d);
+    projectPath = path;
+    afterLoad();
+}
+
+void EditorState::newDocument() {
+    replaceDocument(timeline::Document{}, {});
+    info("New project");
+}
+
+bool EditorState::open(const std::filesystem::path& p) {
+    std::vector<std::string> warnings;
+    std::string ext = fileExtension(p);
+    if (ext == "txt") {
+        std::ifstream in(p, std::ios::binary);
+        if (!in) {
+            error("Cannot open " + p.string() + ": the file cannot be read");
+            return false;
+        }
+        std::stringstream ss;
+        ss << in.rdbuf();
+        std::vector<timeline::StmcIssue> issues;
+        auto d = timeline::importStmc(ss.str(), &issues);
+        for (const auto& i : issues) (i.error ? messages.push_back({Message::Level::Error, i.message}) : warn(i.message));
+        if (!d) {
+            error("Cannot import " + p.string() + ": " + d.message());
+            return false;
+        }
+        replaceDocument(std::move(*d), {});
+        info("Imported STMC timeline " + p.string());
+        return true;
+    }
+    auto d = timeline::loadProject(p, &warnings);
+    if (!d) {
+        error("Cannot open " + p.string() + ": " + d.message());
+        return false;
+    }
+    for (auto& w : warnings) warn(p.filename().string() + ": " + w);
+    replaceDocument(std::move(*d), p);
+    info("Opened " + p.string());
+    return true;
+}
+
+bool EditorState::save(const std::filesystem::path& p) {
+    if (p.empty()) {
+        error("Save: no file name given");
+        return false;
+    }
+    if (Status s = timeline::saveProject(doc, p); !s) {
+        error("Cannot save " + p.string() + ": " + s.message());
+        return false;
+    }
+    projectPath = p;
+    savedRevision_ = history.revision();
+    std::error_code ec;
+    std::filesystem::remove(autosavePath(), ec);
+    info("Saved " + p.string());
+    return true;
+}
+
+LaneId EditorState::ensureLane() {
+    if (currentLane != kNoId && doc.lane(currentLane)) return currentLane;
+    if (!doc.lanes.empty()) return currentLane = doc.lanes.front().id;
+    auto cmd = std::make_unique<timeline::AddLane>("Lane 1");
+    auto* raw = cmd.get();
+    if (!execute(std::move(cmd))) return kNoId;
+    return currentLane = raw->createdId();
+}
+
+bool EditorState::importMotion(const std::filesystem::path& p) {
+    auto m = readMotionFile(p);
+    if (!m) {
+        error("Cannot import " + p.string() + ": " + m.message());
+        return false;
+    }
+    LaneId lane = ensureLane();
+    if (lane == kNoId) return false;
+    timeline::Clip c;
+    c.lane = lane;
+    double start = 0;
+    for (const timeline::Clip* o : doc.clipsOnLane(lane)) start = std::max(start, o->end());
+    c.start = start;
+    c.duration = std::max<double>(timeline::kMinClipDuration, m->duration());
+    c.prompt = "imported " + p.filename().string();
+    timeline::Version v;
+    v.id = 0;
+    v.source = std::move(*m);
+    c.versions.push_back(std::move(v));
+    c.currentVersion = 0;
+    auto cmd = std::make_unique<timeline::InsertClip>(std::move(c));
+    auto* raw = cmd.get();
+    if (!execute(std::move(cmd))) return false;
+    select(raw->createdId(), false);
+    info("Imported " + p.string());
+    return true;
+}
+
+bool EditorState::exportMotion(const std::filesystem::path& p) {
+    if (!composition_ || composition_->motion.numFrames() == 0) {
+        error("Export: nothing composed yet");
+        return false;
+    }
+    if (Status s = writeMotionFile(composition_->motion, p); !s) {
+        error("Cannot export " + p.string() + ": " + s.message());
+        return false;
+    }
+    info("Exported " + p.string());
+    return true;
+}
+
+std::filesystem::path EditorState::autosavePath() const {
+    std::filesystem::path dir = opt_.stateDir;
+    if (dir.empty()) {
+        if (const char* x = std::getenv("XDG_STATE_HOME"); x && *x) dir = std::filesystem::path(x) / "marionette";
+        else if (const char* h = std::getenv("HOME"); h && *h) dir = std::filesystem::path(h) / ".local/state/marionette";
+        else dir = std::filesystem::temp_directory_path() / "marionette";
+    }
+    return dir / "autosave.json";
+}
+
+bool EditorState::recoveryAvailable() const {
+    std::error_code ec;
+    return opt_.autosave && std::filesystem::exists(autosavePath(), ec);
+}
+
+bool EditorState::recover() {
+    std::vector<std::string> warnings;
+    auto d = timeline::loadProject(autosavePath(), &warnings);
+    if (!d) {
+        error("Cannot recover the autosave: " + d.message());
+        return false;
+    }
+    replaceDocument(std::move(*d), {});
+    savedRevision_ = history.revision() - 1;  // recovered work is unsaved
+    info("Recovered unsaved work from " + autosavePath().string());
+    return true;
+}
+
+void EditorState::discardRecovery() {
+    std::error_code ec;
+    std::filesystem::remove(autosavePath(), ec);
+}
+
+}  // namespace mar::ui

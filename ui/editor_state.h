@@ -1,0 +1,162 @@
+// The editor's state (no GL, no ImGui): the document and its undo history, the selection,
+// playback, the camera, view toggles, messages, file handling with autosave/recovery, and the
+// composition worker that turns the document into motion off the UI thread.
+//
+// Ownership: EditorState owns the Document; History points at it, so EditorState is neither
+// copyable nor movable. Every change to the document goes through execute() (commands.h).
+#pragma once
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "core/timeline/commands.h"
+#include "core/timeline/composer.h"
+#include "core/timeline/validate.h"
+#include "render/camera.h"
+
+namespace mar::ui {
+
+using timeline::ClipId;
+using timeline::LaneId;
+using timeline::VersionId;
+using timeline::kNoId;
+
+struct Message {
+    enum class Level { Info, Warning, Error };
+    Level level = Level::Info;
+    std::string text;
+};
+
+struct ViewToggles {
+    bool ghosts = false;        // onion skin: translucent bodies before and after the playhead
+    bool trajectories = true;   // root and hand paths
+    bool contacts = true;       // foot-contact markers
+    bool partColors = true;     // body parts coloured by the lane that drives them
+    bool skeleton = false;
+    bool grid = true;
+};
+
+// Composes documents on a background thread. post() hands over a copy and its revision; the
+// newest posted request replaces an older one that has not started. take() returns a result
+// only when it belongs to `wantRevision` (stale results are dropped).
+class ComposeWorker {
+public:
+    ComposeWorker();
+    ~ComposeWorker();
+    ComposeWorker(const ComposeWorker&) = delete;
+    ComposeWorker& operator=(const ComposeWorker&) = delete;
+
+    void post(const timeline::Document& doc, uint64_t revision);
+    std::optional<timeline::Composition> take(uint64_t wantRevision, double* seconds = nullptr);
+    bool busy() const;  // a request queued or running
+
+private:
+    void loop();
+    mutable std::mutex m_;
+    std::condition_variable cv_;
+    std::optional<std::pair<timeline::Document, uint64_t>> pending_;
+    std::optional<std::pair<timeline::Composition, uint64_t>> done_;
+    double doneSeconds_ = 0;
+    bool running_ = false, quit_ = false;
+    timeline::Composer composer_;
+    std::thread thread_;
+};
+
+struct EditorOptions {
+    bool autosave = true;
+    double autosaveInterval = 5.0;       // seconds between autosaves while dirty
+    std::filesystem::path stateDir;      // empty: $XDG_STATE_HOME/marionette or ~/.local/state/marionette
+};
+
+class EditorState {
+public:
+    explicit EditorState(EditorOptions opt = {});
+    EditorState(const EditorState&) = delete;
+    EditorState& operator=(const EditorState&) = delete;
+
+    timeline::Document doc;
+    timeline::History history{doc};
+
+    // Selection: clip ids (multi-select), the current lane (where new clips go).
+    std::vector<ClipId> selection;
+    LaneId currentLane = kNoId;
+    bool isSelected(ClipId c) const;
+    void select(ClipId c, bool additive);
+    ClipId primarySelection() const;  // the last selected clip that still exists, or kNoId
+
+    // Playback. Time in seconds, clamped to [0, duration()].
+    double playhead = 0.0;
+    bool playing = false;
+    bool loop = true;
+    float speed = 1.0f;
+    double duration() const;          // composed length, at least the document's
+    int frame() const;                // playhead frame in the composition
+    void stepFrames(int n);
+
+    render::OrbitCamera camera;
+    bool frameRequest = true;         // re-frame the camera on the body at the next draw
+    ViewToggles view;
+
+    std::vector<Message> messages;
+    void info(std::string t) { messages.push_back({Message::Level::Info, std::move(t)}); }
+    void warn(std::string t) { messages.push_back({Message::Level::Warning, std::move(t)}); }
+    void error(std::string t) { messages.push_back({Message::Level::Error, std::move(t)}); }
+
+    // Executes a command; a failure becomes an error message (the document is unchanged).
+    bool execute(timeline::CommandPtr cmd);
+    bool undo();
+    bool redo();
+
+    // The newest composition (may lag the document while `generating()`).
+    const timeline::Composition* composition() const { return composition_ ? &*composition_ : nullptr; }
+    uint64_t compositionRevision() const { return compositionRevision_; }
+    bool upToDate() const { return composition_ && compositionRevision_ == history.revision(); }
+    bool generating() const { return !upToDate(); }
+    double lastComposeSeconds() const { return composeSeconds_; }
+    const std::vector<timeline::Issue>& issues() const { return issues_; }
+
+    // Call once per UI frame: collects results, posts new work, advances playback, autosaves.
+    void update(double dt);
+
+    // Files. Failures are reported as messages and keep the current document.
+    std::filesystem::path projectPath;
+    bool dirty() const { return history.revision() != savedRevision_; }
+    void newDocument();
+    bool open(const std::filesystem::path& p);          // project JSON, or STMC text (.txt)
+    bool save(const std::filesystem::path& p);          // project JSON
+    bool importMotion(const std::filesystem::path& p);  // .bvh/.json motion -> a clip on the current lane
+    bool exportMotion(const std::filesystem::path& p);  // composed motion -> .json/.bvh
+    void replaceDocument(timeline::Document d, const std::filesystem::path& path);
+
+    // Autosave and recovery.
+    std::filesystem::path autosavePath() const;
+    bool recoveryAvailable() const;   // an autosave from an earlier session exists
+    bool recover();
+    void discardRecovery();
+
+    // A lane to put new clips on (creates "Lane 1" when the document has none).
+    LaneId ensureLane();
+
+private:
+    void afterLoad();
+    EditorOptions opt_;
+    ComposeWorker worker_;
+    std::optional<timeline::Composition> composition_;
+    uint64_t compositionRevision_ = static_cast<uint64_t>(-1);
+    uint64_t postedRevision_ = static_cast<uint64_t>(-1);
+    uint64_t savedRevision_ = 0;
+    uint64_t autosavedRevision_ = 0;
+    uint64_t issuesRevision_ = static_cast<uint64_t>(-1);
+    double sinceAutosave_ = 0;
+    double composeSeconds_ = 0;
+    std::vector<timeline::Issue> issues_;
+};
+
+}  // namespace mar::ui

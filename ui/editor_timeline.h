@@ -1,0 +1,64 @@
+// The timeline widget: lanes (add/remove/rename/mute/solo), clips (create by double-click with an
+// inline prompt editor, move with snapping, resize by the edges, split, duplicate, delete,
+// multi-select with ctrl/shift, part badges that override parts), a ruler in seconds with
+// playhead scrubbing, zoom (ctrl+wheel) and pan (wheel, middle drag).
+//
+// All of its view and gesture state lives in a caller-owned TimelineView (no statics); every
+// document change goes through EditorState::execute, and a drag is one undo step (History group).
+#pragma once
+#include <cstdint>
+#include <map>
+#include <string>
+#include <unordered_map>
+
+#include "ui/editor_state.h"
+
+namespace mar::ui {
+
+struct TimelineView {
+    double pixelsPerSecond = 60.0;  // zoom, clamped to [5, 1000]
+    double scrollSeconds = 0.0;     // time at the left edge of the tracks
+    int firstLane = 0;              // vertical scroll, in lanes
+    float laneHeight = 46.0f;
+    float headerWidth = 168.0f;
+    float rulerHeight = 22.0f;
+    bool snap = true;
+
+    enum class Drag { None, Pending, Move, ResizeStart, ResizeEnd, Scrub, Pan };
+    Drag drag = Drag::None;
+    Drag pendingMode = Drag::None;  // what a Pending press becomes once the mouse moves
+    ClipId dragClip = kNoId;
+    float pressX = 0, pressY = 0;
+    double pressTime = 0;
+    std::map<ClipId, double> dragOrigins;  // selected clips' starts at the press
+    uint64_t mergeId = 0;
+    bool groupOpen = false;
+
+    // Inline prompt editor (opened by double-click).
+    ClipId editingClip = kNoId;
+    std::string editText;
+    bool editFocus = false;
+    int editAge = 0;                // frames since the editor opened (focus takes a frame)
+    bool editCreated = false;       // the clip was created by this double-click (Esc removes it)
+
+    LaneId renamingLane = kNoId;
+    std::string renameText;
+    bool renameFocus = false;
+
+    // Screen rectangle of the tracks after the last draw (tests and the harness use it).
+    float tracksX = 0, tracksY = 0, tracksW = 0, tracksH = 0;
+    std::unordered_map<std::string, unsigned> partsCache;  // prompt -> parts from its text
+
+    double timeAt(float x) const { return scrollSeconds + (x - tracksX) / pixelsPerSecond; }
+    float xAt(double t) const { return tracksX + static_cast<float>((t - scrollSeconds) * pixelsPerSecond); }
+    // Centre of a lane row on screen (lane index in display order), for tests.
+    float laneCenterY(int index) const { return tracksY + (static_cast<float>(index - firstLane) + 0.5f) * laneHeight; }
+};
+
+void drawTimeline(EditorState& st, TimelineView& v);
+
+// ImGui::InputText over a std::string of any length (grows through the resize callback).
+bool inputString(const char* label, std::string* s, int flags = 0);
+bool inputStringMultiline(const char* label, std::string* s, float w, float h, int flags = 0);
+
+}  // namespace mar::ui
