@@ -41,7 +41,7 @@ add_custom_command(
 add_library(marionette_core STATIC ${CORE_SOURCES} ${ASSETS_CPP})
 target_include_directories(marionette_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_definitions(marionette_core PUBLIC GLM_ENABLE_EXPERIMENTAL GLM_FORCE_CTOR_INIT)
-target_link_libraries(marionette_core PUBLIC glm::glm nlohmann_json::nlohmann_json ZLIB::ZLIB)
+target_link_libraries(marionette_core PUBLIC glm::glm nlohmann_json::nlohmann_json ZLIB::ZLIB Threads::Threads)
 
 # ---- shaders embedded into the binary at build time ----
 file(GLOB SHADER_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/shaders/*.vert ${CMAKE_SOURCE_DIR}/shaders/*.frag)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <future>
 
 #include "core/compose/plan_motion.h"
 #include "core/compose/sinc.h"
@@ -92,6 +93,74 @@ void blendPart(Pose& dst, const Pose& a, const Pose& b, int part, float w) {
 
 }  // namespace
 
+uint64_t Composer::clipKey(const Clip& c, int frames, double speed, int repeat, uint64_t prevKey) {
+    Hasher h;
+    h.str(c.prompt);
+    h.pod(c.seed);
+    h.pod(frames);
+    h.pod(speed);
+    h.pod(repeat);
+    h.pod(c.partsOverride.value_or(0xFFFFFFFFu));
+    for (VersionId v = c.currentVersion; v != kNoId;) {  // the edit chain to the root
+        const Version* ver = c.version(v);
+        if (!ver) break;
+        h.str(ver->editText);
+        h.pod(ver->editStrength);
+        h.pod(ver->source.has_value() ? reinterpret_cast<uintptr_t>(&*ver->source) : 0);
+        v = ver->parent;
+    }
+    h.pod(prevKey);
+    return h.h;
+}
+
+Composer::Entry Composer::generateEntry(const Clip& c, int frames, double speed, int repeat, const std::optional<Pose>& prevEnd) {
+    const Skeleton& skel = defaultSkeleton();
+    Entry e;
+    const Version* root = c.versions.empty() ? nullptr : &c.versions.front();
+    // Fits a generated or imported motion to the clip's frames (time-warped by the speed) and
+    // puts its first frame at the origin facing +Z.
+    auto fit = [&](const Motion& src) {
+        Motion m;
+        m.fps = static_cast<float>(kFps);
+        m.skeleton = src.skeleton;
+        for (int f = 0; f < frames; ++f) m.frames.push_back(src.sample(static_cast<float>(f / kFps * speed)));
+        Placement pl = anchorTo(m.frames.front(), canonical(m.frames.front()));
+        for (Pose& p : m.frames) p = place(p, pl);
+        return m;
+    };
+    if (root && root->source) {
+        e.motion = fit(*root->source);
+        e.parts = c.partsOverride.value_or(kAllParts);
+    } else {
+        ActionPlan plan = parsePrompt(c.prompt);
+        e.fallback = !plan.understood || plan.fallback;
+        e.unused = plan.unused;
+        e.notes = plan.notes;
+        if (repeat > 1) {
+            auto steps = plan.steps;
+            for (int r = 1; r < repeat; ++r) plan.steps.insert(plan.steps.end(), steps.begin(), steps.end());
+        }
+        compose::PlanOptions po;
+        po.seed = c.seed;
+        po.totalDuration = static_cast<float>(std::clamp(frames / kFps * speed, 0.2, 600.0));
+        po.start = prevEnd;
+        auto pm = compose::motionFromPlan(plan, po);
+        if (!pm) {
+            e.error = pm.message();
+            e.motion.frames.assign(frames, prevEnd.value_or(synth::neutralStance(skel)));
+            e.parts = 0;
+        } else {
+            e.motion = fit(pm->motion);
+            PartSet parts = 0;
+            for (const auto& st : pm->steps) parts |= st.parts;
+            e.parts = c.partsOverride ? (*c.partsOverride & kAllParts) : (parts ? parts : kAllParts);
+            for (const auto& n : pm->notes) e.notes.push_back(n);
+        }
+    }
+    sanitize(e.motion);
+    return e;
+}
+
 const ClipResult* Composition::result(ClipId id) const {
     for (const auto& r : clips)
         if (r.clip == id) return &r;
@@ -125,8 +194,20 @@ Composition Composer::compose(const Document& doc, const ComposeOptions& opt) {
     std::stable_sort(lanes.begin(), lanes.end(), [](const Lane* a, const Lane* b) { return a->order < b->order; });
 
     // 1) Generate (or fetch) every clip in its lane's order, conditioned on its predecessor.
-    std::vector<Placed> placed;
-    for (const Lane* lane : lanes) {
+    //    Lanes are independent, so they are generated in parallel: each task only reads the
+    //    cache and keeps what it generates; the entries are merged afterwards.
+    struct LaneItem {
+        const Clip* clip;
+        uint64_t key;
+        int f0, f1;
+        bool hit;
+        bool follows;
+    };
+    struct LaneWork {
+        std::vector<LaneItem> items;
+        std::vector<std::pair<uint64_t, Entry>> fresh;
+    };
+    auto runLane = [&](const Lane* lane, LaneWork& work) {
         uint64_t prevKey = 0;
         std::optional<Pose> prevEnd;
         int prevEndFrame = -1000;
@@ -139,104 +220,54 @@ Composition Composer::compose(const Document& doc, const ComposeOptions& opt) {
             int frames = f1 - f0;
             double speed = std::isfinite(c->speed) ? std::clamp(c->speed, 0.1, 10.0) : 1.0;
             int repeat = std::clamp(c->repeat, 1, 100);
-            const Version* cur = c->current();
-            Hasher h;
-            h.str(c->prompt);
-            h.pod(c->seed);
-            h.pod(frames);
-            h.pod(speed);
-            h.pod(repeat);
-            h.pod(c->partsOverride.value_or(0xFFFFFFFFu));
-            for (VersionId v = c->currentVersion; v != kNoId;) {  // the edit chain to the root
-                const Version* ver = c->version(v);
-                if (!ver) break;
-                h.str(ver->editText);
-                h.pod(ver->editStrength);
-                h.pod(ver->source.has_value() ? reinterpret_cast<uintptr_t>(&*ver->source) : 0);
-                v = ver->parent;
-            }
-            h.pod(prevKey);
-            uint64_t key = h.h;
+            uint64_t key = clipKey(*c, frames, speed, repeat, prevKey);
+            const Entry* e = nullptr;
             auto it = cache_.find(key);
             bool hit = it != cache_.end();
-            if (!hit) {
-                Entry e;
-                const Version* root = c->versions.empty() ? nullptr : &c->versions.front();
-                (void)cur;
-                if (root && root->source) {
-                    // An imported source motion: canonicalised and fitted to the clip's length.
-                    Motion src = *root->source;
-                    Motion m;
-                    m.fps = static_cast<float>(kFps);
-                    m.skeleton = src.skeleton;
-                    for (int f = 0; f < frames; ++f) m.frames.push_back(src.sample(static_cast<float>(f / kFps * speed)));
-                    Pose c0 = canonical(m.frames.front());
-                    Placement pl = anchorTo(m.frames.front(), c0);
-                    for (Pose& p : m.frames) p = place(p, pl);
-                    e.motion = std::move(m);
-                    e.parts = c->partsOverride.value_or(kAllParts);
-                } else {
-                    ActionPlan plan = parsePrompt(c->prompt);
-                    e.fallback = !plan.understood || plan.fallback;
-                    e.unused = plan.unused;
-                    e.notes = plan.notes;
-                    if (repeat > 1) {
-                        auto steps = plan.steps;
-                        for (int r = 1; r < repeat; ++r) plan.steps.insert(plan.steps.end(), steps.begin(), steps.end());
-                    }
-                    compose::PlanOptions po;
-                    po.seed = c->seed;
-                    po.totalDuration = static_cast<float>(std::clamp(frames / kFps * speed, 0.2, 600.0));
-                    po.start = prevEnd;
-                    auto pm = compose::motionFromPlan(plan, po);
-                    if (!pm) {
-                        e.error = pm.message();
-                        Motion hold;
-                        hold.frames.assign(frames, prevEnd.value_or(synth::neutralStance(skel)));
-                        e.motion = std::move(hold);
-                        e.parts = 0;
-                    } else {
-                        Motion gen = std::move(pm->motion);
-                        Motion m;
-                        m.fps = static_cast<float>(kFps);
-                        m.skeleton = gen.skeleton;
-                        for (int f = 0; f < frames; ++f) m.frames.push_back(gen.sample(static_cast<float>(f / kFps * speed)));
-                        Pose c0 = canonical(m.frames.front());
-                        Placement pl = anchorTo(m.frames.front(), c0);
-                        for (Pose& p : m.frames) p = place(p, pl);
-                        e.motion = std::move(m);
-                        PartSet parts = 0;
-                        for (const auto& st : pm->steps) parts |= st.parts;
-                        e.parts = c->partsOverride ? (*c->partsOverride & kAllParts) : (parts ? parts : kAllParts);
-                        for (const auto& n : pm->notes) e.notes.push_back(n);
-                    }
-                }
-                sanitize(e.motion);
-                it = cache_.emplace(key, std::move(e)).first;
-                ++out.generated;
+            if (hit) {
+                e = &it->second;
             } else {
-                ++out.reused;
+                work.fresh.emplace_back(key, generateEntry(*c, frames, speed, repeat, prevEnd));
+                e = &work.fresh.back().second;
             }
-            Entry& e = it->second;
+            work.items.push_back({c, key, f0, f1, hit, f0 <= prevEndFrame + 1});
+            prevKey = key;
+            prevEnd = canonical(e->motion.frames.back());
+            prevEndFrame = f1;
+        }
+    };
+    std::vector<LaneWork> work(lanes.size());
+    {
+        std::vector<std::future<void>> tasks;
+        for (size_t i = 1; i < lanes.size(); ++i)
+            tasks.push_back(std::async(std::launch::async, [&, i] { runLane(lanes[i], work[i]); }));
+        if (!lanes.empty()) runLane(lanes[0], work[0]);
+        for (auto& t : tasks) t.get();
+    }
+    std::vector<Placed> placed;
+    for (auto& w : work) {
+        for (auto& [key, entry] : w.fresh) {
+            cache_.insert_or_assign(key, std::move(entry));
+            ++out.generated;
+        }
+        for (const LaneItem& li : w.items) {
+            Entry& e = cache_.at(li.key);
             e.lastUse = tick_;
-            Placed p{c, &e, &e.motion, e.parts, f0, f1, f0 <= prevEndFrame + 1, {}};
-            placed.push_back(std::move(p));
+            if (li.hit) ++out.reused;
+            placed.push_back(Placed{li.clip, &e, &e.motion, e.parts, li.f0, li.f1, li.follows, {}});
             ClipResult r;
-            r.clip = c->id;
+            r.clip = li.clip->id;
             r.ok = e.error.empty();
             r.fallback = e.fallback;
             r.error = e.error;
             r.unused = e.unused;
             r.notes = e.notes;
             r.parts = e.parts;
-            r.firstFrame = f0;
-            r.endFrame = f1;
-            r.cached = hit;
+            r.firstFrame = li.f0;
+            r.endFrame = li.f1;
+            r.cached = li.hit;
             out.clips.push_back(r);
-            out.boundaries.push_back(f0);
-            prevKey = key;
-            prevEnd = canonical(e.motion.frames.back());
-            prevEndFrame = f1;
+            out.boundaries.push_back(li.f0);
         }
     }
     if (cache_.size() > 4 * placed.size() + 64) trimCache();

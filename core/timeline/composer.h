@@ -19,6 +19,7 @@
 #include <array>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -77,6 +78,8 @@ private:
         std::string error;
         uint64_t lastUse = 0;
     };
+    static uint64_t clipKey(const Clip& c, int frames, double speed, int repeat, uint64_t prevKey);
+    static Entry generateEntry(const Clip& c, int frames, double speed, int repeat, const std::optional<Pose>& prevEnd);
     std::map<uint64_t, Entry> cache_;
     uint64_t tick_ = 0;
 };
