@@ -162,3 +162,35 @@ TEST_CASE("incremental: moving a clip regenerates nothing, editing one regenerat
     Composition edited = c.compose(d);
     CHECK(edited.generated == 2);  // the turn and the walk after it
 }
+
+TEST_CASE("the current version's edit chain is applied; switching versions changes the motion") {
+    Document d;
+    LaneId l = addLane(d, "1").id;
+    ClipId wave = addClip(d, l, 0.0, 3.0, "wave with the right hand").id;
+    Composer c;
+    Composition a = c.compose(d);
+    Clip* clip = d.clip(wave);
+    Version v;
+    v.id = d.newId();
+    v.parent = clip->currentVersion;
+    v.editText = "do it with the other hand";
+    clip->versions.push_back(v);
+    clip->currentVersion = v.id;
+    Composition b = c.compose(d);
+    auto raised = [](const Motion& m, int wrist, int shoulder) {
+        int n = 0;
+        for (const Pose& p : m.frames) {
+            auto j = jointPositions(m.skeleton, p);
+            n += j[wrist].y > j[shoulder].y;
+        }
+        return n;
+    };
+    CHECK(raised(a.motion, RightWrist, RightShoulder) > 30);
+    CHECK(raised(b.motion, LeftWrist, LeftShoulder) > 30);
+    CHECK(raised(b.motion, RightWrist, RightShoulder) < 5);
+    // Back to the root version: the cached original comes back unchanged.
+    clip->currentVersion = clip->versions.front().id;
+    Composition back = c.compose(d);
+    CHECK(back.generated == 0);
+    CHECK(maxJointDifference(back.motion, a.motion) == 0.0f);
+}

@@ -7,6 +7,8 @@
 
 #include "core/compose/plan_motion.h"
 #include "core/compose/sinc.h"
+#include "core/edit/operators.h"
+#include "core/text/edit_parser.h"
 #include "core/synth/foot_contact.h"
 #include "core/synth/rig.h"
 #include "core/text/prompt_parser.h"
@@ -128,9 +130,40 @@ Composer::Entry Composer::generateEntry(const Clip& c, int frames, double speed,
         for (Pose& p : m.frames) p = place(p, pl);
         return m;
     };
+    // The edit chain from the root to the current version, applied in order after generation.
+    std::vector<const Version*> chain;
+    for (VersionId v = c.currentVersion; v != kNoId;) {
+        const Version* ver = c.version(v);
+        if (!ver || chain.size() > 10000) break;
+        if (ver->parent != kNoId && !ver->editText.empty()) chain.push_back(ver);
+        v = ver->parent;
+    }
+    std::reverse(chain.begin(), chain.end());
+    std::optional<ActionSpec> sourceAction;
+    auto applyEdits = [&](Motion m) {
+        for (const Version* ver : chain) {
+            edit::EditContext ctx;
+            ctx.sourceAction = sourceAction;
+            ctx.sourceParts = e.parts;
+            ctx.seed = c.seed;
+            auto r = edit::applyEdit(m, parseEdit(ver->editText), static_cast<float>(ver->editStrength), ctx);
+            if (!r) {
+                e.notes.push_back("edit \"" + ver->editText + "\" failed: " + r.message());
+                continue;
+            }
+            for (const auto& sk : r->skipped) e.notes.push_back("edit \"" + ver->editText + "\": " + sk);
+            m = std::move(r->motion);
+        }
+        // Edits may change the length (faster, one more time): the clip keeps its frames,
+        // holding the last pose or ending early.
+        Motion out = m;
+        out.frames.resize(static_cast<size_t>(std::max(frames, 1)), m.frames.empty() ? Pose::rest() : m.frames.back());
+        if (!out.contacts.empty()) out.contacts.resize(out.frames.size(), out.contacts.back());
+        return out;
+    };
     if (root && root->source) {
-        e.motion = fit(*root->source);
         e.parts = c.partsOverride.value_or(kAllParts);
+        e.motion = applyEdits(fit(*root->source));
     } else {
         ActionPlan plan = parsePrompt(c.prompt);
         e.fallback = !plan.understood || plan.fallback;
@@ -150,11 +183,12 @@ Composer::Entry Composer::generateEntry(const Clip& c, int frames, double speed,
             e.motion.frames.assign(frames, prevEnd.value_or(synth::neutralStance(skel)));
             e.parts = 0;
         } else {
-            e.motion = fit(pm->motion);
             PartSet parts = 0;
             for (const auto& st : pm->steps) parts |= st.parts;
             e.parts = c.partsOverride ? (*c.partsOverride & kAllParts) : (parts ? parts : kAllParts);
             for (const auto& n : pm->notes) e.notes.push_back(n);
+            if (plan.steps.size() == 1 && plan.steps[0].size() == 1) sourceAction = plan.steps[0][0];
+            e.motion = applyEdits(fit(pm->motion));
         }
     }
     sanitize(e.motion);
