@@ -101,6 +101,7 @@ void EditorApp::frame(int fbWidth, int fbHeight, const std::function<void()>& bi
     ImGuiIO& io = ImGui::GetIO();
     if (!(io.DeltaTime > 0)) io.DeltaTime = 1.0f / 60.0f;
     state_->update(io.DeltaTime);
+    timeline_.widgets.clear();
     ImGui::NewFrame();
     shortcuts();
     menuBar();
@@ -297,6 +298,17 @@ void EditorHarness::doubleClick(float x, float y) {
         down_[0] = false;
         frame();
     }
+    frame();  // an inline editor opened by the double-click takes its focus
+}
+
+bool EditorHarness::clickWidget(const std::string& name) {
+    if (!app_) return false;
+    auto& w = app_->timeline().widgets;
+    auto it = w.find(name);
+    if (it == w.end()) return false;
+    auto r = it->second;
+    click(r[0] + r[2] * 0.5f, r[1] + r[3] * 0.5f);
+    return true;
 }
 
 void EditorHarness::drag(float x0, float y0, float x1, float y1, int steps, int button) {
@@ -375,10 +387,10 @@ namespace {
 timeline::Document demoDocument() {
     timeline::Document d;
     d.name = "demo";
-    timeline::Lane& a = timeline::addLane(d, "Body");
+    LaneId la = timeline::addLane(d, "Body").id;  // ids at once: addLane may reallocate the lanes
     timeline::Lane& b = timeline::addLane(d, "Arms");
     b.color = 0xF5A04CFFu;
-    LaneId la = a.id, lb = b.id;
+    LaneId lb = b.id;
     timeline::addClip(d, la, 0.0, 3.0, "walk forward");
     timeline::addClip(d, la, 3.0, 2.5, "sit down");
     timeline::addClip(d, lb, 1.0, 2.5, "wave with the right hand");

@@ -98,6 +98,8 @@ public:
     void moveMouse(float x, float y);
     void click(float x, float y, int button = 0);
     void doubleClick(float x, float y);
+    // Clicks the centre of a named widget (TimelineView::widgets); false when it was not drawn.
+    bool clickWidget(const std::string& name);
     void drag(float x0, float y0, float x1, float y1, int steps = 10, int button = 0);
     void scroll(float x, float y, float dy, bool ctrl = false);
     void type(const std::string& utf8);

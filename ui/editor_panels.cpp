@@ -403,6 +403,7 @@ void EditorApp::inspectorPanel() {
         if (ImGui::InputInt("Seed", &seed, 1, 10, ImGuiInputTextFlags_EnterReturnsTrue)) st.execute(timeline::setSeed(id, static_cast<uint32_t>(seed)));
         ImGui::SameLine();
         if (ImGui::Button("New variation")) st.execute(timeline::setSeed(id, nextSeed(c->seed)));
+        timeline_.noteWidget("inspector.new_variation");
         auto slider = [&](const char* label, double value, float lo, float hi, const char* fmt, auto make) {
             float v = static_cast<float>(value);
             ImGui::SetNextItemWidth(-110);
@@ -461,8 +462,11 @@ void EditorApp::versionsPanel() {
     ImGui::TextUnformatted("Edit the selected clip");
     ImGui::SetNextItemWidth(-80);
     bool enter = inputString("##edittext", &im.editText, ImGuiInputTextFlags_EnterReturnsTrue);
+    timeline_.noteWidget("edit.text");
     ImGui::SameLine();
-    bool apply = ImGui::Button("Apply") || enter;
+    bool apply = ImGui::Button("Apply");
+    timeline_.noteWidget("edit.apply");
+    apply = apply || enter;
     ImGui::SetNextItemWidth(-80);
     ImGui::SliderFloat("Strength", &im.editStrength, timeline::kMinEditStrength, timeline::kMaxEditStrength, "%.2f");
     if (apply) {
@@ -509,6 +513,7 @@ void EditorApp::versionsPanel() {
         ImGui::PushID(static_cast<int>(v->id));
         ImGui::Indent(static_cast<float>(order[i].second) * 14.0f + 1.0f);
         if (ImGui::Selectable(label.c_str(), v->id == c->currentVersion)) switchTo = v->id;
+        timeline_.noteWidget("versions." + std::to_string(i));
         if (v->parent != kNoId && ImGui::BeginPopupContextItem("##vmenu")) {
             if (ImGui::MenuItem("Delete version")) remove = v->id;
             ImGui::EndPopup();

@@ -105,6 +105,11 @@ bool inputStringMultiline(const char* label, std::string* s, float w, float h, i
                                      flags | ImGuiInputTextFlags_CallbackResize, resizeCallback, s);
 }
 
+void TimelineView::noteWidget(const std::string& name) {
+    ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+    widgets[name] = {a.x, a.y, b.x - a.x, b.y - a.y};
+}
+
 void drawTimeline(EditorState& st, TimelineView& v) {
     ImGuiIO& io = ImGui::GetIO();
     timeline::Document& doc = st.doc;
@@ -115,6 +120,7 @@ void drawTimeline(EditorState& st, TimelineView& v) {
         auto* raw = cmd.get();
         if (st.execute(std::move(cmd))) st.currentLane = raw->createdId();
     }
+    v.noteWidget("timeline.add_lane");
     ImGui::SameLine();
     const ClipId sel = st.primarySelection();
     ImGui::BeginDisabled(sel == kNoId);
@@ -507,8 +513,10 @@ void drawTimeline(EditorState& st, TimelineView& v) {
         const ClipRect* r = nullptr;
         for (const auto& cr : rects)
             if (cr.id == v.editingClip) r = &cr;
-        if (!c || !r) {
-            v.editingClip = kNoId;
+        if (!c || (!r && v.editAge > 3)) {
+            v.editingClip = kNoId;  // removed, or scrolled out of view
+        } else if (!r) {
+            ++v.editAge;  // created this frame: it is drawn (and edited) from the next one
         } else {
             ImGui::SetCursorScreenPos(ImVec2(r->x0, r->y0));
             ImGui::SetNextItemWidth(std::max(320.0f, r->x1 - r->x0));

@@ -6,6 +6,7 @@
 // All of its view and gesture state lives in a caller-owned TimelineView (no statics); every
 // document change goes through EditorState::execute, and a drag is one undo step (History group).
 #pragma once
+#include <array>
 #include <cstdint>
 #include <map>
 #include <string>
@@ -47,7 +48,11 @@ struct TimelineView {
 
     // Screen rectangle of the tracks after the last draw (tests and the harness use it).
     float tracksX = 0, tracksY = 0, tracksW = 0, tracksH = 0;
-    std::unordered_map<std::string, unsigned> partsCache;  // prompt -> parts from its text
+    std::unordered_map<std::string, unsigned> partsCache;
+    // Screen rectangles (x, y, w, h) of named widgets in the last frame, for the test harness
+    // ("timeline.add_lane", "edit.text", "edit.apply", "inspector.new_variation", ...).
+    std::map<std::string, std::array<float, 4>> widgets;
+    void noteWidget(const std::string& name);  // records ImGui's last item rectangle  // prompt -> parts from its text
 
     double timeAt(float x) const { return scrollSeconds + (x - tracksX) / pixelsPerSecond; }
     float xAt(double t) const { return tracksX + static_cast<float>((t - scrollSeconds) * pixelsPerSecond); }
