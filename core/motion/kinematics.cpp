@@ -65,6 +65,23 @@ quat rotationBetween(const vec3& u, const vec3& v) {
     }
     return glm::angleAxis(std::acos(d), glm::normalize(axis));
 }
+// World position and rotation of joint j and its ancestors only (IK touches one chain, so a
+// full 24-joint FK per step is wasted work). Entries of other joints are left untouched.
+void chainFK(const Skeleton& s, const Pose& p, int j, JointPositions& pos, std::array<quat, kNumJoints>& rot) {
+    int chain[kNumJoints];
+    int n = 0;
+    for (int k = j; k >= 0; k = kJointParents[k]) chain[n++] = k;
+    for (int i = n - 1; i >= 0; --i) {
+        int k = chain[i], par = kJointParents[k];
+        if (par < 0) {
+            rot[k] = p.rot[0];
+            pos[k] = p.root;
+        } else {
+            rot[k] = rot[par] * p.rot[k];
+            pos[k] = pos[par] + rot[par] * s.offsets[k];
+        }
+    }
+}
 }  // namespace
 
 float solveTwoBoneIK(const Skeleton& s, Pose& p, int a, int b, int c, const vec3& target, const vec3& pole) {
@@ -125,8 +142,9 @@ namespace {
 // even when the chain is straight (the midpoint method is not).
 void aimChain(const Skeleton& s, Pose& p, int a, int b, int c, const vec3& target, const vec3& pole,
               const vec3* hingeLocal = nullptr) {
-    auto pos = jointPositions(s, p);
-    auto gr = globalRotations(p);
+    JointPositions pos;
+    std::array<quat, kNumJoints> gr;
+    chainFK(s, p, c, pos, gr);
     vec3 pa = pos[a];
     vec3 dirC = pos[c] - pa, dirT = target - pa;
     quat parentG = a == 0 ? quat(1, 0, 0, 0) : gr[jointParent(a)];
@@ -134,8 +152,7 @@ void aimChain(const Skeleton& s, Pose& p, int a, int b, int c, const vec3& targe
         quat swing = rotationBetween(glm::normalize(dirC), glm::normalize(dirT));
         p.rot[a] = normalizeSafe(glm::inverse(parentG) * swing * gr[a]);
     }
-    pos = jointPositions(s, p);
-    gr = globalRotations(p);
+    chainFK(s, p, c, pos, gr);
     if (glm::length(dirT) < 1e-6f) return;
     vec3 axisT = glm::normalize(dirT);
     vec3 cur, want;
@@ -171,7 +188,10 @@ float solveTwoBoneIKHinge(const Skeleton& s, Pose& p, int a, int b, int c, const
     // R(theta) v = v cos + (ax x v) sin (v perpendicular to ax)
     float A = glm::dot(abPerp, bcPerp), B = glm::dot(abPerp, glm::cross(ax, bcPerp));
     float R = std::sqrt(A * A + B * B);
-    vec3 pa = jointPositions(s, p)[a];
+    JointPositions cpos;
+    std::array<quat, kNumJoints> crot;
+    chainFK(s, p, a, cpos, crot);
+    vec3 pa = cpos[a];
     float d = glm::length(target - pa);
     float lo = deg2rad(minDeg), hi = deg2rad(maxDeg);
     float theta = lo;
@@ -196,7 +216,8 @@ float solveTwoBoneIKHinge(const Skeleton& s, Pose& p, int a, int b, int c, const
     }
     p.rot[b] = glm::angleAxis(theta, ax);
     aimChain(s, p, a, b, c, target, pole, &ax);
-    return glm::length(jointPositions(s, p)[c] - target);
+    chainFK(s, p, c, cpos, crot);
+    return glm::length(cpos[c] - target);
 }
 
 }  // namespace mar
