@@ -424,6 +424,7 @@ int runEditorScreenshot(const std::filesystem::path& out, int width, int height,
         return 1;
     }
     st.playhead = std::min(2.0, st.duration() * 0.4);
+    st.frameRequest = true;
     h.frame(3);
     if (Status s = h.screenshot(out); !s) {
         std::fprintf(stderr, "marionette: %s\n", s.message().c_str());

@@ -120,6 +120,11 @@ render::Scene buildScene(EditorState& st, EditorApp::Impl& im, float aspect) {
             st.camera = render::cameraFor(m, f, aspect, vo);
             st.frameRequest = false;
         }
+        if (st.view.follow) {
+            const vec3 r = m.frames[static_cast<size_t>(f)].root;
+            st.camera.target.x = r.x;
+            st.camera.target.z = r.z;
+        }
         render::BodyDraw body = render::bodyAt(im.mesh, im.meshHandle, m, f);
         if (st.view.partColors && f < static_cast<int>(comp->owner.size())) {
             body.partColors = true;
@@ -630,6 +635,7 @@ void EditorApp::menuBar() {
         ImGui::MenuItem("Foot contacts", nullptr, &st.view.contacts);
         ImGui::MenuItem("Skeleton", nullptr, &st.view.skeleton);
         ImGui::MenuItem("Grid", nullptr, &st.view.grid);
+        ImGui::MenuItem("Camera follows the body", nullptr, &st.view.follow);
         ImGui::Separator();
         if (ImGui::MenuItem("Frame the body", "F")) st.frameRequest = true;
         ImGui::EndMenu();

@@ -41,6 +41,7 @@ struct ViewToggles {
     bool partColors = true;     // body parts coloured by the lane that drives them
     bool skeleton = false;
     bool grid = true;
+    bool follow = true;         // the camera target follows the pelvis over the ground
 };
 
 // Composes documents on a background thread. post() hands over a copy and its revision; the

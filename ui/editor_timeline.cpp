@@ -267,10 +267,12 @@ void drawTimeline(EditorState& st, TimelineView& v) {
                 case ClipState::Ready: break;
                 case ClipState::Fallback: fill = IM_COL32(176, 128, 36, 255); tag = "not understood / unused words"; break;
                 case ClipState::Error: fill = IM_COL32(170, 50, 50, 255); tag = "error"; break;
-                case ClipState::Conflict: fill = IM_COL32(140, 70, 160, 255); tag = "conflict: lost parts"; break;
+                case ClipState::Conflict: tag = "gives up parts"; break;
             }
             if (c->mute) fill = IM_COL32(70, 70, 70, 255);
             dl->AddRectFilled(ImVec2(r.x0, r.y0), ImVec2(r.x1, r.y1), fill, 4.0f);
+            if (cs == ClipState::Conflict)  // lost some parts to a clip with fewer parts (SINC rule)
+                dl->AddRectFilled(ImVec2(r.x0, r.y0), ImVec2(r.x1, r.y0 + 3), IM_COL32(190, 110, 230, 255), 4.0f);
             if (st.isSelected(c->id)) border = IM_COL32(255, 255, 255, 255);
             dl->AddRect(ImVec2(r.x0, r.y0), ImVec2(r.x1, r.y1), border, 4.0f, 0, st.isSelected(c->id) ? 2.0f : 1.0f);
             dl->PushClipRect(ImVec2(std::max(r.x0 + 3, v.tracksX), r.y0), ImVec2(std::min(r.x1 - 3, x1), r.y1), true);
