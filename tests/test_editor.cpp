@@ -5,7 +5,9 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
+#include <chrono>
 #include <cmath>
+#include <thread>
 #include <string>
 
 #include "core/timeline/project_json.h"
@@ -212,4 +214,53 @@ TEST_CASE("editor: headless screenshot of the whole editor is not blank") {
     REQUIRE(img);
     CHECK(img->width == 1280);
     CHECK(pixelStdDev(*img) > 10.0);
+}
+
+TEST_CASE("editor state: autosave, recovery and stale compositions") {
+    EditorOptions opt;
+    opt.stateDir = test::outputDir() / "editor_state";
+    opt.autosaveInterval = 0.0;
+    std::error_code ec;
+    std::filesystem::remove_all(opt.stateDir, ec);
+    {
+        EditorState st(opt);
+        CHECK_FALSE(st.recoveryAvailable());
+        LaneId lane = st.ensureLane();
+        REQUIRE(lane != kNoId);
+        REQUIRE(st.execute(std::make_unique<timeline::AddClip>(lane, 0.0, 2.0, "jump")));
+        CHECK(st.dirty());
+        st.update(0.1);
+        CHECK(std::filesystem::exists(st.autosavePath()));
+        // A command that fails leaves the document and reports why.
+        size_t clips = st.doc.clips.size();
+        CHECK_FALSE(st.execute(std::make_unique<timeline::MoveClip>(st.doc.clips[0].id, -5.0)));
+        CHECK(st.doc.clips.size() == clips);
+        CHECK(st.messages.back().level == Message::Level::Error);
+    }
+    {
+        EditorState st(opt);
+        REQUIRE(st.recoveryAvailable());
+        REQUIRE(st.recover());
+        CHECK(st.doc.clips.size() == 1);
+        CHECK(st.dirty());
+        st.discardRecovery();
+        CHECK_FALSE(st.recoveryAvailable());
+    }
+    {
+        // Every edit bumps the revision; only the composition of the newest one is kept.
+        EditorState st(EditorHarness::defaultOptions());
+        LaneId lane = st.ensureLane();
+        REQUIRE(st.execute(std::make_unique<timeline::AddClip>(lane, 0.0, 2.0, "walk forward")));
+        st.update(0.0);
+        REQUIRE(st.execute(timeline::setPrompt(st.doc.clips[0].id, "sit down")));
+        for (int i = 0; i < 20000 && !st.upToDate(); ++i) {
+            st.update(0.0);
+            std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        }
+        REQUIRE(st.upToDate());
+        CHECK(st.compositionRevision() == st.history.revision());
+        // The result belongs to "sit down": the pelvis goes down by more than 0.2 m.
+        const Motion& m = st.composition()->motion;
+        CHECK(m.frames.front().root.y - m.frames.back().root.y > 0.2f);
+    }
 }

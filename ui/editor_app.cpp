@@ -164,11 +164,11 @@ void EditorApp::frame(int fbWidth, int fbHeight, const std::function<void()>& bi
 
 // [SECTION] window host
 
-int runEditor(const std::optional<std::filesystem::path>& project) {
+int runEditor(const std::optional<std::filesystem::path>& project, const EditorWindowOptions& wo) {
     render::ContextOptions co;
     co.backend = render::Backend::Window;
-    co.width = 1600;
-    co.height = 900;
+    co.width = std::clamp(wo.width, 320, 8192);
+    co.height = std::clamp(wo.height, 240, 8192);
     co.title = "Marionette";
     auto ctx = render::createWindowContext(co);
     if (!ctx) {
@@ -186,6 +186,12 @@ int runEditor(const std::optional<std::filesystem::path>& project) {
     }
     ImGui_ImplGlfw_InitForOpenGL(win, true);
     if (project) app.state().open(*project);
+    else if (!wo.demoPrompt.empty()) {
+        LaneId lane = app.state().ensureLane();
+        app.state().execute(std::make_unique<timeline::AddClip>(lane, 0.0, 4.0, wo.demoPrompt));
+        if (!app.state().doc.clips.empty()) app.state().select(app.state().doc.clips.back().id, false);
+    }
+    const double t0 = glfwGetTime();
     bool lastDirty = !app.state().dirty();
     std::string lastName;
     while (!app.quitConfirmed()) {
@@ -202,6 +208,22 @@ int runEditor(const std::optional<std::filesystem::path>& project) {
         }
         ImGui_ImplGlfw_NewFrame();
         app.frame(fbw, fbh, [] { gl::BindFramebuffer(GL_FRAMEBUFFER, 0); });
+        if (wo.quitAfter > 0 && glfwGetTime() - t0 > wo.quitAfter) {
+            if (!wo.screenshot.empty()) {
+                render::Image img(fbw, fbh);
+                std::vector<uint8_t> tmp(img.rgba.size());
+                gl::BindFramebuffer(GL_FRAMEBUFFER, 0);
+                gl::ReadBuffer(GL_BACK);
+                gl::PixelStorei(GL_PACK_ALIGNMENT, 1);
+                gl::ReadPixels(0, 0, fbw, fbh, GL_RGBA, GL_UNSIGNED_BYTE, tmp.data());
+                const size_t row = static_cast<size_t>(fbw) * 4;
+                for (int y = 0; y < fbh; ++y)
+                    std::copy_n(tmp.begin() + static_cast<std::ptrdiff_t>((fbh - 1 - y) * row), row,
+                                img.rgba.begin() + static_cast<std::ptrdiff_t>(y * row));
+                if (Status s = render::writePng(wo.screenshot, img); !s) std::fprintf(stderr, "marionette: %s\n", s.message().c_str());
+            }
+            break;
+        }
         (*ctx)->swapBuffers();
         std::string name = app.state().projectPath.empty() ? "untitled" : app.state().projectPath.filename().string();
         if (app.state().dirty() != lastDirty || name != lastName) {

@@ -73,7 +73,13 @@ private:
 
 // Opens the editor in a window (optionally with a project). Returns the exit code; without a
 // display it prints why and returns 1 (use --screenshot for the headless path).
-int runEditor(const std::optional<std::filesystem::path>& project = std::nullopt);
+struct EditorWindowOptions {
+    int width = 1600, height = 900;
+    double quitAfter = 0;               // > 0: close after this many seconds (smoke tests), without asking
+    std::filesystem::path screenshot;   // with quitAfter: the last window frame as PNG
+    std::string demoPrompt;             // when set (and no project), starts with one clip of this prompt
+};
+int runEditor(const std::optional<std::filesystem::path>& project = std::nullopt, const EditorWindowOptions& wo = {});
 
 // Headless: renders the whole editor (after the composition is ready) into a PNG.
 // With no project a small demo timeline is shown. Returns 0 or prints a one-line reason and 1.

@@ -159,7 +159,7 @@ render::Scene buildScene(EditorState& st, EditorApp::Impl& im, float aspect) {
             auto path = [&](int joint, vec4 col, bool ground) {
                 for (size_t i = 2; i < P.size(); i += 2) {
                     vec3 a = P[i - 2][static_cast<size_t>(joint)], b = P[i][static_cast<size_t>(joint)];
-                    if (ground) a.y = b.y = 0.005f;
+                    if (ground) a.y = b.y = 0.02f;
                     scene.lines.push_back({a, col});
                     scene.lines.push_back({b, col});
                 }
