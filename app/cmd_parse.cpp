@@ -5,6 +5,7 @@
 #include <string>
 
 #include "app/cli.h"
+#include "core/text/edit_parser.h"
 #include "core/text/prompt_parser.h"
 
 namespace mar::app {
@@ -12,6 +13,7 @@ namespace {
 
 const std::vector<OptionSpec> kParseOptions = {
     {"--json", false, "print one JSON object (input, understood, steps, unused, ...)"},
+    {"--edit", false, "read the text as an edit instruction: operators (op, parts, window, magnitude, words)"},
     {"--stdin", false, "read one prompt per line from stdin; one JSON object per output line"},
     {"--help", false, "show this help"},
 };
@@ -20,8 +22,10 @@ void usage() {
     std::printf(
         "usage: marionette parse \"PROMPT\" [--json]\n"
         "       marionette parse --stdin < prompts.txt\n"
+        "       marionette parse --edit \"EDIT\" [--json]    (or --edit --stdin < edits.txt)\n"
         "Explains a prompt: what each word became (action, part, parameter, connective, filler or\n"
-        "unused) and the action plan (steps of simultaneous actions).\n\n%s",
+        "unused) and the action plan (steps of simultaneous actions). With --edit, explains an edit\n"
+        "instruction (\"faster and a little higher\"): each word's role and the edit operators.\n\n%s",
         formatOptions(kParseOptions).c_str());
 }
 
@@ -34,13 +38,24 @@ int cmdParse(const ArgList& argv) {
         usage();
         return 0;
     }
+    const bool edit = args->has("--edit");
     if (args->has("--stdin")) {
-        if (!args->positional.empty()) return fail("parse --stdin takes no prompt argument");
+        if (!args->positional.empty()) return fail(edit ? "parse --edit --stdin takes no edit argument" : "parse --stdin takes no prompt argument");
         std::string line;
         while (std::getline(std::cin, line)) {
             if (!line.empty() && line.back() == '\r') line.pop_back();
-            std::printf("%s\n", planToJson(parsePrompt(line)).c_str());
+            if (edit) std::printf("%s\n", editProgramToJson(parseEdit(line)).c_str());
+            else std::printf("%s\n", planToJson(parsePrompt(line)).c_str());
         }
+        return 0;
+    }
+    if (edit) {
+        if (args->positional.empty()) return fail("parse --edit needs an edit text (see marionette parse --help)");
+        std::string text;
+        for (const auto& p : args->positional) text += (text.empty() ? "" : " ") + p;
+        text::EditAnalysis a = text::analyzeEdit(text);
+        if (args->has("--json")) std::printf("%s\n", text::editAnalysisToJson(a).c_str());
+        else std::printf("%s", text::formatEditAnalysis(a).c_str());
         return 0;
     }
     if (args->positional.empty()) return fail("parse needs a prompt (see marionette parse --help)");
