@@ -6,6 +6,7 @@
 
 #include "app/body_choice.h"
 #include "app/cli.h"
+#include "app/cmd_editor.h"
 #include "app/commands.h"
 #include "core/io/bvh.h"
 #include "core/io/motion_json.h"
@@ -20,6 +21,8 @@ namespace {
 
 const std::vector<OptionSpec> kMainOptions = {
     {"--demo", false, "run the headless demo even when a display is available"},
+    {"--viewer", false, "open the plain motion viewer instead of the editor"},
+    {"--screenshot", true, "render one frame of the whole editor to a PNG, headless (with --size, optional PROJECT)"},
     {"--out", true, "directory for the demo's outputs (default ./marionette-demo)"},
     {"--backend", true, "window, egl, osmesa or auto"},
     {"--body", true, "SMPL model .npz to draw instead of the mannequin"},
@@ -72,9 +75,10 @@ int cmdMain(const ArgList& argv) {
     if (!args) return fail(args.message());
     if (args->has("--help")) {
         std::printf(
-            "usage: marionette [options]            open the editor (headless demo without a display)\n"
+            "usage: marionette [options] [PROJECT]  open the editor (headless demo without a display)\n"
             "       marionette COMMAND --help       help on a command\n\n"
             "commands:\n"
+            "  editor   the authoring editor (same as no command); --screenshot for a headless frame\n"
             "  generate text (or one action) to motion: .json, .bvh or a .png contact sheet\n"
             "  parse    explain how a prompt is understood (--json, --stdin)\n"
             "  metrics  transition distance, foot slide, jerk, limits, part activity of a motion\n"
@@ -83,7 +87,13 @@ int cmdMain(const ArgList& argv) {
             formatOptions(kMainOptions).c_str());
         return 0;
     }
-    if (!args->positional.empty()) return fail("unknown command '" + args->positional[0] + "' (see marionette --help)");
+    if (auto shot = args->get("--screenshot")) {
+        ArgList fwd{"--screenshot", *shot};
+        if (auto sz = args->get("--size")) fwd.insert(fwd.end(), {"--size", *sz});
+        fwd.insert(fwd.end(), args->positional.begin(), args->positional.end());
+        return cmdEditor(fwd);
+    }
+    if (args->positional.size() > 1) return fail("give at most one project file (see marionette --help)");
     render::Backend backend = render::Backend::Auto;
     if (auto b = args->get("--backend")) {
         auto pb = render::parseBackend(*b);
@@ -111,6 +121,10 @@ int cmdMain(const ArgList& argv) {
     const char* way = std::getenv("WAYLAND_DISPLAY");
     bool display = (disp && *disp) || (way && *way);
     bool wantWindow = !args->has("--demo") && (backend == render::Backend::Window || (backend == render::Backend::Auto && display));
+    if (wantWindow && !args->has("--viewer") && !args->has("--quit-after")) {
+        ArgList fwd(args->positional.begin(), args->positional.end());
+        return cmdEditor(fwd);
+    }
     if (wantWindow) {
         int rc = ui::runViewer(*body, showcaseMotion(), vo);
         if (rc == 0) return 0;

@@ -2,6 +2,7 @@
 #include <string>
 #include <vector>
 
+#include "app/cmd_editor.h"
 #include "app/cmd_metrics.h"
 #include "app/cmd_parse.h"
 #include "app/cmd_validate.h"
@@ -21,6 +22,7 @@ int main(int argc, char** argv) {
         std::string cmd = args[0];
         ArgList rest(args.begin() + 1, args.end());
         if (cmd == "render") return cmdRender(rest);
+        if (cmd == "editor") return cmdEditor(rest);
         if (cmd == "generate") return cmdGenerate(rest);
         if (cmd == "parse") return cmdParse(rest);
         if (cmd == "metrics") return cmdMetrics(rest);
