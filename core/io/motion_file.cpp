@@ -3,8 +3,12 @@
 #include <algorithm>
 #include <cctype>
 
+#include "core/body/mannequin.h"
+#include "core/io/amass_npz.h"
 #include "core/io/bvh.h"
 #include "core/io/bvh_retarget.h"
+#include "core/io/gltf_export.h"
+#include "core/io/gltf_import.h"
 #include "core/io/motion_json.h"
 
 namespace mar {
@@ -23,14 +27,18 @@ Result<Motion> readMotionFile(const std::filesystem::path& path) {
     std::string ext = fileExtension(path);
     if (ext == "json") return readMotionJson(path);
     if (ext == "bvh") return importBvhFile(path);  // our skeleton, or retargeted from CMU/Mixamo/...
-    return Result<Motion>::error("cannot read motion from '" + path.string() + "': unsupported extension (use .json or .bvh)");
+    if (ext == "glb" || ext == "gltf") return readGlb(path);
+    if (ext == "npz") return readAmassNpz(path);
+    return Result<Motion>::error("cannot read motion from '" + path.string() + "': unsupported extension (use .json, .bvh, .glb or .npz)");
 }
 
 Status writeMotionFile(const Motion& m, const std::filesystem::path& path) {
     std::string ext = fileExtension(path);
     if (ext == "json") return writeMotionJson(m, path, -1);
     if (ext == "bvh") return writeBvh(m, path);
-    return Status::error("cannot write motion to '" + path.string() + "': unsupported extension (use .json or .bvh)");
+    if (ext == "glb") return writeGlb(m, buildMannequin(m.skeleton), path);  // the mannequin body on the motion's skeleton
+    if (ext == "npz") return writeAmassNpz(m, path);
+    return Status::error("cannot write motion to '" + path.string() + "': unsupported extension (use .json, .bvh, .glb or .npz)");
 }
 
 }  // namespace mar
