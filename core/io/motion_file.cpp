@@ -9,6 +9,7 @@
 #include "core/io/bvh_retarget.h"
 #include "core/io/gltf_export.h"
 #include "core/io/gltf_import.h"
+#include "core/io/fbx_writer.h"
 #include "core/io/motion_json.h"
 
 namespace mar {
@@ -38,6 +39,7 @@ Status writeMotionFile(const Motion& m, const std::filesystem::path& path) {
     if (ext == "bvh") return writeBvh(m, path);
     if (ext == "glb") return writeGlb(m, buildMannequin(m.skeleton), path);  // the mannequin body on the motion's skeleton
     if (ext == "npz") return writeAmassNpz(m, path);
+    if (ext == "fbx") return writeFbx(m, buildMannequin(m.skeleton), path);  // the motion on the mannequin, skinned
     return Status::error("cannot write motion to '" + path.string() + "': unsupported extension (use .json, .bvh, .glb or .npz)");
 }
 

@@ -1,0 +1,559 @@
+// Binary FBX 7.4 export: invalid inputs are refused; an independent decoder in this file walks
+// every node record (end offsets, null records, zlib arrays, footer), finds the scene objects,
+// and evaluates the LimbNode hierarchy with the animated Euler curves (FBX's eEulerXYZ,
+// R = Rz * Ry * Rx) to reproduce mar::jointPositions. assimp's and Blender's readers are run on
+// the file when those programs are installed.
+#include <doctest/doctest.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <random>
+#include <sstream>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <zlib.h>
+
+#include "core/body/mannequin.h"
+#include "core/io/fbx_writer.h"
+#include "core/io/motion_file.h"
+#include "core/motion/kinematics.h"
+#include "support.h"
+
+using namespace mar;
+
+namespace {
+
+// ---- a small, strict FBX 7.4 decoder (independent of core/io/fbx_binary.cpp)
+struct DProp {
+    char type = 0;
+    int64_t i = 0;
+    double d = 0;
+    std::string s;
+    std::vector<double> nums;    // any numeric array, widened
+};
+struct DNode {
+    std::string name;
+    std::vector<DProp> props;
+    std::vector<DNode> children;
+    const DNode* child(const std::string& n) const {
+        for (const DNode& c : children)
+            if (c.name == n) return &c;
+        return nullptr;
+    }
+    std::vector<const DNode*> all(const std::string& n) const {
+        std::vector<const DNode*> r;
+        for (const DNode& c : children)
+            if (c.name == n) r.push_back(&c);
+        return r;
+    }
+};
+
+struct Decoder {
+    const std::vector<uint8_t>& b;
+    size_t pos = 0;
+    std::string err;
+    int arraysCompressed = 0;
+
+    template <class T>
+    bool get(T& v) {
+        if (pos + sizeof(T) > b.size()) return fail("read past end");
+        std::memcpy(&v, b.data() + pos, sizeof(T));
+        pos += sizeof(T);
+        return true;
+    }
+    bool fail(const std::string& m) {
+        if (err.empty()) err = m + " at byte " + std::to_string(pos);
+        return false;
+    }
+    template <class T>
+    bool arrayOf(DProp& p) {
+        uint32_t n = 0, enc = 0, len = 0;
+        if (!get(n) || !get(enc) || !get(len)) return false;
+        if (pos + len > b.size()) return fail("array past end");
+        std::vector<uint8_t> data;
+        if (enc == 0) {
+            if (len != n * sizeof(T)) return fail("raw array length mismatch");
+            data.assign(b.begin() + pos, b.begin() + pos + len);
+        } else if (enc == 1) {
+            ++arraysCompressed;
+            data.resize(size_t(n) * sizeof(T));
+            uLongf out = static_cast<uLongf>(data.size());
+            if (uncompress(data.data(), &out, b.data() + pos, len) != Z_OK || out != data.size()) return fail("bad zlib array");
+        } else {
+            return fail("unknown array encoding");
+        }
+        pos += len;
+        for (uint32_t k = 0; k < n; ++k) {
+            T v{};
+            std::memcpy(&v, data.data() + k * sizeof(T), sizeof(T));
+            p.nums.push_back(static_cast<double>(v));
+        }
+        return true;
+    }
+    bool prop(DProp& p) {
+        uint8_t t = 0;
+        if (!get(t)) return false;
+        p.type = static_cast<char>(t);
+        switch (p.type) {
+            case 'C': { uint8_t v = 0; if (!get(v)) return false; p.i = v; return true; }
+            case 'Y': { int16_t v = 0; if (!get(v)) return false; p.i = v; return true; }
+            case 'I': { int32_t v = 0; if (!get(v)) return false; p.i = v; return true; }
+            case 'L': { int64_t v = 0; if (!get(v)) return false; p.i = v; return true; }
+            case 'F': { float v = 0; if (!get(v)) return false; p.d = v; return true; }
+            case 'D': { double v = 0; if (!get(v)) return false; p.d = v; return true; }
+            case 'S': case 'R': {
+                uint32_t n = 0;
+                if (!get(n)) return false;
+                if (pos + n > b.size()) return fail("string past end");
+                p.s.assign(reinterpret_cast<const char*>(b.data() + pos), n);
+                pos += n;
+                return true;
+            }
+            case 'f': return arrayOf<float>(p);
+            case 'd': return arrayOf<double>(p);
+            case 'l': return arrayOf<int64_t>(p);
+            case 'i': return arrayOf<int32_t>(p);
+            case 'b': return arrayOf<uint8_t>(p);
+            default: return fail(std::string("unknown property type '") + p.type + "'");
+        }
+    }
+    // Reads one record; false with empty err at a null record.
+    bool node(DNode& n, bool& isNull) {
+        const size_t start = pos;
+        uint32_t end = 0, count = 0, listLen = 0;
+        uint8_t nameLen = 0;
+        if (!get(end) || !get(count) || !get(listLen) || !get(nameLen)) return false;
+        isNull = end == 0 && count == 0 && listLen == 0 && nameLen == 0;
+        if (isNull) return true;
+        if (end <= start || end > b.size()) return fail("end offset out of range");
+        if (pos + nameLen > b.size()) return fail("name past end");
+        n.name.assign(reinterpret_cast<const char*>(b.data() + pos), nameLen);
+        pos += nameLen;
+        const size_t propStart = pos;
+        for (uint32_t k = 0; k < count; ++k) {
+            DProp p;
+            if (!prop(p)) return false;
+            n.props.push_back(std::move(p));
+        }
+        if (pos - propStart != listLen) return fail("property list length wrong for " + n.name);
+        if (pos < end) {  // nested list, closed by a null record that ends exactly at `end`
+            for (;;) {
+                DNode c;
+                bool cNull = false;
+                if (!node(c, cNull)) return false;
+                if (cNull) break;
+                n.children.push_back(std::move(c));
+            }
+        }
+        if (pos != end) return fail("end offset of " + n.name + " is " + std::to_string(end) + ", record ends at " + std::to_string(pos));
+        return true;
+    }
+};
+
+struct Decoded {
+    uint32_t version = 0;
+    std::vector<DNode> top;
+    std::string err;
+    int compressed = 0;
+    const DNode* find(const std::string& n) const {
+        for (const DNode& t : top)
+            if (t.name == n) return &t;
+        return nullptr;
+    }
+};
+
+Decoded decode(const std::vector<uint8_t>& b) {
+    Decoded d;
+    static const char kMagic[] = "Kaydara FBX Binary  \0\x1a";
+    if (b.size() < 27 || std::memcmp(b.data(), kMagic, 23) != 0) { d.err = "bad magic"; return d; }
+    std::memcpy(&d.version, b.data() + 23, 4);
+    Decoder dec{b, 27, {}, 0};
+    for (;;) {
+        DNode n;
+        bool isNull = false;
+        if (!dec.node(n, isNull)) { d.err = dec.err; return d; }
+        if (isNull) break;
+        d.top.push_back(std::move(n));
+    }
+    d.compressed = dec.arraysCompressed;
+    // Footer: id, 4 zeros, padding to 16 (1..16 bytes), version, 120 zeros, fixed magic.
+    static const uint8_t kId[16] = {0xfa, 0xbc, 0xab, 0x09, 0xd0, 0xc8, 0xd4, 0x66, 0xb1, 0x76, 0xfb, 0x83, 0x1c, 0xf7, 0x26, 0x7e};
+    static const uint8_t kEnd[16] = {0xf8, 0x5a, 0x8c, 0x6a, 0xde, 0xf5, 0xd9, 0x7e, 0xec, 0xe9, 0x0c, 0xe3, 0x75, 0x8f, 0x29, 0x0b};
+    size_t p = dec.pos;
+    if (p + 20 > b.size() || std::memcmp(b.data() + p, kId, 16) != 0) { d.err = "footer id missing"; return d; }
+    p += 20;
+    size_t pad = 16 - p % 16;
+    if (p + pad + 4 + 120 + 16 != b.size()) { d.err = "footer size wrong"; return d; }
+    for (size_t k = 0; k < pad; ++k)
+        if (b[p + k] != 0) { d.err = "footer padding not zero"; return d; }
+    p += pad;
+    uint32_t v2 = 0;
+    std::memcpy(&v2, b.data() + p, 4);
+    if (v2 != d.version) { d.err = "footer version differs"; return d; }
+    p += 4;
+    for (size_t k = 0; k < 120; ++k)
+        if (b[p + k] != 0) { d.err = "footer zeros missing"; return d; }
+    if (std::memcmp(b.data() + p + 120, kEnd, 16) != 0) d.err = "footer magic wrong";
+    return d;
+}
+
+// Properties70 lookup: P name -> the P record.
+const DNode* P(const DNode& obj, const std::string& name) {
+    const DNode* p70 = obj.child("Properties70");
+    if (!p70) return nullptr;
+    for (const DNode& p : p70->children)
+        if (!p.props.empty() && p.props[0].s == name) return &p;
+    return nullptr;
+}
+std::string plainName(const std::string& s) { return s.substr(0, s.find('\0')); }
+
+Motion smoothMotion(int frames, unsigned seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    std::array<vec3, kNumJoints> axis, freq;
+    for (int j = 0; j < kNumJoints; ++j) {
+        axis[j] = glm::normalize(vec3(u(rng), u(rng), u(rng)) + vec3(0.0f, 0.01f, 0.0f));
+        freq[j] = vec3(u(rng), u(rng), u(rng));
+    }
+    Motion m;
+    for (int f = 0; f < frames; ++f) {
+        Pose p = Pose::rest();
+        float t = f / 30.0f;
+        p.root = vec3(0.3f * t, 0.9f + 0.05f * std::sin(3.0f * t), -0.8f * t);
+        for (int j = 0; j < kNumJoints; ++j)
+            p.rot[j] = axisAngle(axis[j], 1.4f * std::sin(2.0f * freq[j].x * t + freq[j].y)) * axisAngle(vec3(0, 1, 0), 0.5f * freq[j].z);
+        // The pelvis spins two full turns: crosses +-180 (and Y = 90) and must stay continuous.
+        p.rot[0] = axisAngle(vec3(0.0f, 1.0f, 0.0f), 4.0f * kPi * f / (frames - 1));
+        m.frames.push_back(p);
+    }
+    return m;
+}
+
+BodyMesh tinyBody(const Skeleton& s) {
+    BodyMesh b;
+    b.name = "tiny";
+    b.skeleton = s;
+    const auto rest = s.restPositions();
+    b.positions = {rest[Head], rest[LeftWrist], rest[RightAnkle]};
+    b.indices = {0, 1, 2};
+    b.joints = {{Head, 0, 0, 0}, {LeftWrist, LeftElbow, 0, 0}, {RightAnkle, 0, 0, 0}};
+    b.weights = {vec4(1, 0, 0, 0), vec4(0.6f, 0.4f, 0, 0), vec4(1, 0, 0, 0)};
+    b.computeNormals();
+    return b;
+}
+
+struct Scene {
+    std::map<int64_t, const DNode*> objects;
+    std::map<int64_t, int64_t> parentOO;                     // first OO parent of each object
+    std::multimap<int64_t, std::pair<int64_t, std::string>> opIn;  // parent -> (child, property)
+    std::map<std::string, int64_t> bones;                    // joint name -> model id
+};
+
+Scene scan(const Decoded& d) {
+    Scene s;
+    if (const DNode* objs = d.find("Objects"))
+        for (const DNode& o : objs->children) {
+            if (o.props.empty()) continue;
+            s.objects[o.props[0].i] = &o;
+            if (o.name == "Model" && o.props.size() == 3 && o.props[2].s == "LimbNode") s.bones[plainName(o.props[1].s)] = o.props[0].i;
+        }
+    if (const DNode* c = d.find("Connections"))
+        for (const DNode& e : c->children) {
+            if (e.props.size() >= 3 && e.props[0].s == "OO" && !s.parentOO.count(e.props[1].i)) s.parentOO[e.props[1].i] = e.props[2].i;
+            if (e.props.size() >= 4 && e.props[0].s == "OP") s.opIn.insert({e.props[2].i, {e.props[1].i, e.props[3].s}});
+        }
+    return s;
+}
+
+// The curve node feeding `prop` of object `id`, and its three curves' KeyValueFloat / KeyTime.
+struct Curves {
+    std::array<std::vector<double>, 3> values, times;
+    bool ok = false;
+};
+Curves curvesOf(const Scene& s, int64_t id, const std::string& prop) {
+    Curves c;
+    auto range = s.opIn.equal_range(id);
+    for (auto it = range.first; it != range.second; ++it) {
+        if (it->second.second != prop) continue;
+        auto inner = s.opIn.equal_range(it->second.first);
+        int found = 0;
+        for (auto k = inner.first; k != inner.second; ++k) {
+            int axis = k->second.second == "d|X" ? 0 : k->second.second == "d|Y" ? 1 : k->second.second == "d|Z" ? 2 : -1;
+            auto obj = s.objects.find(k->second.first);
+            if (axis < 0 || obj == s.objects.end()) continue;
+            const DNode* kv = obj->second->child("KeyValueFloat");
+            const DNode* kt = obj->second->child("KeyTime");
+            if (!kv || !kt || kv->props.empty() || kt->props.empty()) continue;
+            c.values[axis] = kv->props[0].nums;
+            c.times[axis] = kt->props[0].nums;
+            ++found;
+        }
+        c.ok = found == 3;
+    }
+    return c;
+}
+
+vec3 vecProp(const DNode& obj, const std::string& name) {
+    const DNode* p = P(obj, name);
+    if (!p || p->props.size() < 7) return vec3(NAN);
+    return vec3(float(p->props[4].d), float(p->props[5].d), float(p->props[6].d));
+}
+
+// FK straight from the decoded file: local = T(Lcl Translation) * Rz * Ry * Rx (degrees).
+std::array<vec3, kNumJoints> fkFromFile(const Scene& s, int frame, bool& ok) {
+    std::array<glm::dmat4, kNumJoints> G;
+    std::array<vec3, kNumJoints> out{};
+    ok = true;
+    for (int j = 0; j < kNumJoints; ++j) {
+        auto b = s.bones.find(jointName(j));
+        if (b == s.bones.end()) { ok = false; return out; }
+        const DNode& model = *s.objects.at(b->second);
+        glm::dvec3 t(vecProp(model, "Lcl Translation"));
+        Curves tc = curvesOf(s, b->second, "Lcl Translation");
+        if (tc.ok) t = glm::dvec3(tc.values[0].at(frame), tc.values[1].at(frame), tc.values[2].at(frame));
+        Curves rc = curvesOf(s, b->second, "Lcl Rotation");
+        if (!rc.ok) { ok = false; return out; }
+        const double rx = glm::radians(rc.values[0].at(frame)), ry = glm::radians(rc.values[1].at(frame)), rz = glm::radians(rc.values[2].at(frame));
+        glm::dmat4 L = glm::translate(glm::dmat4(1.0), t);
+        L = glm::rotate(L, rz, glm::dvec3(0, 0, 1));
+        L = glm::rotate(L, ry, glm::dvec3(0, 1, 0));
+        L = glm::rotate(L, rx, glm::dvec3(1, 0, 0));
+        const int64_t parentId = s.parentOO.count(b->second) ? s.parentOO.at(b->second) : -1;
+        const int pj = jointParent(j);
+        if (pj < 0) {
+            if (parentId != 0) ok = false;
+            G[j] = L;
+        } else {
+            if (parentId != s.bones.at(jointName(pj))) ok = false;
+            G[j] = G[pj] * L;
+        }
+        out[j] = vec3(G[j][3]) / 100.0f;  // centimetres -> metres
+    }
+    return out;
+}
+
+std::vector<uint8_t> readAll(const std::filesystem::path& p) {
+    std::ifstream f(p, std::ios::binary);
+    return std::vector<uint8_t>(std::istreambuf_iterator<char>(f), {});
+}
+
+// The number after `key` at the start of a line of `assimp info` output, or -1.
+long infoCount(const std::string& text, const std::string& key) {
+    std::istringstream in(text);
+    std::string line;
+    while (std::getline(in, line))
+        if (line.rfind(key, 0) == 0) return std::strtol(line.c_str() + key.size(), nullptr, 10);
+    return -1;
+}
+
+}  // namespace
+
+TEST_CASE("FBX export refuses invalid motions, bodies and paths") {
+    const BodyMesh body = tinyBody(defaultSkeleton());
+    Motion empty;
+    auto r = fbxBytes(empty, body);
+    CHECK_FALSE(r);
+    CHECK(r.message().find("FBX") != std::string::npos);
+
+    Motion bad = smoothMotion(3, 1);
+    bad.frames[1].rot[5] = quat(NAN, 0, 0, 0);
+    CHECK_FALSE(fbxBytes(bad, body));
+
+    BodyMesh broken = body;
+    broken.indices[1] = 99;
+    auto rb = fbxBytes(smoothMotion(3, 1), broken);
+    CHECK_FALSE(rb);
+    CHECK(rb.message().find("body") != std::string::npos);
+
+    Status s = writeFbx(smoothMotion(3, 1), body, test::outputDir() / "no_such_dir" / "x.fbx");
+    CHECK_FALSE(s);
+    CHECK(s.message().find("no_such_dir") != std::string::npos);
+}
+
+TEST_CASE("FBX Euler angles use eEulerXYZ (R = Rz Ry Rx) and stay continuous") {
+    std::mt19937 rng(7);
+    std::normal_distribution<float> n(0.0f, 1.0f);
+    for (int k = 0; k < 500; ++k) {
+        quat q = normalizeSafe(quat(n(rng), n(rng), n(rng), n(rng)));
+        vec3 e = fbxEulerXYZ(q);
+        // Independent composition with glm matrices, X applied first.
+        glm::mat4 M = glm::rotate(glm::mat4(1), glm::radians(e.z), vec3(0, 0, 1)) *
+                      glm::rotate(glm::mat4(1), glm::radians(e.y), vec3(0, 1, 0)) *
+                      glm::rotate(glm::mat4(1), glm::radians(e.x), vec3(1, 0, 0));
+        glm::mat4 Q = glm::mat4_cast(q);
+        float worst = 0;
+        for (int c = 0; c < 3; ++c)
+            for (int r2 = 0; r2 < 3; ++r2) worst = std::max(worst, std::fabs(M[c][r2] - Q[c][r2]));
+        CHECK(worst < 1e-4f);
+        CHECK(1.0f - std::fabs(glm::dot(fromFbxEulerXYZ(e), q)) < 1e-5f);
+    }
+    // Pure X, then Z-after-X: the order is observable.
+    vec3 ex = fbxEulerXYZ(axisAngle(vec3(1, 0, 0), deg2rad(30.0f)));
+    CHECK(ex.x == doctest::Approx(30.0f).epsilon(1e-4));
+    CHECK(std::fabs(ex.y) < 1e-3f);
+    quat zx = axisAngle(vec3(0, 0, 1), deg2rad(40.0f)) * axisAngle(vec3(1, 0, 0), deg2rad(20.0f));
+    vec3 e2 = fbxEulerXYZ(zx);
+    CHECK(e2.x == doctest::Approx(20.0f).epsilon(1e-4));
+    CHECK(std::fabs(e2.y) < 1e-3f);
+    CHECK(e2.z == doctest::Approx(40.0f).epsilon(1e-4));
+    // Gimbal lock (Y = 90) still reproduces the rotation.
+    quat g = axisAngle(vec3(0, 0, 1), 0.3f) * axisAngle(vec3(0, 1, 0), kPi / 2) * axisAngle(vec3(1, 0, 0), 0.7f);
+    CHECK(1.0f - std::fabs(glm::dot(fromFbxEulerXYZ(fbxEulerXYZ(g, vec3(10, 80, 20))), g)) < 1e-5f);
+    // Unwrapping: a yaw spinning through three turns never jumps.
+    vec3 prev(0.0f);
+    float maxStep = 0;
+    for (int f = 0; f <= 360; ++f) {
+        vec3 e = fbxEulerXYZ(axisAngle(vec3(0, 1, 0), deg2rad(3.0f * f)), prev);
+        if (f) maxStep = std::max(maxStep, glm::length(e - prev));
+        prev = e;
+    }
+    CHECK(maxStep < 3.5f);
+    CHECK(std::fabs(prev.x) + std::fabs(prev.z) + std::fabs(prev.y - 1080.0f) < 1.0f);
+}
+
+TEST_CASE("FBX file decodes cleanly and its curves reproduce the joint positions") {
+    const int frames = 47;
+    Motion m = smoothMotion(frames, 3);
+    SUBCASE("mannequin on the motion's skeleton, written by writeMotionFile") {
+        const auto path = test::outputDir() / "fbx_mannequin.fbx";
+        REQUIRE(writeMotionFile(m, path));
+        const std::vector<uint8_t> bytes = readAll(path);
+        Decoded d = decode(bytes);
+        REQUIRE_MESSAGE(d.err.empty(), d.err);
+        CHECK(d.version == 7400);
+        CHECK(d.compressed > 0);
+        for (const char* n : {"FBXHeaderExtension", "GlobalSettings", "Documents", "References", "Definitions", "Objects", "Connections", "Takes"})
+            CHECK_MESSAGE(d.find(n), n);
+        const DNode* hdr = d.find("FBXHeaderExtension");
+        REQUIRE(hdr);
+        REQUIRE(hdr->child("FBXVersion"));
+        CHECK(hdr->child("FBXVersion")->props[0].i == 7400);
+        REQUIRE(hdr->child("Creator"));
+        CHECK(hdr->child("Creator")->props[0].s == "Marionette");
+        const DNode* gs = d.find("GlobalSettings");
+        REQUIRE(gs);
+        REQUIRE(P(*gs, "UpAxis"));
+        CHECK(P(*gs, "UpAxis")->props[4].i == 1);
+        CHECK(P(*gs, "FrontAxis")->props[4].i == 2);
+        CHECK(P(*gs, "UnitScaleFactor")->props[4].d == 1.0);
+        CHECK(P(*gs, "TimeMode")->props[4].i == 6);
+        CHECK(P(*gs, "TimeSpanStop")->props[4].i == int64_t(frames - 1) * 1539538600LL);
+
+        Scene s = scan(d);
+        REQUIRE(s.bones.size() == kNumJoints);
+        for (int j = 0; j < kNumJoints; ++j) CHECK_MESSAGE(s.bones.count(jointName(j)), jointName(j));
+        // Mesh: vertex count, closed triangles, skin clusters covering every weight.
+        const BodyMesh body = buildMannequin(m.skeleton);
+        const DNode* geom = nullptr;
+        int clusters = 0;
+        double weightSum = 0;
+        for (auto& [id, o] : s.objects) {
+            if (o->name == "Geometry") geom = o;
+            if (o->name == "Deformer" && o->props[2].s == "Cluster") {
+                ++clusters;
+                if (const DNode* w = o->child("Weights")) for (double x : w->props[0].nums) weightSum += x;
+            }
+        }
+        REQUIRE(geom);
+        const auto& verts = geom->child("Vertices")->props[0].nums;
+        const auto& poly = geom->child("PolygonVertexIndex")->props[0].nums;
+        CHECK(verts.size() == body.numVertices() * 3);
+        CHECK(verts[1] == doctest::Approx(body.positions[0].y * 100.0).epsilon(1e-5));
+        REQUIRE(poly.size() == body.indices.size());
+        for (size_t i = 0; i < poly.size(); ++i) CHECK((i % 3 == 2) == (poly[i] < 0));
+        CHECK(clusters == kNumJoints);
+        CHECK(weightSum == doctest::Approx(double(body.numVertices())).epsilon(1e-4));
+
+        // Every curve has one key per frame, at frame / fps in FBX ticks.
+        int curves = 0;
+        for (auto& [id, o] : s.objects)
+            if (o->name == "AnimationCurve") {
+                ++curves;
+                const auto& kt = o->child("KeyTime")->props[0].nums;
+                REQUIRE(kt.size() == size_t(frames));
+                CHECK(o->child("KeyValueFloat")->props[0].nums.size() == size_t(frames));
+                CHECK(int64_t(kt[frames - 1]) == int64_t(frames - 1) * 1539538600LL);
+            }
+        CHECK(curves == 3 * (kNumJoints + 1));
+        // Pelvis rotation curves stay continuous through two full turns.
+        Curves pr = curvesOf(s, s.bones["pelvis"], "Lcl Rotation");
+        REQUIRE(pr.ok);
+        double maxStep = 0;
+        for (int f = 1; f < frames; ++f)
+            for (int a = 0; a < 3; ++a) maxStep = std::max(maxStep, std::fabs(pr.values[a][f] - pr.values[a][f - 1]));
+        // A pure yaw spin keeps X and Z at 0 and accumulates Y to two full turns (no +-360 jumps).
+        CHECK(maxStep < 720.0 / (frames - 1) + 0.01);
+        CHECK(pr.values[1][frames - 1] == doctest::Approx(720.0).epsilon(1e-4));
+        CHECK(std::fabs(pr.values[0][frames - 1]) + std::fabs(pr.values[2][frames - 1]) < 0.01);
+
+        float worst = 0;
+        for (int f = 0; f < frames; ++f) {
+            bool ok = false;
+            auto got = fkFromFile(s, f, ok);
+            REQUIRE(ok);
+            auto want = jointPositions(m.skeleton, m.frames[f]);
+            for (int j = 0; j < kNumJoints; ++j) worst = std::max(worst, glm::length(got[j] - want[j]));
+        }
+        CHECK(worst < 1e-4f);
+
+        // assimp's reader, when installed.
+        if (std::system("command -v assimp > /dev/null 2>&1") == 0) {
+            const auto log = test::outputDir() / "fbx_assimp_info.txt";
+            const std::string cmd = "assimp info '" + path.string() + "' > '" + log.string() + "' 2>&1";
+            const int rc = std::system(cmd.c_str());
+            std::ifstream lf(log);
+            std::string text((std::istreambuf_iterator<char>(lf)), {});
+            CHECK_MESSAGE(rc == 0, text);
+            CHECK_MESSAGE(infoCount(text, "Bones:") == kNumJoints, text);
+            CHECK_MESSAGE(infoCount(text, "Animations:") == 1, text);
+            CHECK_MESSAGE(infoCount(text, "Animation Channels:") == kNumJoints, text);
+            CHECK_MESSAGE(infoCount(text, "Vertices:") == long(body.numVertices()), text);
+            CHECK_MESSAGE(text.find("'Take 001'") != std::string::npos, text);
+            for (int j = 0; j < kNumJoints; ++j) CHECK_MESSAGE(text.find(jointName(j)) != std::string::npos, jointName(j));
+        } else {
+            MESSAGE("assimp not installed: reader check skipped");
+        }
+        if (std::system("command -v blender > /dev/null 2>&1") == 0) {
+            const std::string cmd = "blender -b --factory-startup --python '" + (test::sourceDir() / "tests/tools/check_fbx.py").string() +
+                                    "' -- '" + path.string() + "' " + std::to_string(frames) + " > '" +
+                                    (test::outputDir() / "fbx_blender.txt").string() + "' 2>&1";
+            CHECK_MESSAGE(std::system(cmd.c_str()) == 0, "Blender import check failed, see fbx_blender.txt");
+        } else {
+            MESSAGE("blender not installed: import check skipped");
+        }
+    }
+    SUBCASE("a body on its own, larger skeleton: the root path is shifted as the viewer does") {
+        Skeleton big = defaultSkeleton();
+        for (vec3& o : big.offsets) o *= 1.1f;
+        const BodyMesh body = tinyBody(big);
+        auto bytes = fbxBytes(m, body);
+        REQUIRE(bytes);
+        Decoded d = decode(*bytes);
+        REQUIRE_MESSAGE(d.err.empty(), d.err);
+        Scene s = scan(d);
+        float worst = 0;
+        for (int f = 0; f < frames; f += 5) {
+            bool ok = false;
+            auto got = fkFromFile(s, f, ok);
+            REQUIRE(ok);
+            Pose p = m.frames[f];
+            p.root += big.offsets[0] - m.skeleton.offsets[0];
+            auto want = jointPositions(big, p);
+            for (int j = 0; j < kNumJoints; ++j) worst = std::max(worst, glm::length(got[j] - want[j]));
+        }
+        CHECK(worst < 1e-4f);
+    }
+    SUBCASE("24 fps uses its own time mode and tick spacing") {
+        Motion m24 = m;
+        m24.fps = 24.0f;
+        auto bytes = fbxBytes(m24, tinyBody(m24.skeleton));
+        REQUIRE(bytes);
+        Decoded d = decode(*bytes);
+        REQUIRE_MESSAGE(d.err.empty(), d.err);
+        CHECK(P(*d.find("GlobalSettings"), "TimeMode")->props[4].i == 11);
+        CHECK(P(*d.find("GlobalSettings"), "TimeSpanStop")->props[4].i == int64_t(frames - 1) * (46186158000LL / 24));
+    }
+}
