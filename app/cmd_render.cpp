@@ -1,6 +1,13 @@
 // marionette render INPUT -o out.png (--frame N | --sheet --frames a:b:step)
-#include <cstdio>
+#include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+
+#include "app/batch.h"
 #include "app/body_choice.h"
 #include "app/cli.h"
 #include "app/commands.h"
@@ -11,7 +18,7 @@ namespace mar::app {
 namespace {
 
 const std::vector<OptionSpec> kRenderOptions = {
-    {"-o", true, "output PNG (required)"},
+    {"-o", true, "output .png (frame or sheet), or .mp4 / .gif video through ffmpeg"},
     {"--frame", true, "render one frame (default 0; negative counts from the end)"},
     {"--sheet", false, "render a contact sheet of several frames"},
     {"--frames", true, "frames for the sheet, a:b:step (default: 8 frames spread over the motion)"},
@@ -22,13 +29,17 @@ const std::vector<OptionSpec> kRenderOptions = {
     {"--skeleton", false, "draw the skeleton over the body"},
     {"--no-grid", false, "hide the ground grid"},
     {"--yaw", true, "camera yaw in degrees (0 = facing the character's rest front)"},
+    {"--shard", true, "k/n: with several inputs, render only every n-th starting at the k-th"},
     {"--help", false, "show this help"},
 };
 
 void usage() {
     std::printf(
-        "usage: marionette render INPUT.(json|bvh) -o out.png [--frame N | --sheet [--frames a:b:step]]\n"
-        "Renders a motion headlessly (no display needed) to a PNG frame or contact sheet.\n\n%s",
+        "usage: marionette render INPUT.(json|bvh|glb|npz) -o out.png [--frame N | --sheet [--frames a:b:step]]\n"
+        "       marionette render INPUT -o out.mp4|out.gif [--frames a:b:step] [--size WxH]\n"
+        "       marionette render INPUT... -o FOLDER [--sheet] [--shard k/n]   (batch, with progress)\n"
+        "Renders motions headlessly (no display needed) to PNG frames, contact sheets or videos\n"
+        "(videos need Debian's ffmpeg).\n\n%s",
         formatOptions(kRenderOptions).c_str());
 }
 
@@ -41,11 +52,47 @@ int cmdRender(const ArgList& argv) {
         usage();
         return 0;
     }
-    if (args->positional.size() != 1) return fail("render needs exactly one input motion file (see --help)");
+    if (args->positional.empty()) return fail("render needs an input motion file (see --help)");
     auto out = args->get("-o");
-    if (!out) return fail("render needs -o out.png");
-    if (fileExtension(*out) != "png") return fail("render writes PNG images; '" + *out + "' does not end in .png");
-    bool sheet = args->has("--sheet") || args->has("--frames");
+    if (!out) return fail("render needs -o out.png (or .mp4/.gif, or a folder for several inputs)");
+    if (args->positional.size() > 1) {
+        // Batch: each input to FOLDER/<stem>.png, with progress; shards for job arrays.
+        Shard shard;
+        if (auto s = args->get("--shard")) {
+            auto ps = parseShard(*s);
+            if (!ps) return fail(ps.message());
+            shard = *ps;
+        }
+        size_t mine = 0, done = 0;
+        for (size_t i = 0; i < args->positional.size(); ++i) mine += shard.contains(i);
+        for (size_t i = 0; i < args->positional.size(); ++i) {
+            if (!shard.contains(i)) continue;
+            auto dst = outputFor(args->positional[i], *out, "png", args->positional.size());
+            if (!dst) return fail(dst.message());
+            ArgList one;
+            for (size_t k = 0; k < argv.size(); ++k) {
+                if (argv[k] == "-o" || argv[k] == "--shard") { ++k; continue; }
+                bool positional = std::find(args->positional.begin(), args->positional.end(), argv[k]) != args->positional.end();
+                bool isValue = k > 0 && argv[k - 1].size() > 1 && argv[k - 1][0] == '-' && args->values.count(argv[k - 1]);
+                if (positional && !isValue) continue;
+                one.push_back(argv[k]);
+            }
+            one.insert(one.begin(), args->positional[i]);
+            one.push_back("-o");
+            one.push_back(dst->string());
+            ++done;
+            std::printf("[%zu/%zu] ", done, mine);
+            std::fflush(stdout);
+            if (int rc = cmdRender(one); rc != 0) return rc;
+        }
+        return 0;
+    }
+    const std::string outExt = fileExtension(*out);
+    const bool video = outExt == "mp4" || outExt == "gif";
+    if (outExt != "png" && !video) return fail("render writes .png, .mp4 or .gif; '" + *out + "' is none of them");
+    if (video && std::system("command -v ffmpeg > /dev/null 2>&1") != 0)
+        return fail("video output needs ffmpeg, which is not installed (Debian package ffmpeg); PNG frames and sheets work without it");
+    bool sheet = !video && (args->has("--sheet") || args->has("--frames"));
     if (sheet && args->has("--frame")) return fail("use either --frame or --sheet/--frames, not both");
 
     render::Backend backend = render::Backend::Auto;
@@ -78,7 +125,17 @@ int cmdRender(const ArgList& argv) {
     auto motion = readMotionFile(args->positional[0]);
     if (!motion) return fail(motion.message());
     std::vector<int> frames;
-    if (sheet) {
+    if (video) {
+        auto pf = render::parseFrameRange(args->get("--frames").value_or(":"), motion->numFrames());
+        if (!pf && !args->has("--frames")) {  // long motions: every frame, up to the sheet cap per call
+            frames.clear();
+            for (int f = 0; f < motion->numFrames(); ++f) frames.push_back(f);
+        } else if (!pf) {
+            return fail(pf.message());
+        } else {
+            frames = *pf;
+        }
+    } else if (sheet) {
         std::string spec;
         if (auto f = args->get("--frames")) spec = *f;
         else spec = "0:" + std::to_string(motion->numFrames() - 1) + ":" + std::to_string(std::max(1, (motion->numFrames() - 1) / 7));
@@ -93,7 +150,7 @@ int cmdRender(const ArgList& argv) {
         if (!r) return fail(r.message());
         frames = *r;
     }
-    if (static_cast<long>(w) * h * static_cast<long>(frames.size()) > 400L * 1000 * 1000)
+    if (!video && static_cast<long>(w) * h * static_cast<long>(frames.size()) > 400L * 1000 * 1000)
         return fail("the requested sheet is too large (more than 400 megapixels)");
 
     auto body = loadBody(args->get("--body"));
@@ -104,6 +161,30 @@ int cmdRender(const ArgList& argv) {
     for (const auto& l : log) std::fprintf(stderr, "marionette: %s; trying the next backend\n", l.c_str());
     auto handle = r.addMesh(*body);
     if (!handle) return fail(handle.message());
+    if (video) {
+        // Frames to a temporary folder, then ffmpeg (H.264 mp4, or a palette-optimised gif).
+        std::filesystem::path tmp = std::filesystem::temp_directory_path() / ("marionette-video-" + std::to_string(::getpid()));
+        std::error_code ec;
+        std::filesystem::create_directories(tmp, ec);
+        if (ec) return fail("cannot create a temporary folder: " + ec.message());
+        float aspect = static_cast<float>(w) / static_cast<float>(h);
+        for (size_t i = 0; i < frames.size(); ++i) {
+            render::Image img = r.render(render::sceneAt(*body, *handle, *motion, frames[i], aspect, view));
+            char name[32];
+            std::snprintf(name, sizeof name, "f%06zu.png", i);
+            if (Status s = render::writePng(tmp / name, img); !s) return fail(s.message());
+        }
+        int fps = static_cast<int>(std::lround(motion->fps));
+        std::string cmd = "ffmpeg -loglevel error -y -framerate " + std::to_string(fps) + " -i '" + (tmp / "f%06d.png").string() + "' ";
+        cmd += outExt == "gif" ? "-vf 'split[a][b];[a]palettegen[p];[b][p]paletteuse' "
+                               : "-c:v libx264 -pix_fmt yuv420p -vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' ";
+        cmd += "'" + *out + "'";
+        int rc = std::system(cmd.c_str());
+        std::filesystem::remove_all(tmp, ec);
+        if (rc != 0) return fail("ffmpeg failed to write '" + *out + "'");
+        std::printf("wrote %s (%zu frames at %d fps, %dx%d)\n", out->c_str(), frames.size(), fps, w, h);
+        return 0;
+    }
     render::Image img = render::contactSheet(r, *body, *handle, *motion, frames, sheet ? cols : 1, view);
     if (Status s = render::writePng(*out, img); !s) return fail(s.message());
     std::printf("wrote %s (%dx%d, %zu frame%s, %s)\n", out->c_str(), img.width, img.height, frames.size(),

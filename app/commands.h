@@ -10,6 +10,8 @@ using ArgList = std::vector<std::string>;
 
 int cmdRender(const ArgList& args);
 int cmdGenerate(const ArgList& args);
+int cmdExport(const ArgList& args);
+int cmdImport(const ArgList& args);
 int cmdMain(const ArgList& args);     // no subcommand: the editor, or the headless demo
 int cmdBench(const ArgList& args);    // bench/bench.cpp
 

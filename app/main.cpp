@@ -23,6 +23,8 @@ int main(int argc, char** argv) {
         ArgList rest(args.begin() + 1, args.end());
         if (cmd == "render") return cmdRender(rest);
         if (cmd == "editor") return cmdEditor(rest);
+        if (cmd == "export") return cmdExport(rest);
+        if (cmd == "import") return cmdImport(rest);
         if (cmd == "generate") return cmdGenerate(rest);
         if (cmd == "parse") return cmdParse(rest);
         if (cmd == "metrics") return cmdMetrics(rest);

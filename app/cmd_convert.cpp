@@ -1,0 +1,168 @@
+// marionette export INPUT... -o OUT [--format EXT] [--shard k/n]
+// marionette import FILE -o OUT
+// Formats follow the file extensions (core/io/motion_file.h); timelines (.txt STMC, project
+// .json) are composed first.
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "app/batch.h"
+#include "app/cli.h"
+#include "app/commands.h"
+#include "core/io/bvh.h"
+#include "core/io/motion_file.h"
+#include "core/io/motion_json.h"
+#include "core/timeline/composer.h"
+#include "core/timeline/project_json.h"
+#include "core/timeline/stmc_text.h"
+#include "core/timeline/validate.h"
+
+namespace mar::app {
+namespace {
+
+const std::vector<OptionSpec> kExportOptions = {
+    {"-o", true, "output file (one input) or folder (several inputs; needs --format)"},
+    {"--format", true, "output format for a folder: json, bvh, glb, fbx, npz"},
+    {"--shard", true, "k/n: process only every n-th input starting at the k-th (cluster job arrays)"},
+    {"--bvh-order", true, "BVH rotation order, a permutation of XYZ (default ZXY)"},
+    {"--bvh-units", true, "BVH units: m (default) or cm"},
+    {"--quiet", false, "no progress lines"},
+    {"--help", false, "show this help"},
+};
+
+bool isTimelineFile(const std::filesystem::path& p) {
+    std::string ext = fileExtension(p);
+    if (ext == "txt") return true;
+    if (ext != "json") return false;
+    std::ifstream in(p, std::ios::binary);
+    char head[256] = {};
+    in.read(head, sizeof head - 1);
+    return std::string(head).find("marionette-project") != std::string::npos;
+}
+
+Result<timeline::Document> loadTimeline(const std::filesystem::path& p) {
+    if (fileExtension(p) == "json") return timeline::loadProject(p);
+    std::ifstream in(p, std::ios::binary);
+    if (!in) return Result<timeline::Document>::error("cannot read '" + p.string() + "'");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    std::vector<timeline::StmcIssue> issues;
+    auto d = timeline::importStmc(ss.str(), &issues);
+    if (!d) return Result<timeline::Document>::error(d.message() + (issues.empty() ? "" : " (" + issues.front().message + ")"));
+    return d;
+}
+
+// A motion from any input: motion files directly, timelines composed.
+Result<Motion> loadAny(const std::filesystem::path& p) {
+    if (!isTimelineFile(p)) return readMotionFile(p);
+    auto doc = loadTimeline(p);
+    if (!doc) return doc.status();
+    for (const auto& issue : timeline::validate(*doc))
+        if (issue.error) return Result<Motion>::error("invalid timeline: " + issue.message);
+    timeline::Composer c;
+    return c.compose(*doc).motion;
+}
+
+Status writeWithOptions(const Motion& m, const std::filesystem::path& out, const Args& args) {
+    if (fileExtension(out) == "bvh" && (args.has("--bvh-order") || args.has("--bvh-units"))) {
+        BvhExportOptions o;
+        if (auto r = args.get("--bvh-order")) o.rotationOrder = *r;
+        if (auto u = args.get("--bvh-units")) {
+            if (*u == "cm") o.unitScale = 100.0f;
+            else if (*u != "m") return Status::error("--bvh-units must be m or cm");
+        }
+        return writeBvh(m, out, o);
+    }
+    return writeMotionFile(m, out);
+}
+
+}  // namespace
+
+int cmdExport(const ArgList& argv) {
+    auto args = parseArgs(argv, kExportOptions);
+    if (!args) return fail(args.message());
+    if (args->has("--help")) {
+        std::printf(
+            "usage: marionette export INPUT... -o OUT [--format EXT] [--shard k/n]\n"
+            "Converts motions (.json, .bvh, .glb, .npz) and timelines (.txt STMC, project .json, composed)\n"
+            "into .json, .bvh, .glb, .fbx or .npz. Several inputs go into a folder.\n\n%s",
+            formatOptions(kExportOptions).c_str());
+        return 0;
+    }
+    if (args->positional.empty()) return fail("export needs at least one input file");
+    auto out = args->get("-o");
+    if (!out) return fail("export needs -o OUTPUT");
+    Shard shard;
+    if (auto s = args->get("--shard")) {
+        auto ps = parseShard(*s);
+        if (!ps) return fail(ps.message());
+        shard = *ps;
+    }
+    std::string fmt = args->get("--format").value_or("");
+    const auto& inputs = args->positional;
+    size_t mine = 0;
+    for (size_t i = 0; i < inputs.size(); ++i) mine += shard.contains(i);
+    size_t done = 0, failed = 0;
+    std::string firstError;
+    for (size_t i = 0; i < inputs.size(); ++i) {
+        if (!shard.contains(i)) continue;
+        auto dst = outputFor(inputs[i], *out, fmt, inputs.size());
+        if (!dst) return fail(dst.message());
+        auto m = loadAny(inputs[i]);
+        Status st = m ? writeWithOptions(*m, *dst, *args) : m.status();
+        ++done;
+        if (!st) {
+            ++failed;
+            if (firstError.empty()) firstError = inputs[i] + ": " + st.message();
+            if (inputs.size() > 1) std::fprintf(stderr, "[%zu/%zu] %s: %s\n", done, mine, inputs[i].c_str(), st.message().c_str());
+        } else if (!args->has("--quiet")) {
+            std::printf("[%zu/%zu] %s -> %s\n", done, mine, inputs[i].c_str(), dst->c_str());
+        }
+    }
+    if (failed) return fail(std::to_string(failed) + " of " + std::to_string(done) + " exports failed (first: " + firstError + ")");
+    return 0;
+}
+
+int cmdImport(const ArgList& argv) {
+    static const std::vector<OptionSpec> opts = {
+        {"-o", true, "output: .json motion, .bvh, .glb, .fbx, .npz, or .txt / project .json for timelines"},
+        {"--help", false, "show this help"},
+    };
+    auto args = parseArgs(argv, opts);
+    if (!args) return fail(args.message());
+    if (args->has("--help")) {
+        std::printf(
+            "usage: marionette import FILE.(bvh|npz|glb|json|txt) -o OUT\n"
+            "Converts an external file into Marionette's motion (or timeline). Foreign BVH skeletons\n"
+            "(CMU, Bandai Namco, Mixamo, generic) are retargeted; AMASS .npz is converted from Z up.\n\n%s",
+            formatOptions(opts).c_str());
+        return 0;
+    }
+    if (args->positional.size() != 1) return fail("import needs exactly one input file");
+    auto out = args->get("-o");
+    if (!out) return fail("import needs -o OUTPUT");
+    const std::filesystem::path in = args->positional[0];
+    if (isTimelineFile(in)) {
+        auto doc = loadTimeline(in);
+        if (!doc) return fail(doc.message());
+        std::string ext = fileExtension(*out);
+        if (ext == "txt") {
+            std::ofstream o(*out, std::ios::binary);
+            o << timeline::exportStmc(*doc);
+            if (!o) return fail("cannot write '" + *out + "'");
+        } else if (ext == "json" && isTimelineFile(in) && fileExtension(in) == "txt") {
+            if (Status s = timeline::saveProject(*doc, *out); !s) return fail(s.message());
+        } else {
+            timeline::Composer c;
+            if (Status s = writeMotionFile(c.compose(*doc).motion, *out); !s) return fail(s.message());
+        }
+    } else {
+        auto m = readMotionFile(in);
+        if (!m) return fail(m.message());
+        if (Status s = writeMotionFile(*m, *out); !s) return fail(s.message());
+    }
+    std::printf("wrote %s\n", out->c_str());
+    return 0;
+}
+
+}  // namespace mar::app
