@@ -349,6 +349,35 @@ long infoCount(const std::string& text, const std::string& key) {
     return -1;
 }
 
+// Node animation keys from `assimp dump` XML: per node, rotation keys (x y z w) and position keys.
+struct AssimpAnim {
+    std::map<std::string, std::vector<quat>> rot;
+    std::map<std::string, std::vector<vec3>> pos;
+};
+AssimpAnim readAssimpDump(const std::filesystem::path& xml) {
+    AssimpAnim a;
+    std::ifstream in(xml);
+    std::string line, node;
+    int expect = 0;  // 1: next line is a position key, 2: a rotation key
+    while (std::getline(in, line)) {
+        if (auto k = line.find("<NodeAnim node=\""); k != std::string::npos) {
+            k += 16;
+            node = line.substr(k, line.find('"', k) - k);
+        } else if (line.find("<PositionKey ") != std::string::npos) {
+            expect = 1;
+        } else if (line.find("<RotationKey ") != std::string::npos) {
+            expect = 2;
+        } else if (expect) {
+            std::istringstream v(line);
+            float x = 0, y = 0, z = 0, w = 0;
+            if (expect == 1 && (v >> x >> y >> z)) a.pos[node].push_back(vec3(x, y, z));
+            if (expect == 2 && (v >> x >> y >> z >> w)) a.rot[node].push_back(quat(w, x, y, z));
+            expect = 0;
+        }
+    }
+    return a;
+}
+
 }  // namespace
 
 TEST_CASE("FBX export refuses invalid motions, bodies and paths") {
@@ -513,12 +542,35 @@ TEST_CASE("FBX file decodes cleanly and its curves reproduce the joint positions
             CHECK_MESSAGE(infoCount(text, "Vertices:") == long(body.numVertices()), text);
             CHECK_MESSAGE(text.find("'Take 001'") != std::string::npos, text);
             for (int j = 0; j < kNumJoints; ++j) CHECK_MESSAGE(text.find(jointName(j)) != std::string::npos, jointName(j));
+            // assimp's own evaluation of the curves: every joint's rotation keys and the pelvis path.
+            const auto xml = test::outputDir() / "fbx_assimp_dump.xml";
+            const std::string dump = "assimp dump '" + path.string() + "' '" + xml.string() + "' > /dev/null 2>&1";
+            REQUIRE(std::system(dump.c_str()) == 0);
+            AssimpAnim anim = readAssimpDump(xml);
+            REQUIRE(anim.rot.size() == size_t(kNumJoints));
+            float rotErr = 0, posErr = 0;
+            for (int j = 0; j < kNumJoints; ++j) {
+                const auto& keys = anim.rot[jointName(j)];
+                REQUIRE(keys.size() == size_t(frames));
+                for (int f = 0; f < frames; ++f) rotErr = std::max(rotErr, 1.0f - std::fabs(glm::dot(keys[f], m.frames[f].rot[j])));
+            }
+            const auto& pk = anim.pos["pelvis"];
+            REQUIRE(pk.size() == size_t(frames));
+            for (int f = 0; f < frames; ++f) posErr = std::max(posErr, glm::length(pk[f] / 100.0f - m.frames[f].root));
+            CHECK(rotErr < 1e-5f);
+            CHECK(posErr < 1e-4f);
         } else {
             MESSAGE("assimp not installed: reader check skipped");
         }
         if (std::system("command -v blender > /dev/null 2>&1") == 0) {
-            const std::string cmd = "blender -b --factory-startup --python '" + (test::sourceDir() / "tests/tools/check_fbx.py").string() +
-                                    "' -- '" + path.string() + "' " + std::to_string(frames) + " > '" +
+            const auto pelvisFile = test::outputDir() / "fbx_pelvis_expected.txt";
+            {
+                std::ofstream pf(pelvisFile);
+                for (const Pose& p : m.frames) pf << p.root.x << ' ' << p.root.y << ' ' << p.root.z << '\n';
+            }
+            const std::string cmd = "blender -b --factory-startup --python-exit-code 1 --python '" +
+                                    (test::sourceDir() / "tests/tools/check_fbx.py").string() + "' -- '" + path.string() + "' " +
+                                    std::to_string(frames) + " '" + pelvisFile.string() + "' > '" +
                                     (test::outputDir() / "fbx_blender.txt").string() + "' 2>&1";
             CHECK_MESSAGE(std::system(cmd.c_str()) == 0, "Blender import check failed, see fbx_blender.txt");
         } else {
