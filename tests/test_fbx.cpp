@@ -391,6 +391,10 @@ TEST_CASE("FBX export refuses invalid motions, bodies and paths") {
     bad.frames[1].rot[5] = quat(NAN, 0, 0, 0);
     CHECK_FALSE(fbxBytes(bad, body));
 
+    Motion noFps = smoothMotion(3, 1);
+    noFps.fps = 0.0f;
+    CHECK_FALSE(fbxBytes(noFps, body));
+
     BodyMesh broken = body;
     broken.indices[1] = 99;
     auto rb = fbxBytes(smoothMotion(3, 1), broken);
@@ -597,6 +601,22 @@ TEST_CASE("FBX file decodes cleanly and its curves reproduce the joint positions
             for (int j = 0; j < kNumJoints; ++j) worst = std::max(worst, glm::length(got[j] - want[j]));
         }
         CHECK(worst < 1e-4f);
+    }
+    SUBCASE("a single-frame motion is a valid file with one key per curve") {
+        Motion one = m;
+        one.frames.resize(1);
+        auto bytes = fbxBytes(one, tinyBody(one.skeleton));
+        REQUIRE(bytes);
+        Decoded d = decode(*bytes);
+        REQUIRE_MESSAGE(d.err.empty(), d.err);
+        Scene s = scan(d);
+        Curves c = curvesOf(s, s.bones["left_knee"], "Lcl Rotation");
+        REQUIRE(c.ok);
+        CHECK(c.values[0].size() == 1);
+        bool ok = false;
+        auto got = fkFromFile(s, 0, ok);
+        REQUIRE(ok);
+        CHECK(glm::length(got[LeftHand] - jointPositions(one.skeleton, one.frames[0])[LeftHand]) < 1e-4f);
     }
     SUBCASE("24 fps uses its own time mode and tick spacing") {
         Motion m24 = m;
