@@ -417,7 +417,9 @@ std::vector<Clause> splitClauses(Ctx& c) {
     for (size_t i = 0; i < t.size(); ++i) {
         T& x = t[i];
         if (x.brk) {
-            flush();
+            // "smaller, slower steps": a comma between two modifiers joins them.
+            bool joins = x.surface == "," && i > 0 && i + 1 < t.size() && isCue(c, t[i - 1]) && isCue(c, t[i + 1]) && !isVerbish(c, t[i + 1]);
+            if (!joins) flush();
             continue;
         }
         if ((x.key == "finally" || x.key == "lastly") && !cur.empty()) {
@@ -707,7 +709,7 @@ struct Analyzer {
             // a preposition is where the first one goes, not what moves.
             if (!parts.empty()) {
                 static const std::set<std::string> preps = {"to", "towards", "toward", "near", "on", "at", "above", "over", "below", "behind", "next", "by", "beside",
-                                                            "around", "against", "under", "in", "front_of", "from", "close", "closer", "touching", "touch", "onto", "into", "reach", "tap", "pat"};
+                                                            "around", "against", "under", "in", "front_of", "from", "close", "closer", "touching", "touch", "onto", "into", "reach", "tap", "pat", "of"};
                 bool target = false;
                 for (long q = static_cast<long>(p) - 1; q >= 0 && q >= static_cast<long>(p) - 4; --q) {
                     const T& y = at(static_cast<size_t>(q));
@@ -787,7 +789,8 @@ struct Analyzer {
                 s = mg->second;
                 take(q);
                 found = true;
-            } else if (!gapWords().count(key(q)) && !E.directions.count(key(q)) && !E.sideWords.count(key(q)) && partClass(q).empty() && key(q) != "both") {
+            } else if (!gapWords().count(key(q)) && !E.directions.count(key(q)) && !E.sideWords.count(key(q)) && partClass(q).empty() && key(q) != "both" &&
+                       !E.fillers.count(key(q))) {
                 break;
             }
         }
@@ -847,8 +850,9 @@ struct Analyzer {
         // arm, not a raise; "keep"/"hold" describe a state.
         std::string wc = wordVerbClass(p);
         if (!wc.empty()) return wc;
-        // "to the side" is a direction even where the prompt parser made it a side step.
-        if (E.directions.count(x.key) || E.sideWords.count(x.key)) return "";
+        // "to the side" is a direction even where the prompt parser made it a side step; "head
+        // up" is the head, not "head (go) up".
+        if (E.directions.count(x.key) || E.sideWords.count(x.key) || V.parts.count(x.lemma)) return "";
         if (!x.action.empty()) {
             if (auto a = E.actionClasses.find(x.action); a != E.actionClasses.end()) return a->second;
         }
@@ -945,6 +949,7 @@ struct Analyzer {
             vclass = prev.verbClass;
             scope = prev.scopeAction;
         }
+        if ((vclass == "turn" || vclass == "travel") && limbOnly()) vclass = "extend";
         state.verbClass = vclass;
         state.scopeAction = scope;
 
@@ -1084,7 +1089,7 @@ struct Analyzer {
             }
             if (auto o = E.ordinals.find(x.key); o != E.ordinals.end()) {
                 size_t q = p + 1;
-                bool article = p > 0 && is(p - 1, {"the", "a", "his", "her", "your", "their"});
+                bool article = p > 0;  // "the second jump", "do second bow"; a leading "first" is a start
                 if (valid(static_cast<long>(q)) && (E.repeatUnits.count(key(q)) || E.strideNouns.count(key(q)) || (!at(q).action.empty() && article) || key(q) == "one")) {
                     TimeWindow w;
                     w.kind = TimeWindow::Kind::Occurrence;
@@ -1204,7 +1209,9 @@ struct Analyzer {
                     holdCandidates.push_back(p);
                     continue;
                 }
-                if (d == "start_earlier" && (vclass == "stop" || vclass == "end" || anyKey({"stop", "end", "finish"}))) d = "truncate";
+                bool stopVerb = vclass == "stop" || vclass == "end" || anyKey({"stop", "end", "finish", "halt"});
+                if (d == "start_earlier" && stopVerb) d = "truncate";
+                if (d == "start_later" && stopVerb) d = "end_later";  // "stop jumping later": it lasts longer
                 EditOperator& o = emit(EditOp::Timing, d, p, true);
                 scoped(o, scope, scopePos, "");
                 continue;
@@ -1401,7 +1408,7 @@ struct Analyzer {
         static const std::set<std::string> generic = {"raise", "lift", "elevate", "extend", "stretch", "spread", "open", "move", "bring", "put", "place", "position",
                                                       "set", "shift", "take", "get", "hold", "keep", "lower", "drop", "reach", "hands_up", "put_down", "do", "make", "go"};
         const T& sv = at(static_cast<size_t>(scopePos));
-        if (generic.count(sv.key) || generic.count(sv.lemma) || o.words.front() == sv.surface) {
+        if (generic.count(sv.key) || generic.count(sv.lemma) || o.words.front() == sv.surface || E.strideNouns.count(sv.lemma) || E.strideNouns.count(sv.key)) {
             if (!sv.used) mark(static_cast<size_t>(scopePos), "action", scope + " (the clip's movement)");
             return;
         }
@@ -1488,6 +1495,16 @@ struct Analyzer {
         float& f = ops.back().magnitude.factor;
         f = grow ? std::max(f, 1.0f / f) : std::min(f, 1.0f / f);
     }
+    // Only arms / head named: "rotate the hands" is not a body turn.
+    bool limbOnly() {
+        if (parts.empty()) return false;
+        PartSet s = partSet();
+        return s != 0 && (s & ~(partBit(Part::LeftArm) | partBit(Part::RightArm) | partBit(Part::Head))) == 0;
+    }
+    static bool isLocomotion(const std::string& id) {
+        static const std::set<std::string> s = {"walk", "run", "jog", "march", "sneak", "limp", "skip", "side_step", "climb_stairs", "crawl", "step", "turn", "spin"};
+        return s.count(id) > 0;
+    }
     bool anyPartClass(const std::string& cls) {
         return std::any_of(parts.begin(), parts.end(), [&](const PartHit& h) { return h.cls == cls; });
     }
@@ -1542,6 +1559,8 @@ struct Analyzer {
             return;
         }
         if (vclass == "look") {
+            // "palm facing right": the palm's orientation, not where the head looks.
+            if (key(p) == "face" && std::any_of(parts.begin(), parts.end(), [&](const PartHit& h) { return h.tok < vpos && h.cls != "head"; })) return;
             for (size_t q = p + 1; q < idx.size(); ++q) {
                 auto d = directionAt(q);
                 if (!d) continue;
@@ -1558,7 +1577,22 @@ struct Analyzer {
             }
             return;
         }
-        if (replace && !at(p).action.empty() && (vclass == "raise" || vclass == "move" || vclass == "extend")) return;
+        if (replace && !at(p).action.empty() && (vclass == "raise" || vclass == "extend")) return;
+        if ((vclass == "move" || vclass == "raise") && !targets.empty() && placement(p)) return;
+        // "shift (the body / weight) slightly towards the right": a sideways lean.
+        if (is(p, {"shift", "sway"}) && (parts.empty() || anyPartClass("spine") || anyPartClass("head"))) {
+            for (size_t q = p + 1; q < idx.size(); ++q)
+                if (auto d = directionAt(q); d && (*d == "left" || *d == "right")) {
+                    EditOperator& o = emit(EditOp::Posture, "lean_" + *d, p);
+                    if (anyPartClass("head")) {
+                        o.detail = "look_" + *d;
+                        o.parts = partBit(Part::Head);
+                    }
+                    mark(q, "direction", *d);
+                    o.words.push_back(at(q).surface);
+                    return;
+                }
+        }
         if ((vclass == "raise" || vclass == "move" || vclass == "lower" || vclass == "extend") && !parts.empty()) {
             // "raise both hands", "move arms up", "put right arm down".
             std::optional<std::string> dir;
@@ -1708,7 +1742,20 @@ struct Analyzer {
             return true;
         }
         static const std::set<std::string> preps = {"on", "to", "at", "near", "next", "by", "beside", "over", "behind", "above", "below", "in", "close", "towards", "toward", "against", "under", "touching", "touch", "around"};
-        for (size_t q = from; q + 1 < idx.size(); ++q) {
+        for (size_t q = from; q < idx.size(); ++q) {
+            // "keep arms in front", "keep hands to the side": the merged phrase is the place.
+            static const std::map<std::string, std::string> places = {{"front_of", "front"}, {"sideways", "side"}, {"behind", "back"}, {"from_behind", "back"}, {"overhead", "overhead"}};
+            if (auto pl = places.find(key(q)); pl != places.end() && q > from) {
+                PartSet movers = 0;
+                for (const auto& h : parts)
+                    if (h.tok < static_cast<int>(q)) movers |= h.parts;
+                if (!movers) return false;
+                EditOperator& o = emit(EditOp::Posture, "place:" + pl->second, q);
+                o.parts = movers;
+                o.magnitude.factor = 1.0f;
+                return true;
+            }
+            if (q + 1 >= idx.size()) break;
             if (!preps.count(key(q)) && !preps.count(at(q).lemma)) continue;
             for (size_t r = q + 1; r < idx.size() && r <= q + 4; ++r) {
                 std::string cls = partClass(r);
@@ -1719,7 +1766,7 @@ struct Analyzer {
                     if (isMover) break;
                     target = at(r).lemma;
                     if (r > 0 && (is(r - 1, {"left"}) || is(r - 1, {"right"}))) target = key(r - 1) + "_" + target;
-                } else if (is(r, {"side", "sides", "front", "front_of", "back", "behind"})) {
+                } else if (is(r, {"side", "sides", "front", "front_of", "back", "behind", "sideways"})) {
                     target = key(r) == "front_of" ? "front" : key(r) == "sides" ? "side" : key(r);
                 } else if (auto th = V.heights.find(at(r).lemma); th != V.heights.end()) {
                     target = at(r).lemma;
@@ -1801,6 +1848,7 @@ struct Analyzer {
             if (at(p).used && at(p).role == "operator") continue;
             std::string vc = verbClassOf(p);
             if (vc != "switch" && vc != "mirror") continue;
+            if (key(p) == "change" && anyKey({"position", "pose", "posture", "speed", "pace"})) continue;
             if (vc == "mirror") {
                 emit(EditOp::Mirror, "", p, false);
                 ops.back().magnitude.factor = 1.0f;
@@ -1948,7 +1996,12 @@ struct Analyzer {
                     done = true;
                 } else if (q > p && !parts.empty()) {
                     auto d = directionAt(q);
-                    if (d && (*d == "up" || *d == "down") && !y.used) {
+                    if (d && (*d == "out" || *d == "sideways") && !y.used) {
+                        EditOperator& o = emit(EditOp::Amplitude, "wider", q);
+                        o.words.insert(o.words.begin(), at(p).surface);
+                        mark(p, "operator", "keep");
+                        done = true;
+                    } else if (d && (*d == "up" || *d == "down") && !y.used) {
                         EditOperator& o = emit(EditOp::Height, *d == "up" ? "higher" : "lower", q);
                         o.words.insert(o.words.begin(), at(p).surface);
                         mark(p, "operator", "keep");
@@ -2012,7 +2065,8 @@ struct Analyzer {
             o.op = EditOp::Suppress;
             o.parts = partSet();
             o.words = {at(neg).surface, x.surface};
-            if (!x.action.empty() && !(vc == "move" && !parts.empty())) {
+            bool limbWalk = isLocomotion(x.action) && limbOnly();  // "don't cross the hands"
+            if (!x.action.empty() && !(vc == "move" && !parts.empty()) && !limbWalk) {
                 o.detail = "action";
                 o.action = specFor(p);
                 mark(p, "action", x.action + " (suppressed)");
@@ -2050,6 +2104,9 @@ struct Analyzer {
             if (x.used && x.role == "operator") continue;
             // "make circles": a path shape is not a walk in an edit; "place"/"put" + hand is placement.
             if (V.pathShapes.count(x.lemma) && x.action == "walk") continue;
+            if (V.parts.count(x.lemma) && !E.verbs.count(x.key)) continue;
+            if (wordVerbClass(p) == "move" || wordVerbClass(p) == "keep") continue;  // the action must be named, not "move"
+            if (isLocomotion(x.action) && limbOnly()) continue;
             if (wordVerbClass(p) == "move" && std::any_of(idx.begin(), idx.end(), [&](int g) {
                     const T& y = c.t[static_cast<size_t>(g)];
                     return &y != &x && !y.action.empty() && y.anchor;
@@ -2079,10 +2136,11 @@ struct Analyzer {
             // The prompt parser read the action's own modifiers ("raise both arms high"): the
             // same words are not a second operator.
             for (size_t k = before; k < ops.size();) {
-                bool inSpec = ops[k].op != EditOp::Repetitions && std::any_of(ops[k].words.begin(), ops[k].words.end(), [&](const std::string& w) {
+                bool inSpec = (ops[k].op != EditOp::Repetitions || o.magnitude.count) && std::any_of(ops[k].words.begin(), ops[k].words.end(), [&](const std::string& w) {
                     return std::find(o.words.begin(), o.words.end(), w) != o.words.end() && w != x.surface;
                 });
-                if (inSpec && (ops[k].op == EditOp::Height || ops[k].op == EditOp::Amplitude || ops[k].op == EditOp::Speed || ops[k].op == EditOp::Style)) ops.erase(ops.begin() + static_cast<long>(k));
+                if (inSpec && (ops[k].op == EditOp::Height || ops[k].op == EditOp::Amplitude || ops[k].op == EditOp::Speed || ops[k].op == EditOp::Style ||
+                               ops[k].op == EditOp::Repetitions)) ops.erase(ops.begin() + static_cast<long>(k));
                 else ++k;
             }
             added = true;

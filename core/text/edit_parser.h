@@ -20,7 +20,11 @@
 //   TurnScale "more" | "less" | "set" (degrees = the angle asked for);
 //   Height "higher" | "lower" | "to_<height>" (to_shoulder, to_chest, to_head, to_waist, ...);
 //   Posture also "lean_left" | "lean_right" | "look_forward" | "look_left" | "look_right";
-//   AddAction "add" | "replace" ("instead"); Suppress "action" (action set) | "parts".
+//   AddAction "add" | "replace" ("instead"); Suppress "action" (action set) | "parts";
+//   Timing also "end_later" ("stop jumping later": the action lasts longer);
+//   Posture "place:<landmark>" (the parts go to / stay at a body landmark or place: "keep the
+//   left hand on the right shoulder" -> place:right_shoulder, "hands closer to the face" ->
+//   place:face with factor = how much closer, "keep arms in front" -> place:front).
 // - Windows: "at the end" End [.67,1], "at the start" Start [0,.33], "in the middle" Middle
 //   [.33,.67], "the second time" Occurrence 2 (occurrence -1 = the last), "when turning" During
 //   "turn" (an action id), "before standing up" During "before stand_up", "after X" During
