@@ -80,6 +80,7 @@ int cmdMain(const ArgList& argv) {
             "commands:\n"
             "  editor   the authoring editor (same as no command); --screenshot for a headless frame\n"
             "  generate text (or one action) to motion: .json, .bvh or a .png contact sheet\n"
+            "  edit     apply a text edit to a motion (\"faster\", \"with the other hand\"), --strength\n"
             "  export   convert motions and timelines to .json/.bvh/.glb/.fbx/.npz (batch, --shard k/n)\n"
             "  import   convert an external file (.bvh, .npz, .glb, .json, .txt) into our motion or timeline\n"
             "  parse    explain how a prompt is understood (--json, --stdin)\n"

@@ -2,6 +2,7 @@
 #include <string>
 #include <vector>
 
+#include "app/cmd_edit.h"
 #include "app/cmd_editor.h"
 #include "app/cmd_metrics.h"
 #include "app/cmd_parse.h"
@@ -23,6 +24,7 @@ int main(int argc, char** argv) {
         ArgList rest(args.begin() + 1, args.end());
         if (cmd == "render") return cmdRender(rest);
         if (cmd == "editor") return cmdEditor(rest);
+        if (cmd == "edit") return cmdEdit(rest);
         if (cmd == "export") return cmdExport(rest);
         if (cmd == "import") return cmdImport(rest);
         if (cmd == "generate") return cmdGenerate(rest);

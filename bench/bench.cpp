@@ -9,6 +9,7 @@
 
 #include "app/cli.h"
 #include "app/cmd_parse.h"
+#include "app/edit_coverage.h"
 #include "app/mocap_reference.h"
 #include "ui/editor_app.h"
 #include "app/commands.h"
@@ -170,6 +171,7 @@ int benchTimeline(int reps) {
 const std::vector<OptionSpec> kBenchOptions = {
     {"--quick", false, "fewer repetitions"},
     {"--prompts", true, "prompt coverage of a text file (one prompt per line) instead of the timings"},
+    {"--edits", true, "edit-text coverage of a file (one edit per line) and edit timing"},
     {"--editor", false, "editor UI frame time, prompt-to-motion latency, peak memory (OSMesa)"},
     {"--timeline", false, "timeline composition figures only (cold, after one edit, 1/5/10 minute timelines)"},
     {"--mocap", true, "reference figures (speed, cadence, bob, wave rate, part activity) of the BVH files in a folder"},
@@ -187,6 +189,7 @@ int cmdBench(const ArgList& argv) {
     }
     if (!args->positional.empty()) return fail("bench takes no positional arguments");
     if (auto p = args->get("--prompts")) return runPromptCoverage(*p);
+    if (auto e = args->get("--edits")) return runEditCoverage(*e);
     if (auto d = args->get("--mocap")) return compareWithMocap(*d);
     if (args->has("--timeline")) return benchTimeline(args->has("--quick") ? 5 : 15);
     if (args->has("--editor")) return ui::runEditorBench();

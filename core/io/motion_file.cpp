@@ -40,7 +40,7 @@ Status writeMotionFile(const Motion& m, const std::filesystem::path& path) {
     if (ext == "glb") return writeGlb(m, buildMannequin(m.skeleton), path);  // the mannequin body on the motion's skeleton
     if (ext == "npz") return writeAmassNpz(m, path);
     if (ext == "fbx") return writeFbx(m, buildMannequin(m.skeleton), path);  // the motion on the mannequin, skinned
-    return Status::error("cannot write motion to '" + path.string() + "': unsupported extension (use .json, .bvh, .glb or .npz)");
+    return Status::error("cannot write motion to '" + path.string() + "': unsupported extension (use .json, .bvh, .glb, .fbx or .npz)");
 }
 
 }  // namespace mar

@@ -1,5 +1,6 @@
-// Reading and writing motions by file extension (.json motion, .bvh). Later formats (glTF,
-// FBX, AMASS npz) register here too, so every command picks the format the same way.
+// Reading and writing motions by file extension, so every command picks the format the same
+// way: .json (motion JSON), .bvh (our skeleton, or foreign skeletons retargeted on read), .glb
+// (skinned mannequin + animation), .fbx (binary 7.4, write only), .npz (AMASS, Z up).
 #pragma once
 #include <filesystem>
 #include <string>
