@@ -1,10 +1,13 @@
 // marionette bench: prints median timings; never fails because of a figure.
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <functional>
+#include <cstdlib>
+#include <filesystem>
 #include <random>
 
 #include "app/cli.h"
@@ -14,6 +17,10 @@
 #include "ui/editor_app.h"
 #include "app/commands.h"
 #include "core/body/mannequin.h"
+#include "core/io/bvh.h"
+#include "core/io/bvh_retarget.h"
+#include "core/io/gltf_export.h"
+#include "core/io/motion_file.h"
 #include "core/motion/demo_motion.h"
 #include "core/synth/catalog.h"
 #include "core/synth/synth.h"
@@ -128,6 +135,45 @@ int compareWithMocap(const std::string& dir) {
     return rc;
 }
 
+// File I/O: BVH import speed, glb/fbx export of a 60 s clip, and the same work by assimp
+// (assimp-utils) when it is installed, as a ratio.
+int benchIo(int reps) {
+    std::printf("file I/O (60 s clip, mannequin body)\n");
+    synth::SynthRequest r;
+    r.spec.action = "walk";
+    r.duration = 60.0f;
+    auto walk = synth::synthesize(r);
+    if (!walk) return fail(walk.message());
+    const Motion& m = walk->motion;
+    auto tmp = std::filesystem::temp_directory_path() / ("marionette-bench-" + std::to_string(::getpid()));
+    std::filesystem::create_directories(tmp);
+    auto bvh = tmp / "walk.bvh", glb = tmp / "walk.glb", fbx = tmp / "walk.fbx";
+    if (Status s = writeBvh(m, bvh); !s) return fail(s.message());
+    double mb = std::filesystem::file_size(bvh) / 1e6;
+    double ours = medianMs(reps, [&] { (void)importBvhFile(bvh); });
+    std::printf("  BVH import (%.1f MB, %d frames)  %8.1f ms = %6.1f MB/s\n", mb, m.numFrames(), ours, mb / (ours / 1000.0));
+    BodyMesh body = buildMannequin();
+    double glbMs = medianMs(std::max(3, reps / 3), [&] { (void)writeGlb(m, body, glb); });
+    std::printf("  glb export                       %8.1f ms  (%.1f MB)\n", glbMs, std::filesystem::file_size(glb) / 1e6);
+    double fbxMs = medianMs(std::max(3, reps / 3), [&] { (void)writeMotionFile(m, fbx); });
+    std::printf("  fbx export (incl. mannequin)     %8.1f ms  (%.1f MB)\n", fbxMs, std::filesystem::file_size(fbx) / 1e6);
+    if (std::system("command -v assimp > /dev/null 2>&1") == 0) {
+        auto run = [&](const std::string& cmd) {
+            return medianMs(3, [&] { (void)!std::system((cmd + " > /dev/null 2>&1").c_str()); });
+        };
+        double aImport = run("assimp info '" + bvh.string() + "'");
+        double aExport = run("assimp export '" + glb.string() + "' '" + (tmp / "assimp.glb").string() + "'");
+        std::printf("  assimp info on the same BVH      %8.1f ms  (ours is %.1fx %s, incl. process start)\n", aImport,
+                    aImport > ours ? aImport / ours : ours / aImport, aImport > ours ? "faster" : "slower");
+        std::printf("  assimp glb -> glb conversion     %8.1f ms  (ratio to our export %.2f)\n", aExport, aExport / glbMs);
+    } else {
+        std::printf("  assimp not installed (Debian assimp-utils): no side-by-side figures\n");
+    }
+    std::error_code ec;
+    std::filesystem::remove_all(tmp, ec);
+    return 0;
+}
+
 int benchTimeline(int reps) {
     timeline::Document d = benchDocument(60.0, 4, 30);
     std::printf("timeline composition (%zu clips on %zu lanes, %.0f s)\n", d.clips.size(), d.lanes.size(), d.duration());
@@ -172,6 +218,7 @@ const std::vector<OptionSpec> kBenchOptions = {
     {"--quick", false, "fewer repetitions"},
     {"--prompts", true, "prompt coverage of a text file (one prompt per line) instead of the timings"},
     {"--edits", true, "edit-text coverage of a file (one edit per line) and edit timing"},
+    {"--io", false, "file I/O figures: BVH import MB/s, glb/fbx export, assimp side by side"},
     {"--editor", false, "editor UI frame time, prompt-to-motion latency, peak memory (OSMesa)"},
     {"--timeline", false, "timeline composition figures only (cold, after one edit, 1/5/10 minute timelines)"},
     {"--mocap", true, "reference figures (speed, cadence, bob, wave rate, part activity) of the BVH files in a folder"},
@@ -193,6 +240,7 @@ int cmdBench(const ArgList& argv) {
     if (auto d = args->get("--mocap")) return compareWithMocap(*d);
     if (args->has("--timeline")) return benchTimeline(args->has("--quick") ? 5 : 15);
     if (args->has("--editor")) return ui::runEditorBench();
+    if (args->has("--io")) return benchIo(args->has("--quick") ? 3 : 7);
     const int reps = args->has("--quick") ? 5 : 25;
     std::printf("marionette bench (median of %d runs)\n", reps);
 
