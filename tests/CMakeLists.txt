@@ -20,3 +20,7 @@ set_tests_properties(cli_errors PROPERTIES TIMEOUT 600)
 add_test(NAME cli_smoke COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:marionette>
          -DWORK=${CMAKE_BINARY_DIR}/test-output/smoke -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_smoke.cmake)
 set_tests_properties(cli_smoke PROPERTIES TIMEOUT 900)
+add_test(NAME blender_roundtrip COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/skip_unless.sh blender
+         ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:marionette> -DWORK=${CMAKE_BINARY_DIR}/test-output/blender
+         -DSCRIPT=${CMAKE_CURRENT_SOURCE_DIR}/tools/blender_roundtrip.py -P ${CMAKE_CURRENT_SOURCE_DIR}/blender_roundtrip.cmake)
+set_tests_properties(blender_roundtrip PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
