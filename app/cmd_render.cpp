@@ -27,6 +27,7 @@ const std::vector<OptionSpec> kRenderOptions = {
     {"--backend", true, "osmesa, egl or auto (default auto: EGL, then OSMesa)"},
     {"--body", true, "SMPL model .npz to draw instead of the mannequin"},
     {"--skeleton", false, "draw the skeleton over the body"},
+    {"--overlay", true, "also draw this motion as a translucent red body (source vs edit: INPUT is blue)"},
     {"--no-grid", false, "hide the ground grid"},
     {"--yaw", true, "camera yaw in degrees (0 = facing the character's rest front)"},
     {"--shard", true, "k/n: with several inputs, render only every n-th starting at the k-th"},
@@ -185,7 +186,13 @@ int cmdRender(const ArgList& argv) {
         std::printf("wrote %s (%zu frames at %d fps, %dx%d)\n", out->c_str(), frames.size(), fps, w, h);
         return 0;
     }
-    render::Image img = render::contactSheet(r, *body, *handle, *motion, frames, sheet ? cols : 1, view);
+    std::optional<Motion> overlay;
+    if (auto o = args->get("--overlay")) {
+        auto om = readMotionFile(*o);
+        if (!om) return fail("overlay: " + om.message());
+        overlay = std::move(*om);
+    }
+    render::Image img = render::contactSheet(r, *body, *handle, *motion, frames, sheet ? cols : 1, view, overlay ? &*overlay : nullptr);
     if (Status s = render::writePng(*out, img); !s) return fail(s.message());
     std::printf("wrote %s (%dx%d, %zu frame%s, %s)\n", out->c_str(), img.width, img.height, frames.size(),
                 frames.size() == 1 ? "" : "s", r.context().description().c_str());

@@ -88,10 +88,21 @@ Result<std::vector<int>> parseFrameRange(const std::string& spec, int n) {
 }
 
 Image contactSheet(OffscreenRenderer& r, const BodyMesh& mesh, int meshHandle, const Motion& m,
-                   const std::vector<int>& frames, int cols, const ViewOptions& v) {
+                   const std::vector<int>& frames, int cols, const ViewOptions& v, const Motion* overlay) {
     std::vector<Image> tiles;
     float aspect = static_cast<float>(r.width()) / static_cast<float>(std::max(1, r.height()));
-    for (int f : frames) tiles.push_back(r.render(sceneAt(mesh, meshHandle, m, f, aspect, v)));
+    for (int f : frames) {
+        Scene s = sceneAt(mesh, meshHandle, m, f, aspect, v);
+        if (overlay && !overlay->frames.empty()) {
+            s.bodies[0].color = vec3(0.15f, 0.35f, 0.9f);
+            BodyDraw src = bodyAt(mesh, meshHandle, *overlay, std::min(f, overlay->numFrames() - 1));
+            src.color = vec3(0.9f, 0.15f, 0.12f);
+            src.alpha = 0.45f;
+            src.castShadow = false;
+            s.bodies.push_back(src);
+        }
+        tiles.push_back(r.render(s));
+    }
     return tile(tiles, cols);
 }
 

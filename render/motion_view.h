@@ -26,7 +26,9 @@ Scene sceneAt(const BodyMesh& mesh, int meshHandle, const Motion& m, int f, floa
 Result<std::vector<int>> parseFrameRange(const std::string& spec, int numFrames);
 
 // Renders each listed frame into a tile of the renderer's size and tiles them (up to `cols` per row).
+// With `overlay`, that motion is drawn too as a translucent red body and `m` in blue (the
+// MotionFix convention: source red, edit blue); frames past the overlay's end hold its last pose.
 Image contactSheet(OffscreenRenderer& r, const BodyMesh& mesh, int meshHandle, const Motion& m,
-                   const std::vector<int>& frames, int cols, const ViewOptions& v);
+                   const std::vector<int>& frames, int cols, const ViewOptions& v, const Motion* overlay = nullptr);
 
 }  // namespace mar::render
