@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <string>
@@ -163,6 +164,54 @@ TEST_CASE("glTF import rejects invalid and hostile files") {
         json d = doc;
         d["nodes"][4]["children"].push_back(1);  // left_hip below left_knee too: not a tree
         CHECK_FALSE(readGlbFromMemory(makeGlb(d, bin)));
+    }
+    // Random corruption of the JSON and binary chunks never crashes; it loads or fails cleanly.
+    {
+        uint32_t seed = 12345;
+        auto rnd = [&]() { return seed = seed * 1664525u + 1013904223u; };
+        int failed = 0;
+        for (int it = 0; it < 300; ++it) {
+            std::vector<uint8_t> f = *good;
+            int flips = 1 + int(rnd() % 8);
+            for (int k = 0; k < flips; ++k) {
+                // Mostly inside the JSON chunk (where counts and offsets live), sometimes anywhere.
+                size_t span = (rnd() % 4) ? std::min<size_t>(f.size(), 20 + u32(*good, 12)) : f.size();
+                f[rnd() % span] = uint8_t(rnd());
+            }
+            auto rf = readGlbFromMemory(f);
+            if (!rf) {
+                ++failed;
+                CHECK(!rf.message().empty());
+                CHECK(rf.message().find('\n') == std::string::npos);
+            } else {
+                CHECK(rf->validate());
+            }
+        }
+        MESSAGE("corrupted files rejected: " << failed << " of 300");
+    }
+    // Structured corruption: one numeric field (index, count, offset, stride, time) set to an
+    // extreme or small value. Must load or fail cleanly, never crash or over-read.
+    {
+        std::vector<json::json_pointer> numbers;
+        std::function<void(const json&, const json::json_pointer&)> walk = [&](const json& j, const json::json_pointer& at) {
+            if (j.is_number()) numbers.push_back(at);
+            else if (j.is_array()) for (size_t i = 0; i < j.size(); ++i) walk(j[i], at / i);
+            else if (j.is_object()) for (auto it = j.begin(); it != j.end(); ++it) walk(*it, at / it.key());
+        };
+        walk(doc, json::json_pointer());
+        REQUIRE(numbers.size() > 100);
+        const double extremes[] = {-1.0, 0.0, 1.0, 3.0, 24.0, 255.0, 2147483647.0, 4294967301.0, 1e300, -1e9};
+        uint32_t seed = 777;
+        auto rnd = [&]() { return seed = seed * 1664525u + 1013904223u; };
+        int failed = 0;
+        for (int it = 0; it < 400; ++it) {
+            json d = doc;
+            d[numbers[rnd() % numbers.size()]] = extremes[rnd() % 10];
+            auto rf = readGlbFromMemory(makeGlb(d, bin));
+            if (!rf) ++failed;
+            else CHECK(rf->validate());
+        }
+        MESSAGE("structured corruptions rejected: " << failed << " of 400");
     }
     // Export of invalid input.
     Motion none;

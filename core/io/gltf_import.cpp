@@ -153,7 +153,7 @@ void sampleTrack(const Track& tr, double t, float* out) {
     if (t <= T.front()) k = 0;
     else if (t >= T.back()) k = n - 1;
     else {
-        k = size_t(std::upper_bound(T.begin(), T.end(), float(t)) - T.begin()) - 1;
+        k = std::min(size_t(std::upper_bound(T.begin(), T.end(), float(t)) - T.begin()), n - 1) - 1;
         float d = T[k + 1] - T[k];
         a = (!tr.step && d > 0.0f) ? std::clamp(float((t - T[k]) / d), 0.0f, 1.0f) : 0.0f;
     }
