@@ -204,6 +204,20 @@ TEST_CASE("edit: frames outside the window stay bit for bit; untouched parts sta
     int a = static_cast<int>(std::floor(0.5f * (walk.numFrames() - 1)));
     for (int f = 0; f < a; ++f) CHECK(samePose(r.motion.frames[f], walk.frames[f]));
     CHECK(r.motion.numFrames() < walk.numFrames() - 20);
+    // A window in the middle: the frames after it are the source's, shifted, bit for bit.
+    EditOperator mid = makeOp(EditOp::Speed, "slower");
+    mid.window.kind = TimeWindow::Kind::Middle;
+    mid.window.from = 0.33f;
+    mid.window.to = 0.67f;
+    EditResult rm = editOrDie(walk, program({mid}));
+    int shift = rm.motion.numFrames() - walk.numFrames();
+    CHECK(shift > 10);
+    int b = static_cast<int>(std::ceil(0.67f * (walk.numFrames() - 1)));
+    for (int f = b + 1; f < walk.numFrames(); ++f) {
+        // Untouched frames after the window (the foot lock may reach 4 frames into them).
+        if (f > b + 4) CHECK(samePose(rm.motion.frames[f + shift], walk.frames[f]));
+    }
+    checkPlausible(rm.motion, "slower in the middle");
 
     // Look down in the middle: frames outside the window identical, body below the neck within 1 mm.
     EditOperator look = makeOp(EditOp::Posture, "look_down");
@@ -459,6 +473,13 @@ TEST_CASE("edit: edited motions stay plausible across operators and seeds") {
         {"kick", makeOp(EditOp::SideSwap)},
         {"wave", makeOp(EditOp::Style, "tired")},
         {"march", makeOp(EditOp::Style, "energetic")},
+        {"walk", makeOp(EditOp::Stride, "further")},
+        {"walk", makeOp(EditOp::Direction, "reverse")},
+        {"walk", makeOp(EditOp::Timing, "stop_at_end")},
+        {"jumping_jacks", makeOp(EditOp::Style, "energetic")},
+        {"run", makeOp(EditOp::Amplitude, "less")},
+        {"bow", makeOp(EditOp::Posture, "bend")},
+        {"wave", makeOp(EditOp::Amplitude, "bigger")},
     };
     for (const auto& c : cases)
         for (uint32_t seed : {1u, 2u}) {
@@ -481,7 +502,7 @@ TEST_CASE("edit: benchmark, 5 s clip") {
         EditProgram p;
     };
     std::vector<B> bs = {{"faster (walk)", &walk, program({makeOp(EditOp::Speed, "faster")})},
-                         {"left arm higher (wave)", &wave, program({makeOp(EditOp::Height, "higher", partBit(Part::RightArm))})},
+                         {"right arm higher (wave)", &wave, program({makeOp(EditOp::Height, "higher", partBit(Part::RightArm))})},
                          {"other hand (wave)", &wave, program({makeOp(EditOp::SideSwap)})},
                          {"tired (walk)", &walk, program({makeOp(EditOp::Style, "tired")})},
                          {"one more time (wave)", &wave, program({makeOp(EditOp::Repetitions, "add")})}};

@@ -40,24 +40,43 @@ OpResult opAmplitude(Work& w, const EditOperator& op, const Env& env) {
     Range r = windowFrames(w.m, op.window);
     auto wt = windowWeights(w.n(), r);
     std::vector<int> js = jointsOf(parts);
+    const int len = r.len();
     for (int j : js) {
         std::vector<quat> seq;
-        float yMean = 0;
         for (int f = r.a; f <= r.b; ++f) {
             const Pose& p = w.m.frames[f];
             seq.push_back(j == Pelvis ? removeYaw(p.rot[0]) : p.rot[j]);
-            yMean += p.root.y;
         }
-        yMean /= r.len();
-        quat ref = meanRotation(seq);
-        for (int f = r.a; f <= r.b; ++f) {
+        // Reference: the window's first pose, so the clip still starts (and, for actions that
+        // return, ends) where it did and the movement grows or shrinks around it (jacks, walk,
+        // squat). A joint that leaves that pose and works far from it (the raised arm of a wave)
+        // scales only its fast movement, around its running mean, so the raise itself stays.
+        float maxA = 0.0f, coreMin = INFINITY;
+        for (int i = 0; i < len; ++i) {
+            float ang = 2.0f * std::acos(std::min(1.0f, std::fabs(glm::dot(seq[i], seq[0]))));
+            maxA = std::max(maxA, ang);
+            if (i >= len / 5 && i <= len - 1 - len / 5) coreMin = std::min(coreMin, ang);
+        }
+        bool heldAway = maxA > deg2rad(20.0f) && coreMin > 0.5f * maxA;
+        std::vector<quat> ref(len, seq[0]);
+        if (heldAway) {
+            const int h = 12;
+            for (int i = 0; i < len; ++i) {
+                std::vector<quat> win;
+                for (int d = -h; d <= h; ++d) win.push_back(seq[std::clamp(i + d, 0, len - 1)]);
+                ref[i] = meanRotation(win);
+            }
+        }
+        const float y0 = w.m.frames[r.a].root.y;
+        for (int i = 0; i < len; ++i) {
+            int f = r.a + i;
             Pose& p = w.m.frames[f];
             float kk = 1.0f + (k - 1.0f) * wt[f];
             if (j == Pelvis) {
                 float h = headingOf(p.rot[0]);
-                p.rot[0] = normalizeSafe(yawRotation(h) * slerpExt(ref, removeYaw(p.rot[0]), kk));
-                p.root.y = yMean + (p.root.y - yMean) * kk;
-            } else p.rot[j] = slerpExt(ref, p.rot[j], kk);
+                p.rot[0] = normalizeSafe(yawRotation(h) * slerpExt(ref[i], seq[i], kk));
+                p.root.y = y0 + (p.root.y - y0) * kk;
+            } else p.rot[j] = slerpExt(ref[i], seq[i], kk);
         }
     }
     for (int f = r.a; f <= r.b; ++f)
@@ -292,8 +311,12 @@ OpResult opPosture(Work& w, const EditOperator& op, const Env&) {
                 vec3 fwdOut = vec3(chest * vec4(synth::sideSign(sd) * 0.5f, 0.0f, 0.85f, 0.0f));
                 fwdOut.y = 0;
                 vec3 dir = glm::length(hz) > 0.15f ? glm::normalize(hz) : glm::normalize(fwdOut);
+                // A hand already out in front (a clap) keeps its horizontal place and only rises;
+                // a hanging one swings out to a comfortable, near-straight reach.
                 float reach = glm::length(s.offsets[sh + 2]) + glm::length(s.offsets[wr]);
-                vec3 target = j[sh] + dir * (0.92f * reach);
+                float h = glm::length(hz), far = 0.25f;
+                float dist = h >= far ? h : glm::mix(0.8f * reach, far, h / far);
+                vec3 target = j[sh] + dir * std::min(dist, 0.92f * reach);
                 placeWrist(s, p, sd, glm::mix(j[wr], target, wt[f]));
                 w.touched[f] |= arm;
             }

@@ -252,12 +252,12 @@ OpResult opRepetitions(Work& w, const EditOperator& op, const Env& env) {
     Cycles c = detectCycles(w.m, op.parts);
     if (c.count < 1 || c.bounds.size() < 2) return OpResult::error("repetitions: found no repeated movement in the clip");
     int target;
-    int amount = op.magnitude.count ? *op.magnitude.count : 1;
+    int amount = op.magnitude.count ? std::clamp(*op.magnitude.count, 0, 200) : 1;
     if (op.detail == "add") target = c.count + amount;
     else if (op.detail == "remove") target = c.count - amount;
     else if (op.detail == "set") {
         if (!op.magnitude.count) return OpResult::error("repetitions: 'set' needs a count");
-        target = *op.magnitude.count;
+        target = std::clamp(*op.magnitude.count, -1, 1000);
     } else return OpResult::error("repetitions: unknown kind '" + op.detail + "'");
     if (target < 1) return OpResult::error("repetitions: cannot remove every repetition (the clip shows " + std::to_string(c.count) + ")");
     if (target > 200) return OpResult::error("repetitions: at most 200");
@@ -282,6 +282,7 @@ OpResult opRepetitions(Work& w, const EditOperator& op, const Env& env) {
             float cost = seamCost(w.m, c.bounds[i], c.bounds[i + k]);
             if (cost < best - 1e-3f) best = cost, bi = i;
         }
+        if (bi < 0) bi = nb - 1 - k;
         removeCycles(w, c.bounds[bi], c.bounds[bi + k]);
     }
     return "repetitions (" + c.signal + "): " + std::to_string(c.count) + " -> " + std::to_string(c.count + delta);

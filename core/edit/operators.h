@@ -19,9 +19,11 @@
 // Operators (EditOp, see core/edit/edit_program.h for the detail strings)
 // - Speed: time warp, slerp resampling. Whole clip: duration / factor (within one frame). In a
 //   window only that segment is resampled; frames before it are kept, frames after it shifted.
-// - Amplitude: rotations of the parts' joints scaled around their mean over the window
-//   (slerp/extrapolation from the mean by the factor); the pelvis scales its tilt (never its
-//   heading) and the root its height around the mean. Result clamped to the joint ranges.
+// - Amplitude: rotations of the parts' joints scaled around the window's first pose
+//   (slerp/extrapolation from it by the factor), so the clip still starts where it did; a joint
+//   held far from that pose through the middle of the window (a wave's raised arm) scales its
+//   movement around its running mean (±0.4 s) instead. The pelvis scales its tilt (never its
+//   heading) and the root its height. Clamped to the joint ranges.
 // - Height: end effectors moved up/down by meters (default 0.25·r m): arms = wrists via arm IK
 //   (elbow direction and hand orientation kept), weighted by how far the wrist is raised in that
 //   frame (the peak gets the full offset, the hanging arm none); legs = ankles during swing via
