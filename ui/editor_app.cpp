@@ -16,6 +16,7 @@
 #include <GLFW/glfw3.h>
 
 #include "core/body/mannequin.h"
+#include "core/body/smpl_model.h"
 #include "render/gl_api.h"
 #include "ui/editor_app_impl.h"
 
@@ -34,6 +35,10 @@ EditorApp::~EditorApp() {
         ImGui::DestroyContext(imgui_);
         imgui_ = nullptr;
     }
+}
+
+namespace {
+void applyFontAndStyle(float scale);
 }
 
 Status EditorApp::init(float contentScale) {
@@ -68,15 +73,7 @@ Status EditorApp::init(float contentScale) {
     io.KeyMap[ImGuiKey_Y] = GLFW_KEY_Y;
     io.KeyMap[ImGuiKey_Z] = GLFW_KEY_Z;
 
-    ImFontConfig cfg;
-    cfg.SizePixels = 13.0f * contentScale;
-    io.Fonts->AddFontDefault(&cfg);
-    ImGui::StyleColorsDark();
-    ImGuiStyle& style = ImGui::GetStyle();
-    style.WindowRounding = 0;
-    style.FrameRounding = 3;
-    style.WindowBorderSize = 1;
-    style.ScaleAllSizes(contentScale);
+    applyFontAndStyle(contentScale);
 
     if (Status s = impl_->gui.init(); !s) return s;
     if (Status s = impl_->renderer.init(); !s) return s;
@@ -85,6 +82,151 @@ Status EditorApp::init(float contentScale) {
     if (!h) return h.status();
     impl_->meshHandle = *h;
     return Status::ok();
+}
+
+namespace {
+
+void applyFontAndStyle(float scale) {
+    ImGuiIO& io = ImGui::GetIO();
+    io.Fonts->Clear();
+    ImFontConfig cfg;
+    cfg.SizePixels = 13.0f * scale;
+    io.Fonts->AddFontDefault(&cfg);
+    ImGui::GetStyle() = ImGuiStyle();
+    ImGui::StyleColorsDark();
+    ImGuiStyle& style = ImGui::GetStyle();
+    style.WindowRounding = 0;
+    style.FrameRounding = 3;
+    style.WindowBorderSize = 1;
+    style.ScaleAllSizes(scale);
+}
+
+}  // namespace
+
+void EditorApp::setContentScale(float scale) {
+    if (!imgui_ || !(scale > 0.25f && scale < 8.0f) || scale == impl_->contentScale) return;
+    ImGui::SetCurrentContext(imgui_);
+    impl_->contentScale = scale;
+    applyFontAndStyle(scale);
+    impl_->gui.reloadFonts();
+}
+
+float EditorApp::contentScale() const { return impl_->contentScale; }
+size_t EditorApp::bodyVertexCount() const { return impl_->mesh.positions.size(); }
+
+bool EditorApp::importSmpl(const std::filesystem::path& npz) {
+    EditorState& st = *state_;
+    auto model = loadSmplModel(npz);
+    if (!model) {
+        st.error("Cannot import the SMPL body " + npz.string() + ": " + model.message());
+        return false;
+    }
+    auto h = impl_->renderer.addMesh(model->mesh);
+    if (!h) {
+        st.error("Cannot use the SMPL body " + npz.string() + ": " + h.message());
+        return false;
+    }
+    impl_->mesh = std::move(model->mesh);
+    impl_->meshHandle = *h;
+    st.info("Body: SMPL model " + npz.filename().string() + " (" + std::to_string(impl_->mesh.positions.size()) + " vertices)");
+    return true;
+}
+
+bool EditorApp::exportPngFrame(const std::filesystem::path& png, int width, int height) {
+    EditorState& st = *state_;
+    width = std::clamp(width, 16, 8192);
+    height = std::clamp(height, 16, 8192);
+    render::Image img = renderViewportImage(width, height);
+    Status s = img.width ? render::writePng(png, img) : Status::error("could not render the viewport");
+    if (!s) {
+        st.error("Cannot write " + png.string() + ": " + s.message());
+        return false;
+    }
+    st.info("Wrote " + png.string() + " (" + std::to_string(width) + "x" + std::to_string(height) + ")");
+    return true;
+}
+
+namespace {
+
+// Frames [a, b) of the composition covered by the whole timeline or one clip.
+bool frameSpan(const EditorState& st, ClipId clip, int& a, int& b) {
+    const timeline::Composition* comp = st.composition();
+    if (!comp || comp->motion.numFrames() == 0) return false;
+    const int n = comp->motion.numFrames();
+    a = 0;
+    b = n;
+    if (clip == kNoId) return true;
+    const timeline::Clip* c = st.doc.clip(clip);
+    if (!c) return false;
+    const double fps = comp->motion.fps > 0 ? comp->motion.fps : 30.0;
+    a = std::clamp(static_cast<int>(std::lround(c->start * fps)), 0, n - 1);
+    b = std::clamp(static_cast<int>(std::lround(c->end() * fps)), a + 1, n);
+    return true;
+}
+
+}  // namespace
+
+bool EditorApp::exportPngSequence(const std::filesystem::path& folder, int width, int height, ClipId clip) {
+    EditorState& st = *state_;
+    int a = 0, b = 0;
+    if (!frameSpan(st, clip, a, b)) {
+        st.error("PNG sequence: nothing composed yet, or the clip no longer exists");
+        return false;
+    }
+    std::error_code ec;
+    std::filesystem::create_directories(folder, ec);
+    if (!std::filesystem::is_directory(folder, ec)) {
+        st.error("PNG sequence: cannot create the folder " + folder.string());
+        return false;
+    }
+    width = std::clamp(width, 16, 8192);
+    height = std::clamp(height, 16, 8192);
+    const render::OrbitCamera keep = st.camera;
+    for (int f = a; f < b; ++f) {
+        render::Image img = renderViewportImage(width, height, f);
+        char name[32];
+        std::snprintf(name, sizeof name, "frame_%05d.png", f - a);
+        Status s = img.width ? render::writePng(folder / name, img) : Status::error("could not render the viewport");
+        if (!s) {
+            st.camera = keep;
+            st.error("PNG sequence: cannot write " + (folder / name).string() + ": " + s.message());
+            return false;
+        }
+    }
+    st.camera = keep;
+    st.info("Wrote " + std::to_string(b - a) + " frames into " + folder.string());
+    return true;
+}
+
+bool EditorApp::exportContactSheet(const std::filesystem::path& png, int width, int height, int count, ClipId clip) {
+    EditorState& st = *state_;
+    int a = 0, b = 0;
+    if (!frameSpan(st, clip, a, b)) {
+        st.error("Contact sheet: nothing composed yet, or the clip no longer exists");
+        return false;
+    }
+    width = std::clamp(width, 16, 4096);
+    height = std::clamp(height, 16, 4096);
+    count = std::clamp(count, 1, std::min(64, b - a));
+    const render::OrbitCamera keep = st.camera;
+    std::vector<render::Image> tiles;
+    for (int i = 0; i < count; ++i) {
+        int f = count == 1 ? a : a + static_cast<int>(std::lround(static_cast<double>(i) * (b - 1 - a) / (count - 1)));
+        tiles.push_back(renderViewportImage(width, height, f));
+        if (tiles.back().width == 0) {
+            st.camera = keep;
+            st.error("Contact sheet: could not render the viewport");
+            return false;
+        }
+    }
+    st.camera = keep;
+    render::Image sheet = render::tile(tiles, std::min(4, count));
+    if (Status s = render::writePng(png, sheet); !s) {
+        st.error("Cannot write " + png.string() + ": " + s.message());
+        return false;
+    }
+    st.info("Wrote a contact sheet of " + std::to_string(count) + " frames to " + png.string());
+    return true;
 }
 
 void EditorApp::requestQuit() {
@@ -185,6 +327,9 @@ int runEditor(const std::optional<std::filesystem::path>& project, const EditorW
         return 1;
     }
     ImGui_ImplGlfw_InitForOpenGL(win, true);
+    // Moving the window to a monitor with another scale: fonts and sizes are rebuilt between frames.
+    static float pendingScale = 0;
+    glfwSetWindowContentScaleCallback(win, [](GLFWwindow*, float x, float y) { pendingScale = std::max(x, y); });
     if (project) app.state().open(*project);
     else if (!wo.demoPrompt.empty()) {
         LaneId lane = app.state().ensureLane();
@@ -205,6 +350,10 @@ int runEditor(const std::optional<std::filesystem::path>& project, const EditorW
         if (fbw <= 0 || fbh <= 0) {  // minimised
             glfwWaitEventsTimeout(0.1);
             continue;
+        }
+        if (pendingScale > 0) {
+            app.setContentScale(pendingScale);
+            pendingScale = 0;
         }
         ImGui_ImplGlfw_NewFrame();
         app.frame(fbw, fbh, [] { gl::BindFramebuffer(GL_FRAMEBUFFER, 0); });

@@ -47,8 +47,23 @@ public:
 
     // Screen rectangles of the last frame (tests): the 3D viewport image.
     float viewportX = 0, viewportY = 0, viewportW = 0, viewportH = 0;
-    // Renders the current scene at any size (File > Export PNG, screenshots of the viewport).
-    render::Image renderViewportImage(int width, int height);
+    // Renders the current scene at any size (File > Export PNG, screenshots of the viewport);
+    // `frame` >= 0 renders that composition frame instead of the playhead's.
+    render::Image renderViewportImage(int width, int height, int frame = -1);
+
+    // File menu actions, also driven directly by tests. Failures become messages (never throw).
+    // Sizes are clamped to 16..8192 pixels. `clip` = kNoId: the whole timeline, else that clip's span.
+    bool importSmpl(const std::filesystem::path& npz);  // replaces the drawn body
+    bool exportPngFrame(const std::filesystem::path& png, int width, int height);
+    // One PNG per composed frame (frame_00000.png, ...) into `folder` (created when missing).
+    bool exportPngSequence(const std::filesystem::path& folder, int width, int height, ClipId clip = kNoId);
+    // Up to `count` evenly spaced frames tiled 4 per row, each tile width x height.
+    bool exportContactSheet(const std::filesystem::path& png, int width, int height, int count = 8, ClipId clip = kNoId);
+    // Applies a new window content scale (fonts rebuilt, style sizes rescaled).
+    void setContentScale(float scale);
+    float contentScale() const;
+    // Number of vertices of the drawn body (the mannequin, or an imported SMPL model).
+    size_t bodyVertexCount() const;
 
     struct Impl;  // editor_app_impl.h
 

@@ -20,8 +20,11 @@ struct ViewFbo {
     void release();
 };
 
-enum class FileAction { None, Open, SaveAs, ImportMotion, ImportStmc, ExportMotion, ExportPng };
-enum class AfterConfirm { None, New, Open, Quit };
+enum class FileAction {
+    None, Open, SaveAs, ImportMotion, ImportSmpl, ImportStmcAdd, ImportStmcReplace,
+    ExportMotion, ExportStmc, ExportPng, ExportPngSequence, ExportContactSheet
+};
+enum class AfterConfirm { None, New, Open, Quit, ImportStmc };
 
 struct EditorApp::Impl {
     ImGuiGlRenderer gui;
@@ -34,6 +37,9 @@ struct EditorApp::Impl {
     FileAction fileAction = FileAction::None;
     bool openFileDialog = false;
     std::string pathText;
+    bool exportSelectedOnly = false;   // exports: the selected clip's span instead of the timeline
+    int exportW = 1280, exportH = 720; // PNG exports
+    float pendingScale = 0;            // content scale change to apply before the next frame
 
     AfterConfirm afterConfirm = AfterConfirm::None;
     bool openConfirm = false;

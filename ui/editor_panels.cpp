@@ -109,13 +109,27 @@ void ViewFbo::release() {
 
 namespace {
 
-render::Scene buildScene(EditorState& st, EditorApp::Impl& im, float aspect) {
+// A thick line on the ground: several parallel 1-pixel lines (GL core profiles have no wide
+// lines), so the root path reads against the light floor.
+void groundRibbon(std::vector<render::LineVertex>& out, vec3 a, vec3 b, vec4 col, float halfWidth) {
+    vec3 d = b - a;
+    d.y = 0;
+    float len = glm::length(d);
+    vec3 side = len > 1e-6f ? vec3(-d.z, 0, d.x) / len : vec3(1, 0, 0);
+    for (int k = -2; k <= 2; ++k) {
+        vec3 o = side * (halfWidth * static_cast<float>(k) / 2.0f);
+        out.push_back({a + o, col});
+        out.push_back({b + o, col});
+    }
+}
+
+render::Scene buildScene(EditorState& st, EditorApp::Impl& im, float aspect, int frameOverride) {
     render::Scene scene;
     const timeline::Composition* comp = st.composition();
     render::ViewOptions vo;
     if (comp && comp->motion.numFrames() > 0 && im.meshHandle >= 0) {
         const Motion& m = comp->motion;
-        const int f = st.frame();
+        const int f = frameOverride >= 0 ? std::min(frameOverride, m.numFrames() - 1) : st.frame();
         if (st.frameRequest) {
             st.camera = render::cameraFor(m, f, aspect, vo);
             st.frameRequest = false;
@@ -126,7 +140,15 @@ render::Scene buildScene(EditorState& st, EditorApp::Impl& im, float aspect) {
             st.camera.target.z = r.z;
         }
         render::BodyDraw body = render::bodyAt(im.mesh, im.meshHandle, m, f);
-        if (st.view.partColors && f < static_cast<int>(comp->owner.size())) {
+        // Source vs edit (MotionFix style): the parent version in translucent red, the current
+        // one in blue, while the selected clip is on screen.
+        const Motion* src = st.compareMotion();
+        const timeline::Clip* cc = st.doc.clip(st.compareClip);
+        const bool compare = src && cc && f >= static_cast<int>(std::lround(cc->start * m.fps)) - 1 &&
+                             f <= static_cast<int>(std::lround(cc->end() * m.fps)) + 1;
+        if (compare) {
+            body.color = vec3(0.2f, 0.4f, 0.9f);
+        } else if (st.view.partColors && f < static_cast<int>(comp->owner.size())) {
             body.partColors = true;
             for (int p = 0; p < kNumParts; ++p) {
                 ClipId owner = comp->owner[static_cast<size_t>(f)][static_cast<size_t>(p)];
@@ -136,6 +158,25 @@ render::Scene buildScene(EditorState& st, EditorApp::Impl& im, float aspect) {
             }
         }
         scene.bodies.push_back(body);
+        if (compare) {
+            // The clip alone starts where its document puts it; shift it (over the ground) to
+            // where the composed timeline has the body at the clip's first frame.
+            const int c0 = std::clamp(static_cast<int>(std::lround(cc->start * m.fps)), 0, m.numFrames() - 1);
+            const int sf = std::clamp(f, 0, src->numFrames() - 1);
+            const int s0 = std::clamp(c0, 0, src->numFrames() - 1);
+            Motion shifted;
+            shifted.fps = src->fps;
+            shifted.skeleton = src->skeleton;
+            shifted.frames.push_back(src->frames[static_cast<size_t>(sf)]);
+            vec3 off = m.frames[static_cast<size_t>(c0)].root - src->frames[static_cast<size_t>(s0)].root;
+            off.y = 0;
+            shifted.frames[0].root += off;
+            render::BodyDraw sb = render::bodyAt(im.mesh, im.meshHandle, shifted, 0);
+            sb.alpha = 0.35f;
+            sb.color = vec3(0.9f, 0.2f, 0.2f);
+            sb.castShadow = false;
+            scene.bodies.push_back(sb);
+        }
         if (st.view.ghosts) {
             for (int d : {-20, -10, 10, 20}) {
                 int g = f + d;
@@ -148,7 +189,8 @@ render::Scene buildScene(EditorState& st, EditorApp::Impl& im, float aspect) {
             }
         }
         if (st.view.trajectories || st.view.contacts) {
-            if (im.positionsOf != comp || im.positionsRevision != st.compositionRevision()) {
+            if (im.positionsOf != comp || im.positionsRevision != st.compositionRevision() ||
+                im.positions.size() != static_cast<size_t>(m.numFrames())) {
                 im.positions = motionJointPositions(m);
                 im.positionsOf = comp;
                 im.positionsRevision = st.compositionRevision();
@@ -156,17 +198,27 @@ render::Scene buildScene(EditorState& st, EditorApp::Impl& im, float aspect) {
         }
         const auto& P = im.positions;
         if (st.view.trajectories && P.size() == static_cast<size_t>(m.numFrames())) {
-            auto path = [&](int joint, vec4 col, bool ground) {
+            auto path = [&](int joint, vec4 col) {
                 for (size_t i = 2; i < P.size(); i += 2) {
-                    vec3 a = P[i - 2][static_cast<size_t>(joint)], b = P[i][static_cast<size_t>(joint)];
-                    if (ground) a.y = b.y = 0.02f;
-                    scene.lines.push_back({a, col});
-                    scene.lines.push_back({b, col});
+                    scene.lines.push_back({P[i - 2][static_cast<size_t>(joint)], col});
+                    scene.lines.push_back({P[i][static_cast<size_t>(joint)], col});
                 }
             };
-            path(0, vec4(1.0f, 0.85f, 0.2f, 0.9f), true);
-            path(20, vec4(0.3f, 0.9f, 1.0f, 0.6f), false);
-            path(21, vec4(1.0f, 0.4f, 0.8f, 0.6f), false);
+            // Root: its ground projection as a dark orange ribbon, with a tick every second.
+            const vec4 rootCol(0.95f, 0.45f, 0.05f, 1.0f);
+            for (size_t i = 2; i < P.size(); i += 2) {
+                vec3 a = P[i - 2][0], b = P[i][0];
+                a.y = b.y = 0.01f;
+                groundRibbon(scene.lines, a, b, rootCol, 0.025f);
+            }
+            for (size_t i = 0; i < P.size(); i += static_cast<size_t>(std::max(1, static_cast<int>(std::lround(m.fps))))) {
+                vec3 c = P[i][0];
+                c.y = 0.01f;
+                scene.lines.push_back({c, rootCol});
+                scene.lines.push_back({c + vec3(0, 0.12f, 0), rootCol});
+            }
+            path(20, vec4(0.3f, 0.9f, 1.0f, 0.8f));
+            path(21, vec4(1.0f, 0.4f, 0.8f, 0.8f));
         }
         if (st.view.contacts && m.hasContacts() && P.size() == static_cast<size_t>(m.numFrames())) {
             for (int foot = 0; foot < 2; ++foot) {
@@ -179,11 +231,9 @@ render::Scene buildScene(EditorState& st, EditorApp::Impl& im, float aspect) {
                     vec3 c = P[static_cast<size_t>(i)][j];
                     c.y = 0.01f;
                     float r = now ? 0.09f : 0.05f;
-                    vec4 col = now ? vec4(0.2f, 1.0f, 0.3f, 1.0f) : vec4(0.1f, 0.6f, 0.2f, 0.8f);
-                    scene.lines.push_back({c - vec3(r, 0, 0), col});
-                    scene.lines.push_back({c + vec3(r, 0, 0), col});
-                    scene.lines.push_back({c - vec3(0, 0, r), col});
-                    scene.lines.push_back({c + vec3(0, 0, r), col});
+                    vec4 col = now ? vec4(0.2f, 1.0f, 0.3f, 1.0f) : vec4(0.1f, 0.75f, 0.2f, 1.0f);
+                    groundRibbon(scene.lines, c - vec3(r, 0, 0), c + vec3(r, 0, 0), col, 0.02f);
+                    groundRibbon(scene.lines, c - vec3(0, 0, r), c + vec3(0, 0, r), col, 0.02f);
                 }
             }
         }
@@ -196,11 +246,11 @@ render::Scene buildScene(EditorState& st, EditorApp::Impl& im, float aspect) {
 
 }  // namespace
 
-render::Image EditorApp::renderViewportImage(int width, int height) {
+render::Image EditorApp::renderViewportImage(int width, int height, int frame) {
     render::RenderTarget rt;
     if (!rt.create(width, height, 0)) return {};
     rt.bind();
-    render::Scene s = buildScene(*state_, *impl_, static_cast<float>(width) / static_cast<float>(height));
+    render::Scene s = buildScene(*state_, *impl_, static_cast<float>(width) / static_cast<float>(height), frame);
     impl_->renderer.render(s, width, height);
     return rt.read();
 }
@@ -222,7 +272,7 @@ void EditorApp::viewportPanel() {
     viewportH = size.y;
     if (impl_->view.ensure(pw, ph)) {
         gl::BindFramebuffer(GL_FRAMEBUFFER, impl_->view.fbo);
-        render::Scene s = buildScene(st, *impl_, size.x / size.y);
+        render::Scene s = buildScene(st, *impl_, size.x / size.y, -1);
         impl_->renderer.render(s, pw, ph);
         gl::BindFramebuffer(GL_FRAMEBUFFER, 0);
         ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(impl_->view.tex)), size, ImVec2(0, 1), ImVec2(1, 0));
@@ -489,6 +539,20 @@ void EditorApp::versionsPanel() {
 
     ImGui::Separator();
     ImGui::Text("Versions (%zu)", c->versions.size());
+    {
+        const timeline::Version* cur = c->current();
+        const bool canCompare = cur && cur->parent != kNoId;
+        bool on = st.compareClip == id && canCompare;
+        ImGui::SameLine();
+        if (!canCompare) ImGui::BeginDisabled();
+        if (ImGui::Checkbox("Compare with parent", &on)) st.compareClip = on ? id : kNoId;
+        timeline_.noteWidget("versions.compare");
+        if (!canCompare) ImGui::EndDisabled();
+        if (on) {
+            ImGui::SameLine();
+            ImGui::TextColored(st.compareReady() ? ImVec4(0.95f, 0.35f, 0.35f, 1.0f) : kAmber, st.compareReady() ? "red = parent, blue = this" : "composing parent...");
+        }
+    }
     // Depth-first over the tree, children in creation order.
     std::vector<std::pair<const timeline::Version*, int>> order;
     std::vector<std::pair<const timeline::Version*, int>> stack;
@@ -502,6 +566,7 @@ void EditorApp::versionsPanel() {
             if (it->parent == v->id && depth < 200) stack.emplace_back(&*it, depth + 1);
     }
     VersionId switchTo = kNoId, remove = kNoId;
+    bool compareAfter = false;
     ImGui::BeginChild("##versions", ImVec2(0, 0), false);
     for (size_t i = 0; i < order.size(); ++i) {
         const auto* v = order[i].first;
@@ -520,6 +585,14 @@ void EditorApp::versionsPanel() {
         if (ImGui::Selectable(label.c_str(), v->id == c->currentVersion)) switchTo = v->id;
         timeline_.noteWidget("versions." + std::to_string(i));
         if (v->parent != kNoId && ImGui::BeginPopupContextItem("##vmenu")) {
+            bool comparing = st.compareClip == id && v->id == c->currentVersion;
+            if (ImGui::MenuItem("Compare with parent", nullptr, comparing)) {
+                if (comparing) st.compareClip = kNoId;
+                else {
+                    switchTo = v->id;
+                    compareAfter = true;
+                }
+            }
             if (ImGui::MenuItem("Delete version")) remove = v->id;
             ImGui::EndPopup();
         }
@@ -528,6 +601,7 @@ void EditorApp::versionsPanel() {
     }
     ImGui::EndChild();
     if (switchTo != kNoId && switchTo != c->currentVersion) st.execute(std::make_unique<timeline::SetCurrentVersion>(id, switchTo));
+    if (compareAfter) st.compareClip = id;
     if (remove != kNoId) st.execute(std::make_unique<timeline::DeleteVersion>(id, remove));
 }
 
@@ -603,12 +677,47 @@ void EditorApp::menuBar() {
             else st.save(st.projectPath);
         }
         if (ImGui::MenuItem("Save As...")) askFile(FileAction::SaveAs, st.projectPath.empty() ? "project.json" : st.projectPath.string());
+        if (ImGui::BeginMenu("Recent", !st.recent.empty())) {
+            for (size_t i = 0; i < st.recent.size(); ++i) {
+                std::string label = std::to_string(i + 1) + "  " + printable(st.recent[i].string(), 120);
+                if (ImGui::MenuItem(label.c_str())) {
+                    if (st.dirty()) st.warn("Save or discard the current changes first (File > Save), then open the recent file");
+                    else st.openRecent(i);
+                    break;  // the list may have changed
+                }
+            }
+            ImGui::EndMenu();
+        }
         ImGui::Separator();
-        if (ImGui::MenuItem("Import BVH / motion JSON...")) askFile(FileAction::ImportMotion, "");
-        if (ImGui::MenuItem("Import STMC timeline...")) askFile(FileAction::ImportStmc, "timeline.txt");
-        ImGui::Separator();
-        if (ImGui::MenuItem("Export motion JSON / BVH...")) askFile(FileAction::ExportMotion, "motion.bvh");
-        if (ImGui::MenuItem("Export PNG (viewport)...")) askFile(FileAction::ExportPng, "frame.png");
+        if (ImGui::BeginMenu("Import")) {
+            if (ImGui::MenuItem("Motion (.bvh, .json, .glb, .npz) as a clip...")) askFile(FileAction::ImportMotion, "");
+            if (ImGui::MenuItem("STMC timeline: add its lanes...")) askFile(FileAction::ImportStmcAdd, "timeline.txt");
+            if (ImGui::MenuItem("STMC timeline: replace the project...")) {
+                if (st.dirty()) {
+                    im.afterConfirm = AfterConfirm::ImportStmc;
+                    im.openConfirm = true;
+                } else askFile(FileAction::ImportStmcReplace, "timeline.txt");
+            }
+            if (ImGui::MenuItem("SMPL body model (.npz)...")) askFile(FileAction::ImportSmpl, "SMPL_NEUTRAL.npz");
+            ImGui::EndMenu();
+        }
+        if (ImGui::BeginMenu("Export")) {
+            const bool sel = st.primarySelection() != kNoId;
+            if (!sel) im.exportSelectedOnly = false;
+            ImGui::MenuItem("Selected clip only", nullptr, &im.exportSelectedOnly, sel);
+            ImGui::Separator();
+            if (ImGui::MenuItem("Motion JSON...")) askFile(FileAction::ExportMotion, "motion.json");
+            if (ImGui::MenuItem("BVH...")) askFile(FileAction::ExportMotion, "motion.bvh");
+            if (ImGui::MenuItem("glTF binary (.glb)...")) askFile(FileAction::ExportMotion, "motion.glb");
+            if (ImGui::MenuItem("FBX...")) askFile(FileAction::ExportMotion, "motion.fbx");
+            if (ImGui::MenuItem("AMASS .npz...")) askFile(FileAction::ExportMotion, "motion.npz");
+            if (ImGui::MenuItem("STMC timeline text...")) askFile(FileAction::ExportStmc, "timeline.txt");
+            ImGui::Separator();
+            if (ImGui::MenuItem("PNG: current frame...")) askFile(FileAction::ExportPng, "frame.png");
+            if (ImGui::MenuItem("PNG sequence (folder)...")) askFile(FileAction::ExportPngSequence, "frames");
+            if (ImGui::MenuItem("PNG contact sheet...")) askFile(FileAction::ExportContactSheet, "contact_sheet.png");
+            ImGui::EndMenu();
+        }
         ImGui::Separator();
         if (ImGui::MenuItem("Quit", "Ctrl+Q")) requestQuit();
         ImGui::EndMenu();
@@ -635,6 +744,10 @@ void EditorApp::menuBar() {
         ImGui::MenuItem("Foot contacts", nullptr, &st.view.contacts);
         ImGui::MenuItem("Skeleton", nullptr, &st.view.skeleton);
         ImGui::MenuItem("Grid", nullptr, &st.view.grid);
+        {
+            bool cmp = st.compareClip != kNoId;
+            if (ImGui::MenuItem("Source vs edit (selected clip)", nullptr, &cmp)) st.compareClip = cmp ? st.primarySelection() : kNoId;
+        }
         ImGui::MenuItem("Camera follows the body", nullptr, &st.view.follow);
         ImGui::Separator();
         if (ImGui::MenuItem("Frame the body", "F")) st.frameRequest = true;
@@ -708,20 +821,19 @@ void EditorApp::runFileAction() {
     Impl& im = *impl_;
     std::filesystem::path p = im.pathText;
     bool ok = false;
+    const ClipId clip = im.exportSelectedOnly ? st.primarySelection() : kNoId;
     switch (im.fileAction) {
         case FileAction::Open: ok = st.open(p); break;
         case FileAction::SaveAs: ok = st.save(p); break;
         case FileAction::ImportMotion: ok = st.importMotion(p); break;
-        case FileAction::ImportStmc: ok = st.open(p); break;
-        case FileAction::ExportMotion: ok = st.exportMotion(p); break;
-        case FileAction::ExportPng: {
-            render::Image img = renderViewportImage(1280, 720);
-            Status s = img.width ? render::writePng(p, img) : Status::error("could not render the viewport");
-            if (s) st.info("Wrote " + p.string());
-            else st.error("Cannot write " + p.string() + ": " + s.message());
-            ok = static_cast<bool>(s);
-            break;
-        }
+        case FileAction::ImportSmpl: ok = importSmpl(p); break;
+        case FileAction::ImportStmcAdd: ok = st.importStmcAdd(p); break;
+        case FileAction::ImportStmcReplace: ok = st.open(p); break;
+        case FileAction::ExportMotion: ok = st.exportMotion(p, clip); break;
+        case FileAction::ExportStmc: ok = st.exportStmcText(p); break;
+        case FileAction::ExportPng: ok = exportPngFrame(p, im.exportW, im.exportH); break;
+        case FileAction::ExportPngSequence: ok = exportPngSequence(p, im.exportW, im.exportH, clip); break;
+        case FileAction::ExportContactSheet: ok = exportContactSheet(p, im.exportW / 4, im.exportH / 4, 8, clip); break;
         case FileAction::None: break;
     }
     FileAction done = im.fileAction;
@@ -735,6 +847,10 @@ void EditorApp::runFileAction() {
         else if (a == AfterConfirm::Open) {
             im.fileAction = FileAction::Open;
             im.pathText = st.projectPath.string();
+            im.openFileDialog = true;
+        } else if (a == AfterConfirm::ImportStmc) {
+            im.fileAction = FileAction::ImportStmcReplace;
+            im.pathText = "timeline.txt";
             im.openFileDialog = true;
         }
     }
@@ -778,9 +894,9 @@ void EditorApp::modals() {
             else if (a == AfterConfirm::Quit) {
                 st.discardRecovery();
                 quit_ = true;
-            } else if (a == AfterConfirm::Open) {
-                im.fileAction = FileAction::Open;
-                im.pathText = st.projectPath.string();
+            } else if (a == AfterConfirm::Open || a == AfterConfirm::ImportStmc) {
+                im.fileAction = a == AfterConfirm::Open ? FileAction::Open : FileAction::ImportStmcReplace;
+                im.pathText = a == AfterConfirm::Open ? st.projectPath.string() : std::string("timeline.txt");
                 im.openFileDialog = true;
             }
         };
@@ -817,17 +933,44 @@ void EditorApp::modals() {
         switch (im.fileAction) {
             case FileAction::Open: what = "Open project (.json) or STMC timeline (.txt)"; break;
             case FileAction::SaveAs: what = "Save project as"; break;
-            case FileAction::ImportMotion: what = "Import motion (.bvh or motion .json) onto the current lane"; break;
-            case FileAction::ImportStmc: what = "Import STMC timeline text (replaces the project)"; break;
-            case FileAction::ExportMotion: what = "Export the composed motion (.json or .bvh)"; break;
-            case FileAction::ExportPng: what = "Export the viewport as PNG (1280x720)"; break;
+            case FileAction::ImportMotion: what = "Import motion (.bvh, .json, .glb, .npz) onto the current lane"; break;
+            case FileAction::ImportSmpl: what = "Import an SMPL body model (.npz): replaces the drawn body"; break;
+            case FileAction::ImportStmcAdd: what = "Import STMC timeline text: its lanes are added (one undo step)"; break;
+            case FileAction::ImportStmcReplace: what = "Import STMC timeline text (replaces the project)"; break;
+            case FileAction::ExportMotion: what = "Export motion (.json .bvh .glb .fbx .npz, by extension)"; break;
+            case FileAction::ExportStmc: what = "Export the timeline as STMC text"; break;
+            case FileAction::ExportPng: what = "Export the current frame as PNG"; break;
+            case FileAction::ExportPngSequence: what = "Export every frame as PNGs into a folder"; break;
+            case FileAction::ExportContactSheet: what = "Export a contact sheet (8 frames) as PNG"; break;
             case FileAction::None: break;
         }
+        const bool isExport = im.fileAction == FileAction::ExportMotion || im.fileAction == FileAction::ExportPngSequence ||
+                              im.fileAction == FileAction::ExportContactSheet;
+        const bool isPng = im.fileAction == FileAction::ExportPng || im.fileAction == FileAction::ExportPngSequence ||
+                           im.fileAction == FileAction::ExportContactSheet;
         ImGui::TextUnformatted(what);
         if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
         ImGui::SetNextItemWidth(-1);
         bool enter = inputString("##path", &im.pathText, ImGuiInputTextFlags_EnterReturnsTrue);
         ImGui::TextColored(kDim, "Path relative to %s", std::filesystem::current_path().string().c_str());
+        if (isExport) {
+            const bool sel = st.primarySelection() != kNoId;
+            int which = im.exportSelectedOnly && sel ? 1 : 0;
+            ImGui::RadioButton("Whole timeline", &which, 0);
+            ImGui::SameLine();
+            if (!sel) ImGui::BeginDisabled();
+            ImGui::RadioButton("Selected clip only", &which, 1);
+            if (!sel) ImGui::EndDisabled();
+            im.exportSelectedOnly = which == 1;
+        }
+        if (isPng) {
+            int wh[2] = {im.exportW, im.exportH};
+            ImGui::SetNextItemWidth(200 * im.contentScale);
+            if (ImGui::InputInt2("Size (pixels)", wh)) {
+                im.exportW = std::clamp(wh[0], 16, 8192);
+                im.exportH = std::clamp(wh[1], 16, 8192);
+            }
+        }
         if (ImGui::Button("OK") || enter) {
             ImGui::CloseCurrentPopup();
             runFileAction();

@@ -90,6 +90,7 @@ void ComposeWorker::loop() {
 EditorState::EditorState(EditorOptions opt) : opt_(std::move(opt)) {
     doc.name = "untitled";
     savedRevision_ = autosavedRevision_ = history.revision();
+    loadRecent();
 }
 
 bool EditorState::isSelected(ClipId c) const { return std::find(selection.begin(), selection.end(), c) != selection.end(); }
@@ -166,6 +167,7 @@ void EditorState::update(double dt) {
         compositionRevision_ = rev;
         composeSeconds_ = secs;
     }
+    updateCompare();
     if (issuesRevision_ != rev) {
         issues_ = timeline::validate(doc);
         issuesRevision_ = rev;
@@ -248,6 +250,7 @@ bool EditorState::open(const std::filesystem::path& p) {
     }
     for (auto& w : warnings) warn(p.filename().string() + ": " + w);
     replaceDocument(std::move(*d), p);
+    addRecent(p);
     info("Opened " + p.string());
     return true;
 }
@@ -262,6 +265,7 @@ bool EditorState::save(const std::filesystem::path& p) {
         return false;
     }
     projectPath = p;
+    addRecent(p);
     savedRevision_ = history.revision();
     std::error_code ec;
     std::filesystem::remove(autosavePath(), ec);
@@ -306,27 +310,200 @@ bool EditorState::importMotion(const std::filesystem::path& p) {
     return true;
 }
 
-bool EditorState::exportMotion(const std::filesystem::path& p) {
-    if (!composition_ || composition_->motion.numFrames() == 0) {
-        error("Export: nothing composed yet");
-        return false;
-    }
-    if (Status s = writeMotionFile(composition_->motion, p); !s) {
-        error("Cannot export " + p.string() + ": " + s.message());
-        return false;
-    }
-    info("Exported " + p.string());
-    return true;
-}
 
-std::filesystem::path EditorState::autosavePath() const {
+std::filesystem::path EditorState::stateDir() const {
     std::filesystem::path dir = opt_.stateDir;
     if (dir.empty()) {
         if (const char* x = std::getenv("XDG_STATE_HOME"); x && *x) dir = std::filesystem::path(x) / "marionette";
         else if (const char* h = std::getenv("HOME"); h && *h) dir = std::filesystem::path(h) / ".local/state/marionette";
         else dir = std::filesystem::temp_directory_path() / "marionette";
     }
-    return dir / "autosave.json";
+    return dir;
+}
+
+std::filesystem::path EditorState::autosavePath() const { return stateDir() / "autosave.json"; }
+std::filesystem::path EditorState::recentListPath() const { return stateDir() / "recent.txt"; }
+
+// The list is only persisted where the user's state is (autosave on) or a test named a folder,
+// so headless harness runs never rewrite the user's own list.
+void EditorState::loadRecent() {
+    recent.clear();
+    if (!opt_.autosave && opt_.stateDir.empty()) return;
+    std::ifstream in(recentListPath());
+    std::string line;
+    while (recent.size() < kMaxRecent && std::getline(in, line)) {
+        if (!line.empty() && line.back() == '\r') line.pop_back();
+        if (!line.empty()) recent.emplace_back(line);
+    }
+}
+
+void EditorState::saveRecent() {
+    if (!opt_.autosave && opt_.stateDir.empty()) return;
+    std::error_code ec;
+    std::filesystem::create_directories(stateDir(), ec);
+    std::ofstream out(recentListPath(), std::ios::trunc);
+    for (const auto& r : recent) out << r.string() << '\n';
+    if (!out) warn("Cannot write the recent-files list " + recentListPath().string());
+}
+
+void EditorState::addRecent(const std::filesystem::path& p) {
+    std::error_code ec;
+    std::filesystem::path a = std::filesystem::absolute(p, ec);
+    if (ec) a = p;
+    a = a.lexically_normal();
+    recent.erase(std::remove(recent.begin(), recent.end(), a), recent.end());
+    recent.insert(recent.begin(), a);
+    if (recent.size() > kMaxRecent) recent.resize(kMaxRecent);
+    saveRecent();
+}
+
+bool EditorState::openRecent(size_t i) {
+    if (i >= recent.size()) return false;
+    std::filesystem::path p = recent[i];
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(p, ec)) {
+        recent.erase(recent.begin() + static_cast<std::ptrdiff_t>(i));
+        saveRecent();
+        warn("Recent file no longer exists, removed from the list: " + p.string());
+        return false;
+    }
+    return open(p);
+}
+
+bool EditorState::importStmcAdd(const std::filesystem::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    if (!in) {
+        error("Cannot import " + p.string() + ": the file cannot be read");
+        return false;
+    }
+    std::stringstream ss;
+    ss << in.rdbuf();
+    std::vector<timeline::StmcIssue> issues;
+    auto d = timeline::importStmc(ss.str(), &issues);
+    for (const auto& i : issues) (i.error ? error(i.message) : warn(i.message));
+    if (!d) {
+        error("Cannot import " + p.string() + ": " + d.message());
+        return false;
+    }
+    const uint64_t before = history.revision();
+    history.beginGroup("Import STMC " + p.filename().string());
+    bool ok = true;
+    size_t clips = 0;
+    std::vector<timeline::Lane> lanes = d->lanes;
+    std::sort(lanes.begin(), lanes.end(), [](const auto& a, const auto& b) { return a.order < b.order; });
+    for (const auto& l : lanes) {
+        auto add = std::make_unique<timeline::AddLane>(p.stem().string() + " " + l.name);
+        auto* raw = add.get();
+        if (!(ok = execute(std::move(add)))) break;
+        for (const timeline::Clip* c : d->clipsOnLane(l.id)) {
+            timeline::Clip copy = *c;
+            copy.lane = raw->createdId();
+            if (!(ok = execute(std::make_unique<timeline::InsertClip>(std::move(copy))))) break;
+            ++clips;
+        }
+        if (!ok) break;
+    }
+    history.endGroup();
+    if (!ok) {
+        // A partial import is taken back as a whole (it is one undo step).
+        if (history.revision() != before) history.undo();
+        return false;
+    }
+    info("Imported " + std::to_string(lanes.size()) + " lanes, " + std::to_string(clips) + " clips from " + p.string());
+    return true;
+}
+
+Motion EditorState::exportedMotion(ClipId clip) const {
+    if (!composition_ || composition_->motion.numFrames() == 0) return Motion{};
+    const Motion& m = composition_->motion;
+    if (clip == kNoId) return m;
+    const timeline::Clip* c = doc.clip(clip);
+    if (!c) return Motion{};
+    const int n = m.numFrames();
+    const double fps = m.fps > 0 ? m.fps : 30.0;
+    int a = std::clamp(static_cast<int>(std::lround(c->start * fps)), 0, n - 1);
+    int b = std::clamp(static_cast<int>(std::lround(c->end() * fps)), a + 1, n);
+    Motion out;
+    out.fps = m.fps;
+    out.skeleton = m.skeleton;
+    out.frames.assign(m.frames.begin() + a, m.frames.begin() + b);
+    if (m.hasContacts()) out.contacts.assign(m.contacts.begin() + a, m.contacts.begin() + b);
+    return out;
+}
+
+bool EditorState::exportMotion(const std::filesystem::path& p, ClipId clip) {
+    if (!composition_ || composition_->motion.numFrames() == 0) {
+        error("Export: nothing composed yet");
+        return false;
+    }
+    Motion m = exportedMotion(clip);
+    if (m.numFrames() == 0) {
+        error("Export: the clip to export no longer exists");
+        return false;
+    }
+    Status s = Status::ok();
+    try {  // a writer still being built must not take the editor down
+        s = writeMotionFile(m, p);
+    } catch (const std::exception& e) {
+        s = Status::error(e.what());
+    }
+    if (!s) {
+        error("Cannot export " + p.string() + ": " + s.message());
+        return false;
+    }
+    info("Exported " + std::string(clip == kNoId ? "the timeline" : "clip " + std::to_string(clip)) + " (" +
+         std::to_string(m.numFrames()) + " frames) to " + p.string());
+    return true;
+}
+
+bool EditorState::exportStmcText(const std::filesystem::path& p) {
+    std::ofstream out(p, std::ios::binary | std::ios::trunc);
+    if (out) out << timeline::exportStmc(doc);
+    if (!out) {
+        error("Cannot write " + p.string());
+        return false;
+    }
+    info("Exported the STMC timeline to " + p.string());
+    return true;
+}
+
+const Motion* EditorState::compareMotion() const {
+    return compareValid_ && compareComp_ && compareComp_->motion.numFrames() > 0 ? &compareComp_->motion : nullptr;
+}
+
+// The parent version composed alone: a one-lane, one-clip document at the clip's own start, so
+// the frames line up with the main composition's.
+void EditorState::updateCompare() {
+    const timeline::Clip* c = doc.clip(compareClip);
+    const timeline::Version* v = c ? c->current() : nullptr;
+    if (!v || v->parent == kNoId || !c->version(v->parent)) {
+        compareValid_ = false;
+        compareComp_.reset();
+        compareKey_.clear();
+        return;
+    }
+    std::string key = std::to_string(c->id) + ":" + std::to_string(v->parent) + ":" + std::to_string(history.revision());
+    if (key != compareKey_) {
+        timeline::Document d;
+        d.name = "compare";
+        const timeline::Lane* lane = doc.lane(c->lane);
+        timeline::Lane l = lane ? *lane : timeline::Lane{};
+        l.mute = l.solo = false;
+        d.lanes.push_back(l);
+        timeline::Clip copy = *c;
+        copy.lane = l.id;
+        copy.mute = false;
+        copy.currentVersion = v->parent;
+        d.clips.push_back(std::move(copy));
+        d.nextId = doc.nextId;
+        compareWorker_.post(d, ++compareRevision_);
+        compareKey_ = key;
+        compareValid_ = false;
+    }
+    if (auto r = compareWorker_.take(compareRevision_)) {
+        compareComp_ = std::move(*r);
+        compareValid_ = true;
+    }
 }
 
 bool EditorState::recoveryAvailable() const {

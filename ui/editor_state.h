@@ -133,7 +133,32 @@ public:
     bool open(const std::filesystem::path& p);          // project JSON, or STMC text (.txt)
     bool save(const std::filesystem::path& p);          // project JSON
     bool importMotion(const std::filesystem::path& p);  // .bvh/.json motion -> a clip on the current lane
-    bool exportMotion(const std::filesystem::path& p);  // composed motion -> .json/.bvh
+    // STMC timeline text whose lanes are added to the current document (new lanes, one undo step).
+    bool importStmcAdd(const std::filesystem::path& p);
+    // Composed motion -> any format writeMotionFile knows (.json .bvh .glb .fbx .npz). With
+    // `clip` set, only that clip's span of the composition [start, end) is written. Errors
+    // (unknown extension, write failures) become messages.
+    bool exportMotion(const std::filesystem::path& p, ClipId clip = kNoId);
+    bool exportStmcText(const std::filesystem::path& p);  // the document as STMC timeline text
+    // The composed motion, whole or one clip's span (frames clamped to the composition); empty
+    // Motion (0 frames) when nothing is composed or the clip does not exist.
+    Motion exportedMotion(ClipId clip = kNoId) const;
+
+    // Recent projects (newest first, at most kMaxRecent), persisted as recent.txt next to the
+    // autosave. Paths are stored absolute; duplicates collapse to the newest.
+    static constexpr size_t kMaxRecent = 8;
+    std::vector<std::filesystem::path> recent;
+    void addRecent(const std::filesystem::path& p);
+    // Opens recent[i]; a file that no longer exists is removed from the list with a message.
+    bool openRecent(size_t i);
+    std::filesystem::path recentListPath() const;
+
+    // "Source vs edit" overlay: the motion of `compareClip`'s parent version (the clip composed
+    // alone on its own worker), shown in red next to the current version. compareMotion() is
+    // null until that composition is ready or when the clip's current version has no parent.
+    ClipId compareClip = kNoId;
+    const Motion* compareMotion() const;
+    bool compareReady() const { return compareMotion() != nullptr; }
     void replaceDocument(timeline::Document d, const std::filesystem::path& path);
 
     // Autosave and recovery.
@@ -147,8 +172,17 @@ public:
 
 private:
     void afterLoad();
+    void loadRecent();
+    void saveRecent();
+    void updateCompare();
+    std::filesystem::path stateDir() const;
     EditorOptions opt_;
     ComposeWorker worker_;
+    ComposeWorker compareWorker_;
+    uint64_t compareRevision_ = 0;         // bumped per posted compare request
+    std::string compareKey_;               // what was posted (clip, version, document revision)
+    std::optional<timeline::Composition> compareComp_;
+    bool compareValid_ = false;
     std::optional<timeline::Composition> composition_;
     uint64_t compositionRevision_ = static_cast<uint64_t>(-1);
     uint64_t postedRevision_ = static_cast<uint64_t>(-1);

@@ -110,6 +110,29 @@ void TimelineView::noteWidget(const std::string& name) {
     widgets[name] = {a.x, a.y, b.x - a.x, b.y - a.y};
 }
 
+namespace {
+
+// Holds characters ImGui queued this frame that no text field took (they would be dropped at
+// the end of the frame) so they can be given to the field once it is active.
+void keepTypedCharacters(std::vector<unsigned>& held) {
+    ImGuiIO& io = ImGui::GetIO();
+    for (ImWchar w : io.InputQueueCharacters) held.push_back(w);
+    io.InputQueueCharacters.resize(0);
+}
+
+// Puts held characters back in front of this frame's queue.
+void requeueCharacters(std::vector<unsigned>& held) {
+    if (held.empty()) return;
+    ImGuiIO& io = ImGui::GetIO();
+    ImVector<ImWchar> q;
+    for (unsigned c : held) q.push_back(static_cast<ImWchar>(c));
+    for (ImWchar c : io.InputQueueCharacters) q.push_back(c);
+    io.InputQueueCharacters.swap(q);
+    held.clear();
+}
+
+}  // namespace
+
 void drawTimeline(EditorState& st, TimelineView& v) {
     ImGuiIO& io = ImGui::GetIO();
     timeline::Document& doc = st.doc;
@@ -517,13 +540,24 @@ void drawTimeline(EditorState& st, TimelineView& v) {
             if (cr.id == v.editingClip) r = &cr;
         if (!c || (!r && v.editAge > 3)) {
             v.editingClip = kNoId;  // removed, or scrolled out of view
+            v.heldChars.clear();
         } else if (!r) {
             ++v.editAge;  // created this frame: it is drawn (and edited) from the next one
+            keepTypedCharacters(v.heldChars);
         } else {
             ImGui::SetCursorScreenPos(ImVec2(r->x0, r->y0));
             ImGui::SetNextItemWidth(std::max(320.0f, r->x1 - r->x0));
-            if (v.editFocus) ImGui::SetKeyboardFocusHere();
+            if (v.editFocus) {
+                ImGui::SetKeyboardFocusHere();
+                v.editLive = false;
+            }
+            // SetKeyboardFocusHere activates the field on the next frame, and ImGui 1.86 drops
+            // characters in the frame a field is activated; what is typed until the field takes
+            // input is held and replayed into it then (in order, before newer characters).
+            if (!v.editLive) keepTypedCharacters(v.heldChars);
+            else requeueCharacters(v.heldChars);
             bool enter = inputString("##inlineprompt", &v.editText, ImGuiInputTextFlags_EnterReturnsTrue);
+            if (ImGui::IsItemActive() && !ImGui::IsItemActivated()) v.editLive = true;
             v.editFocus = false;
             ++v.editAge;
             bool esc = ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape));

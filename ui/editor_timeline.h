@@ -41,6 +41,8 @@ struct TimelineView {
     bool editFocus = false;
     int editAge = 0;                // frames since the editor opened (focus takes a frame)
     bool editCreated = false;       // the clip was created by this double-click (Esc removes it)
+    std::vector<unsigned> heldChars;  // typed before the editor's field took input (replayed)
+    bool editLive = false;            // the field has taken input since it opened
 
     LaneId renamingLane = kNoId;
     std::string renameText;
