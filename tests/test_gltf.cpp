@@ -325,6 +325,42 @@ TEST_CASE("glTF round trip keeps world joint positions") {
     CHECK(back3->numFrames() == m.numFrames());
 }
 
+TEST_CASE("glTF import applies transforms above the pelvis and loose joint names") {
+    // As Blender writes it: the skeleton under an armature node that is rotated and moved, and
+    // bone names in SMPL-addon style ("L_Hip").
+    Motion m = shortDemo();
+    auto glb = glbBytes(m, mannequin());
+    REQUIRE(glb);
+    json d;
+    std::vector<uint8_t> bin;
+    splitGlb(*glb, d, bin);
+    const quat armRot = axisAngle(vec3(0, 1, 0), 0.7f);
+    const vec3 armPos(1.0f, 0.0f, -2.0f);
+    int arm = int(d["nodes"].size());
+    d["nodes"].push_back({{"name", "Armature"}, {"children", json::array({0})},
+                          {"rotation", json::array({armRot.x, armRot.y, armRot.z, armRot.w})},
+                          {"translation", json::array({armPos.x, armPos.y, armPos.z})}});
+    for (auto& n : d["scenes"][0]["nodes"])
+        if (n == 0) n = arm;
+    d["nodes"][1]["name"] = "L_Hip";
+    d["nodes"][2]["name"] = "armature:R_Hip";
+    auto back = readGlbFromMemory(makeGlb(d, bin));
+    REQUIRE_MESSAGE(back, back.message());
+    REQUIRE(back->numFrames() == m.numFrames());
+    double worst = 0.0;
+    for (int f = 0; f < m.numFrames(); ++f) {
+        auto a = jointPositions(m.skeleton, m.frames[f]);
+        auto b = jointPositions(back->skeleton, back->frames[f]);
+        for (int j = 0; j < kNumJoints; ++j) worst = std::max(worst, double(glm::length(armPos + armRot * a[j] - b[j])));
+    }
+    CHECK(worst < 1e-4);
+    // A scaled armature is refused with a clear reason.
+    d["nodes"][arm]["scale"] = json::array({0.01, 0.01, 0.01});
+    auto scaled = readGlbFromMemory(makeGlb(d, bin));
+    REQUIRE_FALSE(scaled);
+    CHECK(scaled.message().find("scale") != std::string::npos);
+}
+
 TEST_CASE("glTF export passes the Khronos validator") {
     std::string root = shell("npm root -g 2>/dev/null");
     std::string nodeVer = shell("node --version 2>/dev/null");
