@@ -569,7 +569,9 @@ TEST_CASE("editor input: characters typed as the inline editor opens are kept; c
     // A content-scale change rebuilds the fonts and sizes.
     ImGui::SetCurrentContext(h.app().imgui());
     const float before = ImGui::GetFontSize();
+    const float laneH = tv.laneHeight;
     h.app().setContentScale(2.0f);
+    CHECK(tv.laneHeight == doctest::Approx(laneH * 2.0f));
     h.frame(2);
     ImGui::SetCurrentContext(h.app().imgui());
     CHECK(h.app().contentScale() == doctest::Approx(2.0f));

@@ -74,6 +74,10 @@ Status EditorApp::init(float contentScale) {
     io.KeyMap[ImGuiKey_Z] = GLFW_KEY_Z;
 
     applyFontAndStyle(contentScale);
+    timeline_.laneHeight *= contentScale;
+    timeline_.headerWidth *= contentScale;
+    timeline_.rulerHeight *= contentScale;
+    timeline_.pixelsPerSecond = std::clamp(timeline_.pixelsPerSecond * contentScale, 5.0, 1000.0);
 
     if (Status s = impl_->gui.init(); !s) return s;
     if (Status s = impl_->renderer.init(); !s) return s;
@@ -106,9 +110,14 @@ void applyFontAndStyle(float scale) {
 void EditorApp::setContentScale(float scale) {
     if (!imgui_ || !(scale > 0.25f && scale < 8.0f) || scale == impl_->contentScale) return;
     ImGui::SetCurrentContext(imgui_);
+    const float ratio = scale / impl_->contentScale;
     impl_->contentScale = scale;
     applyFontAndStyle(scale);
     impl_->gui.reloadFonts();
+    timeline_.laneHeight *= ratio;
+    timeline_.headerWidth *= ratio;
+    timeline_.rulerHeight *= ratio;
+    timeline_.pixelsPerSecond = std::clamp(timeline_.pixelsPerSecond * ratio, 5.0, 1000.0);
 }
 
 float EditorApp::contentScale() const { return impl_->contentScale; }
