@@ -396,7 +396,15 @@ TEST_CASE("edit: timing, posture, suppress, add action, style, stride") {
     }
     CHECK(flexBefore > 10.0f);
     CHECK(flexAfter < 2.0f);
-    CHECK(jointsDiff(straight.motion, bow, {LeftAnkle, RightAnkle, Pelvis}) < 0.001f);
+    // The bow now hinges at the hips: feet and pelvis stay, the head still goes down.
+    CHECK(jointsDiff(straight.motion, bow, {LeftAnkle, RightAnkle, LeftFoot, RightFoot}) < 0.002f);
+    CHECK(jointsDiff(straight.motion, bow, {Pelvis}) < 0.05f);
+    float headLow = 9, headLowBefore = 9;
+    for (const auto& j : motionJointPositions(straight.motion)) headLow = std::min(headLow, j[Head].y);
+    for (const auto& j : motionJointPositions(bow)) headLowBefore = std::min(headLowBefore, j[Head].y);
+    CHECK(headLow < bow.frames[0].root.y + 0.55f);
+    CHECK(headLow > headLowBefore - 0.1f);
+    checkPlausible(straight.motion, "back straight");
 
     // Walk without moving the arms: wrists stay near their start relative to the pelvis.
     EditResult still = editOrDie(walk, program({makeOp(EditOp::Suppress, "", partBit(Part::LeftArm) | partBit(Part::RightArm))}));

@@ -241,16 +241,43 @@ OpResult opPosture(Work& w, const EditOperator& op, const Env&) {
         return fmt("spine %+.0f deg flexion", sgn * deg);
     }
     if (d == "straighten" || d == "back_straight") {
+        // "Keep the back straight" while bending over hinges at the hips instead: the flexion
+        // taken out of the spine tilts the pelvis (70 %), the thighs keep their world
+        // orientation, so the feet do not move. "Straighten" just removes it.
+        const bool hinge = d == "back_straight";
+        float moved = 0.0f;
         for (int f = r.a; f <= r.b; ++f) {
             if (wt[f] <= 0.0f) continue;
+            Pose& p = w.m.frames[f];
+            float removed = 0.0f;
             for (int j : kSpine) {
-                anat::Angles a = anat::decompose(j, w.m.frames[f].rot[j]);
+                anat::Angles a = anat::decompose(j, p.rot[j]);
                 quat flat = anat::joint3(j, 0.0f, a.abd, a.rot);
-                w.m.frames[f].rot[j] = slerpShortest(w.m.frames[f].rot[j], flat, wt[f]);
+                p.rot[j] = slerpShortest(p.rot[j], flat, wt[f]);
+                removed += std::max(0.0f, a.flex) * wt[f];
             }
             w.touched[f] |= partBit(Part::Spine);
+            if (hinge && removed > 0.5f) {
+                auto j0 = jointPositions(s, p);
+                quat delta = axisAngle(vec3(1, 0, 0), deg2rad(0.7f * removed));
+                p.rot[0] = normalizeSafe(p.rot[0] * delta);
+                for (int hip : {LeftHip, RightHip}) p.rot[hip] = normalizeSafe(glm::conjugate(delta) * p.rot[hip]);
+                // The hip joints swing with the pelvis (back and up): lower the pelvis by what
+                // the legs would have to grow, then put the ankles back where they were.
+                for (int it = 0; it < 2; ++it) {
+                    auto j1 = jointPositions(s, p);
+                    float grow = 0.0f;
+                    for (int hip : {LeftHip, RightHip})
+                        grow = std::max(grow, glm::length(j1[hip] - j0[hip + 6]) - glm::length(j0[hip] - j0[hip + 6]));
+                    p.root.y -= grow;
+                }
+                placeAnkle(s, p, Side::Left, j0[LeftAnkle]);
+                placeAnkle(s, p, Side::Right, j0[RightAnkle]);
+                w.touched[f] |= kLegsAndRoot;
+                moved = std::max(moved, 0.7f * removed);
+            }
         }
-        return std::string("spine flexion removed");
+        return moved > 0.5f ? fmt("spine flexion removed; up to %.0f deg moved to the hips", moved) : std::string("spine flexion removed");
     }
     if (d == "lean_left" || d == "lean_right") {
         float sgn = d == "lean_left" ? 1.0f : -1.0f, lat = std::min(deg, 30.0f);

@@ -55,8 +55,9 @@
 //   descent; jump: the first take-off; locomotion: travel; other: its parts' first motion), or at
 //   the window start, or keeps the first half with no clue, easing out over 0.2 s.
 // - Posture over the window (degrees, default 15·(r/0.4)°): lean_forward / lean_back / bend
-//   (spine flexion; bend on a clip that already bends scales the flexion), straighten /
-//   back_straight (spine flexion removed), arms_shoulder_height (wrists to shoulder height, arm
+//   (spine flexion; bend on a clip that already bends scales the flexion), straighten (spine
+//   flexion removed), back_straight (removed from the spine, 70 % of it moved to a hip hinge:
+//   pelvis tilted, thighs kept, feet unmoved), arms_shoulder_height (wrists to shoulder height, arm
 //   near straight, by IK), look_down / look_up (neck+head), knees_bent (pelvis lowered
 //   0.08·(r/0.4) m, feet kept by leg IK).
 // - AddAction: `action` synthesised from the window's first pose for the window's duration,
