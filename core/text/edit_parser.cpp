@@ -2254,6 +2254,15 @@ EditAnalysis analyze(std::string_view text) {
         if (!cl.windowToks.empty()) {
             TimeWindow w = windowFromClause(c, cl);
             bool main = prog.ops.size() > before;
+            // "walk while waving": a main clause that only names an action restates the clip's
+            // movement; the action to add is the window's.
+            if (main && w.kind == TimeWindow::Kind::During && cl.windowIntro == "during" &&
+                std::all_of(prog.ops.begin() + static_cast<long>(before), prog.ops.end(),
+                            [](const EditOperator& o) { return o.op == EditOp::AddAction && o.detail == "add"; })) {
+                prog.ops.resize(before);
+                prog.notes.push_back("the main clause restates the clip's movement; the 'while' action is added");
+                main = false;
+            }
             if (!main && w.kind == TimeWindow::Kind::During && cl.windowIntro == "during") {
                 // Nothing to scope: the window's action is what the edit adds ("while waving").
                 Analyzer wa(c, cl.windowToks, prog.ops);
