@@ -476,6 +476,13 @@ TEST_CASE("editor files: STMC import adds lanes as one undo step; exports of tim
     REQUIRE(sheet);
     CHECK(sheet->width == 4 * 240);
     CHECK(sheet->height == 2 * 180);
+
+    // The File menu lists Recent, Import and Export.
+    h.click(22, 9);
+    h.moveMouse(40, 140);  // "Export"
+    h.frame(3);
+    CHECK(h.screenshot(shot("editor_file_menu.png")));
+    h.key(GLFW_KEY_ESCAPE);
 }
 
 TEST_CASE("editor: SMPL body import replaces the drawn body") {

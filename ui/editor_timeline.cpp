@@ -566,9 +566,18 @@ void drawTimeline(EditorState& st, TimelineView& v) {
                 enter = true;
             }
             if (esc) {
+                v.heldChars.clear();
                 if (v.editCreated && c->prompt.empty()) st.execute(std::make_unique<timeline::RemoveClip>(c->id));
                 v.editingClip = kNoId;
             } else if (enter) {
+                // Held characters the field never took (it lost focus first) still count.
+                for (unsigned ch : v.heldChars) {
+                    if (ch < 32 || ch == 127) continue;
+                    if (ch < 0x80) v.editText.push_back(static_cast<char>(ch));
+                    else if (ch < 0x800) v.editText += {static_cast<char>(0xC0 | (ch >> 6)), static_cast<char>(0x80 | (ch & 0x3F))};
+                    else v.editText += {static_cast<char>(0xE0 | (ch >> 12)), static_cast<char>(0x80 | ((ch >> 6) & 0x3F)), static_cast<char>(0x80 | (ch & 0x3F))};
+                }
+                v.heldChars.clear();
                 if (v.editText != c->prompt) st.execute(timeline::setPrompt(c->id, v.editText));
                 v.editingClip = kNoId;
             }
