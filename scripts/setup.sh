@@ -10,22 +10,39 @@ PACKAGES=(
   xvfb xauth
 )
 
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+
 missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
+updated=0
 if [ ${#missing[@]} -eq 0 ]; then
   echo "setup: all ${#PACKAGES[@]} packages already installed"
-  exit 0
+else
+  if [ -n "$SUDO" ] && ! command -v sudo >/dev/null; then
+    echo "setup: need root or sudo to install: ${missing[*]}" >&2
+    exit 1
+  fi
+  echo "setup: installing ${missing[*]}"
+  $SUDO apt-get update -qq
+  updated=1
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-SUDO=""
-if [ "$(id -u)" -ne 0 ]; then
-  command -v sudo >/dev/null || { echo "setup: need root or sudo to install: ${missing[*]}" >&2; exit 1; }
-  SUDO="sudo"
+# Optional test tool: the Khronos glTF validator from the npm registry (Node.js and npm from
+# Debian). Best effort: without it, the validator test reports a skip.
+if ! command -v npm >/dev/null 2>&1; then
+  if [ -z "$SUDO" ] || command -v sudo >/dev/null; then
+    [ "$updated" = 1 ] || $SUDO apt-get update -qq || true
+    $SUDO apt-get install -y -qq --no-install-recommends nodejs npm >/dev/null 2>&1 ||
+      echo "setup: nodejs/npm not installed; the glTF validator test will skip"
+  fi
 fi
-echo "setup: installing ${missing[*]}"
-export DEBIAN_FRONTEND=noninteractive
-$SUDO apt-get update -qq
-$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+if command -v npm >/dev/null 2>&1 && [ ! -d "$(npm root -g 2>/dev/null)/gltf-validator" ]; then
+  $SUDO npm install -g --no-fund --no-audit gltf-validator >/dev/null 2>&1 ||
+    echo "setup: could not install gltf-validator; its test will skip"
+fi
 echo "setup: done"
