@@ -31,7 +31,7 @@ int cmdEdit(const ArgList& argv) {
     if (!args) return fail(args.message());
     if (args->has("--help")) {
         std::printf(
-            "usage: marionette edit INPUT.(json|bvh) --text \"EDIT\" [--strength S] -o OUTPUT.(json|bvh)\n"
+            "usage: marionette edit INPUT.(json|bvh|glb|npz) --text \"EDIT\" [--strength S] -o OUTPUT.(json|bvh|glb|fbx|npz)\n"
             "Edits a clip with a text instruction (speed, height, mirror, other hand, repetitions,\n"
             "timing, posture, added actions, style, stride) and writes the edited motion.\n\n%s",
             formatOptions(kEditOptions).c_str());
@@ -43,7 +43,8 @@ int cmdEdit(const ArgList& argv) {
     auto out = args->get("-o");
     if (!out) return fail("edit needs -o OUTPUT (.json or .bvh)");
     std::string ext = fileExtension(*out);
-    if (ext != "json" && ext != "bvh") return fail("unsupported output '" + *out + "' (use .json or .bvh)");
+    if (ext != "json" && ext != "bvh" && ext != "glb" && ext != "fbx" && ext != "npz")
+        return fail("unsupported output '" + *out + "' (use .json, .bvh, .glb, .fbx or .npz)");
     float strength = 1.0f;
     if (auto s = args->get("--strength")) {
         auto v = parseNumber(*s, "--strength", 0.0, edit::kMaxEditStrength);

@@ -15,6 +15,7 @@
 #include "core/timeline/validate.h"
 
 #include <fstream>
+#include <set>
 #include <sstream>
 #include "render/motion_view.h"
 
@@ -76,7 +77,9 @@ int cmdGenerate(const ArgList& argv) {
     auto out = args->get("-o");
     if (!out) return fail("generate needs -o OUTPUT (.json, .bvh or .png)");
     std::string ext = fileExtension(*out);
-    if (ext != "json" && ext != "bvh" && ext != "png") return fail("unsupported output '" + *out + "' (use .json, .bvh or .png)");
+    static const std::set<std::string> kOutputs = {"json", "bvh", "glb", "fbx", "npz", "png", "txt"};
+    if (!kOutputs.count(ext))
+        return fail("unsupported output '" + *out + "' (use .json, .bvh, .glb, .fbx, .npz, .txt (STMC timeline) or .png)");
     compose::PlanOptions po;
     if (auto s = args->get("--seed")) {
         auto v = parseInt(*s, "--seed", 0, 2147483647L);
@@ -182,7 +185,33 @@ int cmdGenerate(const ArgList& argv) {
         planned = std::move(*pm);
     }
     auto* pm = &planned;
-    if (ext == "png") {
+    if (ext == "txt") {
+        // STMC text: the timeline itself, or the plan's steps as a "text # duration" sequence.
+        std::string text;
+        if (auto tl = args->get("--timeline")) {
+            std::ifstream in(*tl, std::ios::binary);
+            std::stringstream ss;
+            ss << in.rdbuf();
+            if (fileExtension(*tl) == "txt") {
+                text = ss.str();
+            } else {
+                auto doc = timeline::projectFromJson(ss.str());
+                if (!doc) return fail(doc.message());
+                text = timeline::exportStmc(*doc);
+            }
+        } else {
+            for (const auto& st : pm->steps) {
+                std::string names;
+                for (const auto& a : st.actions) names += (names.empty() ? "" : " while ") + a;
+                char line[64];
+                std::snprintf(line, sizeof line, " # %.2f\n", st.numFrames / pm->motion.fps);
+                text += names + line;
+            }
+        }
+        std::ofstream o(*out, std::ios::binary);
+        o << text;
+        if (!o) return fail("cannot write '" + *out + "'");
+    } else if (ext == "png") {
         int w = 240, h = 320;
         if (auto s = args->get("--size")) {
             auto ps = parseSize(*s);

@@ -17,7 +17,9 @@
 #include "ui/editor_app.h"
 #include "app/commands.h"
 #include "core/body/mannequin.h"
+#include "core/edit/operators.h"
 #include "core/io/bvh.h"
+#include "core/text/edit_parser.h"
 #include "core/io/bvh_retarget.h"
 #include "core/io/gltf_export.h"
 #include "core/io/motion_file.h"
@@ -236,7 +238,27 @@ int cmdBench(const ArgList& argv) {
     }
     if (!args->positional.empty()) return fail("bench takes no positional arguments");
     if (auto p = args->get("--prompts")) return runPromptCoverage(*p);
-    if (auto e = args->get("--edits")) return runEditCoverage(*e);
+    if (auto e = args->get("--edits")) {
+        int rc = runEditCoverage(*e);
+        // Edit time on a 5 s clip (target < 5 ms median).
+        const int reps = args->has("--quick") ? 5 : 15;
+        std::printf("\nedit time, 5 s clip (median of %d)\n", reps);
+        for (auto [prompt, text] : {std::pair{"walk", "walk faster"}, std::pair{"wave", "do it with the other hand"},
+                                    std::pair{"wave", "raise the hand higher"}, std::pair{"walk", "tired"},
+                                    std::pair{"jump", "one more time"}}) {
+            synth::SynthRequest r;
+            r.spec.action = prompt;
+            r.duration = 5.0f;
+            auto src = synth::synthesize(r);
+            if (!src) continue;
+            EditProgram prog = parseEdit(text);
+            edit::EditContext ctx;
+            ctx.sourceAction = r.spec;
+            double ms = medianMs(reps, [&] { (void)edit::applyEdit(src->motion, prog, 1.0f, ctx); });
+            std::printf("  %-6s + %-28s %6.2f ms\n", prompt, text, ms);
+        }
+        return rc;
+    }
     if (auto d = args->get("--mocap")) return compareWithMocap(*d);
     if (args->has("--timeline")) return benchTimeline(args->has("--quick") ? 5 : 15);
     if (args->has("--editor")) return ui::runEditorBench();
