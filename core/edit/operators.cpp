@@ -13,25 +13,7 @@ namespace {
 
 using namespace detail;
 
-const char* opLabel(EditOp op) {
-    switch (op) {
-        case EditOp::Speed: return "speed";
-        case EditOp::Amplitude: return "amplitude";
-        case EditOp::Height: return "height";
-        case EditOp::Mirror: return "mirror";
-        case EditOp::SideSwap: return "side_swap";
-        case EditOp::Direction: return "direction";
-        case EditOp::TurnScale: return "turn_scale";
-        case EditOp::Repetitions: return "repetitions";
-        case EditOp::Timing: return "timing";
-        case EditOp::Posture: return "posture";
-        case EditOp::AddAction: return "add_action";
-        case EditOp::Suppress: return "suppress";
-        case EditOp::Style: return "style";
-        case EditOp::Stride: return "stride";
-    }
-    return "?";
-}
+const char* opLabel(EditOp op) { return editOpName(op); }
 
 bool isTiming(EditOp op) { return op == EditOp::Speed || op == EditOp::Timing || op == EditOp::Repetitions; }
 

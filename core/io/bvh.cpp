@@ -1,5 +1,7 @@
 #include "core/io/bvh.h"
 
+#include "core/util/file_io.h"
+
 #include <algorithm>
 #include <cfloat>
 #include <charconv>
@@ -367,36 +369,6 @@ vec3 continuousEuler(const vec3& e, const vec3& prev) {
     vec3 c2 = unwrap(vec3(e[0] + 180.0f, 180.0f - e[1], e[2] + 180.0f));
     auto dist = [&](const vec3& c) { return std::fabs(c[0] - prev[0]) + std::fabs(c[1] - prev[1]) + std::fabs(c[2] - prev[2]); };
     return dist(c2) < dist(c1) ? c2 : c1;
-}
-
-Status writeFileAtomic(const std::filesystem::path& path, std::string_view data) {
-    namespace fs = std::filesystem;
-    std::error_code ec;
-    fs::path dir = path.parent_path();
-    if (!dir.empty() && !fs::is_directory(dir, ec))
-        return Status::error("cannot write " + path.string() + ": folder does not exist");
-    unsigned long long tag =
-        static_cast<unsigned long long>(std::chrono::steady_clock::now().time_since_epoch().count()) ^
-        (static_cast<unsigned long long>(std::random_device{}()) << 32);
-    fs::path tmp = path;
-    tmp += ".tmp-" + std::to_string(tag);
-    {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        if (!out) return Status::error("cannot write " + path.string() + ": cannot create a temporary file there");
-        out.write(data.data(), static_cast<std::streamsize>(data.size()));
-        out.close();
-        if (!out) {
-            fs::remove(tmp, ec);
-            return Status::error("cannot write " + path.string() + ": write failed (disk full?)");
-        }
-    }
-    fs::rename(tmp, path, ec);
-    if (ec) {
-        std::error_code ec2;
-        fs::remove(tmp, ec2);
-        return Status::error("cannot write " + path.string() + ": " + ec.message());
-    }
-    return Status::ok();
 }
 
 }  // namespace

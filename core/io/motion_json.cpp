@@ -1,5 +1,7 @@
 #include "core/io/motion_json.h"
 
+#include "core/util/file_io.h"
+
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -87,28 +89,6 @@ private:
 
 // ---- reading ----------------------------------------------------------------------------------
 
-// Rejects nesting beyond kMaxDepth before handing the text to nlohmann, so a hostile file of a
-// million '[' costs one linear scan instead of a huge DOM.
-Status checkDepth(std::string_view text) {
-    int depth = 0;
-    bool inString = false;
-    for (size_t i = 0; i < text.size(); ++i) {
-        char c = text[i];
-        if (inString) {
-            if (c == '\\') ++i;
-            else if (c == '"') inString = false;
-        } else if (c == '"') {
-            inString = true;
-        } else if (c == '[' || c == '{') {
-            if (++depth > kMaxDepth)
-                return Status::error("motion JSON nests deeper than " + std::to_string(kMaxDepth) +
-                                     " levels (at byte " + std::to_string(i) + ")");
-        } else if (c == ']' || c == '}') {
-            --depth;
-        }
-    }
-    return Status::ok();
-}
 
 std::string typeName(const json& j) {
     if (j.is_null()) return "null";
@@ -290,37 +270,6 @@ std::string cleanParseError(const char* what) {
     return s;
 }
 
-Status writeFileAtomic(const std::filesystem::path& path, std::string_view data) {
-    namespace fs = std::filesystem;
-    std::error_code ec;
-    fs::path dir = path.parent_path();
-    if (!dir.empty() && !fs::is_directory(dir, ec))
-        return Status::error("cannot write " + path.string() + ": folder does not exist");
-    // Unique per call so concurrent writers never share a temp file.
-    static_assert(sizeof(unsigned long long) >= 8);
-    unsigned long long tag =
-        static_cast<unsigned long long>(std::chrono::steady_clock::now().time_since_epoch().count()) ^
-        (static_cast<unsigned long long>(std::random_device{}()) << 32);
-    fs::path tmp = path;
-    tmp += ".tmp-" + std::to_string(tag);
-    {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        if (!out) return Status::error("cannot write " + path.string() + ": cannot create a temporary file there");
-        out.write(data.data(), static_cast<std::streamsize>(data.size()));
-        out.close();
-        if (!out) {
-            fs::remove(tmp, ec);
-            return Status::error("cannot write " + path.string() + ": write failed (disk full?)");
-        }
-    }
-    fs::rename(tmp, path, ec);
-    if (ec) {
-        std::error_code ec2;
-        fs::remove(tmp, ec2);
-        return Status::error("cannot write " + path.string() + ": " + ec.message());
-    }
-    return Status::ok();
-}
 
 }  // namespace
 
@@ -389,7 +338,7 @@ Status writeMotionJson(const Motion& m, const std::filesystem::path& path, int i
 }
 
 Result<Motion> motionFromJson(std::string_view text) {
-    if (Status s = checkDepth(text); !s) return s;
+    if (Status s = checkJsonDepth(text, kMaxDepth, "motion JSON"); !s) return s;
     try {
         json doc = json::parse(text.begin(), text.end());
         return parseDocument(doc);

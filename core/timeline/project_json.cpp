@@ -1,5 +1,7 @@
 #include "core/timeline/project_json.h"
 
+#include "core/util/file_io.h"
+
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -42,26 +44,6 @@ std::string at(const std::string& base, size_t i) { return base + "[" + std::to_
 
 [[noreturn]] void fail(const std::string& path, const std::string& what) { throw ReadError{path + " " + what}; }
 
-Status checkDepth(std::string_view text) {
-    int depth = 0;
-    bool inString = false;
-    for (size_t i = 0; i < text.size(); ++i) {
-        char c = text[i];
-        if (inString) {
-            if (c == '\\') ++i;
-            else if (c == '"') inString = false;
-        } else if (c == '"') {
-            inString = true;
-        } else if (c == '[' || c == '{') {
-            if (++depth > kMaxProjectDepth)
-                return Status::error("project file nests deeper than " + std::to_string(kMaxProjectDepth) +
-                                     " levels (at byte " + std::to_string(i) + ")");
-        } else if (c == ']' || c == '}') {
-            --depth;
-        }
-    }
-    return Status::ok();
-}
 
 std::string cleanParseError(const char* what) {
     std::string s = what;
@@ -466,7 +448,7 @@ std::string projectToJson(const Document& d) {
 }
 
 Result<Document> projectFromJson(std::string_view text, std::vector<std::string>* warnings) {
-    if (Status s = checkDepth(text); !s) return s;
+    if (Status s = checkJsonDepth(text, kMaxProjectDepth, "project file"); !s) return s;
     try {
         json root = json::parse(text.begin(), text.end());
         return readAny(root, warnings);

@@ -1,0 +1,61 @@
+#include "core/util/file_io.h"
+
+#include <chrono>
+#include <fstream>
+#include <random>
+
+namespace mar {
+
+
+Status writeFileAtomic(const std::filesystem::path& path, std::string_view data) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    fs::path dir = path.parent_path();
+    if (!dir.empty() && !fs::is_directory(dir, ec))
+        return Status::error("cannot write " + path.string() + ": folder does not exist");
+    unsigned long long tag =
+        static_cast<unsigned long long>(std::chrono::steady_clock::now().time_since_epoch().count()) ^
+        (static_cast<unsigned long long>(std::random_device{}()) << 32);
+    fs::path tmp = path;
+    tmp += ".tmp-" + std::to_string(tag);
+    {
+        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+        if (!out) return Status::error("cannot write " + path.string() + ": cannot create a temporary file there");
+        out.write(data.data(), static_cast<std::streamsize>(data.size()));
+        out.close();
+        if (!out) {
+            fs::remove(tmp, ec);
+            return Status::error("cannot write " + path.string() + ": write failed (disk full?)");
+        }
+    }
+    fs::rename(tmp, path, ec);
+    if (ec) {
+        std::error_code ec2;
+        fs::remove(tmp, ec2);
+        return Status::error("cannot write " + path.string() + ": " + ec.message());
+    }
+    return Status::ok();
+}
+
+Status checkJsonDepth(std::string_view text, int maxDepth, const std::string& what) {
+    int depth = 0;
+    bool inString = false;
+    for (size_t i = 0; i < text.size(); ++i) {
+        char c = text[i];
+        if (inString) {
+            if (c == '\\') ++i;
+            else if (c == '"') inString = false;
+        } else if (c == '"') {
+            inString = true;
+        } else if (c == '[' || c == '{') {
+            if (++depth > maxDepth)
+                return Status::error(what + " nests deeper than " + std::to_string(maxDepth) + " levels (at byte " +
+                                     std::to_string(i) + ")");
+        } else if (c == ']' || c == '}') {
+            --depth;
+        }
+    }
+    return Status::ok();
+}
+
+}  // namespace mar

@@ -1,0 +1,20 @@
+// Small file helpers shared by the writers and readers.
+#pragma once
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "core/util/result.h"
+
+namespace mar {
+
+// Writes `data` to a temporary file beside `path` and renames it over `path`, so a failure or a
+// crash mid-write leaves any previous file intact. The folder must exist.
+Status writeFileAtomic(const std::filesystem::path& path, std::string_view data);
+
+// Rejects JSON text nesting deeper than `maxDepth` arrays/objects in one linear scan, before a
+// parser builds a DOM (a hostile file of a million '[' must not cost a million nodes).
+// `what` names the document in the message ("motion JSON", "project file").
+Status checkJsonDepth(std::string_view text, int maxDepth, const std::string& what);
+
+}  // namespace mar
