@@ -160,7 +160,8 @@ namespace {
 // Frames [a, b) of the composition covered by the whole timeline or one clip.
 bool frameSpan(const EditorState& st, ClipId clip, int& a, int& b) {
     const timeline::Composition* comp = st.composition();
-    if (!comp || comp->motion.numFrames() == 0) return false;
+    // An empty timeline composes to a single rest frame: there is nothing to export.
+    if (st.doc.clips.empty() || !comp || comp->motion.numFrames() == 0) return false;
     const int n = comp->motion.numFrames();
     a = 0;
     b = n;
@@ -179,7 +180,7 @@ bool EditorApp::exportPngSequence(const std::filesystem::path& folder, int width
     EditorState& st = *state_;
     int a = 0, b = 0;
     if (!frameSpan(st, clip, a, b)) {
-        st.error("PNG sequence: nothing composed yet, or the clip no longer exists");
+        st.error("PNG sequence: the timeline is empty or not composed yet, or the clip no longer exists");
         return false;
     }
     std::error_code ec;
@@ -211,7 +212,7 @@ bool EditorApp::exportContactSheet(const std::filesystem::path& png, int width, 
     EditorState& st = *state_;
     int a = 0, b = 0;
     if (!frameSpan(st, clip, a, b)) {
-        st.error("Contact sheet: nothing composed yet, or the clip no longer exists");
+        st.error("Contact sheet: the timeline is empty or not composed yet, or the clip no longer exists");
         return false;
     }
     width = std::clamp(width, 16, 4096);
