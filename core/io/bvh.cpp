@@ -535,17 +535,9 @@ Result<Motion> bvhToMotion(const BvhClip& clip, const BvhImportOptions& opt) {
 
 Result<Motion> readBvh(const std::filesystem::path& path, const BvhImportOptions& opt) {
     try {
-        std::error_code ec;
-        auto size = std::filesystem::file_size(path, ec);
-        if (ec) return Result<Motion>::error("cannot read " + path.string() + ": " + ec.message());
-        if (size > kMaxFileBytes) return Result<Motion>::error("cannot read " + path.string() + ": file is too large");
-        std::ifstream in(path, std::ios::binary);
-        if (!in) return Result<Motion>::error("cannot open " + path.string());
-        std::string text(static_cast<size_t>(size), '\0');
-        in.read(text.data(), static_cast<std::streamsize>(size));
-        if (in.gcount() != static_cast<std::streamsize>(size))
-            return Result<Motion>::error("cannot read " + path.string() + ": short read");
-        Result<BvhClip> clip = parseBvh(text);
+        auto text = readFileText(path, kMaxFileBytes);
+        if (!text) return text.status();
+        Result<BvhClip> clip = parseBvh(*text);
         if (!clip) return Result<Motion>::error(path.filename().string() + ": " + clip.message());
         Result<Motion> m = bvhToMotion(*clip, opt);
         if (!m) return Result<Motion>::error(path.filename().string() + ": " + m.message());

@@ -8,6 +8,7 @@
 #include <set>
 
 #include "core/motion/kinematics.h"
+#include "core/util/file_io.h"
 
 namespace mar {
 namespace {
@@ -803,16 +804,9 @@ Result<Motion> retargetBvh(const BvhClip& clip, const RetargetOptions& opt, Reta
 
 Result<Motion> importBvhFile(const std::filesystem::path& path, RetargetReport* report, const RetargetOptions& opt) {
     try {
-        std::error_code ec;
-        auto size = std::filesystem::file_size(path, ec);
-        if (ec) return Result<Motion>::error("cannot read " + path.string() + ": " + ec.message());
-        if (size > (4ull << 30)) return Result<Motion>::error("cannot read " + path.string() + ": file is too large");
-        std::ifstream in(path, std::ios::binary);
-        if (!in) return Result<Motion>::error("cannot open " + path.string());
-        std::string text(static_cast<size_t>(size), '\0');
-        in.read(text.data(), static_cast<std::streamsize>(size));
-        if (in.gcount() != static_cast<std::streamsize>(size)) return Result<Motion>::error("cannot read " + path.string() + ": short read");
-        Result<BvhClip> clip = parseBvh(text);
+        auto text = readFileText(path, (4ull << 30));
+        if (!text) return text.status();
+        Result<BvhClip> clip = parseBvh(*text);
         if (!clip) return Result<Motion>::error(path.filename().string() + ": " + clip.message());
         if (skeletonKind(clip->skel) == "smpl") {
             BvhImportOptions io;

@@ -354,17 +354,9 @@ Result<Motion> motionFromJson(std::string_view text) {
 
 Result<Motion> readMotionJson(const std::filesystem::path& path) {
     try {
-        std::error_code ec;
-        auto size = std::filesystem::file_size(path, ec);
-        if (ec) return Result<Motion>::error("cannot read " + path.string() + ": " + ec.message());
-        if (size > kMaxFileBytes) return Result<Motion>::error("cannot read " + path.string() + ": file is too large");
-        std::ifstream in(path, std::ios::binary);
-        if (!in) return Result<Motion>::error("cannot open " + path.string());
-        std::string text(static_cast<size_t>(size), '\0');
-        in.read(text.data(), static_cast<std::streamsize>(size));
-        if (in.gcount() != static_cast<std::streamsize>(size))
-            return Result<Motion>::error("cannot read " + path.string() + ": short read");
-        Result<Motion> r = motionFromJson(text);
+        auto text = readFileText(path, kMaxFileBytes);
+        if (!text) return text.status();
+        Result<Motion> r = motionFromJson(*text);
         if (!r) return Result<Motion>::error(path.filename().string() + ": " + r.message());
         return r;
     } catch (const std::exception& e) {

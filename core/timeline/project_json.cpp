@@ -506,18 +506,9 @@ Status saveProject(const Document& doc, const std::filesystem::path& path, const
 
 Result<Document> loadProject(const std::filesystem::path& path, std::vector<std::string>* warnings) {
     try {
-        std::error_code ec;
-        if (std::filesystem::is_directory(path, ec)) return Result<Document>::error("cannot read " + path.string() + ": is a folder");
-        auto size = std::filesystem::file_size(path, ec);
-        if (ec) return Result<Document>::error("cannot read " + path.string() + ": " + ec.message());
-        if (size > kMaxProjectBytes) return Result<Document>::error("cannot read " + path.string() + ": file is too large");
-        std::ifstream in(path, std::ios::binary);
-        if (!in) return Result<Document>::error("cannot open " + path.string());
-        std::string text(static_cast<size_t>(size), '\0');
-        in.read(text.data(), static_cast<std::streamsize>(size));
-        if (in.gcount() != static_cast<std::streamsize>(size))
-            return Result<Document>::error("cannot read " + path.string() + ": short read");
-        Result<Document> r = projectFromJson(text, warnings);
+        auto text = readFileText(path, kMaxProjectBytes);
+        if (!text) return text.status();
+        Result<Document> r = projectFromJson(*text, warnings);
         if (!r) return Result<Document>::error(path.filename().string() + ": " + r.message());
         return r;
     } catch (const std::exception& e) {

@@ -37,6 +37,21 @@ Status writeFileAtomic(const std::filesystem::path& path, std::string_view data)
     return Status::ok();
 }
 
+Result<std::string> readFileText(const std::filesystem::path& path, uintmax_t maxBytes) {
+    using R = Result<std::string>;
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) return R::error("cannot read " + path.string() + ": is a folder");
+    auto size = std::filesystem::file_size(path, ec);
+    if (ec) return R::error("cannot read " + path.string() + ": " + ec.message());
+    if (size > maxBytes) return R::error("cannot read " + path.string() + ": file is too large");
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return R::error("cannot open " + path.string());
+    std::string text(static_cast<size_t>(size), '\0');
+    in.read(text.data(), static_cast<std::streamsize>(size));
+    if (in.gcount() != static_cast<std::streamsize>(size)) return R::error("cannot read " + path.string() + ": short read");
+    return text;
+}
+
 Status checkJsonDepth(std::string_view text, int maxDepth, const std::string& what) {
     int depth = 0;
     bool inString = false;
