@@ -6,7 +6,7 @@
 #include "app/cli.h"
 #include "core/edit/operators.h"
 #include "core/io/motion_file.h"
-#include "core/synth/catalog.h"
+#include "core/plan/catalog.h"
 #include "core/text/edit_parser.h"
 #include "core/text/prompt_parser.h"
 

@@ -7,7 +7,7 @@
 #include "app/commands.h"
 #include "core/compose/plan_motion.h"
 #include "core/io/motion_file.h"
-#include "core/synth/catalog.h"
+#include "core/plan/catalog.h"
 #include "core/text/prompt_parser.h"
 #include "core/timeline/composer.h"
 #include "core/timeline/project_json.h"

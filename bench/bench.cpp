@@ -24,7 +24,7 @@
 #include "core/io/gltf_export.h"
 #include "core/io/motion_file.h"
 #include "core/motion/demo_motion.h"
-#include "core/synth/catalog.h"
+#include "core/plan/catalog.h"
 #include "core/synth/synth.h"
 #include "core/timeline/composer.h"
 #include "render/motion_view.h"

@@ -2,16 +2,16 @@
 
 #include <doctest/doctest.h>
 
-#include "core/synth/anatomy.h"
-#include "core/synth/catalog.h"
-#include "core/synth/foot_contact.h"
+#include "core/rig/anatomy.h"
+#include "core/plan/catalog.h"
+#include "core/rig/foot_contact.h"
 
 namespace mar::test {
 
 Plausibility checkPlausibility(const Motion& m) {
     Plausibility p;
-    p.footSlide = synth::meanFootSlide(m);
-    p.penetration = synth::maxPenetration(m);
+    p.footSlide = rig::meanFootSlide(m);
+    p.penetration = rig::maxPenetration(m);
     for (const Pose& pose : m.frames) {
         for (int j = 1; j < kNumJoints && p.limit.empty(); ++j) p.limit = anat::limitViolation(j, pose.rot[j]);
         if (!p.limit.empty()) break;

@@ -7,7 +7,7 @@
 
 #include "core/io/amass_npz.h"
 #include "core/io/motion_file.h"
-#include "core/io/npz.h"
+#include "core/format/npz.h"
 #include "core/motion/demo_motion.h"
 #include "core/motion/kinematics.h"
 #include "support.h"

@@ -3,7 +3,7 @@
 #include <doctest/doctest.h>
 
 #include "core/motion/kinematics.h"
-#include "core/synth/anatomy.h"
+#include "core/rig/anatomy.h"
 
 using namespace mar;
 using anat::Dof;

@@ -8,8 +8,8 @@
 #include "core/edit/cycles.h"
 #include "core/edit/operators.h"
 #include "core/io/motion_json.h"
-#include "core/synth/anatomy.h"
-#include "core/synth/foot_contact.h"
+#include "core/rig/anatomy.h"
+#include "core/rig/foot_contact.h"
 #include "support.h"
 #include "synth_checks.h"
 
@@ -69,7 +69,7 @@ int countFlights(const Motion& m) {
     int n = 0;
     bool air = false;
     for (const Pose& p : m.frames) {
-        bool a = synth::lowestSole(m.skeleton, p) > 0.05f;
+        bool a = rig::lowestSole(m.skeleton, p) > 0.05f;
         n += a && !air;
         air = a;
     }

@@ -17,7 +17,7 @@
 
 #include "core/body/mannequin.h"
 #include "core/io/motion_file.h"
-#include "core/io/npz.h"
+#include "core/format/npz.h"
 #include "core/timeline/project_json.h"
 #include "support.h"
 #include "ui/editor_app.h"

@@ -10,7 +10,7 @@
 #include "core/compose/teach.h"
 #include "core/metrics/metrics.h"
 #include "core/motion/kinematics.h"
-#include "core/synth/anatomy.h"
+#include "core/rig/anatomy.h"
 #include "synth_checks.h"
 
 using namespace mar;

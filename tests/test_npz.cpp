@@ -8,7 +8,7 @@
 #include <cstring>
 #include <fstream>
 
-#include "core/io/npz.h"
+#include "core/format/npz.h"
 #include "support.h"
 
 using namespace mar;

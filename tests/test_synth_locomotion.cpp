@@ -2,8 +2,8 @@
 // flight) and plausibility over every action and several seeds.
 #include <doctest/doctest.h>
 
-#include "core/synth/foot_contact.h"
-#include "core/synth/rig.h"
+#include "core/rig/foot_contact.h"
+#include "core/rig/rig.h"
 #include "synth_checks.h"
 
 using namespace mar;
@@ -19,7 +19,7 @@ float headingChangeDeg(const Motion& m) {
 }
 bool bothFeetOffGround(const Motion& m, float minHeight) {
     for (const Pose& p : m.frames) {
-        auto l = synth::solePoints(m.skeleton, p, Side::Left), r = synth::solePoints(m.skeleton, p, Side::Right);
+        auto l = rig::solePoints(m.skeleton, p, Side::Left), r = rig::solePoints(m.skeleton, p, Side::Right);
         if (std::min(l.heel.y, l.toe.y) > minHeight && std::min(r.heel.y, r.toe.y) > minHeight) return true;
     }
     return false;
@@ -110,7 +110,7 @@ TEST_CASE("jump has both feet off the ground; running has flight; walking never 
     int flights = 0;
     bool air = false;
     for (const Pose& p : m3.frames) {
-        bool a = synth::lowestSole(m3.skeleton, p) > 0.05f;
+        bool a = rig::lowestSole(m3.skeleton, p) > 0.05f;
         flights += a && !air;
         air = a;
     }

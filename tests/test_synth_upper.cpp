@@ -11,9 +11,9 @@
 
 #include "core/io/motion_json.h"
 #include "core/motion/kinematics.h"
-#include "core/synth/anatomy.h"
-#include "core/synth/catalog.h"
-#include "core/synth/foot_contact.h"
+#include "core/rig/anatomy.h"
+#include "core/plan/catalog.h"
+#include "core/rig/foot_contact.h"
 #include "core/synth/gesture_kit.h"
 #include "core/synth/synth.h"
 

@@ -20,7 +20,7 @@
 #include <vector>
 
 #include "core/body/body_mesh.h"
-#include "core/io/npz.h"
+#include "core/format/npz.h"
 
 namespace mar {
 

@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "core/compose/teach.h"
-#include "core/synth/foot_contact.h"
+#include "core/rig/foot_contact.h"
 #include "core/synth/synth.h"
 
 namespace mar::compose {
@@ -80,11 +80,11 @@ Result<PlanMotion> motionFromPlan(const ActionPlan& plan, const PlanOptions& opt
         for (const auto& st : out.steps)
             for (int f = std::max(0, st.firstFrame - 12); f < std::min(m.numFrames(), st.firstFrame + opt.transitionFrames + 12); ++f)
                 near[f] = 1;
-        m.contacts = synth::detectContacts(m);
-        synth::lockFeet(m, 4, &near);
+        m.contacts = rig::detectContacts(m);
+        rig::lockFeet(m, 4, &near);
     }
-    synth::clampToGround(m);
-    m.contacts = synth::detectContacts(m);
+    rig::clampToGround(m);
+    m.contacts = rig::detectContacts(m);
     return out;
 }
 

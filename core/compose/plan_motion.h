@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "core/compose/sinc.h"
-#include "core/text/action_plan.h"
+#include "core/plan/action_plan.h"
 
 namespace mar::compose {
 

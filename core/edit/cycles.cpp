@@ -4,8 +4,8 @@
 #include <cmath>
 
 #include "core/motion/kinematics.h"
-#include "core/synth/foot_contact.h"
-#include "core/synth/rig.h"
+#include "core/rig/foot_contact.h"
+#include "core/rig/rig.h"
 
 namespace mar::edit {
 namespace {
@@ -62,7 +62,7 @@ Cycles fromGait(const Motion& m) {
     const int n = m.numFrames();
     vec3 d = m.frames.back().root - m.frames.front().root;
     if (glm::length(vec2(d.x, d.z)) < 0.3f) return c;
-    std::vector<FootContact> con = m.hasContacts() ? m.contacts : synth::detectContacts(m);
+    std::vector<FootContact> con = m.hasContacts() ? m.contacts : rig::detectContacts(m);
     std::vector<int> onsets;
     for (int f = 1; f < n; ++f)
         if (con[f][0] && !con[f - 1][0]) onsets.push_back(f);
@@ -243,12 +243,12 @@ std::vector<FrameSpan> flightPhases(const Motion& m, float minClearance, int min
     std::vector<FrameSpan> out;
     const int n = m.numFrames();
     for (int f = 0; f < n;) {
-        if (synth::lowestSole(m.skeleton, m.frames[f]) <= minClearance) {
+        if (rig::lowestSole(m.skeleton, m.frames[f]) <= minClearance) {
             ++f;
             continue;
         }
         int e = f;
-        while (e < n && synth::lowestSole(m.skeleton, m.frames[e]) > minClearance) ++e;
+        while (e < n && rig::lowestSole(m.skeleton, m.frames[e]) > minClearance) ++e;
         if (e - f >= minFrames) out.push_back({f, e});
         f = e;
     }

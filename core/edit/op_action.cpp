@@ -4,7 +4,7 @@
 
 #include "core/compose/sinc.h"
 #include "core/edit/op_internal.h"
-#include "core/synth/foot_contact.h"
+#include "core/rig/foot_contact.h"
 #include "core/synth/synth.h"
 
 namespace mar::edit::detail {
@@ -44,12 +44,12 @@ OpResult opAddAction(Work& w, const EditOperator& op, const Env& env) {
         int f = r.a + i;
         Pose before = w.m.frames[f];
         Pose target = before;
-        synth::copyParts(target, st.motion.frames[i], taken);
+        rig::copyParts(target, st.motion.frames[i], taken);
         int left = r.b - f;
         if (fade > 0 && left < fade) {
-            float u = synth::minJerk(static_cast<float>(left) / fade);
+            float u = rig::minJerk(static_cast<float>(left) / fade);
             Pose b = lerpPose(before, target, u);
-            synth::copyParts(w.m.frames[f], b, taken);
+            rig::copyParts(w.m.frames[f], b, taken);
         } else w.m.frames[f] = target;
         touchDiff(w, f, before, taken);
     }
@@ -63,7 +63,7 @@ OpResult opAddAction(Work& w, const EditOperator& op, const Env& env) {
             const Pose hold = w.m.frames[r.a];
             for (int f = r.a; f <= r.b; ++f) {
                 Pose before = w.m.frames[f];
-                synth::copyParts(w.m.frames[f], hold, rest);
+                rig::copyParts(w.m.frames[f], hold, rest);
                 touchDiff(w, f, before, rest);
             }
             msg += "; stopped " + partSetToString(rest);

@@ -2,10 +2,10 @@
 #include <cmath>
 
 #include "core/edit/op_internal.h"
-#include "core/synth/anatomy.h"
-#include "core/synth/catalog.h"
+#include "core/rig/anatomy.h"
+#include "core/plan/catalog.h"
 #include "core/synth/gesture_kit.h"
-#include "core/synth/rig.h"
+#include "core/rig/rig.h"
 
 namespace mar::edit::detail {
 
@@ -171,8 +171,8 @@ std::vector<float> windowWeights(int n, const Range& r, int maxRamp) {
     int ramp = std::min(maxRamp, r.len() / 4);
     for (int f = r.a; f <= r.b && f < n; ++f) {
         float v = 1.0f;
-        if (r.a > 0 && ramp > 0 && f - r.a < ramp) v = std::min(v, synth::minJerk((f - r.a + 1.0f) / (ramp + 1.0f)));
-        if (r.b < n - 1 && ramp > 0 && r.b - f < ramp) v = std::min(v, synth::minJerk((r.b - f + 1.0f) / (ramp + 1.0f)));
+        if (r.a > 0 && ramp > 0 && f - r.a < ramp) v = std::min(v, rig::minJerk((f - r.a + 1.0f) / (ramp + 1.0f)));
+        if (r.b < n - 1 && ramp > 0 && r.b - f < ramp) v = std::min(v, rig::minJerk((r.b - f + 1.0f) / (ramp + 1.0f)));
         w[f] = v;
     }
     return w;
@@ -244,7 +244,7 @@ quat keepInRange(int joint, const quat& q, const quat& ref) {
 }
 
 void placeWrist(const Skeleton& s, Pose& p, Side side, const vec3& target) {
-    int sh = synth::sideJoint(side, LeftShoulder), el = sh + 2, wr = sh + 4;
+    int sh = rig::sideJoint(side, LeftShoulder), el = sh + 2, wr = sh + 4;
     auto j = jointPositions(s, p);
     auto g = globalRotations(p);
     vec3 axis = j[wr] - j[sh];
@@ -254,7 +254,7 @@ void placeWrist(const Skeleton& s, Pose& p, Side side, const vec3& target) {
         vec3 off = (j[el] - j[sh]) - glm::dot(j[el] - j[sh], u) * u;
         if (glm::length(off) > 1e-4f) dir = glm::normalize(off);
     }
-    synth::armIK(s, p, side, target, dir);
+    rig::armIK(s, p, side, target, dir);
     auto g2 = globalRotations(p);
     p.rot[wr] = normalizeSafe(glm::conjugate(g2[el]) * g[wr]);
 }
@@ -268,7 +268,7 @@ void placeAnkle(const Skeleton& s, Pose& p, Side side, const vec3& target) {
     vec3 hinge = g[hip] * anat::axis(ankle - 3, anat::Dof::Flexion);
     vec3 kneeDir = glm::length(legAxis) > 1e-6f ? glm::cross(glm::normalize(legAxis), hinge) : footG * vec3(0, 0, 1);
     if (glm::length(kneeDir) < 1e-4f) kneeDir = footG * vec3(0, 0, 1);
-    synth::legIK(s, p, side, target, glm::normalize(kneeDir));
+    rig::legIK(s, p, side, target, glm::normalize(kneeDir));
     auto g2 = globalRotations(p);
     p.rot[ankle] = normalizeSafe(glm::conjugate(g2[ankle - 3]) * footG);
 }

@@ -5,7 +5,7 @@
 #include <cstdio>
 
 #include "core/edit/op_internal.h"
-#include "core/synth/foot_contact.h"
+#include "core/rig/foot_contact.h"
 #include "core/synth/synth.h"
 
 namespace mar::edit {
@@ -52,11 +52,11 @@ void applyMirrored(Work& w, const Motion& mir, PartSet parts, const Range& r) {
     for (int f = r.a; f <= r.b; ++f) {
         Pose before = w.m.frames[f];
         Pose target = before;
-        synth::copyParts(target, mir.frames[f], parts);
+        rig::copyParts(target, mir.frames[f], parts);
         if (wt[f] >= 1.0f) w.m.frames[f] = target;
         else {
             Pose b = lerpPose(before, target, wt[f]);
-            synth::copyParts(w.m.frames[f], b, parts);
+            rig::copyParts(w.m.frames[f], b, parts);
         }
         touchDiff(w, f, before, parts);
     }
@@ -208,10 +208,10 @@ OpResult opDirection(Work& w, const EditOperator& op, const Env& env) {
                 PartSet parts = env.ctx.sourceParts ? env.ctx.sourceParts : out->parts;
                 for (int f = 0; f < n; ++f) {
                     Pose before = w.m.frames[f];
-                    synth::copyParts(w.m.frames[f], g.frames[f], parts);
+                    rig::copyParts(w.m.frames[f], g.frames[f], parts);
                     touchDiff(w, f, before, parts);
                 }
-                if (parts & kLegs) w.m.contacts = synth::detectContacts(w.m);
+                if (parts & kLegs) w.m.contacts = rig::detectContacts(w.m);
                 return "regenerated '" + sp.action + "' going " + directionName(*dir);
             }
         }
@@ -228,7 +228,7 @@ OpResult opDirection(Work& w, const EditOperator& op, const Env& env) {
         q.root = vec3(o0.x + dd.x, q.root.y, o0.z + dd.z);
         q.rot[0] = normalizeSafe(yaw * q.rot[0]);
         Pose before = w.m.frames[f];
-        synth::copyParts(w.m.frames[f], q, parts);
+        rig::copyParts(w.m.frames[f], q, parts);
         touchDiff(w, f, before, parts);
         if (w.m.hasContacts()) w.m.contacts[f] = src.contacts[n - 1 - f];
     }

@@ -5,9 +5,9 @@
 #include <cstdio>
 
 #include "core/edit/op_internal.h"
-#include "core/synth/anatomy.h"
-#include "core/synth/catalog.h"
-#include "core/synth/rig.h"
+#include "core/rig/anatomy.h"
+#include "core/plan/catalog.h"
+#include "core/rig/rig.h"
 
 namespace mar::edit::detail {
 namespace {
@@ -128,7 +128,7 @@ OpResult opHeight(Work& w, const EditOperator& op, const Env& env) {
         if (parts & arm) {
             // Weight by how far the wrist is raised above its lowest height: the peak gets the
             // whole offset, a hanging arm none (a quiet arm is raised as a whole).
-            int wr = synth::sideJoint(sd, LeftWrist);
+            int wr = rig::sideJoint(sd, LeftWrist);
             float lo = INFINITY, hi = -INFINITY;
             int peak = r.a;
             for (int f = r.a; f <= r.b; ++f) {
@@ -141,7 +141,7 @@ OpResult opHeight(Work& w, const EditOperator& op, const Env& env) {
                 if (std::fabs(delta) < 0.01f) continue;
             }
             for (int f = r.a; f <= r.b; ++f) {
-                float a = rising ? synth::smooth(std::clamp((J[f][wr].y - lo) / (hi - lo), 0.0f, 1.0f)) : 1.0f;
+                float a = rising ? rig::smooth(std::clamp((J[f][wr].y - lo) / (hi - lo), 0.0f, 1.0f)) : 1.0f;
                 float dy = delta * a * wt[f];
                 if (std::fabs(dy) < 1e-5f) continue;
                 placeWrist(s, w.m.frames[f], sd, J[f][wr] + vec3(0, dy, 0));
@@ -164,7 +164,7 @@ OpResult opHeight(Work& w, const EditOperator& op, const Env& env) {
                 if (std::fabs(delta) < 0.01f) continue;
             }
             for (int f = r.a; f <= r.b; ++f) {
-                float a = synth::smooth(std::clamp((J[f][an].y - lo - 0.01f) / (hi - lo), 0.0f, 1.0f));
+                float a = rig::smooth(std::clamp((J[f][an].y - lo - 0.01f) / (hi - lo), 0.0f, 1.0f));
                 float dy = delta * a * wt[f];
                 if (std::fabs(dy) < 1e-5f) continue;
                 placeAnkle(s, w.m.frames[f], sd, J[f][an] + vec3(0, dy, 0));
@@ -330,12 +330,12 @@ OpResult opPosture(Work& w, const EditOperator& op, const Env&) {
                 if (!(parts & arm)) continue;
                 Pose& p = w.m.frames[f];
                 auto j = jointPositions(s, p);
-                int sh = synth::sideJoint(sd, LeftShoulder), wr = sh + 4;
+                int sh = rig::sideJoint(sd, LeftShoulder), wr = sh + 4;
                 // Keep the arm's horizontal direction (forward-out when it hangs straight down).
                 vec3 hz = j[wr] - j[sh];
                 hz.y = 0;
-                mat4 chest = synth::chestFrame(s, p);
-                vec3 fwdOut = vec3(chest * vec4(synth::sideSign(sd) * 0.5f, 0.0f, 0.85f, 0.0f));
+                mat4 chest = rig::chestFrame(s, p);
+                vec3 fwdOut = vec3(chest * vec4(rig::sideSign(sd) * 0.5f, 0.0f, 0.85f, 0.0f));
                 fwdOut.y = 0;
                 vec3 dir = glm::length(hz) > 0.15f ? glm::normalize(hz) : glm::normalize(fwdOut);
                 // A hand already out in front (a clap) keeps its horizontal place and only rises;
@@ -411,7 +411,7 @@ OpResult opSuppress(Work& w, const EditOperator& op, const Env&) {
                     Pose pa = src.frames[g.a], pb = src.frames[g.b];
                     vec3 d = pb.root - pa.root;
                     pb.root -= vec3(d.x, 0.0f, d.z);
-                    float u = synth::minJerk(static_cast<float>(f - g.a) / std::max(1, g.b - g.a));
+                    float u = rig::minJerk(static_cast<float>(f - g.a) / std::max(1, g.b - g.a));
                     w.m.frames[f] = lerpPose(pa, pb, u);
                     w.m.frames[f].root -= shift;
                     w.touched[f] = kAllParts;
@@ -442,9 +442,9 @@ OpResult opSuppress(Work& w, const EditOperator& op, const Env&) {
         if (wt[f] <= 0.0f) continue;
         Pose before = w.m.frames[f];
         Pose target = before;
-        synth::copyParts(target, hold, parts);
+        rig::copyParts(target, hold, parts);
         Pose b = lerpPose(before, target, wt[f]);
-        synth::copyParts(w.m.frames[f], wt[f] >= 1.0f ? target : b, parts);
+        rig::copyParts(w.m.frames[f], wt[f] >= 1.0f ? target : b, parts);
         touchDiff(w, f, before, parts);
     }
     return "held still: " + partSetToString(parts);

@@ -4,8 +4,8 @@
 #include <cstdio>
 
 #include "core/edit/op_internal.h"
-#include "core/synth/catalog.h"
-#include "core/synth/foot_contact.h"
+#include "core/plan/catalog.h"
+#include "core/rig/foot_contact.h"
 
 namespace mar::edit::detail {
 namespace {
@@ -208,7 +208,7 @@ OpResult opTiming(Work& w, const EditOperator& op, const Env& env) {
     if (d == "stop_at_end" || d == "stop") {
         int s0 = whole ? static_cast<int>(std::lround(2.0 / 3.0 * (n - 1))) : r.a;
         // Stop on a double-support frame near there, so the body is not frozen mid-stride.
-        std::vector<FootContact> c = w.m.hasContacts() ? w.m.contacts : synth::detectContacts(w.m);
+        std::vector<FootContact> c = w.m.hasContacts() ? w.m.contacts : rig::detectContacts(w.m);
         int p = s0, best = 1 << 30;
         for (int f = std::max(0, s0 - 15); f <= std::min(n - 1, s0 + 15); ++f)
             if (c[f][0] && c[f][1] && std::abs(f - s0) < best) best = std::abs(f - s0), p = f;

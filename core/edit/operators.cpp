@@ -5,8 +5,8 @@
 #include <exception>
 
 #include "core/edit/op_internal.h"
-#include "core/synth/foot_contact.h"
-#include "core/synth/rig.h"
+#include "core/rig/foot_contact.h"
+#include "core/rig/rig.h"
 
 namespace mar::edit {
 namespace {
@@ -124,14 +124,14 @@ void postProcess(Work& w) {
     for (int f = 0; f < n; ++f)
         if (w.touched[f] & kLegsAndRoot) mask[f] = 1, any = true;
     if (any) {
-        w.m.contacts = synth::detectContacts(w.m);
-        synth::lockFeet(w.m, 4, &mask);
+        w.m.contacts = rig::detectContacts(w.m);
+        rig::lockFeet(w.m, 4, &mask);
         for (int f = 0; f < n; ++f) {
             if (!mask[f]) continue;
-            float low = synth::lowestSole(w.m.skeleton, w.m.frames[f]);
+            float low = rig::lowestSole(w.m.skeleton, w.m.frames[f]);
             if (low < 0.0f) w.m.frames[f].root.y -= low;
         }
-        w.m.contacts = synth::detectContacts(w.m);
+        w.m.contacts = rig::detectContacts(w.m);
     }
     // Sign continuity and unit length, on touched frames only (untouched ones stay bit-exact).
     for (int f = 0; f < n; ++f) {

@@ -16,7 +16,7 @@
 // - parts = 0 means "whatever the clip does": ctx.sourceParts when known, else the parts that
 //   move (rotation > 8° from the first frame, or the root travelling > 5 cm).
 //
-// Operators (EditOp, see core/edit/edit_program.h for the detail strings)
+// Operators (EditOp, see core/plan/edit_program.h for the detail strings)
 // - Speed: time warp, slerp resampling. Whole clip: duration / factor (within one frame). In a
 //   window only that segment is resampled; frames before it are kept, frames after it shifted.
 // - Amplitude: rotations of the parts' joints scaled around the window's first pose
@@ -79,7 +79,7 @@
 // strength-scaled size (speed factor^s, counts round(n·s), durations ·s, warps blended); the
 // spatial operators' result is then slerped with that timing reference per frame and joint by s
 // (s > 1 extrapolates, clamped to joint ranges).
-// Post-process (only frames and parts an operator touched): foot locking (synth::lockFeet limited
+// Post-process (only frames and parts an operator touched): foot locking (rig::lockFeet limited
 // to frames whose legs or root changed), ground clamp on those frames, sign continuity.
 #pragma once
 #include <cstdint>
@@ -87,7 +87,7 @@
 #include <string>
 #include <vector>
 
-#include "core/edit/edit_program.h"
+#include "core/plan/edit_program.h"
 #include "core/motion/motion.h"
 #include "core/util/result.h"
 

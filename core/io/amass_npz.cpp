@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "core/io/npz.h"
+#include "core/format/npz.h"
 
 namespace mar {
 namespace {

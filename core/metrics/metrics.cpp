@@ -6,8 +6,8 @@
 
 #include "core/compose/teach.h"
 #include "core/motion/kinematics.h"
-#include "core/synth/anatomy.h"
-#include "core/synth/rig.h"
+#include "core/rig/anatomy.h"
+#include "core/rig/rig.h"
 
 namespace mar::metrics {
 namespace {
@@ -80,13 +80,13 @@ FootMetrics footMetrics(const Motion& m, const std::vector<JointPositions>& pos,
     std::vector<FootContact> contacts;
     if (m.hasContacts()) {
         contacts = m.contacts;
-        out.slidePerFrame = synth::meanFootSlide(m);
+        out.slidePerFrame = rig::meanFootSlide(m);
     } else {
         out.detected = true;
-        contacts = synth::detectContacts(m, opt.contact);
+        contacts = rig::detectContacts(m, opt.contact);
         Motion flagged = m;  // meanFootSlide reads the flags from the motion
         flagged.contacts = contacts;
-        out.slidePerFrame = synth::meanFootSlide(flagged);
+        out.slidePerFrame = rig::meanFootSlide(flagged);
     }
     out.slidePerSecond = out.slidePerFrame * m.fps;
     for (int side = 0; side < 2; ++side) {
@@ -94,11 +94,11 @@ FootMetrics footMetrics(const Motion& m, const std::vector<JointPositions>& pos,
         for (const FootContact& fc : contacts) c += fc[side] ? 1 : 0;
         out.contactRatio[side] = static_cast<float>(c) / static_cast<float>(n);
     }
-    out.maxPenetration = synth::maxPenetration(m);
+    out.maxPenetration = rig::maxPenetration(m);
     for (int f = 0; f < n; ++f) {
         auto g = globalRotations(m.frames[f]);
         for (Side sd : {Side::Left, Side::Right}) {
-            synth::SolePoints sp = synth::solePoints(m.skeleton, pos[f], g, sd);
+            rig::SolePoints sp = rig::solePoints(m.skeleton, pos[f], g, sd);
             if (std::min(sp.heel.y, sp.toe.y) < kBelowFloor) {
                 ++out.framesBelowFloor;
                 break;

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "core/motion/motion.h"
-#include "core/synth/foot_contact.h"
+#include "core/rig/foot_contact.h"
 
 namespace mar::metrics {
 
@@ -34,7 +34,7 @@ struct MetricsOptions {
     // Used only when the motion carries no contact flags. The speed limit is looser than the
     // generators' (0.30 m/s) so that a foot sliding faster than 1 cm/frame still counts as
     // planted and shows up as slide instead of silently becoming "not in contact".
-    synth::ContactOptions contact{0.035f, 0.75f, 3};
+    rig::ContactOptions contact{0.035f, 0.75f, 3};
 };
 
 // The largest value of a per-joint quantity and where it occurs.

@@ -29,6 +29,9 @@ std::optional<int> jointFromName(std::string_view name);
 // The same joint on the other side of the body (left_hip <-> right_hip); centre joints map to themselves.
 int mirrorJoint(int j);
 
+// The character's left or right (+X is the left), or both sides.
+enum class Side { Left, Right, Both };
+
 enum class Part : int { Root = 0, Spine, Head, LeftArm, RightArm, LeftLeg, RightLeg };
 constexpr int kNumParts = 7;
 using PartSet = unsigned;  // bit i = Part(i)

@@ -2,7 +2,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/synth/anatomy.h"
+#include "core/rig/anatomy.h"
 #include "core/synth/gait.h"
 
 namespace mar::synth {

@@ -8,7 +8,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/synth/anatomy.h"
+#include "core/rig/anatomy.h"
 #include "core/synth/gesture_kit.h"
 #include "core/synth/synth.h"
 

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/synth/anatomy.h"
-#include "core/synth/catalog.h"
+#include "core/rig/anatomy.h"
+#include "core/plan/catalog.h"
 
 namespace mar::synth::gesture {
 namespace {

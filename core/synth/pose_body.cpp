@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "core/synth/anatomy.h"
+#include "core/rig/anatomy.h"
 
 namespace mar::synth::keys {
 

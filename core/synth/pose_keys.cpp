@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/synth/anatomy.h"
+#include "core/rig/anatomy.h"
 
 namespace mar::synth::keys {
 namespace {

@@ -11,7 +11,10 @@
 #include <optional>
 #include <vector>
 
-#include "core/synth/rig.h"
+#include "core/rig/rig.h"
+
+// The procedural model is built on the kinematics toolbox.
+namespace mar::synth { using namespace mar::rig; }
 
 namespace mar::synth::keys {
 

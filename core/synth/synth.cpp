@@ -4,9 +4,9 @@
 #include <cmath>
 #include <map>
 
-#include "core/synth/anatomy.h"
-#include "core/synth/catalog.h"
-#include "core/synth/foot_contact.h"
+#include "core/rig/anatomy.h"
+#include "core/plan/catalog.h"
+#include "core/rig/foot_contact.h"
 
 namespace mar::synth {
 namespace {

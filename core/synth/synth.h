@@ -10,8 +10,11 @@
 #include <vector>
 
 #include "core/motion/motion.h"
-#include "core/synth/rig.h"
-#include "core/text/action_plan.h"
+#include "core/rig/rig.h"
+#include "core/plan/action_plan.h"
+
+// The procedural model is built on the kinematics toolbox.
+namespace mar::synth { using namespace mar::rig; }
 
 namespace mar::synth {
 

@@ -12,7 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/synth/catalog.h"
+#include "core/plan/catalog.h"
 #include "core/text/edit_distance.h"
 #include "core/text/numbers.h"
 #include "core/text/prompt_parser.h"

@@ -1,5 +1,5 @@
 // Edit grammar: an edit instruction ("raise your hand faster and a little higher", "do it with
-// the opposite leg", "don't stand up") -> EditProgram (core/edit/edit_program.h, DESIGN §4.6, §8).
+// the opposite leg", "don't stand up") -> EditProgram (core/plan/edit_program.h, DESIGN §4.6, §8).
 //
 // Pipeline: the prompt parser's word machinery (analyzePrompt: tokenising, lemmas, typo
 // correction, phrase merging, numbers, parts, embedded actions such as "while waving") ->
@@ -40,7 +40,7 @@
 #include <string_view>
 #include <vector>
 
-#include "core/edit/edit_program.h"
+#include "core/plan/edit_program.h"
 
 namespace mar {
 

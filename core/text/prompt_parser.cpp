@@ -11,7 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/synth/catalog.h"
+#include "core/plan/catalog.h"
 #include "core/text/edit_distance.h"
 #include "core/text/numbers.h"
 #include "core/text/tokenizer.h"

@@ -47,7 +47,7 @@
 #include <string_view>
 #include <vector>
 
-#include "core/text/action_plan.h"
+#include "core/plan/action_plan.h"
 
 namespace mar {
 

@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/synth/catalog.h"
+#include "core/plan/catalog.h"
 #include "core/text/edit_distance.h"
 #include "core/util/embedded_assets.h"
 

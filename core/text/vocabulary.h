@@ -5,7 +5,7 @@
 //
 // Word keys are lower-case base forms. The loader derives inflected forms (walks, walking,
 // walked; steps) for every key, so lookup("walking") gives {walk, "ing"}. Every action id it
-// names is checked against the action catalog (core/synth/catalog.h).
+// names is checked against the action catalog (core/plan/catalog.h).
 #pragma once
 #include <map>
 #include <optional>
@@ -14,7 +14,7 @@
 #include <unordered_set>
 #include <vector>
 
-#include "core/text/action_plan.h"
+#include "core/plan/action_plan.h"
 #include "core/util/result.h"
 
 namespace mar::text {

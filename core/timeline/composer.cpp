@@ -9,8 +9,8 @@
 #include "core/compose/sinc.h"
 #include "core/edit/operators.h"
 #include "core/text/edit_parser.h"
-#include "core/synth/foot_contact.h"
-#include "core/synth/rig.h"
+#include "core/rig/foot_contact.h"
+#include "core/rig/rig.h"
 #include "core/text/prompt_parser.h"
 
 namespace mar::timeline {
@@ -180,7 +180,7 @@ Composer::Entry Composer::generateEntry(const Clip& c, int frames, double speed,
         auto pm = compose::motionFromPlan(plan, po);
         if (!pm) {
             e.error = pm.message();
-            e.motion.frames.assign(frames, prevEnd.value_or(synth::neutralStance(skel)));
+            e.motion.frames.assign(frames, prevEnd.value_or(rig::neutralStance(skel)));
             e.parts = 0;
         } else {
             PartSet parts = 0;
@@ -352,7 +352,7 @@ Composition Composer::compose(const Document& doc, const ComposeOptions& opt) {
     // 3) Raw composition frame by frame; clips are anchored where the body is when they start
     //    and again whenever they take over the root.
     std::vector<Pose> raw(N);
-    Pose prev = synth::neutralStance(skel);
+    Pose prev = rig::neutralStance(skel);
     for (int f = 0; f < N; ++f) {
         for (auto& p : placed) {
             if (f == p.f0 || (f > p.f0 && f < p.f1 && ownerIdx[f][0] == static_cast<int>(&p - &placed[0]) &&
@@ -394,7 +394,7 @@ Composition Composer::compose(const Document& doc, const ComposeOptions& opt) {
                 int half = std::clamp(static_cast<int>(std::lround(std::clamp(ov, 0.0, 5.0) * kFps * 0.5)), 0, 90);
                 if (half == 0) continue;
                 for (int f = std::max(0, b - half); f < std::min(N, b + half); ++f) {
-                    float w = synth::smooth(static_cast<float>(f - (b - half) + 0.5f) / (2.0f * half));
+                    float w = rig::smooth(static_cast<float>(f - (b - half) + 0.5f) / (2.0f * half));
                     // Before the boundary "to" may not have started and after it "from" may have
                     // ended: sources clamp to their ends, so the fade stays continuous.
                     blendPart(frames[f], srcPose(from, f), srcPose(to, f), part, w);
@@ -420,11 +420,11 @@ Composition Composer::compose(const Document& doc, const ComposeOptions& opt) {
                 if (ownerIdx[f][static_cast<int>(p)] != ownerIdx[f - 1][static_cast<int>(p)]) mark(f);
         for (const auto& p : placed)
             for (const auto& a : p.anchors) mark(a.first);
-        m.contacts = synth::detectContacts(m);
-        synth::lockFeet(m, 4, &near);
+        m.contacts = rig::detectContacts(m);
+        rig::lockFeet(m, 4, &near);
     }
-    if (opt.groundClamp) synth::clampToGround(m);
-    m.contacts = synth::detectContacts(m);
+    if (opt.groundClamp) rig::clampToGround(m);
+    m.contacts = rig::detectContacts(m);
     out.owner.resize(N);
     for (int f = 0; f < N; ++f)
         for (int p = 0; p < kNumParts; ++p) out.owner[f][p] = ownerIdx[f][p] >= 0 ? placed[ownerIdx[f][p]].clip->id : kNoId;

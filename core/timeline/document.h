@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "core/motion/motion.h"
-#include "core/text/action_plan.h"
+#include "core/plan/action_plan.h"
 
 namespace mar::timeline {
 

@@ -1,12 +1,12 @@
-#include "core/synth/foot_contact.h"
+#include "core/rig/foot_contact.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "core/synth/anatomy.h"
-#include "core/synth/rig.h"
+#include "core/rig/anatomy.h"
+#include "core/rig/rig.h"
 
-namespace mar::synth {
+namespace mar::rig {
 namespace {
 
 struct FootTrack {
@@ -158,4 +158,4 @@ float maxPenetration(const Motion& m) {
     return worst;
 }
 
-}  // namespace mar::synth
+}  // namespace mar::rig

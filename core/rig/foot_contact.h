@@ -4,7 +4,7 @@
 #pragma once
 #include "core/motion/motion.h"
 
-namespace mar::synth {
+namespace mar::rig {
 
 struct ContactOptions {
     float maxHeight = 0.035f;     // sole point height (m) below which a foot may be in contact
@@ -30,4 +30,4 @@ float meanFootSlide(const Motion& m);
 // Deepest sole penetration below the floor over the motion (m, >= 0).
 float maxPenetration(const Motion& m);
 
-}  // namespace mar::synth
+}  // namespace mar::rig

@@ -1,4 +1,4 @@
-#include "core/synth/anatomy.h"
+#include "core/rig/anatomy.h"
 
 #include <cmath>
 #include <cstdio>

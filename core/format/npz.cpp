@@ -4,7 +4,7 @@
 // [SECTION] NpyArray accessors and builders
 // [SECTION] zip reading
 // [SECTION] npy / zip writing
-#include "core/io/npz.h"
+#include "core/format/npz.h"
 
 #include <zlib.h>
 

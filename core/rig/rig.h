@@ -7,9 +7,8 @@
 #include <random>
 
 #include "core/motion/kinematics.h"
-#include "core/text/action_plan.h"
 
-namespace mar::synth {
+namespace mar::rig {
 
 // ---- timing curves (t in [0,1] unless noted) ----
 float clamp01(float t);
@@ -78,4 +77,4 @@ inline float sideSign(Side s) { return s == Side::Right ? -1.0f : 1.0f; }  // +X
 // Writes the joints of `parts` from `src` into `dst` (rotations; root translation with Root).
 void copyParts(Pose& dst, const Pose& src, PartSet parts);
 
-}  // namespace mar::synth
+}  // namespace mar::rig

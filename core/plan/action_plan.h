@@ -10,7 +10,6 @@
 
 namespace mar {
 
-enum class Side { Left, Right, Both };
 enum class Direction { Forward, Backward, Left, Right, Up, Down, Clockwise, CounterClockwise, Around, In, Out };
 enum class TargetHeight { Floor, Knee, Waist, Chest, Shoulder, Head, Overhead };
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "core/text/action_plan.h"
+#include "core/plan/action_plan.h"
 
 namespace mar {
 

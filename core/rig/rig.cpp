@@ -1,11 +1,11 @@
-#include "core/synth/rig.h"
+#include "core/rig/rig.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "core/synth/anatomy.h"
+#include "core/rig/anatomy.h"
 
-namespace mar::synth {
+namespace mar::rig {
 
 float clamp01(float t) { return std::clamp(std::isfinite(t) ? t : 0.0f, 0.0f, 1.0f); }
 float minJerk(float t) {
@@ -182,4 +182,4 @@ void copyParts(Pose& dst, const Pose& src, PartSet parts) {
     }
 }
 
-}  // namespace mar::synth
+}  // namespace mar::rig

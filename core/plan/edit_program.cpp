@@ -1,4 +1,4 @@
-#include "core/edit/edit_program.h"
+#include "core/plan/edit_program.h"
 
 namespace mar {
 

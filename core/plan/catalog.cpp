@@ -1,4 +1,4 @@
-#include "core/synth/catalog.h"
+#include "core/plan/catalog.h"
 
 #include <cstdio>
 #include <cstdlib>
