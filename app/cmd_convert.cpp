@@ -9,6 +9,7 @@
 #include "app/batch.h"
 #include "app/cli.h"
 #include "app/commands.h"
+#include "app/inputs.h"
 #include "core/io/bvh.h"
 #include "core/io/motion_file.h"
 #include "core/io/motion_json.h"
@@ -27,41 +28,9 @@ const std::vector<OptionSpec> kExportOptions = {
     {"--bvh-order", true, "BVH rotation order, a permutation of XYZ (default ZXY)"},
     {"--bvh-units", true, "BVH units: m (default) or cm"},
     {"--quiet", false, "no progress lines"},
+    modelOption(),
     {"--help", false, "show this help"},
 };
-
-bool isTimelineFile(const std::filesystem::path& p) {
-    std::string ext = fileExtension(p);
-    if (ext == "txt") return true;
-    if (ext != "json") return false;
-    std::ifstream in(p, std::ios::binary);
-    char head[256] = {};
-    in.read(head, sizeof head - 1);
-    return std::string(head).find("marionette-project") != std::string::npos;
-}
-
-Result<timeline::Document> loadTimeline(const std::filesystem::path& p) {
-    if (fileExtension(p) == "json") return timeline::loadProject(p);
-    std::ifstream in(p, std::ios::binary);
-    if (!in) return Result<timeline::Document>::error("cannot read '" + p.string() + "'");
-    std::stringstream ss;
-    ss << in.rdbuf();
-    std::vector<timeline::StmcIssue> issues;
-    auto d = timeline::importStmc(ss.str(), &issues);
-    if (!d) return Result<timeline::Document>::error(d.message() + (issues.empty() ? "" : " (" + issues.front().message + ")"));
-    return d;
-}
-
-// A motion from any input: motion files directly, timelines composed.
-Result<Motion> loadAny(const std::filesystem::path& p) {
-    if (!isTimelineFile(p)) return readMotionFile(p);
-    auto doc = loadTimeline(p);
-    if (!doc) return doc.status();
-    for (const auto& issue : timeline::validate(*doc))
-        if (issue.error) return Result<Motion>::error("invalid timeline: " + issue.message);
-    timeline::Composer c;
-    return c.compose(*doc).motion;
-}
 
 Status writeWithOptions(const Motion& m, const std::filesystem::path& out, const Args& args) {
     if (fileExtension(out) == "bvh" && (args.has("--bvh-order") || args.has("--bvh-units"))) {
@@ -98,6 +67,8 @@ int cmdExport(const ArgList& argv) {
         if (!ps) return fail(ps.message());
         shard = *ps;
     }
+    auto models = modelsFromArgs(*args);
+    if (!models) return fail(models.message());
     std::string fmt = args->get("--format").value_or("");
     const auto& inputs = args->positional;
     size_t mine = 0;
@@ -108,7 +79,7 @@ int cmdExport(const ArgList& argv) {
         if (!shard.contains(i)) continue;
         auto dst = outputFor(inputs[i], *out, fmt, inputs.size());
         if (!dst) return fail(dst.message());
-        auto m = loadAny(inputs[i]);
+        auto m = loadMotionOrTimeline(inputs[i], *models);
         Status st = m ? writeWithOptions(*m, *dst, *args) : m.status();
         ++done;
         if (!st) {

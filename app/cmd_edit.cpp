@@ -4,9 +4,9 @@
 #include <string>
 
 #include "app/cli.h"
+#include "app/inputs.h"
 #include "core/edit/operators.h"
 #include "core/io/motion_file.h"
-#include "core/plan/catalog.h"
 #include "core/text/edit_parser.h"
 #include "core/text/prompt_parser.h"
 
@@ -21,6 +21,7 @@ const std::vector<OptionSpec> kEditOptions = {
     {"--seed", true, "variation seed for actions the edit adds (default 1)"},
     {"--json", false, "print the parsed edit program as JSON"},
     {"--quiet", false, "print nothing on success"},
+    modelOption(),
     {"--help", false, "show this help"},
 };
 
@@ -51,7 +52,10 @@ int cmdEdit(const ArgList& argv) {
         if (!v) return fail(v.message());
         strength = static_cast<float>(*v);
     }
+    auto models = modelsFromArgs(*args);
+    if (!models) return fail(models.message());
     edit::EditContext ctx;
+    ctx.model = models->defaultModel();
     if (auto s = args->get("--seed")) {
         auto v = parseInt(*s, "--seed", 0, 2147483647L);
         if (!v) return fail(v.message());
@@ -60,15 +64,9 @@ int cmdEdit(const ArgList& argv) {
     if (auto src = args->get("--source")) {
         ActionPlan plan = parsePrompt(*src);
         if (!plan.understood || plan.fallback || plan.steps.empty()) return fail("--source prompt not understood: '" + *src + "'");
-        for (const auto& step : plan.steps)
-            for (const ActionSpec& a : step) {
-                PartSet p = a.parts;
-                if (!p)
-                    if (const ActionInfo* info = actionCatalog().find(a.action)) p = actionCatalog().partsFor(*info, a.params.side);
-                ctx.sourceParts |= p;
-            }
-        // One action: the operators may regenerate it; several: only their parts are known.
-        if (plan.steps.size() == 1 && plan.steps[0].size() == 1) ctx.sourceAction = plan.steps[0][0];
+        edit::EditContext known = edit::contextFromPlan(plan);
+        ctx.sourceAction = known.sourceAction;
+        ctx.sourceParts = known.sourceParts;
     }
     auto motion = readMotionFile(args->positional[0]);
     if (!motion) return fail(motion.message());

@@ -5,6 +5,7 @@
 #include "app/body_choice.h"
 #include "app/cli.h"
 #include "app/commands.h"
+#include "app/inputs.h"
 #include "core/compose/plan_motion.h"
 #include "core/io/motion_file.h"
 #include "core/plan/catalog.h"
@@ -40,6 +41,7 @@ const std::vector<OptionSpec> kGenerateOptions = {
     {"--yaw", true, "with a .png output: camera yaw in degrees (0 = front, 90 = the character's left side)"},
     {"--cols", true, "with a .png output: tiles per row (default 6)"},
     {"--quiet", false, "print nothing on success"},
+    modelOption(),
     {"--help", false, "show this help"},
 };
 
@@ -64,7 +66,7 @@ int cmdGenerate(const ArgList& argv) {
             "usage: marionette generate \"PROMPT\" -o out.(json|bvh|png) [--duration S] [--seed N]\n"
             "       marionette generate --action ID [--side S] [--direction D] [--count N] -o out\n"
             "       marionette generate --timeline FILE.(txt|json) -o out\n"
-            "Text to motion with the embedded procedural model. A .png output is a contact sheet.\n\n%s",
+            "Text to motion with the chosen motion model (--model). A .png output is a contact sheet.\n\n%s",
             formatOptions(kGenerateOptions).c_str());
         return 0;
     }
@@ -80,7 +82,10 @@ int cmdGenerate(const ArgList& argv) {
     static const std::set<std::string> kOutputs = {"json", "bvh", "glb", "fbx", "npz", "png", "txt"};
     if (!kOutputs.count(ext))
         return fail("unsupported output '" + *out + "' (use .json, .bvh, .glb, .fbx, .npz, .txt (STMC timeline) or .png)");
+    auto models = modelsFromArgs(*args);
+    if (!models) return fail(models.message());
     compose::PlanOptions po;
+    po.model = models->defaultModel();
     if (auto s = args->get("--seed")) {
         auto v = parseInt(*s, "--seed", 0, 2147483647L);
         if (!v) return fail(v.message());
@@ -117,7 +122,7 @@ int cmdGenerate(const ArgList& argv) {
         if (!doc) return fail(doc.message());
         for (const auto& issue : timeline::validate(*doc))
             if (issue.error) return fail("invalid timeline: " + issue.message);
-        timeline::Composer composer;
+        timeline::Composer composer(*models);
         timeline::Composition c = composer.compose(*doc);
         for (const auto& cf : c.conflicts)
             std::fprintf(stderr, "marionette: clip %lld lost %s to clip %lld (%.2f-%.2f s)\n", static_cast<long long>(cf.loser),
@@ -251,10 +256,18 @@ int cmdGenerate(const ArgList& argv) {
     } else if (Status s = writeMotionFile(pm->motion, *out); !s) {
         return fail(s.message());
     }
-    if (!args->has("--quiet"))
+    if (!args->has("--quiet")) {
+        std::string made;  // the model of each step, as "procedural" or "mocap, procedural"
+        for (const auto& st : pm->steps) {
+            std::string step;
+            for (const auto& m : st.models) step += (step.empty() ? "" : "+") + m;
+            made += (made.empty() ? "" : ", ") + step;
+        }
         std::printf("wrote %s (%d frames, %.2f s%s)\n", out->c_str(), pm->motion.numFrames(), pm->motion.duration(),
                     composed ? ", composed timeline"
-                             : (", " + std::to_string(pm->steps.size()) + (pm->steps.size() == 1 ? " step" : " steps")).c_str());
+                             : (", " + std::to_string(pm->steps.size()) + (pm->steps.size() == 1 ? " step" : " steps") +
+                                ", model " + made).c_str());
+    }
     return 0;
 }
 

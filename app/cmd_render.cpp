@@ -11,6 +11,7 @@
 #include "app/body_choice.h"
 #include "app/cli.h"
 #include "app/commands.h"
+#include "app/inputs.h"
 #include "core/io/motion_file.h"
 #include "render/motion_view.h"
 
@@ -31,15 +32,17 @@ const std::vector<OptionSpec> kRenderOptions = {
     {"--no-grid", false, "hide the ground grid"},
     {"--yaw", true, "camera yaw in degrees (0 = facing the character's rest front)"},
     {"--shard", true, "k/n: with several inputs, render only every n-th starting at the k-th"},
+    modelOption(),
     {"--help", false, "show this help"},
 };
 
 void usage() {
     std::printf(
-        "usage: marionette render INPUT.(json|bvh|glb|npz) -o out.png [--frame N | --sheet [--frames a:b:step]]\n"
+        "usage: marionette render INPUT.(json|bvh|glb|npz|txt) -o out.png [--frame N | --sheet [--frames a:b:step]]\n"
         "       marionette render INPUT -o out.mp4|out.gif [--frames a:b:step] [--size WxH]\n"
         "       marionette render INPUT... -o FOLDER [--sheet] [--shard k/n]   (batch, with progress)\n"
-        "Renders motions headlessly (no display needed) to PNG frames, contact sheets or videos\n"
+        "Renders motions, or timelines (STMC .txt, project .json) composed with --model, headlessly\n"
+        "(no display needed) to PNG frames, contact sheets or videos\n"
         "(videos need Debian's ffmpeg).\n\n%s",
         formatOptions(kRenderOptions).c_str());
 }
@@ -123,7 +126,9 @@ int cmdRender(const ArgList& argv) {
         view.yaw = deg2rad(static_cast<float>(*py));
     }
 
-    auto motion = readMotionFile(args->positional[0]);
+    auto models = modelsFromArgs(*args);
+    if (!models) return fail(models.message());
+    auto motion = loadMotionOrTimeline(args->positional[0], *models);
     if (!motion) return fail(motion.message());
     std::vector<int> frames;
     if (video) {

@@ -13,6 +13,9 @@ foreach(src ${TEST_SOURCES})
   set_tests_properties(${name} PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
 endforeach()
 
+# Layering of core/ (core/README.md): no include points up, models only through core/model(s).
+add_test(NAME layers COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check_layers.sh ${CMAKE_SOURCE_DIR})
+
 # The command line: bad files, options and numbers give a one-line reason and a non-zero exit.
 add_test(NAME cli_errors COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:marionette>
          -DWORK=${CMAKE_BINARY_DIR}/test-output/cli -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_errors.cmake)

@@ -4,14 +4,15 @@
 #include <cmath>
 
 #include "core/compose/teach.h"
+#include "core/models/builtin.h"
 #include "core/rig/foot_contact.h"
-#include "core/synth/synth.h"
 
 namespace mar::compose {
 
 Result<PlanMotion> motionFromPlan(const ActionPlan& plan, const PlanOptions& opt) {
     using R = Result<PlanMotion>;
     if (plan.steps.empty()) return R::error("the plan has no steps");
+    const model::MotionModel& model = opt.model ? *opt.model : models::defaultModel();
     if (opt.totalDuration && !(std::isfinite(*opt.totalDuration) && *opt.totalDuration >= 0.2f && *opt.totalDuration <= 600.0f))
         return R::error("duration must be between 0.2 and 600 seconds");
     // Step durations: explicit ones kept, others natural; a requested total scales the natural ones.
@@ -22,7 +23,7 @@ Result<PlanMotion> motionFromPlan(const ActionPlan& plan, const PlanOptions& opt
         float d = 0;
         bool explicitD = false;
         for (const auto& a : step) {
-            d = std::max(d, synth::defaultDuration(a));
+            d = std::max(d, model.naturalDuration(a));
             explicitD = explicitD || a.params.durationS.has_value();
         }
         dur.push_back(d);
@@ -41,10 +42,12 @@ Result<PlanMotion> motionFromPlan(const ActionPlan& plan, const PlanOptions& opt
         const auto& step = plan.steps[si];
         std::vector<Motion> motions;
         std::vector<PartMotion> parts;
+        std::vector<std::string> stepModels;
         motions.reserve(step.size());
         for (size_t ai = 0; ai < step.size(); ++ai) {
-            synth::SynthRequest req;
+            model::StepRequest req;
             req.spec = step[ai];
+            for (const auto& w : step[ai].words) req.text += (req.text.empty() ? "" : " ") + w;
             req.duration = dur[si];
             req.seed = opt.seed * 7919u + static_cast<uint32_t>(si * 31 + ai);
             req.start = start;
@@ -52,17 +55,19 @@ Result<PlanMotion> motionFromPlan(const ActionPlan& plan, const PlanOptions& opt
                 int n = out.motion.numFrames();
                 for (int k = std::max(0, n - 5); k < n; ++k) req.past.push_back(out.motion.frames[k]);
             }
-            auto r = synth::synthesize(req);
+            auto r = model.generate(req);
             if (!r) return r.status();
             for (auto& note : r->notes) out.notes.push_back(step[ai].action + ": " + note);
             motions.push_back(std::move(r->motion));
             parts.push_back({nullptr, r->parts, step[ai].action});
+            stepModels.push_back(r->model);
         }
         for (size_t i = 0; i < parts.size(); ++i) parts[i].motion = &motions[i];
         StitchResult st = stitchAll(parts);
         for (auto& c : st.conflicts) out.conflicts.push_back(c);
         PlanMotion::StepInfo info;
         for (const auto& a : step) info.actions.push_back(a.action);
+        info.models = std::move(stepModels);
         for (const auto& p : parts) info.parts |= p.parts;
         AppendReport rep = appendTeach(out.motion, st.motion, si == 0 ? 0 : opt.transitionFrames, true);
         info.firstFrame = rep.boundaryFrame;

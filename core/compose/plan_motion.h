@@ -1,11 +1,12 @@
 // Turning a parsed ActionPlan into one motion: each step's simultaneous actions are generated
-// from the same start pose and stitched by SINC; steps follow each other by TEACH.
+// by the motion model (PlanOptions::model) from the same start pose and stitched by SINC; steps follow each other by TEACH.
 #pragma once
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "core/compose/sinc.h"
+#include "core/model/motion_model.h"
 #include "core/plan/action_plan.h"
 
 namespace mar::compose {
@@ -15,6 +16,7 @@ struct PlanOptions {
     std::optional<float> totalDuration;   // stretch/split the plan to this length (seconds)
     int transitionFrames = 8;
     std::optional<Pose> start;            // continue from this pose
+    const model::MotionModel* model = nullptr;  // who makes each step; none: models::defaultModel()
 };
 
 struct PlanMotion {
@@ -22,6 +24,7 @@ struct PlanMotion {
     struct StepInfo {
         int firstFrame = 0, numFrames = 0;
         std::vector<std::string> actions;
+        std::vector<std::string> models;  // per action: the model that made it
         PartSet parts = 0;
         float transitionBefore = 0, transitionAfter = 0;   // TEACH distances at the step's start
     };

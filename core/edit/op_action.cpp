@@ -1,11 +1,11 @@
-// AddAction: an action synthesised from the clip's pose, composed onto it with the SINC rules.
+// AddAction: an action made by the edit context's model from the clip's pose, composed onto it with the SINC rules.
 #include <algorithm>
 #include <cmath>
 
 #include "core/compose/sinc.h"
 #include "core/edit/op_internal.h"
 #include "core/rig/foot_contact.h"
-#include "core/synth/synth.h"
+#include "core/rig/rig.h"
 
 namespace mar::edit::detail {
 
@@ -15,12 +15,7 @@ OpResult opAddAction(Work& w, const EditOperator& op, const Env& env) {
     Range r = windowFrames(w.m, op.window);
     float dur = (r.b - r.a) / w.m.fps;
     if (dur < 0.3f) return OpResult::error("add action: the window is shorter than 0.3 s");
-    synth::SynthRequest req;
-    req.spec = *op.action;
-    req.duration = dur;
-    req.seed = env.ctx.seed;
-    req.start = w.m.frames[r.a];
-    auto out = synth::synthesize(req);
+    auto out = synthesizeStep(env, *op.action, dur, w.m.frames[r.a]);
     if (!out) return OpResult::error("add action: " + out.message());
     Motion g = std::move(out->motion);
     if (std::fabs(g.fps - w.m.fps) > 1e-3f) {

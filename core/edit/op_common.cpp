@@ -4,7 +4,7 @@
 #include "core/edit/op_internal.h"
 #include "core/rig/anatomy.h"
 #include "core/plan/catalog.h"
-#include "core/synth/gesture_kit.h"
+#include "core/models/builtin.h"
 #include "core/rig/rig.h"
 
 namespace mar::edit::detail {
@@ -232,7 +232,7 @@ quat keepInRange(int joint, const quat& q, const quat& ref) {
         // The reference is outside too: clamp the angles (not for shoulders, whose Euler angles
         // do not match how the check judges them) or leave it.
         if (joint == LeftShoulder || joint == RightShoulder) return q;
-        return synth::gesture::clampToLimits(joint, q);
+        return anat::clampToLimits(joint, q);
     }
     float lo = 0.0f, hi = 1.0f;
     for (int i = 0; i < 10; ++i) {
@@ -301,6 +301,16 @@ void retime(Work& w, const std::vector<double>& pos) {
     }
     w.m = std::move(out);
     w.touched = std::move(touched);
+}
+
+Result<model::StepMotion> synthesizeStep(const Env& env, const ActionSpec& spec, float duration, const Pose& start) {
+    model::StepRequest req;
+    req.spec = spec;
+    req.duration = duration;
+    req.seed = env.ctx.seed;
+    req.start = start;
+    const model::MotionModel& m = env.ctx.model ? *env.ctx.model : models::defaultModel();
+    return m.generate(req);
 }
 
 Pose toCanonical(const Pose& w, float h, const vec3& o) {

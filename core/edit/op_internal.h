@@ -23,6 +23,9 @@ struct Env {
     float strength = 1.0f;   // for timing operators (applied at the scaled size)
 };
 
+// The edit context's model makes `spec` from `start` for `duration` seconds (AddAction, Direction).
+Result<model::StepMotion> synthesizeStep(const Env& env, const ActionSpec& spec, float duration, const Pose& start);
+
 // An operator returns what it did (for EditResult::applied) or why it could not apply.
 using OpResult = Result<std::string>;
 using OpFn = OpResult (*)(Work&, const EditOperator&, const Env&);

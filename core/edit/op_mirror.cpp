@@ -6,7 +6,7 @@
 
 #include "core/edit/op_internal.h"
 #include "core/rig/foot_contact.h"
-#include "core/synth/synth.h"
+#include "core/rig/rig.h"
 
 namespace mar::edit {
 
@@ -197,12 +197,7 @@ OpResult opDirection(Work& w, const EditOperator& op, const Env& env) {
         auto dir = flipped(sp);
         if (dir) {
             sp.params.direction = *dir;
-            synth::SynthRequest req;
-            req.spec = sp;
-            req.duration = w.m.duration();
-            req.seed = env.ctx.seed;
-            req.start = w.m.frames.front();
-            auto out = synth::synthesize(req);
+            auto out = synthesizeStep(env, sp, w.m.duration(), w.m.frames.front());
             if (out && out->motion.numFrames() > 1) {
                 Motion g = fitTo(std::move(out->motion), w.m);
                 PartSet parts = env.ctx.sourceParts ? env.ctx.sourceParts : out->parts;

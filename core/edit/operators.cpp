@@ -5,6 +5,7 @@
 #include <exception>
 
 #include "core/edit/op_internal.h"
+#include "core/plan/catalog.h"
 #include "core/rig/foot_contact.h"
 #include "core/rig/rig.h"
 
@@ -214,6 +215,21 @@ Result<EditResult> applyEdit(const Motion& source, const EditProgram& program, f
     } catch (const std::exception& e) {
         return Result<EditResult>::error(std::string("edit failed: ") + e.what());
     }
+}
+
+EditContext contextFromPlan(const ActionPlan& plan, PartSet knownParts) {
+    EditContext ctx;
+    ctx.sourceParts = knownParts;
+    if (!knownParts)
+        for (const auto& step : plan.steps)
+            for (const ActionSpec& a : step) {
+                PartSet p = a.parts;
+                if (!p)
+                    if (const ActionInfo* info = actionCatalog().find(a.action)) p = actionCatalog().partsFor(*info, a.params.side);
+                ctx.sourceParts |= p;
+            }
+    if (plan.steps.size() == 1 && plan.steps[0].size() == 1) ctx.sourceAction = plan.steps[0][0];
+    return ctx;
 }
 
 }  // namespace mar::edit

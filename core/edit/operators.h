@@ -36,7 +36,7 @@
 //   arm waves, the right arm takes the left arm's quiet motion). A leg swap also mirrors root,
 //   spine and head (weight shift) and the arms the source action drives.
 // - Direction "reverse": with ctx.sourceAction the action is regenerated through
-//   synth::synthesize with the direction flipped (forward<->backward, left<->right, clockwise<->
+//   the edit context's motion model with the direction flipped (forward<->backward, left<->right, clockwise<->
 //   counterclockwise; none = forward) from the same first pose and duration, replacing the parts
 //   the action drives. Without it (or when that fails) the clip is played backwards in time with
 //   the root path re-anchored at the first frame's position: a time-reversed walk is a backward
@@ -87,8 +87,9 @@
 #include <string>
 #include <vector>
 
-#include "core/plan/edit_program.h"
+#include "core/model/motion_model.h"
 #include "core/motion/motion.h"
+#include "core/plan/edit_program.h"
 #include "core/util/result.h"
 
 namespace mar::edit {
@@ -97,7 +98,13 @@ struct EditContext {
     std::optional<ActionSpec> sourceAction;  // what the clip was generated from, when known
     PartSet sourceParts = 0;                 // parts that action drives (0 = unknown)
     uint32_t seed = 1;                       // for operators that synthesise (AddAction, Direction)
+    const model::MotionModel* model = nullptr;  // who synthesises for them; none: models::defaultModel()
 };
+
+// What a clip generated from `plan` tells the operators: its action when the plan is exactly one
+// action (so they may regenerate it), and the parts its actions drive (`knownParts` when the
+// caller has them from the model, else the catalog's).
+EditContext contextFromPlan(const ActionPlan& plan, PartSet knownParts = 0);
 
 struct EditResult {
     Motion motion;

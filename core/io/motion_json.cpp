@@ -5,6 +5,7 @@
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <fstream>
 #include <random>
 
@@ -240,7 +241,9 @@ Result<Motion> parseDocument(const json& doc) {
             if (!(norm > 1e-6f)) return fail(w, "quaternion has zero length");
             if (std::fabs(norm - 1.0f) > 0.1f)
                 return fail(w, "not a unit quaternion (norm " + std::to_string(norm) + ")");
-            p.rot[j] = r / norm;
+            // Unit quaternions (as we write them) are kept bit for bit, so a motion survives the
+            // JSON round trip exactly and keeps its content hash (timeline caches, MotionRef).
+            p.rot[j] = std::fabs(norm - 1.0f) <= 4.0f * std::numeric_limits<float>::epsilon() ? r : r / norm;
         }
     }
 

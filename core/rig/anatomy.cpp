@@ -1,5 +1,6 @@
 #include "core/rig/anatomy.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -161,6 +162,16 @@ std::string limitViolation(int j, const quat& q, float margin) {
     if (auto s = check(a.flex, l.flex, "flexion"); !s.empty()) return s;
     if (auto s = check(a.abd, l.abd, "abduction"); !s.empty()) return s;
     return check(a.rot, l.rot, "rotation");
+}
+
+quat clampToLimits(int j, const quat& q, float inset) {
+    if (j <= 0 || j >= kNumJoints) return q;
+    Angles a = decompose(j, q);
+    const JointLimits& l = limits(j);
+    auto cl = [&](float v, Range r) { return std::clamp(v, r.lo + inset, r.hi - inset); };
+    Angles c{cl(a.flex, l.flex), cl(a.abd, l.abd), cl(a.rot, l.rot)};
+    if (c.flex == a.flex && c.abd == a.abd && c.rot == a.rot) return q;
+    return joint3(j, c.flex, c.abd, c.rot);
 }
 
 }  // namespace mar::anat

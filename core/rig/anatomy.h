@@ -47,6 +47,9 @@ struct JointLimits {
     Range flex, abd, rot;
 };
 const JointLimits& limits(int joint);
+// A rotation inside limits(joint) shrunk by `insetDeg`: unchanged when it already is, otherwise
+// its decomposed angles are clamped and recomposed.
+quat clampToLimits(int joint, const quat& q, float insetDeg = 1.0f);
 // Names the first limit a local rotation breaks ("left_knee flexion -12 deg < 0"), or "".
 // Shoulders are judged by the upper arm's direction (extension behind the frontal plane <= 60,
 // adduction across the midline <= 50), since their Euler angles depend on the order.

@@ -157,16 +157,6 @@ void aimPalm(const Skeleton& s, Pose& p, Side side, const vec3& normal, float we
     p.rot[el] = normalizeSafe(p.rot[el] * glm::angleAxis(ang * clamp01(weight), anat::axis(el, anat::Dof::Rotation)));
 }
 
-quat clampToLimits(int j, const quat& q, float inset) {
-    if (j <= 0 || j >= kNumJoints) return q;
-    anat::Angles a = anat::decompose(j, q);
-    const anat::JointLimits& l = anat::limits(j);
-    auto cl = [&](float v, anat::Range r) { return std::clamp(v, r.lo + inset, r.hi - inset); };
-    anat::Angles c{cl(a.flex, l.flex), cl(a.abd, l.abd), cl(a.rot, l.rot)};
-    if (c.flex == a.flex && c.abd == a.abd && c.rot == a.rot) return q;
-    return anat::joint3(j, c.flex, c.abd, c.rot);
-}
-
 // ---- Body ----
 
 void Body::spine(float flex, float lat, float rot) {

@@ -11,6 +11,7 @@
 #include <array>
 #include <vector>
 
+#include "core/rig/anatomy.h"
 #include "core/synth/synth.h"
 
 namespace mar::synth::gesture {
@@ -57,9 +58,7 @@ float solveArm(const Skeleton& s, Pose& p, Side side, const vec3& target, const 
 // (world). The palm faces -Y in the T-pose.
 void aimPalm(const Skeleton& s, Pose& p, Side side, const vec3& normal, float weight = 1.0f);
 
-// A rotation inside anat::limits(j) shrunk by `insetDeg`: unchanged when it already is,
-// otherwise its decomposed angles are clamped and recomposed.
-quat clampToLimits(int joint, const quat& q, float insetDeg = 1.0f);
+using anat::clampToLimits;
 
 // A path of arm vectors: direction and length interpolate separately (so a sweep from the side
 // to overhead swings round instead of folding the elbow through the shoulder); poles likewise.

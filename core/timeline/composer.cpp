@@ -7,6 +7,8 @@
 
 #include "core/compose/plan_motion.h"
 #include "core/compose/sinc.h"
+#include "core/models/builtin.h"
+#include "core/util/hash.h"
 #include "core/edit/operators.h"
 #include "core/text/edit_parser.h"
 #include "core/rig/foot_contact.h"
@@ -17,21 +19,6 @@ namespace mar::timeline {
 namespace {
 
 constexpr double kFps = 30.0;
-
-// FNV-1a over the bytes of the fields that determine a clip's generated motion.
-struct Hasher {
-    uint64_t h = 1469598103934665603ull;
-    void bytes(const void* p, size_t n) {
-        const auto* b = static_cast<const unsigned char*>(p);
-        for (size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
-    }
-    template <class T>
-    void pod(const T& v) { bytes(&v, sizeof v); }
-    void str(const std::string& s) {
-        pod(s.size());
-        bytes(s.data(), s.size());
-    }
-};
 
 // A placement: yaw about +Y then a ground offset, applied to a canonical motion's root.
 struct Placement {
@@ -95,9 +82,13 @@ void blendPart(Pose& dst, const Pose& a, const Pose& b, int part, float w) {
 
 }  // namespace
 
-uint64_t Composer::clipKey(const Clip& c, int frames, double speed, int repeat, uint64_t prevKey) {
-    Hasher h;
+Composer::Composer() : models_(models::builtinModels()) {}
+Composer::Composer(model::ModelSet models) : models_(std::move(models)) {}
+
+uint64_t Composer::clipKey(const Clip& c, const model::MotionModel* m, int frames, double speed, int repeat, uint64_t prevKey) {
+    Fnv1a h;
     h.str(c.prompt);
+    h.str(m ? m->cacheKey() : "unknown:" + c.model);
     h.pod(c.seed);
     h.pod(frames);
     h.pod(speed);
@@ -108,16 +99,22 @@ uint64_t Composer::clipKey(const Clip& c, int frames, double speed, int repeat, 
         if (!ver) break;
         h.str(ver->editText);
         h.pod(ver->editStrength);
-        h.pod(ver->source.has_value() ? reinterpret_cast<uintptr_t>(&*ver->source) : 0);
+        h.pod(ver->source.hash());
         v = ver->parent;
     }
     h.pod(prevKey);
     return h.h;
 }
 
-Composer::Entry Composer::generateEntry(const Clip& c, int frames, double speed, int repeat, const std::optional<Pose>& prevEnd) {
+Composer::Entry Composer::generateEntry(const Clip& c, const model::MotionModel* model, int frames, double speed, int repeat,
+                                        const std::optional<Pose>& prevEnd) const {
     const Skeleton& skel = defaultSkeleton();
     Entry e;
+    if (!model) {
+        e.error = "unknown motion model '" + c.model + "' (known: " + models_.namesText() + ")";
+        e.motion.frames.assign(static_cast<size_t>(std::max(frames, 1)), prevEnd.value_or(rig::neutralStance(skel)));
+        return e;
+    }
     const Version* root = c.versions.empty() ? nullptr : &c.versions.front();
     // Fits a generated or imported motion to the clip's frames (time-warped by the speed) and
     // puts its first frame at the origin facing +Z.
@@ -139,13 +136,11 @@ Composer::Entry Composer::generateEntry(const Clip& c, int frames, double speed,
         v = ver->parent;
     }
     std::reverse(chain.begin(), chain.end());
-    std::optional<ActionSpec> sourceAction;
+    edit::EditContext ctx;
+    ctx.seed = c.seed;
+    ctx.model = model;
     auto applyEdits = [&](Motion m) {
         for (const Version* ver : chain) {
-            edit::EditContext ctx;
-            ctx.sourceAction = sourceAction;
-            ctx.sourceParts = e.parts;
-            ctx.seed = c.seed;
             auto r = edit::applyEdit(m, parseEdit(ver->editText), static_cast<float>(ver->editStrength), ctx);
             if (!r) {
                 e.notes.push_back("edit \"" + ver->editText + "\" failed: " + r.message());
@@ -163,6 +158,7 @@ Composer::Entry Composer::generateEntry(const Clip& c, int frames, double speed,
     };
     if (root && root->source) {
         e.parts = c.partsOverride.value_or(kAllParts);
+        ctx.sourceParts = e.parts;
         e.motion = applyEdits(fit(*root->source));
     } else {
         ActionPlan plan = parsePrompt(c.prompt);
@@ -177,6 +173,7 @@ Composer::Entry Composer::generateEntry(const Clip& c, int frames, double speed,
         po.seed = c.seed;
         po.totalDuration = static_cast<float>(std::clamp(frames / kFps * speed, 0.2, 600.0));
         po.start = prevEnd;
+        po.model = model;
         auto pm = compose::motionFromPlan(plan, po);
         if (!pm) {
             e.error = pm.message();
@@ -187,7 +184,12 @@ Composer::Entry Composer::generateEntry(const Clip& c, int frames, double speed,
             for (const auto& st : pm->steps) parts |= st.parts;
             e.parts = c.partsOverride ? (*c.partsOverride & kAllParts) : (parts ? parts : kAllParts);
             for (const auto& n : pm->notes) e.notes.push_back(n);
-            if (plan.steps.size() == 1 && plan.steps[0].size() == 1) sourceAction = plan.steps[0][0];
+            for (const auto& st : pm->steps)
+                for (const auto& id : st.models)
+                    if (("+" + e.model + "+").find("+" + id + "+") == std::string::npos) e.model += (e.model.empty() ? "" : "+") + id;
+            edit::EditContext known = edit::contextFromPlan(plan, e.parts);
+            ctx.sourceAction = known.sourceAction;
+            ctx.sourceParts = known.sourceParts;
             e.motion = applyEdits(fit(pm->motion));
         }
     }
@@ -254,14 +256,15 @@ Composition Composer::compose(const Document& doc, const ComposeOptions& opt) {
             int frames = f1 - f0;
             double speed = std::isfinite(c->speed) ? std::clamp(c->speed, 0.1, 10.0) : 1.0;
             int repeat = std::clamp(c->repeat, 1, 100);
-            uint64_t key = clipKey(*c, frames, speed, repeat, prevKey);
+            const model::MotionModel* model = models_.find(c->model);
+            uint64_t key = clipKey(*c, model, frames, speed, repeat, prevKey);
             const Entry* e = nullptr;
             auto it = cache_.find(key);
             bool hit = it != cache_.end();
             if (hit) {
                 e = &it->second;
             } else {
-                work.fresh.emplace_back(key, generateEntry(*c, frames, speed, repeat, prevEnd));
+                work.fresh.emplace_back(key, generateEntry(*c, model, frames, speed, repeat, prevEnd));
                 e = &work.fresh.back().second;
             }
             work.items.push_back({c, key, f0, f1, hit, f0 <= prevEndFrame + 1});
@@ -297,6 +300,7 @@ Composition Composer::compose(const Document& doc, const ComposeOptions& opt) {
             r.unused = e.unused;
             r.notes = e.notes;
             r.parts = e.parts;
+            r.model = e.model;
             r.firstFrame = li.f0;
             r.endFrame = li.f1;
             r.cached = li.hit;

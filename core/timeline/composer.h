@@ -13,7 +13,8 @@
 // - Post-process: foot locking (two-bone IK) during contacts and ground contact, over the whole
 //   motion, so blend boundaries add no foot sliding.
 // - Deterministic for a given document; generated clips are cached by content (prompt, seed,
-//   timing, parts, edits, and the conditioning pose), so changing one clip regenerates only it
+//   timing, parts, edits, the model's cache key, an imported source's content hash, and the
+//   conditioning pose), so changing one clip regenerates only it
 //   and the clips after it on its lane; moving a clip in time regenerates nothing.
 #pragma once
 #include <array>
@@ -23,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "core/model/motion_model.h"
 #include "core/timeline/document.h"
 
 namespace mar::timeline {
@@ -35,6 +37,7 @@ struct ClipResult {
     std::vector<std::string> unused;  // prompt words that did not contribute
     std::vector<std::string> notes;
     PartSet parts = 0;                // parts it asked for
+    std::string model;                // the model(s) that made it ("procedural", "mocap+procedural"; "" imported)
     int firstFrame = 0, endFrame = 0; // [first, end) in the composed motion
     bool cached = false;              // served from the cache this time
 };
@@ -60,9 +63,13 @@ struct ComposeOptions {
     bool groundClamp = true;
 };
 
-// Holds the generation cache between calls (an explicit context object; one per worker).
+// Holds the generation cache between calls (an explicit context object; one per worker) and the
+// motion models clips choose from by name (Clip::model; "" = the set's default).
 class Composer {
 public:
+    Composer();                                      // the built-in models (models::builtinModels)
+    explicit Composer(model::ModelSet models);
+    const model::ModelSet& models() const { return models_; }
     Composition compose(const Document& doc, const ComposeOptions& opt = {});
     size_t cacheSize() const { return cache_.size(); }
     void clearCache() { cache_.clear(); }
@@ -76,10 +83,13 @@ private:
         bool fallback = false;
         std::vector<std::string> unused, notes;
         std::string error;
+        std::string model;
         uint64_t lastUse = 0;
     };
-    static uint64_t clipKey(const Clip& c, int frames, double speed, int repeat, uint64_t prevKey);
-    static Entry generateEntry(const Clip& c, int frames, double speed, int repeat, const std::optional<Pose>& prevEnd);
+    static uint64_t clipKey(const Clip& c, const model::MotionModel* m, int frames, double speed, int repeat, uint64_t prevKey);
+    Entry generateEntry(const Clip& c, const model::MotionModel* m, int frames, double speed, int repeat,
+                        const std::optional<Pose>& prevEnd) const;
+    model::ModelSet models_;
     std::map<uint64_t, Entry> cache_;
     uint64_t tick_ = 0;
 };

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/motion/motion.h"
+#include "core/motion/motion_ref.h"
 #include "core/plan/action_plan.h"
 
 namespace mar::timeline {
@@ -35,11 +36,8 @@ struct Version {
     VersionId parent = kNoId;       // kNoId for the root
     std::string editText;           // empty for the root
     float editStrength = 1.0f;      // 0..2: how far the edit moves from its parent
-    std::optional<Motion> source;   // an imported motion (root versions of "source" clips); none = generated
-    bool operator==(const Version& o) const {
-        return id == o.id && parent == o.parent && editText == o.editText && editStrength == o.editStrength &&
-               source.has_value() == o.source.has_value();
-    }
+    MotionRef source;               // an imported motion (root versions of "source" clips); empty = generated
+    bool operator==(const Version&) const = default;  // sources compare by content hash
 };
 
 struct Clip {
@@ -48,6 +46,7 @@ struct Clip {
     double start = 0.0;             // seconds from the timeline start, >= 0
     double duration = 3.0;          // seconds, > 0
     std::string prompt;
+    std::string model;                     // motion model id ("auto", "procedural", ...); "" = the composer's default
     std::optional<PartSet> partsOverride;  // none = parts from the text
     uint32_t seed = 1;
     double transitionIn = 8.0 / 30.0;      // TEACH Slerp transition length, seconds

@@ -197,6 +197,8 @@ Clip readClip(const json& j, const std::string& path, std::vector<std::string>* 
     c.start = o.number("start");
     c.duration = o.number("duration");
     c.prompt = o.string("prompt", std::string());
+    c.model = o.string("model", std::string());
+    if (c.model.size() > 64) fail(at(path, "model"), "is longer than 64 characters");
     if (const json* parts = o.find("parts"); parts && !parts->is_null()) {
         std::string pp = at(path, "parts");
         if (!parts->is_array()) fail(pp, "must be null or an array of part names (got " + typeName(*parts) + ")");
@@ -381,6 +383,7 @@ json clipJson(const Clip& c) {
     j["start"] = c.start;
     j["duration"] = c.duration;
     j["prompt"] = c.prompt;
+    if (!c.model.empty()) j["model"] = c.model;
     if (c.partsOverride) {
         json parts = json::array();
         for (int p = 0; p < kNumParts; ++p)

@@ -7,6 +7,8 @@
 #include <map>
 #include <unordered_map>
 
+#include "core/models/builtin.h"
+
 namespace mar::timeline {
 namespace {
 
@@ -104,8 +106,11 @@ private:
                 clipIssue("empty-parts", c, "its parts override names no part, so it drives nothing", false);
         }
 
-        bool hasSource = std::any_of(c.versions.begin(), c.versions.end(), [](const Version& v) { return v.source.has_value(); });
+        bool hasSource = std::any_of(c.versions.begin(), c.versions.end(), [](const Version& v) { return static_cast<bool>(v.source); });
         if (isBlank(c.prompt) && !hasSource) clipIssue("empty-prompt", c, "has no prompt to generate from");
+        if (!c.model.empty() && !models::defaultModels().find(c.model))
+            clipIssue("unknown-model", c,
+                      "names an unknown motion model '" + c.model + "' (known: " + models::defaultModels().namesText() + ")");
 
         if (!std::isfinite(c.speed)) clipIssue("not-finite", c, "speed is not a finite number");
         else if (c.speed < kMinSpeed || c.speed > kMaxSpeed)

@@ -1,0 +1,57 @@
+#include "app/inputs.h"
+
+#include <fstream>
+#include <sstream>
+
+#include "core/io/motion_file.h"
+#include "core/models/builtin.h"
+#include "core/timeline/composer.h"
+#include "core/timeline/project_json.h"
+#include "core/timeline/stmc_text.h"
+#include "core/timeline/validate.h"
+
+namespace mar::app {
+
+OptionSpec modelOption() { return {"--model", true, "motion model: auto (default), procedural"}; }
+
+Result<model::ModelSet> modelsFromArgs(const Args& args) {
+    model::ModelSet set = models::builtinModels();
+    if (auto name = args.get("--model"))
+        if (!set.setDefault(*name))
+            return Result<model::ModelSet>::error("unknown --model '" + *name + "' (known: " + set.namesText() + ")");
+    return set;
+}
+
+bool isTimelineFile(const std::filesystem::path& p) {
+    std::string ext = fileExtension(p);
+    if (ext == "txt") return true;
+    if (ext != "json") return false;
+    std::ifstream in(p, std::ios::binary);
+    char head[256] = {};
+    in.read(head, sizeof head - 1);
+    return std::string(head).find("marionette-project") != std::string::npos;
+}
+
+Result<timeline::Document> loadTimeline(const std::filesystem::path& p) {
+    if (fileExtension(p) == "json") return timeline::loadProject(p);
+    std::ifstream in(p, std::ios::binary);
+    if (!in) return Result<timeline::Document>::error("cannot read '" + p.string() + "'");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    std::vector<timeline::StmcIssue> issues;
+    auto d = timeline::importStmc(ss.str(), &issues);
+    if (!d) return Result<timeline::Document>::error(d.message() + (issues.empty() ? "" : " (" + issues.front().message + ")"));
+    return d;
+}
+
+Result<Motion> loadMotionOrTimeline(const std::filesystem::path& p, const model::ModelSet& models) {
+    if (!isTimelineFile(p)) return readMotionFile(p);
+    auto doc = loadTimeline(p);
+    if (!doc) return doc.status();
+    for (const auto& issue : timeline::validate(*doc))
+        if (issue.error) return Result<Motion>::error("invalid timeline: " + issue.message);
+    timeline::Composer c(models);
+    return c.compose(*doc).motion;
+}
+
+}  // namespace mar::app

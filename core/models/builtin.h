@@ -1,0 +1,18 @@
+// The models Marionette ships, by name: "procedural" (the action library), later "mocap" (the
+// motion database), and "auto", which routes each plan step to the first model covering it.
+// The only place that names the implementations (scripts/check_layers.sh enforces it).
+#pragma once
+#include "core/model/motion_model.h"
+
+namespace mar::models {
+
+// A fresh set of the built-in models; "auto" is the default. Cheap: models are stateless or
+// share their loaded data.
+model::ModelSet builtinModels();
+
+// The built-in set, built once (read-only afterwards) for callers that inject nothing.
+const model::ModelSet& defaultModels();
+// defaultModels().defaultModel(): what a plan, an edit or a clip uses when it names no model.
+const model::MotionModel& defaultModel();
+
+}  // namespace mar::models
