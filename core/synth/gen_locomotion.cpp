@@ -1,8 +1,12 @@
-// Locomotion and dynamic actions: idle, gait (walk/run/...), turns, steps, jumps, hops.
+// Locomotion and dynamic actions: idle, gait (walk/run/...), turns, steps, jumps, hops. The gait
+// styles are data (assets/actions/gaits.json); idle, jump and hop are physics/timing code.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 #include "core/rig/anatomy.h"
+#include "core/synth/action_data.h"
 #include "core/synth/gait.h"
 
 namespace mar::synth {
@@ -24,38 +28,17 @@ MoveDir moveDir(const GenContext& c, MoveDir def = MoveDir::Forward) {
     }
 }
 
-// Style presets by action, scaled by the prompt's speed and the seed.
-GaitStyle walkStyle(GenContext& c, float speedMul) {
-    GaitStyle s;
-    float k = std::clamp(speedMul, 0.4f, 2.2f);
-    s.speed = 1.25f * k * c.var.jitter(1.0f, 0.06f);
-    s.cadence = 110.0f * std::pow(k, 0.45f);
-    s.armSwing = c.var.jitter(18.0f, 0.2f) * std::sqrt(k);
-    s.clearance = 0.065f + 0.02f * (k - 1.0f);
-    s.stepWidth = c.var.jitter(0.085f, 0.1f);
-    if (k > 1.5f) {  // brisk walking: longer strides, more lean and swing
-        s.trunkLean = 7.0f;
-        s.pelvisDrop = 0.06f;
-    }
-    return s;
-}
-
-GaitStyle runStyle(GenContext& c, float speedMul, bool jog) {
-    GaitStyle s;
-    float k = std::clamp(speedMul, 0.5f, 1.8f);
-    s.speed = (jog ? 2.1f : 2.9f) * k * c.var.jitter(1.0f, 0.05f);
-    s.cadence = (jog ? 158.0f : 170.0f) * std::pow(k, 0.3f);
-    s.swingFrac = jog ? 0.62f : 0.7f;
-    s.clearance = jog ? 0.17f : 0.24f;  // real runs keep the ankle ~0.65 m below the pelvis
-    s.pelvisDrop = jog ? 0.07f : 0.08f;
-    s.bob = jog ? 0.03f : 0.035f;
-    s.trunkLean = jog ? 9.0f : 15.0f;
-    s.armSwing = c.var.jitter(jog ? 30.0f : 38.0f, 0.15f);
-    s.elbowBase = jog ? 80.0f : 88.0f;
-    s.elbowSwing = 12.0f;
-    s.heelStrike = 6.0f;
-    s.toeOff = 30.0f;
-    s.stepWidth = 0.06f;
+// The action's style from gaits.json, at the prompt's speed, direction and style.
+GaitStyle styleFor(const GaitAction& a, const GaitTable& t, GenContext& c, MoveDir dir) {
+    GaitStyle s = t.preset(a.preset)->at(c.var, speedParam(c) * a.speedFactor);
+    a.mod.apply(s);
+    if (dir == MoveDir::Backward) a.backward.apply(s);
+    else if (dir != MoveDir::Forward) a.sideways.apply(s);
+    for (const GaitStyleMod& sm : a.styles)
+        if (c.spec.params.style && std::find(sm.names.begin(), sm.names.end(), *c.spec.params.style) != sm.names.end())
+            sm.mod.apply(s);
+    if (a.treadM > 0.0f) s.speed = a.treadM / (60.0f / s.cadence);  // one tread per step
+    if (a.cadencePerSpeed > 0.0f) s.cadence = a.cadencePerSpeed * speedParam(c);
     return s;
 }
 
@@ -74,147 +57,60 @@ void gait(GenContext& c, Motion& m, GaitPlan plan) {
     generateGait(c, plan, m);
 }
 
-void walk(GenContext& c, Motion& m) {
+// Walk, run, jog, march, sneak, limp: along the prompt's direction (or a circle).
+void travel(const GaitAction& a, const GaitTable& t, GenContext& c, Motion& m) {
     GaitPlan p;
-    p.style = walkStyle(c, speedParam(c));
     p.dir = moveDir(c);
-    if (p.dir == MoveDir::Backward) {
-        p.style.speed *= 0.85f;  // real backward walking (Bandai capture): ~1.1-1.2 m/s
-        p.style.cadence *= 0.92f;
-        p.style.heelStrike = -6.0f;
-        p.style.toeOff = 8.0f;
-        p.style.armSwing *= 0.5f;
-    } else if (p.dir != MoveDir::Forward) {
-        p.style.speed *= 0.45f;
-        p.style.cadence *= 0.85f;
-        p.style.heelStrike = 0.0f;
-        p.style.toeOff = 6.0f;
-    }
-    if (c.spec.params.style == "tired" || c.spec.params.style == "sad" || c.spec.params.style == "old") {
-        p.style.speed *= 0.75f;
-        p.style.trunkLean += 8.0f;
-        p.style.armSwing *= 0.5f;
-    }
+    p.style = styleFor(a, t, c, p.dir);
     p.steps = countParam(c);
     gait(c, m, p);
 }
 
-void runGen(GenContext& c, Motion& m, bool jog) {
+void skip(const GaitAction& a, const GaitTable& t, GenContext& c, Motion& m) {
     GaitPlan p;
-    p.style = runStyle(c, speedParam(c), jog);
-    p.dir = moveDir(c);
-    if (p.dir != MoveDir::Forward) p.style.speed *= 0.5f;
+    p.style = styleFor(a, t, c, MoveDir::Forward);
     p.steps = countParam(c);
     gait(c, m, p);
 }
 
-void march(GenContext& c, Motion& m) {
+void sideStep(const GaitAction& a, const GaitTable& t, GenContext& c, Motion& m) {
     GaitPlan p;
-    p.style = walkStyle(c, speedParam(c) * 0.8f);
-    p.style.kneeLift = 0.16f;
-    p.style.armSwing = 35.0f;
-    p.style.elbowBase = 10.0f;
-    p.style.heelStrike = 4.0f;
-    p.style.cadence = 116.0f;
-    p.dir = moveDir(c);
-    p.steps = countParam(c);
-    gait(c, m, p);
-}
-
-void sneak(GenContext& c, Motion& m) {
-    GaitPlan p;
-    p.style = walkStyle(c, speedParam(c) * 0.45f);
-    p.style.pelvisDrop = 0.14f;
-    p.style.trunkLean = 18.0f;
-    p.style.heelStrike = -4.0f;
-    p.style.toeOff = 20.0f;
-    p.style.armSwing = 8.0f;
-    p.style.elbowBase = 60.0f;
-    p.style.clearance = 0.09f;
-    p.dir = moveDir(c);
-    p.steps = countParam(c);
-    gait(c, m, p);
-}
-
-void limp(GenContext& c, Motion& m) {
-    GaitPlan p;
-    p.style = walkStyle(c, speedParam(c) * 0.6f);
-    p.style.bob = 0.035f;
-    p.style.limp = 1.0f;
-    p.style.trunkLean = 8.0f;
-    p.dir = moveDir(c);
-    p.steps = countParam(c);
-    gait(c, m, p);
-}
-
-void skip(GenContext& c, Motion& m) {
-    GaitPlan p;
-    p.style = runStyle(c, speedParam(c) * 0.7f, true);
-    p.style.kneeLift = 0.15f;
-    p.style.bob = 0.06f;
-    p.style.armSwing = 45.0f;
-    p.style.elbowBase = 40.0f;
-    p.steps = countParam(c);
-    gait(c, m, p);
-}
-
-void sideStep(GenContext& c, Motion& m) {
-    GaitPlan p;
-    p.style = walkStyle(c, 0.5f * speedParam(c));
-    p.style.heelStrike = 0.0f;
-    p.style.toeOff = 5.0f;
-    p.style.stepWidth = 0.2f;
     auto d = c.spec.params.direction;
     p.dir = d == Direction::Right ? MoveDir::Right : MoveDir::Left;
     if (!d) p.dir = (c.spec.params.side == Side::Right) ? MoveDir::Right : MoveDir::Left;
+    p.style = styleFor(a, t, c, p.dir);
     p.steps = countParam(c);
     p.firstLeft = p.dir == MoveDir::Left;
     generateGait(c, p, m);
 }
 
-void stairs(GenContext& c, Motion& m) {
+void stairs(const GaitAction& a, const GaitTable& t, GenContext& c, Motion& m) {
     GaitPlan p;
-    p.style = walkStyle(c, 0.6f * speedParam(c));
-    p.style.rise = 0.16f;
-    p.style.clearance = 0.12f;
-    p.style.trunkLean = 10.0f;
-    p.style.speed = 0.28f / (60.0f / p.style.cadence);  // one 28 cm tread per step
+    p.style = styleFor(a, t, c, MoveDir::Forward);
     p.steps = countParam(c);
     if (c.spec.params.direction == Direction::Down) c.notes.push_back("stairs are climbed upwards (descending is not modelled yet)");
     gait(c, m, p);
 }
 
 // Turning on the spot: small pivot steps rotate the feet, the pelvis leads.
-void turn(GenContext& c, Motion& m, float defaultDeg) {
+void turn(const GaitAction& a, const GaitTable& t, GenContext& c, Motion& m, float defaultDeg) {
     float deg = c.spec.params.angleDeg ? *c.spec.params.angleDeg : defaultDeg;
     if (c.spec.params.direction == Direction::Around && !c.spec.params.angleDeg) deg = 180.0f;
     deg = std::clamp(deg, 5.0f, 1080.0f);
     bool right = c.spec.params.direction == Direction::Right || c.spec.params.direction == Direction::Clockwise ||
                  (!c.spec.params.direction && c.spec.params.side == Side::Right);
     GaitPlan p;
-    p.style = walkStyle(c, speedParam(c));
-    p.style.speed = 0.0f;
-    p.style.cadence = 100.0f * speedParam(c);
-    p.style.heelStrike = 2.0f;
-    p.style.toeOff = 8.0f;
-    p.style.clearance = 0.05f;
-    p.style.armSwing = 6.0f;
-    p.style.pelvisDrop = 0.03f;
-    p.style.bob = 0.006f;
+    p.style = styleFor(a, t, c, MoveDir::Forward);
     p.turnTotal = deg2rad(deg) * (right ? -1.0f : 1.0f);
-    p.steps = std::max(2, static_cast<int>(std::ceil(deg / 32.0f)));
+    p.steps = std::max(2, static_cast<int>(std::ceil(deg / a.degPerStep)));
     p.firstLeft = !right;
     generateGait(c, p, m);
 }
 
-void step(GenContext& c, Motion& m) {
+void step(const GaitAction& a, const GaitTable& t, GenContext& c, Motion& m) {
     GaitPlan p;
-    p.style = walkStyle(c, 0.7f * speedParam(c));
     p.dir = moveDir(c);
-    if (p.dir != MoveDir::Forward) {
-        p.style.speed *= 0.7f;
-        p.style.heelStrike = 0.0f;
-    }
+    p.style = styleFor(a, t, c, p.dir);
     p.steps = countParam(c) > 0 ? countParam(c) : 1;
     p.firstLeft = c.spec.params.side ? *c.spec.params.side != Side::Right : true;
     if (p.dir == MoveDir::Left) p.firstLeft = true;
@@ -396,20 +292,29 @@ void hop(GenContext& c, Motion& m) {
 
 }  // namespace
 
+Generator makeGaitGenerator(const std::string& id, const GaitTable& t) {
+    const GaitAction* a = t.action(id);
+    if (!a || !t.preset(a->preset)) return {};
+    using Fn = void (*)(const GaitAction&, const GaitTable&, GenContext&, Motion&);
+    Fn fn = id == "skip" ? skip : id == "side_step" ? sideStep : id == "climb_stairs" ? stairs : id == "step" ? step : travel;
+    if (id == "turn" || id == "spin") {
+        float deg = id == "turn" ? 90.0f : 360.0f;
+        return [a, &t, deg](GenContext& c, Motion& m) { turn(*a, t, c, m, deg); };
+    }
+    return [a, &t, fn](GenContext& c, Motion& m) { fn(*a, t, c, m); };
+}
+
 void registerLocomotion(std::vector<std::pair<std::string, Generator>>& out) {
     out.push_back({"idle", idle});
-    out.push_back({"walk", walk});
-    out.push_back({"run", [](GenContext& c, Motion& m) { runGen(c, m, false); }});
-    out.push_back({"jog", [](GenContext& c, Motion& m) { runGen(c, m, true); }});
-    out.push_back({"march", march});
-    out.push_back({"sneak", sneak});
-    out.push_back({"limp", limp});
-    out.push_back({"skip", skip});
-    out.push_back({"side_step", sideStep});
-    out.push_back({"climb_stairs", stairs});
-    out.push_back({"turn", [](GenContext& c, Motion& m) { turn(c, m, 90.0f); }});
-    out.push_back({"spin", [](GenContext& c, Motion& m) { turn(c, m, 360.0f); }});
-    out.push_back({"step", step});
+    for (const char* id : {"walk", "run", "jog", "march", "sneak", "limp", "skip", "side_step", "climb_stairs", "turn", "spin",
+                           "step"}) {
+        Generator g = makeGaitGenerator(id, gaitTable());
+        if (!g) {
+            std::fprintf(stderr, "marionette: built-in actions/gaits.json has no gait for '%s'\n", id);
+            std::abort();  // programmer error: the asset is compiled in
+        }
+        out.push_back({id, std::move(g)});
+    }
     out.push_back({"jump", jump});
     out.push_back({"hop", hop});
 }

@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "core/rig/anatomy.h"
+#include "core/synth/action_data.h"
 #include "core/synth/pose_body.h"
 #include "core/synth/synth.h"
 
@@ -93,6 +94,9 @@ struct Seq {
     }
 };
 
+// A key pose from assets/actions/key_poses.json; `side` resolves its leg_side / leg_other.
+const BodyAngles& pose(const char* name, Side side = kL) { return keyPoseTable().get(name, side); }
+
 // Small per-seed asymmetry and amplitude jitter on a key.
 BodyAngles vary(Seq& q, BodyAngles b, float spread = 1.0f) {
     float a = q.c.var.asym * spread;
@@ -118,25 +122,11 @@ Pose leanKeepingThighs(const Pose& p, float d) {
 
 void sitDownKeys(Seq& q) {
     float P = q.pace, a = q.amp;
-    BodyAngles lean = standAngles();
-    lean.pitch = 12.0f;
-    lean.spineFlex = 12.0f * a;
-    lean.neckFlex = -6.0f;
-    for (LegAngles& l : lean.leg) {
-        l.hip = 24.0f;
-        l.knee = 18.0f;
-    }
+    BodyAngles lean = pose("sit_down.lean");
+    lean.spineFlex *= a;
     q.add(0.5f * P, vary(q, lean), kFeet, Ease::In);
-    BodyAngles tr = standAngles();
-    tr.pitch = 22.0f;
-    tr.spineFlex = std::clamp(14.0f * a, 8.0f, 20.0f);  // ~36 deg of trunk lean at the transfer
-    tr.neckFlex = -12.0f;
-    for (LegAngles& l : tr.leg) {
-        l.hip = 84.0f;
-        l.knee = 70.0f;
-        l.abd = 5.0f;
-        l.rot = -5.0f;
-    }
+    BodyAngles tr = pose("sit_down.transfer");
+    tr.spineFlex = std::clamp(tr.spineFlex * a, 8.0f, 20.0f);
     q.add(0.6f * P, vary(q, tr), kFeet, Ease::Linear);
     BodyAngles seat = chairSitAngles();
     seat.spineFlex += q.c.var.uniform(-3.0f, 5.0f);
@@ -150,17 +140,7 @@ void standUpKeys(Seq& q) {
     pb::spine(lean, 16.0f * q.amp);
     pb::neck(lean, -10.0f);
     q.addPose(0.55f * P, lean, kFeet, Ease::In);
-    BodyAngles off = standAngles();
-    off.pitch = 24.0f;
-    off.spineFlex = 14.0f;
-    off.neckFlex = -10.0f;
-    for (LegAngles& l : off.leg) {
-        l.hip = 76.0f;
-        l.knee = 66.0f;
-        l.abd = 5.0f;
-        l.rot = -5.0f;
-    }
-    q.add(0.5f * P, vary(q, off), kFeet, Ease::Linear);
+    q.add(0.5f * P, vary(q, pose("stand_up.off")), kFeet, Ease::Linear);
     q.add(0.75f * P, vary(q, standAngles(), 0.5f), kFeet, Ease::Out);
 }
 
@@ -271,23 +251,10 @@ void kneelToStand(Seq& q, Side kneeling) {
     if ((a & kKnees) == kKnees || (a & kPalms)) {
         // Both knees (or hands and knees): trunk upright, then bring the front foot forward.
         q.add(0.6f * P, tallKneelAngles(), kKnees, Ease::MinJerk);
-        BodyAngles lift = tallKneelAngles();
-        lift.L(front).hip = 60.0f;
-        lift.L(front).knee = 110.0f;
-        lift.L(front).ankle = 0.0f;
-        q.add(0.4f * P, lift, knee(kneeling), Ease::Linear);
+        q.add(0.4f * P, pose("kneel_to_stand.lift", kneeling), knee(kneeling), Ease::Linear);
         q.add(0.35f * P, halfKneelAngles(kneeling), knee(kneeling) | sole(front), Ease::Out);
     }
-    BodyAngles rise = standAngles();
-    rise.pitch = 16.0f;
-    rise.spineFlex = 8.0f;
-    rise.L(front).hip = 50.0f;
-    rise.L(front).knee = 50.0f;
-    rise.L(kneeling).hip = -10.0f;
-    rise.L(kneeling).knee = 60.0f;
-    rise.L(kneeling).footPitch = -40.0f;
-    rise.L(kneeling).toe = 20.0f;
-    q.add(0.6f * P, rise, sole(front) | sole(kneeling), Ease::In);
+    q.add(0.6f * P, pose("kneel_to_stand.rise", kneeling), sole(front) | sole(kneeling), Ease::In);
     q.add(0.6f * P, vary(q, standAngles(), 0.5f), kFeet, Ease::Out);
 }
 
@@ -415,25 +382,12 @@ void genKneel(GenContext& c, Motion& m) {
     q.pace = q.fit(both ? 2.2f : 1.3f, 0.4f);
     float P = q.pace;
     Side f = other(k);
-    BodyAngles back = standAngles();
-    back.pitch = 6.0f;
-    back.L(k).hip = -14.0f;
-    back.L(k).knee = 75.0f;
-    back.L(k).flat = false;
-    back.L(k).ankle = -10.0f;
-    back.L(f).hip = 34.0f;
-    back.L(f).knee = 38.0f;
-    q.add(0.55f * P, vary(q, back), sole(f), Ease::MinJerk);
+    q.add(0.55f * P, vary(q, pose("kneel.back", k)), sole(f), Ease::MinJerk);
     BodyAngles half = halfKneelAngles(k);
     q.add(0.75f * P, vary(q, half), sole(f) | knee(k), Ease::MinJerk);
     if (both) {
         q.hold(0.2f * P);
-        BodyAngles lift = halfKneelAngles(k);
-        lift.L(f).hip = 40.0f;
-        lift.L(f).knee = 122.0f;
-        lift.L(f).flat = false;
-        lift.L(f).ankle = -20.0f;
-        q.add(0.4f * P, lift, knee(k), Ease::Linear);
+        q.add(0.4f * P, pose("kneel.lift", k), knee(k), Ease::Linear);
         q.add(0.35f * P, vary(q, tallKneelAngles()), kKnees, Ease::Out);
     }
     q.finish(m);
@@ -450,34 +404,16 @@ void genLunge(GenContext& c, Motion& m) {
     float a = std::clamp(q.amp, 0.6f, 1.3f);
     for (int i = 0; i < n; ++i) {
         float P = q.pace;
-        BodyAngles sw = standAngles();
-        sw.L(lead).hip = 50.0f * a;
-        sw.L(lead).knee = 60.0f;
-        sw.L(lead).flat = false;
-        sw.L(lead).ankle = 5.0f;
+        BodyAngles sw = pose("lunge.swing", lead);
+        sw.L(lead).hip *= a;
         q.add(0.35f * P, vary(q, sw), sole(tr), Ease::MinJerk);
-        BodyAngles land = standAngles();
-        land.L(lead).hip = 36.0f * a;
-        land.L(lead).knee = 10.0f;
-        land.L(tr).hip = -18.0f * a;
-        land.L(tr).knee = 12.0f;
-        land.L(tr).footPitch = -25.0f;
+        BodyAngles land = pose("lunge.land", lead);
+        land.L(lead).hip *= a;
+        land.L(tr).hip *= a;
         q.add(0.3f * P, land, kFeet, Ease::Linear);
-        BodyAngles low = standAngles();
-        low.pitch = 4.0f;
-        low.L(lead).hip = 86.0f;
-        low.L(lead).knee = 92.0f;
-        low.L(tr).hip = -10.0f;
-        low.L(tr).knee = 96.0f;
-        low.L(tr).footPitch = -55.0f;
-        low.L(tr).toe = 25.0f;
-        q.add(0.6f * P, vary(q, low), kFeet, Ease::Out);
+        q.add(0.6f * P, vary(q, pose("lunge.low", lead)), kFeet, Ease::Out);
         q.hold(0.25f * P);
-        BodyAngles up = standAngles();
-        up.L(lead).hip = 45.0f;
-        up.L(lead).knee = 55.0f;
-        up.L(lead).flat = false;
-        q.add(0.55f * P, up, sole(tr), Ease::MinJerk);
+        q.add(0.55f * P, pose("lunge.rise", lead), sole(tr), Ease::MinJerk);
         q.add(0.4f * P, vary(q, standAngles(), 0.5f), kFeet, Ease::Out);
     }
     q.finish(m);
@@ -766,19 +702,11 @@ void genStomp(GenContext& c, Motion& m) {
     q.pace = q.fit(n * per + 0.3f);
     float P = q.pace, a = std::clamp(q.amp, 0.6f, 1.3f);
     for (int i = 0; i < n; ++i) {
-        BodyAngles up = standAngles();
-        up.L(sp).abd = -3.0f;
-        up.L(sp).knee = 8.0f;
-        up.L(k).hip = 55.0f * a;
-        up.L(k).knee = 75.0f * a;
-        up.L(k).flat = false;
-        up.L(k).ankle = 5.0f;
-        up.pitch = -3.0f;
+        BodyAngles up = pose("stomp.lift", k);
+        up.L(k).hip *= a;
+        up.L(k).knee *= a;
         q.add(0.4f * P, vary(q, up), sole(sp), Ease::MinJerk);
-        BodyAngles hit = standAngles();
-        for (LegAngles& l : hit.leg) l.knee = 16.0f, l.hip = 10.0f;
-        hit.pitch = 4.0f;
-        q.add(0.13f * P, hit, kFeet, Ease::In);
+        q.add(0.13f * P, pose("stomp.hit"), kFeet, Ease::In);
         q.add(0.37f * P, standAngles(), kFeet, Ease::MinJerk);
     }
     q.finish(m);

@@ -3,8 +3,11 @@
 #include <algorithm>
 
 #include "core/rig/anatomy.h"
+#include "core/synth/action_data.h"
 
 namespace mar::synth::keys {
+
+using synth::keyPoseTable;
 
 Pose buildPose(const BodyAngles& b) {
     Pose p = Pose::rest();
@@ -27,21 +30,9 @@ Pose buildPose(const BodyAngles& b) {
     return p;
 }
 
-BodyAngles standAngles() { return BodyAngles{}; }
+BodyAngles standAngles() { return keyPoseTable().get("stand"); }
 
-BodyAngles chairSitAngles() {
-    BodyAngles b;
-    b.pitch = -4.0f;
-    b.spineFlex = 6.0f;
-    b.neckFlex = 6.0f;
-    for (LegAngles& l : b.leg) {
-        l.hip = 86.0f;
-        l.knee = 92.0f;
-        l.abd = 6.0f;
-        l.rot = -6.0f;
-    }
-    return b;
-}
+BodyAngles chairSitAngles() { return keyPoseTable().get("chair_sit"); }
 
 BodyAngles squatAngles(float d) {
     d = std::clamp(d, 0.0f, 1.0f);
@@ -59,102 +50,15 @@ BodyAngles squatAngles(float d) {
     return b;
 }
 
-BodyAngles floorSitAngles() {
-    BodyAngles b;
-    b.pitch = -24.0f;
-    b.spineFlex = 12.0f;
-    b.neckFlex = 10.0f;
-    for (int i = 0; i < 2; ++i) {
-        LegAngles& l = b.leg[i];
-        l.hip = 104.0f;
-        l.knee = 100.0f;
-        l.abd = 10.0f;
-        l.rot = -6.0f;
-        ArmAngles& a = b.arm[i];
-        a.relaxed = false;
-        a.dir = vec3(i == 0 ? 0.35f : -0.35f, -0.85f, -0.45f);
-        a.elbow = 8.0f;
-    }
-    return b;
-}
+BodyAngles floorSitAngles() { return keyPoseTable().get("floor_sit"); }
 
-BodyAngles supineAngles(bool kneesUp) {
-    BodyAngles b;
-    b.pitch = -82.0f;
-    b.spineFlex = -8.0f;
-    b.neckFlex = 10.0f;
-    for (int i = 0; i < 2; ++i) {
-        LegAngles& l = b.leg[i];
-        if (kneesUp) {
-            l.hip = 50.0f;
-            l.knee = 100.0f;
-            l.abd = 6.0f;
-            l.rot = -4.0f;
-        } else {
-            l.hip = 12.0f;  // level legs: the pelvis is tilted and the knee relaxed
-            l.knee = 4.0f;
-            l.ankle = -25.0f;
-            l.flat = false;
-            l.abd = 6.0f;
-            l.rot = -10.0f;
-        }
-        ArmAngles& a = b.arm[i];
-        a.relaxed = false;
-        a.dir = vec3(i == 0 ? 0.32f : -0.32f, -1.0f, 0.02f);
-        a.elbow = 10.0f;
-    }
-    return b;
-}
+BodyAngles supineAngles(bool kneesUp) { return keyPoseTable().get(kneesUp ? "supine_knees_up" : "supine"); }
 
-BodyAngles tallKneelAngles() {
-    BodyAngles b;
-    b.pitch = 2.0f;
-    b.spineFlex = 2.0f;
-    for (LegAngles& l : b.leg) {
-        l.hip = 2.0f;
-        l.knee = 84.0f;
-        l.ankle = -45.0f;  // tops of the feet on the floor, soles up
-        l.flat = false;
-        l.abd = 4.0f;
-        l.rot = 0.0f;
-    }
-    return b;
-}
+BodyAngles tallKneelAngles() { return keyPoseTable().get("tall_kneel"); }
 
-BodyAngles halfKneelAngles(Side kneeling) {
-    BodyAngles b = tallKneelAngles();
-    b.pitch = 4.0f;
-    LegAngles& f = b.L(kneeling == Side::Left ? Side::Right : Side::Left);
-    f.hip = 86.0f;
-    f.knee = 88.0f;
-    f.flat = true;
-    f.abd = 6.0f;
-    f.rot = -4.0f;
-    b.L(kneeling).hip = -6.0f;
-    return b;
-}
+BodyAngles halfKneelAngles(Side kneeling) { return keyPoseTable().get("half_kneel", kneeling); }
 
-BodyAngles quadrupedAngles() {
-    BodyAngles b;
-    b.pitch = 84.0f;
-    b.spineFlex = -6.0f;
-    b.neckFlex = -34.0f;
-    for (int i = 0; i < 2; ++i) {
-        LegAngles& l = b.leg[i];
-        l.hip = 84.0f;
-        l.knee = 82.0f;
-        l.ankle = -48.0f;
-        l.flat = false;
-        l.abd = 4.0f;
-        l.rot = 0.0f;
-        ArmAngles& a = b.arm[i];
-        a.relaxed = false;
-        a.dir = vec3(i == 0 ? 0.12f : -0.12f, 0.05f, 1.0f);
-        a.elbow = 6.0f;
-        a.twist = i == 0 ? -20.0f : 20.0f;
-    }
-    return b;
-}
+BodyAngles quadrupedAngles() { return keyPoseTable().get("quadruped"); }
 
 BodyAngles plankAngles(float elbow) {
     float e = std::clamp(elbow / 90.0f, 0.0f, 1.2f);

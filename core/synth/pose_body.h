@@ -34,7 +34,8 @@ struct BodyAngles {
 // Joint rotations for the angles (root at the origin; the key evaluator places it).
 Pose buildPose(const BodyAngles& b);
 
-// Stock postures (facing +Z). `side` picks the leading / kneeling leg where it matters.
+// Stock postures (facing +Z), read from assets/actions/key_poses.json. `side` picks the leading /
+// kneeling leg where it matters. Squat and plank are formulas of their depth and stay code.
 BodyAngles standAngles();
 BodyAngles chairSitAngles();                       // hips/knees ~90 deg, trunk upright
 BodyAngles squatAngles(float depth);               // depth 0..1 -> knee 0..118 deg, heels down

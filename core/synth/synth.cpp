@@ -6,6 +6,7 @@
 
 #include "core/rig/anatomy.h"
 #include "core/plan/catalog.h"
+#include "core/synth/action_data.h"
 #include "core/rig/foot_contact.h"
 
 namespace mar::synth {
@@ -77,19 +78,7 @@ float defaultDuration(const ActionSpec& spec) {
     }
     if (p.count && *p.count > 0) {
         int n = std::min(*p.count, 200);
-        const std::string& a = spec.action;
-        float per = 0.0f;
-        if (a == "walk" || a == "march" || a == "sneak" || a == "limp" || a == "climb_stairs") per = 0.55f;
-        else if (a == "run" || a == "jog" || a == "skip") per = 0.36f;
-        else if (a == "side_step" || a == "step") per = 0.8f;
-        else if (a == "jump") per = 1.5f;
-        else if (a == "hop") per = 0.55f;
-        else if (a == "jumping_jacks") per = 1.0f;
-        else if (a == "squat" || a == "lunge" || a == "push_up" || a == "sit_up") per = 2.0f;
-        else if (a == "clap") per = 0.45f;
-        else if (a == "punch" || a == "kick" || a == "nod" || a == "shake_head" || a == "knock") per = 0.7f;
-        else if (a == "wave") per = 0.6f;
-        else if (a == "spin" || a == "turn") per = 1.2f;
+        float per = repetitionTable().perRepetitionS(spec.action);  // assets/actions/repetitions.json
         if (per > 0) return std::clamp((n * per + 1.0f) / speed, 0.5f, 120.0f);
     }
     return std::clamp(d / speed, 0.3f, 120.0f);
