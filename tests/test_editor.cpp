@@ -1,4 +1,4 @@
-// Headless editor tests: the real frame loop driven by synthetic input (ui/editor_app.h), checked
+// Headless editor tests: the real frame loop driven by synthetic input (ui/editor_harness.h), checked
 // on the document state and on pixels. Each writes a screenshot into test::outputDir().
 #include <doctest/doctest.h>
 
@@ -20,7 +20,7 @@
 #include "core/format/npz.h"
 #include "core/timeline/project_json.h"
 #include "support.h"
-#include "ui/editor_app.h"
+#include "ui/editor_harness.h"
 
 using namespace mar;
 using namespace mar::ui;

@@ -1,7 +1,7 @@
 // The Marionette editor (DESIGN §1, §6): menu bar, 3D viewport with playback bar, timeline,
 // inspector, edit box + version history, messages. One frame loop serves three hosts:
 //  - runEditor: a GLFW window (input through ImGui_ImplGlfw, drawing through ImGuiGlRenderer);
-//  - EditorHarness: headless (EGL, else OSMesa) with synthetic input, for tests and benches;
+//  - EditorHarness (ui/editor_harness.h): headless with synthetic input, for tests and benches;
 //  - runEditorScreenshot: one headless frame of the whole editor written as a PNG.
 // Keyboard indices are GLFW key codes in every host (io.KeyMap is set the way the GLFW backend
 // sets it), so the harness and the window share the shortcut code.
@@ -12,9 +12,7 @@
 #include <optional>
 #include <string>
 
-#include "render/context.h"
 #include "render/image.h"
-#include "render/render_target.h"
 #include "ui/editor_state.h"
 #include "ui/editor_timeline.h"
 
@@ -104,48 +102,5 @@ int runEditorScreenshot(const std::filesystem::path& out, int width, int height,
 // Editor benchmark (prints figures): UI frame time median/p95 at 1280x720 with a 4-lane 60 s
 // project, time from typing a prompt to seeing its motion, peak memory.
 int runEditorBench();
-
-// Drives the real frame loop headlessly with synthetic input (tests, screenshots, benches).
-// Coordinates are in pixels from the top-left corner. Each gesture runs the frames it needs.
-class EditorHarness {
-public:
-    EditorHarness(int width = 1280, int height = 720, EditorOptions opt = defaultOptions(),
-                  render::Backend backend = render::Backend::Auto);
-    ~EditorHarness();
-    static EditorOptions defaultOptions();  // autosave off
-
-    const Status& status() const { return status_; }  // false when no headless GL context started
-    void frame(int n = 1);
-    void moveMouse(float x, float y);
-    void click(float x, float y, int button = 0);
-    void doubleClick(float x, float y);
-    // Clicks the centre of a named widget (TimelineView::widgets); false when it was not drawn.
-    bool clickWidget(const std::string& name);
-    void drag(float x0, float y0, float x1, float y1, int steps = 10, int button = 0);
-    void scroll(float x, float y, float dy, bool ctrl = false);
-    void type(const std::string& utf8);
-    void key(int glfwKey, bool ctrl = false, bool shift = false);
-    // Runs frames until the composition matches the document (false on timeout).
-    bool waitForComposition(double timeoutSeconds = 60.0);
-    render::Image capture();  // the last frame, top row first
-    Status screenshot(const std::filesystem::path& path);
-
-    EditorState& state() { return app_->state(); }
-    TimelineView& timeline() { return app_->timeline(); }
-    EditorApp& app() { return *app_; }
-    double frameSeconds() const { return lastFrameSeconds_; }
-
-private:
-    int w_, h_;
-    Status status_;
-    std::unique_ptr<render::Context> ctx_;
-    render::RenderTarget target_;
-    std::unique_ptr<EditorApp> app_;
-    float mx_ = -1, my_ = -1;
-    bool down_[3] = {false, false, false};
-    bool ctrl_ = false, shift_ = false;
-    int pressedKey_ = -1;
-    double lastFrameSeconds_ = 0;
-};
 
 }  // namespace mar::ui

@@ -12,6 +12,7 @@
 #include "core/motion/kinematics.h"
 #include "render/gl_api.h"
 #include "render/motion_view.h"
+#include "render/render_target.h"
 #include "ui/editor_app_impl.h"
 
 #if __has_include("core/edit/operators.h")
