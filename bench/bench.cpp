@@ -14,7 +14,7 @@
 #include "app/cmd_parse.h"
 #include "app/edit_coverage.h"
 #include "app/mocap_reference.h"
-#include "ui/editor_app.h"
+#include "bench/bench_editor.h"
 #include "app/commands.h"
 #include "core/body/mannequin.h"
 #include "core/edit/operators.h"
@@ -261,7 +261,7 @@ int cmdBench(const ArgList& argv) {
     }
     if (auto d = args->get("--mocap")) return compareWithMocap(*d);
     if (args->has("--timeline")) return benchTimeline(args->has("--quick") ? 5 : 15);
-    if (args->has("--editor")) return ui::runEditorBench();
+    if (args->has("--editor")) return runEditorBench();
     if (args->has("--io")) return benchIo(args->has("--quick") ? 3 : 7);
     const int reps = args->has("--quick") ? 5 : 25;
     std::printf("marionette bench (median of %d runs)\n", reps);

@@ -99,8 +99,4 @@ int runEditor(const std::optional<std::filesystem::path>& project = std::nullopt
 int runEditorScreenshot(const std::filesystem::path& out, int width, int height,
                         const std::optional<std::filesystem::path>& project = std::nullopt);
 
-// Editor benchmark (prints figures): UI frame time median/p95 at 1280x720 with a 4-lane 60 s
-// project, time from typing a prompt to seeing its motion, peak memory.
-int runEditorBench();
-
 }  // namespace mar::ui

@@ -1,0 +1,106 @@
+// `marionette bench --editor`: the whole editor driven headlessly (ui/editor_harness.h) on
+// OSMesa with a 4-lane, 60 s project. Prints figures; never fails because of a figure.
+#include "bench/bench_editor.h"
+
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <vector>
+
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+
+#include "ui/editor_harness.h"
+
+namespace mar::app {
+
+using timeline::LaneId;
+using ui::EditorHarness;
+using ui::EditorState;
+using ui::TimelineView;
+
+namespace {
+
+double percentile(std::vector<double> v, double q) {
+    if (v.empty()) return 0;
+    std::sort(v.begin(), v.end());
+    size_t i = static_cast<size_t>(q * static_cast<double>(v.size() - 1) + 0.5);
+    return v[std::min(i, v.size() - 1)];
+}
+
+timeline::Document benchDocument() {
+    timeline::Document d;
+    d.name = "bench 4 lanes 60 s";
+    const char* body[] = {"walk forward", "turn left", "jog in place", "sit down", "stand up", "walk backwards",
+                          "jump", "squat", "walk to the right", "stand still", "kick with the left leg", "walk forward slowly"};
+    const char* arms[] = {"wave with the right hand", "clap", "raise both arms", "point forward with the left hand"};
+    const char* head[] = {"look left", "nod", "look up", "shake the head"};
+    const char* spine[] = {"bend forward", "lean to the left", "twist the torso", "stretch"};
+    LaneId l0 = timeline::addLane(d, "Body").id, l1 = timeline::addLane(d, "Arms").id;
+    LaneId l2 = timeline::addLane(d, "Head").id, l3 = timeline::addLane(d, "Spine").id;
+    for (int i = 0; i < 12; ++i) timeline::addClip(d, l0, i * 5.0, 5.0, body[i]);
+    for (int i = 0; i < 8; ++i) timeline::addClip(d, l1, i * 7.5 + 1.0, 3.0, arms[i % 4]);
+    for (int i = 0; i < 6; ++i) timeline::addClip(d, l2, i * 10.0 + 4.0, 2.5, head[i % 4]);
+    for (int i = 0; i < 5; ++i) timeline::addClip(d, l3, i * 12.0 + 6.0, 3.0, spine[i % 4]);
+    return d;
+}
+
+}  // namespace
+
+int runEditorBench() {
+    EditorHarness h(1280, 720, EditorHarness::defaultOptions(), render::Backend::OSMesa);
+    if (!h.status()) {
+        std::fprintf(stderr, "marionette: bench --editor: no OSMesa context: %s\n", h.status().message().c_str());
+        return 1;
+    }
+    EditorState& st = h.state();
+    auto t0 = std::chrono::steady_clock::now();
+    st.replaceDocument(benchDocument(), {});
+    if (!h.waitForComposition(600.0)) {
+        std::fprintf(stderr, "marionette: bench --editor: composition timed out\n");
+        return 1;
+    }
+    double cold = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("editor bench: 1280x720, %zu lanes, %zu clips, %.1f s (OSMesa)\n", st.doc.lanes.size(), st.doc.clips.size(), st.duration());
+    std::printf("  first composition (cold, incl. UI frames): %.0f ms\n", cold * 1000.0);
+
+    st.select(st.doc.clips[3].id, false);
+    st.playing = true;
+    h.frame(10);
+    std::vector<double> times;
+    for (int i = 0; i < 120; ++i) {
+        h.frame();
+        times.push_back(h.frameSeconds());
+    }
+    st.playing = false;
+    std::printf("  UI frame (playing, full editor): median %.1f ms, p95 %.1f ms over %zu frames\n", percentile(times, 0.5) * 1000.0,
+                percentile(times, 0.95) * 1000.0, times.size());
+
+    // Typing a prompt into a new clip -> motion on screen. Lane 4 has a gap at 0..6 s.
+    std::vector<double> lat;
+    for (int rep = 0; rep < 3; ++rep) {
+        TimelineView& tv = h.timeline();
+        tv.scrollSeconds = 0;
+        tv.pixelsPerSecond = 60;
+        h.frame();
+        float x = tv.xAt(0.5 + rep * 1.6), y = tv.laneCenterY(3);
+        h.doubleClick(x, y);
+        const char* prompts[] = {"raise the right arm", "bow", "look right"};
+        h.type(prompts[rep]);
+        auto k0 = std::chrono::steady_clock::now();
+        h.key(GLFW_KEY_ENTER);
+        h.waitForComposition(120.0);
+        lat.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - k0).count());
+        h.frame();
+    }
+    std::printf("  prompt typed -> motion shown: median %.0f ms (3 runs: %.0f, %.0f, %.0f ms)\n", percentile(lat, 0.5) * 1000.0,
+                lat[0] * 1000.0, lat[1] * 1000.0, lat[2] * 1000.0);
+    rusage ru{};
+    getrusage(RUSAGE_SELF, &ru);
+    std::printf("  peak memory (RSS): %.0f MiB\n", static_cast<double>(ru.ru_maxrss) / 1024.0);
+    return 0;
+}
+
+}  // namespace mar::app

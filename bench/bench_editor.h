@@ -1,0 +1,9 @@
+// `marionette bench --editor` (bench/bench_editor.cpp): UI frame time median/p95 at 1280x720
+// with a 4-lane 60 s project, time from typing a prompt to seeing its motion, peak memory.
+#pragma once
+
+namespace mar::app {
+// Prints the figures; returns 0, or 1 with a one-line reason when no OSMesa context starts or
+// the composition times out.
+int runEditorBench();
+}  // namespace mar::app
