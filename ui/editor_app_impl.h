@@ -9,6 +9,7 @@
 #include "render/renderer.h"
 #include "ui/editor_app.h"
 #include "ui/imgui_renderer.h"
+#include "ui/viewport_scene.h"
 
 namespace mar::ui {
 
@@ -55,10 +56,7 @@ struct EditorApp::Impl {
     bool analysisValid = false;
     text::PromptAnalysis analysis;
 
-    // Joint positions of the shown composition (trajectories), rebuilt when it changes.
-    const void* positionsOf = nullptr;
-    uint64_t positionsRevision = static_cast<uint64_t>(-1);
-    std::vector<JointPositions> positions;
+    JointPathCache paths;  // joint positions of the shown composition (trajectories, contacts)
 
     size_t messagesSeen = 0;
     bool viewportDragging = false;
