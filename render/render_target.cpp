@@ -13,18 +13,34 @@ void RenderTarget::destroy() {
     if (color_) gl::DeleteRenderbuffers(1, &color_);
     if (depth_) gl::DeleteRenderbuffers(1, &depth_);
     if (resolveColor_) gl::DeleteRenderbuffers(1, &resolveColor_);
-    fbo_ = resolveFbo_ = color_ = depth_ = resolveColor_ = 0;
+    if (texture_) gl::DeleteTextures(1, &texture_);
+    fbo_ = resolveFbo_ = color_ = depth_ = resolveColor_ = texture_ = 0;
     w_ = h_ = 0;
 }
 
-Status RenderTarget::create(int width, int height, int samples) {
+namespace {
+// MSAA only for renderbuffer colour; 0 = none.
+int requested(int samples, RenderTarget::Color color) {
+    return samples > 1 && color == RenderTarget::Color::Renderbuffer ? samples : 0;
+}
+}  // namespace
+
+Status RenderTarget::resize(int width, int height, int samples, Color color) {
+    if (fbo_ && width == w_ && height == h_ && color == colorKind_ && requested(samples, color) == requestedSamples_)
+        return Status::ok();
+    return create(width, height, samples, color);
+}
+
+Status RenderTarget::create(int width, int height, int samples, Color color) {
     if (width <= 0 || height <= 0 || width > 16384 || height > 16384)
         return Status::error("render size must be between 1x1 and 16384x16384, got " + std::to_string(width) + "x" +
                              std::to_string(height));
     destroy();
     GLint maxSamples = 0;
     gl::GetIntegerv(GL_MAX_SAMPLES, &maxSamples);
-    samples_ = samples > 1 ? std::min(samples, static_cast<int>(maxSamples)) : 0;
+    requestedSamples_ = requested(samples, color);
+    samples_ = requestedSamples_ > 1 ? std::min(requestedSamples_, static_cast<int>(maxSamples)) : 0;
+    colorKind_ = color;
     w_ = width;
     h_ = height;
     auto storage = [&](unsigned rb, GLenum fmt) {
@@ -33,12 +49,24 @@ Status RenderTarget::create(int width, int height, int samples) {
         else gl::RenderbufferStorage(GL_RENDERBUFFER, fmt, w_, h_);
     };
     gl::GenFramebuffers(1, &fbo_);
-    gl::GenRenderbuffers(1, &color_);
+    if (color == Color::Texture) {
+        gl::GenTextures(1, &texture_);
+        gl::BindTexture(GL_TEXTURE_2D, texture_);
+        gl::TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, w_, h_, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
+        gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+        gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+        gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+        gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+        gl::BindTexture(GL_TEXTURE_2D, 0);
+    } else {
+        gl::GenRenderbuffers(1, &color_);
+        storage(color_, GL_RGBA8);
+    }
     gl::GenRenderbuffers(1, &depth_);
-    storage(color_, GL_RGBA8);
     storage(depth_, GL_DEPTH24_STENCIL8);
     gl::BindFramebuffer(GL_FRAMEBUFFER, fbo_);
-    gl::FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color_);
+    if (texture_) gl::FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, texture_, 0);
+    else gl::FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color_);
     gl::FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, depth_);
     if (gl::CheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
         destroy();

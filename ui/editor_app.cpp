@@ -27,8 +27,7 @@ EditorApp::~EditorApp() {
     if (imgui_) {
         ImGui::SetCurrentContext(imgui_);
         impl_->gui.shutdown();
-        impl_->view.release();
-        impl_.reset();  // the 3D renderer's GL objects go while the context is still current
+        impl_.reset();  // the 3D renderer's and the view's GL objects go while the context is current
         ImGui::DestroyContext(imgui_);
         imgui_ = nullptr;
     }

@@ -6,20 +6,13 @@
 
 #include "core/body/body_mesh.h"
 #include "core/text/prompt_parser.h"
+#include "render/render_target.h"
 #include "render/renderer.h"
 #include "ui/editor_app.h"
 #include "ui/imgui_renderer.h"
 #include "ui/viewport_scene.h"
 
 namespace mar::ui {
-
-// A colour texture + depth renderbuffer the 3D view is drawn into, then shown as an ImGui image.
-struct ViewFbo {
-    unsigned fbo = 0, tex = 0, depth = 0;
-    int w = 0, h = 0;
-    bool ensure(int width, int height);
-    void release();
-};
 
 enum class FileAction {
     None, Open, SaveAs, ImportMotion, ImportSmpl, ImportStmcAdd, ImportStmcReplace,
@@ -32,7 +25,7 @@ struct EditorApp::Impl {
     render::Renderer renderer;
     BodyMesh mesh;
     int meshHandle = -1;
-    ViewFbo view;
+    render::RenderTarget view;  // the 3D view (colour texture), shown as an ImGui image
     float contentScale = 1.0f;
 
     FileAction fileAction = FileAction::None;

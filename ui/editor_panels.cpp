@@ -62,44 +62,6 @@ uint32_t nextSeed(uint32_t s) {
 
 // [SECTION] scene
 
-bool ViewFbo::ensure(int width, int height) {
-    if (width <= 0 || height <= 0) return false;
-    if (fbo && width == w && height == h) return true;
-    release();
-    gl::GenFramebuffers(1, &fbo);
-    gl::GenTextures(1, &tex);
-    gl::GenRenderbuffers(1, &depth);
-    gl::BindTexture(GL_TEXTURE_2D, tex);
-    gl::TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, width, height, 0, GL_RGBA, GL_UNSIGNED_BYTE, nullptr);
-    gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-    gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-    gl::TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-    gl::BindTexture(GL_TEXTURE_2D, 0);
-    gl::BindRenderbuffer(GL_RENDERBUFFER, depth);
-    gl::RenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH24_STENCIL8, width, height);
-    gl::BindFramebuffer(GL_FRAMEBUFFER, fbo);
-    gl::FramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, tex, 0);
-    gl::FramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, depth);
-    bool ok = gl::CheckFramebufferStatus(GL_FRAMEBUFFER) == GL_FRAMEBUFFER_COMPLETE;
-    gl::BindFramebuffer(GL_FRAMEBUFFER, 0);
-    if (!ok) {
-        release();
-        return false;
-    }
-    w = width;
-    h = height;
-    return true;
-}
-
-void ViewFbo::release() {
-    if (fbo) gl::DeleteFramebuffers(1, &fbo);
-    if (tex) gl::DeleteTextures(1, &tex);
-    if (depth) gl::DeleteRenderbuffers(1, &depth);
-    fbo = tex = depth = 0;
-    w = h = 0;
-}
-
 namespace {
 
 // The viewport's state updates (camera framing and follow, joint paths), then its pure scene.
@@ -137,12 +99,12 @@ void EditorApp::viewportPanel() {
     viewportY = pos.y;
     viewportW = size.x;
     viewportH = size.y;
-    if (impl_->view.ensure(pw, ph)) {
-        gl::BindFramebuffer(GL_FRAMEBUFFER, impl_->view.fbo);
+    if (impl_->view.resize(pw, ph, 0, render::RenderTarget::Color::Texture)) {
+        impl_->view.bind();
         render::Scene s = viewportScene(st, *impl_, size.x / size.y, -1);
         impl_->renderer.render(s, pw, ph);
         gl::BindFramebuffer(GL_FRAMEBUFFER, 0);
-        ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(impl_->view.tex)), size, ImVec2(0, 1), ImVec2(1, 0));
+        ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(impl_->view.colorTexture())), size, ImVec2(0, 1), ImVec2(1, 0));
     } else {
         ImGui::Dummy(size);
     }
