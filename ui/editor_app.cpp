@@ -1,24 +1,21 @@
-// [SECTION] index: EditorApp (init, frame, layout) | window host | headless harness |
-// screenshot | benchmark
+// [SECTION] index: EditorApp (init, frame, layout) | window host | screenshot
 #include "ui/editor_app.h"
 
 #include <imgui.h>
 #include <backends/imgui_impl_glfw.h>
 
-#include <sys/resource.h>
-
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
-#include <thread>
 
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
 #include "core/body/mannequin.h"
 #include "core/body/smpl_model.h"
+#include "render/context.h"
 #include "render/gl_api.h"
 #include "ui/editor_app_impl.h"
+#include "ui/editor_harness.h"
 
 namespace mar::ui {
 
@@ -30,8 +27,7 @@ EditorApp::~EditorApp() {
     if (imgui_) {
         ImGui::SetCurrentContext(imgui_);
         impl_->gui.shutdown();
-        impl_->view.release();
-        impl_.reset();  // the 3D renderer's GL objects go while the context is still current
+        impl_.reset();  // the 3D renderer's and the view's GL objects go while the context is current
         ImGui::DestroyContext(imgui_);
         imgui_ = nullptr;
     }
@@ -395,172 +391,6 @@ int runEditor(const std::optional<std::filesystem::path>& project, const EditorW
     return 0;
 }
 
-// [SECTION] headless harness
-
-EditorOptions EditorHarness::defaultOptions() {
-    EditorOptions o;
-    o.autosave = false;
-    return o;
-}
-
-EditorHarness::EditorHarness(int width, int height, EditorOptions opt, render::Backend backend)
-    : w_(std::clamp(width, 64, 8192)), h_(std::clamp(height, 64, 8192)) {
-    render::ContextOptions co;
-    co.backend = backend == render::Backend::Window ? render::Backend::Auto : backend;
-    co.headless = true;
-    co.width = w_;
-    co.height = h_;
-    std::vector<std::string> log;
-    auto ctx = render::createContext(co, &log);
-    if (!ctx) {
-        status_ = ctx.status();
-        return;
-    }
-    ctx_ = std::move(*ctx);
-    if (Status s = target_.create(w_, h_, 0); !s) {
-        status_ = s;
-        return;
-    }
-    app_ = std::make_unique<EditorApp>(std::move(opt));
-    if (Status s = app_->init(1.0f); !s) {
-        status_ = s;
-        return;
-    }
-    frame();
-}
-
-EditorHarness::~EditorHarness() {
-    if (ctx_) (void)ctx_->makeCurrent();
-    app_.reset();
-    target_.destroy();
-}
-
-void EditorHarness::frame(int n) {
-    if (!status_ || !app_) return;
-    for (int i = 0; i < n; ++i) {
-        auto t0 = std::chrono::steady_clock::now();
-        ImGui::SetCurrentContext(app_->imgui());
-        ImGuiIO& io = ImGui::GetIO();
-        io.DisplaySize = ImVec2(static_cast<float>(w_), static_cast<float>(h_));
-        io.DisplayFramebufferScale = ImVec2(1, 1);
-        io.DeltaTime = 1.0f / 60.0f;
-        io.MousePos = mx_ < 0 ? ImVec2(-FLT_MAX, -FLT_MAX) : ImVec2(mx_, my_);
-        for (int b = 0; b < 3; ++b) io.MouseDown[b] = down_[b];
-        io.KeyCtrl = ctrl_;
-        io.KeyShift = shift_;
-        for (bool& k : io.KeysDown) k = false;
-        if (pressedKey_ >= 0 && pressedKey_ < static_cast<int>(IM_ARRAYSIZE(io.KeysDown))) io.KeysDown[pressedKey_] = true;
-        app_->frame(w_, h_, [this] { target_.bind(); });
-        gl::Finish();
-        lastFrameSeconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        ImGui::GetIO().MouseWheel = 0;
-    }
-}
-
-void EditorHarness::moveMouse(float x, float y) {
-    mx_ = x;
-    my_ = y;
-    frame();
-}
-
-void EditorHarness::click(float x, float y, int button) {
-    moveMouse(x, y);
-    down_[button] = true;
-    frame();
-    down_[button] = false;
-    frame();
-}
-
-void EditorHarness::doubleClick(float x, float y) {
-    moveMouse(x, y);
-    for (int i = 0; i < 2; ++i) {
-        down_[0] = true;
-        frame();
-        down_[0] = false;
-        frame();
-    }
-    frame();  // an inline editor opened by the double-click takes its focus
-}
-
-bool EditorHarness::clickWidget(const std::string& name) {
-    if (!app_) return false;
-    auto& w = app_->timeline().widgets;
-    auto it = w.find(name);
-    if (it == w.end()) return false;
-    auto r = it->second;
-    click(r[0] + r[2] * 0.5f, r[1] + r[3] * 0.5f);
-    return true;
-}
-
-void EditorHarness::drag(float x0, float y0, float x1, float y1, int steps, int button) {
-    moveMouse(x0, y0);
-    down_[button] = true;
-    frame();
-    steps = std::max(1, steps);
-    for (int i = 1; i <= steps; ++i) {
-        float t = static_cast<float>(i) / static_cast<float>(steps);
-        mx_ = x0 + (x1 - x0) * t;
-        my_ = y0 + (y1 - y0) * t;
-        frame();
-    }
-    down_[button] = false;
-    frame();
-}
-
-void EditorHarness::scroll(float x, float y, float dy, bool ctrl) {
-    mx_ = x;
-    my_ = y;
-    ctrl_ = ctrl;
-    if (app_) {
-        ImGui::SetCurrentContext(app_->imgui());
-        ImGui::GetIO().MouseWheel = dy;
-    }
-    frame();
-    ctrl_ = false;
-}
-
-void EditorHarness::type(const std::string& utf8) {
-    if (!app_) return;
-    ImGui::SetCurrentContext(app_->imgui());
-    ImGui::GetIO().AddInputCharactersUTF8(utf8.c_str());
-    frame();
-}
-
-void EditorHarness::key(int glfwKey, bool ctrl, bool shift) {
-    ctrl_ = ctrl;
-    shift_ = shift;
-    pressedKey_ = glfwKey;
-    frame();
-    pressedKey_ = -1;
-    frame();
-    ctrl_ = shift_ = false;
-}
-
-bool EditorHarness::waitForComposition(double timeoutSeconds) {
-    if (!app_) return false;
-    auto t0 = std::chrono::steady_clock::now();
-    for (;;) {
-        frame();
-        if (app_->state().upToDate()) {
-            frame();  // draw once with the result
-            return true;
-        }
-        if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > timeoutSeconds) return false;
-        std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    }
-}
-
-render::Image EditorHarness::capture() {
-    if (!status_ || !app_) return {};
-    return target_.read();
-}
-
-Status EditorHarness::screenshot(const std::filesystem::path& path) {
-    if (!status_) return status_;
-    render::Image img = capture();
-    return render::writePng(path, img);
-}
-
 // [SECTION] screenshot
 
 namespace {
@@ -612,90 +442,6 @@ int runEditorScreenshot(const std::filesystem::path& out, int width, int height,
         return 1;
     }
     std::printf("wrote %s (%dx%d)\n", out.string().c_str(), width, height);
-    return 0;
-}
-
-// [SECTION] benchmark
-
-namespace {
-
-double percentile(std::vector<double> v, double q) {
-    if (v.empty()) return 0;
-    std::sort(v.begin(), v.end());
-    size_t i = static_cast<size_t>(q * static_cast<double>(v.size() - 1) + 0.5);
-    return v[std::min(i, v.size() - 1)];
-}
-
-timeline::Document benchDocument() {
-    timeline::Document d;
-    d.name = "bench 4 lanes 60 s";
-    const char* body[] = {"walk forward", "turn left", "jog in place", "sit down", "stand up", "walk backwards",
-                          "jump", "squat", "walk to the right", "stand still", "kick with the left leg", "walk forward slowly"};
-    const char* arms[] = {"wave with the right hand", "clap", "raise both arms", "point forward with the left hand"};
-    const char* head[] = {"look left", "nod", "look up", "shake the head"};
-    const char* spine[] = {"bend forward", "lean to the left", "twist the torso", "stretch"};
-    LaneId l0 = timeline::addLane(d, "Body").id, l1 = timeline::addLane(d, "Arms").id;
-    LaneId l2 = timeline::addLane(d, "Head").id, l3 = timeline::addLane(d, "Spine").id;
-    for (int i = 0; i < 12; ++i) timeline::addClip(d, l0, i * 5.0, 5.0, body[i]);
-    for (int i = 0; i < 8; ++i) timeline::addClip(d, l1, i * 7.5 + 1.0, 3.0, arms[i % 4]);
-    for (int i = 0; i < 6; ++i) timeline::addClip(d, l2, i * 10.0 + 4.0, 2.5, head[i % 4]);
-    for (int i = 0; i < 5; ++i) timeline::addClip(d, l3, i * 12.0 + 6.0, 3.0, spine[i % 4]);
-    return d;
-}
-
-}  // namespace
-
-int runEditorBench() {
-    EditorHarness h(1280, 720, EditorHarness::defaultOptions(), render::Backend::OSMesa);
-    if (!h.status()) {
-        std::fprintf(stderr, "marionette: bench --editor: no OSMesa context: %s\n", h.status().message().c_str());
-        return 1;
-    }
-    EditorState& st = h.state();
-    auto t0 = std::chrono::steady_clock::now();
-    st.replaceDocument(benchDocument(), {});
-    if (!h.waitForComposition(600.0)) {
-        std::fprintf(stderr, "marionette: bench --editor: composition timed out\n");
-        return 1;
-    }
-    double cold = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("editor bench: 1280x720, %zu lanes, %zu clips, %.1f s (OSMesa)\n", st.doc.lanes.size(), st.doc.clips.size(), st.duration());
-    std::printf("  first composition (cold, incl. UI frames): %.0f ms\n", cold * 1000.0);
-
-    st.select(st.doc.clips[3].id, false);
-    st.playing = true;
-    h.frame(10);
-    std::vector<double> times;
-    for (int i = 0; i < 120; ++i) {
-        h.frame();
-        times.push_back(h.frameSeconds());
-    }
-    st.playing = false;
-    std::printf("  UI frame (playing, full editor): median %.1f ms, p95 %.1f ms over %zu frames\n", percentile(times, 0.5) * 1000.0,
-                percentile(times, 0.95) * 1000.0, times.size());
-
-    // Typing a prompt into a new clip -> motion on screen. Lane 4 has a gap at 0..6 s.
-    std::vector<double> lat;
-    for (int rep = 0; rep < 3; ++rep) {
-        TimelineView& tv = h.timeline();
-        tv.scrollSeconds = 0;
-        tv.pixelsPerSecond = 60;
-        h.frame();
-        float x = tv.xAt(0.5 + rep * 1.6), y = tv.laneCenterY(3);
-        h.doubleClick(x, y);
-        const char* prompts[] = {"raise the right arm", "bow", "look right"};
-        h.type(prompts[rep]);
-        auto k0 = std::chrono::steady_clock::now();
-        h.key(GLFW_KEY_ENTER);
-        h.waitForComposition(120.0);
-        lat.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - k0).count());
-        h.frame();
-    }
-    std::printf("  prompt typed -> motion shown: median %.0f ms (3 runs: %.0f, %.0f, %.0f ms)\n", percentile(lat, 0.5) * 1000.0,
-                lat[0] * 1000.0, lat[1] * 1000.0, lat[2] * 1000.0);
-    rusage ru{};
-    getrusage(RUSAGE_SELF, &ru);
-    std::printf("  peak memory (RSS): %.0f MiB\n", static_cast<double>(ru.ru_maxrss) / 1024.0);
     return 0;
 }
 
