@@ -1,14 +1,16 @@
 // marionette export INPUT... -o OUT [--format EXT] [--shard k/n]
-// marionette import FILE -o OUT
+// marionette import FILE -o OUT [--asf SKELETON.asf] [--fps N]
 // Formats follow the file extensions (core/io/motion_file.h); timelines (.txt STMC, project
 // .json) are composed first.
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 
 #include "app/batch.h"
 #include "app/cli.h"
 #include "app/commands.h"
+#include "core/io/asf_amc.h"
 #include "core/io/bvh.h"
 #include "core/io/motion_file.h"
 #include "core/io/motion_json.h"
@@ -126,15 +128,18 @@ int cmdExport(const ArgList& argv) {
 int cmdImport(const ArgList& argv) {
     static const std::vector<OptionSpec> opts = {
         {"-o", true, "output: .json motion, .bvh, .glb, .fbx, .npz, or .txt / project .json for timelines"},
+        {"--asf", true, "ASF skeleton of an .amc input (default: the only .asf beside it, or the subject's)"},
+        {"--fps", true, "capture rate of an .amc input (default 120, CMU's rate)"},
         {"--help", false, "show this help"},
     };
     auto args = parseArgs(argv, opts);
     if (!args) return fail(args.message());
     if (args->has("--help")) {
         std::printf(
-            "usage: marionette import FILE.(bvh|npz|glb|json|txt) -o OUT\n"
+            "usage: marionette import FILE.(bvh|amc|npz|glb|json|txt) -o OUT [--asf SKELETON.asf] [--fps N]\n"
             "Converts an external file into Marionette's motion (or timeline). Foreign BVH skeletons\n"
-            "(CMU, Bandai Namco, Mixamo, generic) are retargeted; AMASS .npz is converted from Z up.\n\n%s",
+            "(CMU, Bandai Namco, Mixamo, Character Creator, generic) and CMU ASF/AMC are retargeted;\n"
+            "AMASS .npz is converted from Z up.\n\n%s",
             formatOptions(opts).c_str());
         return 0;
     }
@@ -142,7 +147,19 @@ int cmdImport(const ArgList& argv) {
     auto out = args->get("-o");
     if (!out) return fail("import needs -o OUTPUT");
     const std::filesystem::path in = args->positional[0];
-    if (isTimelineFile(in)) {
+    const bool amc = fileExtension(in) == "amc";
+    if (!amc && (args->has("--asf") || args->has("--fps"))) return fail("--asf and --fps apply to .amc inputs only");
+    if (amc) {
+        AsfAmcImportOptions o;
+        if (auto f = args->get("--fps")) {
+            char* end = nullptr;
+            o.fps = std::strtof(f->c_str(), &end);
+            if (end == f->c_str() || *end != '\0' || !(o.fps > 0.0f) || o.fps > 1000.0f) return fail("--fps must be a number in (0, 1000]");
+        }
+        auto m = importAsfAmc(in, args->get("--asf").value_or(""), o);
+        if (!m) return fail(m.message());
+        if (Status s = writeMotionFile(*m, *out); !s) return fail(s.message());
+    } else if (isTimelineFile(in)) {
         auto doc = loadTimeline(in);
         if (!doc) return fail(doc.message());
         std::string ext = fileExtension(*out);

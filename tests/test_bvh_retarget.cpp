@@ -471,3 +471,123 @@ TEST_CASE("BVH retarget: real captures import as plausible figures") {
         }
     }
 }
+
+namespace {
+
+// A Character Creator (iClone) style rig in centimetres: CC_Base_Hip holds CC_Base_Pelvis (the
+// thighs) and CC_Base_Waist (the spine) side by side, zero-length twist and share bones, and, for
+// zUp, an RL_BoneRoot above the hip with everything turned to Z up. Frame 1 bends the left knee
+// by kneeDeg (rotation about +X).
+std::string ccBvh(bool zUp, float kneeDeg) {
+    struct J { std::string name; int parent; vec3 off; };
+    std::vector<J> js;
+    auto add = [&](const std::string& n, int p, vec3 o) {
+        js.push_back({n, p, o});
+        return static_cast<int>(js.size()) - 1;
+    };
+    int root = zUp ? add("RL_BoneRoot", -1, {0, 0, 0}) : -1;
+    int hip = add("CC_Base_Hip", root, {0, 95, 0});
+    int pelvis = add("CC_Base_Pelvis", hip, {0, 0, 0});
+    int knee[2] = {0, 0};
+    for (int s : {1, -1}) {
+        std::string p = s > 0 ? "CC_Base_L_" : "CC_Base_R_";
+        int th = add(p + "Thigh", pelvis, {s * 9.0f, -5, 0});
+        add(p + "ThighTwist01", th, {0, 0, 0});
+        int ca = add(p + "Calf", th, {0, -42, 0});
+        knee[s > 0 ? 0 : 1] = ca;
+        add(p + "KneeShareBone", ca, {0, 0, 0});
+        int ft = add(p + "Foot", ca, {0, -42, 0});
+        add(p + "ToeBase", ft, {0, -6, 13});
+    }
+    int waist = add("CC_Base_Waist", hip, {0, 6, 0});
+    int s1 = add("CC_Base_Spine01", waist, {0, 12, 0});
+    int s2 = add("CC_Base_Spine02", s1, {0, 14, 0});
+    int n1 = add("CC_Base_NeckTwist01", s2, {0, 20, 0});
+    int n2 = add("CC_Base_NeckTwist02", n1, {0, 5, 0});
+    int head = add("CC_Base_Head", n2, {0, 5, 0});
+    add("CC_Base_L_Eye", head, {3, 8, 8});
+    for (int s : {1, -1}) {
+        std::string p = s > 0 ? "CC_Base_L_" : "CC_Base_R_";
+        int cl = add(p + "Clavicle", s2, {s * 3.0f, 16, 0});
+        int ua = add(p + "Upperarm", cl, {s * 14.0f, 0, 0});
+        add(p + "UpperarmTwist01", ua, {0, 0, 0});
+        int fa = add(p + "Forearm", ua, {s * 27.0f, 0, 0});
+        int hd = add(p + "Hand", fa, {s * 25.0f, 0, 0});
+        add(p + "Mid1", hd, {s * 9.0f, 0, 0});
+        add(p + "Breast", s2, {s * 9.0f, 5, 10});
+    }
+    const quat toZ = axisAngle(vec3(1, 0, 0), deg2rad(90.0f));  // Y up -> Z up, a proper rotation
+    std::vector<std::vector<int>> kids(js.size());
+    for (size_t i = 0; i < js.size(); ++i)
+        if (js[i].parent >= 0) kids[js[i].parent].push_back(static_cast<int>(i));
+    std::string out = "HIERARCHY\n";
+    int channels = 0;
+    std::vector<int> first(js.size(), 0);
+    auto emit = [&](auto&& self, int j) -> void {
+        vec3 o = zUp ? toZ * js[j].off : js[j].off;
+        out += std::string(js[j].parent < 0 ? "ROOT " : "JOINT ") + js[j].name + "\n{\nOFFSET ";
+        appendVec(out, o);
+        out += js[j].parent < 0 ? "\nCHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation\n"
+                                : "\nCHANNELS 3 Zrotation Yrotation Xrotation\n";
+        first[j] = channels;
+        channels += js[j].parent < 0 ? 6 : 3;
+        for (int k : kids[j]) self(self, k);
+        if (kids[j].empty()) out += "End Site\n{\nOFFSET 0 0 0\n}\n";
+        out += "}\n";
+    };
+    emit(emit, 0);
+    out += "MOTION\nFrames: 2\nFrame Time: 0.0333333\n";
+    for (int f = 0; f < 2; ++f) {
+        std::vector<float> v(static_cast<size_t>(channels), 0.0f);
+        for (int a = 0; a < 3; ++a) v[a] = (zUp ? vec3(0.0f) : js[0].off)[a];
+        if (f == 1) v[first[knee[0]] + 2] = kneeDeg;  // Xrotation is the third channel
+        for (float x : v) out += std::to_string(x) + " ";
+        out += "\n";
+    }
+    return out;
+}
+
+}  // namespace
+
+TEST_CASE("BVH retarget: Character Creator rigs (split hip, pelvis and waist; RL_BoneRoot Z up)") {
+    std::vector<std::vector<JointPositions>> results;
+    for (bool zUp : {false, true}) {
+        CAPTURE(zUp);
+        Result<BvhClip> clip = parseBvh(ccBvh(zUp, 60.0f));
+        REQUIRE_MESSAGE(clip.isOk(), clip.message());
+        RetargetReport rep;
+        Result<Motion> m = retargetBvh(*clip, {}, &rep);
+        REQUIRE_MESSAGE(m.isOk(), m.message());
+        CHECK(rep.skeletonKind == "cc");
+        CHECK(rep.upAxis == (zUp ? "Z" : "Y"));
+        CHECK(rep.unitScale == doctest::Approx(100.0f));
+        CHECK(rep.mapping[Pelvis] == "CC_Base_Hip");
+        CHECK(rep.mapping[LeftHip] == "CC_Base_L_Thigh");
+        CHECK(rep.mapping[RightKnee] == "CC_Base_R_Calf");
+        CHECK(rep.mapping[LeftAnkle] == "CC_Base_L_Foot");
+        CHECK(rep.mapping[LeftFoot] == "CC_Base_L_ToeBase");
+        CHECK(rep.mapping[Spine1] == "CC_Base_Waist");
+        CHECK(rep.mapping[Spine2] == "CC_Base_Spine01");
+        CHECK(rep.mapping[Spine3] == "CC_Base_Spine02");
+        CHECK(rep.mapping[Neck] == "CC_Base_NeckTwist02");
+        CHECK(rep.mapping[Head] == "CC_Base_Head");
+        CHECK(rep.mapping[LeftCollar] == "CC_Base_L_Clavicle");
+        CHECK(rep.mapping[LeftShoulder] == "CC_Base_L_Upperarm");
+        CHECK(rep.mapping[RightElbow] == "CC_Base_R_Forearm");
+        CHECK(rep.mapping[RightWrist] == "CC_Base_R_Hand");
+        REQUIRE(m->numFrames() == 2);
+        std::vector<JointPositions> P = motionJointPositions(*m);
+        CHECK(P[0][LeftHip].x > P[0][RightHip].x + 0.1f);  // left is +X
+        CHECK(facing(P[0]).z > 0.99f);
+        CHECK(P[0][Head].y > P[0][Pelvis].y + 0.4f);
+        CHECK(std::fabs(soleHeight(*m, P[0])) < 1e-3f);
+        // The knee bends backwards: the left shin points 60 degrees behind straight down.
+        vec3 shin = glm::normalize(P[1][LeftAnkle] - P[1][LeftKnee]);
+        CHECK(shin.z == doctest::Approx(-std::sin(deg2rad(60.0f))).epsilon(0.02));
+        CHECK(glm::normalize(P[1][RightAnkle] - P[1][RightKnee]).y < -0.99f);
+        results.push_back(P);
+    }
+    // Z up with RL_BoneRoot gives the same figure as Y up.
+    for (size_t f = 0; f < results[0].size(); ++f)
+        for (int j = 0; j < kNumJoints; ++j) CHECK(glm::length(results[0][f][j] - results[1][f][j]) < 1e-3f);
+}

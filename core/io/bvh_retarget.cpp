@@ -310,6 +310,7 @@ std::string skeletonKind(const BvhSkeletonData& sk) {
     if (smpl) return "smpl";
     for (const BvhJoint& j : sk.joints)
         if (lowerAscii(j.name).rfind("mixamorig", 0) == 0) return "mixamo";
+    if (sk.find("CC_Base_Hip") >= 0) return "cc";  // Reallusion Character Creator / iClone
     if (sk.find("joint_Root") >= 0 || (sk.find("Toes_L") >= 0 && sk.find("UpperArm_L") >= 0)) return "bandai";
     // CMU conversions: fairmotion/cgspeed (LHipJoint, LowerBack) and the Daz-friendly naming (lButtock, abdomen).
     for (const char* n : {"LHipJoint", "RHipJoint", "LowerBack", "lowerneck", "lButtock", "rButtock"})
@@ -341,6 +342,26 @@ Result<Mapping> mapSkeleton(const BvhSkeletonData& sk) {
         for (int c : t.kids[i]) {
             if (isLegBranch(c)) legs.push_back(c);
             else if (isUpperBranch(c)) up = c;
+        }
+        if (legs.size() >= 2 && up >= 0) {
+            pelvis = static_cast<int>(i);
+            spineChild = up;
+            legBranches = legs;
+        }
+    }
+    // Character Creator / iClone rigs split the hips: CC_Base_Hip -> CC_Base_Pelvis -> thighs and
+    // CC_Base_Hip -> CC_Base_Waist -> spine. A child without leg words of its own that carries two
+    // leg branches is such a leg hub; the joint above it is the pelvis and the hub is folded.
+    for (size_t i = 0; i < sk.joints.size() && pelvis < 0; ++i) {
+        std::vector<int> legs;
+        int up = -1;
+        for (int c : t.kids[i]) {
+            if (isUpperBranch(c)) up = c;
+            if (!isLegBranch(c) || (t.names[c].cls & kLeg)) continue;
+            std::vector<int> hub;
+            for (int g : t.kids[c])
+                if (isLegBranch(g)) hub.push_back(g);
+            if (hub.size() >= 2 && legs.empty()) legs = hub;
         }
         if (legs.size() >= 2 && up >= 0) {
             pelvis = static_cast<int>(i);

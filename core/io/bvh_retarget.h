@@ -5,7 +5,9 @@
 // 1. Mapping, by structure plus name keywords (case-insensitive; "mixamorig:" prefixes dropped;
 //    left/right as words, l/r/L/R prefixes or suffixes, .L/_r, glued "lhand"). The pelvis is the
 //    first joint with two leg branches (thigh/upleg/knee/shin/calf/leg/foot/ankle/toe words, no arm
-//    or head words) and a branch holding the arms and the head; the chest is the common ancestor
+//    or head words) and a branch holding the arms and the head, else (Character Creator's
+//    CC_Base_Hip -> CC_Base_Pelvis -> thighs, CC_Base_Hip -> CC_Base_Waist -> spine) the first joint
+//    with such a spine branch and a child without leg words of its own carrying the two legs; the chest is the common ancestor
 //    of all arm joints (shoulder/collar/clavicle/arm/elbow/hand/wrist words); the head is the first
 //    joint named head above it. The first two joints between pelvis and chest drive spine1 and
 //    spine2; the neck is the joint whose bone ends at the head. Along each limb chain the knee
@@ -70,7 +72,7 @@ struct RetargetOptions {
 };
 
 struct RetargetReport {
-    std::string skeletonKind;             // "cmu", "bandai", "mixamo", "smpl" or "generic"
+    std::string skeletonKind;             // "cmu", "bandai", "mixamo", "cc" (Character Creator), "smpl" or "generic"
     std::map<int, std::string> mapping;   // SMPL joint index -> source joint name (mapped joints only)
     float unitScale = 1.0f;               // file units per metre used
     std::string upAxis;                   // source up axis: "Y", "Z", "-Z", "X", "-X" or "-Y"

@@ -5,6 +5,7 @@
 
 #include "core/body/mannequin.h"
 #include "core/io/amass_npz.h"
+#include "core/io/asf_amc.h"
 #include "core/io/bvh.h"
 #include "core/io/bvh_retarget.h"
 #include "core/io/gltf_export.h"
@@ -28,9 +29,11 @@ Result<Motion> readMotionFile(const std::filesystem::path& path) {
     std::string ext = fileExtension(path);
     if (ext == "json") return readMotionJson(path);
     if (ext == "bvh") return importBvhFile(path);  // our skeleton, or retargeted from CMU/Mixamo/...
+    if (ext == "amc") return importAsfAmc(path);  // skeleton: the .asf beside it, retargeted like a CMU BVH
+    if (ext == "asf") return Result<Motion>::error(path.string() + " is an ASF skeleton without motion; read the .amc beside it");
     if (ext == "glb" || ext == "gltf") return readGlb(path);
     if (ext == "npz") return readAmassNpz(path);
-    return Result<Motion>::error("cannot read motion from '" + path.string() + "': unsupported extension (use .json, .bvh, .glb or .npz)");
+    return Result<Motion>::error("cannot read motion from '" + path.string() + "': unsupported extension (use .json, .bvh, .amc, .glb or .npz)");
 }
 
 Status writeMotionFile(const Motion& m, const std::filesystem::path& path) {
