@@ -335,12 +335,12 @@ TEST_CASE("ASF/AMC: files, the skeleton found beside the motion, and the format 
 }
 
 TEST_CASE("CMU data: every ASF/AMC and BVH trial imports as an upright, grounded figure") {
-    // MARIONETTE_CMU_DIR points at the folder from a checkout that has no ../shared next to it.
+    // MARIONETTE_SHARED_DATA points at shared/data from a checkout that has no ../shared beside it.
     std::filesystem::path dir;
-    if (const char* env = std::getenv("MARIONETTE_CMU_DIR")) dir = env;
+    if (const char* env = std::getenv("MARIONETTE_SHARED_DATA")) dir = std::filesystem::path(env) / "cmu";
     else if (auto data = test::sharedDataDir()) dir = *data / "cmu";
     if (dir.empty() || !std::filesystem::is_directory(dir)) {
-        MESSAGE("skipped: ../shared/data/cmu is absent (or set MARIONETTE_CMU_DIR)");
+        MESSAGE("skipped: ../shared/data/cmu is absent (or set MARIONETTE_SHARED_DATA)");
         return;
     }
     std::vector<std::filesystem::path> files;
@@ -389,11 +389,16 @@ TEST_CASE("CMU data: every ASF/AMC and BVH trial imports as an upright, grounded
         }
         CHECK(finite);
         CHECK(headOverPelvis > 0.3f);  // upright on average
-        // The lowest sole of the first second is on the floor; over the clip within a few cm of it
-        // (uneven terrain and playground climbing go lower or higher only a little).
-        float lo1 = FLT_MAX;
-        for (int f = 0; f < std::min<int>(30, m.numFrames()); ++f) lo1 = std::min(lo1, soleHeight(m, P[f]));
-        CHECK(std::fabs(lo1) < 0.03f);  // grounded at the source rate, measured after resampling
+        // Grounded: on the 5th-percentile frame the lowest sole is on the floor (measured at 30 fps,
+        // grounded at the source rate), and on the median frame a foot is within 10 cm of it
+        // (golf swings roll onto the toes for a while, the feet of 64_* dip 7 cm below the stance).
+        std::vector<float> soles;
+        for (const auto& p : P) soles.push_back(soleHeight(m, p));
+        std::sort(soles.begin(), soles.end());
+        CHECK(std::fabs(soles[(soles.size() - 1) / 20]) < 0.01f);
+        // Not on a flat floor: the playground (01, climbing and sitting) and uneven terrain (03).
+        bool flat = name.rfind("01_", 0) != 0 && name.rfind("03_", 0) != 0;
+        if (flat) CHECK(soles[soles.size() / 2] < 0.1f);
         // Where a foot is on the clip's lowest floor, the pelvis stands at a human height above it.
         std::vector<float> pelvisUp;
         for (const auto& p : P)
@@ -406,8 +411,8 @@ TEST_CASE("CMU data: every ASF/AMC and BVH trial imports as an upright, grounded
         CHECK(standing / restPelvis > 0.6f);  // martial-arts walks go low; nobody stands on tiptoe
         CHECK(standing / restPelvis < 1.1f);
         CHECK(lo < 0.03f);
-        // Playground climbing (01), uneven terrain (03) and a few dances step below the first
-        // second's floor; the rest stay within a few cm of it.
+        // Playground climbing (01), uneven terrain (03) and a few dances and golf swings step lower
+        // than that floor; the rest stay within a few cm of it.
         flatFloor += lo > -0.05f ? 1 : 0;
         // Walks go forward along the facing of the first frame (+Z).
         const auto info = trials.find(name);

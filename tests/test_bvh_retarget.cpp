@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <random>
@@ -406,7 +407,9 @@ TEST_CASE("BVH retarget: a clip on our own skeleton goes through the exact impor
 }
 
 TEST_CASE("BVH retarget: real captures import as plausible figures") {
-    auto data = test::sharedDataDir();
+    // MARIONETTE_SHARED_DATA points at shared/data from a checkout that has no ../shared beside it.
+    std::optional<std::filesystem::path> data = test::sharedDataDir();
+    if (const char* env = std::getenv("MARIONETTE_SHARED_DATA")) data = env;
     if (!data || !std::filesystem::is_directory(*data / "bvh")) {
         MESSAGE("shared BVH data not found; skipping the real-capture checks");
         return;

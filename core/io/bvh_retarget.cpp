@@ -803,14 +803,19 @@ Result<Motion> retargetBvh(const BvhClip& clip, const RetargetOptions& opt, Reta
             }
         }
         if (opt.groundFeet) {
+            // The floor is the lowest sole of the frame at the 5th percentile, not the minimum of the
+            // first second: converters prepend reference poses (cgspeed, iClone T-poses) at other
+            // heights, and brief toe dips through the floor should not lift the whole clip.
             const auto r = m.skeleton.restPositions();
             const int soles[] = {LeftAnkle, RightAnkle, LeftFoot, RightFoot};
-            int n = std::clamp(static_cast<int>(std::lround(m.fps)), 1, N);
-            float lo = FLT_MAX;
-            for (int f = 0; f < n; ++f) {
+            std::vector<float> lows(static_cast<size_t>(N), FLT_MAX);
+            for (int f = 0; f < N; ++f) {
                 JointPositions jp = jointPositions(m.skeleton, m.frames[f]);
-                for (int j : soles) lo = std::min(lo, jp[j].y - r[j].y);
+                for (int j : soles) lows[f] = std::min(lows[f], jp[j].y - r[j].y);
             }
+            auto at = lows.begin() + (N - 1) / 20;
+            std::nth_element(lows.begin(), at, lows.end());
+            const float lo = *at;
             for (Pose& p : m.frames) p.root.y -= lo;
         }
         sanitize(m);

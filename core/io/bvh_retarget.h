@@ -43,8 +43,10 @@
 //    right hips plus shoulders). The SMPL skeleton is the default one scaled uniformly so its leg
 //    length equals the source's; Pose.root puts the SMPL hip midpoint on the source's.
 // 5. Floor and placement: the root is shifted horizontally so the pelvis starts above the origin,
-//    and vertically so the lowest sole point (ankle or toe joint height above its rest height)
-//    over the first second is at y = 0. Finally the clip is resampled by time to targetFps.
+//    and vertically so the lowest sole point (ankle or toe joint height above its rest height) is
+//    at y = 0 on the frame at the 5th percentile of those heights over the clip (robust to a
+//    prepended reference pose at another height and to brief toe dips). Finally the clip is
+//    resampled by time to targetFps.
 //
 // Position channels are used from the file's root down to the pelvis only; on other joints they
 // are ignored (bone lengths are fixed) with a warning.
@@ -66,7 +68,7 @@ struct RetargetOptions {
     bool scaleSkeleton = true;    // scale the SMPL skeleton to the source's leg length (else default size)
     bool faceForward = true;      // yaw the clip so the figure faces +Z at frame 0
     bool centerRoot = true;       // pelvis starts at x = z = 0
-    bool groundFeet = true;       // lowest sole over the first second at y = 0
+    bool groundFeet = true;       // lowest sole at y = 0 on the 5th-percentile frame
     int referenceFrame = -1;      // calibration pose: -1 = rest pose if standing, else frame 0; >= 0 = that frame
     Status validate() const;
 };
