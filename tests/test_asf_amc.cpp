@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <map>
+#include <random>
 
 #include "core/io/asf_amc.h"
 #include "core/io/bvh_retarget.h"
@@ -285,6 +286,39 @@ TEST_CASE("ASF/AMC: malformed files are rejected with a clear error") {
     garbage += '\0';
     garbage += "\xff\n";
     CHECK(contains(amcError(garbage), "unknown bone"));
+}
+
+TEST_CASE("ASF/AMC: truncated and corrupted files never crash") {
+    const std::string asf = asfText(cmuBody()), amc = amcText();
+    Result<AsfSkeleton> sk = parseAsf(asf);
+    REQUIRE(sk.isOk());
+    int asfOk = 0, amcOk = 0;
+    for (size_t n = 0; n < asf.size(); n += 5) asfOk += parseAsf(asf.substr(0, n)).isOk() ? 1 : 0;
+    for (size_t n = 0; n < amc.size(); n += 3) {
+        Result<AmcMotion> m = parseAmc(amc.substr(0, n), *sk);
+        if (!m) continue;
+        ++amcOk;
+        Result<BvhClip> clip = asfAmcToBvhClip(*sk, *m, 120.0f);
+        REQUIRE(clip.isOk());
+        CHECK(clip->numFrames() == m->numFrames());
+    }
+    std::mt19937 rng(7);
+    const char junk[] = {' ', '\n', '(', ')', '-', '9', 'e', ':', '#', 'x', '\0', '\r'};
+    for (int t = 0; t < 300; ++t) {
+        std::string a = asf, b = amc;
+        for (int k = 0; k < 4; ++k) {
+            a[rng() % a.size()] = junk[rng() % sizeof junk];
+            b[rng() % b.size()] = junk[rng() % sizeof junk];
+        }
+        Result<AsfSkeleton> s2 = parseAsf(a);
+        if (!s2) CHECK_FALSE(s2.message().empty());
+        Result<AmcMotion> m2 = parseAmc(b, s2 ? *s2 : *sk);
+        if (m2) CHECK(asfAmcToBvhClip(s2 ? *s2 : *sk, *m2, 120.0f).isOk());
+        else CHECK_FALSE(m2.message().empty());
+    }
+    // Prefixes ending before the first bone still describe a skeleton (a root alone); most do not.
+    CHECK(asfOk < static_cast<int>(asf.size() / 5));
+    CHECK(amcOk > 0);
 }
 
 TEST_CASE("ASF/AMC: files, the skeleton found beside the motion, and the format registry") {
