@@ -5,7 +5,9 @@
 // 1. Mapping, by structure plus name keywords (case-insensitive; "mixamorig:" prefixes dropped;
 //    left/right as words, l/r/L/R prefixes or suffixes, .L/_r, glued "lhand"). The pelvis is the
 //    first joint with two leg branches (thigh/upleg/knee/shin/calf/leg/foot/ankle/toe words, no arm
-//    or head words) and a branch holding the arms and the head; the chest is the common ancestor
+//    or head words) and a branch holding the arms and the head, else (Character Creator's
+//    CC_Base_Hip -> CC_Base_Pelvis -> thighs, CC_Base_Hip -> CC_Base_Waist -> spine) the first joint
+//    with such a spine branch and a child without leg words of its own carrying the two legs; the chest is the common ancestor
 //    of all arm joints (shoulder/collar/clavicle/arm/elbow/hand/wrist words); the head is the first
 //    joint named head above it. The first two joints between pelvis and chest drive spine1 and
 //    spine2; the neck is the joint whose bone ends at the head. Along each limb chain the knee
@@ -41,8 +43,10 @@
 //    right hips plus shoulders). The SMPL skeleton is the default one scaled uniformly so its leg
 //    length equals the source's; Pose.root puts the SMPL hip midpoint on the source's.
 // 5. Floor and placement: the root is shifted horizontally so the pelvis starts above the origin,
-//    and vertically so the lowest sole point (ankle or toe joint height above its rest height)
-//    over the first second is at y = 0. Finally the clip is resampled by time to targetFps.
+//    and vertically so the lowest sole point (ankle or toe joint height above its rest height) is
+//    at y = 0 on the frame at the 5th percentile of those heights over the clip (robust to a
+//    prepended reference pose at another height and to brief toe dips). Finally the clip is
+//    resampled by time to targetFps.
 //
 // Position channels are used from the file's root down to the pelvis only; on other joints they
 // are ignored (bone lengths are fixed) with a warning.
@@ -64,13 +68,13 @@ struct RetargetOptions {
     bool scaleSkeleton = true;    // scale the SMPL skeleton to the source's leg length (else default size)
     bool faceForward = true;      // yaw the clip so the figure faces +Z at frame 0
     bool centerRoot = true;       // pelvis starts at x = z = 0
-    bool groundFeet = true;       // lowest sole over the first second at y = 0
+    bool groundFeet = true;       // lowest sole at y = 0 on the 5th-percentile frame
     int referenceFrame = -1;      // calibration pose: -1 = rest pose if standing, else frame 0; >= 0 = that frame
     Status validate() const;
 };
 
 struct RetargetReport {
-    std::string skeletonKind;             // "cmu", "bandai", "mixamo", "smpl" or "generic"
+    std::string skeletonKind;             // "cmu", "bandai", "mixamo", "cc" (Character Creator), "smpl" or "generic"
     std::map<int, std::string> mapping;   // SMPL joint index -> source joint name (mapped joints only)
     float unitScale = 1.0f;               // file units per metre used
     std::string upAxis;                   // source up axis: "Y", "Z", "-Z", "X", "-X" or "-Y"
