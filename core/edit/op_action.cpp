@@ -4,6 +4,7 @@
 
 #include "core/compose/sinc.h"
 #include "core/edit/op_internal.h"
+#include "core/rig/blend.h"
 #include "core/rig/foot_contact.h"
 #include "core/rig/rig.h"
 
@@ -38,14 +39,9 @@ OpResult opAddAction(Work& w, const EditOperator& op, const Env& env) {
     for (int i = 0; i < r.len(); ++i) {
         int f = r.a + i;
         Pose before = w.m.frames[f];
-        Pose target = before;
-        rig::copyParts(target, st.motion.frames[i], taken);
         int left = r.b - f;
-        if (fade > 0 && left < fade) {
-            float u = rig::minJerk(static_cast<float>(left) / fade);
-            Pose b = lerpPose(before, target, u);
-            rig::copyParts(w.m.frames[f], b, taken);
-        } else w.m.frames[f] = target;
+        float weight = fade > 0 && left < fade ? rig::minJerk(static_cast<float>(left) / fade) : 1.0f;
+        rig::blendInto(w.m.frames[f], st.motion.frames[i], rig::JointWeights::of(taken, weight));
         touchDiff(w, f, before, taken);
     }
     std::string msg = "added '" + op.action->action + "' on " + partSetToString(taken);

@@ -313,22 +313,6 @@ Result<model::StepMotion> synthesizeStep(const Env& env, const ActionSpec& spec,
     return m.generate(req);
 }
 
-Pose toCanonical(const Pose& w, float h, const vec3& o) {
-    Pose c = w;
-    quat inv = yawRotation(-h);
-    c.root = inv * (w.root - vec3(o.x, 0.0f, o.z));
-    c.rot[0] = normalizeSafe(inv * w.rot[0]);
-    return c;
-}
-
-Pose fromCanonical(const Pose& c, float h, const vec3& o) {
-    Pose w = c;
-    quat r = yawRotation(h);
-    w.root = r * c.root + vec3(o.x, 0.0f, o.z);
-    w.rot[0] = normalizeSafe(r * c.rot[0]);
-    return w;
-}
-
 void touchDiff(Work& w, int f, const Pose& before, PartSet candidates) {
     const Pose& p = w.m.frames[f];
     for (int i = 0; i < kNumParts; ++i) {

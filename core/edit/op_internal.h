@@ -74,9 +74,6 @@ Pose sampleAt(const Motion& m, double x);
 // Rebuilds the clip from fractional source positions (monotone not required); integral
 // positions copy the frame and its touched flags, fractional ones are marked all-touched.
 void retime(Work& w, const std::vector<double>& pos);
-// Canonical frame of the first pose (heading, ground position) and back.
-Pose toCanonical(const Pose& p, float heading, const vec3& origin);
-Pose fromCanonical(const Pose& p, float heading, const vec3& origin);
 // Marks parts touched on frame f when the pose differs from `before` on them.
 void touchDiff(Work& w, int f, const Pose& before, PartSet candidates);
 

@@ -5,7 +5,9 @@
 #include <cstdio>
 
 #include "core/edit/op_internal.h"
+#include "core/rig/blend.h"
 #include "core/rig/foot_contact.h"
+#include "core/rig/ground_frame.h"
 #include "core/rig/rig.h"
 
 namespace mar::edit {
@@ -25,10 +27,8 @@ Pose mirrorPose(const Pose& p) {
 Motion mirrorMotion(const Motion& m) {
     Motion o = m;
     if (m.frames.empty()) return o;
-    float h = headingOf(m.frames[0].rot[0]);
-    vec3 org = m.frames[0].root;
-    for (size_t f = 0; f < m.frames.size(); ++f)
-        o.frames[f] = detail::fromCanonical(mirrorPose(detail::toCanonical(m.frames[f], h, org)), h, org);
+    const rig::GroundFrame g = rig::GroundFrame::of(m.frames[0]);
+    for (size_t f = 0; f < m.frames.size(); ++f) o.frames[f] = g.toWorld(mirrorPose(g.toLocal(m.frames[f])));
     for (auto& c : o.contacts) std::swap(c[0], c[1]);
     return o;
 }
@@ -51,13 +51,7 @@ void applyMirrored(Work& w, const Motion& mir, PartSet parts, const Range& r) {
     auto wt = windowWeights(w.n(), r);
     for (int f = r.a; f <= r.b; ++f) {
         Pose before = w.m.frames[f];
-        Pose target = before;
-        rig::copyParts(target, mir.frames[f], parts);
-        if (wt[f] >= 1.0f) w.m.frames[f] = target;
-        else {
-            Pose b = lerpPose(before, target, wt[f]);
-            rig::copyParts(w.m.frames[f], b, parts);
-        }
+        rig::blendInto(w.m.frames[f], mir.frames[f], rig::JointWeights::of(parts, wt[f]));
         touchDiff(w, f, before, parts);
     }
     if (parts & kLegs && w.m.hasContacts() && mir.hasContacts())

@@ -6,6 +6,7 @@
 
 #include "core/edit/op_internal.h"
 #include "core/rig/anatomy.h"
+#include "core/rig/blend.h"
 #include "core/plan/catalog.h"
 #include "core/rig/rig.h"
 
@@ -441,10 +442,7 @@ OpResult opSuppress(Work& w, const EditOperator& op, const Env&) {
     for (int f = r.a; f <= r.b; ++f) {
         if (wt[f] <= 0.0f) continue;
         Pose before = w.m.frames[f];
-        Pose target = before;
-        rig::copyParts(target, hold, parts);
-        Pose b = lerpPose(before, target, wt[f]);
-        rig::copyParts(w.m.frames[f], wt[f] >= 1.0f ? target : b, parts);
+        rig::blendInto(w.m.frames[f], hold, rig::JointWeights::of(parts, wt[f]));
         touchDiff(w, f, before, parts);
     }
     return "held still: " + partSetToString(parts);

@@ -1,5 +1,7 @@
 #include "core/rig/rig.h"
 
+#include "core/rig/blend.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -173,13 +175,6 @@ Pose neutralStance(const Skeleton& s) {
     return p;
 }
 
-void copyParts(Pose& dst, const Pose& src, PartSet parts) {
-    for (int i = 0; i < kNumParts; ++i) {
-        Part part = static_cast<Part>(i);
-        if (!(parts & partBit(part))) continue;
-        for (int j : partJoints(part)) dst.rot[j] = src.rot[j];
-        if (part == Part::Root) dst.root = src.root;
-    }
-}
+void copyParts(Pose& dst, const Pose& src, PartSet parts) { blendInto(dst, src, JointWeights::of(parts)); }
 
 }  // namespace mar::rig

@@ -74,7 +74,8 @@ void relaxArm(Pose& p, Side side, float swingDeg = 0.0f, float elbowDeg = 12.0f)
 int sideJoint(Side s, int leftJoint);  // LeftX -> RightX for Side::Right
 inline float sideSign(Side s) { return s == Side::Right ? -1.0f : 1.0f; }  // +X is the left
 
-// Writes the joints of `parts` from `src` into `dst` (rotations; root translation with Root).
+// Writes the joints of `parts` from `src` into `dst` (rotations; root translation with Root):
+// blendInto (rig/blend.h) with weight 1 on those parts.
 void copyParts(Pose& dst, const Pose& src, PartSet parts);
 
 }  // namespace mar::rig

@@ -7,7 +7,9 @@
 #include "core/rig/anatomy.h"
 #include "core/plan/catalog.h"
 #include "core/synth/action_data.h"
+#include "core/rig/blend.h"
 #include "core/rig/foot_contact.h"
+#include "core/rig/ground_frame.h"
 
 namespace mar::synth {
 namespace {
@@ -23,22 +25,6 @@ const std::map<std::string, Generator>& registry() {
         return m;
     }();
     return reg;
-}
-
-// Moves a world pose into the canonical frame of (heading h, ground position p) and back.
-Pose toFrame(const Pose& w, float h, const vec3& p) {
-    Pose c = w;
-    quat inv = yawRotation(-h);
-    c.root = inv * (w.root - vec3(p.x, 0.0f, p.z));
-    c.rot[0] = normalizeSafe(inv * w.rot[0]);
-    return c;
-}
-Pose fromFrame(const Pose& c, float h, const vec3& p) {
-    Pose w = c;
-    quat r = yawRotation(h);
-    w.root = r * c.root + vec3(p.x, 0.0f, p.z);
-    w.rot[0] = normalizeSafe(r * c.rot[0]);
-    return w;
 }
 
 // Small breathing motion on the spine and head for parts an action leaves alone.
@@ -99,9 +85,8 @@ Result<SynthOutput> synthesize(const SynthRequest& req) {
     if (!isFinite(startW.root)) return R::error("start pose has a non-finite root");
     for (quat& q : startW.rot) q = normalizeSafe(q);
 
-    float heading = headingOf(startW.rot[0]);
-    vec3 origin = startW.root;
-    Pose start = toFrame(startW, heading, origin);
+    const GroundFrame frame = GroundFrame::of(startW);
+    Pose start = frame.toLocal(startW);
 
     GenContext ctx{req.spec, skel, start, classifyPosture(skel, start), duration,
                    static_cast<int>(std::lround(duration * kDefaultFps)) + 1, kDefaultFps, Variation(req.seed), {}};
@@ -124,9 +109,9 @@ Result<SynthOutput> synthesize(const SynthRequest& req) {
         if (!(parts & partBit(Part::Spine))) breathe(held, ctx.t(f), ctx.var.phase);
         copyParts(p, held, kAllParts & ~parts);
         if (f < blend) {
-            float w = minJerk(static_cast<float>(f + 1) / (blend + 1));
-            Pose b = lerpPose(start, p, w);
-            copyParts(p, b, parts);
+            Pose from = p;
+            copyParts(from, start, parts);
+            p = blendPoses(from, p, JointWeights::of(parts, minJerk(static_cast<float>(f + 1) / (blend + 1))));
         }
     }
     sanitize(m);
@@ -135,7 +120,7 @@ Result<SynthOutput> synthesize(const SynthRequest& req) {
         lockFeet(m);
     }
     clampToGround(m);
-    for (Pose& p : m.frames) p = fromFrame(p, heading, origin);
+    for (Pose& p : m.frames) p = frame.toWorld(p);
     sanitize(m);
     m.contacts = detectContacts(m);
     SynthOutput out;

@@ -11,7 +11,9 @@
 #include "core/util/hash.h"
 #include "core/edit/operators.h"
 #include "core/text/edit_parser.h"
+#include "core/rig/blend.h"
 #include "core/rig/foot_contact.h"
+#include "core/rig/ground_frame.h"
 #include "core/rig/rig.h"
 #include "core/text/prompt_parser.h"
 
@@ -20,39 +22,6 @@ namespace {
 
 constexpr double kFps = 30.0;
 
-// A placement: yaw about +Y then a ground offset, applied to a canonical motion's root.
-struct Placement {
-    float yaw = 0.0f;
-    vec3 offset{0.0f};
-};
-
-Pose place(const Pose& c, const Placement& pl) {
-    Pose w = c;
-    quat r = yawRotation(pl.yaw);
-    w.root = r * c.root + pl.offset;
-    w.rot[0] = normalizeSafe(r * c.rot[0]);
-    return w;
-}
-
-// Placement that puts canonical pose `c` at the ground position and heading of `target`.
-Placement anchorTo(const Pose& c, const Pose& target) {
-    Placement pl;
-    pl.yaw = headingOf(target.rot[0]) - headingOf(c.rot[0]);
-    vec3 rc = yawRotation(pl.yaw) * c.root;
-    pl.offset = vec3(target.root.x - rc.x, 0.0f, target.root.z - rc.z);
-    return pl;
-}
-
-Pose canonical(const Pose& w) {
-    Pose c = w;
-    float h = headingOf(w.rot[0]);
-    quat inv = yawRotation(-h);
-    c.root = inv * (w.root - vec3(w.root.x, 0.0f, w.root.z)) + vec3(0, 0, 0);
-    c.root.y = w.root.y;
-    c.rot[0] = normalizeSafe(inv * w.rot[0]);
-    return c;
-}
-
 struct Placed {
     const Clip* clip;
     const void* entry;      // Composer::Entry*
@@ -60,24 +29,20 @@ struct Placed {
     PartSet parts;
     int f0, f1;             // frames [f0, f1)
     bool followsLanePrev;   // starts where its lane predecessor ends
-    std::vector<std::pair<int, Placement>> anchors;  // (frame, placement) in frame order
+    std::vector<std::pair<int, rig::GroundFrame>> anchors;  // (frame, placement) in frame order
     Pose at(int f) const {
         int k = std::clamp(f - f0, 0, motion->numFrames() - 1);
-        const Placement* pl = &anchors.front().second;
+        const rig::GroundFrame* pl = &anchors.front().second;
         for (const auto& a : anchors)
             if (a.first <= f) pl = &a.second;
-        return place(motion->frames[k], *pl);
+        return pl->toWorld(motion->frames[k]);
     }
 };
 
-void copyPart(Pose& dst, const Pose& src, int part) {
-    for (int j : partJoints(static_cast<Part>(part))) dst.rot[j] = src.rot[j];
-    if (part == static_cast<int>(Part::Root)) dst.root = src.root;
-}
-
+// Part `part` of dst becomes the blend of a and b at weight w (0 = a, 1 = b).
 void blendPart(Pose& dst, const Pose& a, const Pose& b, int part, float w) {
-    for (int j : partJoints(static_cast<Part>(part))) dst.rot[j] = slerpShortest(a.rot[j], b.rot[j], w);
-    if (part == static_cast<int>(Part::Root)) dst.root = glm::mix(a.root, b.root, w);
+    PartSet bit = partBit(static_cast<Part>(part));
+    rig::copyParts(dst, rig::blendPoses(a, b, rig::JointWeights::of(bit, w)), bit);
 }
 
 }  // namespace
@@ -123,8 +88,8 @@ Composer::Entry Composer::generateEntry(const Clip& c, const model::MotionModel*
         m.fps = static_cast<float>(kFps);
         m.skeleton = src.skeleton;
         for (int f = 0; f < frames; ++f) m.frames.push_back(src.sample(static_cast<float>(f / kFps * speed)));
-        Placement pl = anchorTo(m.frames.front(), canonical(m.frames.front()));
-        for (Pose& p : m.frames) p = place(p, pl);
+        rig::GroundFrame pl = rig::GroundFrame::aligning(m.frames.front(), rig::canonicalPose(m.frames.front()));
+        for (Pose& p : m.frames) p = pl.toWorld(p);
         return m;
     };
     // The edit chain from the root to the current version, applied in order after generation.
@@ -269,7 +234,7 @@ Composition Composer::compose(const Document& doc, const ComposeOptions& opt) {
             }
             work.items.push_back({c, key, f0, f1, hit, f0 <= prevEndFrame + 1});
             prevKey = key;
-            prevEnd = canonical(e->motion.frames.back());
+            prevEnd = rig::canonicalPose(e->motion.frames.back());
             prevEndFrame = f1;
         }
     };
@@ -362,13 +327,13 @@ Composition Composer::compose(const Document& doc, const ComposeOptions& opt) {
             if (f == p.f0 || (f > p.f0 && f < p.f1 && ownerIdx[f][0] == static_cast<int>(&p - &placed[0]) &&
                               ownerIdx[f - 1][0] != static_cast<int>(&p - &placed[0]))) {
                 int k = std::clamp(f - p.f0, 0, p.motion->numFrames() - 1);
-                p.anchors.push_back({f, anchorTo(p.motion->frames[k], prev)});
+                p.anchors.push_back({f, rig::GroundFrame::aligning(p.motion->frames[k], prev)});
             }
         }
         Pose cur = prev;
         for (int part = 0; part < kNumParts; ++part) {
             int o = ownerIdx[f][part];
-            if (o >= 0) copyPart(cur, placed[o].at(f), part);
+            if (o >= 0) rig::copyParts(cur, placed[o].at(f), partBit(static_cast<Part>(part)));
         }
         raw[f] = cur;
         prev = cur;
