@@ -7,7 +7,7 @@ namespace mar::app {
 
 Result<Shard> parseShard(const std::string& s) {
     auto slash = s.find('/');
-    if (slash == std::string::npos) return Result<Shard>::error("--shard must look like k/n (e.g. 3/16), got '" + s + "'");
+    if (slash == std::string::npos) return Result<Shard>::error(Code::InvalidArgument, "--shard must look like k/n (e.g. 3/16), got '" + s + "'");
     auto n = parseInt(s.substr(slash + 1), "shard count", 1, 100000);
     if (!n) return n.status();
     auto k = parseInt(s.substr(0, slash), "shard index", 1, *n);
@@ -22,10 +22,10 @@ Result<std::filesystem::path> outputFor(const std::filesystem::path& in, const s
     bool isDir = std::filesystem::is_directory(out, ec);
     if (inputs == 1 && !isDir && !fileExtension(out).empty()) return out;
     if (!isDir && !fileExtension(out).empty())
-        return R::error("several inputs need an output folder, not the file '" + out.string() + "'");
-    if (ext.empty()) return R::error("an output folder needs --format EXT (json, bvh, glb, fbx, npz)");
+        return R::error(Code::InvalidArgument, "several inputs need an output folder, not the file '" + out.string() + "'");
+    if (ext.empty()) return R::error(Code::InvalidArgument, "an output folder needs --format EXT (json, bvh, glb, fbx, npz)");
     std::filesystem::create_directories(out, ec);
-    if (ec) return R::error("cannot create output folder '" + out.string() + "': " + ec.message());
+    if (ec) return R::error(Code::Io, "cannot create output folder '" + out.string() + "': " + ec.message());
     return out / (in.stem().string() + "." + ext);
 }
 

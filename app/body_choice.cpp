@@ -8,7 +8,7 @@ namespace mar::app {
 Result<BodyMesh> loadBody(const std::optional<std::string>& smplPath) {
     if (!smplPath) return buildMannequin();
     auto model = loadSmplModel(*smplPath);
-    if (!model) return Result<BodyMesh>::error("cannot load SMPL body '" + *smplPath + "': " + model.message());
+    if (!model) return Result<BodyMesh>::error(model.code(), "cannot load SMPL body '" + *smplPath + "': " + model.message());
     return model->mesh;
 }
 

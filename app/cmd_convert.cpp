@@ -43,12 +43,12 @@ bool isTimelineFile(const std::filesystem::path& p) {
 Result<timeline::Document> loadTimeline(const std::filesystem::path& p) {
     if (fileExtension(p) == "json") return timeline::loadProject(p);
     std::ifstream in(p, std::ios::binary);
-    if (!in) return Result<timeline::Document>::error("cannot read '" + p.string() + "'");
+    if (!in) return Result<timeline::Document>::error(Code::Io, "cannot read '" + p.string() + "'");
     std::stringstream ss;
     ss << in.rdbuf();
     std::vector<timeline::StmcIssue> issues;
     auto d = timeline::importStmc(ss.str(), &issues);
-    if (!d) return Result<timeline::Document>::error(d.message() + (issues.empty() ? "" : " (" + issues.front().message + ")"));
+    if (!d) return Result<timeline::Document>::error(d.code(), d.message() + (issues.empty() ? "" : " (" + issues.front().message + ")"));
     return d;
 }
 
@@ -58,7 +58,7 @@ Result<Motion> loadAny(const std::filesystem::path& p) {
     auto doc = loadTimeline(p);
     if (!doc) return doc.status();
     for (const auto& issue : timeline::validate(*doc))
-        if (issue.error) return Result<Motion>::error("invalid timeline: " + issue.message);
+        if (issue.error) return Result<Motion>::error(Code::InvalidArgument, "invalid timeline: " + issue.message);
     timeline::Composer c;
     return c.compose(*doc).motion;
 }
@@ -69,7 +69,7 @@ Status writeWithOptions(const Motion& m, const std::filesystem::path& out, const
         if (auto r = args.get("--bvh-order")) o.rotationOrder = *r;
         if (auto u = args.get("--bvh-units")) {
             if (*u == "cm") o.unitScale = 100.0f;
-            else if (*u != "m") return Status::error("--bvh-units must be m or cm");
+            else if (*u != "m") return Status::error(Code::InvalidArgument, "--bvh-units must be m or cm");
         }
         return writeBvh(m, out, o);
     }

@@ -51,7 +51,7 @@ Result<std::optional<Direction>> parseDirection(const std::string& s) {
         {"around", Direction::Around}};
     for (auto& [n, d] : names)
         if (s == n) return std::optional<Direction>(d);
-    return Result<std::optional<Direction>>::error("unknown direction '" + s + "'");
+    return Result<std::optional<Direction>>::error(Code::NotFound, "unknown direction '" + s + "'");
 }
 
 }  // namespace

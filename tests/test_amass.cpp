@@ -58,11 +58,11 @@ std::filesystem::path writeArchive(const std::string& name, const NpzArchive& a)
 }  // namespace
 
 TEST_CASE("AMASS import rejects invalid and hostile files") {
-    CHECK_FALSE(readAmassNpz(test::outputDir() / "no_such_amass.npz"));
+    CHECK(readAmassNpz(test::outputDir() / "no_such_amass.npz").code() == Code::Io);
     {
         auto p = test::outputDir() / "amass_not_zip.npz";
         std::ofstream(p) << "definitely not a zip archive";
-        CHECK_FALSE(readAmassNpz(p));
+        CHECK(readAmassNpz(p).code() == Code::Corrupt);
     }
     Synth s;
     auto expectError = [&](const std::string& name, NpzArchive a, const char* needle) {

@@ -160,6 +160,7 @@ TEST_CASE("BVH: a file truncated anywhere fails with a line, never crashes") {
         }
         if (!r) {
             ++failures;
+            CHECK(r.code() == Code::Parse);
             CHECK(contains(r.message(), "BVH line "));
         }
     }
@@ -168,7 +169,7 @@ TEST_CASE("BVH: a file truncated anywhere fails with a line, never crashes") {
     auto path = test::outputDir() / "bvh_truncated.bvh";
     std::ofstream(path, std::ios::binary) << text.substr(0, text.size() / 2);
     Result<Motion> r = readBvh(path);
-    REQUIRE_FALSE(r);
+    CHECK(r.code() == Code::Parse);
     CHECK(contains(r.message(), "bvh_truncated.bvh: BVH line"));
 }
 
@@ -183,7 +184,7 @@ TEST_CASE("BVH: randomly corrupted files fail cleanly or give valid motions") {
         Result<BvhClip> clip = parseBvh(t);
         if (!clip) {
             ++rejected;
-            CHECK(contains(clip.message(), "BVH line "));
+            CHECK(clip.code() == Code::Parse);
             continue;
         }
         Result<Motion> m = bvhToMotion(*clip);
@@ -196,7 +197,7 @@ TEST_CASE("BVH: SMPL conversion rejects foreign skeletons, wrong parents and emp
     Result<BvhClip> small = parseBvh(smallBvh());
     REQUIRE(small);
     Result<Motion> foreign = bvhToMotion(*small);
-    REQUIRE_FALSE(foreign);
+    CHECK(foreign.code() == Code::Unsupported);
     CHECK(foreign.message() ==
           "BVH skeleton is not the SMPL skeleton (missing joint pelvis); retargeting foreign skeletons is not supported yet");
 
@@ -215,11 +216,11 @@ TEST_CASE("BVH: SMPL conversion rejects foreign skeletons, wrong parents and emp
     Result<BvhClip> empty = parseBvh(ours.substr(0, ours.find("Frames:")) + "Frames: 0\nFrame Time: 0.0333333\n");
     REQUIRE_MESSAGE(empty, empty.message());  // a skeleton-only file parses...
     CHECK(empty->numFrames() == 0);
-    CHECK(contains(bvhToMotion(*empty).message(), "no frames"));  // ...but is no motion
+    CHECK(bvhToMotion(*empty).code() == Code::Parse);  // ...but is no motion
 
     BvhImportOptions badScale;
     badScale.unitScale = -1.0f;
-    CHECK(contains(bvhToMotion(*clip, badScale).message(), "unit scale"));
+    CHECK(bvhToMotion(*clip, badScale).code() == Code::OutOfRange);
 }
 
 TEST_CASE("BVH: export options and invalid motions are rejected") {
@@ -228,20 +229,20 @@ TEST_CASE("BVH: export options and invalid motions are rejected") {
         BvhExportOptions o;
         o.rotationOrder = order;
         Result<std::string> r = motionToBvh(m, o);
-        REQUIRE_FALSE(r);
-        CHECK(contains(r.message(), "permutation of XYZ"));
+        CHECK(r.code() == Code::InvalidArgument);
     }
     for (float scale : {0.0f, -1.0f, NAN, 1e9f}) {
         BvhExportOptions o;
         o.unitScale = scale;
-        CHECK(contains(motionToBvh(m, o).message(), "unit scale"));
+        CHECK(motionToBvh(m, o).code() == Code::OutOfRange);
     }
-    CHECK(contains(motionToBvh(Motion{}).message(), "no frames"));
+    CHECK(motionToBvh(Motion{}).code() == Code::InvalidArgument);
     Motion nan = m;
     nan.frames[1].root.x = NAN;
-    CHECK_FALSE(motionToBvh(nan));
+    CHECK(motionToBvh(nan).code() == Code::InvalidArgument);
     Status s = writeBvh(m, test::outputDir() / "no_such_dir" / "a.bvh");
-    CHECK(contains(s.message(), "no_such_dir"));
+    CHECK(s.code() == Code::Io);
+    CHECK(contains(s.message(), "no_such_dir"));  // names the file
 }
 
 TEST_CASE("BVH: Euler angles compose in channel order and decompose for every order") {

@@ -384,7 +384,7 @@ TEST_CASE("FBX export refuses invalid motions, bodies and paths") {
     const BodyMesh body = tinyBody(defaultSkeleton());
     Motion empty;
     auto r = fbxBytes(empty, body);
-    CHECK_FALSE(r);
+    CHECK(r.code() == Code::InvalidArgument);
     CHECK(r.message().find("FBX") != std::string::npos);
 
     Motion bad = smoothMotion(3, 1);
@@ -402,8 +402,8 @@ TEST_CASE("FBX export refuses invalid motions, bodies and paths") {
     CHECK(rb.message().find("body") != std::string::npos);
 
     Status s = writeFbx(smoothMotion(3, 1), body, test::outputDir() / "no_such_dir" / "x.fbx");
-    CHECK_FALSE(s);
-    CHECK(s.message().find("no_such_dir") != std::string::npos);
+    CHECK(s.code() == Code::Io);
+    CHECK(s.message().find("no_such_dir") != std::string::npos);  // names the file
 }
 
 TEST_CASE("FBX Euler angles use eEulerXYZ (R = Rz Ry Rx) and stay continuous") {

@@ -87,9 +87,8 @@ TEST_CASE("glTF import rejects invalid and hostile files") {
     CHECK_FALSE(readGlbFromMemory(empty));
     std::string junk = "hello, this is not a gltf file";
     auto r = readGlbFromMemory(std::span(reinterpret_cast<const uint8_t*>(junk.data()), junk.size()));
-    REQUIRE_FALSE(r);
-    CHECK(r.message().find("magic") != std::string::npos);
-    CHECK_FALSE(readGlb(test::outputDir() / "no_such_file.glb"));
+    CHECK(r.code() == Code::Parse);
+    CHECK(readGlb(test::outputDir() / "no_such_file.glb").code() == Code::Io);
 
     auto good = glbBytes(shortDemo(), mannequin());
     REQUIRE(good);
@@ -102,12 +101,12 @@ TEST_CASE("glTF import rejects invalid and hostile files") {
         std::vector<uint8_t> t(good->begin(), good->begin() + cut);
         auto rt = readGlbFromMemory(t);
         CHECK_FALSE(rt);
-        if (cut == good->size() / 2) CHECK(rt.message().find("truncated") != std::string::npos);
+        CHECK_MESSAGE(rt.code() == Code::Corrupt, rt.message());
     }
     // Wrong version.
     bad = *good;
     bad[4] = 3;
-    CHECK_FALSE(readGlbFromMemory(bad));
+    CHECK(readGlbFromMemory(bad).code() == Code::Unsupported);
 
     json doc;
     std::vector<uint8_t> bin;
@@ -141,8 +140,7 @@ TEST_CASE("glTF import rejects invalid and hostile files") {
         float nan = std::numeric_limits<float>::quiet_NaN();
         std::memcpy(b2.data() + off + 4, &nan, 4);
         auto rn = readGlbFromMemory(makeGlb(d, b2));
-        REQUIRE_FALSE(rn);
-        CHECK(rn.message().find("NaN") != std::string::npos);
+        CHECK(rn.code() == Code::Corrupt);
     }
     // No skin, a missing SMPL joint, a broken hierarchy.
     {
@@ -150,15 +148,14 @@ TEST_CASE("glTF import rejects invalid and hostile files") {
         d.erase("skins");
         d["nodes"][24].erase("skin");
         auto rs = readGlbFromMemory(makeGlb(d, bin));
-        REQUIRE_FALSE(rs);
-        CHECK(rs.message().find("skin") != std::string::npos);
+        CHECK(rs.code() == Code::Unsupported);
     }
     {
         json d = doc;
         d["nodes"][7]["name"] = "ankle_of_someone";
         auto rs = readGlbFromMemory(makeGlb(d, bin));
-        REQUIRE_FALSE(rs);
-        CHECK(rs.message().find("left_ankle") != std::string::npos);
+        CHECK(rs.code() == Code::Unsupported);
+        CHECK(rs.message().find("left_ankle") != std::string::npos);  // names the missing joint
     }
     {
         json d = doc;
@@ -357,7 +354,7 @@ TEST_CASE("glTF import applies transforms above the pelvis and loose joint names
     // A scaled armature is refused with a clear reason.
     d["nodes"][arm]["scale"] = json::array({0.01, 0.01, 0.01});
     auto scaled = readGlbFromMemory(makeGlb(d, bin));
-    REQUIRE_FALSE(scaled);
+    CHECK(scaled.code() == Code::Unsupported);
     CHECK(scaled.message().find("scale") != std::string::npos);
 }
 

@@ -61,7 +61,7 @@ TEST_CASE("motion JSON: text that is not JSON is rejected with the byte position
     for (const char* bad : {"", "{", "hello", "[1,2", "{\"fps\": 30,}", "{\"fps\": 3O}", "\xff\xfe"}) {
         Result<Motion> r = motionFromJson(bad);
         CAPTURE(bad);
-        REQUIRE_FALSE(r);
+        CHECK(r.code() == Code::Parse);
         CHECK(contains(r.message(), "not valid JSON (byte"));
         CHECK(r.message().find('\n') == std::string::npos);
     }
@@ -73,16 +73,14 @@ TEST_CASE("motion JSON: text that is not JSON is rejected with the byte position
 TEST_CASE("motion JSON: deep nesting and wrong top-level types do not crash") {
     std::string deep(200000, '[');
     Result<Motion> r = motionFromJson(deep);
-    REQUIRE_FALSE(r);
-    CHECK(contains(r.message(), "nests deeper"));
+    CHECK(r.code() == Code::Parse);
     // Braces inside strings do not count.
     json doc = validDoc();
     doc["note"] = std::string(500, '[');
     CHECK(motionFromJson(doc.dump()));
     for (const char* top : {"[]", "3", "\"motion\"", "null", "true"}) {
         Result<Motion> t = motionFromJson(top);
-        REQUIRE_FALSE(t);
-        CHECK(contains(t.message(), "must be an object"));
+        CHECK(t.code() == Code::Parse);
     }
 }
 
@@ -180,10 +178,10 @@ TEST_CASE("motion JSON: frame counts, joint names and quaternions are checked") 
         text.insert(at, "1e39 ");
         text.erase(at + 5, text.find(',', at + 5) - (at + 5));
         Result<Motion> r = motionFromJson(text);
-        REQUIRE_FALSE(r);
+        CHECK(r.code() == Code::OutOfRange);
         CHECK(contains(r.message(), "root_translation[0][0]: number is out of range"));
         Result<Motion> overflow = motionFromJson("{\"fps\": 1e999}");
-        REQUIRE_FALSE(overflow);
+        CHECK(overflow.code() == Code::Parse);
         CHECK(contains(overflow.message(), "number overflow"));
         CHECK_FALSE(contains(overflow.message(), "json.exception"));
     }
@@ -282,19 +280,19 @@ TEST_CASE("motion JSON: files are written atomically and read back") {
         CHECK_MESSAGE(e.path().filename().string().find(".tmp") == std::string::npos, e.path().string());
 
     Status bad = writeMotionJson(m, dir / "no_such_folder" / "x.json");
-    CHECK_FALSE(bad);
+    CHECK(bad.code() == Code::Io);
     CHECK(contains(bad.message(), "no_such_folder"));
     Motion empty;
-    CHECK(contains(writeMotionJson(empty, dir / "empty.json").message(), "no frames"));
+    CHECK(writeMotionJson(empty, dir / "empty.json").code() == Code::InvalidArgument);
     CHECK_FALSE(std::filesystem::exists(dir / "empty.json"));
 
     Result<Motion> missing = readMotionJson(dir / "missing.json");
-    REQUIRE_FALSE(missing);
+    CHECK(missing.code() == Code::Io);
     CHECK(contains(missing.message(), "missing.json"));
     {
         std::ofstream(dir / "broken.json") << "{\"fps\": 30, \"frames\": ";
     }
     Result<Motion> broken = readMotionJson(dir / "broken.json");
-    REQUIRE_FALSE(broken);
+    CHECK(broken.code() == Code::Parse);
     CHECK(contains(broken.message(), "broken.json: motion JSON is not valid JSON"));
 }

@@ -138,13 +138,13 @@ TEST_CASE("npy parsing rejects hostile headers with a message") {
     Bytes good = f4Npy(v, "(3,)");
     REQUIRE(parseNpy(good).isOk());
 
-    CHECK_FALSE(parseNpy({}).isOk());
+    CHECK(parseNpy({}).code() == Code::Corrupt);
     Bytes magic = good;
     magic[1] = 'X';
-    CHECK(parseNpy(magic).message().find("magic") != std::string::npos);
+    CHECK(parseNpy(magic).code() == Code::Corrupt);
     for (size_t n : {size_t(3), size_t(9), size_t(11), size_t(40), good.size() - 13, good.size() - 1}) {
         auto r = parseNpy(std::span<const uint8_t>(good.data(), n));
-        CHECK_MESSAGE(!r.isOk(), "prefix " << n);
+        CHECK_MESSAGE(r.code() == Code::Corrupt, "prefix " << n);
         CHECK_FALSE(r.message().empty());
     }
     Bytes longer = good;
@@ -152,7 +152,7 @@ TEST_CASE("npy parsing rejects hostile headers with a message") {
     CHECK(parseNpy(longer).message().find("needs") != std::string::npos);
     Bytes version = good;
     version[6] = 4;
-    CHECK(parseNpy(version).message().find("version") != std::string::npos);
+    CHECK(parseNpy(version).code() == Code::Unsupported);
 
     const Bytes d12 = rawBytes(v);
     for (const char* dict : {"", "{", "{'descr': '<f4', 'shape': (3,), }", "{'descr': '<f4', 'fortran_order': Maybe, 'shape': (3,), }",
@@ -161,7 +161,7 @@ TEST_CASE("npy parsing rejects hostile headers with a message") {
                              "{'descr': '<f4, 'fortran_order': False, 'shape': (3,), }",
                              "{'descr': '<f4', 'fortran_order': False, 'shape': (3,) } junk", "['descr']"}) {
         auto r = parseNpy(npyBytes(dict, d12));
-        CHECK_MESSAGE(!r.isOk(), dict);
+        CHECK_MESSAGE(r.code() == Code::Corrupt, dict);
         CHECK_MESSAGE(r.message().find("header") != std::string::npos, r.message());
     }
     // Shape product overflow, an absurd shape with tiny data, shape/data mismatch: no allocation.
@@ -201,9 +201,9 @@ TEST_CASE("npz reading rejects broken archives") {
     Bytes zip = rawZip({{"a.npy", f4Npy({1, 2, 3, 4}, "(2, 2)")}, {"b.npy", f4Npy({5}, "(1,)")}});
     REQUIRE(readNpzFromMemory(zip).isOk());
 
-    CHECK_FALSE(readNpzFromMemory({}).isOk());
+    CHECK(readNpzFromMemory({}).code() == Code::Corrupt);
     Bytes notZip(300, 0x42);
-    CHECK(readNpzFromMemory(notZip).message().find("zip") != std::string::npos);
+    CHECK(readNpzFromMemory(notZip).code() == Code::Corrupt);
     CHECK(readNpzFromMemory(f4Npy({1}, "(1,)")).message().find(".npy") != std::string::npos);
     // Every truncation of the archive fails cleanly.
     for (size_t n = 0; n < zip.size(); ++n) {
@@ -360,8 +360,9 @@ TEST_CASE("npz file write and read, skipping directories and macOS forks") {
     CHECK_FALSE(std::filesystem::exists(path.string() + ".tmp"));
 
     auto missing = readNpz(test::outputDir() / "does_not_exist.npz");
-    CHECK(missing.message().find("does_not_exist") != std::string::npos);
-    CHECK_FALSE(writeNpz(test::outputDir() / "no_such_dir" / "x.npz", sampleArchive(), false).isOk());
+    CHECK(missing.code() == Code::Io);
+    CHECK(missing.message().find("does_not_exist") != std::string::npos);  // names the file
+    CHECK(writeNpz(test::outputDir() / "no_such_dir" / "x.npz", sampleArchive(), false).code() == Code::Io);
     NpzArchive bad;
     bad["x"] = NpyArray::fromFloats({3}, {1, 2});  // shape disagrees with the values
     CHECK_FALSE(writeNpzToMemory(bad, false).isOk());
@@ -421,7 +422,7 @@ TEST_CASE("Fortran order, big-endian and npy versions 2.0/3.0 read in C order") 
 
 TEST_CASE("conversions and strings") {
     auto frac = parseNpy(f4Npy({1.0f, 2.5f}, "(2,)"));
-    CHECK(frac->toInts().message().find("not an integer") != std::string::npos);
+    CHECK(frac->toInts().code() == Code::Corrupt);
     auto uroot = parseNpy(npyBytes("{'descr': '<u8', 'fortran_order': False, 'shape': (2,), }", rawBytes(std::vector<uint64_t>{~0ull, 3})));
     CHECK(uroot->toInts().value() == std::vector<int64_t>{-1, 3});
     auto boolean = parseNpy(npyBytes("{'descr': '|b1', 'fortran_order': False, 'shape': (3,), }", Bytes{1, 0, 1}));

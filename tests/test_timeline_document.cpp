@@ -103,6 +103,10 @@ TEST_CASE("project JSON: malformed, truncated and non-project files are rejected
     std::string newer = loadError("{\"format\": \"marionette-project\", \"format_version\": 3, \"lanes\": [], \"clips\": []}");
     CHECK(contains(newer, "format_version 3 is newer"));
     CHECK(contains(newer, "update Marionette"));
+    // The kind of failure, for callers that branch on it.
+    CHECK(projectFromJson("hello").code() == Code::Parse);
+    CHECK(projectFromJson("[1,2,3]").code() == Code::Parse);
+    CHECK(projectFromJson("{\"format\": \"marionette-project\", \"format_version\": 3}").code() == Code::Unsupported);
 }
 
 TEST_CASE("project JSON: wrong types name the field path") {
@@ -115,9 +119,15 @@ TEST_CASE("project JSON: wrong types name the field path") {
     CHECK(contains(withClip("start", nullptr), "clips[2].start must be a number (got null)"));
     CHECK(contains(withClip("prompt", 5), "clips[2].prompt must be a string"));
     CHECK(contains(withClip("seed", -1), "clips[2].seed must be between"));
+    json negativeSeed = validProjectJson();
+    negativeSeed["clips"][2]["seed"] = -1;
+    CHECK(projectFromJson(negativeSeed.dump()).code() == Code::OutOfRange);
     CHECK(contains(withClip("repeat", 1.5), "clips[2].repeat must be a whole number"));
     CHECK(contains(withClip("mute", "yes"), "clips[2].mute must be true or false"));
     CHECK(contains(withClip("parts", json::array({"left_arm", "tail"})), "clips[2].parts[1] names an unknown part 'tail'"));
+    json tail = validProjectJson();
+    tail["clips"][2]["parts"] = json::array({"tail"});
+    CHECK(projectFromJson(tail.dump()).code() == Code::NotFound);
     CHECK(contains(withClip("parts", "left_arm"), "clips[2].parts must be null or an array"));
     CHECK(contains(withClip("versions", json::object()), "clips[2].versions must be an array"));
     json noDuration = validProjectJson();
@@ -153,6 +163,7 @@ TEST_CASE("project JSON: huge counts, long strings and deep nesting are refused"
     for (size_t i = 0; i <= kMaxClips; ++i) manyClips += i ? ",{}" : "{}";
     manyClips += "]}";
     CHECK(contains(loadError(manyClips), "clips has 100001 entries (at most 100000)"));
+    CHECK(projectFromJson(manyClips).code() == Code::OutOfRange);
 
     j = validProjectJson();
     json versions = json::array();
@@ -166,6 +177,7 @@ TEST_CASE("project JSON: huge counts, long strings and deep nesting are refused"
 
     std::string deep(10'000, '[');
     CHECK(contains(loadError(deep), "nests deeper than 64 levels"));
+    CHECK(projectFromJson(deep).code() == Code::Parse);
     // Brackets inside strings do not count.
     j = validProjectJson();
     j["clips"][0]["prompt"] = std::string(500, '[');
@@ -308,8 +320,7 @@ TEST_CASE("saveProject: an interrupted or refused save leaves the previous file 
         SaveFaults f;
         f.crashAfterBytes = crash;
         Status s = saveProject(second, path, &f);
-        CHECK_FALSE(s.isOk());
-        CHECK(contains(s.message(), "simulated crash"));
+        CHECK(s.code() == Code::Io);
         CHECK(readText(path) == before);
         auto r = loadProject(path);
         REQUIRE(r.isOk());
@@ -319,18 +330,17 @@ TEST_CASE("saveProject: an interrupted or refused save leaves the previous file 
     Document bad = sampleDoc();
     bad.clips[0].speed = std::numeric_limits<double>::quiet_NaN();
     Status s = saveProject(bad, path);
-    CHECK_FALSE(s.isOk());
-    CHECK(contains(s.message(), "speed is not a finite number"));
+    CHECK(s.code() == Code::InvalidArgument);
+    CHECK(contains(s.message(), "speed is not a finite number"));  // names the field
     CHECK(readText(path) == before);
-    CHECK(contains(saveProject(first, dir / "missing" / "p.json").message(), "folder does not exist"));
+    CHECK(saveProject(first, dir / "missing" / "p.json").code() == Code::Io);
 
     // A read-only folder: no temporary can be created (root ignores permissions: skip then).
     if (::geteuid() != 0) {
         ::chmod(dir.c_str(), 0555);
         Status ro = saveProject(second, path);
         ::chmod(dir.c_str(), 0755);
-        CHECK_FALSE(ro.isOk());
-        CHECK(contains(ro.message(), "temporary file"));
+        CHECK(ro.code() == Code::Io);
         CHECK(readText(path) == before);
     }
     // And a good save replaces the file.
@@ -338,8 +348,8 @@ TEST_CASE("saveProject: an interrupted or refused save leaves the previous file 
     auto r = loadProject(path);
     REQUIRE(r.isOk());
     CHECK(*r == second);
-    CHECK(contains(loadProject(dir).message(), "is a folder"));
-    CHECK(contains(loadProject(dir / "nope.json").message(), "cannot read"));
+    CHECK(loadProject(dir).code() == Code::Io);
+    CHECK(loadProject(dir / "nope.json").code() == Code::Io);
 }
 
 // ---- commands: invalid input first ----------------------------------------------------------------
@@ -835,10 +845,10 @@ TEST_CASE("STMC import: issues carry line numbers; bad lines are skipped") {
     CHECK(d.clips[0].partsOverride == std::optional<PartSet>(kLegsAndRoot));
 
     // Nothing usable, bad index.
-    CHECK_FALSE(importStmc("").isOk());
-    CHECK_FALSE(importStmc("# only a comment\n// and another\n\n").isOk());
-    CHECK_FALSE(importStmc("jump # 3 # 1\n").isOk());
-    CHECK(contains(importStmc("a # 0 # 1\n", nullptr, 2).message(), "index 2 does not exist"));
+    CHECK(importStmc("").code() == Code::Parse);
+    CHECK(importStmc("# only a comment\n// and another\n\n").code() == Code::Parse);
+    CHECK(importStmc("jump # 3 # 1\n").code() == Code::Parse);
+    CHECK(importStmc("a # 0 # 1\n", nullptr, 2).code() == Code::OutOfRange);
 }
 
 TEST_CASE("STMC import: overlapping intervals go on separate lanes (greedy colouring)") {

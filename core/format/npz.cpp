@@ -201,7 +201,7 @@ private:
         pos_ += w.size();
         return true;
     }
-    static Status fail(const std::string& m) { return Status::error("bad npy header: " + m); }
+    static Status fail(const std::string& m) { return Status::error(Code::Corrupt, "bad npy header: " + m); }
 
     Status str(std::string& out) {
         char q = peek();
@@ -267,23 +267,23 @@ private:
 Result<NpyArray> parseNpyImpl(std::span<const uint8_t> bytes, std::vector<uint8_t>* owned) {
     static const uint8_t kMagic[6] = {0x93, 'N', 'U', 'M', 'P', 'Y'};
     if (bytes.size() < 10) {
-        if (bytes.size() >= 6 && std::memcmp(bytes.data(), kMagic, 6) != 0) return Result<NpyArray>::error("not a .npy array (bad magic)");
-        return Result<NpyArray>::error("truncated .npy header (" + std::to_string(bytes.size()) + " bytes)");
+        if (bytes.size() >= 6 && std::memcmp(bytes.data(), kMagic, 6) != 0) return Result<NpyArray>::error(Code::Corrupt, "not a .npy array (bad magic)");
+        return Result<NpyArray>::error(Code::Corrupt, "truncated .npy header (" + std::to_string(bytes.size()) + " bytes)");
     }
-    if (std::memcmp(bytes.data(), kMagic, 6) != 0) return Result<NpyArray>::error("not a .npy array (bad magic)");
+    if (std::memcmp(bytes.data(), kMagic, 6) != 0) return Result<NpyArray>::error(Code::Corrupt, "not a .npy array (bad magic)");
     uint8_t major = bytes[6], minor = bytes[7];
     size_t hstart = 0, hlen = 0;
     if (major == 1) {
         hstart = 10;
         hlen = rd16(bytes.data() + 8);
     } else if (major == 2 || major == 3) {
-        if (bytes.size() < 12) return Result<NpyArray>::error("truncated .npy header");
+        if (bytes.size() < 12) return Result<NpyArray>::error(Code::Corrupt, "truncated .npy header");
         hstart = 12;
         hlen = rd32(bytes.data() + 8);
     } else {
-        return Result<NpyArray>::error("unsupported .npy format version " + std::to_string(major) + "." + std::to_string(minor));
+        return Result<NpyArray>::error(Code::Unsupported, "unsupported .npy format version " + std::to_string(major) + "." + std::to_string(minor));
     }
-    if (hlen > bytes.size() - hstart) return Result<NpyArray>::error("truncated .npy header (declares " + std::to_string(hlen) + " bytes)");
+    if (hlen > bytes.size() - hstart) return Result<NpyArray>::error(Code::Corrupt, "truncated .npy header (declares " + std::to_string(hlen) + " bytes)");
     std::string_view text(reinterpret_cast<const char*>(bytes.data() + hstart), hlen);
     Header h;
     if (Status st = DictParser(text).parse(h); !st) return st;
@@ -302,15 +302,15 @@ Result<NpyArray> parseNpyImpl(std::span<const uint8_t> bytes, std::vector<uint8_
     a.itemSize = t.itemSize;
     uint64_t count = 1;
     for (size_t d : a.shape)
-        if (mulOverflow(count, d, count)) return Result<NpyArray>::error("shape " + a.shapeString() + " overflows");
+        if (mulOverflow(count, d, count)) return Result<NpyArray>::error(Code::Corrupt, "shape " + a.shapeString() + " overflows");
     uint64_t need = 0;
     if (mulOverflow(count, a.itemSize, need) || need > kNpyMaxBytes)
-        return Result<NpyArray>::error("shape " + a.shapeString() + " of " + a.dtype + " exceeds the " +
+        return Result<NpyArray>::error(Code::Corrupt, "shape " + a.shapeString() + " of " + a.dtype + " exceeds the " +
                                        std::to_string(kNpyMaxBytes >> 30) + " GiB array limit");
     size_t dataStart = hstart + hlen;
     size_t have = bytes.size() - dataStart;
     if (have != need)
-        return Result<NpyArray>::error("data is " + std::to_string(have) + " bytes but shape " + a.shapeString() + " of " +
+        return Result<NpyArray>::error(Code::Corrupt, "data is " + std::to_string(have) + " bytes but shape " + a.shapeString() + " of " +
                                        a.dtype + " needs " + std::to_string(need));
     if (owned && owned->data() == bytes.data() && owned->size() == bytes.size()) {
         owned->erase(owned->begin(), owned->begin() + static_cast<std::ptrdiff_t>(dataStart));
@@ -362,10 +362,10 @@ void permuteFortranToC(const uint8_t* src, uint8_t* dst, const std::vector<size_
 // Converts numeric elements to Out; `integral` rejects floats with a fraction.
 template <class Out>
 Status convertNumeric(const NpyArray& a, std::vector<Out>& out, bool integral) {
-    if (!a.unreadable.empty()) return Status::error(label(a.name) + " " + a.unreadable);
-    if (!a.isNumeric()) return Status::error(label(a.name) + " holds " + a.dtype + " strings, not numbers");
+    if (!a.unreadable.empty()) return Status::error(Code::Corrupt, label(a.name) + " " + a.unreadable);
+    if (!a.isNumeric()) return Status::error(Code::Corrupt, label(a.name) + " holds " + a.dtype + " strings, not numbers");
     size_t n = a.size();
-    if (a.data.size() != n * a.itemSize) return Status::error(label(a.name) + " data size does not match its shape");
+    if (a.data.size() != n * a.itemSize) return Status::error(Code::Corrupt, label(a.name) + " data size does not match its shape");
     std::vector<uint8_t> tmp;
     const uint8_t* p = a.data.data();
     if (a.fortranOrder && a.shape.size() > 1) {
@@ -394,7 +394,7 @@ Status convertNumeric(const NpyArray& a, std::vector<Out>& out, bool integral) {
             case 'f': {
                 double v = a.itemSize == 8 ? load<double>(e) : a.itemSize == 4 ? double(load<float>(e)) : double(halfToFloat(load<uint16_t>(e)));
                 if (!fromFloat(v, i))
-                    return Status::error(label(a.name) + " element " + std::to_string(i) + " is not an integer");
+                    return Status::error(Code::Corrupt, label(a.name) + " element " + std::to_string(i) + " is not an integer");
                 break;
             }
             case 'i': {
@@ -501,11 +501,11 @@ Result<std::vector<int64_t>> NpyArray::toInts() const {
 }
 
 Result<std::vector<std::string>> NpyArray::asStrings() const {
-    if (!unreadable.empty()) return Result<std::vector<std::string>>::error(label(name) + " " + unreadable);
+    if (!unreadable.empty()) return Result<std::vector<std::string>>::error(Code::Corrupt, label(name) + " " + unreadable);
     if (kind != 'U' && kind != 'S')
-        return Result<std::vector<std::string>>::error(label(name) + " is " + dtype + ", not a string");
+        return Result<std::vector<std::string>>::error(Code::Corrupt, label(name) + " is " + dtype + ", not a string");
     size_t n = size();
-    if (data.size() != n * itemSize) return Result<std::vector<std::string>>::error(label(name) + " data size does not match its shape");
+    if (data.size() != n * itemSize) return Result<std::vector<std::string>>::error(Code::Corrupt, label(name) + " data size does not match its shape");
     std::vector<uint8_t> c = cOrderData();
     std::vector<std::string> out(n);
     for (size_t i = 0; i < n; ++i) {
@@ -521,7 +521,7 @@ Result<std::vector<std::string>> NpyArray::asStrings() const {
             for (size_t k = 0; k < len; ++k) {
                 uint32_t cp = load<uint32_t>(e + k * 4);
                 if (cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF))
-                    return Result<std::vector<std::string>>::error(label(name) + " holds an invalid character");
+                    return Result<std::vector<std::string>>::error(Code::Corrupt, label(name) + " holds an invalid character");
                 appendUtf8(s, cp);
             }
         }
@@ -539,7 +539,7 @@ Result<std::string> NpyArray::asString() const {
         for (const auto& e : *all) s += e;
         return s;
     }
-    return Result<std::string>::error(label(name) + " holds " + std::to_string(all->size()) + " strings, expected one");
+    return Result<std::string>::error(Code::Corrupt, label(name) + " holds " + std::to_string(all->size()) + " strings, expected one");
 }
 
 NpyArray NpyArray::fromFloats(std::vector<size_t> shape, const std::vector<float>& v) { return makeArray('f', 4, std::move(shape), v.data(), v.size()); }
@@ -568,7 +568,7 @@ Result<NpyArray> parseNpy(std::span<const uint8_t> bytes) {
     try {
         return parseNpyImpl(bytes, nullptr);
     } catch (const std::exception& ex) {
-        return Result<NpyArray>::error(std::string("cannot read npy: ") + ex.what());
+        return Result<NpyArray>::error(Code::Corrupt, std::string("cannot read npy: ") + ex.what());
     }
 }
 
@@ -581,7 +581,7 @@ constexpr uint64_t kMaxMember = kNpyMaxBytes + (1u << 20);  // array data + a ge
 
 Status inflateRaw(const uint8_t* src, uint64_t srcLen, uint8_t* dst, uint64_t dstLen) {
     z_stream zs{};
-    if (inflateInit2(&zs, -MAX_WBITS) != Z_OK) return Status::error("cannot initialise zlib");
+    if (inflateInit2(&zs, -MAX_WBITS) != Z_OK) return Status::error(Code::Internal, "cannot initialise zlib");
     const uInt kChunk = 1u << 30;
     zs.next_out = dst;
     uint64_t inLeft = srcLen, outLeft = dstLen;
@@ -602,24 +602,24 @@ Status inflateRaw(const uint8_t* src, uint64_t srcLen, uint8_t* dst, uint64_t ds
         rc = inflate(&zs, Z_NO_FLUSH);
         if (probing && zs.avail_out == 0) {
             inflateEnd(&zs);
-            return Status::error("deflate data is longer than the declared size");
+            return Status::error(Code::Corrupt, "deflate data is longer than the declared size");
         }
         if (rc == Z_STREAM_END) break;
         if (rc == Z_BUF_ERROR && zs.avail_in == 0 && inLeft == 0) {
             inflateEnd(&zs);
-            return Status::error("deflate data is truncated");
+            return Status::error(Code::Corrupt, "deflate data is truncated");
         }
         if (rc != Z_OK && rc != Z_BUF_ERROR) {
             std::string m = zs.msg ? zs.msg : "error " + std::to_string(rc);
             inflateEnd(&zs);
-            return Status::error("corrupt deflate data (" + m + ")");
+            return Status::error(Code::Corrupt, "corrupt deflate data (" + m + ")");
         }
         if (probing) zs.avail_out = 0;
     }
     uint64_t produced = zs.total_out;
     inflateEnd(&zs);
     if (produced != dstLen)
-        return Status::error("deflate data is " + std::to_string(produced) + " bytes, declared " + std::to_string(dstLen));
+        return Status::error(Code::Corrupt, "deflate data is " + std::to_string(produced) + " bytes, declared " + std::to_string(dstLen));
     return Status::ok();
 }
 
@@ -631,8 +631,8 @@ Result<NpzArchive> readNpzImpl(std::span<const uint8_t> b) {
     using R = Result<NpzArchive>;
     const uint64_t size = b.size();
     const uint8_t* base = b.data();
-    if (size >= 6 && std::memcmp(base, "\x93NUMPY", 6) == 0) return R::error("this is a single .npy array, not an .npz archive");
-    if (size < 22) return R::error("not a zip archive (only " + std::to_string(size) + " bytes)");
+    if (size >= 6 && std::memcmp(base, "\x93NUMPY", 6) == 0) return R::error(Code::Corrupt, "this is a single .npy array, not an .npz archive");
+    if (size < 22) return R::error(Code::Corrupt, "not a zip archive (only " + std::to_string(size) + " bytes)");
     // End of central directory: last record, followed by at most a 64 KiB comment.
     uint64_t eocd = UINT64_MAX;
     for (uint64_t p = size - 22 + 1; p-- > 0 && size - p <= 22 + 65535;) {
@@ -642,8 +642,8 @@ Result<NpzArchive> readNpzImpl(std::span<const uint8_t> b) {
         }
     }
     if (eocd == UINT64_MAX) {
-        if (rd32(base) == kSigLocal) return R::error("zip archive is truncated (no end-of-central-directory record)");
-        return R::error("not a zip archive (no end-of-central-directory record)");
+        if (rd32(base) == kSigLocal) return R::error(Code::Corrupt, "zip archive is truncated (no end-of-central-directory record)");
+        return R::error(Code::Corrupt, "not a zip archive (no end-of-central-directory record)");
     }
     const uint8_t* e = base + eocd;
     uint32_t disk = rd16(e + 4), cdDisk = rd16(e + 6);
@@ -653,7 +653,7 @@ Result<NpzArchive> readNpzImpl(std::span<const uint8_t> b) {
         const uint8_t* loc = base + eocd - 20;
         uint64_t z = rd64(loc + 8);
         if (z > eocd - 20 || eocd - 20 - z < 56 || rd32(base + z) != kSigZip64Eocd)
-            return R::error("bad zip64 end-of-central-directory record");
+            return R::error(Code::Corrupt, "bad zip64 end-of-central-directory record");
         const uint8_t* r = base + z;
         disk = rd32(r + 16);
         cdDisk = rd32(r + 20);
@@ -662,11 +662,11 @@ Result<NpzArchive> readNpzImpl(std::span<const uint8_t> b) {
         cdOffset = rd64(r + 48);
         cdEnd = z;
     } else if (entries == 0xFFFF || cdSize == 0xFFFFFFFFu || cdOffset == 0xFFFFFFFFu) {
-        return R::error("zip archive needs zip64 records but has none");
+        return R::error(Code::Corrupt, "zip archive needs zip64 records but has none");
     }
-    if (disk != 0 || cdDisk != 0) return R::error("multi-part zip archives are not supported");
-    if (cdOffset > cdEnd || cdSize > cdEnd - cdOffset) return R::error("zip central directory lies outside the file (truncated?)");
-    if (entries > cdSize / 46) return R::error("zip central directory is too small for " + std::to_string(entries) + " entries");
+    if (disk != 0 || cdDisk != 0) return R::error(Code::Unsupported, "multi-part zip archives are not supported");
+    if (cdOffset > cdEnd || cdSize > cdEnd - cdOffset) return R::error(Code::Corrupt, "zip central directory lies outside the file (truncated?)");
+    if (entries > cdSize / 46) return R::error(Code::Corrupt, "zip central directory is too small for " + std::to_string(entries) + " entries");
 
     struct Entry {
         std::string key;
@@ -678,20 +678,20 @@ Result<NpzArchive> readNpzImpl(std::span<const uint8_t> b) {
     uint64_t p = cdOffset;
     const uint64_t cdStop = cdOffset + cdSize;
     for (uint64_t i = 0; i < entries; ++i) {
-        if (cdStop - p < 46 || rd32(base + p) != kSigCentral) return R::error("corrupt zip central directory entry " + std::to_string(i));
+        if (cdStop - p < 46 || rd32(base + p) != kSigCentral) return R::error(Code::Corrupt, "corrupt zip central directory entry " + std::to_string(i));
         const uint8_t* c = base + p;
         uint32_t flags = rd16(c + 8), method = rd16(c + 10), crc = rd32(c + 16);
         uint64_t csize = rd32(c + 20), usize = rd32(c + 24);
         uint32_t nameLen = rd16(c + 28), extraLen = rd16(c + 30), commentLen = rd16(c + 32);
         uint64_t local = rd32(c + 42);
         uint64_t entryLen = 46ull + nameLen + extraLen + commentLen;
-        if (cdStop - p < entryLen) return R::error("corrupt zip central directory entry " + std::to_string(i));
+        if (cdStop - p < entryLen) return R::error(Code::Corrupt, "corrupt zip central directory entry " + std::to_string(i));
         std::string name(reinterpret_cast<const char*>(c + 46), nameLen);
         // ZIP64 extended information: present values replace the saturated 32-bit ones, in order.
         const uint8_t* x = c + 46 + nameLen;
         for (uint32_t k = 0; k + 4 <= extraLen;) {
             uint32_t id = rd16(x + k), len = rd16(x + k + 2);
-            if (k + 4 + len > extraLen) return R::error("member '" + name + "': bad zip extra field");
+            if (k + 4 + len > extraLen) return R::error(Code::Corrupt, "member '" + name + "': bad zip extra field");
             if (id == 0x0001) {
                 const uint8_t* z = x + k + 4;
                 uint32_t used = 0;
@@ -703,7 +703,7 @@ Result<NpzArchive> readNpzImpl(std::span<const uint8_t> b) {
                 };
                 if ((usize == 0xFFFFFFFFu && !take(usize)) || (csize == 0xFFFFFFFFu && !take(csize)) ||
                     (local == 0xFFFFFFFFu && !take(local)))
-                    return R::error("member '" + name + "': bad zip64 extra field");
+                    return R::error(Code::Corrupt, "member '" + name + "': bad zip64 extra field");
             }
             k += 4 + len;
         }
@@ -712,7 +712,7 @@ Result<NpzArchive> readNpzImpl(std::span<const uint8_t> b) {
         if (name.empty() || name.back() == '/' || name.rfind("__MACOSX/", 0) == 0) continue;
         std::string key = name;
         if (key.size() > 4 && key.compare(key.size() - 4, 4, ".npy") == 0) key.resize(key.size() - 4);
-        auto fail = [&](const std::string& m) { return R::error("member '" + key + "': " + m); };
+        auto fail = [&](const std::string& m) { return R::error(Code::Corrupt, "member '" + key + "': " + m); };
         if (flags & 1u) return fail("is encrypted");
         if (method != 0 && method != 8) return fail("uses zip compression method " + std::to_string(method) + " (only stored and deflate are supported)");
         if (usize > kMaxMember) return fail("declares " + std::to_string(usize) + " bytes, over the " + std::to_string(kNpyMaxBytes >> 30) + " GiB limit");
@@ -732,11 +732,11 @@ Result<NpzArchive> readNpzImpl(std::span<const uint8_t> b) {
     std::sort(byOffset.begin(), byOffset.end(), [](const Entry* a, const Entry* c) { return a->local < c->local; });
     for (size_t i = 1; i < byOffset.size(); ++i)
         if (byOffset[i]->local < byOffset[i - 1]->dataStart + byOffset[i - 1]->csize)
-            return R::error("members '" + byOffset[i - 1]->key + "' and '" + byOffset[i]->key + "' overlap in the archive");
+            return R::error(Code::Corrupt, "members '" + byOffset[i - 1]->key + "' and '" + byOffset[i]->key + "' overlap in the archive");
 
     NpzArchive out;
     for (const Entry& en : list) {
-        auto fail = [&](const std::string& m) { return R::error("member '" + en.key + "': " + m); };
+        auto fail = [&](const std::string& m) { return R::error(Code::Corrupt, "member '" + en.key + "': " + m); };
         const uint8_t* src = base + en.dataStart;
         Result<NpyArray> arr = Result<NpyArray>::error("");
         if (en.method == 0) {
@@ -761,7 +761,7 @@ Result<NpzArchive> readNpzFromMemory(std::span<const uint8_t> bytes) {
     try {
         return readNpzImpl(bytes);
     } catch (const std::exception& ex) {
-        return Result<NpzArchive>::error(std::string("cannot read npz: ") + ex.what());
+        return Result<NpzArchive>::error(Code::Corrupt, std::string("cannot read npz: ") + ex.what());
     }
 }
 
@@ -770,14 +770,14 @@ namespace {
 Result<std::vector<uint8_t>> readFile(const std::filesystem::path& path) {
     std::error_code ec;
     uint64_t n = std::filesystem::file_size(path, ec);
-    if (ec) return Result<std::vector<uint8_t>>::error("cannot open '" + path.string() + "': " + ec.message());
+    if (ec) return Result<std::vector<uint8_t>>::error(Code::Io, "cannot open '" + path.string() + "': " + ec.message());
     if (n > kNpzMaxFileBytes)
-        return Result<std::vector<uint8_t>>::error("'" + path.string() + "' is larger than " + std::to_string(kNpzMaxFileBytes >> 30) + " GiB");
+        return Result<std::vector<uint8_t>>::error(Code::Io, "'" + path.string() + "' is larger than " + std::to_string(kNpzMaxFileBytes >> 30) + " GiB");
     std::ifstream f(path, std::ios::binary);
-    if (!f) return Result<std::vector<uint8_t>>::error("cannot open '" + path.string() + "'");
+    if (!f) return Result<std::vector<uint8_t>>::error(Code::Io, "cannot open '" + path.string() + "'");
     std::vector<uint8_t> buf(n);
     if (n && !f.read(reinterpret_cast<char*>(buf.data()), static_cast<std::streamsize>(n)))
-        return Result<std::vector<uint8_t>>::error("cannot read '" + path.string() + "'");
+        return Result<std::vector<uint8_t>>::error(Code::Io, "cannot read '" + path.string() + "'");
     return buf;
 }
 
@@ -788,10 +788,10 @@ Result<NpzArchive> readNpz(const std::filesystem::path& path) {
         auto bytes = readFile(path);
         if (!bytes) return bytes.status();
         auto r = readNpzFromMemory(*bytes);
-        if (!r) return Result<NpzArchive>::error(path.filename().string() + ": " + r.message());
+        if (!r) return Result<NpzArchive>::error(r.code(), path.filename().string() + ": " + r.message());
         return r;
     } catch (const std::exception& ex) {
-        return Result<NpzArchive>::error(path.filename().string() + ": " + ex.what());
+        return Result<NpzArchive>::error(Code::Io, path.filename().string() + ": " + ex.what());
     }
 }
 
@@ -800,10 +800,10 @@ Result<NpyArray> readNpy(const std::filesystem::path& path) {
         auto bytes = readFile(path);
         if (!bytes) return bytes.status();
         auto r = parseNpyImpl(*bytes, &*bytes);
-        if (!r) return Result<NpyArray>::error(path.filename().string() + ": " + r.message());
+        if (!r) return Result<NpyArray>::error(r.code(), path.filename().string() + ": " + r.message());
         return r;
     } catch (const std::exception& ex) {
-        return Result<NpyArray>::error(path.filename().string() + ": " + ex.what());
+        return Result<NpyArray>::error(Code::Io, path.filename().string() + ": " + ex.what());
     }
 }
 
@@ -811,16 +811,16 @@ Result<NpyArray> readNpy(const std::filesystem::path& path) {
 
 Result<std::vector<uint8_t>> writeNpy(const NpyArray& a) {
     using R = Result<std::vector<uint8_t>>;
-    if (!a.unreadable.empty()) return R::error(label(a.name) + " cannot be written: " + a.unreadable);
+    if (!a.unreadable.empty()) return R::error(Code::InvalidArgument, label(a.name) + " cannot be written: " + a.unreadable);
     bool okKind = ((a.kind == 'f') && (a.itemSize == 2 || a.itemSize == 4 || a.itemSize == 8)) ||
                   ((a.kind == 'i' || a.kind == 'u') && (a.itemSize == 1 || a.itemSize == 2 || a.itemSize == 4 || a.itemSize == 8)) ||
                   (a.kind == 'b' && a.itemSize == 1) || (a.kind == 'U' && a.itemSize % 4 == 0) || a.kind == 'S';
-    if (!okKind) return R::error(label(a.name) + " has an invalid dtype for writing");
+    if (!okKind) return R::error(Code::InvalidArgument, label(a.name) + " has an invalid dtype for writing");
     uint64_t count = 1, need = 0;
     for (size_t d : a.shape)
-        if (mulOverflow(count, d, count)) return R::error(label(a.name) + " shape overflows");
+        if (mulOverflow(count, d, count)) return R::error(Code::InvalidArgument, label(a.name) + " shape overflows");
     if (mulOverflow(count, a.itemSize, need) || need != a.data.size())
-        return R::error(label(a.name) + " holds " + std::to_string(a.data.size()) + " bytes but shape " + a.shapeString() + " needs " +
+        return R::error(Code::InvalidArgument, label(a.name) + " holds " + std::to_string(a.data.size()) + " bytes but shape " + a.shapeString() + " needs " +
                         std::to_string(need));
     std::string descr;
     bool little = std::endian::native == std::endian::little;
@@ -851,7 +851,7 @@ namespace {
 Result<std::vector<uint8_t>> deflateRaw(const std::vector<uint8_t>& in) {
     z_stream zs{};
     if (deflateInit2(&zs, Z_DEFAULT_COMPRESSION, Z_DEFLATED, -MAX_WBITS, 8, Z_DEFAULT_STRATEGY) != Z_OK)
-        return Result<std::vector<uint8_t>>::error("cannot initialise zlib");
+        return Result<std::vector<uint8_t>>::error(Code::Internal, "cannot initialise zlib");
     std::vector<uint8_t> out(deflateBound(&zs, static_cast<uLong>(in.size())) + 64);
     const uInt kChunk = 1u << 30;
     zs.next_in = const_cast<Bytef*>(in.data());
@@ -867,7 +867,7 @@ Result<std::vector<uint8_t>> deflateRaw(const std::vector<uint8_t>& in) {
     }
     uint64_t produced = zs.total_out;
     deflateEnd(&zs);
-    if (rc != Z_STREAM_END) return Result<std::vector<uint8_t>>::error("zlib deflate failed");
+    if (rc != Z_STREAM_END) return Result<std::vector<uint8_t>>::error(Code::Internal, "zlib deflate failed");
     out.resize(produced);
     return out;
 }
@@ -881,7 +881,7 @@ Result<std::vector<uint8_t>> writeNpzToMemory(const NpzArchive& arrays, bool com
         uint64_t count = 0;
         bool anyZip64 = forceZip64;
         for (const auto& [key, arr] : arrays) {
-            if (key.empty() || key.size() > 60000) return R::error("npz member names must be 1 to 60000 bytes");
+            if (key.empty() || key.size() > 60000) return R::error(Code::InvalidArgument, "npz member names must be 1 to 60000 bytes");
             NpyArray named = arr;  // only for error messages
             named.name = key;
             auto npy = writeNpy(named);
@@ -978,7 +978,7 @@ Result<std::vector<uint8_t>> writeNpzToMemory(const NpzArchive& arrays, bool com
         wr16(zip, 0);
         return zip;
     } catch (const std::exception& ex) {
-        return R::error(std::string("cannot build npz: ") + ex.what());
+        return R::error(Code::Internal, std::string("cannot build npz: ") + ex.what());
     }
 }
 
@@ -990,24 +990,24 @@ Status writeNpz(const std::filesystem::path& path, const NpzArchive& arrays, boo
         tmp += ".tmp";
         {
             std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-            if (!f) return Status::error("cannot write '" + path.string() + "'");
+            if (!f) return Status::error(Code::Io, "cannot write '" + path.string() + "'");
             f.write(reinterpret_cast<const char*>(bytes->data()), static_cast<std::streamsize>(bytes->size()));
             f.close();
             if (!f) {
                 std::error_code ec;
                 std::filesystem::remove(tmp, ec);
-                return Status::error("cannot write '" + path.string() + "' (disk full?)");
+                return Status::error(Code::Io, "cannot write '" + path.string() + "' (disk full?)");
             }
         }
         std::error_code ec;
         std::filesystem::rename(tmp, path, ec);
         if (ec) {
             std::filesystem::remove(tmp, ec);
-            return Status::error("cannot write '" + path.string() + "': " + ec.message());
+            return Status::error(Code::Io, "cannot write '" + path.string() + "': " + ec.message());
         }
         return Status::ok();
     } catch (const std::exception& ex) {
-        return Status::error("cannot write '" + path.string() + "': " + ex.what());
+        return Status::error(Code::Io, "cannot write '" + path.string() + "': " + ex.what());
     }
 }
 

@@ -123,7 +123,7 @@ private:
 };
 
 Status lineError(int line, const std::string& what) {
-    return Status::error("BVH line " + std::to_string(line) + ": " + what);
+    return Status::error(Code::Parse, "BVH line " + std::to_string(line) + ": " + what);
 }
 
 std::string describe(std::string_view tok) { return tok.empty() ? "the end of the file" : quoteName(tok); }
@@ -405,7 +405,7 @@ Result<BvhClip> parseBvh(std::string_view text) {
         if (Status s = parseMotion(lx, clip); !s) return s;
         return clip;
     } catch (const std::exception& e) {  // allocation failure on absurd input
-        return Result<BvhClip>::error(std::string("BVH could not be read: ") + e.what());
+        return Result<BvhClip>::error(Code::Parse, std::string("BVH could not be read: ") + e.what());
     }
 }
 
@@ -475,21 +475,21 @@ Result<Motion> bvhToMotion(const BvhClip& clip, const BvhImportOptions& opt) {
     for (int j = 0; j < kNumJoints; ++j) {
         idx[j] = sk.find(jointName(j));
         if (idx[j] < 0)
-            return Result<Motion>::error(std::string("BVH skeleton is not the SMPL skeleton (missing joint ") + jointName(j) +
+            return Result<Motion>::error(Code::Unsupported, std::string("BVH skeleton is not the SMPL skeleton (missing joint ") + jointName(j) +
                                          "); retargeting foreign skeletons is not supported yet");
     }
     for (int j = 1; j < kNumJoints; ++j) {
         int p = sk.joints[idx[j]].parent;
         if (p != idx[jointParent(j)])
-            return Result<Motion>::error(std::string("BVH joint ") + jointName(j) + " has parent " +
+            return Result<Motion>::error(Code::Unsupported, std::string("BVH joint ") + jointName(j) + " has parent " +
                                          (p < 0 ? std::string("none") : quoteName(sk.joints[p].name)) + ", but its SMPL parent is " +
                                          jointName(jointParent(j)));
     }
-    if (clip.numFrames() == 0) return Result<Motion>::error("BVH has no frames (motion has no frames)");
+    if (clip.numFrames() == 0) return Result<Motion>::error(Code::Parse, "BVH has no frames (motion has no frames)");
     if (!(opt.unitScale >= 0.0f) || !std::isfinite(opt.unitScale))
-        return Result<Motion>::error("BVH import unit scale must be positive (or 0 to detect)");
+        return Result<Motion>::error(Code::OutOfRange, "BVH import unit scale must be positive (or 0 to detect)");
     if (!(opt.targetFps >= 0.0f) || opt.targetFps > 1000.0f)
-        return Result<Motion>::error("BVH import target fps must be in (0, 1000] (or 0 to keep the file's)");
+        return Result<Motion>::error(Code::OutOfRange, "BVH import target fps must be in (0, 1000] (or 0 to keep the file's)");
 
     std::vector<vec3> rest = sk.restPositions();
     float scale = opt.unitScale;
@@ -538,20 +538,20 @@ Result<Motion> readBvh(const std::filesystem::path& path, const BvhImportOptions
         auto text = readFileText(path, kMaxFileBytes);
         if (!text) return text.status();
         Result<BvhClip> clip = parseBvh(*text);
-        if (!clip) return Result<Motion>::error(path.filename().string() + ": " + clip.message());
+        if (!clip) return Result<Motion>::error(clip.code(), path.filename().string() + ": " + clip.message());
         Result<Motion> m = bvhToMotion(*clip, opt);
-        if (!m) return Result<Motion>::error(path.filename().string() + ": " + m.message());
+        if (!m) return Result<Motion>::error(m.code(), path.filename().string() + ": " + m.message());
         return m;
     } catch (const std::exception& e) {
-        return Result<Motion>::error("cannot read " + path.string() + ": " + e.what());
+        return Result<Motion>::error(Code::Io, "cannot read " + path.string() + ": " + e.what());
     }
 }
 
 Status BvhExportOptions::validate() const {
     if (!parseRotationOrder(rotationOrder))
-        return Status::error("BVH rotation order must be a permutation of XYZ (e.g. ZXY), got " + quoteName(rotationOrder));
+        return Status::error(Code::InvalidArgument, "BVH rotation order must be a permutation of XYZ (e.g. ZXY), got " + quoteName(rotationOrder));
     if (!(unitScale > 0.0f) || unitScale > 1e4f)
-        return Status::error("BVH unit scale must be in (0, 10000] (1 = metres, 100 = centimetres)");
+        return Status::error(Code::OutOfRange, "BVH unit scale must be in (0, 10000] (1 = metres, 100 = centimetres)");
     return Status::ok();
 }
 
@@ -607,17 +607,17 @@ Result<std::string> motionToBvh(const Motion& m, const BvhExportOptions& opt) {
         }
         return out;
     } catch (const std::exception& e) {
-        return Result<std::string>::error(std::string("BVH export failed: ") + e.what());
+        return Result<std::string>::error(Code::Internal, std::string("BVH export failed: ") + e.what());
     }
 }
 
 Status writeBvh(const Motion& m, const std::filesystem::path& path, const BvhExportOptions& opt) {
     Result<std::string> text = motionToBvh(m, opt);
-    if (!text) return Status::error("cannot write " + path.string() + ": " + text.message());
+    if (!text) return Status::error(text.code(), "cannot write " + path.string() + ": " + text.message());
     try {
         return writeFileAtomic(path, *text);
     } catch (const std::exception& e) {
-        return Status::error("cannot write " + path.string() + ": " + e.what());
+        return Status::error(Code::Io, "cannot write " + path.string() + ": " + e.what());
     }
 }
 

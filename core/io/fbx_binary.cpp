@@ -114,7 +114,7 @@ std::string objectName(std::string_view name, std::string_view cls) {
 
 Result<std::vector<uint8_t>> encode(const std::vector<Node>& topLevel, uint32_t version) {
     using R = Result<std::vector<uint8_t>>;
-    if (version >= 7500) return R::error("FBX versions 7.5 and later (64-bit offsets) are not written");
+    if (version >= 7500) return R::error(Code::Unsupported, "FBX versions 7.5 and later (64-bit offsets) are not written");
     try {
         std::vector<uint8_t> out;
         static const char kMagic[] = "Kaydara FBX Binary  \0\x1a";  // + implicit '\0': 23 bytes
@@ -122,7 +122,7 @@ Result<std::vector<uint8_t>> encode(const std::vector<Node>& topLevel, uint32_t 
         put<uint32_t>(out, version);
         std::string err;
         for (const Node& n : topLevel)
-            if (!writeNode(n, out, err)) return R::error(err);
+            if (!writeNode(n, out, err)) return R::error(Code::Internal, err);
         out.insert(out.end(), kNullRecord, 0);
         static const uint8_t kFooterId[16] = {0xfa, 0xbc, 0xab, 0x09, 0xd0, 0xc8, 0xd4, 0x66,
                                               0xb1, 0x76, 0xfb, 0x83, 0x1c, 0xf7, 0x26, 0x7e};
@@ -138,7 +138,7 @@ Result<std::vector<uint8_t>> encode(const std::vector<Node>& topLevel, uint32_t 
         out.insert(out.end(), kFooterMagic, kFooterMagic + 16);
         return out;
     } catch (const std::exception& e) {
-        return R::error(std::string("cannot encode FBX: ") + e.what());
+        return R::error(Code::Internal, std::string("cannot encode FBX: ") + e.what());
     }
 }
 

@@ -119,11 +119,11 @@ quat fromFbxEulerXYZ(const vec3& deg) {
 
 Result<std::vector<uint8_t>> fbxBytes(const Motion& m, const BodyMesh& body) {
     using R = Result<std::vector<uint8_t>>;
-    if (Status s = m.validate(); !s) return R::error("cannot export FBX: " + s.message());
-    if (Status s = body.validate(); !s) return R::error("cannot export FBX: body: " + s.message());
-    if (body.numTriangles() == 0) return R::error("cannot export FBX: the body mesh has no triangles");
+    if (Status s = m.validate(); !s) return R::error(s.code(), "cannot export FBX: " + s.message());
+    if (Status s = body.validate(); !s) return R::error(s.code(), "cannot export FBX: body: " + s.message());
+    if (body.numTriangles() == 0) return R::error(Code::InvalidArgument, "cannot export FBX: the body mesh has no triangles");
     if (body.numVertices() > 0x7fffffffu / 4 || m.frames.size() > 0x7fffffffu / 8)
-        return R::error("cannot export FBX: mesh or motion too large");
+        return R::error(Code::OutOfRange, "cannot export FBX: mesh or motion too large");
     try {
         const Skeleton& sk = body.skeleton;
         const auto restWorld = sk.restPositions();
@@ -410,7 +410,7 @@ Result<std::vector<uint8_t>> fbxBytes(const Motion& m, const BodyMesh& body) {
         }
         return fbx::encode(top);
     } catch (const std::exception& e) {
-        return R::error(std::string("cannot export FBX: ") + e.what());
+        return R::error(Code::Internal, std::string("cannot export FBX: ") + e.what());
     }
 }
 
@@ -418,10 +418,10 @@ Status writeFbx(const Motion& m, const BodyMesh& body, const std::filesystem::pa
     auto bytes = fbxBytes(m, body);
     if (!bytes) return bytes.status();
     std::ofstream f(out, std::ios::binary | std::ios::trunc);
-    if (!f) return Status::error("cannot open '" + out.string() + "' for writing");
+    if (!f) return Status::error(Code::Io, "cannot open '" + out.string() + "' for writing");
     f.write(reinterpret_cast<const char*>(bytes->data()), static_cast<std::streamsize>(bytes->size()));
     f.close();
-    if (!f) return Status::error("cannot write '" + out.string() + "' (disk full?)");
+    if (!f) return Status::error(Code::Io, "cannot write '" + out.string() + "' (disk full?)");
     return Status::ok();
 }
 

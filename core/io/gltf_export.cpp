@@ -54,9 +54,9 @@ void putU32(std::vector<uint8_t>& out, uint32_t v) {
 Result<std::vector<uint8_t>> glbBytes(const Motion& m, const BodyMesh& body) {
     using R = Result<std::vector<uint8_t>>;
     try {
-        if (Status s = m.validate(); !s) return R::error("cannot export glTF: " + s.message());
-        if (Status s = body.validate(); !s) return R::error("cannot export glTF: body mesh: " + s.message());
-        if (body.numVertices() == 0 || body.indices.empty()) return R::error("cannot export glTF: body mesh is empty");
+        if (Status s = m.validate(); !s) return R::error(s.code(), "cannot export glTF: " + s.message());
+        if (Status s = body.validate(); !s) return R::error(s.code(), "cannot export glTF: body mesh: " + s.message());
+        if (body.numVertices() == 0 || body.indices.empty()) return R::error(Code::InvalidArgument, "cannot export glTF: body mesh is empty");
         const size_t nv = body.numVertices();
         const Skeleton& skel = body.skeleton;
         const auto restPos = skel.restPositions();
@@ -87,7 +87,7 @@ Result<std::vector<uint8_t>> glbBytes(const Motion& m, const BodyMesh& body) {
             for (int k = 0; k < 4; ++k) {
                 float wk = sum > 0.0f ? std::max(w[k], 0.0f) / sum : (k == 0 ? 1.0f : 0.0f);
                 uint8_t jk = body.joints[i][k];
-                if (jk >= kNumJoints) return R::error("cannot export glTF: joint index out of range in body mesh");
+                if (jk >= kNumJoints) return R::error(Code::InvalidArgument, "cannot export glTF: joint index out of range in body mesh");
                 for (int q = 0; q < k; ++q)
                     if (jts[i * 4 + q] == jk && wts[i * 4 + q] > 0.0f && wk > 0.0f) {
                         wts[i * 4 + q] += wk;  // merge a repeated joint
@@ -194,7 +194,7 @@ Result<std::vector<uint8_t>> glbBytes(const Motion& m, const BodyMesh& body) {
         std::string js = doc.dump();
         while (js.size() % 4) js.push_back(' ');  // GLB pads the JSON chunk with spaces
         const uint64_t total = 12 + 8 + js.size() + 8 + b.bin.size();
-        if (total > 0xFFFFFFF0ull) return R::error("cannot export glTF: file would exceed 4 GiB");
+        if (total > 0xFFFFFFF0ull) return R::error(Code::OutOfRange, "cannot export glTF: file would exceed 4 GiB");
         std::vector<uint8_t> out;
         out.reserve(total);
         putU32(out, 0x46546C67u);  // "glTF"
@@ -208,7 +208,7 @@ Result<std::vector<uint8_t>> glbBytes(const Motion& m, const BodyMesh& body) {
         out.insert(out.end(), b.bin.begin(), b.bin.end());
         return out;
     } catch (const std::exception& e) {
-        return R::error(std::string("cannot export glTF: ") + e.what());
+        return R::error(Code::Internal, std::string("cannot export glTF: ") + e.what());
     }
 }
 
@@ -219,20 +219,20 @@ Status writeGlb(const Motion& m, const BodyMesh& body, const std::filesystem::pa
     tmp += ".tmp";
     {
         std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-        if (!f) return Status::error("cannot write '" + out.string() + "': cannot open for writing");
+        if (!f) return Status::error(Code::Io, "cannot write '" + out.string() + "': cannot open for writing");
         f.write(reinterpret_cast<const char*>(bytes->data()), static_cast<std::streamsize>(bytes->size()));
         f.close();
         if (!f) {
             std::error_code ec;
             std::filesystem::remove(tmp, ec);
-            return Status::error("cannot write '" + out.string() + "': write failed");
+            return Status::error(Code::Io, "cannot write '" + out.string() + "': write failed");
         }
     }
     std::error_code ec;
     std::filesystem::rename(tmp, out, ec);
     if (ec) {
         std::filesystem::remove(tmp, ec);
-        return Status::error("cannot write '" + out.string() + "': " + ec.message());
+        return Status::error(Code::Io, "cannot write '" + out.string() + "': " + ec.message());
     }
     return Status::ok();
 }

@@ -63,32 +63,32 @@ struct Loaded {
     // Reads an accessor as floats (components per element = `comps`), checking every range.
     Result<std::vector<float>> floats(int index, int type, int comps, const std::string& what) const {
         using RF = Result<std::vector<float>>;
-        if (index < 0 || index >= int(m.accessors.size())) return RF::error(what + ": accessor index out of range");
+        if (index < 0 || index >= int(m.accessors.size())) return RF::error(Code::Corrupt, what + ": accessor index out of range");
         const tinygltf::Accessor& a = m.accessors[index];
-        if (a.sparse.isSparse) return RF::error(what + ": sparse accessors are not supported");
-        if (a.type != type) return RF::error(what + ": accessor has the wrong type");
+        if (a.sparse.isSparse) return RF::error(Code::Unsupported, what + ": sparse accessors are not supported");
+        if (a.type != type) return RF::error(Code::Corrupt, what + ": accessor has the wrong type");
         int csize = 0;
         switch (a.componentType) {
             case TINYGLTF_COMPONENT_TYPE_FLOAT: csize = 4; break;
             case TINYGLTF_COMPONENT_TYPE_BYTE: case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: csize = 1; break;
             case TINYGLTF_COMPONENT_TYPE_SHORT: case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: csize = 2; break;
-            default: return RF::error(what + ": unsupported accessor component type");
+            default: return RF::error(Code::Unsupported, what + ": unsupported accessor component type");
         }
         if (a.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT && !a.normalized)
-            return RF::error(what + ": integer accessor must be normalized");
-        if (a.bufferView < 0 || a.bufferView >= int(m.bufferViews.size())) return RF::error(what + ": accessor has no valid buffer view");
+            return RF::error(Code::Corrupt, what + ": integer accessor must be normalized");
+        if (a.bufferView < 0 || a.bufferView >= int(m.bufferViews.size())) return RF::error(Code::Corrupt, what + ": accessor has no valid buffer view");
         const tinygltf::BufferView& v = m.bufferViews[a.bufferView];
-        if (v.buffer < 0 || v.buffer >= int(m.buffers.size())) return RF::error(what + ": buffer view has no valid buffer");
+        if (v.buffer < 0 || v.buffer >= int(m.buffers.size())) return RF::error(Code::Corrupt, what + ": buffer view has no valid buffer");
         const auto& buf = m.buffers[v.buffer].data;
         const uint64_t elem = uint64_t(csize) * comps;
         const uint64_t stride = v.byteStride ? uint64_t(v.byteStride) : elem;
         const uint64_t count = a.count;
-        if (count == 0) return RF::error(what + ": accessor is empty");
-        if (stride < elem || stride > 252) return RF::error(what + ": invalid byte stride");
-        if (count > (uint64_t(1) << 28)) return RF::error(what + ": accessor count " + std::to_string(count) + " is too large");
-        if (uint64_t(v.byteOffset) + v.byteLength > buf.size()) return RF::error(what + ": buffer view exceeds its buffer");
+        if (count == 0) return RF::error(Code::Corrupt, what + ": accessor is empty");
+        if (stride < elem || stride > 252) return RF::error(Code::Corrupt, what + ": invalid byte stride");
+        if (count > (uint64_t(1) << 28)) return RF::error(Code::Corrupt, what + ": accessor count " + std::to_string(count) + " is too large");
+        if (uint64_t(v.byteOffset) + v.byteLength > buf.size()) return RF::error(Code::Corrupt, what + ": buffer view exceeds its buffer");
         const uint64_t need = uint64_t(a.byteOffset) + stride * (count - 1) + elem;
-        if (need > v.byteLength) return RF::error(what + ": accessor (count " + std::to_string(count) + ") exceeds its buffer view");
+        if (need > v.byteLength) return RF::error(Code::Corrupt, what + ": accessor (count " + std::to_string(count) + ") exceeds its buffer view");
         const uint8_t* base = buf.data() + v.byteOffset + a.byteOffset;
         std::vector<float> out(count * comps);
         for (uint64_t i = 0; i < count; ++i)
@@ -102,7 +102,7 @@ struct Loaded {
                     case TINYGLTF_COMPONENT_TYPE_SHORT: { int16_t s; std::memcpy(&s, p, 2); x = std::max(s / 32767.0f, -1.0f); break; }
                     default: { uint16_t s; std::memcpy(&s, p, 2); x = s / 65535.0f; break; }
                 }
-                if (!std::isfinite(x)) return RF::error(what + ": contains NaN or infinite values");
+                if (!std::isfinite(x)) return RF::error(Code::Corrupt, what + ": contains NaN or infinite values");
                 out[i * comps + c] = x;
             }
         return out;
@@ -116,14 +116,14 @@ Result<Rigid> nodeRest(const tinygltf::Node& n, const std::string& what) {
         return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x) && std::abs(x) < 1e6; });
     };
     if (!finite(n.matrix) || !finite(n.translation) || !finite(n.rotation) || !finite(n.scale))
-        return RR::error(what + ": non-finite or huge transform");
+        return RR::error(Code::Corrupt, what + ": non-finite or huge transform");
     if (n.matrix.size() == 16) {
         mat3 b;
         for (int c = 0; c < 3; ++c)
             for (int k = 0; k < 3; ++k) b[c][k] = float(n.matrix[c * 4 + k]);
         for (int c = 0; c < 3; ++c)
-            if (std::abs(glm::length(b[c]) - 1.0f) > 1e-3f) return RR::error(what + ": scaled nodes are not supported");
-        if (glm::determinant(b) < 0.0f) return RR::error(what + ": mirrored nodes are not supported");
+            if (std::abs(glm::length(b[c]) - 1.0f) > 1e-3f) return RR::error(Code::Unsupported, what + ": scaled nodes are not supported");
+        if (glm::determinant(b) < 0.0f) return RR::error(Code::Unsupported, what + ": mirrored nodes are not supported");
         r.r = normalizeSafe(glm::quat_cast(b));
         r.t = vec3(float(n.matrix[12]), float(n.matrix[13]), float(n.matrix[14]));
         return r;
@@ -133,7 +133,7 @@ Result<Rigid> nodeRest(const tinygltf::Node& n, const std::string& what) {
         r.r = normalizeSafe(quat(float(n.rotation[3]), float(n.rotation[0]), float(n.rotation[1]), float(n.rotation[2])));
     if (n.scale.size() == 3)
         for (double s : n.scale)
-            if (std::abs(s - 1.0) > 1e-3) return RR::error(what + ": scaled nodes are not supported");
+            if (std::abs(s - 1.0) > 1e-3) return RR::error(Code::Unsupported, what + ": scaled nodes are not supported");
     return r;
 }
 
@@ -177,17 +177,17 @@ Result<Track> loadTrack(const Loaded& L, const tinygltf::AnimationSampler& s, in
     if (!in) return in.status();
     tr.times = std::move(*in);
     for (size_t i = 1; i < tr.times.size(); ++i)
-        if (!(tr.times[i] >= tr.times[i - 1])) return RT::error(what + ": key times are not increasing");
+        if (!(tr.times[i] >= tr.times[i - 1])) return RT::error(Code::Corrupt, what + ": key times are not increasing");
     auto out = L.floats(s.output, comps == 4 ? TINYGLTF_TYPE_VEC4 : TINYGLTF_TYPE_VEC3, comps, what + " values");
     if (!out) return out.status();
     const size_t nk = tr.times.size();
     if (s.interpolation == "CUBICSPLINE") {
-        if (out->size() != nk * 3 * comps) return RT::error(what + ": CUBICSPLINE output count must be 3x the key count");
+        if (out->size() != nk * 3 * comps) return RT::error(Code::Corrupt, what + ": CUBICSPLINE output count must be 3x the key count");
         tr.values.resize(nk * comps);
         for (size_t k = 0; k < nk; ++k)
             std::copy_n(out->begin() + (k * 3 + 1) * comps, comps, tr.values.begin() + k * comps);
     } else {
-        if (out->size() != nk * comps) return RT::error(what + ": output count differs from the key count");
+        if (out->size() != nk * comps) return RT::error(Code::Corrupt, what + ": output count differs from the key count");
         tr.values = std::move(*out);
         tr.step = s.interpolation == "STEP";
     }
@@ -211,15 +211,15 @@ bool skipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int
 Result<Motion> motionFromModel(const tinygltf::Model& model) {
     Loaded L{model};
     const int nn = int(model.nodes.size());
-    if (model.skins.empty()) return R::error("glTF has no skin (no skeleton to read a motion from)");
+    if (model.skins.empty()) return R::error(Code::Unsupported, "glTF has no skin (no skeleton to read a motion from)");
     const tinygltf::Skin& skin = model.skins[0];
 
     // Parent links; a node with two parents or a cycle is invalid glTF.
     std::vector<int> parent(nn, -1);
     for (int i = 0; i < nn; ++i)
         for (int c : model.nodes[i].children) {
-            if (c < 0 || c >= nn) return R::error("glTF node " + std::to_string(i) + " has an invalid child index");
-            if (parent[c] != -1 || c == i) return R::error("glTF node hierarchy is not a tree");
+            if (c < 0 || c >= nn) return R::error(Code::Corrupt, "glTF node " + std::to_string(i) + " has an invalid child index");
+            if (parent[c] != -1 || c == i) return R::error(Code::Corrupt, "glTF node hierarchy is not a tree");
             parent[c] = i;
         }
     {  // every node must hang below a root: otherwise the hierarchy has a cycle
@@ -233,20 +233,20 @@ Result<Motion> motionFromModel(const tinygltf::Model& model) {
             ++seen;
             for (int c : model.nodes[n].children) stack.push_back(c);
         }
-        if (seen != size_t(nn)) return R::error("glTF node hierarchy has a cycle");
+        if (seen != size_t(nn)) return R::error(Code::Corrupt, "glTF node hierarchy has a cycle");
     }
     std::array<int, kNumJoints> jnode;
     jnode.fill(-1);
     for (int n : skin.joints) {
-        if (n < 0 || n >= nn) return R::error("glTF skin has an invalid joint node index");
+        if (n < 0 || n >= nn) return R::error(Code::Corrupt, "glTF skin has an invalid joint node index");
         auto j = smplJointFromNodeName(model.nodes[n].name);
         if (!j) continue;
-        if (jnode[*j] != -1) return R::error(std::string("glTF skin has two nodes for joint '") + jointName(*j) + "'");
+        if (jnode[*j] != -1) return R::error(Code::Corrupt, std::string("glTF skin has two nodes for joint '") + jointName(*j) + "'");
         jnode[*j] = n;
     }
     for (int j = 0; j < 22; ++j)
         if (jnode[j] < 0)
-            return R::error(std::string("glTF skin has no joint named '") + jointName(j) +
+            return R::error(Code::Unsupported, std::string("glTF skin has no joint named '") + jointName(j) +
                             "' (SMPL joint names are required)");
 
     // Nodes whose transforms matter: the joints and all their ancestors, ordered top-down.
@@ -255,7 +255,7 @@ Result<Motion> motionFromModel(const tinygltf::Model& model) {
     for (int j = 0; j < kNumJoints; ++j) {
         std::vector<int> chain;
         for (int n = jnode[j], steps = 0; n >= 0 && !inSet[n]; n = parent[n], ++steps) {
-            if (steps > nn) return R::error("glTF node hierarchy has a cycle");
+            if (steps > nn) return R::error(Code::Corrupt, "glTF node hierarchy has a cycle");
             chain.push_back(n);
             inSet[n] = 1;
         }
@@ -272,7 +272,7 @@ Result<Motion> motionFromModel(const tinygltf::Model& model) {
         while (n >= 0 && jointOfNode[n] < 0) n = parent[n];
         int want = jointParent(j);
         if (n < 0 || jointOfNode[n] != want)
-            return R::error(std::string("glTF joint '") + jointName(j) + "' is not a descendant of '" + jointName(want) + "'");
+            return R::error(Code::Corrupt, std::string("glTF joint '") + jointName(j) + "' is not a descendant of '" + jointName(want) + "'");
     }
     std::vector<Rigid> restLocal(nn);
     for (int n : order) {
@@ -291,13 +291,13 @@ Result<Motion> motionFromModel(const tinygltf::Model& model) {
     if (!model.animations.empty()) {
         const tinygltf::Animation& an = model.animations[0];
         for (const auto& ch : an.channels) {
-            if (ch.target_node < 0 || ch.target_node >= nn) return R::error("glTF animation channel targets an invalid node");
+            if (ch.target_node < 0 || ch.target_node >= nn) return R::error(Code::Corrupt, "glTF animation channel targets an invalid node");
             if (!inSet[ch.target_node]) continue;
             bool rot = ch.target_path == "rotation";
             bool tr = ch.target_path == "translation" && isPelvisChain[ch.target_node];
             if (!rot && !tr) continue;
             if (ch.sampler < 0 || ch.sampler >= int(an.samplers.size()))
-                return R::error("glTF animation channel has an invalid sampler index");
+                return R::error(Code::Corrupt, "glTF animation channel has an invalid sampler index");
             auto t = loadTrack(L, an.samplers[ch.sampler], rot ? 4 : 3,
                                "glTF animation of '" + model.nodes[ch.target_node].name + "'");
             if (!t) return t.status();
@@ -309,7 +309,7 @@ Result<Motion> motionFromModel(const tinygltf::Model& model) {
             tracks.push_back(std::move(*t));
         }
     }
-    if (t1 - t0 > kMaxSeconds) return R::error("glTF animation is longer than one hour");
+    if (t1 - t0 > kMaxSeconds) return R::error(Code::OutOfRange, "glTF animation is longer than one hour");
     const int nf = any ? int(std::lround((t1 - t0) * kOutFps)) + 1 : 1;
 
     auto worlds = [&](bool animated, double t, std::vector<Rigid>& W) {
@@ -363,7 +363,7 @@ Result<Motion> motionFromModel(const tinygltf::Model& model) {
         p.root = W[jnode[0]].t;
     }
     sanitize(out);
-    if (Status s = out.validate(); !s) return R::error("glTF motion is invalid: " + s.message());
+    if (Status s = out.validate(); !s) return R::error(s.code(), "glTF motion is invalid: " + s.message());
     return out;
 }
 
@@ -371,7 +371,7 @@ Result<Motion> motionFromModel(const tinygltf::Model& model) {
 
 Result<Motion> readGlbFromMemory(std::span<const uint8_t> bytes) {
     try {
-        if (bytes.size() > kGltfMaxFileBytes) return R::error("glTF file is larger than 1 GiB");
+        if (bytes.size() > kGltfMaxFileBytes) return R::error(Code::Io, "glTF file is larger than 1 GiB");
         tinygltf::TinyGLTF loader;
         tinygltf::FsCallbacks fs{&noFile, &sameName, &refuseRead, &refuseWrite, nullptr};
         loader.SetFsCallbacks(fs);
@@ -380,49 +380,49 @@ Result<Motion> readGlbFromMemory(std::span<const uint8_t> bytes) {
         std::string err, warn;
         bool ok = false;
         if (bytes.size() >= 4 && std::memcmp(bytes.data(), "glTF", 4) == 0) {
-            if (bytes.size() < 20) return R::error("GLB file is truncated (no header)");
+            if (bytes.size() < 20) return R::error(Code::Corrupt, "GLB file is truncated (no header)");
             const uint8_t* p = bytes.data();
-            if (getU32(p + 4) != 2) return R::error("GLB version " + std::to_string(getU32(p + 4)) + " is not supported (need 2)");
+            if (getU32(p + 4) != 2) return R::error(Code::Unsupported, "GLB version " + std::to_string(getU32(p + 4)) + " is not supported (need 2)");
             const uint64_t len = getU32(p + 8);
-            if (len > bytes.size()) return R::error("GLB file is truncated (header says " + std::to_string(len) +
+            if (len > bytes.size()) return R::error(Code::Corrupt, "GLB file is truncated (header says " + std::to_string(len) +
                                                     " bytes, file has " + std::to_string(bytes.size()) + ")");
-            if (len < 20) return R::error("GLB header length is invalid");
+            if (len < 20) return R::error(Code::Corrupt, "GLB header length is invalid");
             const uint64_t jsonLen = getU32(p + 12);
-            if (getU32(p + 16) != 0x4E4F534Au) return R::error("GLB first chunk is not JSON");
-            if (20 + jsonLen > len) return R::error("GLB JSON chunk exceeds the file");
+            if (getU32(p + 16) != 0x4E4F534Au) return R::error(Code::Corrupt, "GLB first chunk is not JSON");
+            if (20 + jsonLen > len) return R::error(Code::Corrupt, "GLB JSON chunk exceeds the file");
             uint64_t off = (20 + jsonLen + 3) & ~uint64_t(3);
             if (off + 8 <= len) {
                 const uint64_t binLen = getU32(p + off);
-                if (off + 8 + binLen > len) return R::error("GLB binary chunk exceeds the file (truncated?)");
+                if (off + 8 + binLen > len) return R::error(Code::Corrupt, "GLB binary chunk exceeds the file (truncated?)");
             }
             ok = loader.LoadBinaryFromMemory(&model, &err, &warn, p, static_cast<unsigned int>(len), "");
         } else {
             size_t i = 0;
             while (i < bytes.size() && std::isspace(bytes[i])) ++i;
             if (i == bytes.size() || bytes[i] != '{')
-                return R::error("not a glTF file (no 'glTF' magic and not JSON)");
+                return R::error(Code::Parse, "not a glTF file (no 'glTF' magic and not JSON)");
             std::string s(bytes.begin(), bytes.end());
             ok = loader.LoadASCIIFromString(&model, &err, &warn, s.c_str(), static_cast<unsigned int>(s.size()), "");
         }
-        if (!ok) return R::error("cannot parse glTF: " + (err.empty() ? std::string("unknown error") : firstLine(err)));
+        if (!ok) return R::error(Code::Parse, "cannot parse glTF: " + (err.empty() ? std::string("unknown error") : firstLine(err)));
         return motionFromModel(model);
     } catch (const std::exception& e) {
-        return R::error(std::string("cannot read glTF: ") + e.what());
+        return R::error(Code::Corrupt, std::string("cannot read glTF: ") + e.what());
     }
 }
 
 Result<Motion> readGlb(const std::filesystem::path& path) {
     std::error_code ec;
     auto size = std::filesystem::file_size(path, ec);
-    if (ec) return R::error("cannot read '" + path.string() + "': " + ec.message());
-    if (size > kGltfMaxFileBytes) return R::error("'" + path.string() + "' is larger than 1 GiB");
+    if (ec) return R::error(Code::Io, "cannot read '" + path.string() + "': " + ec.message());
+    if (size > kGltfMaxFileBytes) return R::error(Code::Io, "'" + path.string() + "' is larger than 1 GiB");
     std::ifstream f(path, std::ios::binary);
-    if (!f) return R::error("cannot open '" + path.string() + "'");
+    if (!f) return R::error(Code::Io, "cannot open '" + path.string() + "'");
     std::vector<uint8_t> data(size);
     f.read(reinterpret_cast<char*>(data.data()), static_cast<std::streamsize>(size));
-    if (!f) return R::error("cannot read '" + path.string() + "'");
+    if (!f) return R::error(Code::Io, "cannot read '" + path.string() + "'");
     auto r = readGlbFromMemory(data);
-    if (!r) return R::error(path.filename().string() + ": " + r.message());
+    if (!r) return R::error(r.code(), path.filename().string() + ": " + r.message());
     return r;
 }
 

@@ -23,14 +23,14 @@ std::string fileExtension(const std::filesystem::path& p) {
 
 Result<Motion> readMotionFile(const std::filesystem::path& path) {
     std::error_code ec;
-    if (!std::filesystem::exists(path, ec)) return Result<Motion>::error("no such file: " + path.string());
-    if (std::filesystem::is_directory(path, ec)) return Result<Motion>::error(path.string() + " is a directory, not a motion file");
+    if (!std::filesystem::exists(path, ec)) return Result<Motion>::error(Code::Io, "no such file: " + path.string());
+    if (std::filesystem::is_directory(path, ec)) return Result<Motion>::error(Code::Io, path.string() + " is a directory, not a motion file");
     std::string ext = fileExtension(path);
     if (ext == "json") return readMotionJson(path);
     if (ext == "bvh") return importBvhFile(path);  // our skeleton, or retargeted from CMU/Mixamo/...
     if (ext == "glb" || ext == "gltf") return readGlb(path);
     if (ext == "npz") return readAmassNpz(path);
-    return Result<Motion>::error("cannot read motion from '" + path.string() + "': unsupported extension (use .json, .bvh, .glb or .npz)");
+    return Result<Motion>::error(Code::Unsupported, "cannot read motion from '" + path.string() + "': unsupported extension (use .json, .bvh, .glb or .npz)");
 }
 
 Status writeMotionFile(const Motion& m, const std::filesystem::path& path) {
@@ -40,7 +40,7 @@ Status writeMotionFile(const Motion& m, const std::filesystem::path& path) {
     if (ext == "glb") return writeGlb(m, buildMannequin(m.skeleton), path);  // the mannequin body on the motion's skeleton
     if (ext == "npz") return writeAmassNpz(m, path);
     if (ext == "fbx") return writeFbx(m, buildMannequin(m.skeleton), path);  // the motion on the mannequin, skinned
-    return Status::error("cannot write motion to '" + path.string() + "': unsupported extension (use .json, .bvh, .glb, .fbx or .npz)");
+    return Status::error(Code::Unsupported, "cannot write motion to '" + path.string() + "': unsupported extension (use .json, .bvh, .glb, .fbx or .npz)");
 }
 
 }  // namespace mar

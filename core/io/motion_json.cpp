@@ -101,13 +101,16 @@ std::string typeName(const json& j) {
 
 std::string idx(std::string base, size_t i) { return base + "[" + std::to_string(i) + "]"; }
 
-Status fail(const std::string& where, const std::string& what) { return Status::error(where + ": " + what); }
+// Schema errors are Parse unless said otherwise: the text is JSON but not a motion document.
+Status fail(const std::string& where, const std::string& what, Code code = Code::Parse) {
+    return Status::error(code, where + ": " + what);
+}
 
 Status getNumber(const json& j, const std::string& where, double& out) {
     if (!j.is_number()) return fail(where, "expected a number, got " + typeName(j));
     out = j.get<double>();
     if (!std::isfinite(out)) return fail(where, "number is not finite");
-    if (std::fabs(out) > 1e30) return fail(where, "number is out of range");
+    if (std::fabs(out) > 1e30) return fail(where, "number is out of range", Code::OutOfRange);
     return Status::ok();
 }
 
@@ -127,7 +130,7 @@ Status getFloats(const json& j, const std::string& where, int n, float* out, con
 // An array with exactly `n` elements.
 Status getArray(const json& doc, const char* key, size_t n, const json*& out) {
     auto it = doc.find(key);
-    if (it == doc.end()) return Status::error(std::string("missing field \"") + key + "\"");
+    if (it == doc.end()) return Status::error(Code::Parse, std::string("missing field \"") + key + "\"");
     if (!it->is_array()) return fail(key, "expected an array, got " + typeName(*it));
     if (it->size() != n)
         return fail(key, "has " + std::to_string(it->size()) + " entries, expected " + std::to_string(n) +
@@ -140,31 +143,31 @@ Status getArray(const json& doc, const char* key, size_t n, const json*& out) {
 }
 
 Result<Motion> parseDocument(const json& doc) {
-    if (!doc.is_object()) return Result<Motion>::error("motion JSON must be an object, got " + typeName(doc));
+    if (!doc.is_object()) return Result<Motion>::error(Code::Parse, "motion JSON must be an object, got " + typeName(doc));
     Motion m;
 
     if (auto it = doc.find("format"); it != doc.end()) {
         if (!it->is_string() || it->get<std::string>() != "marionette-motion")
-            return Result<Motion>::error("format: expected \"marionette-motion\", got " +
+            return Result<Motion>::error(Code::Parse, "format: expected \"marionette-motion\", got " +
                                          (it->is_string() ? "\"" + it->get<std::string>() + "\"" : typeName(*it)));
     }
     if (auto it = doc.find("format_version"); it != doc.end()) {
         if (!it->is_number_integer())
-            return Result<Motion>::error("format_version: expected an integer, got " + typeName(*it));
+            return Result<Motion>::error(Code::Parse, "format_version: expected an integer, got " + typeName(*it));
         long long v = it->get<long long>();
-        if (v < 1) return Result<Motion>::error("format_version: " + std::to_string(v) + " is not a valid version");
+        if (v < 1) return Result<Motion>::error(Code::Parse, "format_version: " + std::to_string(v) + " is not a valid version");
         if (v > kMotionJsonVersion)
-            return Result<Motion>::error("format_version: " + std::to_string(v) +
+            return Result<Motion>::error(Code::Unsupported, "format_version: " + std::to_string(v) +
                                          " is newer than this Marionette reads (" +
                                          std::to_string(kMotionJsonVersion) + ")");
     }
 
     auto fpsIt = doc.find("fps");
-    if (fpsIt == doc.end()) return Result<Motion>::error("missing field \"fps\"");
+    if (fpsIt == doc.end()) return Result<Motion>::error(Code::Parse, "missing field \"fps\"");
     double fps;
     if (Status s = getNumber(*fpsIt, "fps", fps); !s) return s;
     if (!(fps > 0.0) || fps > 1000.0)
-        return Result<Motion>::error("fps: must be in (0, 1000], got " + std::to_string(fps));
+        return Result<Motion>::error(Code::OutOfRange, "fps: must be in (0, 1000], got " + std::to_string(fps));
     m.fps = static_cast<float>(fps);
 
     const json* names = nullptr;
@@ -198,20 +201,20 @@ Result<Motion> parseDocument(const json& doc) {
     }
 
     auto framesIt = doc.find("frames");
-    if (framesIt == doc.end()) return Result<Motion>::error("missing field \"frames\"");
+    if (framesIt == doc.end()) return Result<Motion>::error(Code::Parse, "missing field \"frames\"");
     if (!framesIt->is_number_integer())
-        return Result<Motion>::error("frames: expected an integer frame count, got " +
+        return Result<Motion>::error(Code::Parse, "frames: expected an integer frame count, got " +
                                      (framesIt->is_number() ? std::string("a fractional number") : typeName(*framesIt)));
     long long nFrames = framesIt->get<long long>();
-    if (nFrames == 0) return Result<Motion>::error("frames: motion has no frames");
-    if (nFrames < 0) return Result<Motion>::error("frames: negative frame count " + std::to_string(nFrames));
+    if (nFrames == 0) return Result<Motion>::error(Code::Parse, "frames: motion has no frames");
+    if (nFrames < 0) return Result<Motion>::error(Code::OutOfRange, "frames: negative frame count " + std::to_string(nFrames));
     if (nFrames > kMotionJsonMaxFrames)
-        return Result<Motion>::error("frames: " + std::to_string(nFrames) + " exceeds the limit of " +
+        return Result<Motion>::error(Code::OutOfRange, "frames: " + std::to_string(nFrames) + " exceeds the limit of " +
                                      std::to_string(kMotionJsonMaxFrames) + " frames");
     const size_t n = static_cast<size_t>(nFrames);
 
     if (!doc.contains("rotations"))
-        return Result<Motion>::error(doc.contains("positions")
+        return Result<Motion>::error(Code::Parse, doc.contains("positions")
                                          ? "missing field \"rotations\": local joint rotations are required "
                                            "(positions alone cannot be turned into a motion)"
                                          : "missing field \"rotations\"");
@@ -269,7 +272,6 @@ std::string cleanParseError(const char* what) {
     }
     return s;
 }
-
 
 }  // namespace
 
@@ -329,11 +331,11 @@ std::string motionToJson(const Motion& m, int indent) {
 }
 
 Status writeMotionJson(const Motion& m, const std::filesystem::path& path, int indent) {
-    if (Status s = m.validate(); !s) return Status::error("cannot write " + path.string() + ": " + s.message());
+    if (Status s = m.validate(); !s) return Status::error(s.code(), "cannot write " + path.string() + ": " + s.message());
     try {
         return writeFileAtomic(path, motionToJson(m, indent));
     } catch (const std::exception& e) {
-        return Status::error("cannot write " + path.string() + ": " + e.what());
+        return Status::error(Code::Io, "cannot write " + path.string() + ": " + e.what());
     }
 }
 
@@ -343,12 +345,12 @@ Result<Motion> motionFromJson(std::string_view text) {
         json doc = json::parse(text.begin(), text.end());
         return parseDocument(doc);
     } catch (const json::parse_error& e) {
-        return Result<Motion>::error("motion JSON is not valid JSON (byte " + std::to_string(e.byte) +
+        return Result<Motion>::error(Code::Parse, "motion JSON is not valid JSON (byte " + std::to_string(e.byte) +
                                      "): " + cleanParseError(e.what()));
     } catch (const json::exception& e) {  // e.g. out_of_range: "number overflow parsing '1e999'"
-        return Result<Motion>::error("motion JSON could not be read: " + cleanParseError(e.what()));
+        return Result<Motion>::error(Code::Parse, "motion JSON could not be read: " + cleanParseError(e.what()));
     } catch (const std::exception& e) {
-        return Result<Motion>::error(std::string("motion JSON could not be read: ") + e.what());
+        return Result<Motion>::error(Code::Parse, std::string("motion JSON could not be read: ") + e.what());
     }
 }
 
@@ -357,10 +359,10 @@ Result<Motion> readMotionJson(const std::filesystem::path& path) {
         auto text = readFileText(path, kMaxFileBytes);
         if (!text) return text.status();
         Result<Motion> r = motionFromJson(*text);
-        if (!r) return Result<Motion>::error(path.filename().string() + ": " + r.message());
+        if (!r) return Result<Motion>::error(r.code(), path.filename().string() + ": " + r.message());
         return r;
     } catch (const std::exception& e) {
-        return Result<Motion>::error("cannot read " + path.string() + ": " + e.what());
+        return Result<Motion>::error(Code::Io, "cannot read " + path.string() + ": " + e.what());
     }
 }
 

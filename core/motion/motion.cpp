@@ -28,20 +28,20 @@ Pose Motion::sample(float t) const {
 
 Status Motion::validate() const {
     if (!(fps > 0.0f) || !std::isfinite(fps) || fps > 1000.0f)
-        return Status::error("frame rate must be in (0, 1000] fps, got " + std::to_string(fps));
-    if (frames.empty()) return Status::error("motion has no frames");
+        return Status::error(Code::OutOfRange, "frame rate must be in (0, 1000] fps, got " + std::to_string(fps));
+    if (frames.empty()) return Status::error(Code::InvalidArgument, "motion has no frames");
     if (!contacts.empty() && contacts.size() != frames.size())
-        return Status::error("motion has " + std::to_string(contacts.size()) + " contact flags for " +
+        return Status::error(Code::InvalidArgument, "motion has " + std::to_string(contacts.size()) + " contact flags for " +
                              std::to_string(frames.size()) + " frames");
     for (size_t f = 0; f < frames.size(); ++f) {
-        if (!isFinite(frames[f].root)) return Status::error("frame " + std::to_string(f) + ": root translation is not finite");
+        if (!isFinite(frames[f].root)) return Status::error(Code::InvalidArgument, "frame " + std::to_string(f) + ": root translation is not finite");
         for (int j = 0; j < kNumJoints; ++j) {
             const quat& q = frames[f].rot[j];
             if (!isFinite(q))
-                return Status::error("frame " + std::to_string(f) + ", joint " + jointName(j) + ": rotation is not finite");
+                return Status::error(Code::InvalidArgument, "frame " + std::to_string(f) + ", joint " + jointName(j) + ": rotation is not finite");
             float n = std::sqrt(glm::dot(q, q));
             if (std::fabs(n - 1.0f) > 1e-3f)
-                return Status::error("frame " + std::to_string(f) + ", joint " + jointName(j) +
+                return Status::error(Code::InvalidArgument, "frame " + std::to_string(f) + ", joint " + jointName(j) +
                                      ": rotation is not a unit quaternion (norm " + std::to_string(n) + ")");
         }
     }
@@ -50,7 +50,7 @@ Status Motion::validate() const {
 
 Result<Motion> resample(const Motion& m, float newFps) {
     if (!(newFps > 0.0f) || !std::isfinite(newFps) || newFps > 1000.0f)
-        return Result<Motion>::error("target frame rate must be in (0, 1000] fps");
+        return Result<Motion>::error(Code::InvalidArgument, "target frame rate must be in (0, 1000] fps");
     if (Status s = m.validate(); !s) return s;
     Motion out;
     out.fps = newFps;

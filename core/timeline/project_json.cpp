@@ -29,6 +29,7 @@ using nlohmann::json;
 // Thrown inside this file only; projectFromJson turns it into a Result.
 struct ReadError {
     std::string msg;
+    Code code = Code::Parse;  // a field of the wrong shape unless said otherwise
 };
 
 std::string typeName(const json& j) {
@@ -42,8 +43,9 @@ std::string typeName(const json& j) {
 std::string at(const std::string& base, const char* key) { return base.empty() ? key : base + "." + key; }
 std::string at(const std::string& base, size_t i) { return base + "[" + std::to_string(i) + "]"; }
 
-[[noreturn]] void fail(const std::string& path, const std::string& what) { throw ReadError{path + " " + what}; }
-
+[[noreturn]] void fail(const std::string& path, const std::string& what, Code code = Code::Parse) {
+    throw ReadError{path + " " + what, code};
+}
 
 std::string cleanParseError(const char* what) {
     std::string s = what;
@@ -91,7 +93,7 @@ public:
         int64_t x = 0;
         if (v.is_number_unsigned()) {
             uint64_t u = v.get<uint64_t>();
-            if (u > static_cast<uint64_t>(std::numeric_limits<int64_t>::max())) fail(path, "is out of range");
+            if (u > static_cast<uint64_t>(std::numeric_limits<int64_t>::max())) fail(path, "is out of range", Code::OutOfRange);
             x = static_cast<int64_t>(u);
         } else if (v.is_number_integer()) {
             x = v.get<int64_t>();
@@ -102,7 +104,7 @@ public:
         } else {
             fail(path, "must be a whole number (got " + typeName(v) + ")");
         }
-        if (x < lo || x > hi) fail(path, "must be between " + std::to_string(lo) + " and " + std::to_string(hi));
+        if (x < lo || x > hi) fail(path, "must be between " + std::to_string(lo) + " and " + std::to_string(hi), Code::OutOfRange);
         return x;
     }
     bool boolean(const char* key, bool def) {
@@ -119,7 +121,7 @@ public:
     static std::string toString(const json& v, const std::string& path) {
         if (!v.is_string()) fail(path, "must be a string (got " + typeName(v) + ")");
         const std::string& s = v.get_ref<const std::string&>();
-        if (s.size() > kMaxStringBytes) fail(path, "is longer than " + std::to_string(kMaxStringBytes) + " bytes");
+        if (s.size() > kMaxStringBytes) fail(path, "is longer than " + std::to_string(kMaxStringBytes) + " bytes", Code::OutOfRange);
         return s;
     }
     // An array field, at most `cap` long.
@@ -127,7 +129,7 @@ public:
         const json& v = need(key);
         if (!v.is_array()) fail(at(path_, key), "must be an array (got " + typeName(v) + ")");
         if (v.size() > cap)
-            fail(at(path_, key), "has " + std::to_string(v.size()) + " entries (at most " + std::to_string(cap) + ")");
+            fail(at(path_, key), "has " + std::to_string(v.size()) + " entries (at most " + std::to_string(cap) + ")", Code::OutOfRange);
         return v;
     }
     // Warns about every key that no accessor asked for.
@@ -177,12 +179,12 @@ Version readVersion(const json& j, const std::string& path, std::vector<std::str
     v.parent = (!parent || parent->is_null()) ? kNoId : Obj::toInteger(*parent, at(path, "parent"), 0, kMaxId);
     v.editText = o.string("edit", std::string());
     double strength = o.number("strength", 1.0);
-    if (std::fabs(strength) > 1e30) fail(at(path, "strength"), "is out of range");
+    if (std::fabs(strength) > 1e30) fail(at(path, "strength"), "is out of range", Code::OutOfRange);
     v.editStrength = static_cast<float>(strength);
     if (const json* src = o.find("source"); src && !src->is_null()) {
         if (!src->is_object()) fail(at(path, "source"), "must be a motion object (got " + typeName(*src) + ")");
         Result<Motion> m = motionFromJson(src->dump());
-        if (!m) throw ReadError{at(path, "source") + ": " + m.message()};
+        if (!m) throw ReadError{at(path, "source") + ": " + m.message(), m.code()};
         v.source = std::move(*m);
     }
     o.finish();
@@ -205,7 +207,7 @@ Clip readClip(const json& j, const std::string& path, std::vector<std::string>* 
         for (size_t i = 0; i < parts->size(); ++i) {
             std::string name = Obj::toString((*parts)[i], at(pp, i));
             auto p = partFromName(name);
-            if (!p) fail(at(pp, i), "names an unknown part '" + name + "'");
+            if (!p) fail(at(pp, i), "names an unknown part '" + name + "'", Code::NotFound);
             s |= partBit(*p);
         }
         c.partsOverride = s;
@@ -298,7 +300,7 @@ json migrateV1(const json& root, std::vector<std::string>* w) {
         lane["order"] = static_cast<int64_t>(i);
         const json& clips = lo.array("clips", kMaxClips);
         clipCount += clips.size();
-        if (clipCount > kMaxClips) fail("lanes[].clips", "hold more than " + std::to_string(kMaxClips) + " clips in all");
+        if (clipCount > kMaxClips) fail("lanes[].clips", "hold more than " + std::to_string(kMaxClips) + " clips in all", Code::OutOfRange);
         for (size_t k = 0; k < clips.size(); ++k) {
             std::string cp = at(at(lp, "clips"), k);
             Obj co(clips[k], cp, w);
@@ -317,7 +319,7 @@ json migrateV1(const json& root, std::vector<std::string>* w) {
                 while (pos <= text.size()) {
                     size_t plus = text.find('+', pos);
                     std::string name = text.substr(pos, plus == std::string::npos ? std::string::npos : plus - pos);
-                    if (!partFromName(name)) fail(at(cp, "parts"), "names an unknown part '" + name + "'");
+                    if (!partFromName(name)) fail(at(cp, "parts"), "names an unknown part '" + name + "'", Code::NotFound);
                     names.push_back(name);
                     if (plus == std::string::npos) break;
                     pos = plus + 1;
@@ -351,7 +353,8 @@ Document readAny(const json& root, std::vector<std::string>* w) {
     int64_t version = Obj::toInteger(*v, "format_version", 0, std::numeric_limits<int64_t>::max());
     if (version > kProjectFormatVersion)
         throw ReadError{"format_version " + std::to_string(version) + " is newer than this Marionette supports (" +
-                        std::to_string(kProjectFormatVersion) + "); update Marionette to open it"};
+                            std::to_string(kProjectFormatVersion) + "); update Marionette to open it",
+                        Code::Unsupported};
     if (version < 1) throw ReadError{"format_version " + std::to_string(version) + " is not a known version"};
     if (version == 1) {
         std::vector<std::string> migrationWarnings;  // v1 paths; unknown fields reported once, here
@@ -418,11 +421,11 @@ Status writeAll(int fd, std::string_view data, size_t limit) {
         ssize_t n = ::write(fd, data.data() + done, end - done);
         if (n < 0) {
             if (errno == EINTR) continue;
-            return Status::error(std::strerror(errno));
+            return Status::error(Code::Io, std::strerror(errno));
         }
         done += static_cast<size_t>(n);
     }
-    if (end < data.size()) return Status::error("simulated crash while writing");
+    if (end < data.size()) return Status::error(Code::Io, "simulated crash while writing");
     return Status::ok();
 }
 
@@ -453,14 +456,14 @@ Result<Document> projectFromJson(std::string_view text, std::vector<std::string>
         json root = json::parse(text.begin(), text.end());
         return readAny(root, warnings);
     } catch (const ReadError& e) {
-        return Result<Document>::error(e.msg);
+        return Result<Document>::error(e.code, e.msg);
     } catch (const json::parse_error& e) {
-        return Result<Document>::error("project file is not valid JSON (byte " + std::to_string(e.byte) +
+        return Result<Document>::error(Code::Parse, "project file is not valid JSON (byte " + std::to_string(e.byte) +
                                        "): " + cleanParseError(e.what()));
     } catch (const json::exception& e) {
-        return Result<Document>::error("project file could not be read: " + cleanParseError(e.what()));
+        return Result<Document>::error(Code::Parse, "project file could not be read: " + cleanParseError(e.what()));
     } catch (const std::exception& e) {
-        return Result<Document>::error(std::string("project file could not be read: ") + e.what());
+        return Result<Document>::error(Code::Parse, std::string("project file could not be read: ") + e.what());
     }
 }
 
@@ -468,32 +471,32 @@ Status saveProject(const Document& doc, const std::filesystem::path& path, const
     namespace fs = std::filesystem;
     const std::string where = "cannot save " + path.string() + ": ";
     for (const Issue& i : validate(doc))
-        if (i.rule == "not-finite" || i.rule == "bad-source") return Status::error(where + i.message);
+        if (i.rule == "not-finite" || i.rule == "bad-source") return Status::error(Code::InvalidArgument, where + i.message);
     std::string text;
     try {
         text = projectToJson(doc);
     } catch (const std::exception& e) {
-        return Status::error(where + e.what());
+        return Status::error(Code::Internal, where + e.what());
     }
     std::error_code ec;
     fs::path dir = path.parent_path();
     if (dir.empty()) dir = ".";
-    if (!fs::is_directory(dir, ec)) return Status::error(where + "folder does not exist");
+    if (!fs::is_directory(dir, ec)) return Status::error(Code::Io, where + "folder does not exist");
     fs::path tmp = path;
     tmp += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(gTempCounter.fetch_add(1));
     int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-    if (fd < 0) return Status::error(where + "cannot create a temporary file there (" + std::strerror(errno) + ")");
+    if (fd < 0) return Status::error(Code::Io, where + "cannot create a temporary file there (" + std::strerror(errno) + ")");
     Status s = writeAll(fd, text, faults ? faults->crashAfterBytes : text.size());
     if (faults && faults->crashAfterBytes < text.size()) {
         ::close(fd);  // a crash leaves the partial temporary behind and never reaches the rename
-        return Status::error(where + s.message());
+        return Status::error(s.code(), where + s.message());
     }
-    if (s && ::fsync(fd) != 0) s = Status::error(std::string("fsync failed: ") + std::strerror(errno));
-    if (::close(fd) != 0 && s) s = Status::error(std::string("close failed: ") + std::strerror(errno));
-    if (s && ::rename(tmp.c_str(), path.c_str()) != 0) s = Status::error(std::strerror(errno));
+    if (s && ::fsync(fd) != 0) s = Status::error(Code::Io, std::string("fsync failed: ") + std::strerror(errno));
+    if (::close(fd) != 0 && s) s = Status::error(Code::Io, std::string("close failed: ") + std::strerror(errno));
+    if (s && ::rename(tmp.c_str(), path.c_str()) != 0) s = Status::error(Code::Io, std::strerror(errno));
     if (!s) {
         ::unlink(tmp.c_str());
-        return Status::error(where + s.message());
+        return Status::error(s.code(), where + s.message());
     }
     // Make the rename itself durable.
     int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
@@ -509,10 +512,10 @@ Result<Document> loadProject(const std::filesystem::path& path, std::vector<std:
         auto text = readFileText(path, kMaxProjectBytes);
         if (!text) return text.status();
         Result<Document> r = projectFromJson(*text, warnings);
-        if (!r) return Result<Document>::error(path.filename().string() + ": " + r.message());
+        if (!r) return Result<Document>::error(r.code(), path.filename().string() + ": " + r.message());
         return r;
     } catch (const std::exception& e) {
-        return Result<Document>::error("cannot read " + path.string() + ": " + e.what());
+        return Result<Document>::error(Code::Io, "cannot read " + path.string() + ": " + e.what());
     }
 }
 

@@ -132,9 +132,9 @@ Result<Document> importStmc(std::string_view text, std::vector<StmcIssue>* issue
     };
 
     auto timelines = splitTimelines(text);
-    if (timelines.empty()) return Result<Document>::error("the STMC text holds no interval lines");
+    if (timelines.empty()) return Result<Document>::error(Code::Parse, "the STMC text holds no interval lines");
     if (index < 0 || index >= static_cast<int>(timelines.size()))
-        return Result<Document>::error("the STMC text holds " + std::to_string(timelines.size()) +
+        return Result<Document>::error(Code::OutOfRange, "the STMC text holds " + std::to_string(timelines.size()) +
                                        " timeline(s); index " + std::to_string(index) + " does not exist");
     for (size_t t = 0; t < timelines.size(); ++t)
         if (static_cast<int>(t) != index)
@@ -236,7 +236,7 @@ Result<Document> importStmc(std::string_view text, std::vector<StmcIssue>* issue
         }
         intervals.push_back(std::move(iv));
     }
-    if (intervals.empty()) return Result<Document>::error("no usable interval in timeline " + std::to_string(index + 1));
+    if (intervals.empty()) return Result<Document>::error(Code::Parse, "no usable interval in timeline " + std::to_string(index + 1));
 
     std::stable_sort(intervals.begin(), intervals.end(), [](const Interval& a, const Interval& b) { return a.start < b.start; });
 
