@@ -23,6 +23,7 @@
 #include "core/io/bvh_retarget.h"
 #include "core/io/gltf_export.h"
 #include "core/io/motion_file.h"
+#include "core/metrics/metrics.h"
 #include "core/motion/demo_motion.h"
 #include "core/plan/catalog.h"
 #include "core/synth/synth.h"
@@ -284,6 +285,26 @@ int cmdBench(const ArgList& argv) {
         skinCPU(smpl, skinningMatrices(smpl.skeleton, demo.frames[f++ % demo.numFrames()]), out, &nrm);
     });
     std::printf("  CPU skinning, 6,890-vertex mesh %8.3f ms/frame\n", smplMs);
+
+    // Metrics of a 10-minute motion (18,001 frames at 30 fps, a boundary every walk cycle; target < 1 s).
+    {
+        synth::SynthRequest r;
+        r.spec.action = "walk";
+        auto walk = synth::synthesize(r);
+        if (walk && walk->motion.numFrames() > 0) {
+            const Motion& w = walk->motion;
+            Motion m;
+            m.fps = w.fps;
+            m.skeleton = w.skeleton;
+            m.frames.reserve(18001);
+            while (m.numFrames() < 18001) m.frames.push_back(w.frames[m.numFrames() % w.numFrames()]);
+            metrics::MetricsOptions opt;
+            for (int b = w.numFrames(); b < m.numFrames(); b += w.numFrames()) opt.boundaries.push_back(b);
+            double ms = medianMs(3, [&] { (void)metrics::computeMetrics(m, opt); });
+            std::printf("  metrics, 10 min motion          %8.1f ms  (%d frames, %zu boundaries)\n", ms, m.numFrames(),
+                        opt.boundaries.size());
+        }
+    }
 
     // Text-to-motion generation: a 10 s clip per action (target < 5 ms median).
     {

@@ -2,6 +2,9 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
+#include <vector>
+
 #include "core/rig/anatomy.h"
 #include "core/plan/catalog.h"
 #include "core/rig/foot_contact.h"
@@ -24,6 +27,37 @@ Plausibility checkPlausibility(const Motion& m) {
             p.maxJerk = std::max(p.maxJerk, glm::length(jerk));
         }
     return p;
+}
+
+void checkWave(const Motion& m, Side side) {
+    CAPTURE(static_cast<int>(side));
+    const int wr = side == Side::Left ? LeftWrist : RightWrist, sh = wr - 4, el = wr - 2;
+    const int ow = side == Side::Left ? RightWrist : LeftWrist;
+    auto J = motionJointPositions(m);
+    int up = 0;
+    float otherHandMove = 0.0f;
+    std::vector<float> lat;  // lateral wrist position (from the elbow) while the hand is up
+    for (const auto& j : J) {
+        if (j[wr].y > j[sh].y + 0.05f) {
+            ++up;
+            lat.push_back(j[wr].x - j[el].x);
+        }
+        otherHandMove = std::max(otherHandMove, glm::length(j[ow] - J[0][ow]));
+    }
+    CHECK(up > static_cast<int>(J.size()) / 2);
+    CHECK(otherHandMove < 0.05f);
+    std::vector<int> peaks;  // lateral velocity + -> -
+    for (size_t i = 2; i < lat.size(); ++i) {
+        float v0 = lat[i - 1] - lat[i - 2], v1 = lat[i] - lat[i - 1];
+        if (v0 > 0 && v1 <= 0) peaks.push_back(static_cast<int>(i));
+    }
+    REQUIRE(peaks.size() >= 3);
+    std::vector<int> gaps;
+    for (size_t i = 1; i < peaks.size(); ++i) gaps.push_back(peaks[i] - peaks[i - 1]);
+    std::sort(gaps.begin(), gaps.end());
+    const float hz = m.fps / static_cast<float>(gaps[gaps.size() / 2]);
+    CHECK(hz > 1.5f);
+    CHECK(hz < 3.0f);
 }
 
 ActionSpec spec(const std::string& action) {

@@ -22,6 +22,11 @@ ActionSpec spec(const std::string& action);
 // Largest joint-position difference between two motions of equal length (m).
 float maxJointDifference(const Motion& a, const Motion& b);
 
+// The wave checks of the action library, for either hand (doctest CHECKs): the wrist is above
+// the shoulder most of the clip, the other wrist stays put, and the wave rate, from the spacing
+// of the lateral wrist maxima while the hand is up (median period), is 1.5-3 Hz.
+void checkWave(const Motion& m, Side side);
+
 constexpr float kMaxFootSlide = 0.01f;    // m per frame (issue: < 1 cm/frame)
 constexpr float kMaxPenetration = 0.01f;  // m
 constexpr float kMaxJerk = 15000.0f;      // m/s^3 at 30 fps; a 1 m/s velocity kink scores ~900, a 1 cm one-frame pop ~270

@@ -2,7 +2,6 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 
 #include "core/edit/cycles.h"
@@ -89,37 +88,6 @@ float forwardTravel(const Motion& m) {
     vec3 d = m.frames.back().root - m.frames.front().root;
     vec3 fwd = yawRotation(headingOf(m.frames.front().rot[0])) * vec3(0, 0, 1);
     return glm::dot(d, fwd);
-}
-
-// The wave checks of the action library, for either hand.
-void checkWave(const Motion& m, Side side) {
-    int wr = side == Side::Left ? LeftWrist : RightWrist, sh = wr - 4, el = wr - 2;
-    int ow = side == Side::Left ? RightWrist : LeftWrist;
-    auto J = motionJointPositions(m);
-    int above = 0;
-    std::vector<float> lat;
-    float quiet = 0;
-    for (const auto& j : J) {
-        if (j[wr].y > j[sh].y + 0.05f) {
-            ++above;
-            lat.push_back(j[wr].x - j[el].x);
-        }
-        quiet = std::max(quiet, glm::length(j[ow] - J[0][ow]));
-    }
-    CHECK(above > static_cast<int>(J.size()) / 2);
-    CHECK(quiet < 0.05f);
-    std::vector<int> peaks;
-    for (size_t i = 2; i < lat.size(); ++i) {
-        float v0 = lat[i - 1] - lat[i - 2], v1 = lat[i] - lat[i - 1];
-        if (v0 > 0 && v1 <= 0) peaks.push_back(static_cast<int>(i));
-    }
-    REQUIRE(peaks.size() >= 3);
-    std::vector<int> gaps;
-    for (size_t i = 1; i < peaks.size(); ++i) gaps.push_back(peaks[i] - peaks[i - 1]);
-    std::sort(gaps.begin(), gaps.end());
-    float hz = m.fps / gaps[gaps.size() / 2];
-    CHECK(hz > 1.5f);
-    CHECK(hz < 3.0f);
 }
 
 void checkPlausible(const Motion& m, const std::string& what) {
@@ -213,10 +181,9 @@ TEST_CASE("edit: frames outside the window stay bit for bit; untouched parts sta
     int shift = rm.motion.numFrames() - walk.numFrames();
     CHECK(shift > 10);
     int b = static_cast<int>(std::ceil(0.67f * (walk.numFrames() - 1)));
-    for (int f = b + 1; f < walk.numFrames(); ++f) {
-        // Untouched frames after the window (the foot lock may reach 4 frames into them).
-        if (f > b + 4) CHECK(samePose(rm.motion.frames[f + shift], walk.frames[f]));
-    }
+    // Untouched frames after the window (the foot lock may reach 4 frames into them).
+    REQUIRE(b + 5 < walk.numFrames());
+    for (int f = b + 5; f < walk.numFrames(); ++f) CHECK(samePose(rm.motion.frames[f + shift], walk.frames[f]));
     checkPlausible(rm.motion, "slower in the middle");
 
     // Look down in the middle: frames outside the window identical, body below the neck within 1 mm.
@@ -501,29 +468,3 @@ TEST_CASE("edit: edited motions stay plausible across operators and seeds") {
         }
 }
 
-TEST_CASE("edit: benchmark, 5 s clip") {
-    Motion walk = synthOrDie(spec("walk"), 1, std::nullopt, 5.0f);
-    Motion wave = synthOrDie(sided("wave", Side::Right), 1, std::nullopt, 5.0f);
-    struct B {
-        std::string name;
-        const Motion* m;
-        EditProgram p;
-    };
-    std::vector<B> bs = {{"faster (walk)", &walk, program({makeOp(EditOp::Speed, "faster")})},
-                         {"right arm higher (wave)", &wave, program({makeOp(EditOp::Height, "higher", partBit(Part::RightArm))})},
-                         {"other hand (wave)", &wave, program({makeOp(EditOp::SideSwap)})},
-                         {"tired (walk)", &walk, program({makeOp(EditOp::Style, "tired")})},
-                         {"one more time (wave)", &wave, program({makeOp(EditOp::Repetitions, "add")})}};
-    for (auto& b : bs) {
-        std::vector<double> ms;
-        for (int i = 0; i < 9; ++i) {
-            auto t0 = std::chrono::steady_clock::now();
-            auto r = applyEdit(*b.m, b.p);
-            auto t1 = std::chrono::steady_clock::now();
-            REQUIRE(r.isOk());
-            ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
-        }
-        std::sort(ms.begin(), ms.end());
-        MESSAGE("edit " << b.name << ": median " << ms[ms.size() / 2] << " ms");
-    }
-}

@@ -3,7 +3,6 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <map>
 #include <queue>
@@ -128,11 +127,9 @@ TEST_CASE("mannequin: unusable skeletons fall back to the default body") {
     }
 }
 
-TEST_CASE("mannequin: size, attributes and timing") {
-    auto t0 = std::chrono::steady_clock::now();
+// Build time is a figure of `marionette bench` ("mannequin build").
+TEST_CASE("mannequin: size and attributes") {
     BodyMesh m = buildMannequin();
-    double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    MESSAGE("buildMannequin: " << ms << " ms, " << m.numVertices() << " vertices, " << m.numTriangles() << " triangles");
     CHECK(m.name == "mannequin");
     CHECK(m.validate().isOk());
     CHECK(m.skeleton == defaultSkeleton());

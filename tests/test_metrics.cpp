@@ -3,7 +3,6 @@
 // the JSON shape, TEACH transitions, synthesized actions and speed on a long motion.
 #include <doctest/doctest.h>
 
-#include <chrono>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -382,7 +381,8 @@ TEST_CASE("synthesized actions measure in sane ranges") {
     }
 }
 
-TEST_CASE("a 10-minute motion is measured well under a second") {
+// Its time is a figure of `marionette bench`, not a test: timings fail under load.
+TEST_CASE("a 10-minute motion with a boundary every cycle is measured whole") {
     Motion walk = test::synthOrDie(test::spec("walk"));
     Motion m;
     m.frames.reserve(18001);
@@ -391,15 +391,8 @@ TEST_CASE("a 10-minute motion is measured well under a second") {
             if (m.numFrames() < 18001) m.frames.push_back(p);
     MetricsOptions opt;
     for (int b = walk.numFrames(); b < m.numFrames(); b += walk.numFrames()) opt.boundaries.push_back(b);
-    auto t0 = std::chrono::steady_clock::now();
+    REQUIRE(opt.boundaries.size() > 100);
     MotionMetrics mm = metricsOrDie(m, opt);
-    double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    MESSAGE("computeMetrics on 18001 frames: " << s << " s");
     CHECK(mm.frames == 18001);
     CHECK(mm.boundaries.size() == opt.boundaries.size());
-#if defined(__SANITIZE_ADDRESS__)
-    CHECK(s < 10.0);
-#else
-    CHECK(s < 1.0);
-#endif
 }

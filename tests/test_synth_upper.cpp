@@ -4,18 +4,16 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
-#include <cstdlib>
-#include <filesystem>
 #include <algorithm>
 #include <set>
 
-#include "core/io/motion_json.h"
 #include "core/motion/kinematics.h"
 #include "core/rig/anatomy.h"
 #include "core/plan/catalog.h"
 #include "core/rig/foot_contact.h"
 #include "core/synth/gesture_kit.h"
 #include "core/synth/synth.h"
+#include "synth_checks.h"
 
 using namespace mar;
 using namespace mar::synth;
@@ -196,33 +194,7 @@ TEST_CASE("kit: the arm solver reaches targets with a hinge elbow pointing at th
 TEST_CASE("wave with the right hand: wrist above the shoulder, 1.5-3 Hz, left arm quiet") {
     for (uint32_t seed : {1u, 2u, 3u}) {
         Motion m = gen("wave", withSide(Side::Right), seed);
-        auto J = motionJointPositions(m);
-        int above = 0;
-        std::vector<float> lat;  // lateral wrist position while the hand is up
-        float leftMove = 0.0f;
-        for (const auto& j : J) {
-            if (j[RightWrist].y > j[RightShoulder].y + 0.05f) {
-                ++above;
-                lat.push_back(j[RightWrist].x - j[RightElbow].x);
-            }
-            leftMove = std::max(leftMove, glm::length(j[LeftWrist] - J[0][LeftWrist]));
-        }
-        CHECK(above > static_cast<int>(J.size()) / 2);
-        CHECK(leftMove < 0.05f);
-        // Cycles from sign changes of the lateral velocity (two per cycle).
-        // Frequency from the spacing of the lateral maxima (velocity + -> -), median period.
-        std::vector<int> peaks;
-        for (size_t i = 2; i < lat.size(); ++i) {
-            float v0 = lat[i - 1] - lat[i - 2], v1 = lat[i] - lat[i - 1];
-            if (v0 > 0 && v1 <= 0) peaks.push_back(static_cast<int>(i));
-        }
-        REQUIRE(peaks.size() >= 3);
-        std::vector<int> gaps;
-        for (size_t i = 1; i < peaks.size(); ++i) gaps.push_back(peaks[i] - peaks[i - 1]);
-        std::sort(gaps.begin(), gaps.end());
-        float hz = m.fps / gaps[gaps.size() / 2];
-        CHECK(hz > 1.5f);
-        CHECK(hz < 3.0f);
+        test::checkWave(m, Side::Right);
         // The palm faces forward while waving.
         Pose mid = m.frames[m.numFrames() / 2];
         auto g = globalRotations(mid);
@@ -560,30 +532,4 @@ TEST_CASE("every upper-body action starts from sitting or arms-raised poses with
                     CHECK(anat::limitViolation(j, p.rot[j], 5.0f).empty());
         }
     }
-}
-
-// Not a check: with MAR_UPPER_DUMP=<folder> writes every action (and a few variants) as motion
-// JSON for rendering contact sheets.
-TEST_CASE("upper body: optional motion dump for visual review") {
-    const char* dir = std::getenv("MAR_UPPER_DUMP");
-    if (!dir) return;
-    std::filesystem::create_directories(dir);
-    auto dump = [&](const std::string& name, const std::string& id, ActionParams p, std::optional<Pose> st = std::nullopt) {
-        Motion m = gen(id, p, 1, st);
-        CHECK(writeMotionJson(m, std::filesystem::path(dir) / (name + ".json")).isOk());
-    };
-    for (const auto& id : upperIds()) dump(id, id, {});
-    dump("wave_left", "wave", withSide(Side::Left));
-    dump("wave_both", "wave", withSide(Side::Both));
-    dump("point_left", "point", withDir(Direction::Left));
-    dump("point_up", "point", withDir(Direction::Up));
-    dump("look_left", "look", withDir(Direction::Left));
-    dump("lean_left", "lean", withDir(Direction::Left));
-    dump("raise_arm_forward", "raise_arm", withDir(Direction::Forward));
-    dump("raise_arm_side", "raise_arm", withDir(Direction::Right));
-    dump("reach_up", "reach", withDir(Direction::Up));
-    dump("reach_left", "reach", withDir(Direction::Left));
-    dump("punch_both", "punch", withSide(Side::Both));
-    dump("lower_arm_from_up", "lower_arm", {}, armsUpStart());
-    dump("wave_sitting", "wave", {}, sittingStart());
 }
