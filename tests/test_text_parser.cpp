@@ -307,17 +307,30 @@ TEST_CASE("unknown words and unknown prompts") {
     checkFallback(b);
     CHECK(contains(b.unused, "quibbles"));
     CHECK(b.suggestions.size() == 3);
-    ActionPlan c = parsePrompt("a person wavez");  // typo beyond the matcher: suggestions still help
-    if (c.fallback) CHECK(contains(c.suggestions, "wave"));
-    else CHECK(only(c).action == "wave");
-    // Every word gets a role; fillers are never unused.
+    // A one-letter typo is read as the action; one beyond the matcher falls back, and the
+    // suggestions still lead to it.
+    ActionPlan c = parsePrompt("a person wavez");
+    CHECK_FALSE(c.fallback);
+    CHECK(only(c).action == "wave");
+    ActionPlan d = parsePrompt("a person wavvvez");
+    checkFallback(d);
+    CHECK(contains(d.suggestions, "wave"));
+    // Every word gets a role; fillers are never unused. A word missing from the analysis fails.
     text::PromptAnalysis an = text::analyzePrompt("the person walks forward and bumps into xyzzy");
-    for (const auto& w : an.words) {
-        if (w.word == "the" || w.word == "person") CHECK(w.role == text::WordRole::Filler);
-        if (w.word == "xyzzy") CHECK(w.role == text::WordRole::Unused);
-        if (w.word == "walks") CHECK(w.role == text::WordRole::Action);
-        if (w.word == "forward") CHECK(w.role == text::WordRole::Parameter);
-        if (w.word == "and") CHECK(w.role == text::WordRole::Connective);
+    struct Expect {
+        const char* word;
+        text::WordRole role;
+    };
+    for (const Expect& e : {Expect{"the", text::WordRole::Filler}, Expect{"person", text::WordRole::Filler},
+                            Expect{"xyzzy", text::WordRole::Unused}, Expect{"walks", text::WordRole::Action},
+                            Expect{"forward", text::WordRole::Parameter}, Expect{"and", text::WordRole::Connective}}) {
+        int found = 0;
+        for (const auto& w : an.words)
+            if (w.word == e.word) {
+                ++found;
+                CHECK_MESSAGE(w.role == e.role, e.word);
+            }
+        CHECK_MESSAGE(found == 1, e.word);
     }
 }
 
