@@ -1,5 +1,6 @@
 // Shared pieces of the editing operators (private to core/edit).
 #pragma once
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,18 @@ struct Env {
 // An operator returns what it did (for EditResult::applied) or why it could not apply.
 using OpResult = Result<std::string>;
 using OpFn = OpResult (*)(Work&, const EditOperator&, const Env&);
+
+// What an operator reports: printf-style with every argument passed as a double
+// ("%.2fx" for 1.5f), so callers need not cast.
+template <class... A>
+std::string fmt(const char* f, A... a) {
+    char buf[256];
+    std::snprintf(buf, sizeof buf, f, static_cast<double>(a)...);
+    return buf;
+}
+
+constexpr PartSet kArms = partBit(Part::LeftArm) | partBit(Part::RightArm);
+constexpr PartSet kLegs = partBit(Part::LeftLeg) | partBit(Part::RightLeg);
 
 // ---- magnitudes ----
 // Relative amount r >= 0 (factor-1 or 1/factor-1): "a bit" 0.2, default 0.4, "much" 0.8.

@@ -36,16 +36,6 @@ Motion mirrorMotion(const Motion& m) {
 namespace detail {
 namespace {
 
-template <class... A>
-std::string fmt(const char* f, A... a) {
-    char buf[256];
-    std::snprintf(buf, sizeof buf, f, static_cast<double>(a)...);
-    return buf;
-}
-
-constexpr PartSet kArms = partBit(Part::LeftArm) | partBit(Part::RightArm);
-constexpr PartSet kLegs = partBit(Part::LeftLeg) | partBit(Part::RightLeg);
-
 // Copies the mirrored motion onto `parts` over the window (faded), marking what changed.
 void applyMirrored(Work& w, const Motion& mir, PartSet parts, const Range& r) {
     auto wt = windowWeights(w.n(), r);

@@ -12,15 +12,6 @@
 namespace mar::edit::detail {
 namespace {
 
-template <class... A>
-std::string fmt(const char* f, A... a) {
-    char buf[256];
-    std::snprintf(buf, sizeof buf, f, static_cast<double>(a)...);
-    return buf;
-}
-
-constexpr PartSet kArms = partBit(Part::LeftArm) | partBit(Part::RightArm);
-constexpr PartSet kLegs = partBit(Part::LeftLeg) | partBit(Part::RightLeg);
 const Side kSides[2] = {Side::Left, Side::Right};
 
 bool isUp(const std::string& d) {

@@ -10,13 +10,6 @@
 namespace mar::edit::detail {
 namespace {
 
-template <class... A>
-std::string fmt(const char* f, A... a) {
-    char buf[256];
-    std::snprintf(buf, sizeof buf, f, static_cast<double>(a)...);
-    return buf;
-}
-
 std::vector<double> identity(int a, int b) {  // [a, b)
     std::vector<double> v;
     for (int i = a; i < b; ++i) v.push_back(i);

@@ -1,6 +1,7 @@
 #include "core/io/motion_json.h"
 
 #include "core/util/file_io.h"
+#include "core/util/json_util.h"
 
 #include <charconv>
 #include <chrono>
@@ -89,16 +90,6 @@ private:
 
 // ---- reading ----------------------------------------------------------------------------------
 
-
-std::string typeName(const json& j) {
-    if (j.is_null()) return "null";
-    if (j.is_string()) return "a string";
-    if (j.is_boolean()) return "a boolean";
-    if (j.is_number()) return "a number";
-    if (j.is_array()) return "an array";
-    return "an object";
-}
-
 std::string idx(std::string base, size_t i) { return base + "[" + std::to_string(i) + "]"; }
 
 // Schema errors are Parse unless said otherwise: the text is JSON but not a motion document.
@@ -107,7 +98,7 @@ Status fail(const std::string& where, const std::string& what, Code code = Code:
 }
 
 Status getNumber(const json& j, const std::string& where, double& out) {
-    if (!j.is_number()) return fail(where, "expected a number, got " + typeName(j));
+    if (!j.is_number()) return fail(where, "expected a number, got " + jsonTypeName(j));
     out = j.get<double>();
     if (!std::isfinite(out)) return fail(where, "number is not finite");
     if (std::fabs(out) > 1e30) return fail(where, "number is out of range", Code::OutOfRange);
@@ -118,7 +109,7 @@ Status getNumber(const json& j, const std::string& where, double& out) {
 Status getFloats(const json& j, const std::string& where, int n, float* out, const char* shape) {
     if (!j.is_array() || j.size() != static_cast<size_t>(n))
         return fail(where, std::string("expected an array of ") + std::to_string(n) + " numbers " + shape +
-                               ", got " + (j.is_array() ? "an array of " + std::to_string(j.size()) : typeName(j)));
+                               ", got " + (j.is_array() ? "an array of " + std::to_string(j.size()) : jsonTypeName(j)));
     for (int i = 0; i < n; ++i) {
         double d;
         if (Status s = getNumber(j[i], idx(where, i), d); !s) return s;
@@ -131,7 +122,7 @@ Status getFloats(const json& j, const std::string& where, int n, float* out, con
 Status getArray(const json& doc, const char* key, size_t n, const json*& out) {
     auto it = doc.find(key);
     if (it == doc.end()) return Status::error(Code::Parse, std::string("missing field \"") + key + "\"");
-    if (!it->is_array()) return fail(key, "expected an array, got " + typeName(*it));
+    if (!it->is_array()) return fail(key, "expected an array, got " + jsonTypeName(*it));
     if (it->size() != n)
         return fail(key, "has " + std::to_string(it->size()) + " entries, expected " + std::to_string(n) +
                              (std::string_view(key) == "joint_names" || std::string_view(key) == "parents" ||
@@ -143,17 +134,17 @@ Status getArray(const json& doc, const char* key, size_t n, const json*& out) {
 }
 
 Result<Motion> parseDocument(const json& doc) {
-    if (!doc.is_object()) return Result<Motion>::error(Code::Parse, "motion JSON must be an object, got " + typeName(doc));
+    if (!doc.is_object()) return Result<Motion>::error(Code::Parse, "motion JSON must be an object, got " + jsonTypeName(doc));
     Motion m;
 
     if (auto it = doc.find("format"); it != doc.end()) {
         if (!it->is_string() || it->get<std::string>() != "marionette-motion")
             return Result<Motion>::error(Code::Parse, "format: expected \"marionette-motion\", got " +
-                                         (it->is_string() ? "\"" + it->get<std::string>() + "\"" : typeName(*it)));
+                                         (it->is_string() ? "\"" + it->get<std::string>() + "\"" : jsonTypeName(*it)));
     }
     if (auto it = doc.find("format_version"); it != doc.end()) {
         if (!it->is_number_integer())
-            return Result<Motion>::error(Code::Parse, "format_version: expected an integer, got " + typeName(*it));
+            return Result<Motion>::error(Code::Parse, "format_version: expected an integer, got " + jsonTypeName(*it));
         long long v = it->get<long long>();
         if (v < 1) return Result<Motion>::error(Code::Parse, "format_version: " + std::to_string(v) + " is not a valid version");
         if (v > kMotionJsonVersion)
@@ -174,7 +165,7 @@ Result<Motion> parseDocument(const json& doc) {
     if (Status s = getArray(doc, "joint_names", kNumJoints, names); !s) return s;
     for (int j = 0; j < kNumJoints; ++j) {
         const json& n = (*names)[j];
-        if (!n.is_string()) return fail(idx("joint_names", j), "expected a string, got " + typeName(n));
+        if (!n.is_string()) return fail(idx("joint_names", j), "expected a string, got " + jsonTypeName(n));
         if (n.get<std::string>() != jointName(j))
             return fail(idx("joint_names", j), std::string("expected the SMPL joint \"") + jointName(j) + "\", got \"" +
                                                    n.get<std::string>() + "\" (joints must be the 24 SMPL joints in SMPL order)");
@@ -184,7 +175,7 @@ Result<Motion> parseDocument(const json& doc) {
         if (Status s = getArray(doc, "parents", kNumJoints, parents); !s) return s;
         for (int j = 0; j < kNumJoints; ++j) {
             const json& p = (*parents)[j];
-            if (!p.is_number_integer()) return fail(idx("parents", j), "expected an integer, got " + typeName(p));
+            if (!p.is_number_integer()) return fail(idx("parents", j), "expected an integer, got " + jsonTypeName(p));
             if (p.get<long long>() != jointParent(j))
                 return fail(idx("parents", j), "expected " + std::to_string(jointParent(j)) + " (the SMPL parent of " +
                                                    jointName(j) + "), got " + std::to_string(p.get<long long>()));
@@ -204,7 +195,7 @@ Result<Motion> parseDocument(const json& doc) {
     if (framesIt == doc.end()) return Result<Motion>::error(Code::Parse, "missing field \"frames\"");
     if (!framesIt->is_number_integer())
         return Result<Motion>::error(Code::Parse, "frames: expected an integer frame count, got " +
-                                     (framesIt->is_number() ? std::string("a fractional number") : typeName(*framesIt)));
+                                     (framesIt->is_number() ? std::string("a fractional number") : jsonTypeName(*framesIt)));
     long long nFrames = framesIt->get<long long>();
     if (nFrames == 0) return Result<Motion>::error(Code::Parse, "frames: motion has no frames");
     if (nFrames < 0) return Result<Motion>::error(Code::OutOfRange, "frames: negative frame count " + std::to_string(nFrames));
@@ -233,7 +224,7 @@ Result<Motion> parseDocument(const json& doc) {
         std::string where = idx("rotations", f);
         if (!fr.is_array() || fr.size() != kNumJoints)
             return fail(where, "expected an array of 24 quaternions, got " +
-                                   (fr.is_array() ? "an array of " + std::to_string(fr.size()) : typeName(fr)));
+                                   (fr.is_array() ? "an array of " + std::to_string(fr.size()) : jsonTypeName(fr)));
         for (int j = 0; j < kNumJoints; ++j) {
             float q[4];
             std::string w = idx(where, j);
@@ -261,16 +252,6 @@ Result<Motion> parseDocument(const json& doc) {
     }
     if (Status s = m.validate(); !s) return s;
     return m;
-}
-
-// Drops nlohmann's "[json.exception.parse_error.101] " prefix; the rest is a readable sentence.
-std::string cleanParseError(const char* what) {
-    std::string s = what;
-    if (!s.empty() && s[0] == '[') {
-        size_t close = s.find("] ");
-        if (close != std::string::npos) s = s.substr(close + 2);
-    }
-    return s;
 }
 
 }  // namespace
@@ -346,9 +327,9 @@ Result<Motion> motionFromJson(std::string_view text) {
         return parseDocument(doc);
     } catch (const json::parse_error& e) {
         return Result<Motion>::error(Code::Parse, "motion JSON is not valid JSON (byte " + std::to_string(e.byte) +
-                                     "): " + cleanParseError(e.what()));
+                                     "): " + cleanJsonError(e.what()));
     } catch (const json::exception& e) {  // e.g. out_of_range: "number overflow parsing '1e999'"
-        return Result<Motion>::error(Code::Parse, "motion JSON could not be read: " + cleanParseError(e.what()));
+        return Result<Motion>::error(Code::Parse, "motion JSON could not be read: " + cleanJsonError(e.what()));
     } catch (const std::exception& e) {
         return Result<Motion>::error(Code::Parse, std::string("motion JSON could not be read: ") + e.what());
     }

@@ -6,28 +6,23 @@
 #include <map>
 
 #include "core/timeline/validate.h"
+#include "core/util/text_format.h"
 
 namespace mar::timeline {
 namespace {
-
-std::string num(double v) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%g", v);
-    return buf;
-}
 
 Status noLane(LaneId id) { return Status::error("there is no lane " + std::to_string(id)); }
 Status noClip(ClipId id) { return Status::error("there is no clip " + std::to_string(id)); }
 
 Status checkStart(double s) {
     if (!std::isfinite(s)) return Status::error("a clip start must be a finite number of seconds");
-    if (s < 0.0) return Status::error("a clip cannot start before 0 s (got " + num(s) + " s)");
+    if (s < 0.0) return Status::error("a clip cannot start before 0 s (got " + formatNumber(s) + " s)");
     return Status::ok();
 }
 Status checkDuration(double d) {
     if (!std::isfinite(d)) return Status::error("a clip duration must be a finite number of seconds");
     if (d < kMinClipDuration - kTimeEpsilon)
-        return Status::error("a clip must last at least one frame (got " + num(d) + " s)");
+        return Status::error("a clip must last at least one frame (got " + formatNumber(d) + " s)");
     return Status::ok();
 }
 Status checkText(const std::string& s, const char* what) {
@@ -353,7 +348,7 @@ void storeField(ClipField f, const ClipValue& v, Clip& c) {
 }
 Status checkRange(double x, double lo, double hi, const char* what) {
     if (!std::isfinite(x) || x < lo || x > hi)
-        return Status::error(std::string(what) + " must be between " + num(lo) + " and " + num(hi) + " (got " + num(x) + ")");
+        return Status::error(std::string(what) + " must be between " + formatNumber(lo) + " and " + formatNumber(hi) + " (got " + formatNumber(x) + ")");
     return Status::ok();
 }
 Status checkField(ClipField f, const ClipValue& v) {
@@ -453,8 +448,8 @@ Status SplitClip::apply(Document& doc) {
     const Clip& c = doc.clips[i];
     if (!std::isfinite(time_)) return Status::error("the split time must be finite");
     if (time_ - c.start < kMinClipDuration - kTimeEpsilon || c.end() - time_ < kMinClipDuration - kTimeEpsilon)
-        return Status::error("split at " + num(time_) + " s: the time must lie inside the clip (" + num(c.start) + "–" +
-                             num(c.end()) + " s), at least one frame from either end");
+        return Status::error("split at " + formatNumber(time_) + " s: the time must lie inside the clip (" + formatNumber(c.start) + "–" +
+                             formatNumber(c.end()) + " s), at least one frame from either end");
     Clip right = c;
     nextIdBefore_ = doc.nextId;
     if (Status s = assignFreshIds(doc, right); !s) {
@@ -509,7 +504,7 @@ Status AddVersion::apply(Document& doc) {
     if (isBlank(text_)) return Status::error("an edit needs some text");
     if (Status s = checkText(text_, "an edit text"); !s) return s;
     if (!std::isfinite(strength_) || strength_ < kMinEditStrength || strength_ > kMaxEditStrength)
-        return Status::error("the edit strength must be between " + num(kMinEditStrength) + " and " + num(kMaxEditStrength));
+        return Status::error("the edit strength must be between " + formatNumber(kMinEditStrength) + " and " + formatNumber(kMaxEditStrength));
     if (!c->current()) return Status::error(describeClip(*c) + " has no current version to edit");
     nextIdBefore_ = doc.nextId;
     oldCurrent_ = c->currentVersion;

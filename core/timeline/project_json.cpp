@@ -1,6 +1,7 @@
 #include "core/timeline/project_json.h"
 
 #include "core/util/file_io.h"
+#include "core/util/json_util.h"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -32,28 +33,11 @@ struct ReadError {
     Code code = Code::Parse;  // a field of the wrong shape unless said otherwise
 };
 
-std::string typeName(const json& j) {
-    if (j.is_null()) return "null";
-    if (j.is_string()) return "a string";
-    if (j.is_boolean()) return "a boolean";
-    if (j.is_number()) return "a number";
-    if (j.is_array()) return "an array";
-    return "an object";
-}
 std::string at(const std::string& base, const char* key) { return base.empty() ? key : base + "." + key; }
 std::string at(const std::string& base, size_t i) { return base + "[" + std::to_string(i) + "]"; }
 
 [[noreturn]] void fail(const std::string& path, const std::string& what, Code code = Code::Parse) {
     throw ReadError{path + " " + what, code};
-}
-
-std::string cleanParseError(const char* what) {
-    std::string s = what;
-    if (!s.empty() && s[0] == '[') {
-        size_t close = s.find("] ");
-        if (close != std::string::npos) s = s.substr(close + 2);
-    }
-    return s;
 }
 
 // Typed access to one JSON object, remembering its path for messages and its known keys for
@@ -62,7 +46,7 @@ class Obj {
 public:
     Obj(const json& j, std::string path, std::vector<std::string>* warnings)
         : j_(j), path_(std::move(path)), warnings_(warnings) {
-        if (!j.is_object()) fail(path_.empty() ? "the project" : path_, "must be an object (got " + typeName(j) + ")");
+        if (!j.is_object()) fail(path_.empty() ? "the project" : path_, "must be an object (got " + jsonTypeName(j) + ")");
     }
     ~Obj() = default;
     Obj(const Obj&) = delete;
@@ -81,7 +65,7 @@ public:
     double number(const char* key, std::optional<double> def = std::nullopt) {
         const json* v = def ? find(key) : &need(key);
         if (!v) return *def;
-        if (!v->is_number()) fail(at(path_, key), "must be a number (got " + typeName(*v) + ")");
+        if (!v->is_number()) fail(at(path_, key), "must be a number (got " + jsonTypeName(*v) + ")");
         return v->get<double>();
     }
     int64_t integer(const char* key, int64_t lo, int64_t hi, std::optional<int64_t> def = std::nullopt) {
@@ -102,7 +86,7 @@ public:
             if (!(d == std::floor(d)) || std::fabs(d) > 9.0e15) fail(path, "must be a whole number");
             x = static_cast<int64_t>(d);
         } else {
-            fail(path, "must be a whole number (got " + typeName(v) + ")");
+            fail(path, "must be a whole number (got " + jsonTypeName(v) + ")");
         }
         if (x < lo || x > hi) fail(path, "must be between " + std::to_string(lo) + " and " + std::to_string(hi), Code::OutOfRange);
         return x;
@@ -110,7 +94,7 @@ public:
     bool boolean(const char* key, bool def) {
         const json* v = find(key);
         if (!v) return def;
-        if (!v->is_boolean()) fail(at(path_, key), "must be true or false (got " + typeName(*v) + ")");
+        if (!v->is_boolean()) fail(at(path_, key), "must be true or false (got " + jsonTypeName(*v) + ")");
         return v->get<bool>();
     }
     std::string string(const char* key, std::optional<std::string> def = std::nullopt) {
@@ -119,7 +103,7 @@ public:
         return toString(*v, at(path_, key));
     }
     static std::string toString(const json& v, const std::string& path) {
-        if (!v.is_string()) fail(path, "must be a string (got " + typeName(v) + ")");
+        if (!v.is_string()) fail(path, "must be a string (got " + jsonTypeName(v) + ")");
         const std::string& s = v.get_ref<const std::string&>();
         if (s.size() > kMaxStringBytes) fail(path, "is longer than " + std::to_string(kMaxStringBytes) + " bytes", Code::OutOfRange);
         return s;
@@ -127,7 +111,7 @@ public:
     // An array field, at most `cap` long.
     const json& array(const char* key, size_t cap) {
         const json& v = need(key);
-        if (!v.is_array()) fail(at(path_, key), "must be an array (got " + typeName(v) + ")");
+        if (!v.is_array()) fail(at(path_, key), "must be an array (got " + jsonTypeName(v) + ")");
         if (v.size() > cap)
             fail(at(path_, key), "has " + std::to_string(v.size()) + " entries (at most " + std::to_string(cap) + ")", Code::OutOfRange);
         return v;
@@ -182,7 +166,7 @@ Version readVersion(const json& j, const std::string& path, std::vector<std::str
     if (std::fabs(strength) > 1e30) fail(at(path, "strength"), "is out of range", Code::OutOfRange);
     v.editStrength = static_cast<float>(strength);
     if (const json* src = o.find("source"); src && !src->is_null()) {
-        if (!src->is_object()) fail(at(path, "source"), "must be a motion object (got " + typeName(*src) + ")");
+        if (!src->is_object()) fail(at(path, "source"), "must be a motion object (got " + jsonTypeName(*src) + ")");
         Result<Motion> m = motionFromJson(src->dump());
         if (!m) throw ReadError{at(path, "source") + ": " + m.message(), m.code()};
         v.source = std::move(*m);
@@ -201,7 +185,7 @@ Clip readClip(const json& j, const std::string& path, std::vector<std::string>* 
     c.prompt = o.string("prompt", std::string());
     if (const json* parts = o.find("parts"); parts && !parts->is_null()) {
         std::string pp = at(path, "parts");
-        if (!parts->is_array()) fail(pp, "must be null or an array of part names (got " + typeName(*parts) + ")");
+        if (!parts->is_array()) fail(pp, "must be null or an array of part names (got " + jsonTypeName(*parts) + ")");
         if (parts->size() > 64) fail(pp, "has too many entries");
         PartSet s = 0;
         for (size_t i = 0; i < parts->size(); ++i) {
@@ -344,7 +328,7 @@ json migrateV1(const json& root, std::vector<std::string>* w) {
 }
 
 Document readAny(const json& root, std::vector<std::string>* w) {
-    if (!root.is_object()) throw ReadError{"a project file must hold a JSON object (got " + typeName(root) + ")"};
+    if (!root.is_object()) throw ReadError{"a project file must hold a JSON object (got " + jsonTypeName(root) + ")"};
     auto f = root.find("format");
     if (f == root.end() || !f->is_string() || f->get_ref<const std::string&>() != "marionette-project")
         throw ReadError{"not a Marionette project (\"format\" must be \"marionette-project\")"};
@@ -459,9 +443,9 @@ Result<Document> projectFromJson(std::string_view text, std::vector<std::string>
         return Result<Document>::error(e.code, e.msg);
     } catch (const json::parse_error& e) {
         return Result<Document>::error(Code::Parse, "project file is not valid JSON (byte " + std::to_string(e.byte) +
-                                       "): " + cleanParseError(e.what()));
+                                       "): " + cleanJsonError(e.what()));
     } catch (const json::exception& e) {
-        return Result<Document>::error(Code::Parse, "project file could not be read: " + cleanParseError(e.what()));
+        return Result<Document>::error(Code::Parse, "project file could not be read: " + cleanJsonError(e.what()));
     } catch (const std::exception& e) {
         return Result<Document>::error(Code::Parse, std::string("project file could not be read: ") + e.what());
     }

@@ -8,6 +8,7 @@
 
 #include "core/timeline/project_json.h"
 #include "core/timeline/validate.h"
+#include "core/util/text_format.h"
 
 namespace mar::timeline {
 namespace {
@@ -21,12 +22,6 @@ std::string_view trim(std::string_view s) {
     return s;
 }
 bool isComment(std::string_view t) { return (!t.empty() && t[0] == '#') || t.substr(0, 2) == "//"; }
-
-std::string secs(double v) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%g", v);
-    return buf;
-}
 
 // Shortest text that reads back as the same double.
 std::string exactNumber(double v) {
@@ -189,7 +184,7 @@ Result<Document> importStmc(std::string_view text, std::vector<StmcIssue>* issue
             auto d = number(1, "duration");
             if (!d) continue;
             if (*d <= 0.0) {
-                report(ln.number, "non-positive-duration", "duration " + secs(*d) + " s is not positive", true);
+                report(ln.number, "non-positive-duration", "duration " + formatNumber(*d) + " s is not positive", true);
                 continue;
             }
             sawSequence = true;
@@ -201,12 +196,12 @@ Result<Document> importStmc(std::string_view text, std::vector<StmcIssue>* issue
             auto e = number(2, "end");
             if (!s || !e) continue;
             if (*s < 0.0 || *e < 0.0) {
-                report(ln.number, "negative-time", "times must not be negative (" + secs(*s) + " to " + secs(*e) + " s)", true);
+                report(ln.number, "negative-time", "times must not be negative (" + formatNumber(*s) + " to " + formatNumber(*e) + " s)", true);
                 continue;
             }
             if (*e <= *s) {
                 report(ln.number, "reversed-interval",
-                       "the interval ends (" + secs(*e) + " s) before or when it starts (" + secs(*s) + " s)", true);
+                       "the interval ends (" + formatNumber(*e) + " s) before or when it starts (" + formatNumber(*s) + " s)", true);
                 continue;
             }
             sawInterval = true;
@@ -245,7 +240,7 @@ Result<Document> importStmc(std::string_view text, std::vector<StmcIssue>* issue
     for (const Interval& iv : intervals) {
         if (iv.start > covered + kCoverEpsilon)
             report(iv.line, "gap",
-                   "nothing covers " + secs(covered) + " to " + secs(iv.start) + " s (before \"" + iv.text + "\")", false);
+                   "nothing covers " + formatNumber(covered) + " to " + formatNumber(iv.start) + " s (before \"" + iv.text + "\")", false);
         covered = std::max(covered, iv.end);
     }
 

@@ -7,19 +7,13 @@
 #include <map>
 #include <unordered_map>
 
+#include "core/util/text_format.h"
+
 namespace mar::timeline {
 namespace {
 
-std::string num(double v) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.3g", v);
-    return buf;
-}
-std::string secs(double v) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%.2f s", v);
-    return buf;
-}
+std::string num(double v) { return formatNumber(v, "%.3g"); }
+std::string secs(double v) { return formatNumber(v, "%.2f s"); }
 bool isBlank(const std::string& s) {
     return std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isspace(c); });
 }
