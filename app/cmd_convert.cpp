@@ -40,7 +40,7 @@ Status writeWithOptions(const Motion& m, const std::filesystem::path& out, const
         if (auto r = args.get("--bvh-order")) o.rotationOrder = *r;
         if (auto u = args.get("--bvh-units")) {
             if (*u == "cm") o.unitScale = 100.0f;
-            else if (*u != "m") return Status::error("--bvh-units must be m or cm");
+            else if (*u != "m") return Status::error(Code::InvalidArgument, "--bvh-units must be m or cm");
         }
         return writeBvh(m, out, o);
     }

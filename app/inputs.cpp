@@ -18,7 +18,7 @@ Result<model::ModelSet> modelsFromArgs(const Args& args) {
     model::ModelSet set = models::builtinModels();
     if (auto name = args.get("--model"))
         if (!set.setDefault(*name))
-            return Result<model::ModelSet>::error("unknown --model '" + *name + "' (known: " + set.namesText() + ")");
+            return Result<model::ModelSet>::error(Code::NotFound, "unknown --model '" + *name + "' (known: " + set.namesText() + ")");
     return set;
 }
 
@@ -35,12 +35,12 @@ bool isTimelineFile(const std::filesystem::path& p) {
 Result<timeline::Document> loadTimeline(const std::filesystem::path& p) {
     if (fileExtension(p) == "json") return timeline::loadProject(p);
     std::ifstream in(p, std::ios::binary);
-    if (!in) return Result<timeline::Document>::error("cannot read '" + p.string() + "'");
+    if (!in) return Result<timeline::Document>::error(Code::Io, "cannot read '" + p.string() + "'");
     std::stringstream ss;
     ss << in.rdbuf();
     std::vector<timeline::StmcIssue> issues;
     auto d = timeline::importStmc(ss.str(), &issues);
-    if (!d) return Result<timeline::Document>::error(d.message() + (issues.empty() ? "" : " (" + issues.front().message + ")"));
+    if (!d) return Result<timeline::Document>::error(d.code(), d.message() + (issues.empty() ? "" : " (" + issues.front().message + ")"));
     return d;
 }
 
@@ -49,7 +49,7 @@ Result<Motion> loadMotionOrTimeline(const std::filesystem::path& p, const model:
     auto doc = loadTimeline(p);
     if (!doc) return doc.status();
     for (const auto& issue : timeline::validate(*doc))
-        if (issue.error) return Result<Motion>::error("invalid timeline: " + issue.message);
+        if (issue.error) return Result<Motion>::error(Code::InvalidArgument, "invalid timeline: " + issue.message);
     timeline::Composer c(models);
     return c.compose(*doc).motion;
 }
