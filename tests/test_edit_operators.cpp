@@ -24,7 +24,7 @@ namespace {
 EditOperator makeOp(EditOp op, const std::string& detail = "", PartSet parts = 0, float factor = 1.4f) {
     EditOperator o;
     o.op = op;
-    o.detail = detail;
+    REQUIRE(setDetail(o, detail));
     o.parts = parts;
     o.magnitude.factor = factor;
     o.words = {detail};
@@ -158,7 +158,7 @@ TEST_CASE("edit: invalid inputs are rejected, empty programs change nothing") {
 
 TEST_CASE("edit: an edit that cannot apply changes nothing and says why") {
     Motion wave = synthOrDie(sided("wave", Side::Right));
-    EditProgram p = program({makeOp(EditOp::Style, "purple"), makeOp(EditOp::Stride, "further"),
+    EditProgram p = program({makeOp(EditOp::Style, "sneaky"), makeOp(EditOp::Stride, "further"),
                              makeOp(EditOp::TurnScale, "more"), makeOp(EditOp::Repetitions, "set")});
     p.unused = {"purple"};
     EditResult r = editOrDie(wave, p);

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/text/edit_parser.h"
+#include "core/util/embedded_assets.h"
 #include "support.h"
 
 using namespace mar;
@@ -23,16 +24,16 @@ const PartSet kLegs = partBit(Part::LeftLeg) | partBit(Part::RightLeg);
 // is none.
 EditOperator find(const EditProgram& p, EditOp op, const std::string& detail = "") {
     for (const auto& o : p.ops)
-        if (o.op == op && (detail.empty() || o.detail == detail)) return o;
+        if (o.op == op && (detail.empty() || detailName(o) == detail)) return o;
     std::string have;
-    for (const auto& o : p.ops) have += std::string(editOpName(o.op)) + ":" + o.detail + " ";
+    for (const auto& o : p.ops) have += std::string(editOpName(o.op)) + ":" + detailName(o) + " ";
     FAIL("no " << std::string(editOpName(op)) << " " << detail << " in '" << p.input << "' (have: " << have << ")");
     return EditOperator{};
 }
 
 bool has(const EditProgram& p, EditOp op, const std::string& detail = "") {
     for (const auto& o : p.ops)
-        if (o.op == op && (detail.empty() || o.detail == detail)) return true;
+        if (o.op == op && (detail.empty() || detailName(o) == detail)) return true;
     return false;
 }
 
@@ -291,6 +292,120 @@ TEST_CASE("edit parser: JSON shape and explanation") {
     CHECK(txt.find("faster") != std::string::npos);
     CHECK(txt.find("unused: qwzx") != std::string::npos);
     CHECK(a.program.unused == std::vector<std::string>{"qwzx"});
+}
+
+namespace {
+
+// Every value of K for `op`: its name goes back to the same typed detail, through setDetail and
+// through the JSON writer. Enumerates K until detailName has no name for it ("?").
+template <class K>
+void roundTrips(EditOp op, const std::string& target = "") {
+    int n = 0;
+    for (int i = 0; i < 64; ++i) {
+        EditOperator o;
+        o.op = op;
+        o.detail = static_cast<K>(i);
+        std::string name = detailName(o);
+        if (name == "?") break;
+        ++n;
+        if (name.back() == '_' || name.back() == ':') {  // to_<level>, place:<landmark>
+            o.target = target;
+            name = detailName(o);
+            CHECK(name.size() > target.size());
+        }
+        CAPTURE(name);
+        EditOperator back;
+        back.op = op;
+        REQUIRE(setDetail(back, name));
+        CHECK(back.detail == o.detail);
+        CHECK(back.target == o.target);
+        CHECK(detailIs(back, static_cast<K>(i)));
+        EditProgram p;
+        p.ops = {o};
+        nlohmann::json j = nlohmann::json::parse(editProgramToJson(p));
+        CHECK(j["operators"][0]["detail"] == name);
+        CHECK(j["operators"][0]["op"] == editOpName(op));
+    }
+    CHECK(n >= 2);
+}
+
+}  // namespace
+
+TEST_CASE("edit contract: each operator kind's detail round-trips through detailName and JSON") {
+    roundTrips<SpeedDir>(EditOp::Speed);
+    roundTrips<AmplitudeKind>(EditOp::Amplitude);
+    roundTrips<HeightDir>(EditOp::Height, "shoulder");
+    roundTrips<SideSwapKind>(EditOp::SideSwap);
+    roundTrips<DirectionKind>(EditOp::Direction);
+    roundTrips<TurnScaleKind>(EditOp::TurnScale);
+    roundTrips<RepetitionKind>(EditOp::Repetitions);
+    roundTrips<TimingKind>(EditOp::Timing);
+    roundTrips<PostureKind>(EditOp::Posture, "right_shoulder");
+    roundTrips<AddActionKind>(EditOp::AddAction);
+    roundTrips<SuppressKind>(EditOp::Suppress);
+    roundTrips<StyleKind>(EditOp::Style);
+    roundTrips<StrideKind>(EditOp::Stride);
+
+    EditOperator o;
+    o.op = EditOp::Height;
+    REQUIRE(setDetail(o, "to_chest"));
+    CHECK(detailIs(o, HeightDir::ToLevel));
+    CHECK(o.target == "chest");
+    // A name of another kind, a typo, or any detail on Mirror is refused and leaves o unchanged.
+    o.op = EditOp::Speed;
+    CHECK_FALSE(setDetail(o, "higher"));
+    CHECK_FALSE(setDetail(o, "fastr"));
+    CHECK(detailIs(o, HeightDir::ToLevel));
+    o.op = EditOp::Mirror;
+    CHECK_FALSE(setDetail(o, "swap"));
+    REQUIRE(setDetail(o, ""));
+    CHECK(std::holds_alternative<std::monostate>(o.detail));
+    CHECK(detailName(o).empty());
+}
+
+TEST_CASE("edit contract: the parser's details are typed") {
+    EditProgram p = parseEdit("do it slower and lift the arms to chest height, then keep the left hand on the right shoulder");
+    CHECK(detailIs(find(p, EditOp::Speed), SpeedDir::Slower));
+    EditOperator h = find(p, EditOp::Height, "to_chest");
+    CHECK(detailIs(h, HeightDir::ToLevel));
+    CHECK(h.target == "chest");
+    EditOperator pl = find(p, EditOp::Posture, "place:right_shoulder");
+    CHECK(detailIs(pl, PostureKind::Place));
+    CHECK(pl.target == "right_shoulder");
+}
+
+TEST_CASE("edit vocabulary: the loader rejects unknown verb classes and detail names") {
+    const char* src = embeddedAsset("text/edit_vocabulary.json");
+    REQUIRE(src);
+    CHECK(text::checkEditVocabulary(src).isOk());
+    const nlohmann::json good = nlohmann::json::parse(src);
+    auto broken = [&](const char* section, const char* key, const char* value) {
+        nlohmann::json j = good;
+        j[section][key] = value;
+        Status s = text::checkEditVocabulary(j.dump());
+        CAPTURE(section);
+        CAPTURE(value);
+        REQUIRE_FALSE(s.isOk());
+        // The message names the entry, so the typo is easy to find.
+        CHECK(s.message().find(key) != std::string::npos);
+        CHECK(s.message().find(value) != std::string::npos);
+    };
+    broken("verbs", "walk", "travle");
+    broken("action_classes", "jump", "jumping");
+    broken("cues", "faster", "speed:fastr");
+    broken("cues", "faster", "sped:faster");
+    broken("cues", "louder", "generic:louder");
+    broken("styles", "smooth", "smoothe");
+    broken("windows", "finally", "ending");
+    broken("directions", "ahead", "forwards");
+    // A cue without the op:detail form, and a missing section.
+    nlohmann::json j = good;
+    j["cues"]["faster"] = "faster";
+    CHECK_FALSE(text::checkEditVocabulary(j.dump()).isOk());
+    j = good;
+    j.erase("verbs");
+    CHECK_FALSE(text::checkEditVocabulary(j.dump()).isOk());
+    CHECK_FALSE(text::checkEditVocabulary("{not json").isOk());
 }
 
 TEST_CASE("edit parser: coverage on real MotionFix edits") {

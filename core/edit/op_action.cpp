@@ -54,7 +54,7 @@ OpResult opAddAction(Work& w, const EditOperator& op, const Env& env) {
         touchDiff(w, f, before, taken);
     }
     std::string msg = "added '" + op.action->action + "' on " + partSetToString(taken);
-    if (op.detail == "replace" || op.detail == "instead") {
+    if (detailIs(op, AddActionKind::Replace)) {
         // "X instead": what the clip did with the parts X leaves free stops (held from the
         // window's first pose), so only X is done.
         PartSet rest = env.active & ~taken;

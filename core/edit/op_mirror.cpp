@@ -129,8 +129,8 @@ static Side activeSide(const Motion& m, const Env& env) {
 }
 
 OpResult opSideSwap(Work& w, const EditOperator& op, const Env& env) {
-    if (op.detail == "to_left" || op.detail == "to_right") {
-        Side want = op.detail == "to_left" ? Side::Left : Side::Right;
+    if (detailIs(op, SideSwapKind::ToLeft) || detailIs(op, SideSwapKind::ToRight)) {
+        Side want = detailIs(op, SideSwapKind::ToLeft) ? Side::Left : Side::Right;
         Side cur = activeSide(w.m, env);
         if (cur == want) return OpResult::error(std::string("side swap: the clip already uses the ") + sideName(want) + " side");
         if (cur == Side::Both) return OpResult::error("side swap: the clip uses both sides alike");
@@ -161,25 +161,27 @@ OpResult opSideSwap(Work& w, const EditOperator& op, const Env& env) {
 OpResult opDirection(Work& w, const EditOperator& op, const Env& env) {
     const int n = w.n();
     Range r = windowFrames(w.m, op.window);
-    std::string mode = op.detail;
-    if (mode == "forward" || mode == "backward") {
+    // A target direction the clip does not already go becomes a reversal / a turn the other way.
+    std::optional<DirectionKind> mode = detailAs<DirectionKind>(op);
+    const std::string name = detailName(op);
+    if (mode == DirectionKind::Forward || mode == DirectionKind::Backward) {
         vec3 d = w.m.frames.back().root - w.m.frames.front().root;
         vec3 fwd = yawRotation(headingOf(w.m.frames.front().rot[0])) * vec3(0, 0, 1);
         float along = glm::dot(vec3(d.x, 0.0f, d.z), fwd);
-        if (mode == "backward" ? along < -0.2f : along > 0.2f)
-            return OpResult::error("direction: the clip already goes " + mode);
-        mode = "reverse";
-    } else if (mode == "left" || mode == "right") {
+        if (mode == DirectionKind::Backward ? along < -0.2f : along > 0.2f)
+            return OpResult::error("direction: the clip already goes " + name);
+        mode = DirectionKind::Reverse;
+    } else if (mode == DirectionKind::Left || mode == DirectionKind::Right) {
         float turn = unwrappedTurn(w.m);
         vec3 d = w.m.frames.back().root - w.m.frames.front().root;
         vec3 left = yawRotation(headingOf(w.m.frames.front().rot[0])) * vec3(1, 0, 0);
         float lat = glm::dot(vec3(d.x, 0.0f, d.z), left);
         float sgn = std::fabs(turn) > deg2rad(10.0f) ? turn : (std::fabs(lat) > 0.2f ? lat : 0.0f);
         if (sgn == 0.0f) return OpResult::error("direction: the clip neither turns nor travels sideways");
-        if ((sgn > 0) == (mode == "left")) return OpResult::error("direction: the clip already goes " + mode);
-        mode = "turn_other_way";
+        if ((sgn > 0) == (mode == DirectionKind::Left)) return OpResult::error("direction: the clip already goes " + name);
+        mode = DirectionKind::TurnOtherWay;
     }
-    if (mode == "turn_other_way" || mode == "other_way") {
+    if (mode == DirectionKind::TurnOtherWay) {
         float turn = unwrappedTurn(w.m);
         vec3 d = w.m.frames.back().root - w.m.frames.front().root;
         if (std::fabs(turn) < deg2rad(10.0f) && glm::length(vec2(d.x, d.z)) < 0.2f)
@@ -189,7 +191,7 @@ OpResult opDirection(Work& w, const EditOperator& op, const Env& env) {
         applyMirrored(w, mir, s, r);
         return fmt("turns the other way (%.0f -> %.0f deg)", rad2deg(turn), rad2deg(unwrappedTurn(w.m)));
     }
-    if (mode != "reverse") return OpResult::error("direction: unknown kind '" + op.detail + "'");
+    if (mode != DirectionKind::Reverse) return OpResult::error("direction: unknown kind '" + name + "'");
     vec3 d0 = w.m.frames.back().root - w.m.frames.front().root;
     float travel = glm::length(vec2(d0.x, d0.z));
     if (env.ctx.sourceAction) {
@@ -242,10 +244,10 @@ OpResult opTurnScale(Work& w, const EditOperator& op, const Env& env) {
     float k;
     if (op.magnitude.degrees && std::isfinite(*op.magnitude.degrees)) {
         float deg = std::fabs(*op.magnitude.degrees), cur = rad2deg(std::fabs(turn));
-        float want = op.detail == "more" ? cur + deg : op.detail == "less" ? std::max(0.0f, cur - deg) : deg;
+        float want = detailIs(op, TurnScaleKind::More) ? cur + deg : detailIs(op, TurnScaleKind::Less) ? std::max(0.0f, cur - deg) : deg;
         k = want / cur;
     }
-    else k = directedFactor(op.magnitude, op.detail != "less" && op.detail != "smaller");
+    else k = directedFactor(op.magnitude, !detailIs(op, TurnScaleKind::Less));
     k = std::clamp(1.0f + (k - 1.0f) * env.strength, 0.0f, 8.0f);
     const int n = w.n();
     Range r = windowFrames(w.m, op.window);
@@ -274,7 +276,7 @@ OpResult opStride(Work& w, const EditOperator& op, const Env& env) {
     vec3 d = src.frames.back().root - src.frames.front().root;
     float travel = glm::length(vec2(d.x, d.z));
     if (travel < 0.3f) return OpResult::error("stride: the clip does not travel (moves less than 0.3 m)");
-    bool up = op.detail == "further" || op.detail == "longer_steps" || op.detail == "longer" || op.detail == "wider";
+    bool up = detailIs(op, StrideKind::Further) || detailIs(op, StrideKind::LongerSteps);
     float k = op.magnitude.meters && std::isfinite(*op.magnitude.meters)
                   ? (travel + (up ? 1.0f : -1.0f) * std::fabs(*op.magnitude.meters)) / travel
                   : directedFactor(op.magnitude, up);

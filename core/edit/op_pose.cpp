@@ -23,8 +23,10 @@ constexpr PartSet kArms = partBit(Part::LeftArm) | partBit(Part::RightArm);
 constexpr PartSet kLegs = partBit(Part::LeftLeg) | partBit(Part::RightLeg);
 const Side kSides[2] = {Side::Left, Side::Right};
 
-bool isUp(const std::string& d) {
-    return !(d == "less" || d == "narrower" || d == "smaller" || d == "lower" || d == "down" || d == "shorter");
+// Decreasing details shrink; anything else (none included) grows.
+bool isUp(const EditOperator& op) {
+    return !(detailIs(op, AmplitudeKind::Less) || detailIs(op, AmplitudeKind::Narrower) || detailIs(op, AmplitudeKind::Smaller) ||
+             detailIs(op, HeightDir::Lower));
 }
 
 PartSet resolveParts(const EditOperator& op, const Env& env) {
@@ -36,7 +38,7 @@ PartSet resolveParts(const EditOperator& op, const Env& env) {
 
 OpResult opAmplitude(Work& w, const EditOperator& op, const Env& env) {
     PartSet parts = resolveParts(op, env);
-    float k = directedFactor(op.magnitude, isUp(op.detail));
+    float k = directedFactor(op.magnitude, isUp(op));
     Range r = windowFrames(w.m, op.window);
     auto wt = windowWeights(w.n(), r);
     std::vector<int> js = jointsOf(parts);
@@ -100,13 +102,13 @@ OpResult opHeight(Work& w, const EditOperator& op, const Env& env) {
     const Skeleton& s = w.m.skeleton;
     const JointPositions J0 = jointPositions(s, w.m.frames.front());
     const int n = w.n();
-    bool up = isUp(op.detail);
+    bool up = isUp(op);
     float delta = op.magnitude.meters && std::isfinite(*op.magnitude.meters) ? std::fabs(*op.magnitude.meters)
                                                                              : 0.25f * relAmount(op.magnitude);
     delta = std::min(delta, 0.6f) * (up ? 1.0f : -1.0f);
     // "to_shoulder", "to_head", ...: the peak is brought to that level instead.
     std::optional<std::string> toLevel;
-    if (op.detail.rfind("to_", 0) == 0) toLevel = op.detail.substr(3);
+    if (detailIs(op, HeightDir::ToLevel)) toLevel = op.target;
     if (toLevel && levelY(J0, *toLevel) < -1.0f) return OpResult::error("height: unknown level '" + *toLevel + "'");
     Range r = windowFrames(w.m, op.window);
     auto wt = windowWeights(n, r);
@@ -194,7 +196,8 @@ OpResult opHeight(Work& w, const EditOperator& op, const Env& env) {
 OpResult opPosture(Work& w, const EditOperator& op, const Env&) {
     const Skeleton& s = w.m.skeleton;
     const int n = w.n();
-    const std::string& d = op.detail;
+    using P = PostureKind;
+    const auto d = detailAs<PostureKind>(op);
     Range r = windowFrames(w.m, op.window);
     auto wt = windowWeights(n, r);
     float deg = op.magnitude.degrees && std::isfinite(*op.magnitude.degrees) ? std::fabs(*op.magnitude.degrees)
@@ -212,8 +215,8 @@ OpResult opPosture(Work& w, const EditOperator& op, const Env&) {
             w.touched[f] |= partBit(Part::Spine);
         }
     };
-    if (d == "lean_forward" || d == "lean_back" || d == "bend" || d == "lean") {
-        if (d == "bend") {
+    if (d == P::LeanForward || d == P::LeanBack || d == P::Bend) {
+        if (d == P::Bend) {
             float maxFlex = 0;
             for (int f = r.a; f <= r.b; ++f) {
                 float t = 0;
@@ -235,16 +238,16 @@ OpResult opPosture(Work& w, const EditOperator& op, const Env&) {
                 return fmt("spine flexion x%.2f", k);
             }
         }
-        float sgn = d == "lean_back" ? -1.0f : 1.0f;
+        float sgn = d == P::LeanBack ? -1.0f : 1.0f;
         if (sgn < 0) deg = std::min(deg, 20.0f);  // extension has less range
         spineFlex(sgn * deg);
         return fmt("spine %+.0f deg flexion", sgn * deg);
     }
-    if (d == "straighten" || d == "back_straight") {
+    if (d == P::Straighten || d == P::BackStraight) {
         // "Keep the back straight" while bending over hinges at the hips instead: the flexion
         // taken out of the spine tilts the pelvis (70 %), the thighs keep their world
         // orientation, so the feet do not move. "Straighten" just removes it.
-        const bool hinge = d == "back_straight";
+        const bool hinge = d == P::BackStraight;
         float moved = 0.0f;
         for (int f = r.a; f <= r.b; ++f) {
             if (wt[f] <= 0.0f) continue;
@@ -279,8 +282,8 @@ OpResult opPosture(Work& w, const EditOperator& op, const Env&) {
         }
         return moved > 0.5f ? fmt("spine flexion removed; up to %.0f deg moved to the hips", moved) : std::string("spine flexion removed");
     }
-    if (d == "lean_left" || d == "lean_right") {
-        float sgn = d == "lean_left" ? 1.0f : -1.0f, lat = std::min(deg, 30.0f);
+    if (d == P::LeanLeft || d == P::LeanRight) {
+        float sgn = d == P::LeanLeft ? 1.0f : -1.0f, lat = std::min(deg, 30.0f);
         for (int f = r.a; f <= r.b; ++f) {
             if (wt[f] <= 0.0f) continue;
             for (int i = 0; i < 3; ++i) {
@@ -291,14 +294,14 @@ OpResult opPosture(Work& w, const EditOperator& op, const Env&) {
         }
         return fmt("spine bent %.0f deg to the ", lat) + (sgn > 0 ? "left" : "right");
     }
-    if (d == "look_forward" || d == "look_left" || d == "look_right") {
-        float turn = d == "look_forward" ? 0.0f : (d == "look_left" ? 1.0f : -1.0f) * std::min(op.magnitude.degrees ? deg : 35.0f * intensity(op.magnitude), 70.0f);
+    if (d == P::LookForward || d == P::LookLeft || d == P::LookRight) {
+        float turn = d == P::LookForward ? 0.0f : (d == P::LookLeft ? 1.0f : -1.0f) * std::min(op.magnitude.degrees ? deg : 35.0f * intensity(op.magnitude), 70.0f);
         for (int f = r.a; f <= r.b; ++f) {
             if (wt[f] <= 0.0f) continue;
             Pose& p = w.m.frames[f];
             for (int j : {Neck, Head}) {
                 quat target;
-                if (d == "look_forward") {
+                if (d == P::LookForward) {
                     anat::Angles a = anat::decompose(j, p.rot[j]);
                     target = anat::joint3(j, 0.0f, a.abd, 0.0f);
                 } else target = normalizeSafe(p.rot[j] * anat::rot(j, anat::Dof::Rotation, (j == Neck ? 0.55f : 0.45f) * turn));
@@ -306,10 +309,10 @@ OpResult opPosture(Work& w, const EditOperator& op, const Env&) {
             }
             w.touched[f] |= partBit(Part::Head);
         }
-        return d == "look_forward" ? std::string("head straightened") : fmt("head turned %+.0f deg", turn);
+        return d == P::LookForward ? std::string("head straightened") : fmt("head turned %+.0f deg", turn);
     }
-    if (d == "look_down" || d == "look_up") {
-        float sgn = d == "look_down" ? 1.0f : -1.0f;
+    if (d == P::LookDown || d == P::LookUp) {
+        float sgn = d == P::LookDown ? 1.0f : -1.0f;
         float hd = std::min(op.magnitude.degrees ? deg : 20.0f * intensity(op.magnitude), 45.0f);
         for (int f = r.a; f <= r.b; ++f) {
             if (wt[f] <= 0.0f) continue;
@@ -320,7 +323,7 @@ OpResult opPosture(Work& w, const EditOperator& op, const Env&) {
         }
         return fmt("head %+.0f deg flexion", sgn * hd);
     }
-    if (d == "arms_shoulder_height") {
+    if (d == P::ArmsShoulderHeight) {
         PartSet parts = op.parts & kArms ? op.parts & kArms : kArms;
         for (int f = r.a; f <= r.b; ++f) {
             if (wt[f] <= 0.0f) continue;
@@ -350,7 +353,7 @@ OpResult opPosture(Work& w, const EditOperator& op, const Env&) {
         }
         return "arms at shoulder height (" + partSetToString(parts) + ")";
     }
-    if (d == "knees_bent") {
+    if (d == P::KneesBent) {
         float drop = std::min(0.08f * intensity(op.magnitude), 0.25f);
         if (op.magnitude.meters) drop = std::min(std::fabs(*op.magnitude.meters), 0.3f);
         for (int f = r.a; f <= r.b; ++f) {
@@ -364,7 +367,7 @@ OpResult opPosture(Work& w, const EditOperator& op, const Env&) {
         }
         return fmt("knees bent (pelvis %.0f cm lower)", drop * 100.0f);
     }
-    return OpResult::error("posture: unknown kind '" + d + "'");
+    return OpResult::error("posture: unknown kind '" + detailName(op) + "'");
 }
 
 OpResult opSuppress(Work& w, const EditOperator& op, const Env&) {
@@ -452,7 +455,7 @@ OpResult opSuppress(Work& w, const EditOperator& op, const Env&) {
 
 OpResult opFilter(Work& w, const EditOperator& op, const Env& env) {
     const int n = w.n();
-    bool sharper = op.detail == "sharper" || op.detail == "snappy" || op.detail == "crisp";
+    bool sharper = detailIs(op, StyleKind::Sharper);
     float k = intensity(op.magnitude);
     PartSet parts = op.parts ? op.parts : (env.active ? env.active : kAllParts);
     Range r = windowFrames(w.m, op.window);

@@ -149,7 +149,7 @@ void removeCycles(Work& w, int a, int b) {
 }  // namespace
 
 OpResult opSpeed(Work& w, const EditOperator& op, const Env& env) {
-    bool up = op.detail != "slower" && op.detail != "slow";
+    bool up = !detailIs(op, SpeedDir::Slower);
     float k = directedFactor(op.magnitude, up);
     k = std::clamp(std::pow(k, env.strength), 0.1f, 10.0f);
     Range r = windowFrames(w.m, op.window);
@@ -169,13 +169,14 @@ OpResult opSpeed(Work& w, const EditOperator& op, const Env& env) {
 OpResult opTiming(Work& w, const EditOperator& op, const Env& env) {
     const int n = w.n();
     const float fps = w.m.fps, s = env.strength;
-    const std::string& d = op.detail;
+    const std::string d = detailName(op);  // for the messages
+    const auto k = detailAs<TimingKind>(op);
     Range r = windowFrames(w.m, op.window);
     const bool whole = op.window.kind == TimeWindow::Kind::Whole;
-    if (d == "start_earlier" || d == "start_later") {
+    if (k == TimingKind::StartEarlier || k == TimingKind::StartLater) {
         int shift = static_cast<int>(std::lround(0.5f * intensity(op.magnitude) * s * fps));
         if (shift < 1) return OpResult::error(d + ": the shift rounds to zero frames");
-        if (d == "start_earlier") {
+        if (k == TimingKind::StartEarlier) {
             int cut = std::min(shift, onsetFrame(w.m));
             if (cut < 1) return OpResult::error("start earlier: the action already starts on the first frame");
             std::vector<double> pos = identity(cut, n);
@@ -191,7 +192,7 @@ OpResult opTiming(Work& w, const EditOperator& op, const Env& env) {
         retime(w, pos);
         return fmt("started %.2f s later (first pose held; %.2f s of the settled end trimmed)", shift / fps, trim / fps);
     }
-    if (d == "hold" || d == "pause" || d == "freeze") {
+    if (k == TimingKind::Hold || k == TimingKind::Pause) {
         int p = whole ? n / 2 : r.a;
         int hold = static_cast<int>(std::lround(1.0f * intensity(op.magnitude) * s * fps));
         if (hold < 1) return OpResult::error(d + ": the pause rounds to zero frames");
@@ -205,7 +206,7 @@ OpResult opTiming(Work& w, const EditOperator& op, const Env& env) {
         retime(w, pos);
         return fmt("paused %.2f s at %.2f s", hold / fps, p / fps);
     }
-    if (d == "stop_at_end" || d == "stop") {
+    if (k == TimingKind::StopAtEnd) {
         int s0 = whole ? static_cast<int>(std::lround(2.0 / 3.0 * (n - 1))) : r.a;
         // Stop on a double-support frame near there, so the body is not frozen mid-stride.
         std::vector<FootContact> c = w.m.hasContacts() ? w.m.contacts : rig::detectContacts(w.m);
@@ -222,7 +223,7 @@ OpResult opTiming(Work& w, const EditOperator& op, const Env& env) {
         retime(w, pos);
         return fmt("stops at %.2f s and holds the pose to the end", p / fps);
     }
-    if (d == "truncate" || d == "cut" || d == "end_early") {
+    if (k == TimingKind::Truncate) {
         int c = -1;
         std::string why;
         if (op.action && !op.action->action.empty()) {
@@ -253,12 +254,12 @@ OpResult opRepetitions(Work& w, const EditOperator& op, const Env& env) {
     if (c.count < 1 || c.bounds.size() < 2) return OpResult::error("repetitions: found no repeated movement in the clip");
     int target;
     int amount = op.magnitude.count ? std::clamp(*op.magnitude.count, 0, 200) : 1;
-    if (op.detail == "add") target = c.count + amount;
-    else if (op.detail == "remove") target = c.count - amount;
-    else if (op.detail == "set") {
+    if (detailIs(op, RepetitionKind::Add)) target = c.count + amount;
+    else if (detailIs(op, RepetitionKind::Remove)) target = c.count - amount;
+    else if (detailIs(op, RepetitionKind::Set)) {
         if (!op.magnitude.count) return OpResult::error("repetitions: 'set' needs a count");
         target = std::clamp(*op.magnitude.count, -1, 1000);
-    } else return OpResult::error("repetitions: unknown kind '" + op.detail + "'");
+    } else return OpResult::error("repetitions: unknown kind '" + detailName(op) + "'");
     if (target < 1) return OpResult::error("repetitions: cannot remove every repetition (the clip shows " + std::to_string(c.count) + ")");
     if (target > 200) return OpResult::error("repetitions: at most 200");
     int delta = static_cast<int>(std::lround((target - c.count) * env.strength));

@@ -37,7 +37,7 @@ OpFn dispatch(const EditOperator& op) {
     return nullptr;
 }
 
-EditOperator derived(const EditOperator& src, EditOp op, const std::string& detail, float factor,
+EditOperator derived(const EditOperator& src, EditOp op, EditDetail detail, float factor,
                      std::optional<float> degrees = std::nullopt) {
     EditOperator o;
     o.op = op;
@@ -53,41 +53,34 @@ EditOperator derived(const EditOperator& src, EditOp op, const std::string& deta
 // Styles become the primitive operators (DESIGN: "map onto the other operators"); an unknown
 // style yields nothing.
 std::vector<EditOperator> expandStyle(const EditOperator& s) {
-    const std::string& d = s.detail;
     float k = intensity(s.magnitude);
-    auto is = [&](std::initializer_list<const char*> names) {
-        for (const char* n : names)
-            if (d == n) return true;
-        return false;
-    };
     std::vector<EditOperator> v;
-    auto speed = [&](float f) { v.push_back(derived(s, EditOp::Speed, f >= 1 ? "faster" : "slower", std::pow(f, k))); };
-    auto amp = [&](float f) { v.push_back(derived(s, EditOp::Amplitude, f >= 1 ? "more" : "less", std::pow(f, k))); };
-    auto post = [&](const char* what, float deg) { v.push_back(derived(s, EditOp::Posture, what, 1.0f, deg * k)); };
-    auto filt = [&](const char* what) { v.push_back(derived(s, EditOp::Style, what, s.magnitude.factor)); };
-    if (is({"energetic", "excited", "happy", "lively", "vigorous"})) {
-        speed(1.2f), amp(1.25f), filt("sharper");
-    } else if (is({"tired", "sad", "exhausted", "lazy", "weary", "depressed"})) {
-        speed(0.8f), amp(0.8f), post("bend", 8.0f), post("look_down", 10.0f);
-    } else if (is({"old", "elderly"})) {
-        speed(0.75f), amp(0.75f), post("bend", 12.0f);
-    } else if (is({"angry", "aggressive", "furious"})) {
-        speed(1.15f), amp(1.2f), filt("sharper"), post("lean_forward", 5.0f);
-    } else if (is({"relaxed", "calm", "casual", "gentle"})) {
-        speed(0.9f), amp(0.9f), filt("smoother");
-    } else if (is({"proud", "confident"})) {
-        post("straighten", 0.0f), post("look_up", 5.0f);
-    } else if (is({"smoother", "smooth", "fluid", "softer"})) {
-        filt("smoother");
-    } else if (is({"sharper", "sharp", "snappy", "crisp", "jerky"})) {
-        filt("sharper");
+    auto speed = [&](float f) { v.push_back(derived(s, EditOp::Speed, f >= 1 ? SpeedDir::Faster : SpeedDir::Slower, std::pow(f, k))); };
+    auto amp = [&](float f) { v.push_back(derived(s, EditOp::Amplitude, f >= 1 ? AmplitudeKind::More : AmplitudeKind::Less, std::pow(f, k))); };
+    auto post = [&](PostureKind what, float deg) { v.push_back(derived(s, EditOp::Posture, what, 1.0f, deg * k)); };
+    auto filt = [&](StyleKind what) { v.push_back(derived(s, EditOp::Style, what, s.magnitude.factor)); };
+    auto style = detailAs<StyleKind>(s);
+    if (!style) return v;
+    switch (*style) {
+        case StyleKind::Energetic:
+        case StyleKind::Happy: speed(1.2f), amp(1.25f), filt(StyleKind::Sharper); break;
+        case StyleKind::Tired:
+        case StyleKind::Sad: speed(0.8f), amp(0.8f), post(PostureKind::Bend, 8.0f), post(PostureKind::LookDown, 10.0f); break;
+        case StyleKind::Old: speed(0.75f), amp(0.75f), post(PostureKind::Bend, 12.0f); break;
+        case StyleKind::Angry: speed(1.15f), amp(1.2f), filt(StyleKind::Sharper), post(PostureKind::LeanForward, 5.0f); break;
+        case StyleKind::Relaxed: speed(0.9f), amp(0.9f), filt(StyleKind::Smoother); break;
+        case StyleKind::Proud:
+        case StyleKind::Confident: post(PostureKind::Straighten, 0.0f), post(PostureKind::LookUp, 5.0f); break;
+        case StyleKind::Smoother: filt(StyleKind::Smoother); break;
+        case StyleKind::Sharper: filt(StyleKind::Sharper); break;
+        default: break;  // no recipe (stiff, natural, careful, sneaky, drunk, ...): skipped
     }
     return v;
 }
 
 std::string describe(const EditOperator& op) {
     std::string s = opLabel(op.op);
-    if (!op.detail.empty()) s += " " + op.detail;
+    if (std::string d = detailName(op); !d.empty()) s += " " + d;
     if (!op.words.empty()) {
         s += " (\"";
         for (size_t i = 0; i < op.words.size(); ++i) s += (i ? " " : "") + op.words[i];
@@ -168,13 +161,13 @@ Result<EditResult> applyImpl(const Motion& source, const EditProgram& program, f
         // "wave faster" on a wave: the window is the action itself, i.e. the whole clip.
         if (op.window.kind == TimeWindow::Kind::During && ctx.sourceAction && op.window.during == ctx.sourceAction->action)
             op.window = TimeWindow{};
-        bool filter = op.detail == "smoother" || op.detail == "smooth" || op.detail == "sharper" || op.detail == "sharp";
+        bool filter = detailIs(op, StyleKind::Smoother) || detailIs(op, StyleKind::Sharper);
         if (op.op != EditOp::Style || filter) {
             ops.push_back(op);
             continue;
         }
         auto ex = expandStyle(op);
-        if (ex.empty()) res.skipped.push_back(describe(op) + ": unknown style '" + op.detail + "'");
+        if (ex.empty()) res.skipped.push_back(describe(op) + ": unknown style '" + detailName(op) + "'");
         else res.applied.push_back(describe(op) + ": as " + std::to_string(ex.size()) + " operators");
         ops.insert(ops.end(), ex.begin(), ex.end());
     }

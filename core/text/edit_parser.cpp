@@ -3,8 +3,10 @@
 #include "core/text/edit_parser.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <map>
 #include <set>
 #include <unordered_map>
@@ -75,13 +77,57 @@ std::vector<std::string> splitSpaces(const std::string& s) {
     return out;
 }
 
-EditVocab loadEditVocab() {
+// The values the rules dispatch on. A vocabulary value outside them (a typo: "travle") would
+// silently never match, so loading rejects it.
+const std::set<std::string, std::less<>> kVerbClasses = {"add", "bend", "end", "extend", "jump", "keep", "knees", "lean", "look", "lower", "mirror",
+                                                         "move", "raise", "repeat", "start", "stop", "straighten", "switch", "travel", "turn", "use", "wait"};
+const std::map<std::string, EditOp, std::less<>> kCueOps = {{"speed", EditOp::Speed}, {"height", EditOp::Height}, {"amplitude", EditOp::Amplitude},
+                                                            {"timing", EditOp::Timing}, {"mirror", EditOp::Mirror}, {"direction", EditOp::Direction}};
+const std::set<std::string, std::less<>> kGenericCues = {"more", "less", "further", "deeper", "fewer", "longer", "shorter"};
+const std::set<std::string, std::less<>> kWindowNames = {"start", "end", "middle", "whole"};
+const std::set<std::string, std::less<>> kWindowIntros = {"during", "before", "after"};
+const std::set<std::string, std::less<>> kSideNames = {"left", "right"};
+const std::set<std::string, std::less<>> kDirectionNames = {"forward", "backward", "left", "right", "up", "down", "clockwise", "counterclockwise", "sideways", "out"};
+
+bool isDetailOf(EditOp op, std::string_view name) {
+    EditOperator o;
+    o.op = op;
+    return setDetail(o, name);
+}
+
+// Throws naming the section, the word and the bad value.
+void checkValues(const char* section, const std::unordered_map<std::string, std::string>& m, const std::function<bool(const std::string&)>& ok,
+                 const char* what) {
+    std::vector<std::string> bad;
+    for (const auto& [k, v] : m)
+        if (!ok(v)) bad.push_back("'" + k + "': '" + v + "'");
+    if (bad.empty()) return;
+    std::sort(bad.begin(), bad.end());  // deterministic message
+    throw std::runtime_error(std::string(section) + " " + bad.front() + " is not " + what);
+}
+
+void checkEditVocab(const EditVocab& v) {
+    auto in = [](const std::set<std::string, std::less<>>& s) { return [&s](const std::string& x) { return s.count(x) > 0; }; };
+    checkValues("verbs", v.verbs, in(kVerbClasses), "a verb class");
+    checkValues("action_classes", v.actionClasses, in(kVerbClasses), "a verb class");
+    checkValues("styles", v.styles, [](const std::string& x) { return isDetailOf(EditOp::Style, x); }, "a style (core/plan/edit_program.h StyleKind)");
+    checkValues("windows", v.windows, in(kWindowNames), "start, end, middle or whole");
+    checkValues("window_intro", v.windowIntro, in(kWindowIntros), "during, before or after");
+    checkValues("side_words", v.sideWords, in(kSideNames), "left or right");
+    checkValues("directions", v.directions, in(kDirectionNames), "a direction");
+    std::unordered_map<std::string, std::string> cues;  // "op:detail", as written
+    for (const auto& [k, c] : v.cues) cues[k] = c.first + ":" + c.second;
+    checkValues("cues", cues, [](const std::string& s) {
+        std::string op = s.substr(0, s.find(':')), detail = s.substr(s.find(':') + 1);
+        if (op == "generic") return kGenericCues.count(detail) > 0;  // more/less/...: the verb decides
+        auto o = kCueOps.find(op);
+        if (o == kCueOps.end()) return false;
+        return detail.empty() ? o->second == EditOp::Mirror : isDetailOf(o->second, detail);
+    }, "an operator with one of its details (speed:faster, generic:more, mirror:, ...)");
+}
+
+EditVocab parseEditVocab(std::string_view src) {
     EditVocab v;
-    const char* src = embeddedAsset("text/edit_vocabulary.json");
-    if (!src) {
-        v.status = Status::error("edit vocabulary 'text/edit_vocabulary.json' is not embedded");
-        return v;
-    }
     try {
         json j = json::parse(src);
         auto set = [&](const char* name, std::unordered_set<std::string>& into) {
@@ -135,12 +181,38 @@ EditVocab loadEditVocab() {
         for (const auto& k : v.keys)
             if (k.size() >= 4 && k.find('_') == std::string::npos) v.typoTargets.push_back(k);
         std::sort(v.typoTargets.begin(), v.typoTargets.end());
+        checkEditVocab(v);
     } catch (const std::exception& e) {
         EditVocab bad;
         bad.status = Status::error(std::string("edit vocabulary is broken: ") + e.what());
         return bad;
     }
     return v;
+}
+
+EditVocab loadEditVocab() {
+    const char* src = embeddedAsset("text/edit_vocabulary.json");
+    if (!src) {
+        EditVocab v;
+        v.status = Status::error("edit vocabulary 'text/edit_vocabulary.json' is not embedded");
+        return v;
+    }
+    EditVocab v = parseEditVocab(src);
+    // The prompt vocabulary's styles become Style operators too.
+    for (const auto& [word, style] : vocabulary().styles)
+        if (v.status && !isDetailOf(EditOp::Style, style)) {
+            EditVocab bad;
+            bad.status = Status::error("edit vocabulary is broken: prompt style '" + word + "': '" + style + "' is not an edit style");
+            return bad;
+        }
+    return v;
+}
+
+// The rules below name details as the vocabulary does ("faster", "to_" + level); every name they
+// build is one of the contract's (edit_program.h), the vocabulary's are checked when it loads.
+void named(EditOperator& o, const std::string& name) {
+    [[maybe_unused]] bool ok = setDetail(o, name);
+    assert(ok && "the edit parser built a detail name outside the contract");
 }
 
 // Parsed once (function-local static: thread-safe initialisation, immutable afterwards).
@@ -803,7 +875,7 @@ struct Analyzer {
     EditOperator& emit(EditOp op, const std::string& detail, size_t cuePos, bool withParts = true) {
         EditOperator o;
         o.op = op;
-        o.detail = detail;
+        named(o, detail);
         o.parts = withParts ? partSet() : 0;
         o.magnitude = magnitudeFor(cuePos, decreasing().count(detail) > 0);
         o.words.push_back(at(cuePos).surface);
@@ -980,11 +1052,11 @@ struct Analyzer {
                 // "two more steps", "one more time", "2 more" - but not "one more step forward" as stride.
                 EditOperator o;
                 o.op = EditOp::Repetitions;
-                o.detail = add ? "add" : "remove";
+                o.detail = add ? RepetitionKind::Add : RepetitionKind::Remove;
                 o.magnitude.count = static_cast<int>(std::clamp(std::round(x.value), 1.0, 100.0));
                 o.words = {x.surface, at(p + 1).surface};
                 mark(p, "magnitude", "count");
-                mark(p + 1, "operator", std::string("repetitions ") + o.detail);
+                mark(p + 1, "operator", "repetitions " + detailName(o));
                 if (valid(static_cast<long>(p) + 2) && (E.repeatUnits.count(key(p + 2)) || E.strideNouns.count(key(p + 2)))) {
                     o.words.push_back(at(p + 2).surface);
                     mark(p + 2, "operator", "repetitions unit");
@@ -1002,7 +1074,7 @@ struct Analyzer {
                 double n = countWord ? (x.key == "once" ? 1 : x.key == "twice" ? 2 : 3) : x.value;
                 EditOperator o;
                 o.op = EditOp::Repetitions;
-                o.detail = "set";
+                o.detail = RepetitionKind::Set;
                 o.magnitude.count = static_cast<int>(std::clamp(std::round(n), 1.0, 100.0));
                 o.words = {x.surface};
                 mark(p, "operator", "repetitions set");
@@ -1290,7 +1362,7 @@ struct Analyzer {
         for (size_t k = before + 1; k < ops.size();) {
             bool dup = false;
             for (size_t m = before; m < k && !dup; ++m)
-                dup = ops[m].op == ops[k].op && ops[m].detail == ops[k].detail && ops[m].parts == ops[k].parts && ops[m].window.kind == ops[k].window.kind &&
+                dup = ops[m].op == ops[k].op && ops[m].detail == ops[k].detail && ops[m].target == ops[k].target && ops[m].parts == ops[k].parts && ops[m].window.kind == ops[k].window.kind &&
                       ops[m].window.during == ops[k].window.during && (ops[m].action.has_value() == ops[k].action.has_value()) &&
                       (!ops[m].action || ops[m].action->action == ops[k].action->action);
             if (dup) {
@@ -1491,7 +1563,7 @@ struct Analyzer {
     }
     void consumeVerb(size_t p, EditOperator& o) {
         if (at(p).role == "operator") return;
-        mark(p, "operator", std::string(editOpName(o.op)) + " " + o.detail + " (verb)");
+        mark(p, "operator", std::string(editOpName(o.op)) + " " + detailName(o) + " (verb)");
         o.words.push_back(at(p).surface);
     }
 
@@ -1566,7 +1638,7 @@ struct Analyzer {
                 if (auto d = directionAt(q); d && (*d == "left" || *d == "right")) {
                     EditOperator& o = emit(EditOp::Posture, "lean_" + *d, p);
                     if (anyPartClass("head")) {
-                        o.detail = "look_" + *d;
+                        named(o, "look_" + *d);
                         o.parts = partBit(Part::Head);
                     }
                     mark(q, "direction", *d);
@@ -1697,12 +1769,12 @@ struct Analyzer {
             if (h.empty()) continue;
             if (h == "shoulder" && (o.parts == 0 || (o.parts & ~(partBit(Part::LeftArm) | partBit(Part::RightArm))) == 0)) {
                 o.op = EditOp::Posture;
-                o.detail = "arms_shoulder_height";
+                named(o, "arms_shoulder_height");
             } else {
-                o.detail = "to_" + h;
+                named(o, "to_" + h);
             }
             if (std::find(o.words.begin(), o.words.end(), y.surface) == o.words.end()) o.words.push_back(y.surface);
-            mark(q, "operator", o.detail);
+            mark(q, "operator", detailName(o));
             return;
         }
     }
@@ -2048,16 +2120,15 @@ struct Analyzer {
             o.words = {at(neg).surface, x.surface};
             bool limbWalk = isLocomotion(x.action) && limbOnly();  // "don't cross the hands"
             if (!x.action.empty() && !(vc == "move" && !parts.empty()) && !limbWalk) {
-                o.detail = "action";
+                o.detail = SuppressKind::Action;
                 o.action = specFor(p);
                 mark(p, "action", x.action + " (suppressed)");
             } else if (!parts.empty() || generic) {
-                o.detail = "parts";
+                o.detail = SuppressKind::Parts;
                 mark(p, "operator", "suppress");
             } else {
                 continue;
             }
-            if (o.detail == "parts" && o.parts == 0 && parts.empty()) o.parts = 0;
             mark(neg, "negation", "suppress");
             o.magnitude.factor = 1.0f;
             ops.push_back(o);
@@ -2067,7 +2138,7 @@ struct Analyzer {
         if (!parts.empty()) {
             EditOperator o;
             o.op = EditOp::Suppress;
-            o.detail = "parts";
+            o.detail = SuppressKind::Parts;
             o.parts = partSet();
             o.words = {at(neg).surface};
             ops.push_back(o);
@@ -2108,7 +2179,7 @@ struct Analyzer {
             if (!seen.insert(x.action).second) continue;
             EditOperator o;
             o.op = EditOp::AddAction;
-            o.detail = replace ? "replace" : "add";
+            o.detail = replace ? AddActionKind::Replace : AddActionKind::Add;
             o.action = specFor(p);
             o.parts = o.action->parts;
             o.words = o.action->words;
@@ -2210,7 +2281,7 @@ EditAnalysis analyze(std::string_view text) {
                 if (a.wordVerbClassOf(y) == "move") continue;  // "instead of moving hands haphazardly"
                 EditOperator o;
                 o.op = EditOp::Suppress;
-                o.detail = "action";
+                o.detail = SuppressKind::Action;
                 ActionSpec s;
                 s.action = y.action;
                 for (const auto& step : c.steps)
@@ -2239,7 +2310,7 @@ EditAnalysis analyze(std::string_view text) {
             // movement; the action to add is the window's.
             if (main && w.kind == TimeWindow::Kind::During && cl.windowIntro == "during" &&
                 std::all_of(prog.ops.begin() + static_cast<long>(before), prog.ops.end(),
-                            [](const EditOperator& o) { return o.op == EditOp::AddAction && o.detail == "add"; })) {
+                            [](const EditOperator& o) { return o.op == EditOp::AddAction && detailIs(o, AddActionKind::Add); })) {
                 prog.ops.resize(before);
                 prog.notes.push_back("the main clause restates the clip's movement; the 'while' action is added");
                 main = false;
@@ -2375,7 +2446,7 @@ json programJson(const EditProgram& p) {
         if (o.magnitude.degrees) m["degrees"] = round3(*o.magnitude.degrees);
         if (o.magnitude.count) m["count"] = *o.magnitude.count;
         oj["magnitude"] = m;
-        oj["detail"] = o.detail;
+        oj["detail"] = detailName(o);
         if (o.action) oj["action"] = actionJson(*o.action);
         json words = json::array();
         for (const auto& s : o.words) words.push_back(printable(s));
@@ -2399,7 +2470,7 @@ std::string dump(const json& j) {
 std::string describe(const EditOperator& o) {
     char buf[64];
     std::string s = editOpName(o.op);
-    if (!o.detail.empty()) s += " " + o.detail;
+    if (std::string d = detailName(o); !d.empty()) s += " " + d;
     if (o.action) s += " [" + o.action->action + "]";
     if (o.parts) s += " parts=" + partSetToString(o.parts);
     std::snprintf(buf, sizeof buf, " factor=%.3g", o.magnitude.factor);
@@ -2422,6 +2493,8 @@ std::string describe(const EditOperator& o) {
 }
 
 }  // namespace
+
+Status checkEditVocabulary(std::string_view json) { return parseEditVocab(json).status; }
 
 EditAnalysis analyzeEdit(std::string_view text) {
     try {

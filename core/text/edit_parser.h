@@ -41,6 +41,7 @@
 #include <vector>
 
 #include "core/plan/edit_program.h"
+#include "core/util/result.h"
 
 namespace mar {
 
@@ -69,6 +70,11 @@ struct EditAnalysis {
 };
 
 EditAnalysis analyzeEdit(std::string_view text);
+
+// Loads an edit vocabulary (the JSON of assets/text/edit_vocabulary.json) the way the parser does:
+// an error names the first bad entry (a missing section, a verb class, cue "op:detail", style,
+// window or direction name the rules do not know).
+Status checkEditVocabulary(std::string_view json);
 // editProgramToJson plus "words": [{word, role, detail, corrected?}].
 std::string editAnalysisToJson(const EditAnalysis& a);
 // Human-readable: every word and its role, then the operators, unused words and notes.
