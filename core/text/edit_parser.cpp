@@ -1,7 +1,6 @@
 // [SECTION] index: edit vocabulary · words (prompt analysis + alignment) · phrases · clauses ·
 // clause analysis (cues, parts, windows, negation, contrast) · program assembly · output.
 #include "core/text/edit_parser.h"
-#include "core/text/edit_internal.h"
 
 #include <algorithm>
 #include <cassert>
@@ -16,6 +15,8 @@
 #include <nlohmann/json.hpp>
 
 #include "core/plan/catalog.h"
+#include "core/text/analysis_output.h"
+#include "core/text/edit_internal.h"
 #include "core/text/edit_distance.h"
 #include "core/text/numbers.h"
 #include "core/text/prompt_parser.h"
@@ -297,14 +298,6 @@ json programJson(const EditProgram& p) {
     return j;
 }
 
-std::string dump(const json& j) {
-    try {
-        return j.dump(-1, ' ', false, json::error_handler_t::replace);
-    } catch (const std::exception&) {
-        return "{}";
-    }
-}
-
 std::string describe(const EditOperator& o) {
     char buf[64];
     std::string s = editOpName(o.op);
@@ -360,22 +353,13 @@ std::string editAnalysisToJson(const EditAnalysis& a) {
         words.push_back(x);
     }
     j["words"] = words;
-    return dump(j);
+    return dumpJson(j);
 }
 
 std::string formatEditAnalysis(const EditAnalysis& a) {
-    std::string out;
-    size_t width = 4;
-    for (const auto& w : a.words) width = std::max(width, std::min<size_t>(w.word.size(), 28));
-    for (const auto& w : a.words) {
-        std::string word = w.word.size() > 28 ? w.word.substr(0, 25) + "..." : w.word;
-        word.resize(width, ' ');
-        std::string role = w.role;
-        role.resize(11, ' ');
-        out += "  " + printable(word) + "  " + role + (w.detail.empty() ? "" : " " + w.detail);
-        if (!w.corrected.empty()) out += "  [read as '" + w.corrected + "']";
-        out += "\n";
-    }
+    std::vector<WordRow> rows;
+    for (const auto& w : a.words) rows.push_back({w.word, w.role, w.detail, w.corrected});
+    std::string out = formatWordRows(rows, printable);
     const EditProgram& p = a.program;
     out += p.understood ? "operators:\n" : "not understood: the edit changes nothing\n";
     for (size_t i = 0; i < p.ops.size(); ++i) {
@@ -396,6 +380,6 @@ std::string formatEditAnalysis(const EditAnalysis& a) {
 
 EditProgram parseEdit(std::string_view text) { return text::analyzeEdit(text).program; }
 
-std::string editProgramToJson(const EditProgram& p) { return text::dump(text::programJson(p)); }
+std::string editProgramToJson(const EditProgram& p) { return text::dumpJson(text::programJson(p)); }
 
 }  // namespace mar

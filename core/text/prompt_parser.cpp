@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/plan/catalog.h"
+#include "core/text/analysis_output.h"
 #include "core/text/edit_distance.h"
 #include "core/text/numbers.h"
 #include "core/text/tokenizer.h"
@@ -1531,14 +1532,6 @@ nlohmann::json planJson(const ActionPlan& plan) {
     return j;
 }
 
-std::string dumpJson(const nlohmann::json& j) {
-    try {
-        return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
-    } catch (const std::exception&) {
-        return "{}";
-    }
-}
-
 }  // namespace
 
 const char* roleName(WordRole r) {
@@ -1587,18 +1580,9 @@ std::string analysisToJson(const PromptAnalysis& a) {
 }
 
 std::string formatAnalysis(const PromptAnalysis& a) {
-    std::string out;
-    size_t width = 4;
-    for (const auto& w : a.words) width = std::max(width, std::min<size_t>(w.word.size(), 28));
-    for (const auto& w : a.words) {
-        std::string word = w.word.size() > 28 ? w.word.substr(0, 25) + "..." : w.word;
-        word.resize(width, ' ');
-        std::string role = roleName(w.role);
-        role.resize(11, ' ');
-        out += "  " + word + "  " + role + (w.detail.empty() ? "" : " " + w.detail);
-        if (!w.corrected.empty()) out += "  [read as '" + w.corrected + "']";
-        out += "\n";
-    }
+    std::vector<WordRow> rows;
+    for (const auto& w : a.words) rows.push_back({w.word, roleName(w.role), w.detail, w.corrected});
+    std::string out = formatWordRows(rows);
     const ActionPlan& p = a.plan;
     out += std::string(p.understood ? "plan:" : "not understood, fallback plan:") + "\n";
     for (size_t i = 0; i < p.steps.size(); ++i) {
