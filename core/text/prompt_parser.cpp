@@ -656,6 +656,272 @@ struct Analyzer {
         return std::nullopt;
     }
 
+    // Numbers and the units they count ("three steps", "90 degrees", "two and a half meters"). True when the word was used (the next word comes).
+    bool numberEvent(size_t p, std::vector<Event>& ev, SegResult& r, bool rotational) {
+        W& x = at(p);
+        const int tok = idx[p];
+        const std::string& k = x.key;
+        auto push = [&](Event e) { ev.push_back(std::move(e)); };
+        if (x.number || V.quantities.count(k)) {
+            double v = x.number ? x.value : V.quantities.at(k);
+            if (!x.number && V.countWords.count(k)) {
+                Event e = makeEvent(tok, Field::Count);
+                e.num = v;
+                push(e);
+                mark(p, WordRole::Parameter, "count=" + fmtNum(v));
+                return true;
+            }
+            // "three quarter circle": number x fraction
+            if (valid(static_cast<long>(p) + 1) && V.fractions.count(key(p + 1))) {
+                if (auto s = unitAfter(p + 1, true)) {
+                    double f = v * V.fractions.at(key(p + 1));
+                    Event e = makeEvent(tok, Field::Angle);
+                    e.num = f * 360.0;
+                    e.extraToks = {idx[p + 1]};
+                    push(e);
+                    mark(p, WordRole::Parameter, "angle=" + fmtNum(e.num));
+                    mark(p + 1, WordRole::Parameter, "angle=" + fmtNum(e.num));
+                    return true;
+                }
+            }
+            if (auto u = unitAfter(p, true)) {
+                const std::string& uk = key(*u);
+                Event e = makeEvent(tok, Field::Tag);
+                std::string unit = V.units.count(uk) ? V.units.at(uk) : "shape";
+                std::string d;
+                if (unit == "step" || unit == "time") {
+                    e.field = Field::Count;
+                    e.num = std::max(1.0, std::round(v));
+                    d = "count=" + fmtNum(e.num);
+                    if (unit == "step") r.implicitStep = true;
+                } else if (unit == "degree") {
+                    e.field = Field::Angle;
+                    e.num = v;
+                    d = "angle=" + fmtNum(v);
+                } else if (unit == "second" || unit == "minute") {
+                    e.field = Field::Duration;
+                    e.num = unit == "minute" ? v * 60.0 : v;
+                    d = "duration=" + fmtNum(e.num) + "s";
+                } else if (unit == "shape") {
+                    e.field = Field::Angle;
+                    e.num = v < 1.0 ? v * 360.0 : v <= 10.0 ? v * 360.0 : v;
+                    d = "angle=" + fmtNum(e.num);
+                } else {
+                    static const std::map<std::string, double> metres = {
+                        {"meter", 1.0}, {"centimeter", 0.01}, {"millimeter", 0.001}, {"foot", 0.3048}, {"yard", 0.9144}, {"inch", 0.0254}};
+                    auto m = metres.find(unit);
+                    e.field = Field::Distance;
+                    e.num = v * (m != metres.end() ? m->second : 1.0);
+                    d = "distance=" + fmtNum(e.num) + "m";
+                }
+                if (unit != "shape") {
+                    e.extraToks = {idx[*u]};
+                    mark(*u, WordRole::Parameter, d);
+                }
+                push(e);
+                mark(p, WordRole::Parameter, d);
+                return true;
+            }
+            if (x.number && rotational && v >= 30.0 && v <= 1080.0) {
+                Event e = makeEvent(tok, Field::Angle);
+                e.num = v;
+                push(e);
+                mark(p, WordRole::Parameter, "angle=" + fmtNum(v));
+                return true;
+            }
+            if (v >= 1.0 && v <= 100.0) {
+                Event e = makeEvent(tok, Field::Count);
+                e.num = std::round(v);
+                push(e);
+                mark(p, WordRole::Parameter, "count=" + fmtNum(e.num));
+                return true;
+            }
+            mark(p, WordRole::Unused, "number without a unit");
+            return true;
+        }
+        return false;
+    }
+
+    // Left / right / both: a side of the action or a direction. True when the word was used (the next word comes).
+    bool sideEvent(size_t p, std::vector<Act>& acts, std::vector<Event>& ev) {
+        const int tok = idx[p];
+        const std::string& k = at(p).key;
+        auto push = [&](Event e) { ev.push_back(std::move(e)); };
+        if (k == "left" || k == "right" || k == "both") {
+            size_t q = p + 1;
+            while (valid(static_cast<long>(q)) && (key(q) == "upper" || key(q) == "lower")) ++q;
+            if (valid(static_cast<long>(q)) && V.parts.count(key(q))) {
+                return true;  // the part word takes its side
+            }
+            Side s = k == "left" ? Side::Left : k == "right" ? Side::Right : Side::Both;
+            bool asSide = k == "both";
+            if (!asSide && p > 0 && (key(p - 1) == "with" || key(p - 1) == "use" || key(p - 1) == "by")) asSide = true;
+            if (!asSide) {
+                Act* a = nullptr;
+                if (valid(static_cast<long>(p) + 1))
+                    for (auto& b : acts)
+                        if (b.anchor == idx[p + 1]) a = &b;
+                if (!a) a = nearest(acts, tok);
+                if (a && isSided(a->id) && !V.directional.count(a->id)) asSide = true;
+                if (a && a->id == "kick" && valid(static_cast<long>(p) + 1) && a->anchor == idx[p + 1]) asSide = true;  // "a right kick"
+            }
+            if (asSide) {
+                Event e = makeEvent(tok, Field::Side);
+                e.side = s;
+                push(e);
+                mark(p, WordRole::Parameter, std::string("side=") + sideName(s));
+            } else {
+                Event e = makeEvent(tok, Field::Direction);
+                e.dir = s == Side::Left ? Direction::Left : Direction::Right;
+                e.prio = 4;
+                push(e);
+                mark(p, WordRole::Parameter, std::string("direction=") + directionName(e.dir));
+            }
+            return true;
+        }
+        return false;
+    }
+
+    // Body parts (or heights: "to chest height", "above his head"). True when the word was used (the next word comes).
+    bool partEvent(size_t p, std::vector<Event>& ev) {
+        W& x = at(p);
+        const int tok = idx[p];
+        const std::string& k = x.key;
+        auto push = [&](Event e) { ev.push_back(std::move(e)); };
+        bool partWord = V.parts.count(k) > 0 && !(k == "back");
+        if (k == "back" && p > 0 && (V.fillers.count(key(p - 1)) && (V.fillers.at(key(p - 1)) == "pronoun" || V.fillers.at(key(p - 1)) == "article")))
+            partWord = true;
+        if (partWord || V.heights.count(k)) {
+            std::optional<Side> side;
+            bool qualified = false;
+            for (long q = static_cast<long>(p) - 1; q >= 0 && q >= static_cast<long>(p) - 2; --q) {
+                const std::string& qk = key(static_cast<size_t>(q));
+                if (qk == "upper" || qk == "lower") continue;
+                if (qk == "left" || qk == "right" || qk == "both") {
+                    side = qk == "left" ? Side::Left : qk == "right" ? Side::Right : Side::Both;
+                    qualified = true;
+                    mark(static_cast<size_t>(q), WordRole::Parameter, std::string("side=") + sideName(*side));
+                }
+                break;
+            }
+            bool heightCtx = false;
+            if (V.heights.count(k) && !qualified) {
+                if (!partWord) heightCtx = true;
+                if (valid(static_cast<long>(p) + 1) && V.heightMarkers.count(key(p + 1))) heightCtx = true;
+                for (long q = static_cast<long>(p) - 1; q >= 0 && q >= static_cast<long>(p) - 3; --q) {
+                    const std::string& qk = key(static_cast<size_t>(q));
+                    if (V.gapWords.count(qk) || qk == "of" || V.heightMarkers.count(qk)) {
+                        if (V.heightMarkers.count(qk)) heightCtx = true;
+                        continue;
+                    }
+                    if (V.heightPrepositions.count(qk)) heightCtx = true;
+                    break;
+                }
+            }
+            if (heightCtx) {
+                TargetHeight h = V.heights.at(k);
+                if (h == TargetHeight::Head && p > 0) {
+                    for (long q = static_cast<long>(p) - 1; q >= 0 && q >= static_cast<long>(p) - 3; --q) {
+                        const std::string& qk = key(static_cast<size_t>(q));
+                        if (qk == "above" || qk == "over") h = TargetHeight::Overhead;
+                        if (!V.gapWords.count(qk)) break;
+                    }
+                }
+                Event e = makeEvent(tok, Field::Height);
+                e.height = h;
+                if (valid(static_cast<long>(p) + 1) && V.heightMarkers.count(key(p + 1))) {
+                    e.extraToks = {idx[p + 1]};
+                    mark(p + 1, WordRole::Parameter, std::string("height=") + heightName(h));
+                }
+                push(e);
+                mark(p, WordRole::Parameter, std::string("height=") + heightName(h));
+                return true;
+            }
+            if (partWord) {
+                Event e = makeEvent(tok, Field::Part);
+                e.part.cls = k == "back" ? "spine" : V.parts.at(k);
+                if (!side && x.suffix == "s" && (e.part.cls == "arm" || e.part.cls == "leg")) side = Side::Both;
+                e.part.side = side;
+                push(e);
+                std::string d = e.part.cls;
+                if (e.part.cls == "arm" || e.part.cls == "leg")
+                    d = (side ? std::string(*side == Side::Both ? "both" : sideName(*side)) + "_" : std::string("")) + e.part.cls + (side == Side::Both ? "s" : "");
+                mark(p, WordRole::Part, d);
+                return true;
+            }
+        }
+        return false;
+    }
+
+    // Speed, amplitude, style, object, height and path words: parameters of the nearest action. True when the word was used (the next word comes).
+    bool parameterEvent(size_t p, std::vector<Event>& ev, SegResult& r) {
+        W& x = at(p);
+        const int tok = idx[p];
+        const std::string& k = x.key;
+        auto push = [&](Event e) { ev.push_back(std::move(e)); };
+        std::string detail;
+        bool any = false;
+        auto intensity = [&]() {
+            if (p > 0 && V.intensifiers.count(key(p - 1))) {
+                used[p - 1] = true;
+                at(p - 1).role = WordRole::Parameter;
+                at(p - 1).detail = "intensifies '" + x.surface + "'";
+                return V.intensifiers.at(key(p - 1));
+            }
+            return 1.0f;
+        };
+        if (auto s = V.speeds.find(k); s != V.speeds.end()) {
+            Event e = makeEvent(tok, Field::Speed);
+            float f = intensity();
+            e.num = std::clamp(1.0f + (s->second - 1.0f) * f, 0.25f, 2.5f);
+            push(e);
+            detail += "speed=" + fmtNum(e.num);
+            any = true;
+        }
+        if (auto a = V.amplitudes.find(k); a != V.amplitudes.end() && !(k == "full" && any)) {
+            Event e = makeEvent(tok, Field::Amplitude);
+            float f = intensity();
+            e.num = std::clamp(1.0f + (a->second - 1.0f) * f, 0.2f, 2.5f);
+            push(e);
+            detail += std::string(any ? ", " : "") + "amplitude=" + fmtNum(e.num);
+            any = true;
+        }
+        if (auto s = V.styles.find(k); s != V.styles.end()) {
+            Event e = makeEvent(tok, Field::Style);
+            e.str = s->second;
+            push(e);
+            detail += std::string(any ? ", " : "") + "style=" + s->second;
+            any = true;
+        }
+        if (auto o = V.objects.find(k); o != V.objects.end()) {
+            Event e = makeEvent(tok, Field::Object);
+            e.str = o->second;
+            push(e);
+            detail += std::string(any ? ", " : "") + "object=" + o->second;
+            any = true;
+        }
+        if (auto h = V.heights.find(k); h != V.heights.end() && !any) {
+            Event e = makeEvent(tok, Field::Height);
+            e.height = h->second;
+            push(e);
+            detail += std::string("height=") + heightName(h->second);
+            any = true;
+        }
+        if (auto s = V.pathShapes.find(k); s != V.pathShapes.end() && !any) {
+            Event e = makeEvent(tok, Field::Path);
+            e.num = s->second;
+            push(e);
+            detail += "path=" + k;
+            r.implicitWalk = true;
+            any = true;
+        }
+        if (any) {
+            mark(p, WordRole::Parameter, detail);
+            return true;
+        }
+        return false;
+    }
+    // Every word of the clause, rule by rule: what it adds to the actions (events).
     void collectEvents(std::vector<Act>& acts, std::vector<Event>& ev, SegResult& r) {
         auto push = [&](Event e) { ev.push_back(std::move(e)); };
         bool rotational = std::any_of(acts.begin(), acts.end(), [&](const Act& a) { return isRotational(a.id); });
@@ -679,83 +945,7 @@ struct Analyzer {
             }
             bool isAnchor = std::any_of(acts.begin(), acts.end(), [&](const Act& a) { return a.anchor == tok; });
             // Numbers and the units they count.
-            if (x.number || V.quantities.count(k)) {
-                double v = x.number ? x.value : V.quantities.at(k);
-                if (!x.number && V.countWords.count(k)) {
-                    Event e = makeEvent(tok, Field::Count);
-                    e.num = v;
-                    push(e);
-                    mark(p, WordRole::Parameter, "count=" + fmtNum(v));
-                    continue;
-                }
-                // "three quarter circle": number x fraction
-                if (valid(static_cast<long>(p) + 1) && V.fractions.count(key(p + 1))) {
-                    if (auto s = unitAfter(p + 1, true)) {
-                        double f = v * V.fractions.at(key(p + 1));
-                        Event e = makeEvent(tok, Field::Angle);
-                        e.num = f * 360.0;
-                        e.extraToks = {idx[p + 1]};
-                        push(e);
-                        mark(p, WordRole::Parameter, "angle=" + fmtNum(e.num));
-                        mark(p + 1, WordRole::Parameter, "angle=" + fmtNum(e.num));
-                        continue;
-                    }
-                }
-                if (auto u = unitAfter(p, true)) {
-                    const std::string& uk = key(*u);
-                    Event e = makeEvent(tok, Field::Tag);
-                    std::string unit = V.units.count(uk) ? V.units.at(uk) : "shape";
-                    std::string d;
-                    if (unit == "step" || unit == "time") {
-                        e.field = Field::Count;
-                        e.num = std::max(1.0, std::round(v));
-                        d = "count=" + fmtNum(e.num);
-                        if (unit == "step") r.implicitStep = true;
-                    } else if (unit == "degree") {
-                        e.field = Field::Angle;
-                        e.num = v;
-                        d = "angle=" + fmtNum(v);
-                    } else if (unit == "second" || unit == "minute") {
-                        e.field = Field::Duration;
-                        e.num = unit == "minute" ? v * 60.0 : v;
-                        d = "duration=" + fmtNum(e.num) + "s";
-                    } else if (unit == "shape") {
-                        e.field = Field::Angle;
-                        e.num = v < 1.0 ? v * 360.0 : v <= 10.0 ? v * 360.0 : v;
-                        d = "angle=" + fmtNum(e.num);
-                    } else {
-                        static const std::map<std::string, double> metres = {
-                            {"meter", 1.0}, {"centimeter", 0.01}, {"millimeter", 0.001}, {"foot", 0.3048}, {"yard", 0.9144}, {"inch", 0.0254}};
-                        auto m = metres.find(unit);
-                        e.field = Field::Distance;
-                        e.num = v * (m != metres.end() ? m->second : 1.0);
-                        d = "distance=" + fmtNum(e.num) + "m";
-                    }
-                    if (unit != "shape") {
-                        e.extraToks = {idx[*u]};
-                        mark(*u, WordRole::Parameter, d);
-                    }
-                    push(e);
-                    mark(p, WordRole::Parameter, d);
-                    continue;
-                }
-                if (x.number && rotational && v >= 30.0 && v <= 1080.0) {
-                    Event e = makeEvent(tok, Field::Angle);
-                    e.num = v;
-                    push(e);
-                    mark(p, WordRole::Parameter, "angle=" + fmtNum(v));
-                    continue;
-                }
-                if (v >= 1.0 && v <= 100.0) {
-                    Event e = makeEvent(tok, Field::Count);
-                    e.num = std::round(v);
-                    push(e);
-                    mark(p, WordRole::Parameter, "count=" + fmtNum(e.num));
-                    continue;
-                }
-                mark(p, WordRole::Unused, "number without a unit");
-                continue;
-            }
+            if (numberEvent(p, ev, r, rotational)) continue;
             if (V.fractions.count(k)) {
                 if (auto s = unitAfter(p, true); s && !V.units.count(key(*s))) {
                     Event e = makeEvent(tok, Field::Angle);
@@ -766,38 +956,7 @@ struct Analyzer {
                 }
             }
             // Left / right / both.
-            if (k == "left" || k == "right" || k == "both") {
-                size_t q = p + 1;
-                while (valid(static_cast<long>(q)) && (key(q) == "upper" || key(q) == "lower")) ++q;
-                if (valid(static_cast<long>(q)) && V.parts.count(key(q))) {
-                    continue;  // the part word takes its side
-                }
-                Side s = k == "left" ? Side::Left : k == "right" ? Side::Right : Side::Both;
-                bool asSide = k == "both";
-                if (!asSide && p > 0 && (key(p - 1) == "with" || key(p - 1) == "use" || key(p - 1) == "by")) asSide = true;
-                if (!asSide) {
-                    Act* a = nullptr;
-                    if (valid(static_cast<long>(p) + 1))
-                        for (auto& b : acts)
-                            if (b.anchor == idx[p + 1]) a = &b;
-                    if (!a) a = nearest(acts, tok);
-                    if (a && isSided(a->id) && !V.directional.count(a->id)) asSide = true;
-                    if (a && a->id == "kick" && valid(static_cast<long>(p) + 1) && a->anchor == idx[p + 1]) asSide = true;  // "a right kick"
-                }
-                if (asSide) {
-                    Event e = makeEvent(tok, Field::Side);
-                    e.side = s;
-                    push(e);
-                    mark(p, WordRole::Parameter, std::string("side=") + sideName(s));
-                } else {
-                    Event e = makeEvent(tok, Field::Direction);
-                    e.dir = s == Side::Left ? Direction::Left : Direction::Right;
-                    e.prio = 4;
-                    push(e);
-                    mark(p, WordRole::Parameter, std::string("direction=") + directionName(e.dir));
-                }
-                continue;
-            }
+            if (sideEvent(p, acts, ev)) continue;
             if (k == "left_handed" || k == "right_handed") {
                 Event e = makeEvent(tok, Field::Side);
                 e.side = k == "left_handed" ? Side::Left : Side::Right;
@@ -806,68 +965,7 @@ struct Analyzer {
                 continue;
             }
             // Body parts (or heights: "to chest height", "above his head").
-            bool partWord = V.parts.count(k) > 0 && !(k == "back");
-            if (k == "back" && p > 0 && (V.fillers.count(key(p - 1)) && (V.fillers.at(key(p - 1)) == "pronoun" || V.fillers.at(key(p - 1)) == "article")))
-                partWord = true;
-            if (partWord || V.heights.count(k)) {
-                std::optional<Side> side;
-                bool qualified = false;
-                for (long q = static_cast<long>(p) - 1; q >= 0 && q >= static_cast<long>(p) - 2; --q) {
-                    const std::string& qk = key(static_cast<size_t>(q));
-                    if (qk == "upper" || qk == "lower") continue;
-                    if (qk == "left" || qk == "right" || qk == "both") {
-                        side = qk == "left" ? Side::Left : qk == "right" ? Side::Right : Side::Both;
-                        qualified = true;
-                        mark(static_cast<size_t>(q), WordRole::Parameter, std::string("side=") + sideName(*side));
-                    }
-                    break;
-                }
-                bool heightCtx = false;
-                if (V.heights.count(k) && !qualified) {
-                    if (!partWord) heightCtx = true;
-                    if (valid(static_cast<long>(p) + 1) && V.heightMarkers.count(key(p + 1))) heightCtx = true;
-                    for (long q = static_cast<long>(p) - 1; q >= 0 && q >= static_cast<long>(p) - 3; --q) {
-                        const std::string& qk = key(static_cast<size_t>(q));
-                        if (V.gapWords.count(qk) || qk == "of" || V.heightMarkers.count(qk)) {
-                            if (V.heightMarkers.count(qk)) heightCtx = true;
-                            continue;
-                        }
-                        if (V.heightPrepositions.count(qk)) heightCtx = true;
-                        break;
-                    }
-                }
-                if (heightCtx) {
-                    TargetHeight h = V.heights.at(k);
-                    if (h == TargetHeight::Head && p > 0) {
-                        for (long q = static_cast<long>(p) - 1; q >= 0 && q >= static_cast<long>(p) - 3; --q) {
-                            const std::string& qk = key(static_cast<size_t>(q));
-                            if (qk == "above" || qk == "over") h = TargetHeight::Overhead;
-                            if (!V.gapWords.count(qk)) break;
-                        }
-                    }
-                    Event e = makeEvent(tok, Field::Height);
-                    e.height = h;
-                    if (valid(static_cast<long>(p) + 1) && V.heightMarkers.count(key(p + 1))) {
-                        e.extraToks = {idx[p + 1]};
-                        mark(p + 1, WordRole::Parameter, std::string("height=") + heightName(h));
-                    }
-                    push(e);
-                    mark(p, WordRole::Parameter, std::string("height=") + heightName(h));
-                    continue;
-                }
-                if (partWord) {
-                    Event e = makeEvent(tok, Field::Part);
-                    e.part.cls = k == "back" ? "spine" : V.parts.at(k);
-                    if (!side && x.suffix == "s" && (e.part.cls == "arm" || e.part.cls == "leg")) side = Side::Both;
-                    e.part.side = side;
-                    push(e);
-                    std::string d = e.part.cls;
-                    if (e.part.cls == "arm" || e.part.cls == "leg")
-                        d = (side ? std::string(*side == Side::Both ? "both" : sideName(*side)) + "_" : std::string("")) + e.part.cls + (side == Side::Both ? "s" : "");
-                    mark(p, WordRole::Part, d);
-                    continue;
-                }
-            }
+            if (partEvent(p, ev)) continue;
             if (auto d = V.directions.find(k); d != V.directions.end()) {
                 Event e = makeEvent(tok, Field::Direction);
                 e.dir = d->second;
@@ -884,66 +982,7 @@ struct Analyzer {
                 mark(p, WordRole::Filler, "describes the subject or posture");
                 continue;
             }
-            std::string detail;
-            bool any = false;
-            auto intensity = [&]() {
-                if (p > 0 && V.intensifiers.count(key(p - 1))) {
-                    used[p - 1] = true;
-                    at(p - 1).role = WordRole::Parameter;
-                    at(p - 1).detail = "intensifies '" + x.surface + "'";
-                    return V.intensifiers.at(key(p - 1));
-                }
-                return 1.0f;
-            };
-            if (auto s = V.speeds.find(k); s != V.speeds.end()) {
-                Event e = makeEvent(tok, Field::Speed);
-                float f = intensity();
-                e.num = std::clamp(1.0f + (s->second - 1.0f) * f, 0.25f, 2.5f);
-                push(e);
-                detail += "speed=" + fmtNum(e.num);
-                any = true;
-            }
-            if (auto a = V.amplitudes.find(k); a != V.amplitudes.end() && !(k == "full" && any)) {
-                Event e = makeEvent(tok, Field::Amplitude);
-                float f = intensity();
-                e.num = std::clamp(1.0f + (a->second - 1.0f) * f, 0.2f, 2.5f);
-                push(e);
-                detail += std::string(any ? ", " : "") + "amplitude=" + fmtNum(e.num);
-                any = true;
-            }
-            if (auto s = V.styles.find(k); s != V.styles.end()) {
-                Event e = makeEvent(tok, Field::Style);
-                e.str = s->second;
-                push(e);
-                detail += std::string(any ? ", " : "") + "style=" + s->second;
-                any = true;
-            }
-            if (auto o = V.objects.find(k); o != V.objects.end()) {
-                Event e = makeEvent(tok, Field::Object);
-                e.str = o->second;
-                push(e);
-                detail += std::string(any ? ", " : "") + "object=" + o->second;
-                any = true;
-            }
-            if (auto h = V.heights.find(k); h != V.heights.end() && !any) {
-                Event e = makeEvent(tok, Field::Height);
-                e.height = h->second;
-                push(e);
-                detail += std::string("height=") + heightName(h->second);
-                any = true;
-            }
-            if (auto s = V.pathShapes.find(k); s != V.pathShapes.end() && !any) {
-                Event e = makeEvent(tok, Field::Path);
-                e.num = s->second;
-                push(e);
-                detail += "path=" + k;
-                r.implicitWalk = true;
-                any = true;
-            }
-            if (any) {
-                mark(p, WordRole::Parameter, detail);
-                continue;
-            }
+            if (parameterEvent(p, ev, r)) continue;
             if (auto m = V.markers.find(k); m != V.markers.end()) {
                 if (m->second == "simultaneous") {
                     r.simMarker = true;
