@@ -10,6 +10,7 @@
 #include <unordered_set>
 
 #include "core/plan/catalog.h"
+#include "core/text/clauses.h"
 #include "core/text/edit_distance.h"
 #include "core/text/edit_internal.h"
 #include "core/text/numbers.h"
@@ -162,18 +163,11 @@ void mergePhrases(Ctx& c) {
                 auto it = c.E.phrasesByFirst.find(*first);
                 if (it == c.E.phrasesByFirst.end()) continue;
                 for (const auto& p : it->second) {
-                    size_t j = i + 1;
-                    bool ok = true;
-                    for (size_t k = 1; k < p.words.size() && ok; ++k) {
-                        int gaps = 0;
-                        while (j < t.size() && !matches(t[j], p.words[k]) && !t[j].brk && gapWords().count(t[j].lemma) && gaps < 2) {
-                            ++j;
-                            ++gaps;
-                        }
-                        if (j < t.size() && matches(t[j], p.words[k])) ++j;
-                        else ok = false;
-                    }
-                    if (!ok) continue;
+                    auto word = [&p](const T& x, size_t k) { return matches(x, p.words[k]); };
+                    auto gap = [](const T& x) { return gapWords().count(x.lemma) > 0; };
+                    auto hit = matchPhrase(t, i, p.words.size(), word, word, gap, true);
+                    if (!hit) continue;
+                    const size_t j = hit->end;
                     T m;
                     m.known = true;
                     m.editPhrase = true;

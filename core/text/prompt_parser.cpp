@@ -13,6 +13,7 @@
 
 #include "core/plan/catalog.h"
 #include "core/text/analysis_output.h"
+#include "core/text/clauses.h"
 #include "core/text/edit_distance.h"
 #include "core/text/numbers.h"
 #include "core/text/tokenizer.h"
@@ -166,18 +167,13 @@ void mergePhrases(Ctx& c, bool rewriteOnly) {
                 bool rewrite = p.keys.size() == p.words.size() && p.keys.size() > 1;
                 if (rewrite != rewriteOnly) continue;
                 if (!suffixOk(p, 0, w[i])) continue;
-                size_t j = i + 1;
-                int gaps = 0;
-                bool ok = true;
-                for (size_t k = 1; k < p.words.size() && ok; ++k) {
-                    while (j < w.size() && !w[j].brk && w[j].key != p.words[k] && V.gapWords.count(w[j].key) && gaps < 2) {
-                        ++j;
-                        ++gaps;
-                    }
-                    if (j < w.size() && !w[j].brk && w[j].key == p.words[k] && suffixOk(p, k, w[j])) ++j;
-                    else ok = false;
-                }
-                if (!ok || (rewrite && gaps > 0)) continue;
+                auto hit = matchPhrase(
+                    w, i, p.words.size(), [&p](const W& x, size_t k) { return x.key == p.words[k]; },
+                    [&p](const W& x, size_t k) { return !x.brk && x.key == p.words[k] && suffixOk(p, k, x); },
+                    [&V](const W& x) { return V.gapWords.count(x.key) > 0; }, false);
+                if (!hit || (rewrite && hit->gaps > 0)) continue;
+                const size_t j = hit->end;
+                const int gaps = hit->gaps;
                 // "hand on hip height" is a height, not hands on hips.
                 if (j < w.size() && V.heightMarkers.count(w[j].key) && V.heights.count(p.words.back())) continue;
                 // "to the right hand" is a hand, not a direction.
