@@ -74,6 +74,75 @@ TimeWindow windowFromClause(Ctx& c, const Clause& cl) {
     return w;
 }
 
+// "instead of Y": Y's action is removed (what replaces it was added by the clause).
+void suppressReplaced(Ctx& c, const Clause& cl, Analyzer& a, EditProgram& prog) {
+    if (cl.replaced.empty() || a.replaceHandled) return;
+    for (int g : cl.replaced) {
+        T& y = c.t[static_cast<size_t>(g)];
+        if (y.action.empty() || y.action == "idle" || y.comboPart || !y.anchor) continue;
+        if (a.wordVerbClassOf(y) == "move") continue;  // "instead of moving hands haphazardly"
+        EditOperator o;
+        o.op = EditOp::Suppress;
+        o.detail = SuppressKind::Action;
+        ActionSpec s;
+        s.action = y.action;
+        for (const auto& step : c.steps)
+            for (const auto& sp : step)
+                if (sp.action == y.action && std::find(sp.words.begin(), sp.words.end(), y.surface) != sp.words.end()) s = sp;
+        if (s.words.empty()) {
+            s.words = {y.surface};
+            if (const ActionInfo* info = actionCatalog().find(y.action)) s.parts = actionCatalog().partsFor(*info, std::nullopt);
+        }
+        o.action = s;
+        o.words = {"instead of", y.surface};
+        o.magnitude.factor = 1.0f;
+        if (a.windowSet) o.window = a.window;
+        y.role = "action";
+        y.detail = y.action + " (replaced)";
+        y.used = true;
+        prog.ops.push_back(o);
+        break;
+    }
+}
+
+// Every word's final role (fillers, unused words, "not understood") and the program's unused list and notes.
+void finishWords(Ctx& c, EditAnalysis& out) {
+    EditProgram& prog = out.program;
+    const EditVocab& E = c.E;
+    bool empty = std::none_of(c.t.begin(), c.t.end(), [](const T& x) { return !x.brk; });
+    std::set<std::string> seen;
+    for (auto& x : c.t) {
+        if (x.brk) continue;
+        if (!x.used || x.role == "unused") {
+            bool filler = c.V.fillers.count(x.lemma) || E.fillers.count(x.key) || gapWords().count(x.key) || c.V.gapWords.count(x.lemma) ||
+                          (x.lemma == "#" && false);
+            if (x.role == "connective" || x.role == "window") {
+            } else if (filler && prog.understood) {
+                x.role = "filler";
+                x.detail = c.V.fillers.count(x.lemma) ? c.V.fillers.at(x.lemma) : "edit filler";
+            } else if (!prog.understood && (filler || x.role == "negation")) {
+                x.role = "filler";
+            } else {
+                x.role = "unused";
+                if (x.detail.empty()) x.detail = x.known ? "no meaning here" : "unknown word";
+            }
+        }
+        if (!prog.understood && x.role != "filler" && x.role != "connective") {
+            x.role = "unused";
+            x.detail = "not understood";
+        }
+        if (x.role == "unused" && seen.insert(x.surface).second) prog.unused.push_back(x.surface);
+        EditWordInfo wi;
+        wi.word = x.surface;
+        wi.role = x.role;
+        wi.detail = x.detail;
+        wi.corrected = x.corrected;
+        out.words.push_back(wi);
+    }
+    if (empty) c.note("empty edit");
+    else if (!prog.understood) c.note("edit not understood: no operator recognised (the clip stays as it is)");
+}
+
 EditAnalysis analyze(std::string_view text) {
     EditAnalysis out;
     EditProgram& prog = out.program;
@@ -112,35 +181,7 @@ EditAnalysis analyze(std::string_view text) {
         }
         a.run(elliptic);
         if (a.state.hasParts || !a.state.verbClass.empty()) prev = a.state;
-        // "instead of Y": Y's action is removed (what replaces it was added above).
-        if (!cl.replaced.empty() && !a.replaceHandled) {
-            for (int g : cl.replaced) {
-                T& y = c.t[static_cast<size_t>(g)];
-                if (y.action.empty() || y.action == "idle" || y.comboPart || !y.anchor) continue;
-                if (a.wordVerbClassOf(y) == "move") continue;  // "instead of moving hands haphazardly"
-                EditOperator o;
-                o.op = EditOp::Suppress;
-                o.detail = SuppressKind::Action;
-                ActionSpec s;
-                s.action = y.action;
-                for (const auto& step : c.steps)
-                    for (const auto& sp : step)
-                        if (sp.action == y.action && std::find(sp.words.begin(), sp.words.end(), y.surface) != sp.words.end()) s = sp;
-                if (s.words.empty()) {
-                    s.words = {y.surface};
-                    if (const ActionInfo* info = actionCatalog().find(y.action)) s.parts = actionCatalog().partsFor(*info, std::nullopt);
-                }
-                o.action = s;
-                o.words = {"instead of", y.surface};
-                o.magnitude.factor = 1.0f;
-                if (a.windowSet) o.window = a.window;
-                y.role = "action";
-                y.detail = y.action + " (replaced)";
-                y.used = true;
-                prog.ops.push_back(o);
-                break;
-            }
-        }
+        suppressReplaced(c, cl, a, prog);
         // A window clause: "..., while turning" / "when picking".
         if (!cl.windowToks.empty()) {
             TimeWindow w = windowFromClause(c, cl);
@@ -191,38 +232,7 @@ EditAnalysis analyze(std::string_view text) {
     }
 
     prog.understood = !prog.ops.empty();
-    bool empty = std::none_of(c.t.begin(), c.t.end(), [](const T& x) { return !x.brk; });
-    std::set<std::string> seen;
-    for (auto& x : c.t) {
-        if (x.brk) continue;
-        if (!x.used || x.role == "unused") {
-            bool filler = c.V.fillers.count(x.lemma) || E.fillers.count(x.key) || gapWords().count(x.key) || c.V.gapWords.count(x.lemma) ||
-                          (x.lemma == "#" && false);
-            if (x.role == "connective" || x.role == "window") {
-            } else if (filler && prog.understood) {
-                x.role = "filler";
-                x.detail = c.V.fillers.count(x.lemma) ? c.V.fillers.at(x.lemma) : "edit filler";
-            } else if (!prog.understood && (filler || x.role == "negation")) {
-                x.role = "filler";
-            } else {
-                x.role = "unused";
-                if (x.detail.empty()) x.detail = x.known ? "no meaning here" : "unknown word";
-            }
-        }
-        if (!prog.understood && x.role != "filler" && x.role != "connective") {
-            x.role = "unused";
-            x.detail = "not understood";
-        }
-        if (x.role == "unused" && seen.insert(x.surface).second) prog.unused.push_back(x.surface);
-        EditWordInfo wi;
-        wi.word = x.surface;
-        wi.role = x.role;
-        wi.detail = x.detail;
-        wi.corrected = x.corrected;
-        out.words.push_back(wi);
-    }
-    if (empty) c.note("empty edit");
-    else if (!prog.understood) c.note("edit not understood: no operator recognised (the clip stays as it is)");
+    finishWords(c, out);
     prog.notes = c.notes;
     return out;
 }

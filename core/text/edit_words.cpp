@@ -210,9 +210,9 @@ bool isCue(const Ctx& c, const T& x) {
     return !x.brk && (c.E.cues.count(x.key) || c.E.styles.count(x.key) || c.E.magnitudes.count(x.key));
 }
 
-// Splits at punctuation, "then", and "and"/"but"/"or" unless they join two modifiers
-// ("smaller and slower steps"). A window clause ("while waving") and "instead" are cut out.
-std::vector<Clause> splitClauses(Ctx& c) {
+// The word runs between breaks: punctuation, "then", and "and"/"but"/"or" unless they join two
+// modifiers ("smaller and slower steps").
+std::vector<std::vector<int>> segments(Ctx& c) {
     std::vector<std::vector<int>> segs;
     std::vector<int> cur;
     auto flush = [&] {
@@ -271,99 +271,110 @@ std::vector<Clause> splitClauses(Ctx& c) {
         cur.push_back(static_cast<int>(i));
     }
     flush();
+    return segs;
+}
 
-    std::vector<Clause> out;
-    for (auto& s : segs) {
-        // A plain "instead" inside a clause separates what is replaced from its replacement.
-        std::vector<std::vector<int>> parts;
-        std::vector<bool> replaceFlags;
-        std::vector<int> part;
-        bool flag = false;
-        for (size_t k = 0; k < s.size(); ++k) {
-            T& x = t[static_cast<size_t>(s[k])];
-            if (x.key == "instead") {
-                x.role = "connective";
-                x.detail = "instead (replace)";
-                x.used = true;
-                if (part.empty()) {
-                    flag = true;
-                } else if (k + 1 == s.size()) {
-                    flag = true;
-                } else {
-                    parts.push_back(part);
-                    replaceFlags.push_back(flag);
-                    part.clear();
-                    flag = true;
-                }
+// One segment's clauses: "instead" separates what is replaced from its replacement; a window
+// clause ("while waving") and "instead of Y" are cut out.
+void clausesOfSegment(Ctx& c, std::vector<int>& s, std::vector<Clause>& out) {
+    auto& t = c.t;
+    // A plain "instead" inside a clause separates what is replaced from its replacement.
+    std::vector<std::vector<int>> parts;
+    std::vector<bool> replaceFlags;
+    std::vector<int> part;
+    bool flag = false;
+    for (size_t k = 0; k < s.size(); ++k) {
+        T& x = t[static_cast<size_t>(s[k])];
+        if (x.key == "instead") {
+            x.role = "connective";
+            x.detail = "instead (replace)";
+            x.used = true;
+            if (part.empty()) {
+                flag = true;
+            } else if (k + 1 == s.size()) {
+                flag = true;
+            } else {
+                parts.push_back(part);
+                replaceFlags.push_back(flag);
+                part.clear();
+                flag = true;
+            }
+            continue;
+        }
+        part.push_back(s[k]);
+    }
+    if (!part.empty()) {
+        parts.push_back(part);
+        replaceFlags.push_back(flag);
+    } else if (flag && !out.empty() && parts.empty()) {
+        out.back().replace = true;
+    }
+    for (size_t pi = 0; pi < parts.size(); ++pi) {
+        Clause cl;
+        cl.replace = replaceFlags[pi];
+        const auto& ps = parts[pi];
+        // Window clause: from an intro word to the end ("..., while waving").
+        for (size_t k = 0; k < ps.size(); ++k) {
+            T& x = t[static_cast<size_t>(ps[k])];
+            auto wi = c.E.windowIntro.find(x.key);
+            if (wi == c.E.windowIntro.end() || !cl.windowToks.empty() || !cl.replaced.empty()) {
+                cl.toks.push_back(ps[k]);
                 continue;
             }
-            part.push_back(s[k]);
-        }
-        if (!part.empty()) {
-            parts.push_back(part);
-            replaceFlags.push_back(flag);
-        } else if (flag && !out.empty() && parts.empty()) {
-            out.back().replace = true;
-        }
-        for (size_t pi = 0; pi < parts.size(); ++pi) {
-            Clause cl;
-            cl.replace = replaceFlags[pi];
-            const auto& ps = parts[pi];
-            // Window clause: from an intro word to the end ("..., while waving").
-            for (size_t k = 0; k < ps.size(); ++k) {
-                T& x = t[static_cast<size_t>(ps[k])];
-                auto wi = c.E.windowIntro.find(x.key);
-                if (wi == c.E.windowIntro.end() || !cl.windowToks.empty() || !cl.replaced.empty()) {
-                    cl.toks.push_back(ps[k]);
-                    continue;
-                }
-                bool last = k + 1 == ps.size();
-                const T* next = last ? nullptr : &t[static_cast<size_t>(ps[k + 1])];
-                // "twice as fast", "as high as": a comparison, not a window; "once" counts unless it leads.
-                if (last || (x.key == "as" && next && (isCue(c, *next) || next->key == "like" || next->key == "much" || next->key == "well" || next->key == "if")) ||
-                    (x.key == "once" && k > 0)) {
-                    cl.toks.push_back(ps[k]);
-                    continue;
-                }
-                cl.windowIntro = wi->second;
-                x.role = "window";
-                x.detail = wi->second;
-                x.used = true;
-                for (size_t q = k + 1; q < ps.size(); ++q) cl.windowToks.push_back(ps[q]);
-                break;
+            bool last = k + 1 == ps.size();
+            const T* next = last ? nullptr : &t[static_cast<size_t>(ps[k + 1])];
+            // "twice as fast", "as high as": a comparison, not a window; "once" counts unless it leads.
+            if (last || (x.key == "as" && next && (isCue(c, *next) || next->key == "like" || next->key == "much" || next->key == "well" || next->key == "if")) ||
+                (x.key == "once" && k > 0)) {
+                cl.toks.push_back(ps[k]);
+                continue;
             }
-            // "instead of Y": Y runs through gerunds, parts, objects and fillers; a base-form
-            // verb or a modifier starts the replacement again ("instead of throwing move arms").
-            std::vector<int> main;
-            for (size_t k = 0; k < cl.toks.size(); ++k) {
-                T& x = t[static_cast<size_t>(cl.toks[k])];
-                if (x.key != "instead_of" || !cl.replaced.empty()) {
-                    main.push_back(cl.toks[k]);
-                    continue;
-                }
-                x.role = "connective";
-                x.detail = "instead of (replaced)";
-                x.used = true;
-                cl.replace = true;
-                size_t q = k + 1;
-                bool sawAction = false;
-                for (; q < cl.toks.size(); ++q) {
-                    const T& y = t[static_cast<size_t>(cl.toks[q])];
-                    bool gerund = y.surface.size() > 4 && y.surface.compare(y.surface.size() - 3, 3, "ing") == 0;
-                    bool verb = isVerbish(c, y) && !gerund && !y.comboPart && (y.anchor || y.action.empty());
-                    bool verbWord = c.E.verbs.count(y.key) && !gerund;
-                    if (sawAction && (verb || verbWord || c.E.magnitudes.count(y.key) || c.E.cues.count(y.key))) break;
-                    if (!sawAction && q > k + 1 && verb && !c.V.parts.count(y.lemma)) break;
-                    if (!y.action.empty() || gerund) sawAction = true;
-                    cl.replaced.push_back(cl.toks[q]);
-                }
-                for (; q < cl.toks.size(); ++q) main.push_back(cl.toks[q]);
-                break;
-            }
-            cl.toks = main;
-            out.push_back(cl);
+            cl.windowIntro = wi->second;
+            x.role = "window";
+            x.detail = wi->second;
+            x.used = true;
+            for (size_t q = k + 1; q < ps.size(); ++q) cl.windowToks.push_back(ps[q]);
+            break;
         }
+        // "instead of Y": Y runs through gerunds, parts, objects and fillers; a base-form
+        // verb or a modifier starts the replacement again ("instead of throwing move arms").
+        std::vector<int> main;
+        for (size_t k = 0; k < cl.toks.size(); ++k) {
+            T& x = t[static_cast<size_t>(cl.toks[k])];
+            if (x.key != "instead_of" || !cl.replaced.empty()) {
+                main.push_back(cl.toks[k]);
+                continue;
+            }
+            x.role = "connective";
+            x.detail = "instead of (replaced)";
+            x.used = true;
+            cl.replace = true;
+            size_t q = k + 1;
+            bool sawAction = false;
+            for (; q < cl.toks.size(); ++q) {
+                const T& y = t[static_cast<size_t>(cl.toks[q])];
+                bool gerund = y.surface.size() > 4 && y.surface.compare(y.surface.size() - 3, 3, "ing") == 0;
+                bool verb = isVerbish(c, y) && !gerund && !y.comboPart && (y.anchor || y.action.empty());
+                bool verbWord = c.E.verbs.count(y.key) && !gerund;
+                if (sawAction && (verb || verbWord || c.E.magnitudes.count(y.key) || c.E.cues.count(y.key))) break;
+                if (!sawAction && q > k + 1 && verb && !c.V.parts.count(y.lemma)) break;
+                if (!y.action.empty() || gerund) sawAction = true;
+                cl.replaced.push_back(cl.toks[q]);
+            }
+            for (; q < cl.toks.size(); ++q) main.push_back(cl.toks[q]);
+            break;
+        }
+        cl.toks = main;
+        out.push_back(cl);
     }
+}
+
+// Splits at punctuation, "then", and "and"/"but"/"or" unless they join two modifiers
+// ("smaller and slower steps"). A window clause ("while waving") and "instead" are cut out.
+std::vector<Clause> splitClauses(Ctx& c) {
+    auto& t = c.t;
+    std::vector<Clause> out;
+    for (auto& s : segments(c)) clausesOfSegment(c, s, out);
     // "instead of Y, X": the clause that is only "instead of Y" hands Y to the next one.
     for (size_t i = 0; i + 1 < out.size(); ++i) {
         bool onlyY = !out[i].replaced.empty() && std::all_of(out[i].toks.begin(), out[i].toks.end(), [&](int g) {
