@@ -8,7 +8,10 @@
 #include "core/motion/kinematics.h"
 #include "core/rig/rig.h"
 #include "core/text/prompt_parser.h"
+#include "core/timeline/commands.h"
 #include "core/timeline/composer.h"
+#include "core/timeline/project_json.h"
+#include "core/timeline/validate.h"
 
 using namespace mar;
 
@@ -230,4 +233,27 @@ TEST_CASE("model: imported clips are keyed by content, not by address") {
     CHECK(maxMotion(other.motion) > 0.1f);
     CHECK(contentHash(walk->motion) != contentHash(jump->motion));
     CHECK(MotionRef(walk->motion).hash() == contentHash(walk->motion));
+}
+
+TEST_CASE("model: choosing a clip's model is an undoable command; names are checked") {
+    timeline::Document doc;
+    auto& lane = timeline::addLane(doc, "body");
+    timeline::ClipId id = timeline::addClip(doc, lane.id, 0.0, 2.0, "wave").id;
+    auto set = timeline::setClipModel(id, "procedural");
+    REQUIRE(set->apply(doc));
+    CHECK(doc.clip(id)->model == "procedural");
+    set->undo(doc);
+    CHECK(doc.clip(id)->model.empty());
+    CHECK_FALSE(timeline::setClipModel(id, "bad name!")->apply(doc));
+    CHECK_FALSE(timeline::setClipModel(id, std::string(65, 'a'))->apply(doc));
+    CHECK(doc.clip(id)->model.empty());
+    // A saved project keeps the choice; validate names an unknown one.
+    doc.clip(id)->model = "procedural";
+    auto back = timeline::projectFromJson(timeline::projectToJson(doc));
+    REQUIRE(back);
+    CHECK(back->clip(id)->model == "procedural");
+    doc.clip(id)->model = "held-nowhere";
+    bool flagged = false;
+    for (const auto& i : timeline::validate(doc)) flagged = flagged || i.rule == "unknown-model";
+    CHECK(flagged);
 }

@@ -8,6 +8,7 @@
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
+#include "core/models/builtin.h"
 #include "render/gl_api.h"
 #include "render/render_target.h"
 #include "ui/editor_app_impl.h"
@@ -288,6 +289,21 @@ void EditorApp::inspectorPanel() {
         ImGui::SameLine();
         if (ImGui::Button("New variation")) st.execute(timeline::setSeed(id, nextSeed(c->seed)));
         timeline_.noteWidget("inspector.new_variation");
+        // The motion model: the clip's choice ("" = the editor's default) and who made it.
+        const model::ModelSet& models = models::defaultModels();
+        std::string current = c->model.empty() ? "default (" + models.defaultModel()->id() + ")" : c->model;
+        ImGui::SetNextItemWidth(160);
+        if (ImGui::BeginCombo("Model", current.c_str())) {
+            if (ImGui::Selectable("default", c->model.empty())) st.execute(timeline::setClipModel(id, ""));
+            for (const auto& name : models.names())
+                if (ImGui::Selectable(name.c_str(), c->model == name)) st.execute(timeline::setClipModel(id, name));
+            ImGui::EndCombo();
+        }
+        if (const timeline::Composition* comp = st.composition())
+            if (const timeline::ClipResult* r = comp->result(id)) {
+                ImGui::SameLine();
+                ImGui::TextColored(kDim, "made by: %s", r->model.empty() ? "(imported)" : r->model.c_str());
+            }
         auto slider = [&](const char* label, double value, float lo, float hi, const char* fmt, auto make) {
             float v = static_cast<float>(value);
             ImGui::SetNextItemWidth(-110);

@@ -1,6 +1,7 @@
 #include "core/timeline/commands.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -332,6 +333,7 @@ void copyField(ClipField f, const Clip& c, ClipValue& v) {
         case ClipField::Speed: v.number = c.speed; break;
         case ClipField::Repeat: v.repeat = c.repeat; break;
         case ClipField::Mute: v.mute = c.mute; break;
+        case ClipField::Model: v.model = c.model; break;
     }
 }
 void storeField(ClipField f, const ClipValue& v, Clip& c) {
@@ -344,6 +346,7 @@ void storeField(ClipField f, const ClipValue& v, Clip& c) {
         case ClipField::Speed: c.speed = v.number; break;
         case ClipField::Repeat: c.repeat = v.repeat; break;
         case ClipField::Mute: c.mute = v.mute; break;
+        case ClipField::Model: c.model = v.model; break;
     }
 }
 Status checkRange(double x, double lo, double hi, const char* what) {
@@ -363,6 +366,12 @@ Status checkField(ClipField f, const ClipValue& v) {
         case ClipField::BlendOverlap: return checkRange(v.number, 0.0, kMaxBlendOverlap, "the blend overlap (s)");
         case ClipField::Speed: return checkRange(v.number, kMinSpeed, kMaxSpeed, "the speed");
         case ClipField::Repeat: return checkRange(v.repeat, 1, kMaxRepeat, "the repeat count");
+        case ClipField::Model:
+            if (v.model.size() > 64) return Status::error(Code::InvalidArgument, "a model name is at most 64 characters");
+            for (char ch : v.model)
+                if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.'))
+                    return Status::error(Code::InvalidArgument, "a model name has only letters, digits, '_', '-' and '.'");
+            return Status::ok();
         case ClipField::Seed:
         case ClipField::Mute: return Status::ok();
     }
@@ -397,6 +406,7 @@ std::string SetClipField::label() const {
         case ClipField::Speed: return "Set speed";
         case ClipField::Repeat: return "Set repeat";
         case ClipField::Mute: return value_.mute ? "Mute clip" : "Unmute clip";
+        case ClipField::Model: return "Set model";
     }
     return "Set clip field";
 }
@@ -410,6 +420,11 @@ CommandPtr setPartsOverride(ClipId clip, std::optional<PartSet> parts) {
     ClipValue v;
     v.parts = parts;
     return std::make_unique<SetClipField>(clip, ClipField::Parts, std::move(v));
+}
+CommandPtr setClipModel(ClipId clip, std::string model) {
+    ClipValue v;
+    v.model = std::move(model);
+    return std::make_unique<SetClipField>(clip, ClipField::Model, std::move(v));
 }
 CommandPtr setSeed(ClipId clip, uint32_t seed) {
     ClipValue v;

@@ -249,9 +249,10 @@ private:
 };
 
 // Sets one plain field of a clip. Each kind checks its value's range before changing anything.
-enum class ClipField { Prompt, Parts, Seed, TransitionIn, BlendOverlap, Speed, Repeat, Mute };
+enum class ClipField { Prompt, Parts, Seed, TransitionIn, BlendOverlap, Speed, Repeat, Mute, Model };
 struct ClipValue {
     std::string prompt;
+    std::string model;    // motion model id, "" = the default
     std::optional<PartSet> parts;
     uint32_t seed = 1;
     double number = 0.0;  // transition-in, blend overlap (seconds, >= 0) or speed
@@ -281,6 +282,7 @@ CommandPtr setBlendOverlap(ClipId clip, double seconds);
 CommandPtr setSpeed(ClipId clip, double speed);
 CommandPtr setRepeat(ClipId clip, int repeat);
 CommandPtr setClipMute(ClipId clip, bool mute);
+CommandPtr setClipModel(ClipId clip, std::string model);  // "" = the composer's default
 
 // Splits a clip at `time` (seconds, strictly inside it, both pieces at least kMinClipDuration long).
 class SplitClip : public Command {
