@@ -1,5 +1,7 @@
 #include "synth_checks.h"
 
+#include <cfloat>
+
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -84,6 +86,19 @@ float maxJointDifference(const Motion& a, const Motion& b) {
     for (size_t f = 0; f < pa.size(); ++f)
         for (int j = 0; j < kNumJoints; ++j) d = std::max(d, glm::length(pa[f][j] - pb[f][j]));
     return d;
+}
+
+float soleHeight(const Motion& m, const JointPositions& p) {
+    auto r = m.skeleton.restPositions();
+    float lo = FLT_MAX;
+    for (int j : {LeftAnkle, RightAnkle, LeftFoot, RightFoot}) lo = std::min(lo, p[j].y - r[j].y);
+    return lo;
+}
+
+vec3 facing(const JointPositions& p) {
+    vec3 lat = (p[LeftHip] - p[RightHip]) + (p[LeftShoulder] - p[RightShoulder]);
+    lat.y = 0.0f;
+    return glm::normalize(glm::cross(lat, vec3(0, 1, 0)));
 }
 
 }  // namespace mar::test

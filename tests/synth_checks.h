@@ -27,6 +27,11 @@ float maxJointDifference(const Motion& a, const Motion& b);
 // of the lateral wrist maxima while the hand is up (median period), is 1.5-3 Hz.
 void checkWave(const Motion& m, Side side);
 
+// Lowest of the ankles and feet above their rest height (how far the soles are off the floor).
+float soleHeight(const Motion& m, const JointPositions& p);
+// Horizontal facing direction from the hip and shoulder lines (unit, y = 0).
+vec3 facing(const JointPositions& p);
+
 constexpr float kMaxFootSlide = 0.01f;    // m per frame (issue: < 1 cm/frame)
 constexpr float kMaxPenetration = 0.01f;  // m
 constexpr float kMaxJerk = 15000.0f;      // m/s^3 at 30 fps; a 1 m/s velocity kink scores ~900, a 1 cm one-frame pop ~270

@@ -4,6 +4,8 @@
 // and every trial in ../shared/data/cmu (AMC and BVH) imports as an upright, grounded figure.
 #include <doctest/doctest.h>
 
+#include "synth_checks.h"
+
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
@@ -19,6 +21,8 @@
 #include "support.h"
 
 using namespace mar;
+using mar::test::facing;
+using mar::test::soleHeight;
 
 namespace {
 
@@ -159,18 +163,6 @@ std::string replaced(std::string s, const std::string& from, const std::string& 
     return s.replace(p, from.size(), to);
 }
 
-float soleHeight(const Motion& m, const JointPositions& p) {
-    auto r = m.skeleton.restPositions();
-    float lo = FLT_MAX;
-    for (int j : {LeftAnkle, RightAnkle, LeftFoot, RightFoot}) lo = std::min(lo, p[j].y - r[j].y);
-    return lo;
-}
-
-vec3 facing(const JointPositions& p) {
-    vec3 lat = (p[LeftHip] - p[RightHip]) + (p[LeftShoulder] - p[RightShoulder]);
-    lat.y = 0.0f;
-    return glm::normalize(glm::cross(lat, vec3(0, 1, 0)));
-}
 
 }  // namespace
 

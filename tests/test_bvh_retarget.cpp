@@ -4,6 +4,8 @@
 // the shared data folder import as plausible, upright, grounded figures facing +Z.
 #include <doctest/doctest.h>
 
+#include "synth_checks.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -18,6 +20,8 @@
 #include "support.h"
 
 using namespace mar;
+using mar::test::facing;
+using mar::test::soleHeight;
 
 namespace {
 
@@ -274,18 +278,6 @@ void checkRoundTrip(const Motion& orig, const ForeignStyle& st, const char* kind
 
 // ---- measurements on imported clips -------------------------------------------------------------
 
-float soleHeight(const Motion& m, const JointPositions& p) {
-    auto r = m.skeleton.restPositions();
-    float lo = FLT_MAX;
-    for (int j : {LeftAnkle, RightAnkle, LeftFoot, RightFoot}) lo = std::min(lo, p[j].y - r[j].y);
-    return lo;
-}
-
-vec3 facing(const JointPositions& p) {
-    vec3 lat = (p[LeftHip] - p[RightHip]) + (p[LeftShoulder] - p[RightShoulder]);
-    lat.y = 0.0f;
-    return glm::normalize(glm::cross(lat, vec3(0, 1, 0)));
-}
 
 float pathLength(const std::vector<JointPositions>& P, int j) {
     float l = 0.0f;
