@@ -8,17 +8,26 @@
 #include "app/cmd_parse.h"
 #include "app/cmd_validate.h"
 #include "app/commands.h"
+#include "core/models/builtin.h"
 
 namespace mar::app {
 int fail(const std::string& msg) {
     std::fprintf(stderr, "marionette: %s\n", msg.c_str());
     return 1;
 }
+int cmdLibrary(const ArgList& args);  // app/cmd_library.cpp
 }  // namespace mar::app
 
 int main(int argc, char** argv) {
     using namespace mar::app;
     ArgList args(argv + 1, argv + argc);
+    // --library FILE.mdb (any command): the motion database of the "mocap" model.
+    for (size_t i = 0; i + 1 < args.size(); ++i)
+        if (args[i] == "--library") {
+            mar::models::setLibraryPath(args[i + 1]);
+            args.erase(args.begin() + static_cast<long>(i), args.begin() + static_cast<long>(i) + 2);
+            break;
+        }
     if (!args.empty() && args[0].size() && args[0][0] != '-') {
         std::string cmd = args[0];
         ArgList rest(args.begin() + 1, args.end());
@@ -32,6 +41,7 @@ int main(int argc, char** argv) {
         if (cmd == "metrics") return cmdMetrics(rest);
         if (cmd == "validate") return cmdValidate(rest);
         if (cmd == "bench") return cmdBench(rest);
+        if (cmd == "library") return cmdLibrary(rest);
         return fail("unknown command '" + cmd + "' (see marionette --help)");
     }
     return cmdMain(args);

@@ -1,0 +1,107 @@
+// The motion database behind the "mocap" model (DESIGN §5b): captured clips retargeted onto
+// the default SMPL skeleton at 30 fps, each with a mirrored copy (made at load time), foot
+// contacts, labelled segments (catalog action ids) and per-frame motion-matching features.
+//
+// .mdb file (little endian): "MARMDB\r\n" magic, u32 version (1), u32 payload bytes, u32
+// compressed bytes, u64 FNV-1a of the payload, then the zlib-compressed payload:
+//   u32 clips, u32 segments; per clip: u16 name length + name, u32 frames, per frame the root as
+//   3 x int32 millimetres, 24 x 4 x int16 quaternion components (w,x,y,z times 32767, w >= 0),
+//   u8 contact bits (1 left, 2 right); per segment: u32 clip, f32 start and end (s), u8 length +
+//   action id, i8 side (-1 none, 0 left, 1 right, 2 both), i8 direction (-1 none, else the enum),
+//   u8 quality (0 good, 1 ok, 2 poor, 3 auto: from the trial description).
+// The reader is strict: every size is checked against what is left before allocating.
+#pragma once
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/motion/motion.h"
+#include "core/plan/action_plan.h"
+#include "core/util/result.h"
+
+namespace mar::mocap {
+
+constexpr uint32_t kMdbVersion = 1;
+constexpr int kFeatureDim = 27;  // feet pos 6, feet vel 6, hip vel 3, future pos 6, future dir 6
+
+struct Clip {
+    std::string name;                       // trial stem ("07_01")
+    bool mirrored = false;                  // the left/right mirror of clip `source`
+    int source = -1;                        // for mirrored copies: index of the original
+    std::vector<Pose> frames;               // 30 fps, on defaultSkeleton()
+    std::vector<FootContact> contacts;      // one per frame
+    float trimmedS = 0;                     // leading reference frames dropped at build (not stored)
+    int numFrames() const { return static_cast<int>(frames.size()); }
+};
+
+enum class Quality : uint8_t { Good = 0, Ok = 1, Poor = 2, Auto = 3 };
+
+struct Segment {
+    int clip = 0;
+    float start = 0, end = 0;               // seconds in the clip
+    std::string action;                     // catalog id
+    std::optional<Side> side;
+    std::optional<Direction> direction;
+    Quality quality = Quality::Ok;
+};
+
+struct Database {
+    std::vector<Clip> clips;                // originals first, then (after finalize) their mirrors
+    std::vector<Segment> segments;
+    std::string hash;                       // hex FNV-1a of the stored payload (the model's cache key)
+
+    // Per global frame (clips concatenated): features (normalised, weighted), where it lives, and
+    // whether it may be jumped to by locomotion matching (inside a locomotion segment, 1 s of future).
+    std::vector<float> features;            // [frame * kFeatureDim + k]
+    std::vector<int> frameClip, frameIndex;
+    std::vector<int> clipStart;             // first global frame of each clip
+    std::vector<uint8_t> matchable;
+    std::vector<float> featureMean, featureScale;  // raw -> normalised: (x - mean) * scale
+
+    int numOriginals() const;
+    int totalFrames() const { return static_cast<int>(frameClip.size()); }
+    // Adds the mirrored copies (clips and segments) and computes the features. Idempotent.
+    void finalize();
+    // Seconds of labelled data for an action (originals only; quality poor excluded).
+    float secondsOf(const std::string& action) const;
+    const float* feature(int globalFrame) const { return &features[static_cast<size_t>(globalFrame) * kFeatureDim]; }
+};
+
+// Locomotion ids motion matching drives (the rest are played as labelled segments).
+bool isLocomotion(const std::string& action);
+
+// Raw (unnormalised) features of frame f of a clip; `next`/`prev` frames clamp at the ends.
+void rawFeatures(const Clip& c, int f, float* out);
+// The reflection used for mirrored copies, identical to edit::mirrorMotion: across the vertical
+// plane through the first frame's pelvis along its heading; contacts swapped.
+Clip mirrorClip(const Clip& c);
+
+std::string serializeDatabase(const Database& db);   // only originals are written
+Result<Database> parseDatabase(std::string_view bytes);  // finalized
+Status writeDatabase(const Database& db, const std::filesystem::path& path);
+Result<Database> readDatabase(const std::filesystem::path& path);
+
+struct BuildOptions {
+    std::filesystem::path labels;           // label JSON; empty = none
+    std::filesystem::path trials;           // trials.tsv (fps column); empty = DIR/trials.tsv when present
+    std::vector<std::string> exclude;       // trial stems held back
+    std::function<void(const std::string&)> progress;  // one line per file (optional)
+};
+
+struct BuildReport {
+    int imported = 0, skipped = 0, excluded = 0, labelled = 0, autoLabelled = 0, droppedFrames = 0;
+    std::vector<std::string> warnings;      // "07_03.amc: ..." per failed file
+};
+
+// Imports every .bvh, .amc (with its .asf) and AMASS .npz under `dir` (recursive, sorted).
+Result<Database> buildDatabase(const std::filesystem::path& dir, const BuildOptions& opt = {}, BuildReport* report = nullptr);
+
+// Parses a label file ("marionette-mocap-labels" v1) into segments for the clips of `db`
+// (unknown trials are counted in *unmatched).
+Status applyLabels(Database& db, std::string_view json, int* unmatched = nullptr);
+
+}  // namespace mar::mocap
