@@ -41,6 +41,8 @@ add_custom_command(
 add_library(marionette_core STATIC ${CORE_SOURCES} ${ASSETS_CPP})
 target_include_directories(marionette_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_definitions(marionette_core PUBLIC GLM_ENABLE_EXPERIMENTAL GLM_FORCE_CTOR_INIT)
+# The motion database (assets/mocap/cmu.mdb) is read from the source tree when not installed.
+set_property(SOURCE core/mocap/mocap_model.cpp APPEND PROPERTY COMPILE_DEFINITIONS MARIONETTE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(marionette_core PUBLIC glm::glm nlohmann_json::nlohmann_json ZLIB::ZLIB Threads::Threads)
 
 # ---- shaders embedded into the binary at build time ----

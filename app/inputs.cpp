@@ -12,13 +12,19 @@
 
 namespace mar::app {
 
-OptionSpec modelOption() { return {"--model", true, "motion model: auto (default), procedural"}; }
+OptionSpec modelOption() {
+    return {"--model", true,
+            "motion model: auto (default: the motion capture database where it covers an action, the procedural "
+            "library elsewhere), mocap, procedural; --library FILE.mdb picks the database"};
+}
 
 Result<model::ModelSet> modelsFromArgs(const Args& args) {
     model::ModelSet set = models::builtinModels();
     if (auto name = args.get("--model"))
-        if (!set.setDefault(*name))
-            return Result<model::ModelSet>::error("unknown --model '" + *name + "' (known: " + set.namesText() + ")");
+        if (!set.setDefault(*name)) {
+            std::string why = models::libraryNote().empty() ? "" : " (" + models::libraryNote() + ")";
+            return Result<model::ModelSet>::error("unknown --model '" + *name + "' (known: " + set.namesText() + ")" + why);
+        }
     return set;
 }
 

@@ -1,10 +1,17 @@
-// The models Marionette ships, by name: "procedural" (the action library), later "mocap" (the
-// motion database), and "auto", which routes each plan step to the first model covering it.
+// The models Marionette ships, by name: "procedural" (the action library), "mocap" (the motion
+// database, when one is found) and "auto", which routes each plan step to the first model
+// covering it (mocap, then procedural).
 // The only place that names the implementations (scripts/check_layers.sh enforces it).
 #pragma once
 #include "core/model/motion_model.h"
 
 namespace mar::models {
+
+// The motion database to load (--library FILE); empty = the default search (core/mocap). Set it
+// before the first builtinModels()/defaultModels() call.
+void setLibraryPath(const std::string& path);
+// Why the mocap model is absent from the last builtinModels() ("" when present).
+const std::string& libraryNote();
 
 // A fresh set of the built-in models; "auto" is the default. Cheap: models are stateless or
 // share their loaded data.

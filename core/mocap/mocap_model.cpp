@@ -1,0 +1,472 @@
+#include "core/mocap/mocap_model.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <map>
+#include <mutex>
+
+#include "core/plan/catalog.h"
+#include "core/rig/foot_contact.h"
+
+#ifndef MARIONETTE_SOURCE_DIR
+#define MARIONETTE_SOURCE_DIR ""
+#endif
+
+namespace mar::mocap {
+
+namespace {
+
+thread_local MocapModel::Stats gStats;
+
+float smoothstep(float u) {
+    u = std::clamp(u, 0.0f, 1.0f);
+    return u * u * (3.0f - 2.0f * u);
+}
+
+vec3 yawed(float h, float x, float z) { return yawRotation(h) * vec3(x, 0.0f, z); }
+
+float speedOf(const ActionSpec& s) { return s.params.speed && *s.params.speed > 0.05f ? std::clamp(*s.params.speed, 0.3f, 3.0f) : 1.0f; }
+
+bool isCircle(const ActionSpec& s) {
+    auto d = s.params.direction;
+    return d == Direction::Clockwise || d == Direction::CounterClockwise || (d == Direction::Around && s.action != "turn");
+}
+
+bool isGait(const std::string& a) { return a == "walk" || a == "run" || a == "jog"; }
+
+// The plan's motion as a root path (canonical frame: start at the origin facing +Z), one sample
+// per frame plus a second of future, so every matching query sees 1 s ahead.
+struct Trajectory {
+    std::vector<vec3> pos;   // y = 0
+    std::vector<float> face;
+};
+
+Trajectory buildTrajectory(const ActionSpec& spec, float T, int frames) {
+    const auto& p = spec.params;
+    const std::string& a = spec.action;
+    float spd = speedOf(spec);
+    float v = a == "run" ? 2.9f : a == "jog" ? 2.1f : a == "walk" ? 1.25f : a == "side_step" ? 0.56f : 0.0f;
+    float per = a == "run" || a == "jog" ? 0.36f : a == "side_step" ? 0.8f : 0.55f;  // s per step (repetitions.json)
+    vec3 dir(0, 0, 1);
+    float pathTurn = 0, turnTotal = 0;
+    if (a == "side_step") {
+        bool right = p.direction == Direction::Right || (!p.direction && p.side == Side::Right);
+        dir = right ? vec3(-1, 0, 0) : vec3(1, 0, 0);
+    } else if (isCircle(spec) && isGait(a)) {
+        float turns = p.angleDeg ? std::clamp(*p.angleDeg / 360.0f, 0.1f, 10.0f) : 1.0f;
+        pathTurn = (p.direction == Direction::Clockwise ? -1.0f : 1.0f) * 2.0f * kPi * turns;
+    } else if (p.direction == Direction::Backward) {
+        dir = vec3(0, 0, -1);
+        v *= a == "walk" ? 0.85f : 0.5f;
+    } else if (p.direction == Direction::Left || p.direction == Direction::Right) {
+        dir = vec3(p.direction == Direction::Left ? 1.0f : -1.0f, 0, 0);
+        v *= a == "walk" ? 0.45f : 0.5f;
+    }
+    if (a == "turn") {
+        float deg = p.angleDeg ? *p.angleDeg : (p.direction == Direction::Around ? 180.0f : 90.0f);
+        bool right = p.direction == Direction::Right || p.direction == Direction::Clockwise || (!p.direction && p.side == Side::Right);
+        turnTotal = deg2rad(std::clamp(deg, 5.0f, 1080.0f)) * (right ? -1.0f : 1.0f);
+    }
+    v *= spd;
+    // Distance: a step count fixes it (count x speed x step period), else speed over the duration.
+    float ta = std::min(0.6f, T / 3.0f);
+    float D = p.count && *p.count > 0 && v > 0 ? std::min(*p.count, 300) * v * per / spd : v * std::max(0.0f, T - ta);
+    float vc = T - ta > 1e-3f ? D / (T - ta) : 0.0f;
+    auto s = [&](float t) {
+        if (t <= 0) return 0.0f;
+        if (t >= T) return D;
+        if (t < ta) return vc * t * t / (2 * ta);
+        if (t > T - ta) return D - vc * (T - t) * (T - t) / (2 * ta);
+        return vc * ta / 2 + vc * (t - ta);
+    };
+    Trajectory tr;
+    int n = frames + 31;
+    tr.pos.assign(n, vec3(0.0f));
+    tr.face.assign(n, 0.0f);
+    float prevS = 0;
+    for (int f = 0; f < n; ++f) {
+        float t = f / kDefaultFps;
+        float sf = s(t);
+        if (turnTotal != 0) tr.face[f] = turnTotal * smoothstep((t - 0.1f) / std::max(0.2f, T - 0.4f));
+        else if (D > 0) tr.face[f] = pathTurn * sf / D;
+        if (f > 0) {
+            float hm = 0.5f * (tr.face[f] + tr.face[f - 1]);
+            tr.pos[f] = tr.pos[f - 1] + (sf - prevS) * (yawRotation(hm) * dir);
+        }
+        prevS = sf;
+    }
+    return tr;
+}
+
+// A database frame relative to its own smoothed path: what playback carries over to ours.
+struct LocalPose {
+    std::array<quat, kNumJoints> rot;  // rot[0]: pelvis without the path heading
+    vec3 root;                         // x, z: sway off the smoothed path (path frame); y: height
+};
+
+LocalPose localPose(const Clip& c, int i) {
+    const int n = c.numFrames();
+    float sx = 0, sz = 0;
+    vec3 mean(0.0f);
+    int cnt = 0;
+    for (int k = -8; k <= 8; ++k) {
+        const Pose& q = c.frames[std::clamp(i + k, 0, n - 1)];
+        float h = headingOf(q.rot[0]);
+        sx += std::sin(h);
+        sz += std::cos(h);
+        mean += q.root;
+        ++cnt;
+    }
+    float hs = std::atan2(sx, sz);
+    mean /= static_cast<float>(cnt);
+    const Pose& p = c.frames[i];
+    LocalPose l;
+    l.rot = p.rot;
+    l.rot[0] = normalizeSafe(yawRotation(-hs) * p.rot[0]);
+    vec3 d = yawRotation(-hs) * vec3(p.root.x - mean.x, 0.0f, p.root.z - mean.z);
+    l.root = vec3(d.x, p.root.y, d.z);
+    return l;
+}
+
+Pose toCanonical(const Pose& w, float h, const vec3& o) {
+    Pose c = w;
+    quat inv = yawRotation(-h);
+    c.root = inv * (w.root - vec3(o.x, 0.0f, o.z));
+    c.rot[0] = normalizeSafe(inv * w.rot[0]);
+    return c;
+}
+
+Pose fromCanonical(const Pose& c, float h, const vec3& o) {
+    Pose w = c;
+    w.root = yawRotation(h) * c.root + vec3(o.x, 0.0f, o.z);
+    w.rot[0] = normalizeSafe(yawRotation(h) * c.rot[0]);
+    return w;
+}
+
+// Finishes a canonical motion: blends in from the start pose, places it in the world, locks the feet.
+Motion finish(std::vector<Pose> frames, const Pose& startCan, float blendIn, float h0, const vec3& org) {
+    int nb = std::min(static_cast<int>(frames.size()) - 1, static_cast<int>(std::lround(std::max(0.0f, blendIn) * kDefaultFps)));
+    for (int f = 0; f < nb; ++f) frames[f] = lerpPose(startCan, frames[f], smoothstep((f + 1.0f) / (nb + 1.0f)));
+    Motion m;
+    m.fps = kDefaultFps;
+    for (const Pose& p : frames) m.frames.push_back(fromCanonical(p, h0, org));
+    sanitize(m);
+    m.contacts = rig::detectContacts(m);
+    rig::lockFeet(m, 4);
+    rig::clampToGround(m);
+    m.contacts = rig::detectContacts(m);
+    return m;
+}
+
+}  // namespace
+
+MocapModel::MocapModel(std::shared_ptr<const Database> db, MatchOptions opt) : db_(std::move(db)), opt_(opt) {}
+
+MocapModel::Stats MocapModel::lastStats() { return gStats; }
+
+std::string MocapModel::description() const {
+    return "motion capture database (" + std::to_string(db_->numOriginals()) +
+           " clips): motion matching for locomotion, labelled segments for discrete actions";
+}
+
+std::vector<int> MocapModel::candidates(const ActionSpec& spec) const {
+    std::vector<int> all, sided;
+    for (int i = 0; i < static_cast<int>(db_->segments.size()); ++i) {
+        const Segment& s = db_->segments[i];
+        if (s.action != spec.action || s.quality == Quality::Poor || s.end - s.start < 0.3f) continue;
+        all.push_back(i);
+        bool sideOk = !spec.params.side || *spec.params.side == Side::Both || s.side == spec.params.side;
+        bool dirOk = !spec.params.direction || s.direction == spec.params.direction;
+        if (sideOk && dirOk) sided.push_back(i);
+    }
+    return sided.empty() ? all : sided;
+}
+
+bool MocapModel::covers(const ActionSpec& spec) const {
+    const std::string& a = spec.action;
+    if (spec.params.style) return false;  // styles (tired, happy...) are the procedural library's
+    auto dirSeconds = [&](const std::string& act, Direction d) {
+        float t = 0;
+        for (const Segment& s : db_->segments)
+            if (s.action == act && s.direction == d && s.quality != Quality::Poor && !db_->clips[s.clip].mirrored) t += s.end - s.start;
+        return t;
+    };
+    if (isGait(a)) {
+        if (db_->secondsOf(a) < 3.0f) return false;
+        auto d = spec.params.direction;
+        if (d == Direction::Backward) return dirSeconds(a, Direction::Backward) >= 2.0f;
+        if (d == Direction::Left || d == Direction::Right) return db_->secondsOf("side_step") + dirSeconds(a, *d) >= 2.0f;
+        return true;
+    }
+    if (isLocomotion(a)) return db_->secondsOf(a) >= 2.0f;
+    // Discrete actions: hand-labelled segments only (whole-trial labels from descriptions are too coarse).
+    for (const Segment& s : db_->segments)
+        if (s.action == a && (s.quality == Quality::Good || s.quality == Quality::Ok) && s.end - s.start >= 0.3f) return true;
+    return false;
+}
+
+float MocapModel::naturalDuration(const ActionSpec& spec) const {
+    const ActionParams& p = spec.params;
+    if (p.durationS && std::isfinite(*p.durationS)) return std::clamp(*p.durationS, 0.3f, 120.0f);
+    float speed = speedOf(spec);
+    const std::string& a = spec.action;
+    if (isCircle(spec) && isGait(a) && !(p.count && *p.count > 0)) {
+        float turns = p.angleDeg ? std::clamp(*p.angleDeg / 360.0f, 0.1f, 10.0f) : 1.0f;
+        bool fast = a == "run" || a == "jog";
+        return std::clamp(2.0f * kPi * (fast ? 2.5f : 1.3f) * turns / ((fast ? 2.6f : 1.2f) * speed) + 1.2f, 0.5f, 120.0f);
+    }
+    int n = p.count && *p.count > 0 ? std::min(*p.count, 200) : 0;
+    if (isLocomotion(a) && n > 0) {
+        float per = a == "run" || a == "jog" ? 0.36f : a == "side_step" ? 0.8f : 0.55f;
+        return std::clamp((n * per + 1.0f) / speed, 0.5f, 120.0f);
+    }
+    const ActionInfo* info = actionCatalog().find(a);
+    float d = info ? info->duration : 2.0f;
+    if (!isLocomotion(a)) {
+        auto c = candidates(spec);
+        if (!c.empty()) {
+            const Segment& s = db_->segments[c.front()];
+            d = std::clamp(s.end - s.start, 0.5f, 8.0f);
+        }
+        if (n > 0) d *= std::min(n, 20);
+    }
+    return std::clamp(d / speed, 0.3f, 120.0f);
+}
+
+Result<model::StepMotion> MocapModel::generate(const model::StepRequest& req) const {
+    float T = req.duration ? *req.duration : naturalDuration(req.spec);
+    if (!std::isfinite(T) || T < 0.1f || T > 600.0f) return Result<model::StepMotion>::error("duration must be between 0.1 and 600 seconds");
+    if (req.start) {
+        for (const quat& q : req.start->rot)
+            if (!isFinite(q)) return Result<model::StepMotion>::error("start pose has a non-finite rotation");
+        if (!isFinite(req.start->root)) return Result<model::StepMotion>::error("start pose has a non-finite root");
+    }
+    if (isLocomotion(req.spec.action)) return locomotion(req, T);
+    return segment(req, T);
+}
+
+Result<model::StepMotion> MocapModel::locomotion(const model::StepRequest& req, float T) const {
+    const Database& db = *db_;
+    const int N = static_cast<int>(std::lround(T * kDefaultFps)) + 1;
+    Pose startW = req.start ? *req.start : Pose::rest();
+    if (!req.start) startW.root = defaultSkeleton().offsets[0];
+    float h0 = headingOf(startW.rot[0]);
+    vec3 org = startW.root;
+    Pose startCan = toCanonical(startW, h0, org);
+    Trajectory tr = buildTrajectory(req.spec, T, N);
+    gStats = {};
+    auto t0 = std::chrono::steady_clock::now();
+
+    float q[kFeatureDim];
+    auto setTrajectory = [&](int f) {
+        int k = 15;
+        float h = tr.face[f];
+        for (int t : {10, 20, 30}) {
+            vec3 d = yawRotation(-h) * (tr.pos[f + t] - tr.pos[f]);
+            q[k] = d.x; q[k + 1] = d.z;
+            k += 2;
+        }
+        for (int t : {10, 20, 30}) {
+            float dh = tr.face[f + t] - h;
+            q[k] = std::sin(dh); q[k + 1] = std::cos(dh);
+            k += 2;
+        }
+        for (int j = 15; j < kFeatureDim; ++j) q[j] = (q[j] - db.featureMean[j]) * db.featureScale[j];
+    };
+    auto cost = [&](int g, float bound) {
+        const float* x = db.feature(g);
+        float c = 0;
+        for (int k = 0; k < kFeatureDim && c < bound; ++k) c += (x[k] - q[k]) * (x[k] - q[k]);
+        return c;
+    };
+    // Best matchable frame; with `pick` > 0 the pick-th best distinct clip (seeded variety at the start).
+    auto search = [&](int pick) {
+        ++gStats.searches;
+        std::vector<std::pair<float, int>> best;  // per clip: (cost, frame), a few best clips
+        float bound = 1e30f;
+        std::map<int, std::pair<float, int>> perClip;
+        for (int g = 0; g < db.totalFrames(); ++g) {
+            if (!db.matchable[g]) continue;
+            float c = cost(g, pick > 0 ? 1e30f : bound);
+            if (pick > 0) {
+                auto& e = perClip.try_emplace(db.frameClip[g], 1e30f, -1).first->second;
+                if (c < e.first) e = {c, g};
+            } else if (c < bound) {
+                bound = c;
+                best = {{c, g}};
+            }
+        }
+        if (pick > 0) {
+            for (auto& [clip, e] : perClip) best.push_back(e);
+            std::sort(best.begin(), best.end());
+            if (best.empty()) return std::pair<float, int>{1e30f, -1};
+            size_t i = std::min(static_cast<size_t>(pick), best.size() - 1);
+            while (i > 0 && best[i].first > 1.5f * best[0].first + 0.5f) --i;
+            return best[i];
+        }
+        return best.empty() ? std::pair<float, int>{1e30f, -1} : best[0];
+    };
+
+    // Initial query: the start pose's feet and velocity, the plan's trajectory.
+    {
+        Clip tmp;
+        for (const Pose& p : req.past) tmp.frames.push_back(toCanonical(p, h0, org));
+        tmp.frames.push_back(startCan);
+        rawFeatures(tmp, tmp.numFrames() - 1, q);
+        for (int j = 0; j < 15; ++j) q[j] = (q[j] - db.featureMean[j]) * db.featureScale[j];
+        setTrajectory(0);
+    }
+    auto first = search(static_cast<int>(req.seed % 3));
+    if (first.second < 0) return Result<model::StepMotion>::error("the motion library has no locomotion frames");
+    int clip = db.frameClip[first.second], idx = db.frameIndex[first.second];
+    std::array<quat, kNumJoints> offR;
+    offR.fill(quat(1, 0, 0, 0));
+    vec3 offP(0.0f);
+    float sinceJump = 1e9f;
+    const float tau = std::max(0.05f, opt_.blendTime);
+    auto apply = [&](const LocalPose& src, float w) {
+        LocalPose o = src;
+        if (w <= 0) return o;
+        for (int j = 0; j < kNumJoints; ++j) o.rot[j] = normalizeSafe(slerpShortest(quat(1, 0, 0, 0), offR[j], w) * src.rot[j]);
+        o.root = src.root + offP * w;
+        return o;
+    };
+    auto decay = [&](float t) { return 1.0f - smoothstep(t / tau); };
+    std::vector<Pose> out;
+    out.reserve(N);
+    for (int f = 0; f < N; ++f) {
+        if (f > 0) {
+            ++idx;
+            sinceJump += 1.0f / kDefaultFps;
+        }
+        const Clip& c = db.clips[clip];
+        bool atEnd = idx >= c.numFrames() - 1;
+        if (atEnd) idx = c.numFrames() - 1;
+        if (f > 0 && (f % std::max(1, opt_.searchEvery) == 0 || atEnd)) {
+            int g = db.clipStart[clip] + idx;
+            std::copy(db.feature(g), db.feature(g) + 15, q);
+            setTrajectory(f);
+            float curCost = db.matchable[g] && !atEnd ? cost(g, 1e30f) : 1e30f;
+            auto b = search(0);
+            bool near = b.second >= 0 && db.frameClip[b.second] == clip && std::abs(db.frameIndex[b.second] - idx) <= 3;
+            if (b.second >= 0 && !near && b.first < curCost * 0.9f) {
+                // Inertialize: the offset from the new source to what would have played now.
+                LocalPose cont = apply(localPose(c, idx), decay(sinceJump));
+                clip = db.frameClip[b.second];
+                idx = db.frameIndex[b.second];
+                LocalPose nw = localPose(db.clips[clip], idx);
+                for (int j = 0; j < kNumJoints; ++j) offR[j] = normalizeSafe(alignSign(cont.rot[j], nw.rot[j]) * glm::inverse(nw.rot[j]));
+                offP = cont.root - nw.root;
+                sinceJump = 0;
+                ++gStats.jumps;
+            }
+        }
+        LocalPose l = apply(localPose(db.clips[clip], idx), decay(sinceJump));
+        Pose p;
+        p.rot = l.rot;
+        p.rot[0] = normalizeSafe(yawRotation(tr.face[f]) * l.rot[0]);
+        p.root = tr.pos[f] + yawed(tr.face[f], l.root.x, l.root.z) + vec3(0, l.root.y, 0);
+        out.push_back(p);
+    }
+    gStats.searchMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    model::StepMotion sm;
+    sm.motion = finish(std::move(out), startCan, req.blendIn, h0, org);
+    sm.parts = req.spec.parts ? req.spec.parts : kAllParts;
+    sm.model = id();
+    return sm;
+}
+
+Result<model::StepMotion> MocapModel::segment(const model::StepRequest& req, float T) const {
+    const Database& db = *db_;
+    auto cands = candidates(req.spec);
+    if (cands.empty()) return Result<model::StepMotion>::error("the motion library has no '" + req.spec.action + "' segments");
+    Pose startW = req.start ? *req.start : Pose::rest();
+    if (!req.start) startW.root = defaultSkeleton().offsets[0];
+    float h0 = headingOf(startW.rot[0]);
+    vec3 org = startW.root;
+    Pose startCan = toCanonical(startW, h0, org);
+    int reps = req.spec.params.count && *req.spec.params.count > 0 ? std::min(*req.spec.params.count, 20) : 1;
+    const int N = static_cast<int>(std::lround(T * kDefaultFps)) + 1;
+    std::vector<Pose> out;
+    float endHeading = 0;
+    vec3 endPos(0.0f);
+    uint32_t rng = req.seed * 2654435761u + 12345u;
+    for (int r = 0; r < reps; ++r) {
+        rng = rng * 1664525u + 1013904223u;
+        const Segment& s = db.segments[cands[(rng >> 8) % cands.size()]];
+        const Clip& c = db.clips[s.clip];
+        int n = (r + 1) * N / reps - r * N / reps;
+        float per = n / kDefaultFps, len = s.end - s.start;
+        // Time-warp to the requested length; a much longer segment is cropped (seeded window) instead.
+        float a = s.start, b = s.end;
+        if (len > 1.5f * per) {
+            rng = rng * 1664525u + 1013904223u;
+            a = s.start + (len - 1.5f * per) * ((rng >> 8) % 1000) / 1000.0f;
+            b = a + 1.5f * per;
+        }
+        Motion src;
+        src.frames = c.frames;
+        Pose first = src.sample(a);
+        float hs = headingOf(first.rot[0]);
+        for (int f = 0; f < n; ++f) {
+            float t = a + (b - a) * (n > 1 ? f / static_cast<float>(n - 1) : 0.0f);
+            // TEACH alignment: the segment's start heading and position onto where the last one ended.
+            Pose p = toCanonical(src.sample(t), hs, first.root);
+            p = fromCanonical(p, endHeading, endPos);
+            out.push_back(p);
+        }
+        endHeading = headingOf(out.back().rot[0]);
+        endPos = out.back().root;
+    }
+    model::StepMotion sm;
+    sm.motion = finish(std::move(out), startCan, req.blendIn, h0, org);
+    sm.parts = kAllParts;
+    sm.model = id();
+    return sm;
+}
+
+std::shared_ptr<const Database> loadLibrary(const std::filesystem::path& path, std::string* note) {
+    static std::mutex mu;
+    static std::map<std::string, std::shared_ptr<const Database>> cache;
+    namespace fs = std::filesystem;
+    std::vector<fs::path> tries;
+    if (!path.empty()) tries.push_back(path);
+    else {
+        if (const char* e = std::getenv("MARIONETTE_LIBRARY")) {
+            if (std::string(e) == "none") {
+                if (note) *note = "motion library disabled (MARIONETTE_LIBRARY=none)";
+                return nullptr;
+            }
+            if (*e) tries.push_back(e);
+        }
+        std::error_code ec;
+        fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+        if (!ec) {
+            tries.push_back(exe.parent_path() / "mocap" / "cmu.mdb");
+            tries.push_back(exe.parent_path().parent_path() / "share" / "marionette" / "mocap" / "cmu.mdb");
+        }
+        if (*MARIONETTE_SOURCE_DIR) tries.push_back(fs::path(MARIONETTE_SOURCE_DIR) / "assets" / "mocap" / "cmu.mdb");
+    }
+    std::lock_guard<std::mutex> lock(mu);
+    for (const fs::path& p : tries) {
+        std::error_code ec;
+        if (path.empty() && !fs::is_regular_file(p, ec)) continue;
+        auto it = cache.find(p.string());
+        if (it != cache.end()) return it->second;
+        auto db = readDatabase(p);
+        if (!db) {
+            if (note) *note = db.message();
+            if (!path.empty()) return nullptr;
+            continue;
+        }
+        auto sp = std::make_shared<const Database>(std::move(*db));
+        cache[p.string()] = sp;
+        return sp;
+    }
+    if (note && note->empty()) *note = "no motion library found (assets/mocap/cmu.mdb): the mocap model is unavailable";
+    return nullptr;
+}
+
+}  // namespace mar::mocap
