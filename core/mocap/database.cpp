@@ -300,7 +300,10 @@ std::string serializeDatabase(const Database& db) {
             const Pose& p = c.frames[f];
             for (int k = 0; k < 3; ++k) w.pod(static_cast<int32_t>(std::lround(std::clamp(p.root[k], -1e6f, 1e6f) * 1000.0f)));
             for (const quat& q0 : p.rot) {
-                quat q = normalizeSafe(q0);
+                // Already unit within the quantisation step: written as is, so a loaded database
+                // re-serialises to the same bytes (and hash).
+                float len = glm::length(q0);
+                quat q = std::isfinite(len) && std::fabs(len - 1.0f) < 1e-3f ? q0 : normalizeSafe(q0);
                 if (q.w < 0) q = -q;
                 for (float v : {q.w, q.x, q.y, q.z}) w.pod(static_cast<int16_t>(std::lround(std::clamp(v, -1.0f, 1.0f) * 32767.0f)));
             }
@@ -380,7 +383,8 @@ Result<Database> parseDatabase(std::string_view bytes) {
             for (quat& q : p.rot) {
                 float v[4];
                 for (float& x : v) x = r.pod<int16_t>() / 32767.0f;
-                q = normalizeSafe(quat(v[0], v[1], v[2], v[3]));
+                q = quat(v[0], v[1], v[2], v[3]);
+                if (std::fabs(glm::length(q) - 1.0f) > 1e-3f) return R::error("motion database: clip " + std::to_string(i) + " has a non-unit rotation");
             }
             uint8_t bits = r.pod<uint8_t>();
             if (bits > 3) return R::error("motion database: bad contact flags in clip " + std::to_string(i));

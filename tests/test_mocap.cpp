@@ -1,0 +1,328 @@
+// The motion database and the "mocap" model: building a library from a folder (procedural walks
+// written as BVH by the test), the .mdb round trip, hostile files, mirrored copies, motion
+// matching that keeps the plan's meaning, discrete segments, determinism, and auto's fallback.
+#include <doctest/doctest.h>
+
+#include <zlib.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+
+#include "core/edit/operators.h"
+#include "core/io/bvh.h"
+#include "core/mocap/database.h"
+#include "core/mocap/mocap_model.h"
+#include "core/models/builtin.h"
+#include "core/synth/procedural_model.h"
+#include "core/util/hash.h"
+#include "support.h"
+
+using namespace mar;
+
+namespace {
+
+ActionSpec spec(const std::string& action, std::optional<Direction> d = {}, std::optional<int> count = {}) {
+    ActionSpec s;
+    s.action = action;
+    s.params.direction = d;
+    s.params.count = count;
+    return s;
+}
+
+Motion procedural(const ActionSpec& s, float duration, uint32_t seed) {
+    synth::ProceduralModel p;
+    model::StepRequest r;
+    r.spec = s;
+    r.duration = duration;
+    r.seed = seed;
+    auto m = p.generate(r);
+    REQUIRE(m);
+    return m->motion;
+}
+
+// A tiny library: walks (straight, curving both ways) and a labelled jump, as BVH files.
+const std::filesystem::path& fixtureDir() {
+    static const std::filesystem::path dir = [] {
+        auto d = test::outputDir() / "mocap_fixture";
+        std::filesystem::remove_all(d);
+        std::filesystem::create_directories(d / "sub");
+        REQUIRE(writeBvh(procedural(spec("walk"), 6.0f, 1), d / "w_01.bvh"));
+        REQUIRE(writeBvh(procedural(spec("walk", Direction::CounterClockwise), 8.0f, 2), d / "w_02.bvh"));
+        REQUIRE(writeBvh(procedural(spec("walk", Direction::Clockwise), 8.0f, 3), d / "sub" / "w_03.bvh"));
+        REQUIRE(writeBvh(procedural(spec("jump"), 2.0f, 4), d / "sub" / "j_01.bvh"));
+        REQUIRE(writeBvh(procedural(spec("walk"), 3.0f, 5), d / "held_01.bvh"));
+        std::ofstream(d / "labels.json") << R"({"format":"marionette-mocap-labels","version":1,"segments":[
+            {"trial":"w_01","start":0,"end":6,"action":"walk","side":null,"direction":"forward","quality":"good","notes":""},
+            {"trial":"w_02","start":0,"end":8,"action":"walk","side":null,"direction":"counterclockwise","quality":"good"},
+            {"trial":"w_03","start":0,"end":8,"action":"walk","direction":"clockwise","quality":"ok"},
+            {"trial":"j_01","start":0.1,"end":1.9,"action":"jump","quality":"good"},
+            {"trial":"nope","start":0,"end":1,"action":"walk","quality":"good"}]})";
+        return d;
+    }();
+    return dir;
+}
+
+std::shared_ptr<const mocap::Database> fixtureDb() {
+    static const std::shared_ptr<const mocap::Database> db = [] {
+        mocap::BuildOptions o;
+        o.labels = fixtureDir() / "labels.json";
+        o.exclude = {"held_01"};
+        mocap::BuildReport rep;
+        auto r = mocap::buildDatabase(fixtureDir(), o, &rep);
+        REQUIRE_MESSAGE(r, r.message());
+        CHECK(rep.imported == 4);
+        CHECK(rep.excluded == 1);
+        CHECK(rep.labelled == 4);
+        return std::make_shared<const mocap::Database>(std::move(*r));
+    }();
+    return db;
+}
+
+// Rotation difference in 1 - |cos(half angle)|, insensitive to the quantised length of either.
+float rotDiff(const quat& a, const quat& b) { return 1.0f - std::fabs(glm::dot(glm::normalize(a), glm::normalize(b))); }
+// Angle between two rotations, degrees, in double precision (for quantisation-sized errors).
+double angleDeg(const quat& a, const quat& b) {
+    glm::dquat x = glm::normalize(glm::dquat(a)), y = glm::normalize(glm::dquat(b));
+    return 2.0 * std::acos(std::min(1.0, std::fabs(glm::dot(x, y)))) * 180.0 / 3.14159265358979;
+}
+
+float headingChangeDeg(const Motion& m) {
+    float total = 0;
+    for (int f = 1; f < m.numFrames(); ++f) {
+        float d = headingOf(m.frames[f].rot[0]) - headingOf(m.frames[f - 1].rot[0]);
+        while (d > kPi) d -= 2 * kPi;
+        while (d < -kPi) d += 2 * kPi;
+        total += d;
+    }
+    return rad2deg(total);
+}
+
+Result<model::StepMotion> gen(const model::MotionModel& m, const ActionSpec& s, std::optional<float> dur = {}, uint32_t seed = 1) {
+    model::StepRequest r;
+    r.spec = s;
+    r.duration = dur;
+    r.seed = seed;
+    return m.generate(r);
+}
+
+// An .mdb around an arbitrary payload (valid header and checksum), for the reader's own checks.
+std::string wrap(const std::string& payload) {
+    uLongf cap = compressBound(payload.size());
+    std::string comp(cap, '\0');
+    compress2(reinterpret_cast<Bytef*>(comp.data()), &cap, reinterpret_cast<const Bytef*>(payload.data()), payload.size(), 6);
+    comp.resize(cap);
+    Fnv1a h;
+    h.bytes(payload.data(), payload.size());
+    std::string out = "MARMDB\r\n";
+    auto put = [&](auto v) { out.append(reinterpret_cast<const char*>(&v), sizeof v); };
+    put(uint32_t{1});
+    put(static_cast<uint32_t>(payload.size()));
+    put(static_cast<uint32_t>(comp.size()));
+    put(h.h);
+    return out + comp;
+}
+
+}  // namespace
+
+TEST_CASE("library build: a folder of BVH files becomes a database that round-trips through .mdb") {
+    auto db = fixtureDb();
+    CHECK(db->numOriginals() == 4);
+    CHECK(db->clips.size() == 8);  // + mirrored copies
+    for (const auto& c : db->clips) {
+        CHECK(c.name != "held_01");
+        CHECK(c.contacts.size() == c.frames.size());
+    }
+    CHECK(db->secondsOf("walk") > 20.0f);
+    CHECK(db->secondsOf("jump") == doctest::Approx(1.8f).epsilon(0.05));
+    auto path = test::outputDir() / "mocap_fixture.mdb";
+    REQUIRE(mocap::writeDatabase(*db, path));
+    auto back = mocap::readDatabase(path);
+    REQUIRE_MESSAGE(back, back.message());
+    CHECK(back->hash == db->hash);
+    REQUIRE(back->clips.size() == db->clips.size());
+    REQUIRE(back->segments.size() == db->segments.size());
+    float maxRoot = 0, maxRot = 0;
+    for (size_t c = 0; c < db->clips.size(); ++c) {
+        REQUIRE(back->clips[c].numFrames() == db->clips[c].numFrames());
+        CHECK(back->clips[c].name == db->clips[c].name);
+        CHECK(back->clips[c].contacts == db->clips[c].contacts);
+        for (int f = 0; f < db->clips[c].numFrames(); ++f) {
+            maxRoot = std::max(maxRoot, glm::length(back->clips[c].frames[f].root - db->clips[c].frames[f].root));
+            for (int j = 0; j < kNumJoints; ++j)
+                maxRot = std::max(maxRot, rotDiff(back->clips[c].frames[f].rot[j], db->clips[c].frames[f].rot[j]));
+        }
+    }
+    CHECK(maxRoot < 1e-6f);  // the fixture was already quantised by the build's own round trip
+    CHECK(maxRot < 1e-6f);
+    // Quantisation itself: a frame of the source BVH survives to within a millimetre and 0.01 deg.
+    auto src = readBvh(fixtureDir() / "w_01.bvh");
+    REQUIRE(src);
+    auto w01 = std::find_if(db->clips.begin(), db->clips.end(), [](const mocap::Clip& c) { return c.name == "w_01" && !c.mirrored; });
+    REQUIRE(w01 != db->clips.end());
+    REQUIRE(w01->numFrames() == src->numFrames());
+    const Pose& a = src->frames[40];
+    const Pose& b = w01->frames[40];
+    CHECK(glm::length(a.root - b.root) < 1e-3f);
+    for (int j = 0; j < kNumJoints; ++j) CHECK(angleDeg(a.rot[j], b.rot[j]) < 0.02);
+}
+
+TEST_CASE("library build: missing folders, empty folders and bad label files are errors") {
+    CHECK_FALSE(mocap::buildDatabase(test::outputDir() / "no_such_folder"));
+    auto empty = test::outputDir() / "mocap_empty";
+    std::filesystem::create_directories(empty);
+    CHECK_FALSE(mocap::buildDatabase(empty));
+    mocap::Database db = *fixtureDb();
+    CHECK_FALSE(mocap::applyLabels(db, "{not json"));
+    CHECK_FALSE(mocap::applyLabels(db, R"({"format":"other","segments":[]})"));
+    CHECK_FALSE(mocap::applyLabels(db, R"({"format":"marionette-mocap-labels","segments":[{"trial":"w_01"}]})"));
+    int unmatched = 0;
+    CHECK(mocap::applyLabels(db, R"({"format":"marionette-mocap-labels","segments":[{"trial":"zz","start":0,"end":1,"action":"walk"}]})", &unmatched));
+    CHECK(unmatched == 1);
+}
+
+TEST_CASE("mdb reader: hostile bytes give errors, never a crash") {
+    std::string good = mocap::serializeDatabase(*fixtureDb());
+    REQUIRE(mocap::parseDatabase(good));
+    CHECK_FALSE(mocap::parseDatabase(""));
+    CHECK_FALSE(mocap::parseDatabase("MARMDB\r\n"));
+    CHECK_FALSE(mocap::parseDatabase(std::string(good.size(), 'x')));
+    for (size_t cut : {size_t{9}, size_t{20}, size_t{28}, size_t{40}, good.size() / 2, good.size() - 1})
+        CHECK_FALSE(mocap::parseDatabase(good.substr(0, cut)));
+    for (size_t at : {size_t{8}, size_t{12}, size_t{16}, size_t{24}, size_t{30}, good.size() / 3, good.size() - 2}) {
+        std::string bad = good;
+        bad[at] = static_cast<char>(bad[at] ^ 0x5a);
+        CHECK_FALSE(mocap::parseDatabase(bad));
+    }
+    // Payloads with a valid checksum but lying counts: checked before anything is allocated.
+    auto u32 = [](uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
+    CHECK_FALSE(mocap::parseDatabase(wrap(u32(0xffffffffu) + u32(0))));
+    CHECK_FALSE(mocap::parseDatabase(wrap(u32(1) + u32(0) + std::string("\x02\x00" "ab", 4) + u32(0x7fffffff))));
+    CHECK_FALSE(mocap::parseDatabase(wrap(u32(1) + u32(0) + std::string("\x02\x00" "ab", 4) + u32(0))));
+    // One valid clip, then a segment pointing at clip 7.
+    std::string clip = u32(1) + u32(1) + std::string("\x01\x00" "a", 3) + u32(1) + std::string(12, '\0');
+    for (int j = 0; j < kNumJoints; ++j) clip += std::string("\xff\x7f\0\0\0\0\0\0", 8);
+    clip += '\0';
+    CHECK(mocap::parseDatabase(wrap(u32(1) + u32(0) + clip.substr(8))));
+    std::string zeroRot = clip;
+    std::fill(zeroRot.begin() + 27, zeroRot.begin() + 35, '\0');  // the pelvis quaternion
+    CHECK_FALSE(mocap::parseDatabase(wrap(u32(1) + u32(0) + zeroRot.substr(8))));
+    std::string seg = u32(7) + std::string(8, '\0') + std::string("\x04walk", 5) + std::string("\xff\xff\x00", 3);
+    CHECK_FALSE(mocap::parseDatabase(wrap(clip + seg)));
+    CHECK_FALSE(mocap::parseDatabase(wrap(u32(1) + u32(0) + clip.substr(8) + "junk")));
+}
+
+TEST_CASE("mirrored copies are true mirrors (edit::mirrorMotion) with contacts swapped") {
+    auto db = fixtureDb();
+    for (int i = 0; i < static_cast<int>(db->clips.size()); ++i) {
+        const auto& m = db->clips[i];
+        if (!m.mirrored) continue;
+        REQUIRE(m.source >= 0);
+        Motion orig;
+        orig.frames = db->clips[m.source].frames;
+        orig.contacts = db->clips[m.source].contacts;
+        Motion ref = edit::mirrorMotion(orig);
+        REQUIRE(ref.numFrames() == m.numFrames());
+        float worst = 0;
+        for (int f = 0; f < m.numFrames(); ++f) {
+            worst = std::max(worst, glm::length(ref.frames[f].root - m.frames[f].root));
+            for (int j = 0; j < kNumJoints; ++j) worst = std::max(worst, rotDiff(ref.frames[f].rot[j], m.frames[f].rot[j]));
+        }
+        CHECK(worst < 1e-5f);
+        CHECK(ref.contacts == m.contacts);
+    }
+    // The clockwise circle's mirror turns the other way, and its segment says so.
+    int cw = -1;
+    for (const auto& s : db->segments)
+        if (s.direction == Direction::Clockwise && db->clips[s.clip].mirrored) cw = s.clip;
+    REQUIRE(cw >= 0);
+    CHECK(db->clips[db->clips[cw].source].name == "w_02");
+}
+
+TEST_CASE("motion matching keeps the plan's distances, headings and turns") {
+    mocap::MocapModel mm(fixtureDb());
+    CHECK(mm.covers(spec("walk")));
+    CHECK(mm.covers(spec("jump")));
+    CHECK_FALSE(mm.covers(spec("wave")));
+    CHECK_FALSE(mm.covers(spec("walk", Direction::Backward)));  // no backward data in the fixture
+    CHECK(mm.cacheKey() == "mocap:" + fixtureDb()->hash);
+
+    auto four = gen(mm, spec("walk", Direction::Forward, 4), mm.naturalDuration(spec("walk", Direction::Forward, 4)));
+    REQUIRE(four);
+    const Motion& w = four->motion;
+    CHECK(w.validate());
+    CHECK(w.hasContacts());
+    CHECK(four->model == "mocap");
+    CHECK(w.frames.back().root.z == doctest::Approx(4 * 0.65f).epsilon(0.3));
+    CHECK(std::fabs(w.frames.back().root.x) < 0.3f);
+    CHECK(std::fabs(headingChangeDeg(w)) < 15.0f);
+    CHECK(mocap::MocapModel::lastStats().searches > 3);
+
+    for (auto [d, sign] : {std::pair{Direction::Left, 1.0f}, std::pair{Direction::Right, -1.0f}}) {
+        ActionSpec t = spec("turn", d);
+        t.params.angleDeg = 90.0f;
+        auto r = gen(mm, t, 2.0f);
+        REQUIRE(r);
+        float h = headingChangeDeg(r->motion);
+        CHECK(h * sign == doctest::Approx(90.0f).epsilon(0.2));
+        CHECK(glm::length(vec2(r->motion.frames.back().root.x, r->motion.frames.back().root.z)) < 0.4f);
+    }
+    auto circle = gen(mm, spec("walk", Direction::CounterClockwise));
+    REQUIRE(circle);
+    CHECK(headingChangeDeg(circle->motion) == doctest::Approx(360.0f).epsilon(0.1));
+    // Starting elsewhere: the motion begins where the body is and walks where it faces.
+    model::StepRequest r;
+    r.spec = spec("walk");
+    r.duration = 3.0f;
+    Pose start = w.frames.back();
+    start.root += vec3(5, 0, -2);
+    start.rot[0] = normalizeSafe(yawRotation(deg2rad(90.0f)) * start.rot[0]);
+    r.start = start;
+    auto moved = mm.generate(r);
+    REQUIRE(moved);
+    CHECK(glm::length(moved->motion.frames[0].root - start.root) < 0.05f);
+    vec3 d = moved->motion.frames.back().root - start.root;
+    CHECK(d.x > 2.0f);  // heading +90 deg faces +X
+    CHECK(std::fabs(d.z) < 0.5f);
+}
+
+TEST_CASE("mocap: the same seed gives the same motion; discrete actions play labelled segments") {
+    mocap::MocapModel mm(fixtureDb());
+    auto a = gen(mm, spec("walk"), 4.0f, 7), b = gen(mm, spec("walk"), 4.0f, 7);
+    REQUIRE(a);
+    REQUIRE(b);
+    REQUIRE(a->motion.numFrames() == b->motion.numFrames());
+    for (int f = 0; f < a->motion.numFrames(); ++f) {
+        CHECK(a->motion.frames[f].root == b->motion.frames[f].root);
+        CHECK(a->motion.frames[f].rot == b->motion.frames[f].rot);
+    }
+    auto j = gen(mm, spec("jump"), 2.5f, 3);
+    REQUIRE(j);
+    CHECK(j->motion.numFrames() == 76);
+    float top = 0;
+    for (const Pose& p : j->motion.frames) top = std::max(top, p.root.y);
+    CHECK(top > j->motion.frames.front().root.y + 0.1f);  // it leaves the ground
+    auto none = gen(mm, spec("wave"), 2.0f);
+    CHECK_FALSE(none);
+}
+
+TEST_CASE("auto routes to mocap where the library covers the action and to procedural elsewhere") {
+    auto mm = std::make_shared<mocap::MocapModel>(fixtureDb());
+    auto proc = std::make_shared<synth::ProceduralModel>();
+    model::FirstCovering autoModel("auto", {mm, proc});
+    CHECK(autoModel.chooses(spec("walk")) == "mocap");
+    CHECK(autoModel.chooses(spec("wave")) == "procedural");
+    CHECK(autoModel.chooses(spec("walk", Direction::Backward)) == "procedural");
+    auto w = gen(autoModel, spec("wave"), 2.0f);
+    REQUIRE(w);
+    CHECK(w->model == "procedural");
+    // A library that cannot be read: no mocap model, and a note saying why.
+    std::string note;
+    CHECK(mocap::loadLibrary(test::outputDir() / "no_such.mdb", &note) == nullptr);
+    CHECK_FALSE(note.empty());
+    // The built-in set names mocap exactly when its database was found.
+    auto set = models::builtinModels();
+    CHECK((set.find("mocap") != nullptr) == models::libraryNote().empty());
+    CHECK(set.find("procedural") != nullptr);
+}
