@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -15,7 +16,8 @@ int fail(const std::string& msg) {
     std::fprintf(stderr, "marionette: %s\n", msg.c_str());
     return 1;
 }
-int cmdLibrary(const ArgList& args);  // app/cmd_library.cpp
+int cmdLibrary(const ArgList& args);            // app/cmd_library.cpp
+int cmdBenchMocapSearch(const ArgList& args);   // bench/bench_mocap.cpp
 }  // namespace mar::app
 
 int main(int argc, char** argv) {
@@ -40,6 +42,7 @@ int main(int argc, char** argv) {
         if (cmd == "parse") return cmdParse(rest);
         if (cmd == "metrics") return cmdMetrics(rest);
         if (cmd == "validate") return cmdValidate(rest);
+        if (cmd == "bench" && std::find(rest.begin(), rest.end(), "--mocap-search") != rest.end()) return cmdBenchMocapSearch(rest);
         if (cmd == "bench") return cmdBench(rest);
         if (cmd == "library") return cmdLibrary(rest);
         return fail("unknown command '" + cmd + "' (see marionette --help)");

@@ -9,7 +9,10 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 data=${1:-$root/../shared/data/cmu}
 bin=${2:-$root/build/marionette}
 holdout=07_06,131_11,16_05,118_10,118_20
+# Labels (assets/mocap/cmu_labels.json, or $LABELS): segments by trial and time; without them
+# whole trials are labelled from trials.tsv's descriptions.
+labels_file=${LABELS:-$root/assets/mocap/cmu_labels.json}
 labels=()
-[ -f "$root/assets/mocap/cmu_labels.json" ] && labels=(--labels "$root/assets/mocap/cmu_labels.json")
+[ -f "$labels_file" ] && labels=(--labels "$labels_file")
 "$bin" library build "$data" "${labels[@]}" --exclude "$holdout" --quiet -o "$root/assets/mocap/cmu.mdb"
 du -h "$root/assets/mocap/cmu.mdb"

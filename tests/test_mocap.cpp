@@ -107,21 +107,23 @@ Result<model::StepMotion> gen(const model::MotionModel& m, const ActionSpec& s, 
     return m.generate(r);
 }
 
-// An .mdb around an arbitrary payload (valid header and checksum), for the reader's own checks.
-std::string wrap(const std::string& payload) {
+// An .mdb around an arbitrary index and payload (valid header and checksum), for the reader's own checks.
+std::string wrap(const std::string& index, const std::string& payload) {
     uLongf cap = compressBound(payload.size());
     std::string comp(cap, '\0');
     compress2(reinterpret_cast<Bytef*>(comp.data()), &cap, reinterpret_cast<const Bytef*>(payload.data()), payload.size(), 6);
     comp.resize(cap);
     Fnv1a h;
+    h.bytes(index.data(), index.size());
     h.bytes(payload.data(), payload.size());
     std::string out = "MARMDB\r\n";
     auto put = [&](auto v) { out.append(reinterpret_cast<const char*>(&v), sizeof v); };
     put(uint32_t{1});
+    put(static_cast<uint32_t>(index.size()));
     put(static_cast<uint32_t>(payload.size()));
     put(static_cast<uint32_t>(comp.size()));
     put(h.h);
-    return out + comp;
+    return out + index + comp;
 }
 
 }  // namespace
@@ -195,22 +197,35 @@ TEST_CASE("mdb reader: hostile bytes give errors, never a crash") {
         bad[at] = static_cast<char>(bad[at] ^ 0x5a);
         CHECK_FALSE(mocap::parseDatabase(bad));
     }
-    // Payloads with a valid checksum but lying counts: checked before anything is allocated.
+    // Valid checksums but lying counts: checked before anything is allocated.
     auto u32 = [](uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
-    CHECK_FALSE(mocap::parseDatabase(wrap(u32(0xffffffffu) + u32(0))));
-    CHECK_FALSE(mocap::parseDatabase(wrap(u32(1) + u32(0) + std::string("\x02\x00" "ab", 4) + u32(0x7fffffff))));
-    CHECK_FALSE(mocap::parseDatabase(wrap(u32(1) + u32(0) + std::string("\x02\x00" "ab", 4) + u32(0))));
-    // One valid clip, then a segment pointing at clip 7.
-    std::string clip = u32(1) + u32(1) + std::string("\x01\x00" "a", 3) + u32(1) + std::string(12, '\0');
-    for (int j = 0; j < kNumJoints; ++j) clip += std::string("\xff\x7f\0\0\0\0\0\0", 8);
-    clip += '\0';
-    CHECK(mocap::parseDatabase(wrap(u32(1) + u32(0) + clip.substr(8))));
-    std::string zeroRot = clip;
-    std::fill(zeroRot.begin() + 27, zeroRot.begin() + 35, '\0');  // the pelvis quaternion
-    CHECK_FALSE(mocap::parseDatabase(wrap(u32(1) + u32(0) + zeroRot.substr(8))));
-    std::string seg = u32(7) + std::string(8, '\0') + std::string("\x04walk", 5) + std::string("\xff\xff\x00", 3);
-    CHECK_FALSE(mocap::parseDatabase(wrap(clip + seg)));
-    CHECK_FALSE(mocap::parseDatabase(wrap(u32(1) + u32(0) + clip.substr(8) + "junk")));
+    std::string frame(12, '\0');
+    for (int j = 0; j < kNumJoints; ++j) frame += std::string("\xff\x7f\0\0\0\0\0\0", 8);
+    frame += '\0';
+    const std::string clipA = std::string("\x01\x00" "a", 3);
+    CHECK(mocap::parseDatabase(wrap(u32(1) + u32(0) + clipA + u32(1), frame)));
+    CHECK_FALSE(mocap::parseDatabase(wrap(u32(0xffffffffu) + u32(0), frame)));
+    CHECK_FALSE(mocap::parseDatabase(wrap(u32(1) + u32(0) + clipA + u32(0x7fffffff), frame)));
+    CHECK_FALSE(mocap::parseDatabase(wrap(u32(1) + u32(0) + clipA + u32(0), frame)));
+    CHECK_FALSE(mocap::parseDatabase(wrap(u32(1) + u32(0) + clipA + u32(2), frame)));
+    CHECK_FALSE(mocap::parseDatabase(wrap(u32(1) + u32(0) + clipA + u32(1) + "junk", frame)));
+    std::string zeroRot = frame;
+    std::fill(zeroRot.begin() + 12, zeroRot.begin() + 20, '\0');  // the pelvis quaternion
+    CHECK_FALSE(mocap::parseDatabase(wrap(u32(1) + u32(0) + clipA + u32(1), zeroRot)));
+    std::string badContact = frame;
+    badContact.back() = 9;
+    CHECK_FALSE(mocap::parseDatabase(wrap(u32(1) + u32(0) + clipA + u32(1), badContact)));
+    // A segment pointing at clip 7 of 1, and one ending before it starts.
+    std::string seg7 = u32(7) + std::string(8, '\0') + std::string("\x04walk", 5) + std::string("\xff\xff\x00", 3);
+    CHECK_FALSE(mocap::parseDatabase(wrap(u32(1) + u32(1) + clipA + u32(1) + seg7, frame)));
+    float se[2] = {1.0f, 0.5f};
+    std::string backwards = u32(0) + std::string(reinterpret_cast<const char*>(se), 8) + std::string("\x04walk", 5) + std::string("\xff\xff\x00", 3);
+    CHECK_FALSE(mocap::parseDatabase(wrap(u32(1) + u32(1) + clipA + u32(1) + backwards, frame)));
+    // The index alone is readable without the frames; the full read verifies the checksum.
+    std::string corrupt = good;
+    corrupt[corrupt.size() - 3] = static_cast<char>(corrupt[corrupt.size() - 3] ^ 0x11);
+    CHECK(mocap::parseDatabase(corrupt, true));
+    CHECK_FALSE(mocap::parseDatabase(corrupt));
 }
 
 TEST_CASE("mirrored copies are true mirrors (edit::mirrorMotion) with contacts swapped") {
@@ -317,6 +332,21 @@ TEST_CASE("auto routes to mocap where the library covers the action and to proce
     auto w = gen(autoModel, spec("wave"), 2.0f);
     REQUIRE(w);
     CHECK(w->model == "procedural");
+    // Lazy: the index answers covers(); the frames load on the first generate.
+    auto path = test::outputDir() / "mocap_lazy.mdb";
+    REQUIRE(mocap::writeDatabase(*fixtureDb(), path));
+    auto index = mocap::readDatabase(path, true);
+    REQUIRE(index);
+    CHECK(index->clips.size() == 4);
+    CHECK(index->clips[0].frames.empty());
+    mocap::MocapModel lazy(std::make_shared<const mocap::Database>(std::move(*index)), path);
+    CHECK(lazy.cacheKey() == mm->cacheKey());
+    CHECK(lazy.covers(spec("walk")));
+    CHECK(lazy.naturalDuration(spec("jump")) == mm->naturalDuration(spec("jump")));
+    auto lw = gen(lazy, spec("walk"), 3.0f), ew = gen(*mm, spec("walk"), 3.0f);
+    REQUIRE(lw);
+    REQUIRE(ew);
+    CHECK(lw->motion.frames.back().root == ew->motion.frames.back().root);
     // A library that cannot be read: no mocap model, and a note saying why.
     std::string note;
     CHECK(mocap::loadLibrary(test::outputDir() / "no_such.mdb", &note) == nullptr);

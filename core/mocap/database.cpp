@@ -8,6 +8,7 @@
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -183,7 +184,12 @@ void rawFeatures(const Clip& c, int f, float* out) {
 }
 
 Clip mirrorClip(const Clip& c) {
-    Clip o = c;
+    Clip o;
+    o.name = c.name;
+    o.source = c.source;
+    o.trimmedS = c.trimmedS;
+    o.contacts = c.contacts;
+    o.frames.resize(c.frames.size());
     o.mirrored = true;
     if (c.frames.empty()) return o;
     float h = headingOf(c.frames[0].rot[0]);
@@ -281,21 +287,23 @@ void Database::finalize() {
 }
 
 std::string serializeDatabase(const Database& db) {
-    Writer w;
+    // Index (stored plainly, so a model can answer covers() without decoding frames): clip names
+    // and frame counts, the segment table. Payload (zlib): the frames.
+    Writer ix, w;
     std::vector<int> index(db.clips.size(), -1);
     uint32_t n = 0;
     for (size_t i = 0; i < db.clips.size(); ++i)
         if (!db.clips[i].mirrored) index[i] = static_cast<int>(n++);
     uint32_t ns = 0;
     for (const Segment& s : db.segments) ns += index[s.clip] >= 0 ? 1 : 0;
-    w.pod(n);
-    w.pod(ns);
+    ix.pod(n);
+    ix.pod(ns);
     for (const Clip& c : db.clips) {
         if (c.mirrored) continue;
         std::string name = c.name.substr(0, 65535);
-        w.pod(static_cast<uint16_t>(name.size()));
-        w.bytes(name);
-        w.pod(static_cast<uint32_t>(c.frames.size()));
+        ix.pod(static_cast<uint16_t>(name.size()));
+        ix.bytes(name);
+        ix.pod(static_cast<uint32_t>(c.frames.size()));
         for (size_t f = 0; f < c.frames.size(); ++f) {
             const Pose& p = c.frames[f];
             for (int k = 0; k < 3; ++k) w.pod(static_cast<int32_t>(std::lround(std::clamp(p.root[k], -1e6f, 1e6f) * 1000.0f)));
@@ -314,15 +322,15 @@ std::string serializeDatabase(const Database& db) {
     }
     for (const Segment& s : db.segments) {
         if (index[s.clip] < 0) continue;
-        w.pod(static_cast<uint32_t>(index[s.clip]));
-        w.pod(s.start);
-        w.pod(s.end);
+        ix.pod(static_cast<uint32_t>(index[s.clip]));
+        ix.pod(s.start);
+        ix.pod(s.end);
         std::string a = s.action.substr(0, 255);
-        w.pod(static_cast<uint8_t>(a.size()));
-        w.bytes(a);
-        w.pod(static_cast<int8_t>(s.side ? static_cast<int>(*s.side) : -1));
-        w.pod(static_cast<int8_t>(s.direction ? static_cast<int>(*s.direction) : -1));
-        w.pod(static_cast<uint8_t>(s.quality));
+        ix.pod(static_cast<uint8_t>(a.size()));
+        ix.bytes(a);
+        ix.pod(static_cast<int8_t>(s.side ? static_cast<int>(*s.side) : -1));
+        ix.pod(static_cast<int8_t>(s.direction ? static_cast<int>(*s.direction) : -1));
+        ix.pod(static_cast<uint8_t>(s.quality));
     }
     const std::string& payload = w.s;
     uLongf cap = compressBound(payload.size());
@@ -331,67 +339,51 @@ std::string serializeDatabase(const Database& db) {
         return {};
     comp.resize(cap);
     Fnv1a h;
+    h.bytes(ix.s.data(), ix.s.size());
     h.bytes(payload.data(), payload.size());
     Writer out;
     out.s.append(kMagic, sizeof kMagic);
     out.pod(kMdbVersion);
+    out.pod(static_cast<uint32_t>(ix.s.size()));
     out.pod(static_cast<uint32_t>(payload.size()));
     out.pod(static_cast<uint32_t>(comp.size()));
     out.pod(h.h);
+    out.bytes(ix.s);
     out.bytes(comp);
     return out.s;
 }
 
-Result<Database> parseDatabase(std::string_view bytes) {
+Result<Database> parseDatabase(std::string_view bytes, bool indexOnly) {
     using R = Result<Database>;
     Reader hd{bytes};
     if (bytes.size() < sizeof kMagic || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
         return R::error("not a Marionette motion database (.mdb)");
     hd.pos = sizeof kMagic;
-    uint32_t version = hd.pod<uint32_t>(), raw = hd.pod<uint32_t>(), comp = hd.pod<uint32_t>();
+    uint32_t version = hd.pod<uint32_t>(), ixBytes = hd.pod<uint32_t>(), raw = hd.pod<uint32_t>(), comp = hd.pod<uint32_t>();
     uint64_t hash = hd.pod<uint64_t>();
     if (!hd.ok) return R::error("motion database: truncated header");
     if (version != kMdbVersion) return R::error("motion database: unsupported version " + std::to_string(version));
-    if (comp != hd.left()) return R::error("motion database: compressed size does not match the file");
+    if (ixBytes > hd.left() || comp != hd.left() - ixBytes) return R::error("motion database: section sizes do not match the file");
     // zlib cannot expand more than ~1032:1; a larger claim is a hostile header.
     if (raw > kMaxPayload || raw / 1032 > comp) return R::error("motion database: implausible payload size");
-    std::string payload(raw, '\0');
-    uLongf got = raw;
-    if (uncompress(reinterpret_cast<Bytef*>(payload.data()), &got, reinterpret_cast<const Bytef*>(bytes.data() + hd.pos), comp) != Z_OK ||
-        got != raw)
-        return R::error("motion database: corrupt compressed data");
-    Fnv1a h;
-    h.bytes(payload.data(), payload.size());
-    if (h.h != hash) return R::error("motion database: checksum mismatch");
-    Reader r{payload};
+    std::string_view ixView = bytes.substr(hd.pos, ixBytes);
+    std::string_view compView = bytes.substr(hd.pos + ixBytes);
+    Reader r{ixView};
     Database db;
     db.hash = hex64(hash);
     uint32_t n = r.pod<uint32_t>(), ns = r.pod<uint32_t>();
     if (!r.ok || n > r.left() / 6 || ns > r.left() / 16) return R::error("motion database: bad clip or segment count");
-    db.clips.reserve(n);
+    std::vector<uint32_t> frames(n);
+    uint64_t totalFrames = 0;
+    db.clips.resize(n);
     for (uint32_t i = 0; i < n; ++i) {
-        Clip c;
         uint16_t len = r.pod<uint16_t>();
-        c.name = r.str(len);
-        uint32_t nf = r.pod<uint32_t>();
-        if (!r.ok || nf == 0 || nf > r.left() / kFrameBytes) return R::error("motion database: clip " + std::to_string(i) + " is truncated");
-        c.frames.reserve(nf);
-        c.contacts.resize(nf);
-        for (uint32_t f = 0; f < nf; ++f) {
-            Pose& p = c.frames.emplace_back();
-            for (int k = 0; k < 3; ++k) p.root[k] = r.pod<int32_t>() / 1000.0f;
-            for (quat& q : p.rot) {
-                float v[4];
-                for (float& x : v) x = r.pod<int16_t>() / 32767.0f;
-                q = quat(v[0], v[1], v[2], v[3]);
-                if (std::fabs(glm::length(q) - 1.0f) > 1e-3f) return R::error("motion database: clip " + std::to_string(i) + " has a non-unit rotation");
-            }
-            uint8_t bits = r.pod<uint8_t>();
-            if (bits > 3) return R::error("motion database: bad contact flags in clip " + std::to_string(i));
-            c.contacts[f] = {(bits & 1) != 0, (bits & 2) != 0};
-        }
-        db.clips.push_back(std::move(c));
+        db.clips[i].name = r.str(len);
+        frames[i] = r.pod<uint32_t>();
+        totalFrames += frames[i];
+        if (!r.ok || frames[i] == 0) return R::error("motion database: clip " + std::to_string(i) + " is truncated or empty");
     }
+    if (totalFrames * kFrameBytes != raw) return R::error("motion database: frame counts do not match the payload size");
     for (uint32_t i = 0; i < ns; ++i) {
         Segment s;
         uint32_t clip = r.pod<uint32_t>();
@@ -410,7 +402,37 @@ Result<Database> parseDatabase(std::string_view bytes) {
         s.quality = static_cast<Quality>(q);
         db.segments.push_back(std::move(s));
     }
-    if (r.left() != 0) return R::error("motion database: trailing bytes in the payload");
+    if (r.left() != 0) return R::error("motion database: trailing bytes in the index");
+    if (indexOnly) return db;  // the frames (and the checksum) are read when the model first needs them
+    std::unique_ptr<char[]> buf(new char[std::max<uint32_t>(raw, 1)]);  // uninitialised: zlib fills it
+    uLongf got = raw;
+    if (uncompress(reinterpret_cast<Bytef*>(buf.get()), &got, reinterpret_cast<const Bytef*>(compView.data()), comp) != Z_OK ||
+        got != raw)
+        return R::error("motion database: corrupt compressed data");
+    std::string_view payload(buf.get(), raw);
+    Fnv1a h;
+    h.bytes(ixView.data(), ixView.size());
+    h.bytes(payload.data(), payload.size());
+    if (h.h != hash) return R::error("motion database: checksum mismatch");
+    Reader pr{payload};
+    for (uint32_t i = 0; i < n; ++i) {
+        Clip& c = db.clips[i];
+        c.frames.reserve(frames[i]);
+        c.contacts.resize(frames[i]);
+        for (uint32_t f = 0; f < frames[i]; ++f) {
+            Pose& p = c.frames.emplace_back();
+            for (int k = 0; k < 3; ++k) p.root[k] = pr.pod<int32_t>() / 1000.0f;
+            for (quat& q : p.rot) {
+                float v[4];
+                for (float& x : v) x = pr.pod<int16_t>() / 32767.0f;
+                q = quat(v[0], v[1], v[2], v[3]);
+                if (std::fabs(glm::length(q) - 1.0f) > 1e-3f) return R::error("motion database: clip " + std::to_string(i) + " has a non-unit rotation");
+            }
+            uint8_t bits = pr.pod<uint8_t>();
+            if (bits > 3) return R::error("motion database: bad contact flags in clip " + std::to_string(i));
+            c.contacts[f] = {(bits & 1) != 0, (bits & 2) != 0};
+        }
+    }
     db.finalize();
     return db;
 }
@@ -421,7 +443,7 @@ Status writeDatabase(const Database& db, const std::filesystem::path& path) {
     return writeFileAtomic(path, bytes);
 }
 
-Result<Database> readDatabase(const std::filesystem::path& path) {
+Result<Database> readDatabase(const std::filesystem::path& path, bool indexOnly) {
     std::ifstream in(path, std::ios::binary | std::ios::ate);
     if (!in) return Result<Database>::error("cannot read motion database '" + path.string() + "'");
     std::streamoff size = in.tellg();
@@ -429,7 +451,7 @@ Result<Database> readDatabase(const std::filesystem::path& path) {
     std::string bytes(static_cast<size_t>(size), '\0');
     in.seekg(0);
     if (!in.read(bytes.data(), size)) return Result<Database>::error("cannot read motion database '" + path.string() + "'");
-    auto r = parseDatabase(bytes);
+    auto r = parseDatabase(bytes, indexOnly);
     if (!r) return Result<Database>::error(path.filename().string() + ": " + r.message());
     return r;
 }

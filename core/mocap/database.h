@@ -2,13 +2,13 @@
 // the default SMPL skeleton at 30 fps, each with a mirrored copy (made at load time), foot
 // contacts, labelled segments (catalog action ids) and per-frame motion-matching features.
 //
-// .mdb file (little endian): "MARMDB\r\n" magic, u32 version (1), u32 payload bytes, u32
-// compressed bytes, u64 FNV-1a of the payload, then the zlib-compressed payload:
-//   u32 clips, u32 segments; per clip: u16 name length + name, u32 frames, per frame the root as
-//   3 x int32 millimetres, 24 x 4 x int16 quaternion components (w,x,y,z times 32767, w >= 0),
-//   u8 contact bits (1 left, 2 right); per segment: u32 clip, f32 start and end (s), u8 length +
-//   action id, i8 side (-1 none, 0 left, 1 right, 2 both), i8 direction (-1 none, else the enum),
-//   u8 quality (0 good, 1 ok, 2 poor, 3 auto: from the trial description).
+// .mdb file (little endian): "MARMDB\r\n" magic, u32 version (1), u32 index bytes, u32 payload
+// bytes, u32 compressed bytes, u64 FNV-1a of index + payload; the index (plain): u32 clips, u32
+// segments, per clip u16 name length + name and u32 frames, per segment u32 clip, f32 start and
+// end (s), u8 length + action id, i8 side (-1 none, 0 left, 1 right, 2 both), i8 direction (-1
+// none, else the enum), u8 quality (0 good, 1 ok, 2 poor, 3 auto: from the trial description);
+// then the zlib-compressed payload: per frame the root as 3 x int32 millimetres, 24 x 4 x int16
+// quaternion components (w,x,y,z times 32767, w >= 0), u8 contact bits (1 left, 2 right).
 // The reader is strict: every size is checked against what is left before allocating.
 #pragma once
 #include <cstdint>
@@ -81,9 +81,11 @@ void rawFeatures(const Clip& c, int f, float* out);
 Clip mirrorClip(const Clip& c);
 
 std::string serializeDatabase(const Database& db);   // only originals are written
-Result<Database> parseDatabase(std::string_view bytes);  // finalized
+// Finalized; `indexOnly`: clip names and segments only (no frames, mirrors or features; the
+// payload is not decompressed, so its checksum is verified by the full read only).
+Result<Database> parseDatabase(std::string_view bytes, bool indexOnly = false);
 Status writeDatabase(const Database& db, const std::filesystem::path& path);
-Result<Database> readDatabase(const std::filesystem::path& path);
+Result<Database> readDatabase(const std::filesystem::path& path, bool indexOnly = false);
 
 struct BuildOptions {
     std::filesystem::path labels;           // label JSON; empty = none

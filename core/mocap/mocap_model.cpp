@@ -9,6 +9,7 @@
 
 #include "core/plan/catalog.h"
 #include "core/rig/foot_contact.h"
+#include "core/rig/rig.h"
 
 #ifndef MARIONETTE_SOURCE_DIR
 #define MARIONETTE_SOURCE_DIR ""
@@ -146,35 +147,52 @@ Pose fromCanonical(const Pose& c, float h, const vec3& o) {
 }
 
 // Finishes a canonical motion: blends in from the start pose, places it in the world, locks the feet.
-Motion finish(std::vector<Pose> frames, const Pose& startCan, float blendIn, float h0, const vec3& org) {
+// `contacts` (one per frame, from the database's captured clips) are pinned by foot locking.
+Motion finish(std::vector<Pose> frames, std::vector<FootContact> contacts, const Pose& startCan, float blendIn, float h0, const vec3& org) {
     int nb = std::min(static_cast<int>(frames.size()) - 1, static_cast<int>(std::lround(std::max(0.0f, blendIn) * kDefaultFps)));
     for (int f = 0; f < nb; ++f) frames[f] = lerpPose(startCan, frames[f], smoothstep((f + 1.0f) / (nb + 1.0f)));
     Motion m;
     m.fps = kDefaultFps;
     for (const Pose& p : frames) m.frames.push_back(fromCanonical(p, h0, org));
     sanitize(m);
-    m.contacts = rig::detectContacts(m);
+    m.contacts = contacts.size() == m.frames.size() ? std::move(contacts) : rig::detectContacts(m);
     rig::lockFeet(m, 4);
     rig::clampToGround(m);
-    m.contacts = rig::detectContacts(m);
     return m;
 }
 
 }  // namespace
 
-MocapModel::MocapModel(std::shared_ptr<const Database> db, MatchOptions opt) : db_(std::move(db)), opt_(opt) {}
+MocapModel::MocapModel(std::shared_ptr<const Database> db, MatchOptions opt) : index_(db), full_(std::move(db)), opt_(opt) {}
+
+MocapModel::MocapModel(std::shared_ptr<const Database> index, std::filesystem::path file, MatchOptions opt)
+    : index_(std::move(index)), file_(std::move(file)), opt_(opt) {}
+
+const Database* MocapModel::full() const {
+    std::call_once(once_, [&] {
+        if (full_) return;
+        full_ = loadLibrary(file_, &loadError_);
+        if (full_ && full_->hash != index_->hash) {
+            loadError_ = "motion library '" + file_.string() + "' changed while in use";
+            full_.reset();
+        }
+    });
+    return full_.get();
+}
 
 MocapModel::Stats MocapModel::lastStats() { return gStats; }
 
 std::string MocapModel::description() const {
-    return "motion capture database (" + std::to_string(db_->numOriginals()) +
+    return "motion capture database (" + std::to_string(index_->numOriginals()) +
            " clips): motion matching for locomotion, labelled segments for discrete actions";
 }
 
-std::vector<int> MocapModel::candidates(const ActionSpec& spec) const {
+namespace {
+// Segments that can play `spec`: its action, not poor; those matching its side/direction if any.
+std::vector<int> candidates(const Database& db, const ActionSpec& spec) {
     std::vector<int> all, sided;
-    for (int i = 0; i < static_cast<int>(db_->segments.size()); ++i) {
-        const Segment& s = db_->segments[i];
+    for (int i = 0; i < static_cast<int>(db.segments.size()); ++i) {
+        const Segment& s = db.segments[i];
         if (s.action != spec.action || s.quality == Quality::Poor || s.end - s.start < 0.3f) continue;
         all.push_back(i);
         bool sideOk = !spec.params.side || *spec.params.side == Side::Both || s.side == spec.params.side;
@@ -183,26 +201,29 @@ std::vector<int> MocapModel::candidates(const ActionSpec& spec) const {
     }
     return sided.empty() ? all : sided;
 }
+}  // namespace
 
 bool MocapModel::covers(const ActionSpec& spec) const {
     const std::string& a = spec.action;
     if (spec.params.style) return false;  // styles (tired, happy...) are the procedural library's
     auto dirSeconds = [&](const std::string& act, Direction d) {
         float t = 0;
-        for (const Segment& s : db_->segments)
-            if (s.action == act && s.direction == d && s.quality != Quality::Poor && !db_->clips[s.clip].mirrored) t += s.end - s.start;
+        for (const Segment& s : index_->segments)
+            if (s.action == act && s.direction == d && s.quality != Quality::Poor && !index_->clips[s.clip].mirrored) t += s.end - s.start;
         return t;
     };
     if (isGait(a)) {
-        if (db_->secondsOf(a) < 3.0f) return false;
+        if (index_->secondsOf(a) < 3.0f) return false;
         auto d = spec.params.direction;
         if (d == Direction::Backward) return dirSeconds(a, Direction::Backward) >= 2.0f;
-        if (d == Direction::Left || d == Direction::Right) return db_->secondsOf("side_step") + dirSeconds(a, *d) >= 2.0f;
+        if (d == Direction::Left || d == Direction::Right) return index_->secondsOf("side_step") + dirSeconds(a, *d) >= 2.0f;
         return true;
     }
-    if (isLocomotion(a)) return db_->secondsOf(a) >= 2.0f;
+    // Standing still stays the procedural stance (also the fallback plan of unknown prompts).
+    if (a == "idle") return false;
+    if (isLocomotion(a)) return index_->secondsOf(a) >= 2.0f;
     // Discrete actions: hand-labelled segments only (whole-trial labels from descriptions are too coarse).
-    for (const Segment& s : db_->segments)
+    for (const Segment& s : index_->segments)
         if (s.action == a && (s.quality == Quality::Good || s.quality == Quality::Ok) && s.end - s.start >= 0.3f) return true;
     return false;
 }
@@ -225,9 +246,9 @@ float MocapModel::naturalDuration(const ActionSpec& spec) const {
     const ActionInfo* info = actionCatalog().find(a);
     float d = info ? info->duration : 2.0f;
     if (!isLocomotion(a)) {
-        auto c = candidates(spec);
+        auto c = candidates(*index_, spec);
         if (!c.empty()) {
-            const Segment& s = db_->segments[c.front()];
+            const Segment& s = index_->segments[c.front()];
             d = std::clamp(s.end - s.start, 0.5f, 8.0f);
         }
         if (n > 0) d *= std::min(n, 20);
@@ -243,15 +264,15 @@ Result<model::StepMotion> MocapModel::generate(const model::StepRequest& req) co
             if (!isFinite(q)) return Result<model::StepMotion>::error("start pose has a non-finite rotation");
         if (!isFinite(req.start->root)) return Result<model::StepMotion>::error("start pose has a non-finite root");
     }
-    if (isLocomotion(req.spec.action)) return locomotion(req, T);
-    return segment(req, T);
+    const Database* db = full();
+    if (!db) return Result<model::StepMotion>::error(loadError_);
+    if (isLocomotion(req.spec.action)) return locomotion(*db, req, T);
+    return segment(*db, req, T);
 }
 
-Result<model::StepMotion> MocapModel::locomotion(const model::StepRequest& req, float T) const {
-    const Database& db = *db_;
+Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model::StepRequest& req, float T) const {
     const int N = static_cast<int>(std::lround(T * kDefaultFps)) + 1;
-    Pose startW = req.start ? *req.start : Pose::rest();
-    if (!req.start) startW.root = defaultSkeleton().offsets[0];
+    Pose startW = req.start ? *req.start : rig::neutralStance(defaultSkeleton());
     float h0 = headingOf(startW.rot[0]);
     vec3 org = startW.root;
     Pose startCan = toCanonical(startW, h0, org);
@@ -335,6 +356,7 @@ Result<model::StepMotion> MocapModel::locomotion(const model::StepRequest& req, 
     };
     auto decay = [&](float t) { return 1.0f - smoothstep(t / tau); };
     std::vector<Pose> out;
+    std::vector<FootContact> contacts;
     out.reserve(N);
     for (int f = 0; f < N; ++f) {
         if (f > 0) {
@@ -369,27 +391,27 @@ Result<model::StepMotion> MocapModel::locomotion(const model::StepRequest& req, 
         p.rot[0] = normalizeSafe(yawRotation(tr.face[f]) * l.rot[0]);
         p.root = tr.pos[f] + yawed(tr.face[f], l.root.x, l.root.z) + vec3(0, l.root.y, 0);
         out.push_back(p);
+        contacts.push_back(db.clips[clip].contacts[idx]);
     }
     gStats.searchMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     model::StepMotion sm;
-    sm.motion = finish(std::move(out), startCan, req.blendIn, h0, org);
+    sm.motion = finish(std::move(out), std::move(contacts), startCan, req.blendIn, h0, org);
     sm.parts = req.spec.parts ? req.spec.parts : kAllParts;
     sm.model = id();
     return sm;
 }
 
-Result<model::StepMotion> MocapModel::segment(const model::StepRequest& req, float T) const {
-    const Database& db = *db_;
-    auto cands = candidates(req.spec);
+Result<model::StepMotion> MocapModel::segment(const Database& db, const model::StepRequest& req, float T) const {
+    auto cands = candidates(db, req.spec);
     if (cands.empty()) return Result<model::StepMotion>::error("the motion library has no '" + req.spec.action + "' segments");
-    Pose startW = req.start ? *req.start : Pose::rest();
-    if (!req.start) startW.root = defaultSkeleton().offsets[0];
+    Pose startW = req.start ? *req.start : rig::neutralStance(defaultSkeleton());
     float h0 = headingOf(startW.rot[0]);
     vec3 org = startW.root;
     Pose startCan = toCanonical(startW, h0, org);
     int reps = req.spec.params.count && *req.spec.params.count > 0 ? std::min(*req.spec.params.count, 20) : 1;
     const int N = static_cast<int>(std::lround(T * kDefaultFps)) + 1;
     std::vector<Pose> out;
+    std::vector<FootContact> contacts;
     float endHeading = 0;
     vec3 endPos(0.0f);
     uint32_t rng = req.seed * 2654435761u + 12345u;
@@ -416,18 +438,20 @@ Result<model::StepMotion> MocapModel::segment(const model::StepRequest& req, flo
             Pose p = toCanonical(src.sample(t), hs, first.root);
             p = fromCanonical(p, endHeading, endPos);
             out.push_back(p);
+            contacts.push_back(c.contacts[std::clamp(static_cast<int>(std::lround(t * kDefaultFps)), 0, c.numFrames() - 1)]);
         }
         endHeading = headingOf(out.back().rot[0]);
         endPos = out.back().root;
     }
     model::StepMotion sm;
-    sm.motion = finish(std::move(out), startCan, req.blendIn, h0, org);
+    sm.motion = finish(std::move(out), std::move(contacts), startCan, req.blendIn, h0, org);
     sm.parts = kAllParts;
     sm.model = id();
     return sm;
 }
 
-std::shared_ptr<const Database> loadLibrary(const std::filesystem::path& path, std::string* note) {
+std::shared_ptr<const Database> loadLibrary(const std::filesystem::path& path, std::string* note, bool indexOnly,
+                                            std::filesystem::path* found) {
     static std::mutex mu;
     static std::map<std::string, std::shared_ptr<const Database>> cache;
     namespace fs = std::filesystem;
@@ -453,16 +477,18 @@ std::shared_ptr<const Database> loadLibrary(const std::filesystem::path& path, s
     for (const fs::path& p : tries) {
         std::error_code ec;
         if (path.empty() && !fs::is_regular_file(p, ec)) continue;
-        auto it = cache.find(p.string());
+        std::string key = (indexOnly ? "index:" : "full:") + p.string();
+        if (found) *found = p;
+        auto it = cache.find(key);
         if (it != cache.end()) return it->second;
-        auto db = readDatabase(p);
+        auto db = readDatabase(p, indexOnly);
         if (!db) {
             if (note) *note = db.message();
             if (!path.empty()) return nullptr;
             continue;
         }
         auto sp = std::make_shared<const Database>(std::move(*db));
-        cache[p.string()] = sp;
+        cache[key] = sp;
         return sp;
     }
     if (note && note->empty()) *note = "no motion library found (assets/mocap/cmu.mdb): the mocap model is unavailable";

@@ -4,6 +4,7 @@
 #pragma once
 #include <filesystem>
 #include <memory>
+#include <mutex>
 
 #include "core/mocap/database.h"
 #include "core/model/motion_model.h"
@@ -17,31 +18,41 @@ struct MatchOptions {
 
 class MocapModel final : public model::MotionModel {
 public:
+    // A loaded database (tests, benches).
     explicit MocapModel(std::shared_ptr<const Database> db, MatchOptions opt = {});
+    // Lazy: `index` (clip names, segments, hash) answers covers() and naturalDuration(); the
+    // frames are read from `file` on the first generate(), so prompts the library does not
+    // cover never pay for loading it.
+    MocapModel(std::shared_ptr<const Database> index, std::filesystem::path file, MatchOptions opt = {});
     std::string id() const override { return "mocap"; }
     std::string description() const override;
-    std::string cacheKey() const override { return "mocap:" + db_->hash; }
+    std::string cacheKey() const override { return "mocap:" + index_->hash; }
     bool covers(const ActionSpec& spec) const override;
     float naturalDuration(const ActionSpec& spec) const override;
     Result<model::StepMotion> generate(const model::StepRequest& req) const override;
-    const Database& database() const { return *db_; }
 
     // Statistics of the last locomotion generate on this thread (bench, tests).
     struct Stats { int searches = 0, jumps = 0; double searchMs = 0; };
     static Stats lastStats();
 
 private:
-    Result<model::StepMotion> locomotion(const model::StepRequest& req, float duration) const;
-    Result<model::StepMotion> segment(const model::StepRequest& req, float duration) const;
-    std::vector<int> candidates(const ActionSpec& spec) const;
-    std::shared_ptr<const Database> db_;
+    const Database* full() const;  // nullptr (loadError_ says why) when the file cannot be read
+    Result<model::StepMotion> locomotion(const Database& db, const model::StepRequest& req, float duration) const;
+    Result<model::StepMotion> segment(const Database& db, const model::StepRequest& req, float duration) const;
+    std::shared_ptr<const Database> index_;
+    std::filesystem::path file_;
+    mutable std::once_flag once_;
+    mutable std::shared_ptr<const Database> full_;
+    mutable std::string loadError_;
     MatchOptions opt_;
 };
 
 // The database the built-in set uses: `path` when given (an error when it cannot be read), else
 // $MARIONETTE_LIBRARY ("none" disables), next to the executable (mocap/cmu.mdb, ../share/
-// marionette/mocap/cmu.mdb), then the source tree's assets/mocap/cmu.mdb. Loaded once per path.
-// nullptr with *note saying why when none is found.
-std::shared_ptr<const Database> loadLibrary(const std::filesystem::path& path, std::string* note);
+// marionette/mocap/cmu.mdb), then the source tree's assets/mocap/cmu.mdb. Loaded once per path
+// and mode (`indexOnly`: see readDatabase); *found names the file. nullptr with *note saying why
+// when none is found.
+std::shared_ptr<const Database> loadLibrary(const std::filesystem::path& path, std::string* note, bool indexOnly = false,
+                                            std::filesystem::path* found = nullptr);
 
 }  // namespace mar::mocap

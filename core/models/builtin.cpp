@@ -22,7 +22,8 @@ const std::string& libraryNote() { return note(); }
 model::ModelSet builtinModels() {
     auto procedural = std::make_shared<synth::ProceduralModel>();
     std::string why;
-    auto db = mocap::loadLibrary(libraryPath(), &why);
+    std::filesystem::path file;
+    auto db = mocap::loadLibrary(libraryPath(), &why, true, &file);
     model::ModelSet set;
     if (!db) {
         // No database: "auto" is the procedural library alone ("mocap" is not offered).
@@ -32,7 +33,7 @@ model::ModelSet builtinModels() {
         return set;
     }
     note().clear();
-    auto mocapModel = std::make_shared<mocap::MocapModel>(db);
+    auto mocapModel = std::make_shared<mocap::MocapModel>(db, file);
     set.add(std::make_shared<model::FirstCovering>("auto", std::vector<model::ModelPtr>{mocapModel, procedural}));
     set.add(mocapModel);
     set.add(procedural);
