@@ -221,6 +221,9 @@ bool MocapModel::covers(const ActionSpec& spec) const {
     }
     // Standing still stays the procedural stance (also the fallback plan of unknown prompts).
     if (a == "idle") return false;
+    // Turning on the spot pivots on a planted foot in the capture, which the seam foot lock
+    // (rig::lockFeet, heel/toe pins) cannot follow: a turn needs plenty of data to be preferred.
+    if (a == "turn") return index_->secondsOf(a) >= 30.0f;
     if (isLocomotion(a)) return index_->secondsOf(a) >= 2.0f;
     // Discrete actions: hand-labelled segments only (whole-trial labels from descriptions are too coarse).
     for (const Segment& s : index_->segments)
@@ -296,10 +299,12 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
         }
         for (int j = 15; j < kFeatureDim; ++j) q[j] = (q[j] - db.featureMean[j]) * db.featureScale[j];
     };
+    float poseW = 1.0f;  // extra weight of the pose features (feet, hip) for the first search
     auto cost = [&](int g, float bound) {
         const float* x = db.feature(g);
         float c = 0;
-        for (int k = 0; k < kFeatureDim && c < bound; ++k) c += (x[k] - q[k]) * (x[k] - q[k]);
+        for (int k = 0; k < 15; ++k) c += poseW * (x[k] - q[k]) * (x[k] - q[k]);
+        for (int k = 15; k < kFeatureDim && c < bound; ++k) c += (x[k] - q[k]) * (x[k] - q[k]);
         return c;
     };
     // Best matchable frame; with `pick` > 0 the pick-th best distinct clip (seeded variety at the start).
@@ -339,7 +344,10 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
         for (int j = 0; j < 15; ++j) q[j] = (q[j] - db.featureMean[j]) * db.featureScale[j];
         setTrajectory(0);
     }
+    // The first frame must continue the start pose (usually standing): its pose weighs more.
+    poseW = 4.0f;
     auto first = search(static_cast<int>(req.seed % 3));
+    poseW = 1.0f;
     if (first.second < 0) return Result<model::StepMotion>::error("the motion library has no locomotion frames");
     int clip = db.frameClip[first.second], idx = db.frameIndex[first.second];
     std::array<quat, kNumJoints> offR;
