@@ -1,5 +1,6 @@
 // `marionette library build DIR [--labels FILE] [--exclude LIST] -o FILE.mdb` and
 // `marionette library info FILE.mdb`: the motion database of the "mocap" model (DESIGN §5b).
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <map>
@@ -39,7 +40,7 @@ int info(const std::string& file) {
     double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     if (!db) return fail(db.message());
     int frames = 0;
-    for (const auto& c : db->clips) frames += c.mirrored ? 0 : c.numFrames();
+    for (const auto& c : db->clips) frames += c.mirrored ? 0 : std::max(c.numFrames(), c.stored);
     std::printf("%s: %d clips (+%d mirrored), %d frames (%.1f min) at 30 fps, %zu labelled segments, hash %s, loaded in %.0f ms\n",
                 file.c_str(), db->numOriginals(), static_cast<int>(db->clips.size()) - db->numOriginals(), frames,
                 frames / 30.0 / 60.0, db->segments.size() / 2, db->hash.c_str(), ms);

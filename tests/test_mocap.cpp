@@ -136,6 +136,11 @@ TEST_CASE("library build: a folder of BVH files becomes a database that round-tr
         CHECK(c.name != "held_01");
         CHECK(c.contacts.size() == c.frames.size());
     }
+    // The jump is not searched by motion matching: it stays packed until played.
+    auto jump = std::find_if(db->clips.begin(), db->clips.end(), [](const mocap::Clip& c) { return c.name == "j_01" && !c.mirrored; });
+    REQUIRE(jump != db->clips.end());
+    CHECK(jump->frames.empty());
+    CHECK(jump->stored == 61);  // 2 s at 30 fps
     CHECK(db->secondsOf("walk") > 20.0f);
     CHECK(db->secondsOf("jump") == doctest::Approx(1.8f).epsilon(0.05));
     auto path = test::outputDir() / "mocap_fixture.mdb";
@@ -147,13 +152,16 @@ TEST_CASE("library build: a folder of BVH files becomes a database that round-tr
     REQUIRE(back->segments.size() == db->segments.size());
     float maxRoot = 0, maxRot = 0;
     for (size_t c = 0; c < db->clips.size(); ++c) {
-        REQUIRE(back->clips[c].numFrames() == db->clips[c].numFrames());
-        CHECK(back->clips[c].name == db->clips[c].name);
-        CHECK(back->clips[c].contacts == db->clips[c].contacts);
-        for (int f = 0; f < db->clips[c].numFrames(); ++f) {
-            maxRoot = std::max(maxRoot, glm::length(back->clips[c].frames[f].root - db->clips[c].frames[f].root));
-            for (int j = 0; j < kNumJoints; ++j)
-                maxRot = std::max(maxRot, rotDiff(back->clips[c].frames[f].rot[j], db->clips[c].frames[f].rot[j]));
+        mocap::Clip s1, s2;  // clips matching does not search are decoded on demand
+        const mocap::Clip& x = back->clipFrames(static_cast<int>(c), s1);
+        const mocap::Clip& y = db->clipFrames(static_cast<int>(c), s2);
+        REQUIRE(x.numFrames() == y.numFrames());
+        REQUIRE(x.numFrames() > 0);
+        CHECK(x.name == y.name);
+        CHECK(x.contacts == y.contacts);
+        for (int f = 0; f < y.numFrames(); ++f) {
+            maxRoot = std::max(maxRoot, glm::length(x.frames[f].root - y.frames[f].root));
+            for (int j = 0; j < kNumJoints; ++j) maxRot = std::max(maxRot, rotDiff(x.frames[f].rot[j], y.frames[f].rot[j]));
         }
     }
     CHECK(maxRoot < 1e-6f);  // the fixture was already quantised by the build's own round trip
@@ -231,12 +239,15 @@ TEST_CASE("mdb reader: hostile bytes give errors, never a crash") {
 TEST_CASE("mirrored copies are true mirrors (edit::mirrorMotion) with contacts swapped") {
     auto db = fixtureDb();
     for (int i = 0; i < static_cast<int>(db->clips.size()); ++i) {
-        const auto& m = db->clips[i];
-        if (!m.mirrored) continue;
+        if (!db->clips[i].mirrored) continue;
+        mocap::Clip scratch;
+        const auto& m = db->clipFrames(i, scratch);  // the jump's mirror is made on demand
         REQUIRE(m.source >= 0);
+        mocap::Clip scratch2;
+        const auto& o = db->clipFrames(m.source, scratch2);
         Motion orig;
-        orig.frames = db->clips[m.source].frames;
-        orig.contacts = db->clips[m.source].contacts;
+        orig.frames = o.frames;
+        orig.contacts = o.contacts;
         Motion ref = edit::mirrorMotion(orig);
         REQUIRE(ref.numFrames() == m.numFrames());
         float worst = 0;

@@ -106,6 +106,26 @@ int Database::numOriginals() const {
     return n;
 }
 
+namespace {
+void decodeFrames(Clip& c);  // below, next to the reader
+}  // namespace
+
+const Clip& Database::clipFrames(int i, Clip& scratch) const {
+    const Clip& c = clips[i];
+    if (!c.frames.empty()) return c;
+    if (c.mirrored && c.source >= 0) {
+        Clip orig;
+        const Clip& o = clipFrames(c.source, orig);
+        scratch = mirrorClip(o);
+        scratch.source = c.source;
+        return scratch;
+    }
+    if (!c.packed) return c;
+    scratch = c;
+    decodeFrames(scratch);
+    return scratch;
+}
+
 float Database::secondsOf(const std::string& action) const {
     float s = 0;
     for (const Segment& g : segments)
@@ -217,11 +237,24 @@ Clip mirrorClip(const Clip& c) {
 
 void Database::finalize() {
     bool hasMirrors = std::any_of(clips.begin(), clips.end(), [](const Clip& c) { return c.mirrored; });
+    bool anyLoco = std::any_of(segments.begin(), segments.end(), [](const Segment& s) { return isLocomotion(s.action); });
     if (!hasMirrors) {
         int n = static_cast<int>(clips.size());
+        // Mirrors of clips that motion matching searches are made now (their features are needed);
+        // the others only when a segment of theirs is played (clipFrames), which keeps loading fast.
+        std::vector<uint8_t> eager(n, anyLoco ? 0 : 1);
+        for (const Segment& s : segments)
+            if (isLocomotion(s.action) && s.quality != Quality::Poor) eager[s.clip] = 1;
         clips.reserve(2 * clips.size());
         for (int i = 0; i < n; ++i) {
-            clips.push_back(mirrorClip(clips[i]));
+            if (eager[i]) {
+                clips.push_back(mirrorClip(clips[i]));
+            } else {
+                Clip lazy;
+                lazy.name = clips[i].name;
+                lazy.mirrored = true;
+                clips.push_back(std::move(lazy));
+            }
             clips.back().source = i;
         }
         size_t ns = segments.size();
@@ -242,7 +275,6 @@ void Database::finalize() {
     // Matchable: inside a locomotion segment (every frame when the library has no such labels),
     // with a third of a second left to play before the clip ends.
     matchable.assign(total, 0);
-    bool anyLoco = std::any_of(segments.begin(), segments.end(), [](const Segment& s) { return isLocomotion(s.action); });
     for (int g = 0; g < total; ++g) matchable[g] = anyLoco ? 0 : 1;
     for (const Segment& s : segments) {
         if (!isLocomotion(s.action) || s.quality == Quality::Poor) continue;
@@ -253,7 +285,12 @@ void Database::finalize() {
     for (int g = 0; g < total; ++g)
         if (frameIndex[g] + 10 >= clips[frameClip[g]].numFrames()) matchable[g] = 0;
     features.assign(static_cast<size_t>(total) * kFeatureDim, 0.0f);
-    for (size_t c = 0; c < clips.size(); ++c) clipFeatures(clips[c], &features[static_cast<size_t>(clipStart[c]) * kFeatureDim]);
+    // Playback never leaves the clip it jumped into, so only clips with matchable frames need features.
+    for (size_t c = 0; c < clips.size(); ++c) {
+        int a = clipStart[c], n = clips[c].numFrames();
+        if (std::any_of(matchable.begin() + a, matchable.begin() + a + n, [](uint8_t m) { return m != 0; }))
+            clipFeatures(clips[c], &features[static_cast<size_t>(a) * kFeatureDim]);
+    }
     // Normalise each group by its standard deviation over the matchable frames, then weight it.
     featureMean.assign(kFeatureDim, 0.0f);
     featureScale.assign(kFeatureDim, 1.0f);
@@ -298,8 +335,10 @@ std::string serializeDatabase(const Database& db) {
     for (const Segment& s : db.segments) ns += index[s.clip] >= 0 ? 1 : 0;
     ix.pod(n);
     ix.pod(ns);
-    for (const Clip& c : db.clips) {
-        if (c.mirrored) continue;
+    for (size_t ci = 0; ci < db.clips.size(); ++ci) {
+        if (db.clips[ci].mirrored) continue;
+        Clip scratch;
+        const Clip& c = db.clipFrames(static_cast<int>(ci), scratch);
         std::string name = c.name.substr(0, 65535);
         ix.pod(static_cast<uint16_t>(name.size()));
         ix.bytes(name);
@@ -353,6 +392,27 @@ std::string serializeDatabase(const Database& db) {
     return out.s;
 }
 
+namespace {
+void decodeFrames(Clip& c) {
+    if (!c.packed || !c.frames.empty()) return;
+    const char* p = c.packed.get() + c.packedOffset;
+    c.frames.resize(c.stored);
+    c.contacts.resize(c.stored);
+    for (int f = 0; f < c.stored; ++f, p += kFrameBytes) {
+        Pose& q = c.frames[f];
+        int32_t r[3];
+        std::memcpy(r, p, 12);
+        q.root = vec3(r[0], r[1], r[2]) / 1000.0f;
+        int16_t v[kNumJoints * 4];
+        std::memcpy(v, p + 12, sizeof v);
+        for (int j = 0; j < kNumJoints; ++j)
+            q.rot[j] = quat(v[j * 4] / 32767.0f, v[j * 4 + 1] / 32767.0f, v[j * 4 + 2] / 32767.0f, v[j * 4 + 3] / 32767.0f);
+        uint8_t bits = static_cast<uint8_t>(p[kFrameBytes - 1]);
+        c.contacts[f] = {(bits & 1) != 0, (bits & 2) != 0};
+    }
+}
+}  // namespace
+
 Result<Database> parseDatabase(std::string_view bytes, bool indexOnly) {
     using R = Result<Database>;
     Reader hd{bytes};
@@ -404,7 +464,7 @@ Result<Database> parseDatabase(std::string_view bytes, bool indexOnly) {
     }
     if (r.left() != 0) return R::error("motion database: trailing bytes in the index");
     if (indexOnly) return db;  // the frames (and the checksum) are read when the model first needs them
-    std::unique_ptr<char[]> buf(new char[std::max<uint32_t>(raw, 1)]);  // uninitialised: zlib fills it
+    std::shared_ptr<char[]> buf(new char[std::max<uint32_t>(raw, 1)]);  // uninitialised: zlib fills it
     uLongf got = raw;
     if (uncompress(reinterpret_cast<Bytef*>(buf.get()), &got, reinterpret_cast<const Bytef*>(compView.data()), comp) != Z_OK ||
         got != raw)
@@ -414,24 +474,34 @@ Result<Database> parseDatabase(std::string_view bytes, bool indexOnly) {
     h.bytes(ixView.data(), ixView.size());
     h.bytes(payload.data(), payload.size());
     if (h.h != hash) return R::error("motion database: checksum mismatch");
-    Reader pr{payload};
+    // Validate every frame on the packed bytes; decode only the clips motion matching searches
+    // (the others when a segment of theirs is played: Database::clipFrames).
+    for (size_t at = 0; at < raw; at += kFrameBytes) {
+        for (int j = 0; j < kNumJoints; ++j) {
+            double sq = 0;
+            for (int k = 0; k < 4; ++k) {
+                int16_t v;
+                std::memcpy(&v, payload.data() + at + 12 + j * 8 + k * 2, 2);
+                sq += static_cast<double>(v) * v;
+            }
+            double len = std::sqrt(sq) / 32767.0;
+            if (std::fabs(len - 1.0) > 1e-3) return R::error("motion database: a non-unit rotation in frame " + std::to_string(at / kFrameBytes));
+        }
+        if (static_cast<uint8_t>(payload[at + kFrameBytes - 1]) > 3) return R::error("motion database: bad contact flags");
+    }
+    std::shared_ptr<const char[]> packed = buf;
+    bool anyLoco = std::any_of(db.segments.begin(), db.segments.end(), [](const Segment& s) { return isLocomotion(s.action); });
+    std::vector<uint8_t> eager(n, anyLoco ? 0 : 1);
+    for (const Segment& s : db.segments)
+        if (isLocomotion(s.action) && s.quality != Quality::Poor) eager[s.clip] = 1;
+    size_t off = 0;
     for (uint32_t i = 0; i < n; ++i) {
         Clip& c = db.clips[i];
-        c.frames.reserve(frames[i]);
-        c.contacts.resize(frames[i]);
-        for (uint32_t f = 0; f < frames[i]; ++f) {
-            Pose& p = c.frames.emplace_back();
-            for (int k = 0; k < 3; ++k) p.root[k] = pr.pod<int32_t>() / 1000.0f;
-            for (quat& q : p.rot) {
-                float v[4];
-                for (float& x : v) x = pr.pod<int16_t>() / 32767.0f;
-                q = quat(v[0], v[1], v[2], v[3]);
-                if (std::fabs(glm::length(q) - 1.0f) > 1e-3f) return R::error("motion database: clip " + std::to_string(i) + " has a non-unit rotation");
-            }
-            uint8_t bits = pr.pod<uint8_t>();
-            if (bits > 3) return R::error("motion database: bad contact flags in clip " + std::to_string(i));
-            c.contacts[f] = {(bits & 1) != 0, (bits & 2) != 0};
-        }
+        c.stored = static_cast<int>(frames[i]);
+        c.packed = packed;
+        c.packedOffset = off;
+        off += static_cast<size_t>(frames[i]) * kFrameBytes;
+        if (eager[i]) decodeFrames(c);
     }
     db.finalize();
     return db;
@@ -448,10 +518,10 @@ Result<Database> readDatabase(const std::filesystem::path& path, bool indexOnly)
     if (!in) return Result<Database>::error("cannot read motion database '" + path.string() + "'");
     std::streamoff size = in.tellg();
     if (size < 0 || size > static_cast<std::streamoff>(kMaxPayload)) return Result<Database>::error("motion database '" + path.string() + "' is too large");
-    std::string bytes(static_cast<size_t>(size), '\0');
+    std::unique_ptr<char[]> bytes(new char[static_cast<size_t>(size) + 1]);  // uninitialised: read fills it
     in.seekg(0);
-    if (!in.read(bytes.data(), size)) return Result<Database>::error("cannot read motion database '" + path.string() + "'");
-    auto r = parseDatabase(bytes, indexOnly);
+    if (!in.read(bytes.get(), size)) return Result<Database>::error("cannot read motion database '" + path.string() + "'");
+    auto r = parseDatabase(std::string_view(bytes.get(), static_cast<size_t>(size)), indexOnly);
     if (!r) return Result<Database>::error(path.filename().string() + ": " + r.message());
     return r;
 }

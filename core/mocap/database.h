@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -35,6 +36,10 @@ struct Clip {
     std::vector<Pose> frames;               // 30 fps, on defaultSkeleton()
     std::vector<FootContact> contacts;      // one per frame
     float trimmedS = 0;                     // leading reference frames dropped at build (not stored)
+    // Loaded clips motion matching does not search keep their frames packed until played.
+    int stored = 0;                         // frames in the file
+    std::shared_ptr<const char[]> packed;  // the decompressed payload, shared by all clips
+    size_t packedOffset = 0;
     int numFrames() const { return static_cast<int>(frames.size()); }
 };
 
@@ -50,7 +55,8 @@ struct Segment {
 };
 
 struct Database {
-    std::vector<Clip> clips;                // originals first, then (after finalize) their mirrors
+    std::vector<Clip> clips;                // originals first, then (after finalize) their mirrors (frames
+                                            // empty until clipFrames() for clips matching never searches)
     std::vector<Segment> segments;
     std::string hash;                       // hex FNV-1a of the stored payload (the model's cache key)
 
@@ -66,6 +72,9 @@ struct Database {
     int totalFrames() const { return static_cast<int>(frameClip.size()); }
     // Adds the mirrored copies (clips and segments) and computes the features. Idempotent.
     void finalize();
+    // Clip i with its frames: clips motion matching does not search are decoded (and their
+    // mirrors made) on demand, into `scratch`.
+    const Clip& clipFrames(int i, Clip& scratch) const;
     // Seconds of labelled data for an action (originals only; quality poor excluded).
     float secondsOf(const std::string& action) const;
     const float* feature(int globalFrame) const { return &features[static_cast<size_t>(globalFrame) * kFeatureDim]; }

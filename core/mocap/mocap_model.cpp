@@ -426,7 +426,8 @@ Result<model::StepMotion> MocapModel::segment(const Database& db, const model::S
     for (int r = 0; r < reps; ++r) {
         rng = rng * 1664525u + 1013904223u;
         const Segment& s = db.segments[cands[(rng >> 8) % cands.size()]];
-        const Clip& c = db.clips[s.clip];
+        Clip scratch;
+        const Clip& c = db.clipFrames(s.clip, scratch);
         int n = (r + 1) * N / reps - r * N / reps;
         float per = n / kDefaultFps, len = s.end - s.start;
         // Time-warp to the requested length; a much longer segment is cropped (seeded window) instead.
@@ -453,7 +454,7 @@ Result<model::StepMotion> MocapModel::segment(const Database& db, const model::S
     }
     model::StepMotion sm;
     sm.motion = finish(std::move(out), std::move(contacts), startCan, req.blendIn, h0, org);
-    sm.parts = kAllParts;
+    sm.parts = req.spec.parts ? req.spec.parts : kAllParts;  // the action's parts, for SINC with others
     sm.model = id();
     return sm;
 }
