@@ -21,6 +21,7 @@ namespace mar::timeline {
 namespace {
 
 constexpr double kFps = 30.0;
+constexpr int kMinFadeHalf = 3;  // frames each side of a cross-lane handover (0.2 s in all)
 
 struct Placed {
     const Clip* clip;
@@ -30,11 +31,16 @@ struct Placed {
     int f0, f1;             // frames [f0, f1)
     bool followsLanePrev;   // starts where its lane predecessor ends
     std::vector<std::pair<int, rig::GroundFrame>> anchors;  // (frame, placement) in frame order
-    Pose at(int f) const {
+    // The clip's pose at frame f, placed by the anchor in effect at frame `placedAt` (default f).
+    // A crossfade evaluates a clip outside its own ownership span: it must keep the placement
+    // the clip has on its side of the boundary, or the fade runs towards where the clip was
+    // anchored earlier (metres away after a walk) and the body jumps at the boundary.
+    Pose at(int f, std::optional<int> placedAt = std::nullopt) const {
         int k = std::clamp(f - f0, 0, motion->numFrames() - 1);
+        int g = placedAt.value_or(f);
         const rig::GroundFrame* pl = &anchors.front().second;
         for (const auto& a : anchors)
-            if (a.first <= f) pl = &a.second;
+            if (a.first <= g) pl = &a.second;
         return pl->toWorld(motion->frames[k]);
     }
 };
@@ -345,14 +351,20 @@ Composition Composer::compose(const Document& doc, const ComposeOptions& opt) {
         for (int b = 1; b < N; ++b) {
             int from = ownerIdx[b - 1][part], to = ownerIdx[b][part];
             if (from == to) continue;
-            auto srcPose = [&](int idx, int f) { return idx >= 0 ? placed[idx].at(f) : raw[std::clamp(f, 0, N - 1)]; };
+            auto srcPose = [&](int idx, int f, std::optional<int> placedAt = std::nullopt) {
+                return idx >= 0 ? placed[idx].at(f, placedAt) : raw[std::clamp(f, 0, N - 1)];
+            };
             const Placed* tp = to >= 0 ? &placed[to] : nullptr;
             const Placed* fp = from >= 0 ? &placed[from] : nullptr;
             bool teach = tp && fp && tp->clip->lane == fp->clip->lane && tp->f0 == b;
             if (teach) {
-                int n = std::clamp(static_cast<int>(std::lround(tp->clip->transitionIn * kFps)), 0, std::max(0, tp->f1 - b - 1));
+                // The transition ends while "to" still owns the part (another clip may take it
+                // over sooner than the clip ends), so its last frame meets the owner's pose.
+                int owned = 0;
+                while (b + owned < N && ownerIdx[b + owned][part] == to) ++owned;
+                int n = std::clamp(static_cast<int>(std::lround(tp->clip->transitionIn * kFps)), 0, std::max(0, owned - 1));
                 if (n <= 0) continue;
-                Pose last = raw[b - 1];
+                Pose last = frames[b - 1];  // raw, or an earlier fade ending here
                 Pose target = srcPose(to, b + n);
                 for (int i = 0; i < n && b + i < N; ++i) {
                     float w = static_cast<float>(i + 1) / static_cast<float>(n + 1);
@@ -360,13 +372,20 @@ Composition Composer::compose(const Document& doc, const ComposeOptions& opt) {
                 }
             } else {
                 double ov = tp ? tp->clip->blendOverlap : (fp ? fp->clip->blendOverlap : 0.5);
-                int half = std::clamp(static_cast<int>(std::lround(std::clamp(ov, 0.0, 5.0) * kFps * 0.5)), 0, 90);
-                if (half == 0) continue;
+                // Across lanes the two poses are unrelated: a cut would pop every joint of the
+                // part in one frame, so even a zero blend fades over kMinFadeHalf frames a side.
+                int half = std::clamp(static_cast<int>(std::lround(std::clamp(ov, 0.0, 5.0) * kFps * 0.5)), kMinFadeHalf, 90);
                 for (int f = std::max(0, b - half); f < std::min(N, b + half); ++f) {
                     float w = rig::smooth(static_cast<float>(f - (b - half) + 0.5f) / (2.0f * half));
                     // Before the boundary "to" may not have started and after it "from" may have
                     // ended: sources clamp to their ends, so the fade stays continuous.
-                    blendPart(frames[f], srcPose(from, f), srcPose(to, f), part, w);
+                    // Before the boundary the fade starts from what is there (the owner, or an
+                    // earlier fade still running) towards "to" placed as it will be when it takes
+                    // over; after it, from "from" placed as it was when it let go towards what is
+                    // there. So each fade is continuous at both of its ends and at the boundary,
+                    // also when fades overlap.
+                    if (f < b) blendPart(frames[f], Pose(frames[f]), srcPose(to, f, b), part, w);
+                    else blendPart(frames[f], srcPose(from, f, b - 1), Pose(frames[f]), part, w);
                 }
             }
         }

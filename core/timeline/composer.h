@@ -9,7 +9,10 @@
 //   Conflicts are reported with the clip that lost, the parts and the time span.
 // - Handovers: when a part changes owner, a clip that directly follows its lane predecessor
 //   gets the TEACH Slerp transition (transitionIn), any other handover a crossfade over the
-//   clip's blend overlap, centred on the boundary. Parts nobody owns continue the last pose.
+//   clip's blend overlap (at least 0.2 s: a cut between unrelated poses pops), centred on the
+//   boundary; both sides of a fade keep their placement at the boundary and overlapping fades
+//   chain, so no handover moves the body faster than it moves. Parts nobody owns continue the
+//   last pose.
 // - Post-process: foot locking (two-bone IK) during contacts and ground contact, over the whole
 //   motion, so blend boundaries add no foot sliding.
 // - Deterministic for a given document; generated clips are cached by content (prompt, seed,
