@@ -41,7 +41,7 @@ execute_process(COMMAND ${EXE} generate "walk forward then wave" --model procedu
 if(NOT rc EQUAL 0 OR NOT out MATCHES "model procedural, procedural")
   message(FATAL_ERROR "generate --model procedural: ${rc} ${out} ${err}")
 endif()
-execute_process(COMMAND ${EXE} parse "jump" --json RESULT_VARIABLE rc OUTPUT_VARIABLE out)
+execute_process(COMMAND ${EXE} parse "jump" --json --model procedural RESULT_VARIABLE rc OUTPUT_VARIABLE out)
 if(NOT rc EQUAL 0 OR NOT out MATCHES "\"model\":\"procedural\"")
   message(FATAL_ERROR "parse --json names no model: ${out}")
 endif()
