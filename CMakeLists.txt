@@ -11,6 +11,7 @@ endif()
 
 option(MARIONETTE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(MARIONETTE_TESTS "Build the tests" ON)
+option(MARIONETTE_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang only)" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(MARIONETTE_SANITIZE)
@@ -72,4 +73,8 @@ target_link_libraries(marionette PRIVATE marionette_ui)
 if(MARIONETTE_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+if(MARIONETTE_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -8,6 +8,7 @@ PACKAGES=(
   libglm-dev nlohmann-json3-dev libtinygltf-dev doctest-dev libstb-dev zlib1g-dev
   libglfw3-dev libimgui-dev libgl-dev libegl-dev libosmesa6-dev libegl-mesa0 libgl1-mesa-dri
   xvfb xauth
+  clang libclang-rt-14-dev
 )
 
 SUDO=""
