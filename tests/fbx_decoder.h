@@ -62,6 +62,8 @@ struct Decoder {
             if (len != n * sizeof(T)) return fail("raw array length mismatch");
             data.assign(b.begin() + pos, b.begin() + pos + len);
         } else if (enc == 1) {
+            // Deflate expands at most ~1032:1; a count beyond that is a lie (and a huge allocation).
+            if (size_t(n) * sizeof(T) > size_t(len) * 1032 + 64) return fail("zlib array larger than its data allows");
             ++arraysCompressed;
             data.resize(size_t(n) * sizeof(T));
             uLongf out = static_cast<uLongf>(data.size());

@@ -5,6 +5,7 @@
 // the file when those programs are installed.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -17,6 +18,7 @@
 #include <zlib.h>
 
 #include "core/body/mannequin.h"
+#include "core/io/fbx_binary.h"
 #include "core/io/fbx_writer.h"
 #include "core/io/motion_file.h"
 #include "core/motion/kinematics.h"
@@ -232,6 +234,23 @@ TEST_CASE("FBX export refuses invalid motions, bodies and paths") {
     Status s = writeFbx(smoothMotion(3, 1), body, test::outputDir() / "no_such_dir" / "x.fbx");
     CHECK(s.code() == Code::Io);
     CHECK(s.message().find("no_such_dir") != std::string::npos);  // names the file
+}
+
+// Fuzz regression (fuzz/corpus/fbx/crash-huge-zlib-array): a compressed array whose element count
+// its zlib data cannot hold is refused before the decoder allocates for it.
+TEST_CASE("FBX test decoder refuses a zlib array claiming more elements than its data allows") {
+    std::vector<fbx::Node> top(1, fbx::Node("Curve"));
+    top[0].prop(fbx::f32Array(std::vector<float>(1000, 0.0f)));
+    auto bytes = fbx::encode(top);
+    REQUIRE(bytes);
+    std::vector<uint8_t> b = bytes.value();
+    REQUIRE(decode(b).err.empty());
+    const uint8_t head[] = {'f', 0xe8, 0x03, 0, 0, 1, 0, 0, 0};  // 'f', count 1000, encoding 1
+    auto at = std::search(b.begin(), b.end(), std::begin(head), std::end(head));
+    REQUIRE(at != b.end());
+    const uint32_t huge = 0x7fffffff;
+    std::memcpy(&*(at + 1), &huge, 4);
+    CHECK(decode(b).err.find("zlib array larger than its data allows") != std::string::npos);
 }
 
 TEST_CASE("FBX Euler angles use eEulerXYZ (R = Rz Ry Rx) and stay continuous") {
