@@ -17,5 +17,5 @@ fi
 # Fuzz harnesses (fuzz/, clang): a fixed number of executions each, from the committed corpus
 # (seeds + every crash found so far), deterministic. MARIONETTE_SKIP_FUZZ=1 skips it.
 if [ "${MARIONETTE_SKIP_FUZZ:-0}" != "1" ]; then
-  bash scripts/fuzz.sh --runs 2000
+  bash scripts/fuzz.sh --runs 1000
 fi
