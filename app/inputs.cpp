@@ -19,7 +19,7 @@ OptionSpec modelOption() {
 }
 
 Result<model::ModelSet> modelsFromArgs(const Args& args) {
-    model::ModelSet set = models::builtinModels();
+    model::ModelSet set = models::defaultModels();  // shares the loaded models; the copy only reorders
     if (auto name = args.get("--model"))
         if (!set.setDefault(*name)) {
             std::string why = models::libraryNote().empty() ? "" : " (" + models::libraryNote() + ")";

@@ -53,7 +53,7 @@ void blendPart(Pose& dst, const Pose& a, const Pose& b, int part, float w) {
 
 }  // namespace
 
-Composer::Composer() : models_(models::builtinModels()) {}
+Composer::Composer() : models_(models::defaultModels()) {}
 Composer::Composer(model::ModelSet models) : models_(std::move(models)) {}
 
 uint64_t Composer::clipKey(const Clip& c, const model::MotionModel* m, int frames, double speed, int repeat, uint64_t prevKey) {

@@ -70,7 +70,7 @@ struct ComposeOptions {
 // motion models clips choose from by name (Clip::model; "" = the set's default).
 class Composer {
 public:
-    Composer();                                      // the built-in models (models::builtinModels)
+    Composer();                                      // the built-in models (models::defaultModels, shared)
     explicit Composer(model::ModelSet models);
     const model::ModelSet& models() const { return models_; }
     Composition compose(const Document& doc, const ComposeOptions& opt = {});
