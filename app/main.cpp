@@ -27,6 +27,11 @@ int main(int argc, char** argv) {
     for (size_t i = 0; i + 1 < args.size(); ++i)
         if (args[i] == "--library") {
             mar::models::setLibraryPath(args[i + 1]);
+            // A library the user named must load: falling back silently would hide a typo.
+            if (args[i + 1] != "none" && (mar::models::defaultModels(), !mar::models::libraryNote().empty())) {
+                std::fprintf(stderr, "marionette: --library %s: %s\n", args[i + 1].c_str(), mar::models::libraryNote().c_str());
+                return 1;
+            }
             args.erase(args.begin() + static_cast<long>(i), args.begin() + static_cast<long>(i) + 2);
             break;
         }

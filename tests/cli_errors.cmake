@@ -33,6 +33,8 @@ set(cases
   "render|${WORK}/bad.json|--model|no-such-model|-o|${WORK}/x.png"
   "export|${WORK}/bad.json|--model|no-such-model|-o|${WORK}/o.json"
   "parse|walk|--model|no-such-model"
+  "--library|${WORK}/missing.mdb|generate|walk|-o|${WORK}/x.json"
+  "--library|${WORK}/bad.json|generate|walk|-o|${WORK}/x.json"
   "bench|extra"
   "metrics"
   "metrics|${WORK}/bad.json"
