@@ -43,6 +43,18 @@ add_library(marionette_core STATIC ${CORE_SOURCES} ${ASSETS_CPP})
 target_include_directories(marionette_core PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_definitions(marionette_core PUBLIC GLM_ENABLE_EXPERIMENTAL GLM_FORCE_CTOR_INIT)
 # The motion database (assets/mocap/cmu.mdb) is read from the source tree when not installed.
+# The mannequin disk cache is keyed by the mesher's source, so an edited mesher never reads an old body.
+# Floats differ between compilers and flags (FMA contraction, sanitizers), so those are in the key too.
+set(MESHER_SOURCES ${CMAKE_SOURCE_DIR}/core/body/mannequin.cpp ${CMAKE_SOURCE_DIR}/core/body/mannequin.h
+    ${CMAKE_SOURCE_DIR}/core/body/body_mesh.cpp ${CMAKE_SOURCE_DIR}/core/body/body_mesh.h)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${MESHER_SOURCES})
+set(MESHER_HASH "${CMAKE_CXX_COMPILER_ID}${CMAKE_CXX_COMPILER_VERSION}${CMAKE_BUILD_TYPE}${CMAKE_CXX_FLAGS}${MARIONETTE_SANITIZE}${MARIONETTE_FUZZ}")
+foreach(f ${MESHER_SOURCES})
+  file(MD5 ${f} h)
+  string(APPEND MESHER_HASH ${h})
+endforeach()
+string(MD5 MESHER_HASH "${MESHER_HASH}")
+set_property(SOURCE core/body/mannequin_cache.cpp APPEND PROPERTY COMPILE_DEFINITIONS MARIONETTE_MESHER_HASH="${MESHER_HASH}")
 set_property(SOURCE core/mocap/mocap_model.cpp APPEND PROPERTY COMPILE_DEFINITIONS MARIONETTE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(marionette_core PUBLIC glm::glm nlohmann_json::nlohmann_json ZLIB::ZLIB Threads::Threads)
 

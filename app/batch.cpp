@@ -1,5 +1,9 @@
 #include "app/batch.h"
 
+#include <algorithm>
+#include <atomic>
+#include <thread>
+
 #include "app/cli.h"
 #include "core/io/motion_file.h"
 
@@ -27,6 +31,25 @@ Result<std::filesystem::path> outputFor(const std::filesystem::path& in, const s
     std::filesystem::create_directories(out, ec);
     if (ec) return R::error(Code::Io, "cannot create output folder '" + out.string() + "': " + ec.message());
     return out / (in.stem().string() + "." + ext);
+}
+
+void parallelFor(size_t n, int jobs, const std::function<void(size_t)>& fn) {
+    if (n == 0) return;
+    size_t workers = jobs > 0 ? static_cast<size_t>(jobs) : std::max(1u, std::thread::hardware_concurrency());
+    workers = std::min(workers, n);
+    std::atomic<size_t> next{0};
+    auto run = [&] {
+        for (size_t i; (i = next.fetch_add(1)) < n;) fn(i);
+    };
+    std::vector<std::thread> pool;
+    for (size_t w = 1; w < workers; ++w) pool.emplace_back(run);
+    run();
+    for (auto& t : pool) t.join();
+}
+
+Result<int> parseJobs(const std::string& s) {
+    if (s.empty()) return 0;
+    return parseInt(s, "--jobs", 1, 256);
 }
 
 }  // namespace mar::app

@@ -1,6 +1,7 @@
 // Batch helpers shared by export, import and render: input lists, output naming, shards.
 #pragma once
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -19,5 +20,11 @@ Result<Shard> parseShard(const std::string& s);
 // out/<stem>.<ext>. Fails when several inputs would be written to one file.
 Result<std::filesystem::path> outputFor(const std::filesystem::path& in, const std::filesystem::path& out,
                                         const std::string& ext, size_t inputs);
+
+// Runs fn(0..n-1) on `jobs` threads (0 = one per core, at most n); each index exactly once. Work is
+// handed out one index at a time, so a slow item does not hold back the others.
+void parallelFor(size_t n, int jobs, const std::function<void(size_t)>& fn);
+// The worker count --jobs asks for: "" = one per core; else 1..256.
+Result<int> parseJobs(const std::string& s);
 
 }  // namespace mar::app

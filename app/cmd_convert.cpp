@@ -3,7 +3,9 @@
 // Formats follow the file extensions (core/io/motion_file.h); timelines (.txt STMC, project
 // .json) are composed first.
 #include <cstdio>
+#include <chrono>
 #include <cstdlib>
+#include <mutex>
 #include <fstream>
 #include <sstream>
 
@@ -27,6 +29,7 @@ const std::vector<OptionSpec> kExportOptions = {
     {"-o", true, "output file (one input) or folder (several inputs; needs --format)"},
     {"--format", true, "output format for a folder: json, bvh, glb, fbx, npz"},
     {"--shard", true, "k/n: process only every n-th input starting at the k-th (cluster job arrays)"},
+    {"--jobs", true, "N: export N inputs at a time (default: one per core)"},
     {"--bvh-order", true, "BVH rotation order, a permutation of XYZ (default ZXY)"},
     {"--bvh-units", true, "BVH units: m (default) or cm"},
     {"--quiet", false, "no progress lines"},
@@ -71,27 +74,43 @@ int cmdExport(const ArgList& argv) {
     }
     auto models = modelsFromArgs(*args);
     if (!models) return fail(models.message());
+    auto jobs = parseJobs(args->get("--jobs").value_or(""));
+    if (!jobs) return fail(jobs.message());
     std::string fmt = args->get("--format").value_or("");
     const auto& inputs = args->positional;
-    size_t mine = 0;
-    for (size_t i = 0; i < inputs.size(); ++i) mine += shard.contains(i);
+    std::vector<size_t> mine;
+    for (size_t i = 0; i < inputs.size(); ++i)
+        if (shard.contains(i)) mine.push_back(i);
+    // Output names are decided up front, so a naming error stops the batch before any work.
+    std::vector<std::filesystem::path> dst;
+    for (size_t i : mine) {
+        auto d = outputFor(inputs[i], *out, fmt, inputs.size());
+        if (!d) return fail(d.message());
+        dst.push_back(*d);
+    }
+    std::mutex mu;
     size_t done = 0, failed = 0;
     std::string firstError;
-    for (size_t i = 0; i < inputs.size(); ++i) {
-        if (!shard.contains(i)) continue;
-        auto dst = outputFor(inputs[i], *out, fmt, inputs.size());
-        if (!dst) return fail(dst.message());
-        auto m = loadMotionOrTimeline(inputs[i], *models);
-        Status st = m ? writeWithOptions(*m, *dst, *args) : m.status();
+    const auto t0 = std::chrono::steady_clock::now();
+    parallelFor(mine.size(), *jobs, [&](size_t k) {
+        const std::string& in = inputs[mine[k]];
+        auto m = loadMotionOrTimeline(in, *models);
+        Status st = m ? writeWithOptions(*m, dst[k], *args) : m.status();
+        std::lock_guard<std::mutex> lock(mu);
         ++done;
         if (!st) {
             ++failed;
-            if (firstError.empty()) firstError = inputs[i] + ": " + st.message();
-            if (inputs.size() > 1) std::fprintf(stderr, "[%zu/%zu] %s: %s\n", done, mine, inputs[i].c_str(), st.message().c_str());
+            if (firstError.empty()) firstError = in + ": " + st.message();
+            if (inputs.size() > 1) std::fprintf(stderr, "[%zu/%zu] %s: %s\n", done, mine.size(), in.c_str(), st.message().c_str());
         } else if (!args->has("--quiet")) {
-            std::printf("[%zu/%zu] %s -> %s\n", done, mine, inputs[i].c_str(), dst->c_str());
+            std::printf("[%zu/%zu] %s -> %s\n", done, mine.size(), in.c_str(), dst[k].c_str());
+            std::fflush(stdout);
         }
-    }
+    });
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (mine.size() > 1 && !args->has("--quiet"))
+        std::printf("exported %zu of %zu in %.2f s (%.1f clips/s)\n", done - failed, mine.size(), secs,
+                    secs > 0 ? static_cast<double>(done - failed) / secs : 0.0);
     if (failed) return fail(std::to_string(failed) + " of " + std::to_string(done) + " exports failed (first: " + firstError + ")");
     return 0;
 }

@@ -1,5 +1,11 @@
 // marionette render INPUT -o out.png (--frame N | --sheet --frames a:b:step)
+#include <sys/mman.h>
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <thread>
 
 #include <algorithm>
 #include <cmath>
@@ -32,6 +38,7 @@ const std::vector<OptionSpec> kRenderOptions = {
     {"--no-grid", false, "hide the ground grid"},
     {"--yaw", true, "camera yaw in degrees (0 = facing the character's rest front)"},
     {"--shard", true, "k/n: with several inputs, render only every n-th starting at the k-th"},
+    {"--jobs", true, "N: with several inputs, N render processes at a time (default: one per core)"},
     modelOption(),
     {"--help", false, "show this help"},
 };
@@ -40,7 +47,7 @@ void usage() {
     std::printf(
         "usage: marionette render INPUT.(json|bvh|glb|npz|txt) -o out.png [--frame N | --sheet [--frames a:b:step]]\n"
         "       marionette render INPUT -o out.mp4|out.gif [--frames a:b:step] [--size WxH]\n"
-        "       marionette render INPUT... -o FOLDER [--sheet] [--shard k/n]   (batch, with progress)\n"
+        "       marionette render INPUT... -o FOLDER [--sheet] [--shard k/n] [--jobs N]   (batch, with progress)\n"
         "Renders motions, or timelines (STMC .txt, project .json) composed with --model, headlessly\n"
         "(no display needed) to PNG frames, contact sheets or videos\n"
         "(videos need Debian's ffmpeg).\n\n%s",
@@ -67,15 +74,17 @@ int cmdRender(const ArgList& argv) {
             if (!ps) return fail(ps.message());
             shard = *ps;
         }
-        size_t mine = 0, done = 0;
-        for (size_t i = 0; i < args->positional.size(); ++i) mine += shard.contains(i);
+        auto jobs = parseJobs(args->get("--jobs").value_or(""));
+        if (!jobs) return fail(jobs.message());
+        std::vector<size_t> mine;
+        std::vector<ArgList> calls;
         for (size_t i = 0; i < args->positional.size(); ++i) {
             if (!shard.contains(i)) continue;
             auto dst = outputFor(args->positional[i], *out, "png", args->positional.size());
             if (!dst) return fail(dst.message());
             ArgList one;
             for (size_t k = 0; k < argv.size(); ++k) {
-                if (argv[k] == "-o" || argv[k] == "--shard") { ++k; continue; }
+                if (argv[k] == "-o" || argv[k] == "--shard" || argv[k] == "--jobs") { ++k; continue; }
                 bool positional = std::find(args->positional.begin(), args->positional.end(), argv[k]) != args->positional.end();
                 bool isValue = k > 0 && argv[k - 1].size() > 1 && argv[k - 1][0] == '-' && args->values.count(argv[k - 1]);
                 if (positional && !isValue) continue;
@@ -84,11 +93,54 @@ int cmdRender(const ArgList& argv) {
             one.insert(one.begin(), args->positional[i]);
             one.push_back("-o");
             one.push_back(dst->string());
-            ++done;
-            std::printf("[%zu/%zu] ", done, mine);
-            std::fflush(stdout);
-            if (int rc = cmdRender(one); rc != 0) return rc;
+            mine.push_back(i);
+            calls.push_back(std::move(one));
         }
+        // One GL context per process: workers are forked before any GL exists and take the next
+        // input from a counter in shared memory, so both cores stay busy to the end.
+        size_t workers = *jobs > 0 ? static_cast<size_t>(*jobs) : std::max(1u, std::thread::hardware_concurrency());
+        workers = std::max<size_t>(1, std::min(workers, calls.size()));
+        struct Shared {
+            std::atomic<size_t> next, done, failed;
+        };
+        void* mem = mmap(nullptr, sizeof(Shared), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+        if (mem == MAP_FAILED) return fail("cannot share the batch counter between render processes");
+        auto* sh = new (mem) Shared{{0}, {0}, {0}};
+        const auto t0 = std::chrono::steady_clock::now();
+        auto work = [&] {
+            for (size_t k; (k = sh->next.fetch_add(1)) < calls.size();) {
+                int rc = cmdRender(calls[k]);  // prints its own "wrote ..." line
+                size_t d = sh->done.fetch_add(1) + 1;
+                if (rc != 0) sh->failed.fetch_add(1);
+                std::printf("  [%zu/%zu] %s\n", d, calls.size(), args->positional[mine[k]].c_str());
+                std::fflush(stdout);
+            }
+        };
+        std::fflush(stdout);
+        std::vector<pid_t> kids;
+        for (size_t w = 0; w < workers && workers > 1; ++w) {
+            pid_t pid = fork();
+            if (pid == 0) {
+                work();
+                std::fflush(stdout);
+                _exit(0);
+            }
+            if (pid > 0) kids.push_back(pid);
+        }
+        if (kids.empty()) work();  // one job, or fork refused: render here
+        bool crashed = false;
+        for (pid_t pid : kids) {
+            int status = 0;
+            waitpid(pid, &status, 0);
+            crashed |= !WIFEXITED(status) || WEXITSTATUS(status) != 0;
+        }
+        const size_t failed = sh->failed.load(), done = sh->done.load();
+        munmap(mem, sizeof(Shared));
+        const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (crashed || done < calls.size()) return fail("a render worker stopped early: " + std::to_string(calls.size() - done) + " inputs not rendered");
+        std::printf("rendered %zu of %zu in %.2f s (%.1f clips/s, %zu processes)\n", done - failed, calls.size(), secs,
+                    secs > 0 ? static_cast<double>(done - failed) / secs : 0.0, kids.empty() ? size_t(1) : kids.size());
+        if (failed) return fail(std::to_string(failed) + " of " + std::to_string(calls.size()) + " renders failed");
         return 0;
     }
     const std::string outExt = fileExtension(*out);

@@ -17,6 +17,7 @@
 #include "bench/bench_editor.h"
 #include "app/commands.h"
 #include "core/body/mannequin.h"
+#include "core/body/mannequin_cache.h"
 #include "core/edit/operators.h"
 #include "core/io/bvh.h"
 #include "core/text/edit_parser.h"
@@ -201,10 +202,11 @@ int benchTimeline(int reps) {
         last->start += (flip++ % 2) ? 0.1 : -0.1;
         (void)warm.compose(d);
     });
-    std::printf("  cold compose                    %8.2f ms  (target < 50)\n", cold);
-    std::printf("  recompose, nothing changed      %8.2f ms\n", cached);
-    std::printf("  recompose after editing 1 clip  %8.2f ms  (target < 5)\n", edited);
-    std::printf("  recompose after dragging 1 clip %8.2f ms\n", dragged);
+    auto goal = [](double v, double target) { return v < target ? "met" : "NOT met"; };
+    std::printf("  cold compose                    %8.2f ms  (goal < 30: %s)\n", cold, goal(cold, 30));
+    std::printf("  recompose, nothing changed      %8.2f ms  (goal < 0.5: %s)\n", cached, goal(cached, 0.5));
+    std::printf("  recompose after editing 1 clip  %8.2f ms  (goal < 3: %s)\n", edited, goal(edited, 3));
+    std::printf("  recompose after dragging 1 clip %8.2f ms  (goal < 2: %s)\n", dragged, goal(dragged, 2));
     for (double minutes : {1.0, 5.0, 10.0}) {
         timeline::Document big = benchDocument(minutes * 60.0, 4, 30);
         auto a = Clock::now();
@@ -268,9 +270,32 @@ int cmdBench(const ArgList& argv) {
     std::printf("marionette bench (median of %d runs)\n", reps);
 
     BodyMesh mannequin;
-    double buildMs = medianMs(3, [&] { mannequin = buildMannequin(); });
+    double buildMs = medianMs(3, [&] { mannequin = meshMannequin(); });
     std::printf("  mannequin build                 %8.2f ms  (%zu vertices, %zu triangles)\n", buildMs,
                 mannequin.numVertices(), mannequin.numTriangles());
+    {
+        const std::string bytes = encodeBodyMesh(mannequin);
+        double readMs = medianMs(reps, [&] { (void)decodeBodyMesh(bytes); });
+        std::printf("  mannequin from the disk cache   %8.2f ms  (%.0f KiB; goal: start-up < 150 ms)\n", readMs, bytes.size() / 1024.0);
+        // Whole commands as a user runs them: process start, the body, the real work.
+        namespace fs = std::filesystem;
+        fs::path tmp = fs::temp_directory_path() / ("marionette_bench_start_" + std::to_string(::getpid()));
+        fs::create_directories(tmp);
+        Motion one = demoMotion(1.0f / 30.0f);
+        (void)writeMotionFile(one, tmp / "one.json");
+        const std::string self = fs::read_symlink("/proc/self/exe").string();
+        auto run = [&](const std::string& cmd) {
+            return medianMs(std::max(3, reps / 5), [&] { (void)!std::system((self + " " + cmd + " > /dev/null 2>&1").c_str()); });
+        };
+        double help = run("--help");
+        double exportMs = run("export " + (tmp / "one.json").string() + " -o " + (tmp / "one.glb").string());
+        double renderMs = run("render " + (tmp / "one.json").string() + " -o " + (tmp / "one.png").string());
+        std::printf("  command: --help                 %8.1f ms\n", help);
+        std::printf("  command: export 1 frame to glb  %8.1f ms  (goal < 150: %s)\n", exportMs, exportMs < 150 ? "met" : "NOT met");
+        std::printf("  command: render 1 frame 640x480 %8.1f ms  (goal < 400: %s)\n", renderMs, renderMs < 400 ? "met" : "NOT met");
+        std::error_code ec;
+        fs::remove_all(tmp, ec);
+    }
     Motion demo = demoMotion(4.0f);
     std::vector<vec3> out, nrm;
     int f = 0;

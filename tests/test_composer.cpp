@@ -11,6 +11,12 @@ using namespace mar::timeline;
 using namespace mar::test;
 
 namespace {
+bool sameFrames(const Motion& a, const Motion& b) {
+    if (a.numFrames() != b.numFrames()) return false;
+    for (int f = 0; f < a.numFrames(); ++f)
+        if (a.frames[f].root != b.frames[f].root || a.frames[f].rot != b.frames[f].rot) return false;
+    return true;
+}
 float wristAboveShoulder(const Motion& m, int from, int to) {
     int n = 0, above = 0;
     for (int f = from; f < to && f < m.numFrames(); ++f, ++n) {
@@ -161,6 +167,39 @@ TEST_CASE("incremental: moving a clip regenerates nothing, editing one regenerat
     d.clip(mid)->prompt = "turn left";
     Composition edited = c.compose(d);
     CHECK(edited.generated == 2);  // the turn and the walk after it
+}
+
+TEST_CASE("an unchanged document returns the last composition; any change, or other options, recomposes") {
+    Document d;
+    LaneId l1 = addLane(d, "1").id;
+    LaneId l2 = addLane(d, "2").id;
+    ClipId walk = addClip(d, l1, 0.0, 3.0, "walk forward").id;
+    ClipId wave = addClip(d, l2, 0.5, 2.0, "wave").id;
+    Composer c;
+    Composition first = c.compose(d);
+    Composition same = c.compose(d);
+    CHECK(same.generated == 0);
+    CHECK(sameFrames(same.motion, first.motion));
+    CHECK(same.owner == first.owner);
+    for (const ClipResult& r : same.clips) CHECK(r.cached);
+
+    // A change the clip cache does not see (placement only) must still move the result.
+    d.clip(wave)->start = 1.0;
+    Composition moved = c.compose(d);
+    CHECK(moved.generated == 0);
+    CHECK(moved.owner != first.owner);
+    Composer fresh;
+    CHECK(sameFrames(moved.motion, fresh.compose(d).motion));
+
+    // Lane flags, options and a mutation of a copy never serve a stale result.
+    d.lane(l2)->mute = true;
+    Composition muted = c.compose(d);
+    CHECK(muted.clips.size() == 1);
+    ComposeOptions noLock;
+    noLock.footLock = false;
+    CHECK(sameFrames(c.compose(d, noLock).motion, Composer().compose(d, noLock).motion));
+    d.clip(walk)->seed = 7;
+    CHECK(sameFrames(c.compose(d).motion, Composer().compose(d).motion));
 }
 
 TEST_CASE("the current version's edit chain is applied; switching versions changes the motion") {

@@ -4,11 +4,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <optional>
 #include <map>
 #include <queue>
 #include <unordered_map>
 
 #include "core/body/mannequin.h"
+#include "core/body/mannequin_cache.h"
+#include "support.h"
 
 using namespace mar;
 
@@ -375,4 +381,92 @@ TEST_CASE("mannequin: follows the skeleton's size") {
     }
     CHECK(hi - lo == doctest::Approx(0.8f * 1.75f).epsilon(0.03));
     CHECK(std::fabs(lo) < 0.01f);
+}
+
+namespace {
+
+Skeleton scaledSkeleton(float k) {
+    Skeleton s = defaultSkeleton();
+    for (vec3& o : s.offsets) o *= k;
+    return s;
+}
+
+bool sameMesh(const BodyMesh& a, const BodyMesh& b) {
+    return a.name == b.name && a.skeleton == b.skeleton && a.positions == b.positions && a.normals == b.normals &&
+           a.indices == b.indices && a.joints == b.joints && a.weights == b.weights;
+}
+
+// Sets an environment variable for one scope.
+struct EnvScope {
+    std::string name;
+    std::optional<std::string> old;
+    EnvScope(const char* n, const std::string& v) : name(n) {
+        if (const char* e = std::getenv(n)) old = e;
+        setenv(n, v.c_str(), 1);
+    }
+    ~EnvScope() { old ? (void)setenv(name.c_str(), old->c_str(), 1) : (void)unsetenv(name.c_str()); }
+};
+
+}  // namespace
+
+TEST_CASE("mannequin cache: the binary form round-trips and refuses damaged bytes") {
+    const BodyMesh& m = mannequin();
+    std::string bytes = encodeBodyMesh(m);
+    std::optional<BodyMesh> back = decodeBodyMesh(bytes);
+    REQUIRE(back);
+    CHECK(sameMesh(*back, m));
+    for (size_t cut : {size_t(0), size_t(7), size_t(20), bytes.size() / 2, bytes.size() - 1})
+        CHECK_FALSE(decodeBodyMesh(bytes.substr(0, cut)));
+    for (size_t at : {size_t(3), size_t(9), bytes.size() / 3, bytes.size() - 3}) {
+        std::string bad = bytes;
+        bad[at] ^= 0x5a;
+        CHECK_FALSE(decodeBodyMesh(bad));
+    }
+    CHECK_FALSE(decodeBodyMesh(bytes + "x"));
+}
+
+TEST_CASE("mannequin cache: a cached body is the meshed body, and a corrupt cache file is rebuilt") {
+    namespace fs = std::filesystem;
+    fs::path dir = test::outputDir() / "mannequin_cache";
+    fs::remove_all(dir);
+    EnvScope env("MARIONETTE_CACHE_DIR", dir.string());
+    const Skeleton tall = scaledSkeleton(1.07f), short_ = scaledSkeleton(0.93f);
+    const fs::path file = dir / mannequinCacheName(tall);
+
+    BodyMesh first = buildMannequin(tall);  // meshes and writes the cache
+    REQUIRE(fs::exists(file));
+    CHECK(sameMesh(first, meshMannequin(tall)));
+    buildMannequin(short_);  // another skeleton: the in-memory copy no longer answers for `tall`
+    BodyMesh cached = buildMannequin(tall);
+    CHECK(sameMesh(cached, first));
+
+    // Damage the file: the next build for that skeleton meshes again and repairs the file.
+    {
+        std::ofstream out(file, std::ios::binary | std::ios::trunc);
+        out << "MARBODY1 not a body";
+    }
+    buildMannequin(short_);
+    BodyMesh rebuilt = buildMannequin(tall);
+    CHECK(sameMesh(rebuilt, first));
+    std::ifstream in(file, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    CHECK(decodeBodyMesh(bytes).has_value());
+    for (const auto& e : fs::directory_iterator(dir))  // no temp files left behind
+        CHECK(e.path().extension() == ".bin");
+}
+
+TEST_CASE("mannequin cache: off with MARIONETTE_CACHE_DIR=none, harmless when the folder cannot be made") {
+    namespace fs = std::filesystem;
+    {
+        EnvScope env("MARIONETTE_CACHE_DIR", "none");
+        CHECK_FALSE(mannequinCacheDir());
+        CHECK(buildMannequin(scaledSkeleton(1.03f)).validate().isOk());
+    }
+    fs::path blocker = test::outputDir() / "mannequin_cache_blocker";
+    fs::remove_all(blocker);
+    { std::ofstream(blocker) << "a file where the cache folder would be"; }
+    EnvScope env("MARIONETTE_CACHE_DIR", (blocker / "sub").string());
+    BodyMesh m = buildMannequin(scaledSkeleton(0.97f));
+    CHECK(m.validate().isOk());
+    CHECK(fs::is_regular_file(blocker));
 }

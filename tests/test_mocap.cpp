@@ -358,6 +358,18 @@ TEST_CASE("auto routes to mocap where the library covers the action and to proce
     REQUIRE(lw);
     REQUIRE(ew);
     CHECK(lw->motion.frames.back().root == ew->motion.frames.back().root);
+    // The index-only read touches only the header and index, yet still refuses a file whose
+    // sections do not add up (cut short, or with bytes appended).
+    {
+        std::ifstream in(path, std::ios::binary);
+        std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        auto cut = test::outputDir() / "mocap_cut.mdb";
+        for (std::string variant : {bytes.substr(0, bytes.size() - 1), bytes + "x", bytes.substr(0, 20)}) {
+            std::ofstream(cut, std::ios::binary | std::ios::trunc) << variant;
+            CHECK_FALSE(mocap::readDatabase(cut, true));
+            CHECK_FALSE(mocap::readDatabase(cut, false));
+        }
+    }
     // A library that cannot be read: no mocap model, and a note saying why.
     std::string note;
     CHECK(mocap::loadLibrary(test::outputDir() / "no_such.mdb", &note) == nullptr);

@@ -573,7 +573,7 @@ void bindWeights(const BodyField& f, const Adjacency& adj, float s, BodyMesh& m)
 
 }  // namespace
 
-BodyMesh buildMannequin(const Skeleton& skelIn) {
+BodyMesh meshMannequin(const Skeleton& skelIn) {
     const Skeleton& skel = usableSkeleton(skelIn) ? skelIn : defaultSkeleton();
     auto J = skel.restPositions();
     float s = (J[Head].y - 0.5f * (J[LeftAnkle].y + J[RightAnkle].y)) / (1.555f - 0.085f);

@@ -16,6 +16,11 @@ namespace mar {
 // A skeleton with non-finite or degenerate offsets (no usable ankle-to-head height, or a body
 // larger than 10 m) is not meshed: the default skeleton's mannequin is returned instead, and
 // its `skeleton` field says so (it equals defaultSkeleton()).
+//
+// Meshing costs ~0.2 s, so buildMannequin() returns a copy kept in memory for the last skeleton and
+// otherwise reads a disk cache keyed by the skeleton and the mesher's own source (mannequin_cache.h).
+// meshMannequin() always meshes; the two are bit-identical.
 BodyMesh buildMannequin(const Skeleton& skel = defaultSkeleton());
+BodyMesh meshMannequin(const Skeleton& skel = defaultSkeleton());
 
 }  // namespace mar

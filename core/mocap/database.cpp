@@ -413,7 +413,12 @@ void decodeFrames(Clip& c) {
 }
 }  // namespace
 
-Result<Database> parseDatabase(std::string_view bytes, bool indexOnly) {
+namespace {
+constexpr size_t kHeaderBytes = sizeof kMagic + 4 * sizeof(uint32_t) + sizeof(uint64_t);
+
+// `fileSize`: the size of the whole file when `bytes` holds only its header and index (an
+// index-only read that never touches the frames); 0 when `bytes` is the whole file.
+Result<Database> parseDatabaseBytes(std::string_view bytes, bool indexOnly, uint64_t fileSize) {
     using R = Result<Database>;
     Reader hd{bytes};
     if (bytes.size() < sizeof kMagic || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
@@ -423,7 +428,12 @@ Result<Database> parseDatabase(std::string_view bytes, bool indexOnly) {
     uint64_t hash = hd.pod<uint64_t>();
     if (!hd.ok) return R::error("motion database: truncated header");
     if (version != kMdbVersion) return R::error("motion database: unsupported version " + std::to_string(version));
-    if (ixBytes > hd.left() || comp != hd.left() - ixBytes) return R::error("motion database: section sizes do not match the file");
+    if (fileSize) {
+        if (ixBytes > hd.left() || fileSize != kHeaderBytes + static_cast<uint64_t>(ixBytes) + comp)
+            return R::error("motion database: section sizes do not match the file");
+    } else if (ixBytes > hd.left() || comp != hd.left() - ixBytes) {
+        return R::error("motion database: section sizes do not match the file");
+    }
     // zlib cannot expand more than ~1032:1; a larger claim is a hostile header.
     if (raw > kMaxPayload || raw / 1032 > comp) return R::error("motion database: implausible payload size");
     std::string_view ixView = bytes.substr(hd.pos, ixBytes);
@@ -506,6 +516,9 @@ Result<Database> parseDatabase(std::string_view bytes, bool indexOnly) {
     db.finalize();
     return db;
 }
+}  // namespace
+
+Result<Database> parseDatabase(std::string_view bytes, bool indexOnly) { return parseDatabaseBytes(bytes, indexOnly, 0); }
 
 Status writeDatabase(const Database& db, const std::filesystem::path& path) {
     std::string bytes = serializeDatabase(db);
@@ -518,6 +531,21 @@ Result<Database> readDatabase(const std::filesystem::path& path, bool indexOnly)
     if (!in) return Result<Database>::error("cannot read motion database '" + path.string() + "'");
     std::streamoff size = in.tellg();
     if (size < 0 || size > static_cast<std::streamoff>(kMaxPayload)) return Result<Database>::error("motion database '" + path.string() + "' is too large");
+    if (indexOnly && size >= static_cast<std::streamoff>(kHeaderBytes)) {
+        // Only the header and the index: start-up of every command stays far from the 9 MB of frames.
+        std::string head(kHeaderBytes, '\0');
+        in.seekg(0);
+        if (!in.read(head.data(), kHeaderBytes)) return Result<Database>::error("cannot read motion database '" + path.string() + "'");
+        uint32_t ixBytes = 0;
+        std::memcpy(&ixBytes, head.data() + sizeof kMagic + sizeof(uint32_t), sizeof ixBytes);
+        if (ixBytes <= static_cast<uint64_t>(size) - kHeaderBytes) {
+            head.resize(kHeaderBytes + ixBytes);
+            if (!in.read(head.data() + kHeaderBytes, ixBytes)) return Result<Database>::error("cannot read motion database '" + path.string() + "'");
+            auto r = parseDatabaseBytes(head, true, static_cast<uint64_t>(size));
+            if (!r) return Result<Database>::error(path.filename().string() + ": " + r.message());
+            return r;
+        }
+    }
     std::unique_ptr<char[]> bytes(new char[static_cast<size_t>(size) + 1]);  // uninitialised: read fills it
     in.seekg(0);
     if (!in.read(bytes.get(), size)) return Result<Database>::error("cannot read motion database '" + path.string() + "'");

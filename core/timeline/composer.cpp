@@ -189,6 +189,19 @@ void Composer::trimCache() {
 }
 
 Composition Composer::compose(const Document& doc, const ComposeOptions& opt) {
+    if (last_ && last_->opt == opt && last_->doc == doc) {
+        Composition out = last_->result;
+        out.reused = static_cast<int>(out.clips.size());
+        out.generated = 0;
+        for (ClipResult& r : out.clips) r.cached = true;
+        return out;
+    }
+    Composition out = composeFresh(doc, opt);
+    last_.emplace(Last{doc, opt, out});
+    return out;
+}
+
+Composition Composer::composeFresh(const Document& doc, const ComposeOptions& opt) {
     ++tick_;
     Composition out;
     const Skeleton& skel = defaultSkeleton();

@@ -64,6 +64,7 @@ struct Composition {
 struct ComposeOptions {
     bool footLock = true;
     bool groundClamp = true;
+    bool operator==(const ComposeOptions&) const = default;
 };
 
 // Holds the generation cache between calls (an explicit context object; one per worker) and the
@@ -75,7 +76,10 @@ public:
     const model::ModelSet& models() const { return models_; }
     Composition compose(const Document& doc, const ComposeOptions& opt = {});
     size_t cacheSize() const { return cache_.size(); }
-    void clearCache() { cache_.clear(); }
+    void clearCache() {
+        cache_.clear();
+        last_.reset();
+    }
     // Drops entries not used by the last compose() (called automatically past a size limit).
     void trimCache();
 
@@ -92,8 +96,17 @@ private:
     static uint64_t clipKey(const Clip& c, const model::MotionModel* m, int frames, double speed, int repeat, uint64_t prevKey);
     Entry generateEntry(const Clip& c, const model::MotionModel* m, int frames, double speed, int repeat,
                         const std::optional<Pose>& prevEnd) const;
+    Composition composeFresh(const Document& doc, const ComposeOptions& opt);
     model::ModelSet models_;
     std::map<uint64_t, Entry> cache_;
+    // The last call's input and result: an unchanged document (the editor recomposes every frame
+    // it is asked to) returns the previous composition without touching a frame.
+    struct Last {
+        Document doc;
+        ComposeOptions opt;
+        Composition result;
+    };
+    std::optional<Last> last_;
     uint64_t tick_ = 0;
 };
 
