@@ -23,6 +23,7 @@ find_package(PkgConfig REQUIRED)
 find_package(glm REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(PNG REQUIRED)
 find_package(glfw3 3.3 REQUIRED)
 find_package(Threads REQUIRED)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
@@ -72,7 +73,7 @@ add_custom_command(
 # ---- render: GL 3.3 core renderer and its three contexts (no ImGui) ----
 file(GLOB RENDER_SOURCES CONFIGURE_DEPENDS render/*.cpp)
 add_library(marionette_render STATIC ${RENDER_SOURCES} ${SHADER_CPP})
-target_link_libraries(marionette_render PUBLIC marionette_core glfw PkgConfig::STB ${CMAKE_DL_LIBS})
+target_link_libraries(marionette_render PUBLIC marionette_core glfw PkgConfig::STB PNG::PNG ${CMAKE_DL_LIBS})
 
 # ---- ui: the editor (Dear ImGui) ----
 file(GLOB UI_SOURCES CONFIGURE_DEPENDS ui/*.cpp)

@@ -15,6 +15,7 @@
 #include "app/edit_coverage.h"
 #include "app/mocap_reference.h"
 #include "bench/bench_editor.h"
+#include "bench/bench_sheet.h"
 #include "app/commands.h"
 #include "core/body/mannequin.h"
 #include "core/body/mannequin_cache.h"
@@ -225,6 +226,8 @@ const std::vector<OptionSpec> kBenchOptions = {
     {"--edits", true, "edit-text coverage of a file (one edit per line) and edit timing"},
     {"--io", false, "file I/O figures: BVH import MB/s, glb/fbx export, assimp side by side"},
     {"--editor", false, "editor UI frame time, prompt-to-motion latency, peak memory (OSMesa)"},
+    {"--sheet", false, "contact sheet and single-frame render commands: wall time and peak memory"},
+    {"--peer", false, "with --sheet: Blender renders the same frames in the same run, when installed"},
     {"--timeline", false, "timeline composition figures only (cold, after one edit, 1/5/10 minute timelines)"},
     {"--mocap", true, "reference figures (speed, cadence, bob, wave rate, part activity) of the BVH files in a folder"},
     {"--help", false, "show this help"},
@@ -265,6 +268,7 @@ int cmdBench(const ArgList& argv) {
     if (auto d = args->get("--mocap")) return compareWithMocap(*d);
     if (args->has("--timeline")) return benchTimeline(args->has("--quick") ? 5 : 15);
     if (args->has("--editor")) return runEditorBench();
+    if (args->has("--sheet")) return runSheetBench(args->has("--peer"), args->has("--quick") ? 3 : 5);
     if (args->has("--io")) return benchIo(args->has("--quick") ? 3 : 7);
     const int reps = args->has("--quick") ? 5 : 25;
     std::printf("marionette bench (median of %d runs)\n", reps);

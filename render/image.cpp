@@ -1,7 +1,7 @@
 #include "render/image.h"
 
 #include <stb_image.h>
-#include <stb_image_write.h>
+#include <png.h>
 
 #include <algorithm>
 #include <cmath>
@@ -14,8 +14,18 @@ Status writePng(const std::filesystem::path& path, const Image& img) {
         return Status::error("cannot write an empty image");
     std::error_code ec;
     if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), ec);
-    if (!stbi_write_png(path.c_str(), img.width, img.height, 4, img.rgba.data(), img.width * 4))
-        return Status::error("cannot write PNG '" + path.string() + "'");
+    // libpng with zlib's fast setting: stb's own deflate was a third of a contact sheet's time.
+    png_image png{};
+    png.version = PNG_IMAGE_VERSION;
+    png.width = static_cast<png_uint_32>(img.width);
+    png.height = static_cast<png_uint_32>(img.height);
+    png.format = PNG_FORMAT_RGBA;
+    png.flags = PNG_IMAGE_FLAG_FAST;
+    if (!png_image_write_to_file(&png, path.c_str(), 0, img.rgba.data(), img.width * 4, nullptr)) {
+        std::string why = png.message;
+        png_image_free(&png);
+        return Status::error("cannot write PNG '" + path.string() + "': " + why);
+    }
     return Status::ok();
 }
 
