@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "core/motion/motion.h"
 
@@ -35,5 +36,10 @@ MotionFigures measureMotion(const Motion& m);
 // Imports and measures every *.bvh in `dir`, printing one block per clip and a summary table.
 // Returns 0 when at least one clip was measured, 1 (with a one-line reason) otherwise.
 int runMocapReference(const std::string& dir);
+
+// `bench --naturalness [DIR...]` (bench/naturalness.cpp): real clips against both models, per
+// action, figure by figure. No DIR: ../shared/data (or $MARIONETTE_SHARED_DATA) bvh/ and the
+// held-back CMU trials; skipped with a message (exit 0) when absent.
+int runNaturalness(const std::vector<std::string>& dirs);
 
 }  // namespace mar::app

@@ -225,6 +225,7 @@ const std::vector<OptionSpec> kBenchOptions = {
     {"--editor", false, "editor UI frame time, prompt-to-motion latency, peak memory (OSMesa)"},
     {"--timeline", false, "timeline composition figures only (cold, after one edit, 1/5/10 minute timelines)"},
     {"--mocap", true, "reference figures (speed, cadence, bob, wave rate, part activity) of the BVH files in a folder"},
+    {"--naturalness", false, "naturalness figures, real clips (DIR... or ../shared/data) against both models, per action"},
     {"--help", false, "show this help"},
 };
 
@@ -234,10 +235,11 @@ int cmdBench(const ArgList& argv) {
     auto args = parseArgs(argv, kBenchOptions);
     if (!args) return fail(args.message());
     if (args->has("--help")) {
-        std::printf("usage: marionette bench [--quick]\nPrints median timings of the hot paths.\n\n%s", formatOptions(kBenchOptions).c_str());
+        std::printf("usage: marionette bench [--quick] | --naturalness [DIR...] | ...\nPrints median timings of the hot paths.\n\n%s", formatOptions(kBenchOptions).c_str());
         return 0;
     }
-    if (!args->positional.empty()) return fail("bench takes no positional arguments");
+    if (args->has("--naturalness")) return runNaturalness(args->positional);
+    if (!args->positional.empty()) return fail("bench takes no positional arguments (except --naturalness DIR...)");
     if (auto p = args->get("--prompts")) return runPromptCoverage(*p);
     if (auto e = args->get("--edits")) {
         int rc = runEditCoverage(*e);

@@ -9,61 +9,14 @@
 #include <vector>
 
 #include "core/io/bvh_retarget.h"
+#include "core/metrics/naturalness.h"
 #include "core/motion/kinematics.h"
 
 namespace mar::app {
 namespace {
 
-float percentile(std::vector<float> v, float q) {
-    if (v.empty()) return NAN;
-    std::sort(v.begin(), v.end());
-    float x = q * static_cast<float>(v.size() - 1);
-    size_t i = static_cast<size_t>(x);
-    size_t k = std::min(i + 1, v.size() - 1);
-    return v[i] + (v[k] - v[i]) * (x - static_cast<float>(i));
-}
-
-// Centred moving average over `w` frames (odd), clamped at the ends.
-std::vector<float> smooth(const std::vector<float>& v, int w) {
-    std::vector<float> o(v.size());
-    int h = w / 2, n = static_cast<int>(v.size());
-    for (int i = 0; i < n; ++i) {
-        double s = 0.0;
-        int c = 0;
-        for (int k = std::max(0, i - h); k <= std::min(n - 1, i + h); ++k, ++c) s += v[k];
-        o[i] = static_cast<float>(s / c);
-    }
-    return o;
-}
-
-// Frames of swing peaks: local maxima of the ankle height at least `minRise` above the stance
-// level, separated by a return below half that rise. The stance level is the lowest height within
-// `window` frames either side, so floors that drift or slope in the capture do not hide steps.
-std::vector<int> swingPeaks(const std::vector<float>& h, float minRise, int window) {
-    std::vector<int> peaks;
-    const int n = static_cast<int>(h.size());
-    std::vector<float> base(h.size());
-    for (int f = 0; f < n; ++f)
-        base[f] = *std::min_element(h.begin() + std::max(0, f - window), h.begin() + std::min(n, f + window + 1));
-    int best = -1;
-    bool inSwing = false;
-    for (int f = 0; f < n; ++f) {
-        float r = h[f] - base[f];
-        if (!inSwing && r > minRise) {
-            inSwing = true;
-            best = f;
-        }
-        if (inSwing) {
-            if (h[f] - base[f] > h[best] - base[best]) best = f;
-            if (r < 0.5f * minRise) {
-                peaks.push_back(best);
-                inSwing = false;
-            }
-        }
-    }
-    if (inSwing && best > 0 && best < n - 1) peaks.push_back(best);
-    return peaks;
-}
+using metrics::percentile;
+std::vector<float> smooth(const std::vector<float>& v, int w) { return metrics::movingAverage(v, w); }
 
 float angleBetween(const quat& a, const quat& b) { return 2.0f * std::acos(std::min(1.0f, std::fabs(glm::dot(a, b)))); }
 
@@ -110,13 +63,7 @@ MotionFigures measureMotion(const Motion& m) {
     }
 
     // Steps: swing peaks of either ankle.
-    std::vector<int> all;
-    for (int a : {LeftAnkle, RightAnkle}) {
-        std::vector<float> h(n);
-        for (int f = 0; f < n; ++f) h[f] = P[f][a].y;
-        for (int p : swingPeaks(smooth(h, 3), 0.04f, static_cast<int>(std::lround(0.75f * m.fps)))) all.push_back(p);
-    }
-    std::sort(all.begin(), all.end());
+    std::vector<int> all = metrics::stepFrames(m, P);
     r.steps = static_cast<int>(all.size());
     if (all.size() >= 2 && all.back() > all.front())
         r.cadence = 60.0f * static_cast<float>(all.size() - 1) / (static_cast<float>(all.back() - all.front()) / m.fps);

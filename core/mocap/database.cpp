@@ -564,10 +564,6 @@ Status applyLabels(Database& db, std::string_view text, int* unmatched) {
     return Status::ok();
 }
 
-namespace {
-
-struct TrialInfo { float fps = 0; std::string description; };
-
 std::map<std::string, TrialInfo> readTrials(const std::filesystem::path& p) {
     std::map<std::string, TrialInfo> out;
     std::ifstream in(p);
@@ -595,6 +591,8 @@ std::map<std::string, TrialInfo> readTrials(const std::filesystem::path& p) {
     }
     return out;
 }
+
+namespace {
 
 // A whole-trial label from the description when the label file has none for the trial.
 std::string actionFromDescription(std::string d) {
@@ -645,6 +643,29 @@ Result<Motion> importOne(const std::filesystem::path& p, float fpsOverride) {
 
 }  // namespace
 
+Result<Motion> importLibraryClip(const std::filesystem::path& p, float fps, int* leadDropped, int* dropped) {
+    auto m = importOne(p, fps);
+    if (!m) return m;
+    if (m->frames.size() < 2) return Result<Motion>::error("too short");
+    // Onto the default skeleton: positions scaled by the size ratio (feet stay on y = 0).
+    float k = defaultSkeleton().offsets[0].y / std::max(1e-3f, m->skeleton.offsets[0].y);
+    int a = 0, b = m->numFrames() - 1;
+    while (a < b && isTPose(m->frames[a])) ++a;
+    while (b > a && isTPose(m->frames[b])) --b;
+    if (leadDropped) *leadDropped = a;
+    if (dropped) *dropped = a + (m->numFrames() - 1 - b);
+    Motion trimmed;
+    trimmed.fps = kDefaultFps;
+    for (int f = a; f <= b; ++f) {
+        Pose q = m->frames[f];
+        q.root *= k;
+        trimmed.frames.push_back(q);
+    }
+    sanitize(trimmed);
+    trimmed.contacts = rig::detectContacts(trimmed);
+    return trimmed;
+}
+
 Result<Database> buildDatabase(const std::filesystem::path& dir, const BuildOptions& opt, BuildReport* report) {
     using R = Result<Database>;
     namespace fs = std::filesystem;
@@ -666,30 +687,18 @@ Result<Database> buildDatabase(const std::filesystem::path& dir, const BuildOpti
         std::string stem = p.stem().string();
         if (std::find(opt.exclude.begin(), opt.exclude.end(), stem) != opt.exclude.end()) { ++rep.excluded; continue; }
         float fps = trials.count(stem) ? trials[stem].fps : 0.0f;
-        auto m = importOne(p, fps);
-        if (!m || m->frames.size() < 2) {
+        int dropped = 0, lead = 0;
+        auto m = importLibraryClip(p, fps, &lead, &dropped);
+        if (!m) {
             ++rep.skipped;
-            rep.warnings.push_back(p.filename().string() + ": " + (m ? std::string("too short") : m.message()));
+            rep.warnings.push_back(p.filename().string() + ": " + m.message());
             continue;
         }
-        // Onto the default skeleton: positions scaled by the size ratio (feet stay on y = 0).
-        float k = defaultSkeleton().offsets[0].y / std::max(1e-3f, m->skeleton.offsets[0].y);
+        Motion trimmed = std::move(*m);
         Clip c;
         c.name = stem;
-        int a = 0, b = m->numFrames() - 1;
-        while (a < b && isTPose(m->frames[a])) ++a;
-        while (b > a && isTPose(m->frames[b])) --b;
-        rep.droppedFrames += a + (m->numFrames() - 1 - b);
-        c.trimmedS = a / kDefaultFps;
-        Motion trimmed;
-        trimmed.fps = kDefaultFps;
-        for (int f = a; f <= b; ++f) {
-            Pose q = m->frames[f];
-            q.root *= k;
-            trimmed.frames.push_back(q);
-        }
-        sanitize(trimmed);
-        trimmed.contacts = rig::detectContacts(trimmed);
+        rep.droppedFrames += dropped;
+        c.trimmedS = lead / kDefaultFps;
         c.frames = std::move(trimmed.frames);
         c.contacts = std::move(trimmed.contacts);
         db.clips.push_back(std::move(c));

@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -107,6 +108,15 @@ struct BuildReport {
     int imported = 0, skipped = 0, excluded = 0, labelled = 0, autoLabelled = 0, droppedFrames = 0;
     std::vector<std::string> warnings;      // "07_03.amc: ..." per failed file
 };
+
+// One clip the way the build imports it: at 30 fps (`fps` > 0 overrides the file's rate, e.g.
+// from trials.tsv), reference T-pose frames at either end dropped (*leadDropped at the start,
+// *dropped in all), positions scaled onto the default skeleton, contacts detected.
+Result<Motion> importLibraryClip(const std::filesystem::path& path, float fps = 0, int* leadDropped = nullptr, int* dropped = nullptr);
+
+// trials.tsv (CMU's per-trial table, tab separated, a header naming the columns): by trial stem.
+struct TrialInfo { float fps = 0; std::string description; };
+std::map<std::string, TrialInfo> readTrials(const std::filesystem::path& path);
 
 // Imports every .bvh, .amc (with its .asf) and AMASS .npz under `dir` (recursive, sorted).
 Result<Database> buildDatabase(const std::filesystem::path& dir, const BuildOptions& opt = {}, BuildReport* report = nullptr);
