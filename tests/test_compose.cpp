@@ -3,6 +3,8 @@
 
 #include "core/compose/plan_motion.h"
 #include "core/compose/teach.h"
+#include "core/models/builtin.h"
+#include "core/rig/rig.h"
 #include "synth_checks.h"
 
 using namespace mar;
@@ -145,4 +147,74 @@ TEST_CASE("a simultaneous step stitches a wave onto a walk") {
     CHECK(above > static_cast<int>(pos.size()) / 2);           // the wave's arm
     CHECK(m.frames.back().root.z - m.frames.front().root.z > 1.0f);  // the walk's legs
     CHECK_FALSE(pm->conflicts.empty());                          // the walk's right arm swing was overridden
+}
+
+namespace {
+float horizontalSpeed(const Motion& m, int f) {
+    int a = std::max(0, f - 1), b = std::min(m.numFrames() - 1, f + 1);
+    vec3 d = m.frames[b].root - m.frames[a].root;
+    return std::hypot(d.x, d.z) * m.fps / static_cast<float>(std::max(1, b - a));
+}
+// Mean joint distance to the neutral stance, both taken relative to the pelvis (position and heading).
+float fromNeutral(const Pose& p) {
+    Pose a = p, n = rig::neutralStance(defaultSkeleton());
+    a.rot[0] = removeYaw(a.rot[0]);
+    a.root = n.root;
+    auto ja = jointPositions(defaultSkeleton(), a), jn = jointPositions(defaultSkeleton(), n);
+    float s = 0;
+    for (int j = 0; j < kNumJoints; ++j) s += glm::length(ja[j] - jn[j]);
+    return s / kNumJoints;
+}
+}  // namespace
+
+TEST_CASE("across steps: a walk decelerates into a sit, a run takes off into a jump (both models)") {
+    auto set = models::builtinModels();
+    for (const char* name : {"procedural", "auto"}) {  // auto: walks and runs from the database when it has them
+        const model::MotionModel* mdl = set.find(name);
+        if (!mdl) {
+            MESSAGE("no " << name << " model: " << models::libraryNote());
+            continue;
+        }
+        CAPTURE(name);
+        PlanOptions o;
+        o.model = mdl;
+        ActionPlan sit;
+        sit.steps = {{spec("walk")}, {spec("sit")}};
+        auto pm = motionFromPlan(sit, o);
+        REQUIRE(pm);
+        const Motion& m = pm->motion;
+        const int b = pm->steps[1].firstFrame, k = static_cast<int>(std::lround(0.3f * m.fps));
+        REQUIRE(b > k);
+        // Still moving into the sit: no stop between the steps, and slowing down as it begins
+        // (along the walk; the sit then moves the pelvis back over the seat on its own).
+        vec3 dir = m.frames[b - 1].root - m.frames[b - 3].root;
+        dir.y = 0;
+        REQUIRE(glm::length(dir) > 1e-3f);
+        dir = glm::normalize(dir);
+        auto forward = [&](int f) { return glm::dot(m.frames[f + 1].root - m.frames[f - 1].root, dir) * 0.5f * m.fps; };
+        for (int f = b - k; f <= b + 1; ++f) {
+            CAPTURE(f);
+            CHECK(forward(f) > 0.05f);
+        }
+        CHECK(forward(b + 2) < 0.5f * forward(b - k));
+        // Never back at the neutral standing pose around the boundary.
+        float least = 1e9f;
+        for (int f = b - k; f <= b + k; ++f) least = std::min(least, fromNeutral(m.frames[f]));
+        CHECK(least > 0.01f);
+        Plausibility p = checkPlausibility(m);
+        CHECK(p.penetration < kMaxPenetration);
+
+        // A jump after a run carries the run's speed; a jump alone stays in place.
+        ActionPlan runJump;
+        runJump.steps = {{spec("run")}, {spec("jump")}};
+        auto rj = motionFromPlan(runJump, o);
+        REQUIRE(rj);
+        const Motion& r = rj->motion;
+        const int jb = rj->steps[1].firstFrame;
+        CHECK(horizontalSpeed(r, jb) > 0.8f);
+        vec3 rd = r.frames[jb - 1].root - r.frames[jb - 3].root;
+        rd.y = 0;
+        REQUIRE(glm::length(rd) > 1e-3f);
+        CHECK(glm::dot(r.frames.back().root - r.frames[jb].root, glm::normalize(rd)) > 0.5f);  // carried forward
+    }
 }

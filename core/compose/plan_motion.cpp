@@ -9,6 +9,27 @@
 
 namespace mar::compose {
 
+namespace {
+
+// Moving like a person across steps (issue 11 item 7): a gait followed by a step that is not a
+// gait does not stop and stand first. The gait is made kCarryExtra longer and cut, at most at
+// its planned length, at the last frame still moving at kCarryKeep of its cruising speed (the
+// models' own stop and settling to a stance fall behind the cut); the next step inherits the
+// body's horizontal velocity, decaying with a time constant: short for settling into a sit or
+// a stance, longer for a jump taking off from a run.
+constexpr float kCarryExtra = 1.0f;      // s generated beyond the planned length
+constexpr float kCarryKeep = 0.5f;       // of the cruising (median) speed
+constexpr float kCarryTau = 0.15f;       // s
+constexpr float kCarryTauJump = 0.35f;   // s
+
+bool isGait(const ActionSpec& a) { return a.action == "walk" || a.action == "run" || a.action == "jog"; }
+bool hasGait(const std::vector<ActionSpec>& step) { return std::any_of(step.begin(), step.end(), isGait); }
+bool isTakeOff(const std::vector<ActionSpec>& step) {
+    return std::any_of(step.begin(), step.end(), [](const ActionSpec& a) { return a.action == "jump" || a.action == "hop"; });
+}
+
+}  // namespace
+
 Result<PlanMotion> motionFromPlan(const ActionPlan& plan, const PlanOptions& opt) {
     using R = Result<PlanMotion>;
     if (plan.steps.empty()) return R::error("the plan has no steps");
@@ -40,6 +61,8 @@ Result<PlanMotion> motionFromPlan(const ActionPlan& plan, const PlanOptions& opt
     std::optional<Pose> start = opt.start;
     for (size_t si = 0; si < plan.steps.size(); ++si) {
         const auto& step = plan.steps[si];
+        const bool carryOut = si + 1 < plan.steps.size() && hasGait(step) && !hasGait(plan.steps[si + 1]);
+        const bool carryIn = si > 0 && hasGait(plan.steps[si - 1]) && !hasGait(step);
         std::vector<Motion> motions;
         std::vector<PartMotion> parts;
         std::vector<std::string> stepModels;
@@ -48,7 +71,7 @@ Result<PlanMotion> motionFromPlan(const ActionPlan& plan, const PlanOptions& opt
             model::StepRequest req;
             req.spec = step[ai];
             for (const auto& w : step[ai].words) req.text += (req.text.empty() ? "" : " ") + w;
-            req.duration = dur[si];
+            req.duration = dur[si] + (carryOut ? kCarryExtra : 0.0f);
             req.seed = opt.seed * 7919u + static_cast<uint32_t>(si * 31 + ai);
             req.start = start;
             if (!out.motion.frames.empty()) {
@@ -64,6 +87,30 @@ Result<PlanMotion> motionFromPlan(const ActionPlan& plan, const PlanOptions& opt
         }
         for (size_t i = 0; i < parts.size(); ++i) parts[i].motion = &motions[i];
         StitchResult st = stitchAll(parts);
+        if (carryOut && st.motion.numFrames() > 4) {
+            const Motion& g = st.motion;
+            std::vector<float> v(g.numFrames());
+            for (int f = 0; f < g.numFrames(); ++f) {
+                int a = std::max(0, f - 1), b = std::min(g.numFrames() - 1, f + 1);
+                vec3 d = g.frames[b].root - g.frames[a].root;
+                v[f] = std::hypot(d.x, d.z) * g.fps / static_cast<float>(b - a);
+            }
+            std::vector<float> sorted = v;
+            std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+            const float cruise = sorted[sorted.size() / 2];
+            const int planned = std::min(g.numFrames(), static_cast<int>(std::lround(dur[si] * g.fps)) + 1);
+            int c = planned - 1;
+            while (c > planned / 2 && v[c] < kCarryKeep * cruise) --c;
+            st.motion.frames.resize(c + 1);
+            if (!st.motion.contacts.empty()) st.motion.contacts.resize(c + 1);
+        }
+        // The velocity the body arrives with (world, horizontal), for the step after a gait.
+        vec3 v0(0.0f);
+        if (carryIn && out.motion.numFrames() >= 3) {
+            int n = out.motion.numFrames();
+            v0 = (out.motion.frames[n - 1].root - out.motion.frames[n - 3].root) * (0.5f * out.motion.fps);
+            v0.y = 0.0f;
+        }
         for (auto& c : st.conflicts) out.conflicts.push_back(c);
         PlanMotion::StepInfo info;
         for (const auto& a : step) info.actions.push_back(a.action);
@@ -71,6 +118,13 @@ Result<PlanMotion> motionFromPlan(const ActionPlan& plan, const PlanOptions& opt
         for (const auto& p : parts) info.parts |= p.parts;
         AppendReport rep = appendTeach(out.motion, st.motion, si == 0 ? 0 : opt.transitionFrames, true);
         info.firstFrame = rep.boundaryFrame;
+        if (carryIn && glm::length(v0) > 1e-3f) {
+            const float tau = isTakeOff(step) ? kCarryTauJump : kCarryTau;
+            for (int f = rep.boundaryFrame; f < out.motion.numFrames(); ++f) {
+                float t = static_cast<float>(f - rep.boundaryFrame + 1) / out.motion.fps;
+                out.motion.frames[f].root += v0 * (tau * (1.0f - std::exp(-t / tau)));
+            }
+        }
         info.numFrames = st.motion.numFrames();
         info.transitionBefore = rep.distanceBefore;
         info.transitionAfter = rep.distanceAfter;
