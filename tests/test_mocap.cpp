@@ -11,6 +11,7 @@
 #include <fstream>
 
 #include "core/edit/operators.h"
+#include "core/metrics/naturalness.h"
 #include "core/io/bvh.h"
 #include "core/mocap/database.h"
 #include "core/mocap/mocap_model.h"
@@ -366,4 +367,35 @@ TEST_CASE("auto routes to mocap where the library covers the action and to proce
     auto set = models::builtinModels();
     CHECK((set.find("mocap") != nullptr) == models::libraryNote().empty());
     CHECK(set.find("procedural") != nullptr);
+}
+
+TEST_CASE("mocap walk from the committed library keeps the captured trunk motion and covers the ground") {
+    std::string note;
+    auto db = mocap::loadLibrary({}, &note);
+    if (!db) {
+        MESSAGE("skipped: " << note);
+        return;
+    }
+    mocap::MocapModel mm(db);
+    using metrics::Figure;
+    for (uint32_t seed = 1; seed <= 3; ++seed) {
+        CAPTURE(seed);
+        model::StepRequest r;
+        r.spec = spec("walk");
+        r.duration = 6.0f;
+        r.seed = seed;
+        auto out = mm.generate(r);
+        REQUIRE(out);
+        metrics::Figures f = metrics::measureNaturalness(out->motion, partBit(Part::Head));
+        auto at = [&](Figure k) { return f[static_cast<int>(k)]; };
+        // Playback keeps the pelvis' yaw and the shoulders' counter-rotation of the capture
+        // (real walks: pelvis 12-56 deg, shoulder line 7-68 deg, speed +-11-68% in a stride).
+        CHECK(at(Figure::PelvisYaw) > 10.0f);
+        CHECK(at(Figure::ShoulderYaw) > 7.0f);
+        CHECK(at(Figure::SpeedVariation) > 8.0f);
+        // The clip plays at a rate that makes its legs cover the trajectory: little slide, no
+        // knee pop beyond the real clips' largest one-frame change (31 deg).
+        CHECK(at(Figure::FootSlide) < 0.5f);
+        CHECK(at(Figure::KneeStepMax) < 31.0f);
+    }
 }

@@ -48,7 +48,9 @@ Trajectory buildTrajectory(const ActionSpec& spec, float T, int frames) {
     const auto& p = spec.params;
     const std::string& a = spec.action;
     float spd = speedOf(spec);
-    float v = a == "run" ? 2.9f : a == "jog" ? 2.1f : a == "walk" ? 1.25f : a == "side_step" ? 0.56f : 0.0f;
+    // A run at the captured runs' speed (CMU 02_03 2.3 m/s, the dev clip 2.5 m/s), not the
+    // procedural 2.9: the database has no faster running, and its legs must cover the ground.
+    float v = a == "run" ? 2.5f : a == "jog" ? 2.1f : a == "walk" ? 1.25f : a == "side_step" ? 0.56f : 0.0f;
     float per = a == "run" || a == "jog" ? 0.36f : a == "side_step" ? 0.8f : 0.55f;  // s per step (repetitions.json)
     vec3 dir(0, 0, 1);
     float pathTurn = 0, turnTotal = 0;
@@ -102,6 +104,7 @@ Trajectory buildTrajectory(const ActionSpec& spec, float T, int frames) {
 }
 
 // A database frame relative to its own smoothed path: what playback carries over to ours.
+constexpr int kPathHalfWindow = 16;  // frames
 struct LocalPose {
     std::array<quat, kNumJoints> rot;  // rot[0]: pelvis without the path heading
     vec3 root;                         // x, z: sway off the smoothed path (path frame); y: height
@@ -112,7 +115,9 @@ LocalPose localPose(const Clip& c, int i) {
     float sx = 0, sz = 0;
     vec3 mean(0.0f);
     int cnt = 0;
-    for (int k = -8; k <= 8; ++k) {
+    // About one walking stride either side: a shorter window follows the pelvis' yaw and sway
+    // oscillation (a half-stride average keeps ~60% of it) and playback would lose that part.
+    for (int k = -kPathHalfWindow; k <= kPathHalfWindow; ++k) {
         const Pose& q = c.frames[std::clamp(i + k, 0, n - 1)];
         float h = headingOf(q.rot[0]);
         sx += std::sin(h);
@@ -129,6 +134,24 @@ LocalPose localPose(const Clip& c, int i) {
     vec3 d = yawRotation(-hs) * vec3(p.root.x - mean.x, 0.0f, p.root.z - mean.z);
     l.root = vec3(d.x, p.root.y, d.z);
     return l;
+}
+
+// Between frames i and i+1 (t in [0, 1)): played at a rate other than the capture's.
+LocalPose localPoseAt(const Clip& c, int i, float t) {
+    LocalPose a = localPose(c, i);
+    if (t <= 1e-4f || i + 1 >= c.numFrames()) return a;
+    LocalPose b = localPose(c, i + 1);
+    for (int j = 0; j < kNumJoints; ++j) a.rot[j] = normalizeSafe(slerpShortest(a.rot[j], b.rot[j], t));
+    a.root = a.root + (b.root - a.root) * t;
+    return a;
+}
+
+// Horizontal root speed of a clip around frame i (m/s), over +-4 frames.
+float clipSpeed(const Clip& c, int i) {
+    int a = std::max(0, i - 4), b = std::min(c.numFrames() - 1, i + 4);
+    if (b <= a) return 0.0f;
+    vec3 d = c.frames[b].root - c.frames[a].root;
+    return std::hypot(d.x, d.z) * kDefaultFps / static_cast<float>(b - a);
 }
 
 Pose toCanonical(const Pose& w, float h, const vec3& o) {
@@ -366,14 +389,27 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
     std::vector<Pose> out;
     std::vector<FootContact> contacts;
     out.reserve(N);
+    // Root speed normalisation: the clip plays faster or slower (within kMinRate..kMaxRate) so
+    // its legs cover the ground the trajectory does; what is left over is foot locking's, whose
+    // corrections (released in a few frames after each contact) would otherwise pop the knees.
+    constexpr float kMinRate = 0.8f, kMaxRate = 1.15f;
+    float phase = 0.0f;  // fraction of the way from idx to idx + 1
     for (int f = 0; f < N; ++f) {
         if (f > 0) {
-            ++idx;
+            float want = glm::length(tr.pos[f + 1] - tr.pos[f]) * kDefaultFps, have = clipSpeed(db.clips[clip], idx);
+            float rate = want > 0.4f && have > 0.4f ? std::clamp(want / have, kMinRate, kMaxRate) : 1.0f;
+            phase += rate;
+            int adv = static_cast<int>(phase);
+            phase -= static_cast<float>(adv);
+            idx += adv;
             sinceJump += 1.0f / kDefaultFps;
         }
         const Clip& c = db.clips[clip];
         bool atEnd = idx >= c.numFrames() - 1;
-        if (atEnd) idx = c.numFrames() - 1;
+        if (atEnd) {
+            idx = c.numFrames() - 1;
+            phase = 0.0f;
+        }
         if (f > 0 && (f % std::max(1, opt_.searchEvery) == 0 || atEnd)) {
             int g = db.clipStart[clip] + idx;
             std::copy(db.feature(g), db.feature(g) + 15, q);
@@ -383,9 +419,10 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
             bool near = b.second >= 0 && db.frameClip[b.second] == clip && std::abs(db.frameIndex[b.second] - idx) <= 3;
             if (b.second >= 0 && !near && b.first < curCost * 0.9f) {
                 // Inertialize: the offset from the new source to what would have played now.
-                LocalPose cont = apply(localPose(c, idx), decay(sinceJump));
+                LocalPose cont = apply(localPoseAt(c, idx, phase), decay(sinceJump));
                 clip = db.frameClip[b.second];
                 idx = db.frameIndex[b.second];
+                phase = 0.0f;
                 LocalPose nw = localPose(db.clips[clip], idx);
                 for (int j = 0; j < kNumJoints; ++j) offR[j] = normalizeSafe(alignSign(cont.rot[j], nw.rot[j]) * glm::inverse(nw.rot[j]));
                 offP = cont.root - nw.root;
@@ -393,13 +430,13 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
                 ++gStats.jumps;
             }
         }
-        LocalPose l = apply(localPose(db.clips[clip], idx), decay(sinceJump));
+        LocalPose l = apply(localPoseAt(db.clips[clip], idx, phase), decay(sinceJump));
         Pose p;
         p.rot = l.rot;
         p.rot[0] = normalizeSafe(yawRotation(tr.face[f]) * l.rot[0]);
         p.root = tr.pos[f] + yawed(tr.face[f], l.root.x, l.root.z) + vec3(0, l.root.y, 0);
         out.push_back(p);
-        contacts.push_back(db.clips[clip].contacts[idx]);
+        contacts.push_back(db.clips[clip].contacts[std::min(db.clips[clip].numFrames() - 1, idx + (phase >= 0.5f ? 1 : 0))]);
     }
     gStats.searchMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     model::StepMotion sm;
