@@ -71,6 +71,7 @@ target_link_libraries(marionette_ui PUBLIC marionette_render PkgConfig::IMGUI Th
 file(GLOB APP_SOURCES CONFIGURE_DEPENDS app/*.cpp bench/*.cpp)
 add_executable(marionette ${APP_SOURCES})
 target_link_libraries(marionette PRIVATE marionette_ui)
+set_property(SOURCE bench/bench.cpp APPEND PROPERTY COMPILE_DEFINITIONS MARIONETTE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 if(MARIONETTE_TESTS)
   enable_testing()

@@ -15,6 +15,8 @@
 #include "app/edit_coverage.h"
 #include "app/mocap_reference.h"
 #include "bench/bench_editor.h"
+#include "bench/bench_semantics.h"
+#include "app/inputs.h"
 #include "app/commands.h"
 #include "core/body/mannequin.h"
 #include "core/edit/operators.h"
@@ -225,8 +227,44 @@ const std::vector<OptionSpec> kBenchOptions = {
     {"--editor", false, "editor UI frame time, prompt-to-motion latency, peak memory (OSMesa)"},
     {"--timeline", false, "timeline composition figures only (cold, after one edit, 1/5/10 minute timelines)"},
     {"--mocap", true, "reference figures (speed, cadence, bob, wave rate, part activity) of the BVH files in a folder"},
+    {"--semantics", false, "semantic checker: calibration on real captures, pass rate per category of the test set"},
+    {"--seeds", true, "with --semantics: seeds, comma-separated (default 1,2,3)"},
+    {"--every", true, "with --semantics: run every n-th case (default 1)"},
+    {"--cases", true, "with --semantics: folder of prompts.tsv / edits.tsv (default tests/semantics of the source tree)"},
+    {"--data", true, "with --semantics: the shared data folder for calibration (default ../shared/data)"},
+    modelOption(),
     {"--help", false, "show this help"},
 };
+
+int semanticsBench(const Args& args) {
+    SemanticsBenchOptions o;
+    namespace fs = std::filesystem;
+    o.casesDir = args.get("--cases").value_or(fs::exists("tests/semantics/prompts.tsv") ? "tests/semantics"
+                                                                                       : MARIONETTE_SOURCE_DIR "/tests/semantics");
+    o.dataDir = args.get("--data").value_or(fs::exists("../shared/data") ? "../shared/data" : MARIONETTE_SOURCE_DIR "/../shared/data");
+    if (auto s = args.get("--seeds")) {
+        o.seeds.clear();
+        size_t a = 0;
+        while (a <= s->size()) {
+            size_t b = s->find(',', a);
+            if (b == std::string::npos) b = s->size();
+            auto v = parseInt(s->substr(a, b - a), "--seeds", 0, 2147483647L);
+            if (!v) return fail(v.message());
+            o.seeds.push_back(static_cast<uint32_t>(*v));
+            a = b + 1;
+        }
+    }
+    if (auto e = args.get("--every")) {
+        auto v = parseInt(*e, "--every", 1, 1000);
+        if (!v) return fail(v.message());
+        o.every = *v;
+    }
+    auto models = modelsFromArgs(args);
+    if (!models) return fail(models.message());
+    o.model = models->defaultModel();
+    o.modelName = args.get("--model").value_or("auto");
+    return runSemanticsBench(o);
+}
 
 }  // namespace
 
@@ -238,6 +276,7 @@ int cmdBench(const ArgList& argv) {
         return 0;
     }
     if (!args->positional.empty()) return fail("bench takes no positional arguments");
+    if (args->has("--semantics")) return semanticsBench(*args);
     if (auto p = args->get("--prompts")) return runPromptCoverage(*p);
     if (auto e = args->get("--edits")) {
         int rc = runEditCoverage(*e);

@@ -1,0 +1,154 @@
+// Semantic checker (issue 13): each predicate on synthetic motions built to pass or fail it,
+// the predicate grammar, calibration on real captures (skipped without ../shared/data), and a
+// sample of the test set with a floor on its pass rate far below the benchmark goal.
+#include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "core/math/rotation.h"
+#include "core/metrics/semantic_suite.h"
+#include "support.h"
+
+using namespace mar;
+using namespace mar::metrics;
+
+namespace {
+
+Motion still(int n) {
+    Motion m;
+    m.frames.assign(static_cast<size_t>(n), Pose::rest(m.skeleton));
+    return m;
+}
+
+bool holds(const std::string& text, const Motion& m, const Motion* source = nullptr) {
+    auto p = parsePredicates(text);
+    REQUIRE_MESSAGE(p, p.message());
+    SemanticFeatures f = semanticFeatures(m), s;
+    if (source) s = semanticFeatures(*source);
+    for (const auto& x : *p)
+        if (!evaluatePredicate(x, f, source ? &s : nullptr).pass) return false;
+    return true;
+}
+
+}  // namespace
+
+TEST_CASE("predicate grammar: measures, operators, relations, errors") {
+    auto p = parsePredicates("fwd >= 1; hand both ; d.flights == 1; r.tempo <= 0.8; wrist:L-head >= 0; h2.fwd > 0.3");
+    REQUIRE(p);
+    REQUIRE(p->size() == 6);
+    CHECK((*p)[1].measure == "hand");
+    CHECK((*p)[1].arg == "both");
+    CHECK((*p)[2].relation == 'd');
+    CHECK((*p)[3].relation == 'r');
+    CHECK((*p)[3].value == doctest::Approx(0.8f));
+    CHECK_FALSE(parsePredicates("speediness >= 1"));
+    CHECK_FALSE(parsePredicates("fwd => 1"));
+    CHECK_FALSE(parsePredicates("fwd >= far"));
+    CHECK_FALSE(parsePredicates("hand middle"));
+    CHECK_FALSE(parsePredicates(" ; "));
+}
+
+TEST_CASE("displacement and heading are measured in the start frame") {
+    Motion m = still(31);
+    const quat yaw = yawRotation(deg2rad(90.0f));  // facing +X = the world's left of +Z
+    for (int f = 0; f <= 30; ++f) {
+        m.frames[f].rot[Pelvis] = yaw;
+        m.frames[f].root += vec3(0.05f * f, 0, 0);  // 1.5 m along its own forward
+    }
+    CHECK(holds("fwd >= 1.4; net >= 1.4; path >= 1.4", m));
+    CHECK_FALSE(holds("left >= 0.3", m));
+    CHECK_FALSE(holds("back >= 0.3", m));
+    CHECK(holds("aturn <= 1", m));
+
+    Motion t = still(31);
+    for (int f = 0; f <= 30; ++f) t.frames[f].rot[Pelvis] = yawRotation(deg2rad(-6.0f * f));  // 180 deg to the right
+    CHECK(holds("turn <= -170; turn >= -190; aturn >= 170; net <= 0.01", t));
+    CHECK_FALSE(holds("turn >= 0", t));
+}
+
+TEST_CASE("flights need both soles off the floor and the pelvis up; height and dips") {
+    Motion m = still(60);
+    for (int f = 20; f < 28; ++f) m.frames[f].root.y += 0.2f;  // 8 frames airborne
+    for (int f = 40; f < 42; ++f) m.frames[f].root.y += 0.2f;  // 2 frames: a bump, not a flight
+    CHECK(holds("flights == 1", m));
+    CHECK(holds("low >= 0.95; dips == 0", m));
+
+    Motion s = still(90);
+    for (int f = 0; f < 90; ++f) s.frames[f].root.y -= 0.4f * std::max(0.0f, std::sin(f / 89.0f * 3.0f * 3.14159f));  // 3 dips
+    CHECK(holds("dips == 3; low <= 0.6; flights == 0", s));
+    CHECK(holds("lowm <= 0.6", s));
+    CHECK_FALSE(holds("crouched >= 0.9", s));
+}
+
+TEST_CASE("which hand moves, wrist heights, cycles") {
+    Motion m = still(61);
+    for (int f = 0; f <= 60; ++f) {
+        // Right arm up (T-pose arm rotated 70 deg about +Z... negative for the right side) and swung laterally.
+        float swing = 0.5f * std::sin(f / 60.0f * 4.0f * 6.28318f);
+        m.frames[f].rot[RightShoulder] = glm::angleAxis(deg2rad(-70.0f), vec3(0, 0, 1)) * glm::angleAxis(swing, vec3(0, 1, 0));
+    }
+    // The rest pose's arms are horizontal; which direction is "up" depends on the rotation sign,
+    // so accept the one that raises the wrist.
+    SemanticFeatures f = semanticFeatures(m);
+    if (f.wristShoulder[1] < 0.1f)
+        for (int k = 0; k <= 60; ++k) {
+            float swing = 0.5f * std::sin(k / 60.0f * 4.0f * 6.28318f);
+            m.frames[k].rot[RightShoulder] = glm::angleAxis(deg2rad(70.0f), vec3(0, 0, 1)) * glm::angleAxis(swing, vec3(0, 1, 0));
+        }
+    CHECK(holds("hand R; wrist:R-shoulder >= 0.2; cycles:R >= 3", m));
+    CHECK_FALSE(holds("hand L", m));
+    CHECK_FALSE(holds("hand both", m));
+    CHECK(holds("cycles:L == 0", m));
+    Motion st = still(10);
+    CHECK_FALSE(holds("hand R", st));
+}
+
+TEST_CASE("edit relations compare with the source") {
+    Motion a = still(30), b = still(30);
+    for (int f = 0; f < 30; ++f) b.frames[f].root.y -= 0.1f;
+    CHECK(holds("d.lowm <= -0.09", b, &a));
+    CHECK_FALSE(holds("d.lowm >= 0.05", b, &a));
+    CHECK_FALSE(holds("d.lowm <= -0.09", b));  // no source: a relation cannot hold
+}
+
+TEST_CASE("calibration: real captures pass their kind's predicates and fail the others") {
+    auto data = test::sharedDataDir();
+    if (!data) {
+        MESSAGE("skipped: ../shared/data is absent");
+        return;
+    }
+    auto rows = calibrateOnCaptures(data->string());
+    if (rows.empty()) {
+        MESSAGE("skipped: no calibration captures in ../shared/data");
+        return;
+    }
+    for (const auto& r : rows) {
+        INFO(r.clip << " (" << r.kind << ") " << r.error);
+        CHECK(r.error.empty());
+        for (const auto& [o, want] : r.checks) {
+            INFO(o.detail << " expected to " << (want ? "pass" : "fail"));
+            CHECK(o.pass == want);
+        }
+    }
+}
+
+TEST_CASE("the semantic test set loads and a sample passes above a floor") {
+    const std::string dir = std::string(MARIONETTE_SOURCE_DIR) + "/tests/semantics";
+    auto prompts = loadSemanticCases(dir + "/prompts.tsv", false);
+    auto edits = loadSemanticCases(dir + "/edits.tsv", true);
+    REQUIRE_MESSAGE(prompts, prompts.message());
+    REQUIRE_MESSAGE(edits, edits.message());
+    CHECK(prompts->size() >= 250);
+    CHECK(edits->size() >= 120);
+    // Every 5th case on seed 1 with the default model. The floor is far below the goal (95 % /
+    // 90 %) so that model changes elsewhere do not make this flaky; the benchmark reports the rate.
+    auto rate = [](const std::vector<SemanticCase>& cases) {
+        int pass = 0, total = 0;
+        for (size_t i = 0; i < cases.size(); i += 5, ++total) pass += runSemanticCase(cases[i], 1).pass;
+        return static_cast<double>(pass) / total;
+    };
+    double p = rate(*prompts), e = rate(*edits);
+    MESSAGE("sample pass rate: prompts " << 100.0 * p << " %, edits " << 100.0 * e << " %");
+    CHECK(p >= 0.6);
+    CHECK(e >= 0.5);
+}
