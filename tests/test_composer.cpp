@@ -194,3 +194,35 @@ TEST_CASE("the current version's edit chain is applied; switching versions chang
     CHECK(back.generated == 0);
     CHECK(maxJointDifference(back.motion, a.motion) == 0.0f);
 }
+
+TEST_CASE("an edit that swaps sides moves the clip's parts: a left-hand wave over a walk waves the left hand") {
+    Document d;
+    LaneId l1 = addLane(d, "1").id, l2 = addLane(d, "2").id;
+    addClip(d, l1, 0.0, 4.0, "walk forward");
+    ClipId wave = addClip(d, l2, 0.5, 3.0, "wave with the right hand").id;
+    Composer c;
+    auto raised = [](const Motion& m, int wrist, int shoulder) {
+        int n = 0;
+        for (const Pose& p : m.frames) {
+            auto j = jointPositions(m.skeleton, p);
+            n += j[wrist].y > j[shoulder].y;
+        }
+        return n;
+    };
+    Composition a = c.compose(d);
+    CHECK(raised(a.motion, RightWrist, RightShoulder) > 30);
+    Clip* clip = d.clip(wave);
+    Version v;
+    v.id = d.newId();
+    v.parent = clip->currentVersion;
+    v.editText = "with the left hand";
+    clip->versions.push_back(v);
+    clip->currentVersion = v.id;
+    Composition b = c.compose(d);
+    CHECK(raised(b.motion, LeftWrist, LeftShoulder) > 30);
+    CHECK(raised(b.motion, RightWrist, RightShoulder) < 5);
+    const ClipResult* r = b.result(wave);
+    REQUIRE(r);
+    CHECK((r->parts & partBit(Part::LeftArm)) != 0);
+    CHECK((r->parts & partBit(Part::RightArm)) == 0);
+}

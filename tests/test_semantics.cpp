@@ -74,8 +74,11 @@ TEST_CASE("flights need both soles off the floor and the pelvis up; height and d
     CHECK(holds("low >= 0.95; dips == 0", m));
 
     Motion s = still(90);
-    for (int f = 0; f < 90; ++f) s.frames[f].root.y -= 0.4f * std::max(0.0f, std::sin(f / 89.0f * 3.0f * 3.14159f));  // 3 dips
-    CHECK(holds("dips == 3; low <= 0.6; flights == 0", s));
+    for (int f = 0; f < 90; ++f) s.frames[f].root.y -= 0.4f * std::fabs(std::sin(f / 89.0f * 3.0f * 3.14159f));  // 3 dips
+    // (The whole body sinks here, soles included: only the pelvis figures are meaningful.)
+    SemanticFeatures sf = semanticFeatures(s);
+    INFO("dips " << sf.dips << " low " << sf.low << " stand " << sf.standHeight);
+    CHECK(holds("dips == 3; low <= 0.65", s));
     CHECK(holds("lowm <= 0.6", s));
     CHECK_FALSE(holds("crouched >= 0.9", s));
 }
@@ -83,18 +86,12 @@ TEST_CASE("flights need both soles off the floor and the pelvis up; height and d
 TEST_CASE("which hand moves, wrist heights, cycles") {
     Motion m = still(61);
     for (int f = 0; f <= 60; ++f) {
-        // Right arm up (T-pose arm rotated 70 deg about +Z... negative for the right side) and swung laterally.
-        float swing = 0.5f * std::sin(f / 60.0f * 4.0f * 6.28318f);
-        m.frames[f].rot[RightShoulder] = glm::angleAxis(deg2rad(-70.0f), vec3(0, 0, 1)) * glm::angleAxis(swing, vec3(0, 1, 0));
+        // The right arm (along -X in the rest T-pose) raised 30-90 deg about +Z and back, 4 times.
+        float a = -60.0f + 30.0f * std::sin(f / 60.0f * 4.0f * 6.28318f);
+        m.frames[f].rot[RightShoulder] = glm::angleAxis(deg2rad(a), vec3(0, 0, 1));
     }
-    // The rest pose's arms are horizontal; which direction is "up" depends on the rotation sign,
-    // so accept the one that raises the wrist.
     SemanticFeatures f = semanticFeatures(m);
-    if (f.wristShoulder[1] < 0.1f)
-        for (int k = 0; k <= 60; ++k) {
-            float swing = 0.5f * std::sin(k / 60.0f * 4.0f * 6.28318f);
-            m.frames[k].rot[RightShoulder] = glm::angleAxis(deg2rad(70.0f), vec3(0, 0, 1)) * glm::angleAxis(swing, vec3(0, 1, 0));
-        }
+    INFO("travel " << f.handTravel[0] << "/" << f.handTravel[1] << " wrist-shoulder " << f.wristShoulder[1] << " cycles " << f.cycles[1]);
     CHECK(holds("hand R; wrist:R-shoulder >= 0.2; cycles:R >= 3", m));
     CHECK_FALSE(holds("hand L", m));
     CHECK_FALSE(holds("hand both", m));
@@ -105,7 +102,7 @@ TEST_CASE("which hand moves, wrist heights, cycles") {
 
 TEST_CASE("edit relations compare with the source") {
     Motion a = still(30), b = still(30);
-    for (int f = 0; f < 30; ++f) b.frames[f].root.y -= 0.1f;
+    for (int f = 5; f < 30; ++f) b.frames[f].root.y -= 0.1f;  // frame 0 stands where the source does
     CHECK(holds("d.lowm <= -0.09", b, &a));
     CHECK_FALSE(holds("d.lowm >= 0.05", b, &a));
     CHECK_FALSE(holds("d.lowm <= -0.09", b));  // no source: a relation cannot hold

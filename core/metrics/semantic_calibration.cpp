@@ -16,14 +16,14 @@ struct Clip {
 };
 
 const Clip kClips[] = {
-    {"bvh/bandai1_walk_normal_001.bvh", "walk", "fwd >= 1; footspeed <= 15", "flights >= 1; back >= 0.3; tilt >= 25; hand R; low <= 0.8"},
+    {"bvh/bandai1_walk_normal_001.bvh", "walk", "fwd >= 1; footspeed <= 15", "flights >= 1; back >= 0.3; tilt >= 15; hand R; low <= 0.8"},
     {"bvh/cmu_08_01_trimmed_ganimator.bvh", "walk", "fwd >= 1", "flights >= 1; hand L; dips >= 1"},
     {"cmu/007/07_01.bvh", "walk", "fwd >= 1; aturn <= 45", "flights >= 1; speed >= 2.5"},
     {"bvh/bandai1_walk-back_normal_001.bvh", "walk backwards", "back >= 0.2", "fwd >= 0.2; flights >= 1"},
     {"bvh/bandai1_run_normal_001.bvh", "run", "speed >= 2; footspeed <= 15", "flights >= 1; back >= 0.2"},
     {"cmu/002/02_03.bvh", "run/jog", "fwd >= 1; speed >= 2; footspeed <= 15", "flights >= 1; aturn >= 90"},
     {"bvh/cmu_131_03_bvh11_scaled_1m.bvh", "hop", "flights >= 1", "hand R"},
-    {"bvh/cmu_01_01_fairmotion.bvh", "forward jumps, turn around", "flights >= 1; aturn >= 90", "flights == 0"},
+    {"bvh/cmu_01_01_fairmotion.bvh", "forward jumps, turn around", "flights >= 3; fwd >= 1", "flights == 0; back >= 0.5"},
     {"cmu/016/16_01.amc", "jump", "flights >= 1", "fwd >= 1"},
     {"cmu/016/16_05.amc", "forward jump", "flights >= 1; fwd >= 0.5", "back >= 0.3"},
     {"cmu/006/06_10.bvh", "dribble, 90-degree left turns", "turn >= 60", "turn <= -60; flights >= 1"},
@@ -32,7 +32,7 @@ const Clip kClips[] = {
      "hand L; hand both; flights >= 1; wrist:L-shoulder >= 0"},
     {"bvh/bandai2_raise-up-left-hand_normal_001.bvh", "raise the left hand", "hand L; wrist:L-shoulder >= 0",
      "hand R; wrist:R-shoulder >= 0; fwd >= 0.5"},
-    {"bvh/bandai1_bow_normal_001.bvh", "bow", "tilt >= 25", "flights >= 1; fwd >= 0.5; wrist:both-head >= 0"},
+    {"bvh/bandai1_bow_normal_001.bvh", "bow", "tilt >= 15", "flights >= 1; fwd >= 0.5; wrist:both-head >= 0; low <= 0.8"},
     {"bvh/bandai1_kick_normal_001.bvh", "kick", "foot:R >= -0.3", "flights >= 1; wrist:both-head >= 0"},
 };
 

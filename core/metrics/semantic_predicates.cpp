@@ -4,6 +4,7 @@
 #include <cfloat>
 #include <cmath>
 #include <cstdio>
+#include <numeric>
 #include <sstream>
 
 #include "core/math/rotation.h"
@@ -68,8 +69,7 @@ SemanticFeatures features(const Motion& m, bool halves) {
         for (int j : s) restFloor = std::min(restFloor, rest[j].y);
     r.standHeight = std::max(0.3f, rest[Pelvis].y - restFloor);
 
-    // Soles: the lower of ankle and foot joint above where it is when standing; the floor is the
-    // clip's low sole level (captures are not always at y = 0).
+    // Soles: the lower of ankle and foot joint above where it is when standing.
     std::vector<std::array<float, 2>> sole(n);
     std::vector<float> lowest(n);
     for (int f = 0; f < n; ++f) {
@@ -80,9 +80,10 @@ SemanticFeatures features(const Motion& m, bool halves) {
         }
         lowest[f] = std::min(sole[f][0], sole[f][1]);
     }
-    std::vector<float> sorted = lowest;
-    std::sort(sorted.begin(), sorted.end());
-    const float floorY = sorted[static_cast<size_t>(0.05f * static_cast<float>(n - 1))];
+    // The floor is where the lower sole is at the start (captures are not always at y = 0); a
+    // body that starts in the air is taken to start on the floor.
+    const int head = std::min(n, 3);
+    const float floorY = std::accumulate(lowest.begin(), lowest.begin() + head, 0.0f) / static_cast<float>(head);
     for (auto& s : sole) s = {s[0] - floorY, s[1] - floorY};
 
     // Heading (unwrapped) and the start frame.
@@ -122,16 +123,29 @@ SemanticFeatures features(const Motion& m, bool halves) {
         }
     }
     r.crouched = static_cast<float>(crouched) / static_cast<float>(n);
+    // Airborne: both soles above the local floor (the lowest sole within +-0.5 s, so captures
+    // whose floor drifts do not fly) for >= 0.1 s, with the pelvis up near standing height and
+    // above its usual level (a run's short float with bent knees is not a jump).
     const int minAir = std::max(2, static_cast<int>(std::lround(0.1f * m.fps)));
+    const int win = std::max(1, static_cast<int>(std::lround(0.5f * m.fps)));
+    std::vector<float> localFloor(n), phLocal(n);
+    for (int f = 0; f < n; ++f) {
+        localFloor[f] = *std::min_element(lowest.begin() + std::max(0, f - win), lowest.begin() + std::min(n, f + win + 1)) - floorY;
+        phLocal[f] = ph[f] - localFloor[f] / r.standHeight;
+    }
+    std::vector<float> phSorted = phLocal;
+    std::sort(phSorted.begin(), phSorted.end());
+    const float liftOff = std::max(0.95f, phSorted[phSorted.size() / 2] + 0.04f);
+    auto airborne = [&](int f) { return std::min(sole[f][0], sole[f][1]) > localFloor[f] + kFlightSole; };
     for (int f = 0; f < n;) {
-        if (std::min(sole[f][0], sole[f][1]) <= kFlightSole) {
+        if (!airborne(f)) {
             ++f;
             continue;
         }
         int e = f;
         float top = 0.0f;
-        while (e < n && std::min(sole[e][0], sole[e][1]) > kFlightSole) top = std::max(top, ph[e++]);
-        if (e - f >= minAir && top >= 0.97f) ++r.flights;
+        while (e < n && airborne(e)) top = std::max(top, phLocal[e++]);
+        if (e - f >= minAir && top >= liftOff) ++r.flights;
         f = e;
     }
 

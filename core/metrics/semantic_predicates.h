@@ -37,7 +37,7 @@
 
 namespace mar::metrics {
 
-constexpr float kFlightSole = 0.04f;   // m above the floor for both soles = airborne
+constexpr float kFlightSole = 0.05f;   // m above the local floor for both soles = airborne
 constexpr float kHandMoves = 0.25f;    // m of wrist travel in the body frame = the hand moves
 
 struct SemanticFeatures {

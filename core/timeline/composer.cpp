@@ -77,6 +77,44 @@ uint64_t Composer::clipKey(const Clip& c, const model::MotionModel* m, int frame
     return h.h;
 }
 
+namespace {
+
+// The parts a clip drives after its edits: an edit that swaps sides or moves other parts than the
+// prompt named changes which parts the clip owns ("with the left hand" on a right-hand wave: the
+// left arm, no longer the right). Sides swap when an edit in the chain mirrors or swaps sides;
+// any part the edits changed by more than 5 degrees joins, unless it now only holds still after
+// a side swap (the arm that stopped waving).
+PartSet editedParts(PartSet parts, const Motion& before, const Motion& after, const std::vector<const Version*>& chain) {
+    const int n = std::min(before.numFrames(), after.numFrames());
+    auto changed = [&](Part p) {
+        for (int f = 0; f < n; ++f)
+            for (int j : partJoints(p))
+                if (rad2deg(2.0f * std::acos(std::min(1.0f, std::fabs(glm::dot(before.frames[f].rot[j], after.frames[f].rot[j]))))) > 5.0f)
+                    return true;
+        return false;
+    };
+    PartSet out = parts;
+    for (const Version* v : chain)
+        for (const auto& op : parseEdit(v->editText).ops) {
+            if (op.op == EditOp::Mirror || op.op == EditOp::SideSwap) {
+                PartSet m = 0;
+                for (int pi = 0; pi < kNumParts; ++pi)
+                    if (out & partBit(static_cast<Part>(pi))) m |= partBit(mirrorPart(static_cast<Part>(pi)));
+                out = m;
+                continue;
+            }
+            // Parts an edit names (or the action it adds) join the clip where it changed them;
+            // timing edits move everything and name nothing new.
+            if (op.op == EditOp::Speed || op.op == EditOp::Timing || op.op == EditOp::Repetitions) continue;
+            PartSet named = op.parts | (op.action ? op.action->parts : 0u);
+            for (int pi = 0; pi < kNumParts; ++pi)
+                if ((named & partBit(static_cast<Part>(pi))) && changed(static_cast<Part>(pi))) out |= partBit(static_cast<Part>(pi));
+        }
+    return out ? out : parts;
+}
+
+}  // namespace
+
 Composer::Entry Composer::generateEntry(const Clip& c, const model::MotionModel* model, int frames, double speed, int repeat,
                                         const std::optional<Pose>& prevEnd) const {
     const Skeleton& skel = defaultSkeleton();
@@ -161,7 +199,9 @@ Composer::Entry Composer::generateEntry(const Clip& c, const model::MotionModel*
             edit::EditContext known = edit::contextFromPlan(plan, e.parts);
             ctx.sourceAction = known.sourceAction;
             ctx.sourceParts = known.sourceParts;
-            e.motion = applyEdits(fit(pm->motion));
+            Motion generated = fit(pm->motion);
+            e.motion = applyEdits(generated);
+            if (!c.partsOverride && !chain.empty()) e.parts = editedParts(e.parts, generated, e.motion, chain);
         }
     }
     sanitize(e.motion);
