@@ -226,8 +226,12 @@ bool MocapModel::covers(const ActionSpec& spec) const {
     if (a == "turn") return index_->secondsOf(a) >= 30.0f;
     if (isLocomotion(a)) return index_->secondsOf(a) >= 2.0f;
     // Discrete actions: hand-labelled segments only (whole-trial labels from descriptions are too coarse).
+    // A direction the prompt asks for ("jump to the left", a turning jump) must be in the data:
+    // a captured jump in place is not a jump to the left.
     for (const Segment& s : index_->segments)
-        if (s.action == a && (s.quality == Quality::Good || s.quality == Quality::Ok) && s.end - s.start >= 0.3f) return true;
+        if (s.action == a && (s.quality == Quality::Good || s.quality == Quality::Ok) && s.end - s.start >= 0.3f &&
+            (!spec.params.direction || s.direction == spec.params.direction))
+            return true;
     return false;
 }
 

@@ -167,6 +167,13 @@ void jump(GenContext& c, Motion& m) {
     float v0 = std::sqrt(2.0f * g * height);
     float flightT = 2.0f * v0 / g;
     float dist = forward ? 0.8f * amp : backward ? -0.35f * amp : 0.0f;
+    // Sideways jumps travel along the body's left (+X) or right; turning jumps ("a half-turn jump
+    // to the left": counterclockwise = positive heading) rotate during each flight.
+    float side = c.spec.params.direction == Direction::Left ? 0.5f * amp : c.spec.params.direction == Direction::Right ? -0.5f * amp : 0.0f;
+    bool turning = c.spec.params.direction == Direction::Clockwise || c.spec.params.direction == Direction::CounterClockwise;
+    float yawPerJump = turning ? deg2rad(c.spec.params.angleDeg.value_or(180.0f)) *
+                                     (c.spec.params.direction == Direction::Clockwise ? -1.0f : 1.0f)
+                               : 0.0f;
     const float prep = 0.4f, push = 0.16f, land = 0.4f, drop = 0.16f * c.var.jitter(1.0f, 0.1f), landDrop = 0.12f;
     float cycle = prep + push + flightT + land;
     const float lead = 0.15f;
@@ -188,7 +195,7 @@ void jump(GenContext& c, Motion& m) {
         int k = std::clamp(static_cast<int>(std::floor(t / cycle)), 0, n - 1);
         float tl = t < 0 ? 0.0f : std::min(t - k * cycle, cycle);
         if (t >= n * cycle) tl = cycle;
-        float y = 0, fwd = dist * k, air = 0;
+        float y = 0, fwd = dist * k, lat = side * k, yaw = yawPerJump * k, air = 0;
         float tFly0 = prep + push, tFly1 = tFly0 + flightT;
         if (tl < prep) {
             y = -drop * minJerk(tl / prep);
@@ -198,18 +205,24 @@ void jump(GenContext& c, Motion& m) {
             float u = tl - tFly0;
             y = v0 * u - 0.5f * g * u * u;
             fwd += dist * minJerk(u / flightT);
+            lat += side * minJerk(u / flightT);
+            yaw += yawPerJump * minJerk(u / flightT);
             air = 1;
         } else {
             float u = (tl - tFly1) / land;
             fwd += dist;
+            lat += side;
+            yaw += yawPerJump;
             y = u < 0.4f ? hermite(u / 0.4f, 0.0f, -v0, -landDrop, 0.0f, 0.4f * land)
                          : -landDrop * (1.0f - minJerk((u - 0.4f) / 0.6f));
         }
         // Horizontal travel needs the pelvis to lead a little before take-off.
         float crouch = std::clamp(-y / drop, 0.0f, 1.2f);
         Pose p = base;
-        p.root = vec3(base.root.x, standY + y, base.root.z + fwd);
-        p.rot[Pelvis] = anat::rot(Pelvis, Dof::Flexion, 22.0f * crouch);
+        const quat spin = yawRotation(yaw);
+        const vec3 centre(base.root.x + lat, 0.0f, base.root.z + fwd);
+        p.root = vec3(centre.x, standY + y, centre.z);
+        p.rot[Pelvis] = spin * anat::rot(Pelvis, Dof::Flexion, 22.0f * crouch);
         p.rot[Spine1] = anat::rot(Spine1, Dof::Flexion, 8.0f * crouch);
         p.rot[Spine2] = anat::rot(Spine2, Dof::Flexion, 4.0f * crouch);
         p.rot[Neck] = anat::rot(Neck, Dof::Flexion, -14.0f * crouch);
@@ -220,11 +233,12 @@ void jump(GenContext& c, Motion& m) {
                                        {tFly1 + 0.1f, 25.0f}, {cycle, 0.0f}});
         for (int s = 0; s < 2; ++s) {
             Side sd = s == 0 ? Side::Left : Side::Right;
-            vec3 a = feet[s] + vec3(0, 0, fwd);
+            vec3 a = centre + spin * (feet[s] - vec3(base.root.x, 0.0f, base.root.z));
+            a.y = feet[s].y;
             if (air) a.y += std::max(0.0f, y) * 0.9f;  // legs tuck a little in flight
-            legIK(sk, p, sd, a, vec3(0.15f * sideSign(sd), 0, 1));
+            legIK(sk, p, sd, a, spin * vec3(0.15f * sideSign(sd), 0, 1));
             float pitch = air ? -18.0f * std::min(1.0f, y / std::max(height, 0.01f)) : 0.0f;
-            setFootOrientation(p, sd, 0.0f, pitch);
+            setFootOrientation(p, sd, yaw, pitch);
             int sh = sideJoint(sd, LeftShoulder);
             p.rot[sh] = glm::angleAxis(deg2rad(-swing), vec3(1, 0, 0)) * anat::rot(sh, Dof::Abduction, -74.0f);
             p.rot[sh + 2] = anat::rot(sh + 2, Dof::Flexion, 15.0f + 0.12f * std::fabs(swing));

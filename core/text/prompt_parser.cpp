@@ -1157,6 +1157,53 @@ struct Analyzer {
 
 Side opposite(Side s) { return s == Side::Left ? Side::Right : s == Side::Right ? Side::Left : Side::Both; }
 
+// A turn performed together with a jump or hop is the jump's rotation in the air ("a half-turn
+// jump to the left", "spin a full turn in the air"): one jump with the angle, its sign as
+// clockwise / counterclockwise (left = counterclockwise), so the flight and the turn both happen.
+void foldTurningJumps(Ctx& c, std::vector<std::vector<ActionSpec>>& steps, std::vector<std::string>& notes) {
+    // "spin a full turn in the air": a turn in the air is a jump.
+    bool inAir = std::any_of(c.w.begin(), c.w.end(), [](const W& x) { return x.key == "air" || x.key == "midair"; });
+    for (auto& step : steps) {
+        if (inAir && step.size() == 1 && (step[0].action == "turn" || step[0].action == "spin")) {
+            ActionSpec j;
+            j.action = "jump";
+            j.parts = kAllParts;
+            if (const ActionInfo* info = actionCatalog().find("jump")) j.parts = actionCatalog().partsFor(*info, std::nullopt);
+            step.push_back(j);
+        }
+        auto jump = std::find_if(step.begin(), step.end(), [](const ActionSpec& a) { return a.action == "jump" || a.action == "hop"; });
+        auto turn = std::find_if(step.begin(), step.end(), [](const ActionSpec& a) { return a.action == "turn" || a.action == "spin"; });
+        if (jump == step.end() || turn == step.end()) continue;
+        ActionParams& j = jump->params;
+        const ActionParams& t = turn->params;
+        float angle = t.angleDeg ? *t.angleDeg : (turn->action == "spin" ? 360.0f : t.direction == Direction::Around ? 180.0f : 90.0f);
+        std::optional<Direction> d = t.direction;
+        if (!d || *d == Direction::Around) d = j.direction;  // "a half-turn jump to the left": the side is the turn's
+        bool right = d == Direction::Right || d == Direction::Clockwise;
+        j.angleDeg = angle;
+        j.direction = right ? Direction::Clockwise : Direction::CounterClockwise;
+        jump->parts |= turn->parts;
+        for (const auto& w : turn->words) jump->words.push_back(w);
+        notes.push_back("turn folded into the " + jump->action + " (" + std::to_string(static_cast<int>(angle)) + " deg in the air)");
+        step.erase(turn);
+    }
+}
+
+// "repeatedly", "over and over", "keeps jumping": at least a few repetitions of an action that
+// repeats (not locomotion or turns, whose steps are not repetitions), unless a count is given.
+void repeatWhenAsked(Ctx& c, std::vector<std::vector<ActionSpec>>& steps) {
+    bool asked = false;
+    for (size_t i = 0; i < c.w.size(); ++i) {
+        const std::string& k = c.w[i].key;
+        asked = asked || k == "repeatedly" || k == "continuously" || k == "constantly" || k == "keep" || k == "repeat" ||
+                (k == "over" && i + 2 < c.w.size() && c.w[i + 1].key == "and" && c.w[i + 2].key == "over");
+    }
+    if (!asked) return;
+    for (auto& step : steps)
+        for (auto& a : step)
+            if (!a.params.count && !isLocomotion(a.action) && a.action != "turn" && a.action != "spin" && a.action != "idle") a.params.count = 3;
+}
+
 ActionSpec finish(Ctx& c, Act a) {
     const Vocabulary& V = c.V;
     const ActionCatalog& cat = actionCatalog();
@@ -1406,7 +1453,9 @@ PromptAnalysis analyze(std::string_view text) {
     // Consecutive identical single actions ("gets pushed and stumbles") are one.
     for (size_t i = 1; i < steps.size();) {
         if (steps[i].size() == 1 && steps[i - 1].size() == 1 && steps[i][0].action == steps[i - 1][0].action &&
-            !conflicts(steps[i][0].params, steps[i - 1][0].params) && steps[i][0].action != "step" && steps[i][0].action != "jump") {
+            !conflicts(steps[i][0].params, steps[i - 1][0].params) && steps[i][0].action != "step" && steps[i][0].action != "jump" &&
+            // Defaults reset per step: "back up a few steps, then walk" walks forward second.
+            steps[i][0].params.direction.has_value() == steps[i - 1][0].params.direction.has_value()) {
             ActionSpec& a = steps[i - 1][0];
             const ActionSpec& b = steps[i][0];
             auto fill = [](auto& x, const auto& y) {
@@ -1430,6 +1479,8 @@ PromptAnalysis analyze(std::string_view text) {
             ++i;
         }
     }
+    foldTurningJumps(c, steps, c.notes);
+    repeatWhenAsked(c, steps);
     plan.steps = steps;
     plan.understood = !steps.empty();
 
