@@ -104,7 +104,10 @@ SemanticFeatures features(const Motion& m, bool halves) {
     r.left = glm::dot(d, leftAxis);
     r.net = glm::length(d);
     for (int f = 1; f < n; ++f) r.path += glm::length(ground(f) - ground(f - 1));
-    r.speed = r.duration > 0 ? r.path / r.duration : 0.0f;
+    // Cruise speed: the fastest one-second stretch (the whole clip when shorter), so the start
+    // and stop of a short run do not hide how fast it went.
+    const int w1 = std::clamp(static_cast<int>(std::lround(m.fps)), 1, std::max(1, n - 1));
+    for (int f = 0; f + w1 < n; ++f) r.speed = std::max(r.speed, glm::length(ground(f + w1) - ground(f)) * m.fps / static_cast<float>(w1));
 
     // Pelvis height: low, crouched, dips, flights.
     std::vector<float> ph(n);

@@ -19,7 +19,7 @@
 //   lift:S                highest sole of foot S while the other foot is planted, m
 //   foot:S                highest (ankle S - pelvis) over frames, m (a kick to pelvis height ~ -0.1)
 //   tilt                  largest trunk tilt (pelvis -> neck against the vertical) beyond frame 0's, deg
-//   speed                 path / duration, m/s
+//   speed                 fastest horizontal speed over one second (cruise), m/s
 //   footspeed             fastest foot joint (3-frame smoothed), m/s
 //   tempo                 mean local angular speed of all joints, deg/s
 //   duration              s

@@ -259,8 +259,10 @@ void hop(GenContext& c, Motion& m) {
     float lead = 0.5f;
     if (n < 0) n = std::max(1, static_cast<int>((c.duration - lead - 0.5f) / period));
     n = std::min(n, std::max(1, static_cast<int>((c.duration - lead - 0.4f) / period)));
-    bool forward = c.spec.params.direction == Direction::Forward;
-    float adv = forward ? 0.3f : 0.0f;
+    // Travel per hop along the asked direction ("hop sideways to the right", "hop backwards").
+    const auto dir = c.spec.params.direction;
+    const vec3 adv = dir == Direction::Forward ? vec3(0, 0, 0.3f) : dir == Direction::Backward ? vec3(0, 0, -0.2f)
+                     : dir == Direction::Left  ? vec3(0.25f, 0, 0) : dir == Direction::Right ? vec3(-0.25f, 0, 0) : vec3(0.0f);
     Pose base = neutralStance(sk);
     auto j0 = jointPositions(sk, c.start);
     int sa = sideJoint(stand, LeftAnkle);
@@ -272,22 +274,23 @@ void hop(GenContext& c, Motion& m) {
         float endF = 1.0f - minJerk((t - (lead + n * period)) / 0.35f);
         lift = std::min(lift, endF);
         float ht = t - lead;
-        float y = 0, z = 0, squash = 0;
+        float y = 0, squash = 0;
+        vec3 z(0.0f);
         int k = static_cast<int>(std::floor(ht / period));
         if (ht >= 0 && k < n) {
             float u = ht / period - k;
             float air = 0.6f;
             if (u < air) y = height * 4 * (u / air) * (1 - u / air);
             else squash = std::sin(kPi * (u - air) / (1 - air));
-            z = adv * (k + minJerk(u / air));
+            z = adv * (static_cast<float>(k) + minJerk(u / air));
         } else if (ht >= 0) {
-            z = adv * n;
+            z = adv * static_cast<float>(n);
         }
         Pose p = base;
         vec3 shift = vec3(foot.x * 0.8f * lift, 0, 0);
-        p.root = vec3(base.root.x + shift.x, base.root.y - 0.03f - 0.06f * squash + y, base.root.z + z);
+        p.root = vec3(base.root.x + shift.x + z.x, base.root.y - 0.03f - 0.06f * squash + y, base.root.z + z.z);
         p.rot[Spine1] = anat::rot(Spine1, Dof::LateralBend, -4.0f * sideSign(stand) * lift);
-        vec3 a = foot + vec3(0, y, z);
+        vec3 a = foot + vec3(z.x, y, z.z);
         legIK(sk, p, stand, a, vec3(0, 0, 1));
         setFootOrientation(p, stand, 0.0f, y > 0.01f ? -10.0f : 0.0f);
         int hip = sideJoint(free, LeftHip);

@@ -67,6 +67,9 @@ float defaultDuration(const ActionSpec& spec) {
         float per = repetitionTable().perRepetitionS(spec.action);  // assets/actions/repetitions.json
         if (per > 0) return std::clamp((n * per + 1.0f) / speed, 0.5f, 120.0f);
     }
+    // Going faster covers more ground in the same time: a sprint needs its seconds to reach its
+    // speed (start and stop take ~0.5 s each), so fast gaits keep the natural duration.
+    if (gaitAction && speed > 1.0f) return d;
     return std::clamp(d / speed, 0.3f, 120.0f);
 }
 

@@ -1157,6 +1157,34 @@ struct Analyzer {
 
 Side opposite(Side s) { return s == Side::Left ? Side::Right : s == Side::Right ? Side::Left : Side::Both; }
 
+// Out and back: "walk forward, turn around and walk back", "sprint to the wall, turn and sprint
+// home". After a turn, going "back" / "home" is a return: forward in the new facing (not a walk
+// backwards, which would carry on away), and a bare "turn" between going out and coming back
+// is an about-face.
+void outAndBack(Ctx& c, std::vector<std::vector<ActionSpec>>& steps) {
+    const bool home = std::any_of(c.w.begin(), c.w.end(), [](const W& x) { return x.key == "home"; });
+    auto said = [](const ActionSpec& a, std::initializer_list<const char*> ws) {
+        for (const auto& w : a.words)
+            for (const char* x : ws)
+                if (w == x || w.find(std::string(x) + " ") == 0 || w.find(" " + std::string(x)) != std::string::npos) return true;
+        return false;
+    };
+    for (size_t i = 1; i + 1 < steps.size(); ++i) {
+        if (steps[i].size() != 1 || steps[i][0].action != "turn" || steps[i + 1].size() != 1) continue;
+        ActionSpec& turn = steps[i][0];
+        ActionSpec& next = steps[i + 1][0];
+        if (!isLocomotion(next.action)) continue;
+        bool returning = (home || said(next, {"back", "home", "return", "returns", "returning"})) &&
+                         !said(next, {"backward", "backwards", "backwords", "backward."});
+        if (!returning) continue;
+        if (!turn.params.angleDeg && !turn.params.direction) {
+            turn.params.angleDeg = 180.0f;
+            turn.params.direction = Direction::Around;
+        }
+        if (next.params.direction == Direction::Backward) next.params.direction.reset();
+    }
+}
+
 // A turn performed together with a jump or hop is the jump's rotation in the air ("a half-turn
 // jump to the left", "spin a full turn in the air"): one jump with the angle, its sign as
 // clockwise / counterclockwise (left = counterclockwise), so the flight and the turn both happen.
@@ -1480,6 +1508,7 @@ PromptAnalysis analyze(std::string_view text) {
         }
     }
     foldTurningJumps(c, steps, c.notes);
+    outAndBack(c, steps);
     repeatWhenAsked(c, steps);
     plan.steps = steps;
     plan.understood = !steps.empty();
