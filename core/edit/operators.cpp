@@ -1,4 +1,5 @@
 #include "core/edit/operators.h"
+#include "core/edit/depth_rewrite.h"
 
 #include <algorithm>
 #include <cmath>
@@ -204,7 +205,7 @@ Result<EditResult> applyImpl(const Motion& source, const EditProgram& program, f
 
 Result<EditResult> applyEdit(const Motion& source, const EditProgram& program, float strength, const EditContext& ctx) {
     try {
-        return applyImpl(source, program, strength, ctx);
+        return applyImpl(source, rewriteDepth(program, ctx), strength, ctx);
     } catch (const std::exception& e) {
         return Result<EditResult>::error(std::string("edit failed: ") + e.what());
     }

@@ -50,6 +50,48 @@ void Analyzer::repetitionsPass() {
             ops.push_back(o);
             continue;
         }
+        // "one jump less", "two squats fewer": a count of the action removed.
+        if (x.number && valid(static_cast<long>(p) + 2) && (key(p + 2) == "less" || key(p + 2) == "fewer") && !at(p + 1).used) {
+            EditOperator o;
+            o.op = EditOp::Repetitions;
+            o.detail = RepetitionKind::Remove;
+            o.magnitude.count = static_cast<int>(std::clamp(std::round(x.value), 1.0, 100.0));
+            o.words = {x.surface, at(p + 1).surface, at(p + 2).surface};
+            mark(p, "magnitude", "count");
+            mark(p + 1, "operator", "repetitions unit");
+            mark(p + 2, "operator", "repetitions remove");
+            ops.push_back(o);
+            continue;
+        }
+        // "only two of them", "just one squat", "only 3": the count the clip keeps.
+        if (x.number && p > 0 && is(p - 1, {"only", "just"}) &&
+            !(valid(static_cast<long>(p) + 1) && (key(p + 1) == "more" || key(p + 1) == "less" || key(p + 1) == "fewer" || key(p + 1) == "as" ||
+                                                 E.repeatUnits.count(key(p + 1)) || at(p + 1).lemma == "time" || at(p + 1).lemma == "degree" ||
+                                                 at(p + 1).lemma == "step" || at(p + 1).lemma == "meter" || at(p + 1).lemma == "cm"))) {
+            EditOperator o;
+            o.op = EditOp::Repetitions;
+            o.detail = RepetitionKind::Set;
+            o.magnitude.count = static_cast<int>(std::clamp(std::round(x.value), 1.0, 100.0));
+            o.words = {at(p - 1).surface, x.surface};
+            mark(p - 1, "operator", "repetitions set");
+            mark(p, "magnitude", "count");
+            for (size_t q = p + 1; valid(static_cast<long>(q)) && q <= p + 2; ++q)
+                if (is(q, {"of", "them"}) || (!at(q).used && q == p + 1 && !at(q).number)) {
+                    if (is(q, {"of"}) && !(valid(static_cast<long>(q) + 1) && is(q + 1, {"them", "those", "these"}))) break;
+                    mark(q, "operator", "repetitions unit");
+                    o.words.push_back(at(q).surface);
+                }
+            ops.push_back(o);
+            continue;
+        }
+        // "add another", "another one", "do another squat": one more repetition.
+        if (x.key == "another" && !(valid(static_cast<long>(p) + 1) && is(p + 1, {"way", "direction", "side", "hand", "arm", "leg", "foot"}))) {
+            EditOperator& o = emit(EditOp::Repetitions, "add", p, false);
+            o.magnitude.count = 1;
+            o.magnitude.factor = 1.0f;
+            if (valid(static_cast<long>(p) + 1) && !at(p + 1).used && !at(p + 1).number) mark(p + 1, "operator", "repetitions unit");
+            continue;
+        }
         bool countWord = x.key == "once" || x.key == "twice" || x.key == "thrice";
         bool timesAfter = x.number && valid(static_cast<long>(p) + 1) && (E.repeatUnits.count(key(p + 1)) || at(p + 1).lemma == "time");
         if (countWord || timesAfter) {
