@@ -1,5 +1,6 @@
 #include "core/edit/operators.h"
 #include "core/edit/depth_rewrite.h"
+#include "core/edit/side_rewrite.h"
 
 #include <algorithm>
 #include <cmath>
@@ -205,7 +206,7 @@ Result<EditResult> applyImpl(const Motion& source, const EditProgram& program, f
 
 Result<EditResult> applyEdit(const Motion& source, const EditProgram& program, float strength, const EditContext& ctx) {
     try {
-        return applyImpl(source, rewriteDepth(program, ctx), strength, ctx);
+        return applyImpl(source, rewriteSides(rewriteDepth(program, ctx), ctx), strength, ctx);
     } catch (const std::exception& e) {
         return Result<EditResult>::error(std::string("edit failed: ") + e.what());
     }

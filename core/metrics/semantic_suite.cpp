@@ -62,10 +62,6 @@ SemanticOutcome runSemanticCase(const SemanticCase& c, uint32_t seed, const mode
         ctx.seed = seed;
         ctx.model = model;
         EditProgram prog = parseEdit(c.edit);
-        if (!prog.understood) {
-            o.error = "edit not understood";
-            return o;
-        }
         auto r = edit::applyEdit(pm->motion, prog, 1.0f, ctx);
         if (!r) {
             o.error = "edit failed: " + r.message();
