@@ -289,7 +289,9 @@ void genSitDown(GenContext& c, Motion& m) {
     } else {
         if (c.posture != Posture::Crouching) standFirst(q);
         q.pace = q.fit(1.8f);
-        sitDownKeys(q);
+        // "sit on the floor / ground": down to the floor, not onto a chair.
+        if (c.spec.params.height == TargetHeight::Floor) standToFloorSit(q);
+        else sitDownKeys(q);
     }
     q.finish(m);
 }

@@ -383,6 +383,10 @@ void genClap(Kit& k, Motion& m) {
     int n = k.reps(env.window(), 2.2f * k.tempo, 1);
     float per = env.window() / std::max(n, 1);
     float h = k.c.var.uniform(-0.03f, 0.04f), z = k.c.var.uniform(0.27f, 0.33f);
+    // "clap overhead" / "above the head": the hands meet above the head, a little in front.
+    const auto level = k.c.spec.params.height;
+    if (level == TargetHeight::Overhead) h += 0.6f, z = 0.12f;
+    else if (level == TargetHeight::Head) h += 0.35f, z = 0.2f;
     vec3 closed(0.028f, 0.03f + h, z);
     vec3 open(std::clamp(0.2f * k.amp, 0.1f, 0.32f), 0.06f + h, z - 0.03f);
     k.run(m, [&](Body& b, float t) {

@@ -1219,6 +1219,25 @@ void foldTurningJumps(Ctx& c, std::vector<std::vector<ActionSpec>>& steps, std::
 
 // "repeatedly", "over and over", "keeps jumping": at least a few repetitions of an action that
 // repeats (not locomotion or turns, whose steps are not repetitions), unless a count is given.
+// "remains in a deep knee bend", "stays crouched", "hold a deep squat": the body goes down and
+// stays there for the clip (a crouch held for a few seconds, not a squat that comes back up).
+void holdWhenAsked(Ctx& c, std::vector<std::vector<ActionSpec>>& steps) {
+    bool hold = std::any_of(c.w.begin(), c.w.end(), [](const W& x) {
+        return x.key == "stay" || x.key == "remain" || x.key == "hold" || x.surface == "stays" || x.surface == "remains" ||
+               x.surface == "holds" || x.surface == "staying" || x.surface == "remaining" || x.surface == "holding";
+    });
+    if (!hold) return;
+    for (auto& step : steps)
+        for (auto& a : step) {
+            if ((a.action == "squat" || a.action == "crouch") && !a.params.count) {
+                a.action = "crouch";
+                if (!a.params.durationS) a.params.durationS = 4.0f;
+            } else if ((a.action == "kneel" || a.action == "sit_down" || a.action == "lunge") && !a.params.durationS) {
+                a.params.durationS = 4.0f;
+            }
+        }
+}
+
 void repeatWhenAsked(Ctx& c, std::vector<std::vector<ActionSpec>>& steps) {
     bool asked = false;
     for (size_t i = 0; i < c.w.size(); ++i) {
@@ -1510,6 +1529,7 @@ PromptAnalysis analyze(std::string_view text) {
     foldTurningJumps(c, steps, c.notes);
     outAndBack(c, steps);
     repeatWhenAsked(c, steps);
+    holdWhenAsked(c, steps);
     plan.steps = steps;
     plan.understood = !steps.empty();
 
