@@ -1238,6 +1238,33 @@ void holdWhenAsked(Ctx& c, std::vector<std::vector<ActionSpec>>& steps) {
         }
 }
 
+// "both hands waving", "a person waves both arms", "with both of their hands": a one-arm
+// gesture named with both hands or arms is done with both, in any word order.
+void bothHandsWhenSaid(Ctx& c, std::vector<std::vector<ActionSpec>>& steps) {
+    std::vector<std::string> t;  // words (a recognised phrase may hold several)
+    for (const auto& x : c.w) {
+        std::string::size_type a = 0;
+        while (a < x.surface.size()) {
+            auto b = x.surface.find(' ', a);
+            if (b == std::string::npos) b = x.surface.size();
+            t.push_back(x.surface.substr(a, b - a));
+            a = b + 1;
+        }
+    }
+    bool both = false;
+    for (size_t i = 0; i < t.size(); ++i)
+        if (t[i] == "both" || t[i] == "two")
+            for (size_t k = i + 1; k < t.size() && k <= i + 3; ++k) both = both || t[k] == "hands" || t[k] == "arms";
+    if (!both) return;
+    const PartSet arms = partBit(Part::LeftArm) | partBit(Part::RightArm);
+    for (auto& step : steps)
+        for (auto& a : step) {
+            if (!(a.parts & arms) || (a.parts & arms) == arms || (a.params.side && *a.params.side != Side::Both)) continue;
+            a.params.side = Side::Both;
+            a.parts |= arms;
+        }
+}
+
 void repeatWhenAsked(Ctx& c, std::vector<std::vector<ActionSpec>>& steps) {
     bool asked = false;
     for (size_t i = 0; i < c.w.size(); ++i) {
@@ -1530,6 +1557,7 @@ PromptAnalysis analyze(std::string_view text) {
     outAndBack(c, steps);
     repeatWhenAsked(c, steps);
     holdWhenAsked(c, steps);
+    bothHandsWhenSaid(c, steps);
     plan.steps = steps;
     plan.understood = !steps.empty();
 
