@@ -40,7 +40,7 @@ struct Reader {
     T get() {
         T v{};
         if (at + sizeof v > s.size()) { ok = false; return v; }
-        std::memcpy(&v, s.data() + at, sizeof v);
+        std::memcpy(static_cast<void*>(&v), s.data() + at, sizeof v);  // glm types are trivially copyable in fact
         at += sizeof v;
         return v;
     }
@@ -48,7 +48,7 @@ struct Reader {
     void getArray(std::vector<T>& a, size_t n) {
         if (!ok || n > (s.size() - at) / sizeof(T)) { ok = false; return; }
         a.resize(n);
-        if (n) std::memcpy(a.data(), s.data() + at, n * sizeof(T));
+        if (n) std::memcpy(static_cast<void*>(a.data()), s.data() + at, n * sizeof(T));
         at += n * sizeof(T);
     }
 };
