@@ -47,7 +47,9 @@ void checkWave(const Motion& m, Side side) {
         otherHandMove = std::max(otherHandMove, glm::length(j[ow] - J[0][ow]));
     }
     CHECK(up > static_cast<int>(J.size()) / 2);
-    CHECK(otherHandMove < 0.05f);
+    // The other hand reacts (weight shift, sway) but stays low: real waves move it 3-16 cm.
+    CHECK(otherHandMove > 0.02f);
+    CHECK(otherHandMove < 0.16f);
     std::vector<int> peaks;  // lateral velocity + -> -
     for (size_t i = 2; i < lat.size(); ++i) {
         float v0 = lat[i - 1] - lat[i - 2], v1 = lat[i] - lat[i - 1];

@@ -23,7 +23,7 @@ ActionSpec spec(const std::string& action);
 float maxJointDifference(const Motion& a, const Motion& b);
 
 // The wave checks of the action library, for either hand (doctest CHECKs): the wrist is above
-// the shoulder most of the clip, the other wrist stays put, and the wave rate, from the spacing
+// the shoulder most of the clip, the other wrist reacts a little (2-16 cm), and the wave rate, from the spacing
 // of the lateral wrist maxima while the hand is up (median period), is 1.5-3 Hz.
 void checkWave(const Motion& m, Side side);
 

@@ -7,6 +7,7 @@
 #include "core/compose/teach.h"
 #include "core/motion/kinematics.h"
 #include "core/rig/anatomy.h"
+#include "core/rig/joint_rate.h"
 #include "core/rig/rig.h"
 
 namespace mar::metrics {
@@ -184,6 +185,10 @@ MotionMetrics compute(const Motion& m, const MetricsOptions& opt) {
         }
     out.peakAccel = windowPeak(accelAt, 0, n - 1);
     out.peakJerk = windowPeak(jerkAt, 0, n - 1);
+    if (rig::JointStep js = rig::largestJointStep(m); js.joint >= 0) {
+        out.maxJointStep = {js.deg, js.joint, js.frame};
+        out.jointStepFlagged = js.deg > rig::kMaxJointStepDeg;
+    }
 
     if (n > 1) {
         for (int p = 0; p < kNumParts; ++p) {

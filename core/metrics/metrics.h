@@ -92,6 +92,10 @@ struct MotionMetrics {
     FootMetrics feet;
     Peak peakAccel;                      // joint acceleration over the whole motion, m/s^2
     Peak peakJerk;                       // joint jerk over the whole motion, m/s^3
+    // Largest one-frame change of a local joint rotation, degrees per frame at 30 fps (a pop);
+    // flagged above rig::kMaxJointStepDeg (real walking stays within ~20 degrees per frame).
+    Peak maxJointStep;
+    bool jointStepFlagged = false;
     LimitMetrics limits;
     std::array<float, kNumParts> partAngularSpeed{};  // mean local angular speed per part, deg/s
     float rootLinearSpeed = 0.0f;        // mean 3D pelvis speed, m/s
@@ -114,7 +118,8 @@ float transitionDistanceAt(const Motion& m, int b);
 //       heading_start_deg, heading_end_deg, heading_change_deg, pelvis_height_min_m, pelvis_height_max_m};
 // feet {contacts ("motion"|"detected"), contact_ratio {left, right}, slide_m_per_frame, slide_m_per_s,
 //       max_penetration_m, frames_below_1cm};
-// dynamics {peak_accel_mps2, peak_jerk_mps3} each {value, joint, frame};
+// dynamics {peak_accel_mps2, peak_jerk_mps3, max_joint_step_deg} each {value, joint, frame},
+//       joint_step_bound_deg, joint_step_flagged;
 // limits {violations, frames, messages []};
 // activity {parts_deg_per_s {root, spine, head, left_arm, right_arm, left_leg, right_leg}, root_linear_speed_mps};
 // transitions {window, reference {teach_m, independent_aligned_m}, mean_distance_after_m,

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/metrics/metrics.h"
+#include "core/rig/joint_rate.h"
 
 namespace mar::metrics {
 namespace {
@@ -86,7 +87,11 @@ std::string metricsToJson(const MotionMetrics& m) {
         {"frames_below_1cm", f.framesBelowFloor},
     };
 
-    j["dynamics"] = {{"peak_accel_mps2", peakJson(m.peakAccel)}, {"peak_jerk_mps3", peakJson(m.peakJerk)}};
+    j["dynamics"] = {{"peak_accel_mps2", peakJson(m.peakAccel)},
+                     {"peak_jerk_mps3", peakJson(m.peakJerk)},
+                     {"max_joint_step_deg", peakJson(m.maxJointStep)},
+                     {"joint_step_bound_deg", num(rig::kMaxJointStepDeg)},
+                     {"joint_step_flagged", m.jointStepFlagged}};
     j["limits"] = {{"violations", m.limits.violations}, {"frames", m.limits.frames}, {"messages", m.limits.messages}};
 
     json parts = json::object();
@@ -146,6 +151,8 @@ std::string metricsToText(const MotionMetrics& m) {
     s += "dynamics\n";
     s += row("peak acceleration", peakText(m.peakAccel, "m/s^2"));
     s += row("peak jerk", peakText(m.peakJerk, "m/s^3"));
+    s += row("largest one-frame change", peakText(m.maxJointStep, "deg") +
+                                             (m.jointStepFlagged ? format("  POP (over %.0f deg/frame)", d(rig::kMaxJointStepDeg)) : ""));
 
     s += "joint limits\n";
     s += row("violations (5 deg margin)", format("%d in %d frames", m.limits.violations, m.limits.frames));

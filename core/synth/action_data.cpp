@@ -84,6 +84,9 @@ const GaitFieldInfo kGaitFields[] = {
     {"heelStrike", &GaitStyle::heelStrike, -60.0, 60.0}, {"toeOff", &GaitStyle::toeOff, -60.0, 80.0},
     {"stepWidth", &GaitStyle::stepWidth, 0.0, 0.6},   {"kneeLift", &GaitStyle::kneeLift, 0.0, 0.6},
     {"rise", &GaitStyle::rise, 0.0, 0.5},             {"limp", &GaitStyle::limp, 0.0, 1.0},
+    {"swingKnee", &GaitStyle::swingKnee, 0.0, 150.0}, {"pelvisYaw", &GaitStyle::pelvisYaw, 0.0, 30.0},
+    {"shoulderYaw", &GaitStyle::shoulderYaw, 0.0, 30.0}, {"speedSurge", &GaitStyle::speedSurge, 0.0, 0.6},
+    {"armBack", &GaitStyle::armBack, -30.0, 45.0},
 };
 const GaitFieldInfo* gaitField(const std::string& name) {
     for (const auto& f : kGaitFields)

@@ -14,6 +14,7 @@ struct PathSample {
     vec3 pos;        // pelvis ground position (y = 0)
     float heading;
     float speed01;   // 0..1 fraction of cruise speed (drives bob and arm swing)
+    vec3 fwd{0.0f, 0.0f, 1.0f};  // direction of travel
 };
 
 // Pelvis path sampled finely in time; s(t) follows a smooth speed window.
@@ -37,6 +38,7 @@ public:
             case MoveDir::Left: local = {1, 0, 0}; break;
             case MoveDir::Right: local = {-1, 0, 0}; break;
         }
+        local_ = local;
         samples_.resize(n);
         vec3 pos(0.0f);
         float s = 0.0f;
@@ -58,11 +60,13 @@ public:
         float w = x - i;
         const PathSample& a = samples_[i];
         const PathSample& b = samples_[j];
-        return {glm::mix(a.pos, b.pos, w), a.heading + (b.heading - a.heading) * w, a.speed01 + (b.speed01 - a.speed01) * w};
+        float h = a.heading + (b.heading - a.heading) * w;
+        return {glm::mix(a.pos, b.pos, w), h, a.speed01 + (b.speed01 - a.speed01) * w, yawRotation(h) * local_};
     }
 
 private:
     float dt_;
+    vec3 local_{0, 0, 1};
     std::vector<PathSample> samples_;
 };
 
@@ -96,6 +100,26 @@ vec3 pivotAnkle(const Plant& pl, const FootGeom& g, float pitch) {
     }
     vec3 ball = pl.ankle + yawRotation(pl.heading) * g.ankleToBall;
     return ball + r * (pl.ankle - ball);
+}
+
+// Keeps the swing knee bent at least `minKneeDeg`: an ankle target too far from the hip (the
+// foot left behind at toe-off, reached for at strike) is raised towards the buttock instead of
+// straightening the leg, which is what made the knee snap straight for a frame.
+vec3 foldSwingLeg(const Skeleton& sk, const Pose& p, Side sd, const vec3& ankle, float minKneeDeg) {
+    if (minKneeDeg <= 0.5f) return ankle;
+    int hip = sideJoint(sd, LeftHip);
+    vec3 hipW = p.root + p.rot[Pelvis] * sk.offsets[hip];
+    float l1 = glm::length(sk.offsets[hip + 3]), l2 = glm::length(sk.offsets[hip + 6]);
+    float k = deg2rad(std::min(minKneeDeg, 150.0f));
+    float rMax = std::sqrt(l1 * l1 + l2 * l2 + 2.0f * l1 * l2 * std::cos(k));
+    vec3 d = ankle - hipW;
+    if (glm::length(d) <= rMax) return ankle;
+    float horiz = std::sqrt(d.x * d.x + d.z * d.z);
+    if (horiz < rMax * 0.98f) {
+        // Lift the foot (heel up behind) until it is in reach.
+        return vec3(ankle.x, hipW.y - std::sqrt(rMax * rMax - horiz * horiz), ankle.z);
+    }
+    return hipW + d * (rMax / glm::length(d));
 }
 
 }  // namespace
@@ -176,7 +200,7 @@ void generateGait(GenContext& ctx, const GaitPlan& plan, Motion& m) {
         Pose p = start;
         FootContact contact{false, false};
         vec3 ankleT[2];
-        float pitch[2], footHead[2];
+        float pitch[2], footHead[2], swingFold[2] = {0.0f, 0.0f};
         bool toePivot[2] = {false, false};
         for (int s = 0; s < 2; ++s) {
             const auto& pl = plants[s];
@@ -213,6 +237,7 @@ void generateGait(GenContext& ctx, const GaitPlan& plan, Motion& m) {
                     a += back * (0.12f * liftBump(phi, 0.3f));
                 }
                 ankleT[s] = a;
+                swingFold[s] = liftBump(phi, flight ? 0.36f : 0.3f);
                 pitch[s] = glm::mix(-st.toeOff, st.heelStrike, minJerk(phi)) + 12.0f * liftBump(phi) * (flight ? -0.5f : 0.6f);
                 footHead[s] = cur.heading + (nxt.heading - cur.heading) * e;
             }
@@ -236,12 +261,16 @@ void generateGait(GenContext& ctx, const GaitPlan& plan, Motion& m) {
         float stopY = standY - 0.01f + st.rise * (N + 1);
         float y = t < tA ? glm::mix(start.root.y, h + bob + riseY, minJerk(t / std::max(tA, 1e-3f)))
                          : glm::mix(stopY, h + bob + riseY, moving);
-        p.root = ps.pos + lat * swaySmoothed + vec3(0, y, 0);
+        // The body speeds up and slows down within each step (fastest around double support).
+        float surge = st.speedSurge * stepLen / (2.0f * kPi) * std::sin(2.0f * kPi * (psi - (flight ? 0.5f : 0.88f))) * ps.speed01;
+        p.root = ps.pos + lat * swaySmoothed + ps.fwd * surge + vec3(0, y, 0);
 
         // Pelvis rotation: heading, transverse rotation with the legs, small list and tilt.
         vec3 fwd = yawRotation(ps.heading) * vec3(0, 0, 1);
         float dz = glm::dot(ankleT[0] - ankleT[1], fwd);
-        float yawOff = std::clamp(-deg2rad(7.0f) * dz, deg2rad(-7.0f), deg2rad(7.0f)) * (plan.dir == MoveDir::Forward ? 1.0f : 0.5f);
+        // Transverse pelvis rotation with the legs: the hip of the leading leg forward.
+        float yawOff = -deg2rad(st.pelvisYaw) * std::clamp(dz / std::max(stepLen, 0.2f), -1.0f, 1.0f) * activity *
+                       (plan.dir == MoveDir::Forward ? 1.0f : 0.5f);
         float list = std::clamp(deg2rad(3.0f) * (contact[0] ? -1.0f : 0.0f) + deg2rad(3.0f) * (contact[1] ? 1.0f : 0.0f), -0.06f, 0.06f) * activity;
         // Anterior pelvic tilt (~5-10 degrees in gait) keeps the trailing hip's extension in range.
         quat tilt = glm::angleAxis(deg2rad(0.6f * st.trunkLean + (flight ? 12.0f : 6.0f)) * moving, vec3(1, 0, 0)) *
@@ -252,6 +281,7 @@ void generateGait(GenContext& ctx, const GaitPlan& plan, Motion& m) {
         for (int s = 0; s < 2; ++s) {
             Side sd = s == 0 ? Side::Left : Side::Right;
             vec3 kneeDir = yawRotation(footHead[s]) * vec3(0.05f * (s == 0 ? 1.0f : -1.0f), 0.0f, 1.0f);
+            if (!contact[s]) ankleT[s] = foldSwingLeg(sk, p, sd, ankleT[s], st.swingKnee * swingFold[s]);
             legIK(sk, p, sd, ankleT[s], kneeDir);
             setFootOrientation(p, sd, footHead[s], pitch[s]);
             // The ankle dorsiflexes ~20 degrees at most: past that the heel must come up
@@ -287,22 +317,25 @@ void generateGait(GenContext& ctx, const GaitPlan& plan, Motion& m) {
 
         // Trunk: lean, counter-rotation against the pelvis, head stabilised on the heading.
         float lean = st.trunkLean * moving;
-        float counter = -rad2deg(yawOff) * 0.8f;
+        // The spine undoes the pelvis rotation and turns the shoulder line the other way.
+        float shoulderTurn = st.pelvisYaw > 0.0f ? -st.shoulderYaw * rad2deg(yawOff) / st.pelvisYaw : 0.0f;
+        float counter = -rad2deg(yawOff) + shoulderTurn;
         p.rot[Spine1] = anat::joint3(Spine1, 0.3f * lean - (flight ? 12.0f : 6.0f) * moving, 0.0f, 0.3f * counter);
         p.rot[Spine2] = anat::joint3(Spine2, 0.2f * lean, 0.0f, 0.35f * counter);
         p.rot[Spine3] = anat::joint3(Spine3, 0.1f * lean, 0.0f, 0.35f * counter);
         float headPitch = -0.5f * lean + 4.0f;
-        p.rot[Neck] = anat::joint3(Neck, 0.5f * headPitch, 0.0f, -0.2f * rad2deg(yawOff));
-        p.rot[Head] = anat::joint3(Head, 0.5f * headPitch, 0.0f, -0.2f * rad2deg(yawOff));
+        // The head stays on the heading while the shoulders turn under it.
+        p.rot[Neck] = anat::joint3(Neck, 0.5f * headPitch, 0.0f, -0.6f * shoulderTurn);
+        p.rot[Head] = anat::joint3(Head, 0.5f * headPitch, 0.0f, -0.4f * shoulderTurn);
 
         // Arms swing against the legs: the left arm goes forward with the right foot.
         float half = std::max(stepLen * 0.5f, 0.15f);
         for (int s = 0; s < 2; ++s) {
             Side sd = s == 0 ? Side::Left : Side::Right;
             float rel = glm::dot(ankleT[s] - p.root, fwd) / half;  // + when this foot is ahead
-            float sw = std::clamp(-rel, -1.2f, 1.2f) * st.armSwing * ctx.var.amp * activity;
+            float sw = std::clamp(-rel, -1.2f, 1.2f) * st.armSwing * ctx.var.amp * activity - st.armBack * activity;
             if (plan.dir == MoveDir::Left || plan.dir == MoveDir::Right) sw *= 0.3f;
-            float el = glm::mix(12.0f, st.elbowBase, moving) + st.elbowSwing * std::max(0.0f, sw / std::max(st.armSwing, 1.0f));
+            float el = glm::mix(12.0f, st.elbowBase, moving) + st.elbowSwing * std::max(0.0f, (sw + st.armBack * activity) / std::max(st.armSwing, 1.0f));
             relaxArm(p, sd, sw, el);
         }
         m.frames.push_back(p);

@@ -25,6 +25,11 @@ struct GaitStyle {
     float kneeLift = 0.0f;        // extra knee lift in swing (march), metres of ankle height
     float rise = 0.0f;            // height gained per step (stairs, m)
     float limp = 0.0f;            // 0..1, shortens the stance of one leg
+    float swingKnee = 55.0f;      // knee flexion the swing leg reaches at least (deg; running folds the heel up)
+    float pelvisYaw = 8.5f;       // pelvis transverse rotation amplitude (deg)
+    float shoulderYaw = 6.0f;     // shoulder-line rotation amplitude, against the pelvis (deg)
+    float speedSurge = 0.26f;     // root speed variation within a step (fraction of cruise, +/-)
+    float armBack = 0.0f;         // arm swing centre behind the body (deg; runners swing further back)
     Side limpSide = Side::Right;
 };
 

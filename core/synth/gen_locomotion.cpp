@@ -167,7 +167,7 @@ void jump(GenContext& c, Motion& m) {
     float v0 = std::sqrt(2.0f * g * height);
     float flightT = 2.0f * v0 / g;
     float dist = forward ? 0.8f * amp : backward ? -0.35f * amp : 0.0f;
-    const float prep = 0.4f, push = 0.16f, land = 0.4f, drop = 0.16f * c.var.jitter(1.0f, 0.1f), landDrop = 0.12f;
+    const float prep = 0.4f, push = 0.22f, land = 0.4f, drop = 0.16f * c.var.jitter(1.0f, 0.1f), landDrop = 0.12f;
     float cycle = prep + push + flightT + land;
     const float lead = 0.15f;
     float avail = c.duration - lead - 0.3f;

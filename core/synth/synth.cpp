@@ -7,9 +7,12 @@
 #include "core/rig/anatomy.h"
 #include "core/plan/catalog.h"
 #include "core/synth/action_data.h"
+#include "core/synth/pose_keys.h"
+#include "core/synth/whole_body.h"
 #include "core/rig/blend.h"
 #include "core/rig/foot_contact.h"
 #include "core/rig/ground_frame.h"
+#include "core/rig/joint_rate.h"
 
 namespace mar::synth {
 namespace {
@@ -25,13 +28,6 @@ const std::map<std::string, Generator>& registry() {
         return m;
     }();
     return reg;
-}
-
-// Small breathing motion on the spine and head for parts an action leaves alone.
-void breathe(Pose& p, float t, float phase) {
-    float b = std::sin(2.0f * kPi * (t / 4.2f + phase));
-    p.rot[Spine3] = normalizeSafe(p.rot[Spine3] * anat::rot(Spine3, anat::Dof::Flexion, -0.8f * b));
-    p.rot[Neck] = normalizeSafe(p.rot[Neck] * anat::rot(Neck, anat::Dof::Flexion, 0.6f * b));
 }
 
 }  // namespace
@@ -100,24 +96,34 @@ Result<SynthOutput> synthesize(const SynthRequest& req) {
 
     PartSet parts = actionCatalog().partsFor(*info, req.spec.params.side);
     if (req.spec.parts) parts = req.spec.parts;
-    // Undriven parts hold the start pose (with breathing when the spine is free); driven ones
-    // leave it over the blend-in.
+    // Undriven parts hold the start pose, driven ones leave it over the blend-in; then the
+    // whole-body layer moves the free parts (weight shift, head, reacting arm, breathing, sway).
     int blend = std::clamp(static_cast<int>(std::lround(req.blendIn * m.fps)), 0, m.numFrames() - 1);
     for (int f = 0; f < m.numFrames(); ++f) {
         Pose& p = m.frames[f];
-        Pose held = start;
-        if (!(parts & partBit(Part::Spine))) breathe(held, ctx.t(f), ctx.var.phase);
-        copyParts(p, held, kAllParts & ~parts);
+        copyParts(p, start, kAllParts & ~parts);
         if (f < blend) {
             Pose from = p;
             copyParts(from, start, parts);
             p = blendPoses(from, p, JointWeights::of(parts, minJerk(static_cast<float>(f + 1) / (blend + 1))));
         }
     }
+    addWholeBody(skel, start, {parts, ctx.posture, ctx.var.phase, ctx.var.amp, ctx.var.asym}, m);
     sanitize(m);
+    // No pops: joint speed and acceleration bounded (the feet are re-pinned just below). A
+    // smoothed support (hands in a cartwheel) must not sink the body into the floor.
+    std::vector<float> lowBefore(m.numFrames());
+    for (int f = 0; f < m.numFrames(); ++f) lowBefore[f] = keys::lowestBodyPoint(skel, m.frames[f]);
+    limitJointRates(m);
+    for (int f = 0; f < m.numFrames(); ++f) {
+        float low = keys::lowestBodyPoint(skel, m.frames[f]);
+        if (low < std::min(lowBefore[f], 0.0f)) m.frames[f].root.y += std::min(lowBefore[f], 0.0f) - low;
+    }
     if (parts & kLegsAndRoot) {
+        // Pinning can bend a knee quickly again: bound once more, leaving planted legs alone.
         m.contacts = detectContacts(m);
         lockFeet(m);
+        limitJointRates(m, {}, &m.contacts);
     }
     clampToGround(m);
     for (Pose& p : m.frames) p = frame.toWorld(p);

@@ -1,0 +1,176 @@
+#include "core/synth/whole_body.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/rig/anatomy.h"
+
+namespace mar::synth {
+namespace {
+
+using anat::Dof;
+
+// Smoothed copy of a signal (centred moving average twice ~ a short Gaussian), so the layer
+// follows the gesture without its fast detail.
+std::vector<float> smoothSignal(std::vector<float> v, int r) {
+    const int n = static_cast<int>(v.size());
+    for (int pass = 0; pass < 2; ++pass) {
+        std::vector<float> out(n);
+        for (int f = 0; f < n; ++f) {
+            float s = 0;
+            int c = 0;
+            for (int d = -r; d <= r; ++d) {
+                int g = std::clamp(f + d, 0, n - 1);
+                s += v[g];
+                ++c;
+            }
+            out[f] = s / c;
+        }
+        v = std::move(out);
+    }
+    return v;
+}
+
+// Largest distance of a joint from where it starts, in the pelvis' frame (so whole-body travel
+// does not count).
+float excursion(const std::vector<JointPositions>& J, const std::vector<Pose>& fr, int joint) {
+    float mx = 0;
+    quat q0 = glm::inverse(fr[0].rot[Pelvis]);
+    vec3 r0 = q0 * (J[0][joint] - J[0][Pelvis]);
+    for (size_t f = 0; f < J.size(); ++f) {
+        vec3 r = glm::inverse(fr[f].rot[Pelvis]) * (J[f][joint] - J[f][Pelvis]);
+        mx = std::max(mx, glm::length(r - r0));
+    }
+    return mx;
+}
+
+}  // namespace
+
+void addWholeBody(const Skeleton& sk, const Pose& start, const WholeBodyInput& in, Motion& m) {
+    const int n = m.numFrames();
+    if (n < 2) return;
+    const float fps = m.fps;
+    const auto J = motionJointPositions(m);
+    const float still = 0.02f;  // m: a driven limb that moves less than this is left idle by its generator
+
+    // The working effector: the wrist or ankle the action moves most.
+    const int effectors[4] = {LeftWrist, RightWrist, LeftAnkle, RightAnkle};
+    float ex[4];
+    int work = -1;
+    for (int i = 0; i < 4; ++i) {
+        Part pt = partOfJoint(effectors[i]);
+        ex[i] = (in.driven & partBit(pt)) ? excursion(J, m.frames, effectors[i]) : 0.0f;
+        if (ex[i] > 0.06f && (work < 0 || ex[i] > ex[work])) work = i;
+    }
+    auto driven = [&](Part p) { return (in.driven & partBit(p)) != 0; };
+    bool armFree[2] = {!driven(Part::LeftArm) || ex[0] < still, !driven(Part::RightArm) || ex[1] < still};
+    const bool legsFree = !(in.driven & kLegsAndRoot);
+    const bool spineFree = !driven(Part::Spine);
+    const bool headFree = !driven(Part::Head);
+    const bool legAction = work >= 2;
+    const Side workSide = work < 0 ? Side::Right : (work % 2 == 0 ? Side::Left : Side::Right);
+    const float ws = sideSign(workSide);  // +1: working side is the left (+X)
+    // Looking at the hand means nothing when it works at the head (salute, phone call).
+    bool handAtHead = false;
+    if (work >= 0 && work < 2)
+        for (const auto& j : J) handAtHead = handAtHead || glm::length(j[effectors[work]] - j[Head]) < 0.3f;
+
+    // Effort: how far the working effector is from its start (0..1), smoothed; its speed adds
+    // the quick reactions (a kick's arms fly out with the leg).
+    std::vector<float> effort(n, 0.0f), speed(n, 0.0f);
+    if (work >= 0) {
+        int e = effectors[work];
+        vec3 r0 = glm::inverse(m.frames[0].rot[Pelvis]) * (J[0][e] - J[0][Pelvis]);
+        for (int f = 0; f < n; ++f) {
+            vec3 r = glm::inverse(m.frames[f].rot[Pelvis]) * (J[f][e] - J[f][Pelvis]);
+            effort[f] = std::clamp(glm::length(r - r0) / std::max(0.35f, 0.8f * ex[work]), 0.0f, 1.0f);
+            if (f > 0) speed[f] = glm::length(J[f][e] - J[f - 1][e]) * fps;
+        }
+        speed[0] = speed[std::min(1, n - 1)];
+        effort = smoothSignal(effort, static_cast<int>(0.12f * fps));
+        speed = smoothSignal(speed, static_cast<int>(0.08f * fps));
+        for (float& s : speed) s = std::clamp(s / 4.0f, 0.0f, 1.0f);
+    }
+
+    const float a = std::clamp(in.amp, 0.6f, 1.4f);
+    const float breathP = 3.6f + 1.2f * std::fabs(std::sin(7.1f * in.phase + 1.0f));
+    const float swayP = 5.5f + 2.0f * std::fabs(std::sin(3.3f * in.phase + 0.4f));
+    const bool standing = in.posture == Posture::Standing;
+    // Planted feet of the start, for re-solving standing legs after the pelvis moved.
+    const auto j0 = jointPositions(sk, start);
+    const auto g0 = globalRotations(start);
+
+    for (int f = 0; f < n; ++f) {
+        Pose& p = m.frames[f];
+        const float t = f / fps;
+        const float in0 = minJerk(std::min(1.0f, t / 0.6f));  // ease in from the start pose
+        const float b = std::sin(2.0f * kPi * (t / breathP + in.phase));
+        const float sway = std::sin(2.0f * kPi * (t / swayP + 0.37f * in.phase)) * in0;
+        const float sway2 = std::sin(2.0f * kPi * (t / (0.61f * swayP) + 0.71f * in.phase)) * in0;
+        const float e = effort[f], sp = speed[f];
+        const vec3* target = work >= 0 && !handAtHead ? &J[f][effectors[work]] : nullptr;
+
+        if (spineFree) {
+            // Seeded posture: some performers stand a little more upright or slumped.
+            float flex = -0.8f * b + 1.2f * sway2 * a + 2.5f * in.lean * in0;
+            float lat = ws * 1.0f * sway * a - ws * (work >= 0 && !legAction ? 2.0f * e * (0.8f + 0.4f * in.lean) : 0.0f);
+            float rot = ws * (work >= 0 ? (legAction ? -6.0f : 5.0f) * e : 0.0f) * a;
+            if (legAction) flex -= 4.0f * e;  // the trunk counters a kick
+            p.rot[Spine1] = normalizeSafe(p.rot[Spine1] * anat::joint3(Spine1, 0.4f * flex, 0.0f, 0.3f * rot) *
+                                          anat::rot(Spine1, Dof::LateralBend, 0.4f * lat));
+            p.rot[Spine2] = normalizeSafe(p.rot[Spine2] * anat::joint3(Spine2, 0.3f * flex, 0.0f, 0.35f * rot) *
+                                          anat::rot(Spine2, Dof::LateralBend, 0.3f * lat));
+            p.rot[Spine3] = normalizeSafe(p.rot[Spine3] * anat::joint3(Spine3, 0.3f * flex, 0.0f, 0.35f * rot) *
+                                          anat::rot(Spine3, Dof::LateralBend, 0.3f * lat));
+        }
+        if (headFree) {
+            float yaw = ws * 1.5f * sway2 * a, pitch = 0.6f * b - 2.0f * in.lean * in0;
+            if (target && !legAction) {
+                // Look part of the way towards the working hand.
+                auto jp = jointPositions(sk, p);
+                auto gr = globalRotations(p);
+                vec3 d = glm::inverse(gr[Neck]) * (*target - jp[Head]);
+                float wantYaw = rad2deg(std::atan2(d.x, std::max(d.z, 0.05f)));
+                float wantPitch = rad2deg(std::atan2(d.y, std::sqrt(d.x * d.x + d.z * d.z)));
+                yaw += std::clamp(0.35f * wantYaw, -25.0f, 25.0f) * e;
+                pitch -= std::clamp(0.3f * wantPitch, -15.0f, 20.0f) * e;
+            }
+            p.rot[Neck] = normalizeSafe(p.rot[Neck] * anat::joint3(Neck, 0.5f * pitch, 0.0f, 0.5f * yaw));
+            p.rot[Head] = normalizeSafe(p.rot[Head] * anat::joint3(Head, 0.5f * pitch, 0.0f, 0.5f * yaw));
+        }
+        for (int s = 0; s < 2; ++s) {
+            if (!armFree[s]) continue;
+            Side sd = s == 0 ? Side::Left : Side::Right;
+            int sh = sideJoint(sd, LeftShoulder), el = sh + 2;
+            // Reacting arm: away from the body and bent with the effort (for balance when the
+            // legs work), plus a slow pendulum with the sway.
+            float abd = (legAction ? 22.0f * std::max(e, sp) + 6.0f * sp : 3.5f * e) * a + 1.0f * sway;
+            float fwd = (legAction ? 8.0f * e : 3.0f * e) * a + 1.5f * sway2;
+            float bend = (legAction ? 20.0f : 8.0f) * e * a;
+            p.rot[sh] = normalizeSafe(glm::angleAxis(deg2rad(-fwd), vec3(1, 0, 0)) * p.rot[sh] * anat::rot(sh, Dof::Abduction, abd));
+            p.rot[el] = normalizeSafe(p.rot[el] * anat::rot(el, Dof::Flexion, bend));
+            p.rot[sh] = anat::clampToLimits(sh, p.rot[sh]);
+            p.rot[el] = anat::clampToLimits(el, p.rot[el]);
+        }
+        if (legsFree && standing) {
+            // Weight shift towards the working side and a slow sway; the feet stay where they are.
+            vec3 lat = g0[Pelvis] * vec3(1, 0, 0);
+            vec3 fwdDir = g0[Pelvis] * vec3(0, 0, 1);
+            float shift = (work >= 0 ? ws * 0.028f * e * (0.8f + 0.3f * in.lean) : 0.0f) + ws * 0.010f * sway * a;
+            float fore = 0.006f * sway2 * a;
+            p.root = p.root + lat * shift + fwdDir * fore + vec3(0, -0.003f * (1.0f + b) * in0 - 0.004f * e, 0);
+            p.rot[Pelvis] = normalizeSafe(glm::angleAxis(deg2rad(-1.5f * shift / 0.03f), g0[Pelvis] * vec3(0, 0, 1)) * p.rot[Pelvis]);
+            for (Side sd : {Side::Left, Side::Right}) {
+                int ak = sideJoint(sd, LeftAnkle);
+                legIK(sk, p, sd, j0[ak], g0[Pelvis] * vec3(0, 0, 1));
+                // Keep the foot's global orientation: the sole stays flat where it was.
+                auto g = globalRotations(p);
+                p.rot[ak] = normalizeSafe(glm::inverse(g[ak - 3]) * g0[ak]);
+                int ft = ak + 3;
+                p.rot[ft] = start.rot[ft];
+            }
+        }
+    }
+}
+
+}  // namespace mar::synth

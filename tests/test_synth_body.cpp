@@ -1,0 +1,193 @@
+// Body language of the procedural model (issue 12): no pops (joint speed bound), free parts that
+// move during gestures without breaking foot contacts, a gait trunk that turns, and seeds that
+// change the pose, not only the timing.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "core/metrics/metrics.h"
+#include "core/motion/kinematics.h"
+#include "core/plan/catalog.h"
+#include "core/rig/anatomy.h"
+#include "core/rig/joint_rate.h"
+#include "core/synth/synth.h"
+#include "synth_checks.h"
+
+using namespace mar;
+using namespace mar::test;
+
+namespace {
+
+Motion gen(const std::string& id, uint32_t seed, std::optional<float> dur = std::nullopt) {
+    return synthOrDie(spec(id), seed, std::nullopt, dur);
+}
+
+// Largest distance a joint moves from its first-frame position.
+float travel(const std::vector<JointPositions>& J, int joint) {
+    float mx = 0.0f;
+    for (const auto& j : J) mx = std::max(mx, glm::length(j[joint] - J[0][joint]));
+    return mx;
+}
+
+float pctile(std::vector<float> v, float p) {
+    std::sort(v.begin(), v.end());
+    return v[static_cast<size_t>(p * (v.size() - 1))];
+}
+
+// Gait trunk figures over the middle of a clip: peak-to-peak (5th-95th percentile) yaw of the
+// shoulder and hip lines against the direction of travel (deg), wrist swing along it (m), and the
+// median within-second root speed variation (+/- fraction of the mean).
+struct GaitFigures {
+    float shoulderYaw = 0, pelvisYaw = 0, wristSwing = 0, speedVar = 0, kneeMax = 0;
+};
+GaitFigures gaitFigures(const Motion& m) {
+    auto J = motionJointPositions(m);
+    const int n = static_cast<int>(J.size()), h = static_cast<int>(0.5f * m.fps);
+    auto yaw = [](vec3 line) { return std::atan2(-line.z, line.x); };  // facing = line turned by +90
+    auto wrap = [](float a) { return std::remainder(a, 2.0f * kPi); };
+    std::vector<float> sh, pv, wr, sp, kn;
+    for (int f = std::max(n / 5, h); f < std::min(4 * n / 5, n - h); ++f) {
+        vec3 v = J[f + h][Pelvis] - J[f - h][Pelvis];
+        v.y = 0;
+        float hd = std::atan2(v.x, v.z);
+        sh.push_back(rad2deg(wrap(yaw(J[f][LeftShoulder] - J[f][RightShoulder]) - hd)));
+        pv.push_back(rad2deg(wrap(yaw(J[f][LeftHip] - J[f][RightHip]) - hd)));
+        wr.push_back(glm::dot(J[f][LeftWrist] - J[f][Pelvis], glm::normalize(v)));
+        vec3 d = J[f + 1][Pelvis] - J[f - 1][Pelvis];
+        d.y = 0;
+        sp.push_back(glm::length(d) * m.fps / 2);
+        vec3 a = glm::normalize(J[f][LeftKnee] - J[f][LeftHip]), b = glm::normalize(J[f][LeftAnkle] - J[f][LeftKnee]);
+        kn.push_back(rad2deg(std::acos(std::clamp(glm::dot(a, b), -1.0f, 1.0f))));
+    }
+    GaitFigures g;
+    g.shoulderYaw = pctile(sh, 0.95f) - pctile(sh, 0.05f);
+    g.pelvisYaw = pctile(pv, 0.95f) - pctile(pv, 0.05f);
+    g.wristSwing = pctile(wr, 0.97f) - pctile(wr, 0.03f);
+    g.kneeMax = pctile(kn, 0.98f);
+    std::vector<float> var;
+    const int W = static_cast<int>(m.fps);
+    for (size_t i = 0; i + W < sp.size(); i += W / 2) {
+        float lo = 1e9f, hi = -1e9f, mu = 0;
+        for (int k = 0; k < W; ++k) lo = std::min(lo, sp[i + k]), hi = std::max(hi, sp[i + k]), mu += sp[i + k];
+        mu /= W;
+        if (mu > 0.1f) var.push_back((hi - lo) / 2 / mu);
+    }
+    g.speedVar = var.empty() ? 0.0f : pctile(var, 0.5f);
+    return g;
+}
+
+}  // namespace
+
+TEST_CASE("no one-frame joint change above the bound in any catalog action x 3 seeds") {
+    for (const ActionInfo& a : actionCatalog().actions())
+        for (uint32_t seed = 1; seed <= 3; ++seed) {
+            CAPTURE(a.id);
+            CAPTURE(seed);
+            Motion m = gen(a.id, seed);
+            rig::JointStep s = rig::largestJointStep(m);
+            CAPTURE(s.joint);
+            CAPTURE(s.frame);
+            CHECK(s.deg <= rig::kMaxJointStepDeg);
+        }
+}
+
+TEST_CASE("the rate limiter spreads a pop, leaves smooth motion untouched; metrics flag the pop") {
+    Motion m;
+    m.fps = 30.0f;
+    m.skeleton = defaultSkeleton();
+    for (int f = 0; f < 40; ++f) {
+        Pose p = rig::neutralStance(m.skeleton);
+        float knee = f < 20 ? 56.0f : 7.0f;  // the running knee snapping straight at strike
+        p.rot[RightKnee] = anat::rot(RightKnee, anat::Dof::Flexion, knee);
+        p.rot[LeftElbow] = anat::rot(LeftElbow, anat::Dof::Flexion, 20.0f + 0.5f * f);  // slow: must stay
+        m.frames.push_back(p);
+    }
+    rig::JointStep before = rig::largestJointStep(m);
+    CHECK(before.joint == RightKnee);
+    CHECK(before.frame == 20);
+    CHECK(before.deg == doctest::Approx(49.0f).epsilon(0.01));
+    auto met = metrics::computeMetrics(m);
+    REQUIRE(met);
+    CHECK(met->jointStepFlagged);
+    CHECK(met->maxJointStep.joint == RightKnee);
+    CHECK(metrics::metricsToText(*met).find("POP") != std::string::npos);
+
+    Motion smooth = m;
+    rig::limitJointRates(smooth);
+    CHECK(rig::largestJointStep(smooth).deg <= rig::RateLimits{}.stepDeg + 0.5f);
+    for (int f = 0; f < 40; ++f) CHECK(smooth.frames[f].rot[LeftElbow] == m.frames[f].rot[LeftElbow]);
+    // The change is spread, not removed: the knee still ends straight and starts bent.
+    CHECK(smooth.frames[0].rot[RightKnee] == m.frames[0].rot[RightKnee]);
+    CHECK(smooth.frames[39].rot[RightKnee] == m.frames[39].rot[RightKnee]);
+    auto after = metrics::computeMetrics(smooth);
+    REQUIRE(after);
+    CHECK_FALSE(after->jointStepFlagged);
+}
+
+TEST_CASE("free parts move during one-arm gestures (neck, other hand) while the feet stay planted") {
+    for (const char* id : {"wave", "point", "raise_arm"})
+        for (uint32_t seed = 1; seed <= 3; ++seed) {
+            CAPTURE(id);
+            CAPTURE(seed);
+            auto J = motionJointPositions(gen(id, seed));
+            // Real right-hand waves: neck 2-17 cm, other hand 3-16 cm.
+            float neck = travel(J, Neck), other = travel(J, LeftWrist);
+            CHECK(neck > 0.02f);
+            CHECK(neck < 0.17f);
+            CHECK(other > 0.03f);
+            CHECK(other < 0.16f);
+            CHECK(travel(J, LeftAnkle) < 0.01f);
+            CHECK(travel(J, RightAnkle) < 0.01f);
+            CHECK(travel(J, LeftFoot) < 0.01f);
+            CHECK(travel(J, RightFoot) < 0.01f);
+        }
+}
+
+TEST_CASE("kick: the arms move for balance (relative to the trunk)") {
+    for (uint32_t seed = 1; seed <= 3; ++seed) {
+        Motion m = gen("kick", seed);
+        auto J = motionJointPositions(m);
+        float arm = 0.0f;
+        for (size_t f = 0; f < J.size(); ++f) {
+            quat inv = glm::inverse(m.frames[f].rot[Pelvis]), inv0 = glm::inverse(m.frames[0].rot[Pelvis]);
+            for (int w : {LeftWrist, RightWrist})
+                arm = std::max(arm, glm::length(inv * (J[f][w] - J[f][Pelvis]) - inv0 * (J[0][w] - J[0][Pelvis])));
+        }
+        CHECK(arm > 0.1f);
+    }
+}
+
+TEST_CASE("gait trunk: walking turns the pelvis and shoulders, swings the arms, surges; running differs from jogging") {
+    for (uint32_t seed = 1; seed <= 2; ++seed) {
+        CAPTURE(seed);
+        GaitFigures w = gaitFigures(gen("walk", seed, 6.0f));
+        CHECK(w.shoulderYaw > 8.0f);
+        CHECK(w.shoulderYaw < 18.0f);
+        CHECK(w.pelvisYaw > 14.0f);
+        CHECK(w.pelvisYaw < 21.0f);
+        CHECK(w.wristSwing > 0.48f);
+        CHECK(w.wristSwing < 0.7f);
+        CHECK(w.speedVar > 0.18f);
+        CHECK(w.speedVar < 0.35f);
+        GaitFigures r = gaitFigures(gen("run", seed, 6.0f)), j = gaitFigures(gen("jog", seed, 6.0f));
+        CHECK(r.shoulderYaw > 18.0f);      // real running ~28 deg
+        CHECK(r.kneeMax > j.kneeMax + 8.0f);  // the run folds the heel up more than the jog
+    }
+}
+
+TEST_CASE("seeds choose a different posture, not only a different timing") {
+    // Time-averaged neck position relative to the feet: timing alone would not move it.
+    std::vector<vec3> mean;
+    for (uint32_t seed = 1; seed <= 3; ++seed) {
+        auto J = motionJointPositions(gen("wave", seed));
+        vec3 acc(0.0f);
+        for (const auto& j : J) acc += j[Neck] - 0.5f * (j[LeftAnkle] + j[RightAnkle]);
+        mean.push_back(acc / static_cast<float>(J.size()));
+    }
+    float best = 0.0f;
+    for (int a = 0; a < 3; ++a)
+        for (int b = a + 1; b < 3; ++b) best = std::max(best, glm::length(mean[a] - mean[b]));
+    CHECK(best > 0.01f);
+}
