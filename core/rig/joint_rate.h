@@ -22,7 +22,7 @@ JointStep largestJointStep(const Motion& m);
 struct RateLimits {
     float stepDeg = 16.0f;    // speed bound, degrees per frame at 30 fps (below the flag bound)
     float accelDeg = 10.0f;   // acceleration bound, degrees per frame^2 at 30 fps
-    int maxPasses = 400;      // smoothing passes per joint (each spreads a change by ~one frame)
+    int maxPasses = 1500;     // smoothing passes per joint (each spreads a change by ~one frame)
 };
 
 // Smooths, per joint, the frames where a one-frame change or the change of the angular velocity

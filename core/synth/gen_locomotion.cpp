@@ -264,6 +264,7 @@ void hop(GenContext& c, Motion& m) {
             float u = ht / period - k;
             float air = 0.6f;
             if (u < air) y = height * 4 * (u / air) * (1 - u / air);
+            if (k == 0) y *= minJerk(u / air);  // the first take-off builds up: no knee snap from standing
             else squash = std::sin(kPi * (u - air) / (1 - air));
             z = adv * (k + minJerk(u / air));
         } else if (ht >= 0) {
@@ -271,7 +272,7 @@ void hop(GenContext& c, Motion& m) {
         }
         Pose p = base;
         vec3 shift = vec3(foot.x * 0.8f * lift, 0, 0);
-        p.root = vec3(base.root.x + shift.x, base.root.y - 0.03f - 0.06f * squash + y, base.root.z + z);
+        p.root = vec3(base.root.x + shift.x, base.root.y - 0.03f - 0.025f * squash + y, base.root.z + z);
         p.rot[Spine1] = anat::rot(Spine1, Dof::LateralBend, -4.0f * sideSign(stand) * lift);
         vec3 a = foot + vec3(0, y, z);
         legIK(sk, p, stand, a, vec3(0, 0, 1));

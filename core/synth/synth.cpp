@@ -124,6 +124,8 @@ Result<SynthOutput> synthesize(const SynthRequest& req) {
         m.contacts = detectContacts(m);
         lockFeet(m);
         limitJointRates(m, {}, &m.contacts);
+        // A pin that lands the foot with a jump (end of a hop) is smoothed too, as a last resort.
+        if (largestJointStep(m).deg > kMaxJointStepDeg) limitJointRates(m);
     }
     clampToGround(m);
     for (Pose& p : m.frames) p = frame.toWorld(p);
