@@ -245,11 +245,15 @@ TEST_CASE("edit: mirroring twice is the identity; the other hand waves") {
     EditContext ctx;
     ctx.sourceAction = sided("wave", Side::Right);
     ctx.sourceParts = partBit(Part::RightArm);
+    // With the action known only its arms swap: legs, spine and head untouched. Without it the
+    // measured parts include the body's response to the hand (weight shift, head), which then
+    // follows the hand: those parts are the mirror image of the original's.
+    const Motion mirrored = edit::mirrorMotion(wave);
     for (const EditContext& c : {ctx, EditContext{}}) {
         EditResult other = editOrDie(wave, program({makeOp(EditOp::SideSwap)}), 1.0f, c);
         checkWave(other.motion, Side::Left);
-        // Legs, spine and head untouched.
-        CHECK(jointsDiff(other.motion, wave, {LeftAnkle, RightAnkle, Head, Spine3, Pelvis}) < 0.001f);
+        const Motion& body = c.sourceAction ? wave : mirrored;
+        CHECK(jointsDiff(other.motion, body, {LeftAnkle, RightAnkle, Head, Spine3, Pelvis}) < 0.001f);
         checkPlausible(other.motion, "other hand");
     }
 }
@@ -326,11 +330,13 @@ TEST_CASE("edit: timing, posture, suppress, add action, style, stride") {
     EditResult pause = editOrDie(walk, program({makeOp(EditOp::Timing, "pause")}));
     CHECK(pause.motion.duration() == doctest::Approx(walk.duration() + 1.0f).epsilon(0.05));
     CHECK(samePose(pause.motion.frames[10], walk.frames[10]));
-    // Stop at the end: same length, still over the last quarter.
+    // Stop at the end: same length, still over the last fifth (the stop lands on the double
+    // support nearest 2/3 of the clip, up to 0.5 s later; the re-pinned feet settle the body by
+    // a few millimetres after it).
     EditResult stop = editOrDie(walk, program({makeOp(EditOp::Timing, "stop_at_end")}));
     REQUIRE(stop.motion.numFrames() == walk.numFrames());
     int n = stop.motion.numFrames();
-    CHECK(glm::length(stop.motion.frames[n - 1].root - stop.motion.frames[3 * n / 4].root) < 1e-4f);
+    CHECK(glm::length(stop.motion.frames[n - 1].root - stop.motion.frames[4 * n / 5].root) < 0.01f);
     // Don't stand up: cut where the rise begins.
     ActionSpec sit = spec("sit_down");
     Motion down = synthOrDie(sit);

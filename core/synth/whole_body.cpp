@@ -99,6 +99,12 @@ void addWholeBody(const Skeleton& sk, const Pose& start, const WholeBodyInput& i
     // Planted feet of the start, for re-solving standing legs after the pelvis moved.
     const auto j0 = jointPositions(sk, start);
     const auto g0 = globalRotations(start);
+    float reach[2];
+    for (int s = 0; s < 2; ++s) {
+        int hip = s == 0 ? LeftHip : RightHip;
+        float l1 = glm::length(sk.offsets[hip + 3]), l2 = glm::length(sk.offsets[hip + 6]);
+        reach[s] = std::min(glm::length(j0[hip] - j0[hip + 6]), 0.999f * (l1 + l2));
+    }
 
     for (int f = 0; f < n; ++f) {
         Pose& p = m.frames[f];
@@ -152,17 +158,38 @@ void addWholeBody(const Skeleton& sk, const Pose& start, const WholeBodyInput& i
             p.rot[sh] = anat::clampToLimits(sh, p.rot[sh]);
             p.rot[el] = anat::clampToLimits(el, p.rot[el]);
         }
-        if (legsFree && standing) {
+        if (legsFree && standing && in0 > 0.0f) {
             // Weight shift towards the working side and a slow sway; the feet stay where they are.
             vec3 lat = g0[Pelvis] * vec3(1, 0, 0);
             vec3 fwdDir = g0[Pelvis] * vec3(0, 0, 1);
-            float shift = (work >= 0 ? ws * 0.028f * e * (0.8f + 0.3f * in.lean) : 0.0f) + ws * 0.010f * sway * a;
+            float shift = ((work >= 0 ? ws * 0.028f * e * (0.8f + 0.3f * in.lean) : 0.0f) + ws * 0.010f * sway * a) * in0;
             float fore = 0.006f * sway2 * a;
-            p.root = p.root + lat * shift + fwdDir * fore + vec3(0, -0.003f * (1.0f + b) * in0 - 0.004f * e, 0);
-            p.rot[Pelvis] = normalizeSafe(glm::angleAxis(deg2rad(-1.5f * shift / 0.03f), g0[Pelvis] * vec3(0, 0, 1)) * p.rot[Pelvis]);
+            p.root = p.root + lat * shift + fwdDir * fore + vec3(0, (-0.003f * (1.0f + b) - 0.004f * e) * in0, 0);
+            // The hip over the loaded foot rises, the other side drops (its knee unlocks).
+            p.rot[Pelvis] = normalizeSafe(glm::angleAxis(deg2rad(1.5f * shift / 0.03f), g0[Pelvis] * vec3(0, 0, 1)) * p.rot[Pelvis]);
+            // Lower the pelvis until each ankle is within the leg's start reach, so IK lands the
+            // feet exactly where they were (a drifting foot would be re-pinned differently by
+            // every later pass, and a mirror edit would no longer be its own inverse).
+            auto jp = jointPositions(sk, p);
+            float drop = 0.0f;
+            for (Side sd : {Side::Left, Side::Right}) {
+                int hip = sideJoint(sd, LeftHip), ak = hip + 6;
+                vec3 d = jp[hip] - j0[ak];
+                float h2 = reach[sd == Side::Left ? 0 : 1] * reach[sd == Side::Left ? 0 : 1] - d.x * d.x - d.z * d.z;
+                if (h2 > 0.0f && d.y > std::sqrt(h2)) drop = std::max(drop, d.y - std::sqrt(h2));
+            }
+            p.root.y -= drop;
             for (Side sd : {Side::Left, Side::Right}) {
                 int ak = sideJoint(sd, LeftAnkle);
-                legIK(sk, p, sd, j0[ak], g0[Pelvis] * vec3(0, 0, 1));
+                // The hinge solve misses by up to a millimetre near a straight knee: aim past
+                // the miss until the ankle lands on its spot.
+                vec3 aim = j0[ak];
+                for (int it = 0; it < 4; ++it) {
+                    legIK(sk, p, sd, aim, g0[Pelvis] * vec3(0, 0, 1));
+                    vec3 miss = j0[ak] - jointPositions(sk, p)[ak];
+                    if (glm::length(miss) < 2e-5f) break;
+                    aim += miss;
+                }
                 // Keep the foot's global orientation: the sole stays flat where it was.
                 auto g = globalRotations(p);
                 p.rot[ak] = normalizeSafe(glm::inverse(g[ak - 3]) * g0[ak]);
