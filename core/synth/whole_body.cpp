@@ -162,11 +162,11 @@ void addWholeBody(const Skeleton& sk, const Pose& start, const WholeBodyInput& i
             // Weight shift towards the working side and a slow sway; the feet stay where they are.
             vec3 lat = g0[Pelvis] * vec3(1, 0, 0);
             vec3 fwdDir = g0[Pelvis] * vec3(0, 0, 1);
-            float shift = ((work >= 0 ? ws * 0.028f * e * (0.8f + 0.3f * in.lean) : 0.0f) + ws * 0.010f * sway * a) * in0;
+            float shift = ((work >= 0 ? ws * 0.034f * e * (0.8f + 0.3f * in.lean) : 0.0f) + ws * 0.010f * sway * a) * in0;
             float fore = 0.006f * sway2 * a;
             p.root = p.root + lat * shift + fwdDir * fore + vec3(0, (-0.003f * (1.0f + b) - 0.004f * e) * in0, 0);
             // The hip over the loaded foot rises, the other side drops (its knee unlocks).
-            p.rot[Pelvis] = normalizeSafe(glm::angleAxis(deg2rad(1.5f * shift / 0.03f), g0[Pelvis] * vec3(0, 0, 1)) * p.rot[Pelvis]);
+            p.rot[Pelvis] = normalizeSafe(glm::angleAxis(deg2rad(0.6f * shift / 0.03f), g0[Pelvis] * vec3(0, 0, 1)) * p.rot[Pelvis]);
             // Lower the pelvis until each ankle is within the leg's start reach, so IK lands the
             // feet exactly where they were (a drifting foot would be re-pinned differently by
             // every later pass, and a mirror edit would no longer be its own inverse).
