@@ -108,7 +108,9 @@ Result<SynthOutput> synthesize(const SynthRequest& req) {
             p = blendPoses(from, p, JointWeights::of(parts, minJerk(static_cast<float>(f + 1) / (blend + 1))));
         }
     }
-    addWholeBody(skel, start, {parts, ctx.posture, ctx.var.phase, ctx.var.amp, ctx.var.asym}, m);
+    // Reference poses (T-pose, A-pose) are for rigging and must land exactly: no layer on them.
+    if (info->category != "t-pose" && info->category != "a-pose")
+        addWholeBody(skel, start, {parts, ctx.posture, ctx.var.phase, ctx.var.amp, ctx.var.asym}, m);
     sanitize(m);
     // No pops: joint speed and acceleration bounded (the feet are re-pinned just below). A
     // smoothed support (hands in a cartwheel) must not sink the body into the floor.
