@@ -174,7 +174,7 @@ void jump(GenContext& c, Motion& m) {
     float yawPerJump = turning ? deg2rad(c.spec.params.angleDeg.value_or(180.0f)) *
                                      (c.spec.params.direction == Direction::Clockwise ? -1.0f : 1.0f)
                                : 0.0f;
-    const float prep = 0.4f, push = 0.16f, land = 0.4f, drop = 0.16f * c.var.jitter(1.0f, 0.1f), landDrop = 0.12f;
+    const float prep = 0.4f, push = 0.22f, land = 0.4f, drop = 0.16f * c.var.jitter(1.0f, 0.1f), landDrop = 0.12f;
     float cycle = prep + push + flightT + land;
     const float lead = 0.15f;
     float avail = c.duration - lead - 0.3f;
@@ -280,15 +280,19 @@ void hop(GenContext& c, Motion& m) {
         if (ht >= 0 && k < n) {
             float u = ht / period - k;
             float air = 0.6f;
-            if (u < air) y = height * 4 * (u / air) * (1 - u / air);
-            else squash = std::sin(kPi * (u - air) / (1 - air));
+            if (u < air) {
+                y = height * 4 * (u / air) * (1 - u / air);
+                if (k == 0) y *= minJerk(u / air);  // the first take-off builds up: no knee snap from standing
+            } else {
+                squash = std::sin(kPi * (u - air) / (1 - air));
+            }
             z = adv * (static_cast<float>(k) + minJerk(u / air));
         } else if (ht >= 0) {
             z = adv * static_cast<float>(n);
         }
         Pose p = base;
         vec3 shift = vec3(foot.x * 0.8f * lift, 0, 0);
-        p.root = vec3(base.root.x + shift.x + z.x, base.root.y - 0.03f - 0.06f * squash + y, base.root.z + z.z);
+        p.root = vec3(base.root.x + shift.x + z.x, base.root.y - 0.03f - 0.025f * squash + y, base.root.z + z.z);
         p.rot[Spine1] = anat::rot(Spine1, Dof::LateralBend, -4.0f * sideSign(stand) * lift);
         vec3 a = foot + vec3(z.x, y, z.z);
         legIK(sk, p, stand, a, vec3(0, 0, 1));
