@@ -684,9 +684,6 @@ Result<Motion> retargetBvh(const BvhClip& clip, const RetargetOptions& opt, Reta
                 case RightKnee: return RightAnkle;
                 case LeftAnkle: return src[LeftFoot] >= 0 ? LeftFoot : -1;
                 case RightAnkle: return src[RightFoot] >= 0 ? RightFoot : -1;
-                case Spine1: return src[Spine2] >= 0 ? Spine2 : Spine3;
-                case Spine2: return Spine3;
-                case Neck: return Head;
                 case LeftCollar: return LeftShoulder;
                 case RightCollar: return RightShoulder;
                 case LeftShoulder: return LeftElbow;
@@ -700,7 +697,6 @@ Result<Motion> retargetBvh(const BvhClip& clip, const RetargetOptions& opt, Reta
         };
         auto smplTipDir = [&](int j) -> vec3 {  // SMPL direction of a bone that ends in no joint
             switch (j) {
-                case Head: return vec3(0, 1, 0);
                 case LeftFoot: case RightFoot: return vec3(0, 0, 1);
                 case LeftAnkle: return defRest[LeftFoot] - defRest[LeftAnkle];
                 case RightAnkle: return defRest[RightFoot] - defRest[RightAnkle];
@@ -709,18 +705,34 @@ Result<Motion> retargetBvh(const BvhClip& clip, const RetargetOptions& opt, Reta
                 default: return vec3(0.0f);
             }
         };
+        // Trunk: the pelvis and the chest take full two-axis frames. Between and above them the
+        // source's own bone directions are NOT matched: rigs place their spine and neck joints on
+        // differently bent curves (Character Creator's waist bone points ~40 deg forward of its
+        // spine, CMU's upper neck ~10 deg back against our neck's 28 deg forward), and matching
+        // them passed that rest shape through as rotations (spine1 +30..50 against spine2 -55,
+        // head flexion +45). Instead the source trunk in the reference pose is OUR trunk: spine1
+        // and spine2 take even shares of the pelvis-to-chest rotation, the neck and the head the
+        // chest's, so a source standing in its rest pose gives (near) zero spine/neck/head
+        // rotations and the motion is what the source adds to that pose. Folded source joints
+        // (CC's NeckTwist01, CMU's lowerneck) reach SMPL through Q(s) of the next mapped joint,
+        // so their reference rotation is cancelled by C_j as well.
+        {
+            quat fs = frameOf(S(LeftHip) - S(RightHip), S(Spine3) - S(Pelvis));
+            quat fd = frameOf(defRest[LeftHip] - defRest[RightHip], defRest[Spine3] - defRest[Pelvis]);
+            Gref[Pelvis] = glm::normalize(fs * glm::inverse(fd));
+            fs = frameOf(S(LeftShoulder) - S(RightShoulder), S(Head) - S(Spine3));
+            fd = frameOf(defRest[LeftShoulder] - defRest[RightShoulder], defRest[Head] - defRest[Spine3]);
+            Gref[Spine3] = glm::normalize(fs * glm::inverse(fd));
+            Gref[Spine1] = glm::normalize(slerpShortest(Gref[Pelvis], Gref[Spine3], 1.0f / 3.0f));
+            Gref[Spine2] = glm::normalize(slerpShortest(Gref[Pelvis], Gref[Spine3], 2.0f / 3.0f));
+            Gref[Neck] = Gref[Head] = Gref[Spine3];
+        }
         for (int j = 0; j < kNumJoints; ++j) {
             int par = jointParent(j);
-            if (j == Pelvis) {
-                quat fs = frameOf(S(LeftHip) - S(RightHip), S(Spine3) - S(Pelvis));
-                quat fd = frameOf(defRest[LeftHip] - defRest[RightHip], defRest[Spine3] - defRest[Pelvis]);
-                Gref[j] = glm::normalize(fs * glm::inverse(fd));
+            if (j == Pelvis || j == Spine1 || j == Spine2 || j == Spine3 || j == Neck || j == Head) {
+                // set above
             } else if (src[j] < 0) {
                 Gref[j] = Gref[par];
-            } else if (j == Spine3) {
-                quat fs = frameOf(S(LeftShoulder) - S(RightShoulder), S(Head) - S(Spine3));
-                quat fd = frameOf(defRest[LeftShoulder] - defRest[RightShoulder], defRest[Head] - defRest[Spine3]);
-                Gref[j] = glm::normalize(fs * glm::inverse(fd));
             } else {
                 int t = targetOf(j);
                 vec3 ds, dd;

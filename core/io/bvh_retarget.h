@@ -33,7 +33,11 @@
 //    reference global rotation G_ref(j) is the parent's G_ref followed by the shortest-arc
 //    rotation that turns the SMPL rest bone direction (to the next mapped joint) onto the source
 //    bone direction in the reference pose; the pelvis and chest use full two-axis frames (up +
-//    left-right). The per-bone correction is C_j = Q_ref(s)^-1 * G_ref(j) (for a rest-pose
+//    left-right). The trunk between and above them is not aimed bone by bone (rigs bend their
+//    spine and neck joint curves differently; matching them turned that rest shape into spine
+//    and head rotations): spine1/spine2 take 1/3 and 2/3 of the pelvis-to-chest rotation, the
+//    neck and head the chest's, so the source trunk in its reference pose is our rest trunk.
+//    The per-bone correction is C_j = Q_ref(s)^-1 * G_ref(j) (for a rest-pose
 //    reference Q_ref = identity, so C_j rotates the SMPL rest direction onto the source rest
 //    direction). Each frame: G(j) = W * Q(s) * C_j with Q the source global rotation by FK, then
 //    SMPL locals = G(parent)^-1 * G(j).
