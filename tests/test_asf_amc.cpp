@@ -18,6 +18,7 @@
 #include "core/io/bvh_retarget.h"
 #include "core/io/motion_file.h"
 #include "core/motion/kinematics.h"
+#include "core/rig/anatomy.h"
 #include "support.h"
 
 using namespace mar;
@@ -205,6 +206,43 @@ TEST_CASE("ASF/AMC: a CMU-style step retargets with the expected joint positions
     CHECK(fore.y == doctest::Approx(-std::sin(deg2rad(45.0f))).epsilon(0.03));
     CHECK(fore.x > 0.6f);
     CHECK(glm::normalize(P[0][LeftWrist] - P[0][LeftElbow]).y == doctest::Approx(0.0f).epsilon(0.02));
+}
+
+TEST_CASE("ASF/AMC: a bent rest neck with a turned head axis is the rest, and head motion arrives about that axis") {
+    // CMU-like rest shape (subject 64: lower neck 10 degrees forward, upper neck 10 back, head 4
+    // back; the back slightly bent), and a head frame turned 180 degrees about Y, so its rx is a
+    // rotation about world -X: +25 lifts the chin. Frames 1 and 3 stand at rest.
+    std::vector<Bone> b = cmuBody();
+    for (Bone& x : b) {
+        if (x.name == "lowerback") x.dir = {0, 1, 0.08f};
+        if (x.name == "upperback") x.dir = {0, 1, -0.1f};
+        if (x.name == "lowerneck") x.dir = {0, 1, 0.18f};
+        if (x.name == "upperneck") x.dir = {0, 1, -0.18f};
+        if (x.name == "head") x.dir = {0, 1, -0.07f}, x.axis = {0, 180, 0};
+    }
+    std::string amc = ":FULLY-SPECIFIED\n:DEGREES\n";
+    for (int f = 1; f <= 3; ++f)
+        amc += std::to_string(f) + "\nroot 0 " + num(0.92f / kUnit) + " 0 0 0 0\nhead " + (f == 2 ? "25" : "0") + " 0 0\n";
+    Loaded l = load(asfText(b), amc);
+    CHECK(l.rep.referencePose == "rest");
+    CHECK(l.rep.mapping[Neck] == "upperneck");
+    CHECK(l.rep.mapping[Head] == "head");
+    REQUIRE(l.m.numFrames() == 3);
+    auto angle = [](const quat& q) { return rad2deg(2.0f * std::acos(std::min(1.0f, std::fabs(q.w)))); };
+    for (int f : {0, 2}) {
+        CAPTURE(f);
+        for (int j : {Spine1, Spine2, Spine3, Neck, Head}) {
+            CAPTURE(jointName(j));
+            CHECK(angle(l.m.frames[f].rot[j]) < 5.0f);
+        }
+        JointPositions p = jointPositions(l.m.skeleton, l.m.frames[f]);
+        CHECK(glm::normalize(p[Neck] - p[Pelvis]).y > std::cos(deg2rad(8.0f)));
+        CHECK(facing(p).z > 0.99f);
+    }
+    anat::Angles h = anat::decompose(Head, l.m.frames[1].rot[Head]);
+    CHECK(h.flex == doctest::Approx(-25.0f).epsilon(0.1));  // extension
+    CHECK(std::fabs(h.abd) < 2.0f);
+    CHECK(angle(l.m.frames[1].rot[Neck]) < 2.0f);
 }
 
 TEST_CASE("ASF/AMC: radians, CRLF, tabs, comments and unknown headers read the same") {

@@ -17,6 +17,7 @@
 #include "core/io/bvh_retarget.h"
 #include "core/motion/demo_motion.h"
 #include "core/motion/kinematics.h"
+#include "core/rig/anatomy.h"
 #include "support.h"
 
 using namespace mar;
@@ -585,4 +586,118 @@ TEST_CASE("BVH retarget: Character Creator rigs (split hip, pelvis and waist; RL
     // Z up with RL_BoneRoot gives the same figure as Y up.
     for (size_t f = 0; f < results[0].size(); ++f)
         for (int j = 0; j < kNumJoints; ++j) CHECK(glm::length(results[0][f][j] - results[1][f][j]) < 1e-3f);
+}
+
+namespace {
+
+// A Character Creator-like rig (cm, Y up) whose spine and neck are bent at rest the way iClone's
+// are: the short waist bone points 40 degrees forward, Spine02 leans back over it, the neck
+// twist bones zigzag. bendInFrames moves that bend from the OFFSETs into every frame's
+// rotations (straight offsets, waist +30, Spine01 -45, Spine02 +15, NeckTwist01 +20, head -20
+// degrees about X) and folds the legs up in the zero pose (thighs turned 180 degrees about Z in
+// every frame), as the real files do, so frame 0 is the reference. The figure stands still;
+// frame 2 (of 3) adds `waistDeg` of forward bend at the waist.
+std::string bentCcBvh(bool bendInFrames, float waistDeg) {
+    struct J { std::string name; int parent; vec3 off; vec3 rotDeg; };  // rotDeg: X, Y, Z of every frame
+    std::vector<J> js;
+    auto add = [&](const std::string& n, int p, vec3 o, vec3 r = vec3(0.0f)) {
+        js.push_back({n, p, o, r});
+        return static_cast<int>(js.size()) - 1;
+    };
+    auto tilted = [](float len, float deg) { return vec3(0, len * std::cos(deg2rad(deg)), len * std::sin(deg2rad(deg))); };
+    const bool F = bendInFrames;
+    int hip = add("CC_Base_Hip", -1, {0, 95, 0});
+    int pelvis = add("CC_Base_Pelvis", hip, {0, 0, 0});
+    for (int s : {1, -1}) {
+        std::string p = s > 0 ? "CC_Base_L_" : "CC_Base_R_";
+        float up = F ? -1.0f : 1.0f;  // folded: the leg offsets point up, the thigh's 180 degrees turn them down
+        int th = add(p + "Thigh", pelvis, {s * 9.0f, -5, 0}, F ? vec3(0, 0, 180) : vec3(0.0f));
+        int ca = add(p + "Calf", th, {0, -42 * up, 0});
+        int ft = add(p + "Foot", ca, {0, -42 * up, 0});
+        add(p + "ToeBase", ft, {0, -6 * up, 13});
+    }
+    int waist = add("CC_Base_Waist", hip, {0, 6, 0}, F ? vec3(30, 0, 0) : vec3(0.0f));
+    int s1 = add("CC_Base_Spine01", waist, F ? vec3(0, 9, 0) : tilted(9, 40), F ? vec3(-45, 0, 0) : vec3(0.0f));
+    int s2 = add("CC_Base_Spine02", s1, F ? vec3(0, 14, 0) : tilted(14, -25), F ? vec3(15, 0, 0) : vec3(0.0f));
+    int n1 = add("CC_Base_NeckTwist01", s2, {0, 22, 0}, F ? vec3(20, 0, 0) : vec3(0.0f));
+    int n2 = add("CC_Base_NeckTwist02", n1, F ? vec3(0, 5, 0) : tilted(5, 30));
+    int head = add("CC_Base_Head", n2, F ? vec3(0, 5, 0) : tilted(5, -30), F ? vec3(-20, 0, 0) : vec3(0.0f));
+    add("CC_Base_FacialBone", head, {0, 8, 0});
+    for (int s : {1, -1}) {
+        std::string p = s > 0 ? "CC_Base_L_" : "CC_Base_R_";
+        int cl = add(p + "Clavicle", s2, {s * 3.0f, 16, 0});
+        int ua = add(p + "Upperarm", cl, {s * 14.0f, 0, 0});
+        int fa = add(p + "Forearm", ua, {s * 27.0f, 0, 0});
+        add(p + "Hand", fa, {s * 25.0f, 0, 0});
+    }
+    std::vector<std::vector<int>> kids(js.size());
+    for (size_t i = 1; i < js.size(); ++i) kids[js[i].parent].push_back(static_cast<int>(i));
+    std::string out = "HIERARCHY\n";
+    std::vector<int> first(js.size(), 0);
+    int channels = 0;
+    auto emit = [&](auto&& self, int j) -> void {
+        out += std::string(j == 0 ? "ROOT " : "JOINT ") + js[j].name + "\n{\nOFFSET " + std::to_string(js[j].off.x) + " " +
+               std::to_string(js[j].off.y) + " " + std::to_string(js[j].off.z) + "\n";
+        out += j == 0 ? "CHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation\n" : "CHANNELS 3 Zrotation Yrotation Xrotation\n";
+        first[j] = channels;
+        channels += j == 0 ? 6 : 3;
+        for (int k : kids[j]) self(self, k);
+        if (kids[j].empty()) out += "End Site\n{\nOFFSET 0 5 0\n}\n";
+        out += "}\n";
+    };
+    emit(emit, 0);
+    out += "MOTION\nFrames: 3\nFrame Time: 0.0333333\n";
+    for (int f = 0; f < 3; ++f) {
+        std::vector<float> v(static_cast<size_t>(channels), 0.0f);
+        for (int a = 0; a < 3; ++a) v[a] = js[0].off[a];
+        for (size_t j = 0; j < js.size(); ++j) {
+            int c = first[j] + (j == 0 ? 3 : 0);
+            vec3 r = js[j].rotDeg;
+            if (f == 2 && static_cast<int>(j) == waist) r.x += waistDeg;
+            v[c] = r.z, v[c + 1] = r.y, v[c + 2] = r.x;
+        }
+        for (float x : v) out += std::to_string(x) + " ";
+        out += "\n";
+    }
+    return out;
+}
+
+float angleDeg(const quat& q) { return rad2deg(2.0f * std::acos(std::min(1.0f, std::fabs(q.w)))); }
+
+}  // namespace
+
+TEST_CASE("BVH retarget: a rig's bent rest spine and neck are its rest, not a bend (CC_Base-like, offsets or frames)") {
+    for (bool inFrames : {false, true}) {
+        CAPTURE(inFrames);
+        Result<BvhClip> clip = parseBvh(bentCcBvh(inFrames, 20.0f));
+        REQUIRE_MESSAGE(clip.isOk(), clip.message());
+        RetargetReport rep;
+        Result<Motion> m = retargetBvh(*clip, {}, &rep);
+        REQUIRE_MESSAGE(m.isOk(), m.message());
+        CHECK(rep.skeletonKind == "cc");
+        CHECK(rep.referencePose == (inFrames ? "frame 0" : "rest"));
+        CHECK(rep.mapping[Spine1] == "CC_Base_Waist");
+        CHECK(rep.mapping[Neck] == "CC_Base_NeckTwist02");
+        REQUIRE(m->numFrames() == 3);
+        std::vector<JointPositions> P = motionJointPositions(*m);
+        for (int f = 0; f < 2; ++f) {  // standing still
+            CAPTURE(f);
+            for (int j : {Spine1, Spine2, Spine3, Neck, Head}) {
+                CAPTURE(jointName(j));
+                CHECK(angleDeg(m->frames[f].rot[j]) < 5.0f);
+            }
+            // Upright: the pelvis level, the chest above it, facing +Z.
+            CHECK(angleDeg(m->frames[f].rot[Pelvis]) < 5.0f);
+            CHECK(glm::normalize(P[f][Neck] - P[f][Pelvis]).y > std::cos(deg2rad(8.0f)));
+            CHECK(facing(P[f]).z > 0.99f);
+            CHECK(glm::normalize(P[f][LeftAnkle] - P[f][LeftKnee]).y < -0.99f);
+        }
+        // What the source adds to its rest still arrives: 20 degrees of forward bend at the waist
+        // is spine1 flexion, the joints above it keep their rest.
+        anat::Angles a = anat::decompose(Spine1, m->frames[2].rot[Spine1]);
+        CHECK(a.flex == doctest::Approx(20.0f).epsilon(0.1));
+        CHECK(std::fabs(a.abd) < 2.0f);
+        CHECK(angleDeg(m->frames[2].rot[Spine2]) < 5.0f);
+        CHECK(angleDeg(m->frames[2].rot[Head]) < 5.0f);
+    }
 }
