@@ -2,6 +2,7 @@
 // front end and the per-clause Analyzer, whose passes live in edit_pass_*.cpp. Not a public API.
 #pragma once
 #include <algorithm>
+#include <cstdint>
 #include <initializer_list>
 #include <optional>
 #include <set>
@@ -34,6 +35,7 @@ struct EditVocab {
     std::unordered_map<std::string, int> ordinals;
     std::unordered_set<std::string> keys;     // every word the edit vocabulary knows
     std::vector<std::string> typoTargets;     // single words, >= 4 letters
+    std::vector<uint64_t> typoMasks;          // charMask() of each typo target
     Status status;
 };
 

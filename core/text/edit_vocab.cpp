@@ -147,6 +147,7 @@ EditVocab parseEditVocab(std::string_view src) {
         for (const auto& k : v.keys)
             if (k.size() >= 4 && k.find('_') == std::string::npos) v.typoTargets.push_back(k);
         std::sort(v.typoTargets.begin(), v.typoTargets.end());
+        for (const auto& t : v.typoTargets) v.typoMasks.push_back(charMask(t));
         checkEditVocab(v);
     } catch (const std::exception& e) {
         EditVocab bad;

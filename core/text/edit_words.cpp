@@ -132,8 +132,12 @@ void readWords(Ctx& c, std::string_view text, const PromptAnalysis& pa) {
         std::string best;
         int bd = limit + 1;
         bool tie = false;
-        for (const auto& cand : c.E.typoTargets) {
+        const uint64_t mask = charMask(w);
+        for (size_t ci = 0; ci < c.E.typoTargets.size(); ++ci) {
+            const std::string& cand = c.E.typoTargets[ci];
             if ((w.size() <= 5 || w.size() >= 9) && cand[0] != w[0]) continue;
+            // Candidates certainly beyond the limit never change best or tie (skip the table).
+            if (!maybeWithin(mask, c.E.typoMasks[ci], limit)) continue;
             int d = editDistance(w, cand, limit);
             if (d < bd) {
                 bd = d;

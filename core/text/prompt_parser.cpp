@@ -1484,15 +1484,30 @@ std::vector<std::string> suggest(Ctx& c) {
             if (!x.brk && !x.number && x.surface.size() >= 3 && !c.V.fillers.count(x.key)) words.push_back(x.surface);
     std::vector<std::pair<double, std::string>> scored;
     if (!words.empty()) {
-        for (const auto& [id, list] : c.V.actionWords()) {
+        // A repeated word cannot change a minimum.
+        std::vector<std::string> uniq;
+        for (const auto& w : words)
+            if (std::find(uniq.begin(), uniq.end(), w) == uniq.end()) uniq.push_back(w);
+        std::vector<uint64_t> masks;
+        for (const auto& w : uniq) masks.push_back(charMask(w));
+        for (const auto& [id, list] : c.V.actionWordList) {
             if (id == "idle") continue;
             double best = 1e9;
-            for (const auto& w : words)
-                for (const auto& a : list) {
-                    int lim = static_cast<int>(std::max(w.size(), a.size()));
-                    double d = editDistance(w, a, lim);
-                    best = std::min(best, d / static_cast<double>(std::max(w.size(), a.size())));
+            for (const auto& a : list) {
+                const uint64_t am = charMask(a);
+                for (size_t wi = 0; wi < uniq.size(); ++wi) {
+                    const std::string& w = uniq[wi];
+                    // Only a distance whose ratio beats `best` matters: search up to the largest
+                    // such d (editDistance stops early beyond it); the minimum is unchanged.
+                    const int len = static_cast<int>(std::max(w.size(), a.size()));
+                    const double den = static_cast<double>(len);
+                    int lim = best * den < len ? static_cast<int>(std::ceil(best * den)) : len;
+                    while (lim >= 0 && lim / den >= best) --lim;
+                    if (lim < 0 || !maybeWithin(masks[wi], am, lim)) continue;
+                    int d = editDistance(w, a, lim);
+                    if (d <= lim) best = std::min(best, d / den);
                 }
+            }
             scored.push_back({best, id});
         }
         std::sort(scored.begin(), scored.end());

@@ -355,6 +355,8 @@ struct Loader {
         for (const auto& [form, f] : v.forms) target(form, v.fillers.count(f.lemma) ? 1 : 0);
         for (const auto& [form, lemma] : v.lemmas) target(form, v.fillers.count(lemma) ? 1 : 0);
         std::sort(v.typoTargets.begin(), v.typoTargets.end());
+        for (const auto& [t, rank] : v.typoTargets) v.typoMasks.push_back(charMask(t));
+        v.actionWordList = v.actionWords();
         return error.empty();
     }
 };
@@ -464,8 +466,11 @@ std::string Vocabulary::correctTypo(const std::string& w) const {
     };
     std::optional<Cand> best;
     bool ambiguous = false;
-    for (const auto& [t, rank] : typoTargets) {
+    const uint64_t mask = charMask(w);
+    for (size_t ti = 0; ti < typoTargets.size(); ++ti) {
+        const auto& [t, rank] = typoTargets[ti];
         if (t.size() + static_cast<size_t>(limit) < n || t.size() > n + static_cast<size_t>(limit)) continue;
+        if (!maybeWithin(mask, typoMasks[ti], limit)) continue;
         int d = editDistance(w, t, limit);
         if (d > limit || d == 0) continue;
         bool firstSame = t[0] == w[0];

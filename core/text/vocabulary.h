@@ -7,6 +7,7 @@
 // walked; steps) for every key, so lookup("walking") gives {walk, "ing"}. Every action id it
 // names is checked against the action catalog (core/plan/catalog.h).
 #pragma once
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
@@ -78,6 +79,9 @@ struct Vocabulary {
     std::vector<std::string> phraseWords;                  // words that only occur in phrases
     // Typo targets: (surface, rank) where rank 0 = content word, 1 = filler.
     std::vector<std::pair<std::string, int>> typoTargets;
+    std::vector<uint64_t> typoMasks;                       // charMask() of each typo target
+    // actionWords(), computed once by the loader (the fallback's suggestions search it per prompt).
+    std::map<std::string, std::vector<std::string>> actionWordList;
 
     static Result<Vocabulary> fromJson(const std::string& text);
 
