@@ -4,6 +4,7 @@
 #include "core/util/json_util.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -418,6 +419,26 @@ Status writeAll(int fd, std::string_view data, size_t limit) {
 
 std::atomic<unsigned> gTempCounter{0};
 
+// Removes "<name>.tmp-<pid>-<n>" files beside `path` that a writer killed mid-save left behind
+// (its process no longer exists). A live writer's temporaries (this process, another editor
+// saving the same file) are kept; a reused pid only keeps a stale file a while longer.
+void removeStaleTemporaries(const std::filesystem::path& dir, const std::string& name) {
+    std::error_code ec;
+    const std::string prefix = name + ".tmp-";
+    for (std::filesystem::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+        const std::string f = it->path().filename().string();
+        if (f.size() <= prefix.size() || f.compare(0, prefix.size(), prefix) != 0) continue;
+        const size_t dash = f.find('-', prefix.size());
+        if (dash == std::string::npos || dash == prefix.size()) continue;
+        const std::string digits = f.substr(prefix.size(), dash - prefix.size());
+        if (digits.size() > 9 || !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; })) continue;
+        const pid_t pid = static_cast<pid_t>(std::stol(digits));
+        if (pid <= 0 || pid == ::getpid() || ::kill(pid, 0) == 0 || errno != ESRCH) continue;
+        std::error_code rec;
+        std::filesystem::remove(it->path(), rec);
+    }
+}
+
 }  // namespace
 
 std::string projectToJson(const Document& d) {
@@ -491,6 +512,7 @@ Status saveProject(const Document& doc, const std::filesystem::path& path, const
         ::fsync(dfd);
         ::close(dfd);
     }
+    removeStaleTemporaries(dir, path.filename().string());
     return Status::ok();
 }
 
