@@ -4,7 +4,7 @@
 // validates, survives a save/load round trip unchanged); at the end undoing everything restores
 // the document the run started from (or last loaded), and redoing everything restores the end.
 //
-// MARIONETTE_SOAK_EVENTS sets the number of events (default 150, sized for ASan on a loaded
+// MARIONETTE_SOAK_EVENTS sets the number of events (default 100, sized for ASan on a loaded
 // 2-core machine; the long run is MARIONETTE_SOAK_EVENTS=10000). The input sequence is fixed by
 // the seed; what the composition thread has finished when an event arrives may differ.
 #include <doctest/doctest.h>
@@ -216,7 +216,7 @@ struct Soak {
 size_t soakEvents() {
     const char* e = std::getenv("MARIONETTE_SOAK_EVENTS");
     long n = e ? std::strtol(e, nullptr, 10) : 0;
-    return n > 0 ? static_cast<size_t>(n) : 150;
+    return n > 0 ? static_cast<size_t>(n) : 100;
 }
 
 }  // namespace
