@@ -147,7 +147,7 @@ bool EditorApp::exportPngFrame(const std::filesystem::path& png, int width, int 
         st.error("Cannot write " + png.string() + ": " + s.message());
         return false;
     }
-    st.info("Wrote " + png.string() + " (" + std::to_string(width) + "x" + std::to_string(height) + ")");
+    st.notify(Message::Level::Info, "Wrote " + fullPath(png) + " (" + std::to_string(width) + "x" + std::to_string(height) + ")");
     return true;
 }
 
@@ -200,7 +200,7 @@ bool EditorApp::exportPngSequence(const std::filesystem::path& folder, int width
         }
     }
     st.camera = keep;
-    st.info("Wrote " + std::to_string(b - a) + " frames into " + folder.string());
+    st.notify(Message::Level::Info, "Wrote " + std::to_string(b - a) + " frames into " + fullPath(folder));
     return true;
 }
 
@@ -231,8 +231,13 @@ bool EditorApp::exportContactSheet(const std::filesystem::path& png, int width, 
         st.error("Cannot write " + png.string() + ": " + s.message());
         return false;
     }
-    st.info("Wrote a contact sheet of " + std::to_string(count) + " frames to " + png.string());
+    st.notify(Message::Level::Info, "Wrote a contact sheet of " + std::to_string(count) + " frames to " + fullPath(png));
     return true;
+}
+
+bool EditorApp::wantsFrames() const {
+    const EditorState& st = *state_;
+    return st.playing || st.generating() || !input_.empty() || st.toastSeconds > 0;
 }
 
 void EditorApp::requestQuit() {
@@ -250,7 +255,9 @@ void EditorApp::frame(int fbWidth, int fbHeight, const std::function<void()>& bi
     if (!(io.DeltaTime > 0)) io.DeltaTime = 1.0f / 60.0f;
     state_->update(io.DeltaTime);
     timeline_.widgets.clear();
+    input_.apply(io);
     ImGui::NewFrame();
+    input_.afterNewFrame(io);
     shortcuts();
     menuBar();
 
@@ -312,6 +319,15 @@ void EditorApp::frame(int fbWidth, int fbHeight, const std::function<void()>& bi
 
 // [SECTION] window host
 
+namespace {
+double gLastEvent = 0;  // glfwGetTime() of the last window event
+// The app behind a window, for GLFW's callbacks; every callback counts as activity.
+EditorApp& appOf(GLFWwindow* w) {
+    gLastEvent = glfwGetTime();
+    return *static_cast<EditorApp*>(glfwGetWindowUserPointer(w));
+}
+}  // namespace
+
 int runEditor(const std::optional<std::filesystem::path>& project, const EditorWindowOptions& wo) {
     render::ContextOptions co;
     co.backend = render::Backend::Window;
@@ -332,7 +348,34 @@ int runEditor(const std::optional<std::filesystem::path>& project, const EditorW
         std::fprintf(stderr, "marionette: %s\n", s.message().c_str());
         return 1;
     }
-    ImGui_ImplGlfw_InitForOpenGL(win, true);
+    // Input comes from GLFW's callbacks into the app's InputQueue with event timestamps (never
+    // sampled once per frame); the backend keeps only clipboard, cursor shapes and focus.
+    ImGui_ImplGlfw_InitForOpenGL(win, false);
+    glfwSetWindowUserPointer(win, &app);
+    glfwSetCursorPosCallback(win, [](GLFWwindow* w, double x, double y) {
+        appOf(w).input().mouseMove(glfwGetTime(), static_cast<float>(x), static_cast<float>(y));
+    });
+    glfwSetCursorEnterCallback(win, [](GLFWwindow* w, int entered) {
+        ImGui_ImplGlfw_CursorEnterCallback(w, entered);
+        if (!entered) appOf(w).input().mouseLeave(glfwGetTime());
+    });
+    glfwSetWindowFocusCallback(win, [](GLFWwindow* w, int focused) {
+        appOf(w);
+        ImGui_ImplGlfw_WindowFocusCallback(w, focused);
+    });
+    glfwSetMouseButtonCallback(win, [](GLFWwindow* w, int button, int action, int) {
+        if (action == GLFW_PRESS || action == GLFW_RELEASE) appOf(w).input().mouseButton(glfwGetTime(), button, action == GLFW_PRESS);
+    });
+    glfwSetScrollCallback(win, [](GLFWwindow* w, double dx, double dy) {
+        appOf(w).input().scroll(glfwGetTime(), static_cast<float>(dx), static_cast<float>(dy));
+    });
+    glfwSetKeyCallback(win, [](GLFWwindow* w, int key, int, int action, int) {
+        // GLFW_REPEAT is dropped: ImGui repeats held keys itself where a widget wants it.
+        if (action == GLFW_PRESS || action == GLFW_RELEASE) appOf(w).input().key(glfwGetTime(), key, action == GLFW_PRESS);
+    });
+    glfwSetCharCallback(win, [](GLFWwindow* w, unsigned c) { appOf(w).input().character(glfwGetTime(), c); });
+    glfwSetWindowRefreshCallback(win, [](GLFWwindow* w) { appOf(w); });
+    glfwSetFramebufferSizeCallback(win, [](GLFWwindow* w, int, int) { appOf(w); });
     // Moving the window to a monitor with another scale: fonts and sizes are rebuilt between frames.
     static float pendingScale = 0;
     glfwSetWindowContentScaleCallback(win, [](GLFWwindow*, float x, float y) { pendingScale = std::max(x, y); });
@@ -345,8 +388,16 @@ int runEditor(const std::optional<std::filesystem::path>& project, const EditorW
     const double t0 = glfwGetTime();
     bool lastDirty = !app.state().dirty();
     std::string lastName;
+    double lastFrame = glfwGetTime();
+    uint64_t drawnRevision = ~0ull;
     while (!app.quitConfirmed()) {
-        glfwPollEvents();
+        // Idle costs nothing: while nothing plays, composes or animates and no input is queued,
+        // sleep until an event (or a timeout for autosave and toasts). ImGui settles hover and
+        // focus within a few frames after an event, so those frames are drawn too.
+        const double now = glfwGetTime();
+        const bool busy = app.wantsFrames() || now - gLastEvent < 0.25 || drawnRevision != app.state().history.revision();
+        if (busy) glfwPollEvents();
+        else glfwWaitEventsTimeout(0.5);
         if (glfwWindowShouldClose(win)) {
             glfwSetWindowShouldClose(win, GLFW_FALSE);
             app.requestQuit();
@@ -361,7 +412,14 @@ int runEditor(const std::optional<std::filesystem::path>& project, const EditorW
             app.setContentScale(pendingScale);
             pendingScale = 0;
         }
-        ImGui_ImplGlfw_NewFrame();
+        ImGui_ImplGlfw_NewFrame();  // display size, delta time, cursor shape (its mouse state is replaced by the queue)
+        {
+            const double t = glfwGetTime();
+            ImGui::SetCurrentContext(app.imgui());
+            ImGui::GetIO().DeltaTime = static_cast<float>(std::clamp(t - lastFrame, 1e-4, 0.5));
+            lastFrame = t;
+        }
+        drawnRevision = app.state().history.revision();
         app.frame(fbw, fbh, [] { gl::BindFramebuffer(GL_FRAMEBUFFER, 0); });
         if (wo.quitAfter > 0 && glfwGetTime() - t0 > wo.quitAfter) {
             if (!wo.screenshot.empty()) {

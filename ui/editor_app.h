@@ -1,6 +1,7 @@
 // The Marionette editor (DESIGN §1, §6): menu bar, 3D viewport with playback bar, timeline,
 // inspector, edit box + version history, messages. One frame loop serves three hosts:
-//  - runEditor: a GLFW window (input through ImGui_ImplGlfw, drawing through ImGuiGlRenderer);
+//  - runEditor: a GLFW window (input from GLFW's event callbacks through InputQueue, drawing
+//    through ImGuiGlRenderer; it waits for events while nothing changes);
 //  - EditorHarness (ui/editor_harness.h): headless with synthetic input, for tests and benches;
 //  - runEditorScreenshot: one headless frame of the whole editor written as a PNG.
 // Keyboard indices are GLFW key codes in every host (io.KeyMap is set the way the GLFW backend
@@ -13,6 +14,7 @@
 #include <string>
 
 #include "render/image.h"
+#include "ui/editor_input.h"
 #include "ui/editor_state.h"
 #include "ui/editor_timeline.h"
 
@@ -30,17 +32,21 @@ public:
     // Needs a current GL 3.3 core context. Creates this editor's ImGui context (made current),
     // fonts at `contentScale` (high-DPI), the renderers and the body mesh.
     Status init(float contentScale = 1.0f);
-    // One frame. The host has filled ImGuiIO (DisplaySize, DeltaTime, mouse, keys, characters);
+    // One frame. The host has set ImGuiIO's DisplaySize and DeltaTime and pushed its input
+    // events into input() (applied here, one state change per button/key per frame);
     // `bindTarget` binds the framebuffer to draw the UI into (fbWidth x fbHeight pixels).
     void frame(int fbWidth, int fbHeight, const std::function<void()>& bindTarget);
 
     EditorState& state() { return *state_; }
     TimelineView& timeline() { return timeline_; }
     ImGuiContext* imgui() { return imgui_; }
+    InputQueue& input() { return input_; }
 
     // Quitting: requestQuit asks about unsaved changes first; quitConfirmed() turns true once
     // the user chose (save succeeded or discard).
     void requestQuit();
+    // True while frames must keep coming: playing, composing, input queued, a toast showing.
+    bool wantsFrames() const;
     bool quitConfirmed() const { return quit_; }
 
     // Screen rectangles of the last frame (tests): the 3D viewport image.
@@ -78,6 +84,7 @@ private:
 
     std::unique_ptr<EditorState> state_;
     TimelineView timeline_;
+    InputQueue input_;
     ImGuiContext* imgui_ = nullptr;
     std::unique_ptr<Impl> impl_;
     bool quit_ = false;

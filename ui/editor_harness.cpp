@@ -10,6 +10,9 @@
 
 #include "render/gl_api.h"
 
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>  // key codes only
+
 namespace mar::ui {
 
 EditorOptions EditorHarness::defaultOptions() {
@@ -58,42 +61,56 @@ void EditorHarness::frame(int n) {
         ImGuiIO& io = ImGui::GetIO();
         io.DisplaySize = ImVec2(static_cast<float>(w_), static_cast<float>(h_));
         io.DisplayFramebufferScale = ImVec2(1, 1);
-        io.DeltaTime = 1.0f / 60.0f;
-        io.MousePos = mx_ < 0 ? ImVec2(-FLT_MAX, -FLT_MAX) : ImVec2(mx_, my_);
-        for (int b = 0; b < 3; ++b) io.MouseDown[b] = down_[b];
-        io.KeyCtrl = ctrl_;
-        io.KeyShift = shift_;
-        for (bool& k : io.KeysDown) k = false;
-        if (pressedKey_ >= 0 && pressedKey_ < static_cast<int>(IM_ARRAYSIZE(io.KeysDown))) io.KeysDown[pressedKey_] = true;
+        io.DeltaTime = static_cast<float>(dt_);
         app_->frame(w_, h_, [this] { target_.bind(); });
         gl::Finish();
+        now_ += dt_;
         lastFrameSeconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        ImGui::GetIO().MouseWheel = 0;
     }
+}
+
+void EditorHarness::flush() {
+    if (!status_ || !app_) return;
+    for (int guard = 0; guard < 1000 && !app_->input().empty(); ++guard) frame();
+    frame();
+}
+
+// Events of one gesture are a few milliseconds apart on the simulated clock, all inside the
+// frame that follows (as a slow machine receives them), so the queue spreads them over frames.
+namespace {
+constexpr double kEventGap = 0.004;
 }
 
 void EditorHarness::moveMouse(float x, float y) {
+    if (!app_) return;
     mx_ = x;
     my_ = y;
-    frame();
+    app_->input().mouseMove(now_, x, y);
+    flush();
 }
 
 void EditorHarness::click(float x, float y, int button) {
-    moveMouse(x, y);
-    down_[button] = true;
-    frame();
-    down_[button] = false;
-    frame();
+    if (!app_) return;
+    mx_ = x;
+    my_ = y;
+    InputQueue& q = app_->input();
+    q.mouseMove(now_, x, y);
+    q.mouseButton(now_ + kEventGap, button, true);
+    q.mouseButton(now_ + 2 * kEventGap, button, false);
+    flush();
 }
 
 void EditorHarness::doubleClick(float x, float y) {
-    moveMouse(x, y);
+    if (!app_) return;
+    mx_ = x;
+    my_ = y;
+    InputQueue& q = app_->input();
+    q.mouseMove(now_, x, y);
     for (int i = 0; i < 2; ++i) {
-        down_[0] = true;
-        frame();
-        down_[0] = false;
-        frame();
+        q.mouseButton(now_ + (1 + 2 * i) * kEventGap, 0, true);
+        q.mouseButton(now_ + (2 + 2 * i) * kEventGap, 0, false);
     }
+    flush();
     frame();  // an inline editor opened by the double-click takes its focus
 }
 
@@ -108,47 +125,68 @@ bool EditorHarness::clickWidget(const std::string& name) {
 }
 
 void EditorHarness::drag(float x0, float y0, float x1, float y1, int steps, int button) {
-    moveMouse(x0, y0);
-    down_[button] = true;
+    if (!app_) return;
+    InputQueue& q = app_->input();
+    q.mouseMove(now_, x0, y0);
+    q.mouseButton(now_, button, true);
     frame();
     steps = std::max(1, steps);
     for (int i = 1; i <= steps; ++i) {
         float t = static_cast<float>(i) / static_cast<float>(steps);
         mx_ = x0 + (x1 - x0) * t;
         my_ = y0 + (y1 - y0) * t;
+        q.mouseMove(now_, mx_, my_);
         frame();
     }
-    down_[button] = false;
-    frame();
+    q.mouseButton(now_, button, false);
+    flush();
 }
 
 void EditorHarness::scroll(float x, float y, float dy, bool ctrl) {
+    if (!app_) return;
     mx_ = x;
     my_ = y;
-    ctrl_ = ctrl;
-    if (app_) {
-        ImGui::SetCurrentContext(app_->imgui());
-        ImGui::GetIO().MouseWheel = dy;
-    }
-    frame();
-    ctrl_ = false;
+    InputQueue& q = app_->input();
+    q.mouseMove(now_, x, y);
+    if (ctrl) q.key(now_, GLFW_KEY_LEFT_CONTROL, true);
+    q.scroll(now_ + kEventGap, 0, dy);
+    if (ctrl) q.key(now_ + 2 * kEventGap, GLFW_KEY_LEFT_CONTROL, false);
+    flush();
 }
 
 void EditorHarness::type(const std::string& utf8) {
     if (!app_) return;
-    ImGui::SetCurrentContext(app_->imgui());
-    ImGui::GetIO().AddInputCharactersUTF8(utf8.c_str());
-    frame();
+    // UTF-8 -> code points, one character event each.
+    InputQueue& q = app_->input();
+    double t = now_;
+    for (size_t i = 0; i < utf8.size();) {
+        unsigned char c = static_cast<unsigned char>(utf8[i]);
+        unsigned cp = c;
+        int extra = c >= 0xF0 ? 3 : c >= 0xE0 ? 2 : c >= 0xC0 ? 1 : 0;
+        if (extra) cp = c & (0x3Fu >> extra);
+        ++i;
+        for (int k = 0; k < extra && i < utf8.size(); ++k, ++i) cp = (cp << 6) | (static_cast<unsigned char>(utf8[i]) & 0x3Fu);
+        q.character(t, cp);
+        t += kEventGap;
+    }
+    flush();
+}
+
+void EditorHarness::keyEvent(int glfwKey, bool down) {
+    if (app_) app_->input().key(now_, glfwKey, down);
 }
 
 void EditorHarness::key(int glfwKey, bool ctrl, bool shift) {
-    ctrl_ = ctrl;
-    shift_ = shift;
-    pressedKey_ = glfwKey;
-    frame();
-    pressedKey_ = -1;
-    frame();
-    ctrl_ = shift_ = false;
+    if (!app_) return;
+    InputQueue& q = app_->input();
+    double t = now_;
+    if (ctrl) q.key(t, GLFW_KEY_LEFT_CONTROL, true);
+    if (shift) q.key(t, GLFW_KEY_LEFT_SHIFT, true);
+    q.key(t + kEventGap, glfwKey, true);
+    q.key(t + 2 * kEventGap, glfwKey, false);
+    if (shift) q.key(t + 3 * kEventGap, GLFW_KEY_LEFT_SHIFT, false);
+    if (ctrl) q.key(t + 3 * kEventGap, GLFW_KEY_LEFT_CONTROL, false);
+    flush();
 }
 
 bool EditorHarness::waitForComposition(double timeoutSeconds) {

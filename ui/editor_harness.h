@@ -6,8 +6,11 @@
 //    target of the harness size and the EditorApp. status() is false when any of these failed
 //    to start; every call is then a no-op and capture() returns an empty image.
 //  - Coordinates are pixels from the top-left corner of the width x height frame (clamped to
-//    64..8192). Each gesture runs the frames it needs, at a fixed DeltaTime of 1/60 s, so a test
-//    sees the result of its input after the call returns.
+//    64..8192). Input goes through the app's InputQueue like the window's: each gesture pushes
+//    timestamped events (on a simulated clock) and runs frames until they are all applied, so a
+//    test sees the result of its input after the call returns. Frames advance the clock by
+//    1/frameRate (default 60; setFrameRate(3) simulates a slow software-GL machine).
+//  - events() and now() give tests the raw queue for events spread across frames.
 //  - Keys are GLFW key codes, as in the window host (ui/editor_app.h).
 //  - Not thread-safe; the context is current on the constructing thread.
 #pragma once
@@ -36,6 +39,8 @@ public:
     void doubleClick(float x, float y);
     // Clicks the centre of a named widget (TimelineView::widgets); false when it was not drawn.
     bool clickWidget(const std::string& name);
+    // Presses (down) or releases a key without running frames (tests spreading events).
+    void keyEvent(int glfwKey, bool down);
     void drag(float x0, float y0, float x1, float y1, int steps = 10, int button = 0);
     void scroll(float x, float y, float dy, bool ctrl = false);
     void type(const std::string& utf8);
@@ -49,7 +54,10 @@ public:
     TimelineView& timeline() { return app_->timeline(); }
     EditorApp& app() { return *app_; }
     double frameSeconds() const { return lastFrameSeconds_; }
-
+    void setFrameRate(double fps) { dt_ = fps > 0.5 && fps < 1000 ? 1.0 / fps : dt_; }
+    double now() const { return now_; }  // the simulated clock, seconds
+    InputQueue& events() { return app_->input(); }
+    void flush();  // frames until every queued event is applied, then one more
 private:
     int w_, h_;
     Status status_;
@@ -57,9 +65,7 @@ private:
     render::RenderTarget target_;
     std::unique_ptr<EditorApp> app_;
     float mx_ = -1, my_ = -1;
-    bool down_[3] = {false, false, false};
-    bool ctrl_ = false, shift_ = false;
-    int pressedKey_ = -1;
+    double now_ = 1.0, dt_ = 1.0 / 60.0;
     double lastFrameSeconds_ = 0;
 };
 

@@ -580,6 +580,8 @@ void EditorApp::menuBar() {
         }
         if (ImGui::MenuItem("Duplicate", "Ctrl+D", false, any)) st.execute(std::make_unique<timeline::DuplicateClip>(st.primarySelection()));
         if (ImGui::MenuItem("Split at playhead", nullptr, false, any)) st.execute(std::make_unique<timeline::SplitClip>(st.primarySelection(), st.playhead));
+        ImGui::Separator();
+        if (ImGui::MenuItem("New clip at playhead", "N")) newClipAtPlayhead(st, timeline_);
         ImGui::EndMenu();
     }
     if (ImGui::BeginMenu("View")) {
@@ -614,8 +616,9 @@ void EditorApp::shortcuts() {
     auto pressed = [](int k, bool repeat = false) { return ImGui::IsKeyPressed(k, repeat); };
     if (pressed(GLFW_KEY_SPACE)) st.playing = !st.playing;
     if (io.KeyCtrl) {
-        if (pressed(GLFW_KEY_Z, true)) io.KeyShift ? st.redo() : st.undo();
-        if (pressed(GLFW_KEY_Y, true)) st.redo();
+        // No repeat: a ctrl+z held across slow frames undoes once.
+        if (pressed(GLFW_KEY_Z)) io.KeyShift ? st.redo() : st.undo();
+        if (pressed(GLFW_KEY_Y)) st.redo();
         if (pressed(GLFW_KEY_D) && st.primarySelection() != kNoId) {
             auto cmd = std::make_unique<timeline::DuplicateClip>(st.primarySelection());
             auto* raw = cmd.get();
@@ -657,6 +660,7 @@ void EditorApp::shortcuts() {
     if (pressed(GLFW_KEY_LEFT, true)) st.stepFrames(-1);
     if (pressed(GLFW_KEY_RIGHT, true)) st.stepFrames(1);
     if (pressed(GLFW_KEY_F)) st.frameRequest = true;
+    if (pressed(GLFW_KEY_N)) newClipAtPlayhead(st, timeline_);
 }
 
 // [SECTION] modals and file actions

@@ -155,7 +155,14 @@ bool EditorState::redo() {
     return true;
 }
 
+void EditorState::notify(Message::Level level, std::string t) {
+    status = {level, t};
+    toastSeconds = kToastSeconds;
+    messages.push_back({level, std::move(t)});
+}
+
 void EditorState::update(double dt) {
+    if (toastSeconds > 0 && std::isfinite(dt) && dt > 0) toastSeconds = std::max(0.0, toastSeconds - dt);
     const uint64_t rev = history.revision();
     if (rev != postedRevision_) {
         worker_.post(doc, rev);
@@ -251,7 +258,7 @@ bool EditorState::open(const std::filesystem::path& p) {
     for (auto& w : warnings) warn(p.filename().string() + ": " + w);
     replaceDocument(std::move(*d), p);
     addRecent(p);
-    info("Opened " + p.string());
+    notify(Message::Level::Info, "Opened " + fullPath(p));
     return true;
 }
 
@@ -269,7 +276,7 @@ bool EditorState::save(const std::filesystem::path& p) {
     savedRevision_ = history.revision();
     std::error_code ec;
     std::filesystem::remove(autosavePath(), ec);
-    info("Saved " + p.string());
+    notify(Message::Level::Info, "Saved " + fullPath(p));
     return true;
 }
 
@@ -451,8 +458,8 @@ bool EditorState::exportMotion(const std::filesystem::path& p, ClipId clip) {
         error("Cannot export " + p.string() + ": " + s.message());
         return false;
     }
-    info("Exported " + std::string(clip == kNoId ? "the timeline" : "clip " + std::to_string(clip)) + " (" +
-         std::to_string(m.numFrames()) + " frames) to " + p.string());
+    notify(Message::Level::Info, "Exported " + std::string(clip == kNoId ? "the timeline" : "clip " + std::to_string(clip)) + " (" +
+                                     std::to_string(m.numFrames()) + " frames) to " + fullPath(p));
     return true;
 }
 
@@ -463,7 +470,7 @@ bool EditorState::exportStmcText(const std::filesystem::path& p) {
         error("Cannot write " + p.string());
         return false;
     }
-    info("Exported the STMC timeline to " + p.string());
+    notify(Message::Level::Info, "Exported the STMC timeline to " + fullPath(p));
     return true;
 }
 

@@ -28,6 +28,13 @@ using timeline::LaneId;
 using timeline::VersionId;
 using timeline::kNoId;
 
+// The absolute form of p for messages (p itself when that cannot be computed).
+inline std::string fullPath(const std::filesystem::path& p) {
+    std::error_code ec;
+    std::filesystem::path a = std::filesystem::absolute(p, ec);
+    return (ec ? p : a.lexically_normal()).string();
+}
+
 struct Message {
     enum class Level { Info, Warning, Error };
     Level level = Level::Info;
@@ -108,7 +115,13 @@ public:
     std::vector<Message> messages;
     void info(std::string t) { messages.push_back({Message::Level::Info, std::move(t)}); }
     void warn(std::string t) { messages.push_back({Message::Level::Warning, std::move(t)}); }
-    void error(std::string t) { messages.push_back({Message::Level::Error, std::move(t)}); }
+    void error(std::string t) { notify(Message::Level::Error, std::move(t)); }  // errors always show
+    // Where the eye is: a message that also becomes the status bar line and a toast shown for
+    // kToastSeconds (open failures, exports, saves with problems, overlaps, empty clips).
+    static constexpr double kToastSeconds = 4.0;
+    void notify(Message::Level level, std::string t);
+    Message status;             // the status bar line (the newest notification)
+    double toastSeconds = 0;    // > 0 while the toast of `status` shows
 
     // Executes a command; a failure becomes an error message (the document is unchanged).
     bool execute(timeline::CommandPtr cmd);

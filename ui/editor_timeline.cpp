@@ -133,6 +133,34 @@ void requeueCharacters(std::vector<unsigned>& held) {
 
 }  // namespace
 
+ClipId newClip(EditorState& st, TimelineView& v, LaneId lane, double t) {
+    if (!st.doc.lane(lane)) return kNoId;
+    t = std::max(0.0, t);
+    // Inside a clip: the new one starts where that one ends (never hidden under it).
+    for (const Clip* o : st.doc.clipsOnLane(lane))
+        if (t >= o->start - 1e-9 && t < o->end() - 1e-9) t = o->end();
+    double dur = 3.0;
+    for (const Clip* o : st.doc.clipsOnLane(lane))
+        if (o->start > t + 1e-9) dur = std::min(dur, o->start - t);
+    dur = std::max(dur, 0.5);
+    auto cmd = std::make_unique<timeline::AddClip>(lane, t, dur, "");
+    auto* raw = cmd.get();
+    if (!st.execute(std::move(cmd))) return kNoId;
+    st.currentLane = lane;
+    st.select(raw->createdId(), false);
+    v.editingClip = raw->createdId();
+    v.editText.clear();
+    v.editFocus = true;
+    v.editAge = 0;
+    v.editCreated = true;
+    return raw->createdId();
+}
+
+ClipId newClipAtPlayhead(EditorState& st, TimelineView& v) {
+    LaneId lane = st.ensureLane();
+    return lane == kNoId ? kNoId : newClip(st, v, lane, st.playhead);
+}
+
 void drawTimeline(EditorState& st, TimelineView& v) {
     ImGuiIO& io = ImGui::GetIO();
     timeline::Document& doc = st.doc;
@@ -144,6 +172,10 @@ void drawTimeline(EditorState& st, TimelineView& v) {
         if (st.execute(std::move(cmd))) st.currentLane = raw->createdId();
     }
     v.noteWidget("timeline.add_lane");
+    ImGui::SameLine();
+    if (ImGui::SmallButton("+ Clip")) newClipAtPlayhead(st, v);
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("New clip at the playhead on the selected lane (N)");
+    v.noteWidget("timeline.add_clip");
     ImGui::SameLine();
     const ClipId sel = st.primarySelection();
     ImGui::BeginDisabled(sel == kNoId);
@@ -373,22 +405,7 @@ void drawTimeline(EditorState& st, TimelineView& v) {
                 st.select(r->id, false);
             } else if (int li = laneIndexAt(mp.y); li >= 0) {
                 LaneId lane = doc.lanes[static_cast<size_t>(li)].id;
-                double t = std::max(0.0, snapTime(st, v, v.timeAt(mp.x), 0.0, lane, {}));
-                double dur = 3.0;
-                for (const Clip* o : doc.clipsOnLane(lane))
-                    if (o->start > t + 1e-9) dur = std::min(dur, o->start - t);
-                dur = std::max(dur, 0.5);
-                auto cmd = std::make_unique<timeline::AddClip>(lane, t, dur, "");
-                auto* raw = cmd.get();
-                if (st.execute(std::move(cmd))) {
-                    st.currentLane = lane;
-                    st.select(raw->createdId(), false);
-                    v.editingClip = raw->createdId();
-                    v.editText.clear();
-                    v.editFocus = true;
-                    v.editAge = 0;
-                    v.editCreated = true;
-                }
+                newClip(st, v, lane, std::max(0.0, snapTime(st, v, v.timeAt(mp.x), 0.0, lane, {})));
             }
         } else if (r) {
             const Clip* c = doc.clip(r->id);

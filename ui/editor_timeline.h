@@ -63,6 +63,11 @@ struct TimelineView {
 };
 
 void drawTimeline(EditorState& st, TimelineView& v);
+// A new empty clip on `lane` at time t (moved past a clip covering t; it ends at the next clip
+// or after 3 s), selected, with the inline prompt editor open (Escape on it removes the clip).
+ClipId newClip(EditorState& st, TimelineView& v, LaneId lane, double t);
+// The same at the playhead on the selected lane (a lane is created when there is none).
+ClipId newClipAtPlayhead(EditorState& st, TimelineView& v);
 
 // ImGui::InputText over a std::string of any length (grows through the resize callback).
 bool inputString(const char* label, std::string* s, int flags = 0);
