@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <thread>
 #include <vector>
 
 #define GLFW_INCLUDE_NONE
@@ -74,9 +75,43 @@ int runEditorBench() {
         h.frame();
         times.push_back(h.frameSeconds());
     }
+    std::printf("  UI frame (playing, full editor, interactive half-res 3D view): median %.1f ms, p95 %.1f ms over %zu frames\n",
+                percentile(times, 0.5) * 1000.0, percentile(times, 0.95) * 1000.0, times.size());
+    st.view.fullQualityPlayback = true;
+    h.frame(3);
+    times.clear();
+    for (int i = 0; i < 40; ++i) {
+        h.frame();
+        times.push_back(h.frameSeconds());
+    }
+    st.view.fullQualityPlayback = false;
+    std::printf("  UI frame (playing, full-resolution 3D view): median %.1f ms, p95 %.1f ms over %zu frames\n",
+                percentile(times, 0.5) * 1000.0, percentile(times, 0.95) * 1000.0, times.size());
     st.playing = false;
-    std::printf("  UI frame (playing, full editor): median %.1f ms, p95 %.1f ms over %zu frames\n", percentile(times, 0.5) * 1000.0,
-                percentile(times, 0.95) * 1000.0, times.size());
+    h.frame(3);
+
+    // Idle: the window host's policy (ui/editor_app.cpp runEditor) draws only while
+    // wantsFrames(), else it sleeps in glfwWaitEventsTimeout(0.5); the sleep stands in for it.
+    {
+        auto cpu = [] {
+            rusage r{};
+            getrusage(RUSAGE_SELF, &r);
+            return static_cast<double>(r.ru_utime.tv_sec + r.ru_stime.tv_sec) + 1e-6 * static_cast<double>(r.ru_utime.tv_usec + r.ru_stime.tv_usec);
+        };
+        const double c0 = cpu();
+        auto w0 = std::chrono::steady_clock::now();
+        int drawn = 0;
+        while (std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count() < 3.0) {
+            if (h.app().wantsFrames()) {
+                h.frame();
+                ++drawn;
+            } else {
+                std::this_thread::sleep_for(std::chrono::milliseconds(500));
+            }
+        }
+        const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+        std::printf("  idle (nothing playing or composing): %.1f%% CPU, %d frames drawn in %.1f s\n", 100.0 * (cpu() - c0) / wall, drawn, wall);
+    }
 
     // Typing a prompt into a new clip -> motion on screen. Lane 4 has a gap at 0..6 s.
     std::vector<double> lat;

@@ -380,7 +380,14 @@ int runEditor(const std::optional<std::filesystem::path>& project, const EditorW
     static float pendingScale = 0;
     glfwSetWindowContentScaleCallback(win, [](GLFWwindow*, float x, float y) { pendingScale = std::max(x, y); });
     if (project) app.state().open(*project);
-    else if (!wo.demoPrompt.empty()) {
+    else {
+        // First start: a lane to put clips on is there (not an undo step, not a change).
+        timeline::Document d;
+        d.name = "untitled";
+        app.state().currentLane = timeline::addLane(d, "Lane 1").id;
+        app.state().replaceDocument(std::move(d), {});
+    }
+    if (!project && !wo.demoPrompt.empty()) {
         LaneId lane = app.state().ensureLane();
         app.state().execute(std::make_unique<timeline::AddClip>(lane, 0.0, 4.0, wo.demoPrompt));
         if (!app.state().doc.clips.empty()) app.state().select(app.state().doc.clips.back().id, false);

@@ -93,8 +93,13 @@ void EditorApp::viewportPanel() {
     ImVec2 avail = ImGui::GetContentRegionAvail();
     float barH = ImGui::GetFrameHeightWithSpacing() + 4;
     ImVec2 size(std::max(1.0f, avail.x), std::max(1.0f, avail.y - barH));
-    int pw = std::max(1, static_cast<int>(size.x * io.DisplayFramebufferScale.x));
-    int ph = std::max(1, static_cast<int>(size.y * io.DisplayFramebufferScale.y));
+    // Interactive mode: while the body moves (playing, scrubbing, orbiting) the 3D view renders
+    // at half resolution and is scaled up (a quarter of the pixels on software GL); a still view,
+    // screenshots and exports (renderViewportImage) are always full resolution.
+    const bool moving = st.playing || impl_->viewportDragging || timeline_.drag == TimelineView::Drag::Scrub;
+    const float rs = moving && !st.view.fullQualityPlayback ? 0.5f : 1.0f;
+    int pw = std::max(1, static_cast<int>(size.x * io.DisplayFramebufferScale.x * rs));
+    int ph = std::max(1, static_cast<int>(size.y * io.DisplayFramebufferScale.y * rs));
     ImVec2 pos = ImGui::GetCursorScreenPos();
     viewportX = pos.x;
     viewportY = pos.y;
@@ -123,15 +128,17 @@ void EditorApp::viewportPanel() {
     // Overlay: status in the image's corner.
     ImDrawList* dl = ImGui::GetWindowDrawList();
     const timeline::Composition* comp = st.composition();
-    char buf[160];
-    if (!comp) std::snprintf(buf, sizeof buf, "generating...");
-    else if (st.generating()) std::snprintf(buf, sizeof buf, "generating... (showing the previous result)");
-    else std::snprintf(buf, sizeof buf, "%d frames, composed in %.0f ms (%d generated, %d reused)", comp->motion.numFrames(),
-                       st.lastComposeSeconds() * 1000.0, comp->generated, comp->reused);
-    dl->AddText(ImVec2(pos.x + 8, pos.y + 6), st.generating() ? IM_COL32(255, 210, 90, 255) : IM_COL32(235, 235, 235, 220), buf);
+    // Debug figures only with the stats overlay (View menu); "generating" always shows.
+    char buf[200] = "";
+    if (!comp || (st.generating() && !st.doc.clips.empty())) std::snprintf(buf, sizeof buf, comp ? "generating... (showing the previous result)" : "generating...");
+    else if (st.view.stats)
+        std::snprintf(buf, sizeof buf, "%d frames, composed in %.0f ms (%d generated, %d reused), view %dx%d", comp->motion.numFrames(),
+                      st.lastComposeSeconds() * 1000.0, comp->generated, comp->reused, pw, ph);
+    if (buf[0]) dl->AddText(ImVec2(pos.x + 8, pos.y + 6), st.generating() ? IM_COL32(255, 210, 90, 255) : IM_COL32(235, 235, 235, 220), buf);
     if (st.doc.clips.empty())
-        dl->AddText(ImVec2(pos.x + 8, pos.y + 24), IM_COL32(235, 235, 235, 220),
-                    "Double-click a lane in the timeline to add a clip, then type a prompt (e.g. \"walk forward then sit down\").");
+        dl->AddText(ImVec2(pos.x + 8, pos.y + 24), IM_COL32(235, 235, 235, 230),
+                    "Add a clip: press N (or \"+ Clip\", or double-click the lane below), type what the body should do\n"
+                    "(e.g. \"walk forward then sit down\") and press Enter.");
     playbackBar();
 }
 
@@ -591,6 +598,8 @@ void EditorApp::menuBar() {
         ImGui::MenuItem("Foot contacts", nullptr, &st.view.contacts);
         ImGui::MenuItem("Skeleton", nullptr, &st.view.skeleton);
         ImGui::MenuItem("Grid", nullptr, &st.view.grid);
+        ImGui::MenuItem("Full resolution while playing", nullptr, &st.view.fullQualityPlayback);
+        ImGui::MenuItem("Stats overlay", nullptr, &st.view.stats);
         {
             bool cmp = st.compareClip != kNoId;
             if (ImGui::MenuItem("Source vs edit (selected clip)", nullptr, &cmp)) st.compareClip = cmp ? st.primarySelection() : kNoId;

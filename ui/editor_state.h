@@ -49,6 +49,8 @@ struct ViewToggles {
     bool skeleton = false;
     bool grid = true;
     bool follow = true;         // the camera target follows the pelvis over the ground
+    bool fullQualityPlayback = false;  // off: the 3D view renders at half resolution while moving
+    bool stats = false;         // debug figures (frames, compose time, view size) in the viewport
 };
 
 // Composes documents on a background thread. post() hands over a copy and its revision; the
