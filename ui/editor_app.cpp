@@ -309,6 +309,7 @@ void EditorApp::frame(int fbWidth, int fbHeight, const std::function<void()>& bi
     ImGui::End();
 
     modals();
+    toastAndStatus();
     ImGui::Render();
     bindTarget();
     gl::Viewport(0, 0, fbWidth, fbHeight);

@@ -81,6 +81,9 @@ private:
     void messagesPanel();
     void modals();
     void runFileAction();
+    // Saves to p, or first asks (modal) when the project has validation errors; false when not saved now.
+    bool saveChecked(const std::filesystem::path& p);
+    void toastAndStatus();
 
     std::unique_ptr<EditorState> state_;
     TimelineView timeline_;

@@ -37,6 +37,8 @@ struct EditorApp::Impl {
 
     AfterConfirm afterConfirm = AfterConfirm::None;
     bool openConfirm = false;
+    bool openSaveWarning = false;        // "the project has problems, save anyway?"
+    std::filesystem::path saveWarningPath;
     bool recoveryChecked = false;
     bool openRecovery = false;
 

@@ -9,6 +9,7 @@
 #include <GLFW/glfw3.h>
 
 #include "core/models/builtin.h"
+#include "core/util/text_format.h"
 #include "render/gl_api.h"
 #include "render/render_target.h"
 #include "ui/editor_app_impl.h"
@@ -197,9 +198,9 @@ void EditorApp::inspectorPanel() {
         return;
     }
     const timeline::Lane* lane = st.doc.lane(c->lane);
-    ImGui::Text("Clip %lld on %s", static_cast<long long>(c->id), lane ? printable(lane->name, 40).c_str() : "?");
+    ImGui::Text("%s on %s", printable(clipName(st.doc, *c), 60).c_str(), lane ? printable(lane->name, 40).c_str() : "?");
     ImGui::SameLine();
-    ImGui::TextColored(kDim, "%.2f-%.2f s", c->start, c->end());
+    ImGui::TextColored(kDim, "%s-%s", formatNumber(c->start, "%.2f").c_str(), formatNumber(c->end(), "%.2f s").c_str());
 
     // Prompt.
     if (im.promptClip != id || (!ImGui::IsAnyItemActive() && im.promptText != c->prompt)) {
@@ -380,7 +381,7 @@ void EditorApp::versionsPanel() {
         bool blank = std::all_of(im.editText.begin(), im.editText.end(), [](char ch) { return ch == ' ' || ch == '\t'; });
         if (blank) st.warn("Edit: type what to change first (e.g. \"faster, and higher\")");
         else if (st.execute(std::make_unique<timeline::AddVersion>(id, im.editText, im.editStrength))) {
-            st.info("New version of clip " + std::to_string(id) + ": \"" + printable(im.editText, 60) + "\"" +
+            st.info("New version of " + clipName(st.doc, *st.doc.clip(id)) + ": \"" + printable(im.editText, 60) + "\"" +
                     (MAR_HAVE_EDIT_ENGINE ? "" : " (edits are applied when the edit engine lands)"));
             im.editText.clear();
         }
@@ -425,7 +426,7 @@ void EditorApp::versionsPanel() {
         std::string label = v->parent == kNoId ? std::string(v->source ? "original (imported)" : "original (from prompt)")
                                                : "\"" + printable(v->editText, 80) + "\"";
         char tail[48];
-        std::snprintf(tail, sizeof tail, "  v%lld", static_cast<long long>(v->id));
+        std::snprintf(tail, sizeof tail, "  v%d", versionNumber(*c, v->id));
         label += tail;
         if (v->parent != kNoId) {
             char s[24];
@@ -526,7 +527,7 @@ void EditorApp::menuBar() {
         if (ImGui::MenuItem("Open...", "Ctrl+O")) guarded(AfterConfirm::Open);
         if (ImGui::MenuItem("Save", "Ctrl+S")) {
             if (st.projectPath.empty()) askFile(FileAction::SaveAs, "project.json");
-            else st.save(st.projectPath);
+            else saveChecked(st.projectPath);
         }
         if (ImGui::MenuItem("Save As...")) askFile(FileAction::SaveAs, st.projectPath.empty() ? "project.json" : st.projectPath.string());
         if (ImGui::BeginMenu("Recent", !st.recent.empty())) {
@@ -611,6 +612,16 @@ void EditorApp::menuBar() {
     }
     std::string title = (st.projectPath.empty() ? std::string("untitled") : st.projectPath.filename().string()) + (st.dirty() ? " *" : "");
     float tw = ImGui::CalcTextSize(title.c_str()).x;
+    if (!st.status.text.empty()) {
+        const ImVec4 col = st.status.level == Message::Level::Error     ? ImVec4(1.0f, 0.45f, 0.4f, 1.0f)
+                           : st.status.level == Message::Level::Warning ? kAmber
+                                                                        : ImVec4(0.75f, 0.9f, 0.75f, 1.0f);
+        ImGui::Separator();
+        const float room = ImGui::GetWindowWidth() - ImGui::GetCursorPosX() - tw - 40;
+        const size_t chars = static_cast<size_t>(std::max(0.0f, room / std::max(1.0f, ImGui::CalcTextSize("M").x * 0.6f)));
+        if (chars > 8) ImGui::TextColored(col, "%s", printable(st.status.text, chars).c_str());
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", printable(st.status.text, 600).c_str());
+    }
     ImGui::SameLine(ImGui::GetWindowWidth() - tw - 16);
     ImGui::TextColored(kDim, "%s", printable(title, 80).c_str());
     ImGui::EndMainMenuBar();
@@ -638,7 +649,7 @@ void EditorApp::shortcuts() {
                 impl_->fileAction = FileAction::SaveAs;
                 impl_->pathText = "project.json";
                 impl_->openFileDialog = true;
-            } else st.save(st.projectPath);
+            } else saveChecked(st.projectPath);
         }
         if (pressed(GLFW_KEY_O)) {
             if (st.dirty()) {
@@ -674,6 +685,39 @@ void EditorApp::shortcuts() {
 
 // [SECTION] modals and file actions
 
+bool EditorApp::saveChecked(const std::filesystem::path& p) {
+    EditorState& st = *state_;
+    st.update(0);  // issues of the current revision
+    if (!timeline::hasErrors(st.issues())) return st.save(p);
+    impl_->saveWarningPath = p;
+    impl_->openSaveWarning = true;
+    st.notify(Message::Level::Warning, "The project has problems: confirm to save it anyway");
+    return false;
+}
+
+// The status bar line (right of the menus) is drawn by menuBar; the toast floats over the
+// top of the 3D view for EditorState::kToastSeconds, fading out in its last half second.
+void EditorApp::toastAndStatus() {
+    EditorState& st = *state_;
+    if (st.toastSeconds <= 0 || st.status.text.empty()) return;
+    const float s = impl_->contentScale;
+    const float alpha = static_cast<float>(std::min(1.0, st.toastSeconds / 0.5));
+    ImDrawList* dl = ImGui::GetForegroundDrawList();
+    std::string text = printable(st.status.text, 300);
+    const float wrap = std::max(200.0f * s, viewportW - 40.0f * s);
+    ImVec2 ts = ImGui::CalcTextSize(text.c_str(), nullptr, false, wrap);
+    const float pad = 10.0f * s;
+    const float x = viewportX + std::max(8.0f * s, (viewportW - ts.x) * 0.5f - pad);
+    const float y = viewportY + 34.0f * s;
+    ImU32 bg = st.status.level == Message::Level::Error     ? IM_COL32(150, 40, 40, 235)
+               : st.status.level == Message::Level::Warning ? IM_COL32(150, 110, 30, 235)
+                                                            : IM_COL32(40, 90, 60, 235);
+    auto fade = [&](ImU32 c) { return (c & 0x00FFFFFFu) | (static_cast<ImU32>(((c >> 24) & 0xFF) * alpha) << 24); };
+    dl->AddRectFilled(ImVec2(x, y), ImVec2(x + ts.x + 2 * pad, y + ts.y + 2 * pad), fade(bg), 6.0f * s);
+    dl->AddText(nullptr, 0, ImVec2(x + pad, y + pad), fade(IM_COL32(255, 255, 255, 255)), text.c_str(), nullptr, wrap);
+    timeline_.widgets["toast"] = {x, y, ts.x + 2 * pad, ts.y + 2 * pad};
+}
+
 void EditorApp::runFileAction() {
     EditorState& st = *state_;
     Impl& im = *impl_;
@@ -682,7 +726,7 @@ void EditorApp::runFileAction() {
     const ClipId clip = im.exportSelectedOnly ? st.primarySelection() : kNoId;
     switch (im.fileAction) {
         case FileAction::Open: ok = st.open(p); break;
-        case FileAction::SaveAs: ok = st.save(p); break;
+        case FileAction::SaveAs: ok = saveChecked(p); break;
         case FileAction::ImportMotion: ok = st.importMotion(p); break;
         case FileAction::ImportSmpl: ok = importSmpl(p); break;
         case FileAction::ImportStmcAdd: ok = st.importStmcAdd(p); break;
@@ -735,6 +779,36 @@ void EditorApp::modals() {
         if (ImGui::Button("Discard")) {
             st.discardRecovery();
             ImGui::CloseCurrentPopup();
+        }
+        ImGui::EndPopup();
+    }
+
+    if (im.openSaveWarning) {
+        ImGui::OpenPopup("Project has problems");
+        im.openSaveWarning = false;
+    }
+    if (ImGui::BeginPopupModal("Project has problems", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+        size_t errors = 0;
+        for (const auto& i : st.issues()) errors += i.error;
+        ImGui::Text("The project has %zu problem%s; it may not open or generate as expected:", errors, errors == 1 ? "" : "s");
+        size_t shown = 0;
+        for (const auto& i : st.issues())
+            if (i.error && shown++ < 5) ImGui::BulletText("%s", printable(i.message, 100).c_str());
+        ImGui::Text("Save to %s anyway?", printable(fullPath(im.saveWarningPath), 80).c_str());
+        if (ImGui::Button("Save anyway")) {
+            ImGui::CloseCurrentPopup();
+            if (st.save(im.saveWarningPath)) {
+                AfterConfirm a = im.afterConfirm;
+                im.afterConfirm = AfterConfirm::None;
+                if (a == AfterConfirm::New) st.newDocument();
+                else if (a == AfterConfirm::Quit) quit_ = true;
+            }
+        }
+        ImGui::SameLine();
+        if (ImGui::Button("Cancel") || ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false)) {
+            ImGui::CloseCurrentPopup();
+            im.afterConfirm = AfterConfirm::None;
+            st.notify(Message::Level::Warning, "Not saved: fix the problems listed in Messages, or save anyway");
         }
         ImGui::EndPopup();
     }

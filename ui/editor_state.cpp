@@ -155,6 +155,21 @@ bool EditorState::redo() {
     return true;
 }
 
+std::string clipName(const timeline::Document& doc, const timeline::Clip& c) {
+    size_t n = 0;
+    while (n < doc.clips.size() && doc.clips[n].id != c.id) ++n;
+    std::string name = "Clip " + std::to_string(n + 1);
+    std::string prompt = c.prompt.substr(0, 60);
+    if (!prompt.empty()) name += " \u00b7 " + prompt + (c.prompt.size() > 60 ? "..." : "");
+    return name;
+}
+
+int versionNumber(const timeline::Clip& c, VersionId v) {
+    for (size_t i = 0; i < c.versions.size(); ++i)
+        if (c.versions[i].id == v) return static_cast<int>(i) + 1;
+    return 0;
+}
+
 void EditorState::notify(Message::Level level, std::string t) {
     status = {level, t};
     toastSeconds = kToastSeconds;
@@ -176,8 +191,17 @@ void EditorState::update(double dt) {
     }
     updateCompare();
     if (issuesRevision_ != rev) {
+        std::vector<timeline::Issue> old = std::move(issues_);
         issues_ = timeline::validate(doc);
         issuesRevision_ = rev;
+        // A problem this change introduced shows where the eye is (an empty prompt is the normal
+        // state of a clip being typed; the timeline reports it when the editor closes empty).
+        for (const auto& i : issues_)
+            if (i.rule != "empty-prompt" && std::find(old.begin(), old.end(), i) == old.end() && !loading_) {
+                notify(i.error ? Message::Level::Error : Message::Level::Warning, i.message);
+                break;
+            }
+        loading_ = false;
     }
     // Selection ids of removed clips are dropped lazily.
     selection.erase(std::remove_if(selection.begin(), selection.end(), [&](ClipId c) { return !doc.clip(c); }), selection.end());
@@ -219,6 +243,7 @@ void EditorState::afterLoad() {
 
 void EditorState::replaceDocument(timeline::Document d, const std::filesystem::path& path) {
     doc = std::move(d);
+    loading_ = true;
     projectPath = path;
     afterLoad();
 }
@@ -458,7 +483,7 @@ bool EditorState::exportMotion(const std::filesystem::path& p, ClipId clip) {
         error("Cannot export " + p.string() + ": " + s.message());
         return false;
     }
-    notify(Message::Level::Info, "Exported " + std::string(clip == kNoId ? "the timeline" : "clip " + std::to_string(clip)) + " (" +
+    notify(Message::Level::Info, "Exported " + std::string(clip == kNoId || !doc.clip(clip) ? "the timeline" : clipName(doc, *doc.clip(clip))) + " (" +
                                      std::to_string(m.numFrames()) + " frames) to " + fullPath(p));
     return true;
 }

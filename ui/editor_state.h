@@ -35,6 +35,11 @@ inline std::string fullPath(const std::filesystem::path& p) {
     return (ec ? p : a.lexically_normal()).string();
 }
 
+// Names for people: "Clip 3 · walk forward" (3 = its place in the document, not its id) and
+// versions numbered per clip, v1 the original, in creation order.
+std::string clipName(const timeline::Document& doc, const timeline::Clip& c);
+int versionNumber(const timeline::Clip& c, VersionId v);  // 0 when c has no such version
+
 struct Message {
     enum class Level { Info, Warning, Error };
     Level level = Level::Info;
@@ -207,6 +212,7 @@ private:
     double sinceAutosave_ = 0;
     double composeSeconds_ = 0;
     std::vector<timeline::Issue> issues_;
+    bool loading_ = true;  // the next issue check follows a load: its problems are listed, not toasted
 };
 
 }  // namespace mar::ui

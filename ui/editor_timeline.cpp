@@ -1,5 +1,7 @@
 #include "ui/editor_timeline.h"
 
+#include "core/util/text_format.h"
+
 #include <imgui.h>
 
 #include <algorithm>
@@ -520,7 +522,8 @@ void drawTimeline(EditorState& st, TimelineView& v) {
             if (const Clip* c = doc.clip(r->id)) {
                 ImGui::BeginTooltip();
                 ImGui::Text("%s", displayText(c->prompt.empty() ? "(empty prompt)" : c->prompt, 300).c_str());
-                ImGui::Text("%.2f s - %.2f s  (%.2f s)", c->start, c->end(), c->duration);
+                ImGui::Text("%s - %s  (%s)", formatNumber(c->start, "%.2f s").c_str(), formatNumber(c->end(), "%.2f s").c_str(),
+                            formatNumber(c->duration, "%.2f s").c_str());
                 ImGui::TextDisabled("badges: root spine head L-arm R-arm L-leg R-leg (click to override)");
                 ImGui::EndTooltip();
             }
@@ -596,6 +599,9 @@ void drawTimeline(EditorState& st, TimelineView& v) {
                 }
                 v.heldChars.clear();
                 if (v.editText != c->prompt) st.execute(timeline::setPrompt(c->id, v.editText));
+                if (const Clip* now = doc.clip(v.editingClip); now && now->prompt.find_first_not_of(" \t") == std::string::npos &&
+                    std::none_of(now->versions.begin(), now->versions.end(), [](const timeline::Version& x) { return static_cast<bool>(x.source); }))
+                    st.notify(Message::Level::Warning, clipName(doc, *now) + " has no prompt: type one in the Inspector, or delete the clip");
                 v.editingClip = kNoId;
             }
         }
