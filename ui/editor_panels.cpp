@@ -336,6 +336,13 @@ void EditorApp::inspectorPanel() {
         if (ImGui::InputInt("Repeat", &rep) && rep >= 1 && rep <= timeline::kMaxRepeat) st.execute(timeline::setRepeat(id, rep));
         bool mute = c->mute;
         if (ImGui::Checkbox("Mute clip", &mute)) st.execute(timeline::setClipMute(id, mute));
+        // After the end: hold the last pose (base-lane default) or hand the parts over.
+        const char* extendLabels[] = {"auto (hold on the first lane)", "none", "hold last pose"};
+        int ext = static_cast<int>(c->extend);
+        ImGui::SetNextItemWidth(-110);
+        if (ImGui::Combo("After end", &ext, extendLabels, 3) && ext != static_cast<int>(c->extend))
+            st.execute(timeline::setClipExtend(id, static_cast<timeline::Extend>(ext)));
+        timeline_.noteWidget("inspector.extend");
     }
 
     // Conflicts the composer resolved for this clip.

@@ -334,6 +334,7 @@ void copyField(ClipField f, const Clip& c, ClipValue& v) {
         case ClipField::Repeat: v.repeat = c.repeat; break;
         case ClipField::Mute: v.mute = c.mute; break;
         case ClipField::Model: v.model = c.model; break;
+        case ClipField::Extend: v.extend = c.extend; break;
     }
 }
 void storeField(ClipField f, const ClipValue& v, Clip& c) {
@@ -347,6 +348,7 @@ void storeField(ClipField f, const ClipValue& v, Clip& c) {
         case ClipField::Repeat: c.repeat = v.repeat; break;
         case ClipField::Mute: c.mute = v.mute; break;
         case ClipField::Model: c.model = v.model; break;
+        case ClipField::Extend: c.extend = v.extend; break;
     }
 }
 Status checkRange(double x, double lo, double hi, const char* what) {
@@ -374,6 +376,8 @@ Status checkField(ClipField f, const ClipValue& v) {
             return Status::ok();
         case ClipField::Seed:
         case ClipField::Mute: return Status::ok();
+        case ClipField::Extend:
+            return extendName(v.extend) == std::string("auto") && v.extend != Extend::Auto ? Status::error("unknown extend mode") : Status::ok();
     }
     return Status::ok();
 }
@@ -407,6 +411,7 @@ std::string SetClipField::label() const {
         case ClipField::Repeat: return "Set repeat";
         case ClipField::Mute: return value_.mute ? "Mute clip" : "Unmute clip";
         case ClipField::Model: return "Set model";
+        case ClipField::Extend: return "Set hold after end";
     }
     return "Set clip field";
 }
@@ -446,6 +451,12 @@ CommandPtr setSpeed(ClipId clip, double speed) {
     v.number = speed;
     return std::make_unique<SetClipField>(clip, ClipField::Speed, std::move(v));
 }
+CommandPtr setClipExtend(ClipId clip, Extend extend) {
+    ClipValue v;
+    v.extend = extend;
+    return std::make_unique<SetClipField>(clip, ClipField::Extend, v);
+}
+
 CommandPtr setRepeat(ClipId clip, int repeat) {
     ClipValue v;
     v.repeat = repeat;

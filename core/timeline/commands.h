@@ -249,7 +249,7 @@ private:
 };
 
 // Sets one plain field of a clip. Each kind checks its value's range before changing anything.
-enum class ClipField { Prompt, Parts, Seed, TransitionIn, BlendOverlap, Speed, Repeat, Mute, Model };
+enum class ClipField { Prompt, Parts, Seed, TransitionIn, BlendOverlap, Speed, Repeat, Mute, Model, Extend };
 struct ClipValue {
     std::string prompt;
     std::string model;    // motion model id, "" = the default
@@ -258,6 +258,7 @@ struct ClipValue {
     double number = 0.0;  // transition-in, blend overlap (seconds, >= 0) or speed
     int repeat = 1;
     bool mute = false;
+    Extend extend = Extend::Auto;
 };
 class SetClipField : public Command {
 public:
@@ -283,6 +284,7 @@ CommandPtr setSpeed(ClipId clip, double speed);
 CommandPtr setRepeat(ClipId clip, int repeat);
 CommandPtr setClipMute(ClipId clip, bool mute);
 CommandPtr setClipModel(ClipId clip, std::string model);  // "" = the composer's default
+CommandPtr setClipExtend(ClipId clip, Extend extend);
 
 // Splits a clip at `time` (seconds, strictly inside it, both pieces at least kMinClipDuration long).
 class SplitClip : public Command {

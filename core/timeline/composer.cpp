@@ -31,6 +31,7 @@ struct Placed {
     int f0, f1;             // frames [f0, f1)
     bool followsLanePrev;   // starts where its lane predecessor ends
     std::vector<std::pair<int, rig::GroundFrame>> anchors;  // (frame, placement) in frame order
+    int holdEnd = 0;        // HoldLast: its parts keep its last pose over [f1, holdEnd) where nothing else plays them
     // The clip's pose at frame f, placed by the anchor in effect at frame `placedAt` (default f).
     // A crossfade evaluates a clip outside its own ownership span: it must keep the placement
     // the clip has on its side of the boundary, or the fade runs towards where the clip was
@@ -283,11 +284,25 @@ Composition Composer::compose(const Document& doc, const ComposeOptions& opt) {
     std::sort(out.boundaries.begin(), out.boundaries.end());
     out.boundaries.erase(std::unique(out.boundaries.begin(), out.boundaries.end()), out.boundaries.end());
 
-    // 2) Ownership per piece between consecutive clip boundaries (SINC/STMC rules).
+    // Hold after the end (Clip::extend): until the next clip on the same lane starts, or the
+    // timeline ends. Auto holds on the first (base) lane only.
+    const LaneId baseLane = doc.lanes.empty() ? kNoId : doc.lanes.front().id;
+    for (auto& p : placed) {
+        const Extend e = p.clip->extend == Extend::Auto ? (p.clip->lane == baseLane ? Extend::HoldLast : Extend::None) : p.clip->extend;
+        p.holdEnd = p.f1;
+        if (e != Extend::HoldLast) continue;
+        p.holdEnd = N;
+        for (const auto& q : placed)
+            if (&q != &p && q.clip->lane == p.clip->lane && q.f0 >= p.f1) p.holdEnd = std::min(p.holdEnd, q.f0);
+    }
+
+    // 2) Ownership per piece between consecutive clip boundaries (SINC/STMC rules); parts no
+    //    playing clip owns go to the most recently ended clip holding its last pose.
     std::vector<int> cuts{0, N};
     for (const auto& p : placed) {
         cuts.push_back(p.f0);
         cuts.push_back(std::min(p.f1, N));
+        cuts.push_back(std::min(p.holdEnd, N));
     }
     std::sort(cuts.begin(), cuts.end());
     cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
@@ -321,6 +336,18 @@ Composition Composer::compose(const Document& doc, const ComposeOptions& opt) {
                     list.push_back({w, l, c.parts, t0, t1});
             }
         }
+        // A held clip keeps the parts it owned at its end against clips that already played
+        // then (they had lost those parts to it); a clip starting after its end takes them.
+        for (int part = 0; part < kNumParts; ++part) {
+            int best = -1;
+            for (size_t i = 0; i < placed.size(); ++i) {
+                const Placed& p = placed[i];
+                if (p.f1 > a || p.holdEnd < b || p.f1 < 1 || !(p.parts & partBit(static_cast<Part>(part)))) continue;
+                if (ownerIdx[std::min(p.f1, N) - 1][part] != static_cast<int>(i)) continue;
+                if (best < 0 || p.f1 > placed[best].f1) best = static_cast<int>(i);
+            }
+            if (best >= 0 && (own[part] < 0 || placed[own[part]].f0 < placed[best].f1)) own[part] = best;
+        }
         for (int f = a; f < std::min(b, N); ++f) ownerIdx[f] = own;
     }
 
@@ -330,7 +357,7 @@ Composition Composer::compose(const Document& doc, const ComposeOptions& opt) {
     Pose prev = rig::neutralStance(skel);
     for (int f = 0; f < N; ++f) {
         for (auto& p : placed) {
-            if (f == p.f0 || (f > p.f0 && f < p.f1 && ownerIdx[f][0] == static_cast<int>(&p - &placed[0]) &&
+            if (f == p.f0 || (f > p.f0 && f < std::max(p.f1, p.holdEnd) && ownerIdx[f][0] == static_cast<int>(&p - &placed[0]) &&
                               ownerIdx[f - 1][0] != static_cast<int>(&p - &placed[0]))) {
                 int k = std::clamp(f - p.f0, 0, p.motion->numFrames() - 1);
                 p.anchors.push_back({f, rig::GroundFrame::aligning(p.motion->frames[k], prev)});

@@ -61,4 +61,19 @@ Clip& addClip(Document& d, LaneId lane, double start, double duration, const std
     return d.clips.back();
 }
 
+const char* extendName(Extend e) {
+    switch (e) {
+        case Extend::Auto: return "auto";
+        case Extend::None: return "none";
+        case Extend::HoldLast: return "hold";
+    }
+    return "auto";
+}
+
+std::optional<Extend> extendFromName(const std::string& s) {
+    for (Extend e : {Extend::Auto, Extend::None, Extend::HoldLast})
+        if (s == extendName(e)) return e;
+    return std::nullopt;
+}
+
 }  // namespace mar::timeline

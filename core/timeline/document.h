@@ -40,6 +40,14 @@ struct Version {
     bool operator==(const Version&) const = default;  // sources compare by content hash
 };
 
+// What a clip's parts do after the clip ends, until the next clip on its lane starts (or the
+// timeline ends): Auto = HoldLast on the first (base) lane, None elsewhere; HoldLast keeps the
+// clip's last pose, so a clip ending under a continuing overlay does not pop to another pose;
+// None hands its parts over to whatever else plays then (or holds what is there).
+enum class Extend { Auto, None, HoldLast };
+const char* extendName(Extend e);             // "auto", "none", "hold"
+std::optional<Extend> extendFromName(const std::string& s);
+
 struct Clip {
     ClipId id = kNoId;
     LaneId lane = kNoId;
@@ -54,6 +62,7 @@ struct Clip {
     double speed = 1.0;                    // playback speed multiplier of the generated motion
     int repeat = 1;                        // the action repeated this many times within the clip
     bool mute = false;
+    Extend extend = Extend::Auto;          // after the clip's end (see Extend)
     std::vector<Version> versions;         // versions[0] is the root
     VersionId currentVersion = kNoId;
     double end() const { return start + duration; }

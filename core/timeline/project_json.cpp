@@ -204,6 +204,12 @@ Clip readClip(const json& j, const std::string& path, std::vector<std::string>* 
     c.speed = o.number("speed", c.speed);
     c.repeat = static_cast<int>(o.integer("repeat", std::numeric_limits<int>::min(), std::numeric_limits<int>::max(), 1));
     c.mute = o.boolean("mute", false);
+    {
+        std::string e = o.string("extend", std::string("auto"));
+        auto x = extendFromName(e);
+        if (!x) fail(at(path, "extend"), "must be \"auto\", \"none\" or \"hold\" (got \"" + e.substr(0, 40) + "\")", Code::InvalidArgument);
+        c.extend = *x;
+    }
     const json& versions = o.array("versions", kMaxVersionsPerClip);
     std::string vp = at(path, "versions");
     c.versions.reserve(versions.size());
@@ -385,6 +391,7 @@ json clipJson(const Clip& c) {
     j["speed"] = c.speed;
     j["repeat"] = c.repeat;
     j["mute"] = c.mute;
+    if (c.extend != Extend::Auto) j["extend"] = extendName(c.extend);  // files without it read as auto
     j["current_version"] = c.currentVersion;
     json versions = json::array();
     for (const auto& v : c.versions) {
