@@ -28,6 +28,18 @@ using timeline::LaneId;
 using timeline::VersionId;
 using timeline::kNoId;
 
+// The absolute form of p for messages (p itself when that cannot be computed).
+inline std::string fullPath(const std::filesystem::path& p) {
+    std::error_code ec;
+    std::filesystem::path a = std::filesystem::absolute(p, ec);
+    return (ec ? p : a.lexically_normal()).string();
+}
+
+// Names for people: "Clip 3 · walk forward" (3 = its place in the document, not its id) and
+// versions numbered per clip, v1 the original, in creation order.
+std::string clipName(const timeline::Document& doc, const timeline::Clip& c);
+int versionNumber(const timeline::Clip& c, VersionId v);  // 0 when c has no such version
+
 struct Message {
     enum class Level { Info, Warning, Error };
     Level level = Level::Info;
@@ -42,6 +54,8 @@ struct ViewToggles {
     bool skeleton = false;
     bool grid = true;
     bool follow = true;         // the camera target follows the pelvis over the ground
+    bool fullQualityPlayback = false;  // off: the 3D view renders at half resolution while moving
+    bool stats = false;         // debug figures (frames, compose time, view size) in the viewport
 };
 
 // Composes documents on a background thread. post() hands over a copy and its revision; the
@@ -108,7 +122,13 @@ public:
     std::vector<Message> messages;
     void info(std::string t) { messages.push_back({Message::Level::Info, std::move(t)}); }
     void warn(std::string t) { messages.push_back({Message::Level::Warning, std::move(t)}); }
-    void error(std::string t) { messages.push_back({Message::Level::Error, std::move(t)}); }
+    void error(std::string t) { notify(Message::Level::Error, std::move(t)); }  // errors always show
+    // Where the eye is: a message that also becomes the status bar line and a toast shown for
+    // kToastSeconds (open failures, exports, saves with problems, overlaps, empty clips).
+    static constexpr double kToastSeconds = 4.0;
+    void notify(Message::Level level, std::string t);
+    Message status;             // the status bar line (the newest notification)
+    double toastSeconds = 0;    // > 0 while the toast of `status` shows
 
     // Executes a command; a failure becomes an error message (the document is unchanged).
     bool execute(timeline::CommandPtr cmd);
@@ -192,6 +212,7 @@ private:
     double sinceAutosave_ = 0;
     double composeSeconds_ = 0;
     std::vector<timeline::Issue> issues_;
+    bool loading_ = true;  // the next issue check follows a load: its problems are listed, not toasted
 };
 
 }  // namespace mar::ui
