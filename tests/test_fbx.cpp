@@ -132,21 +132,25 @@ vec3 vecProp(const DNode& obj, const std::string& name) {
     return vec3(float(p->props[4].d), float(p->props[5].d), float(p->props[6].d));
 }
 
-// FK straight from the decoded file: local = T(Lcl Translation) * Rz * Ry * Rx (degrees).
-std::array<vec3, kNumJoints> fkFromFile(const Scene& s, int frame, bool& ok) {
+// FK straight from the decoded file: local = T(Lcl Translation) * Rz * Ry * Rx (degrees), global
+// matrices in centimetres. frame < 0: the static Lcl properties (the rest pose), not the curves.
+std::array<glm::dmat4, kNumJoints> fkMatricesFromFile(const Scene& s, int frame, bool& ok) {
     std::array<glm::dmat4, kNumJoints> G;
-    std::array<vec3, kNumJoints> out{};
     ok = true;
     for (int j = 0; j < kNumJoints; ++j) {
         auto b = s.bones.find(jointName(j));
-        if (b == s.bones.end()) { ok = false; return out; }
+        if (b == s.bones.end()) { ok = false; return G; }
         const DNode& model = *s.objects.at(b->second);
         glm::dvec3 t(vecProp(model, "Lcl Translation"));
-        Curves tc = curvesOf(s, b->second, "Lcl Translation");
-        if (tc.ok) t = glm::dvec3(tc.values[0].at(frame), tc.values[1].at(frame), tc.values[2].at(frame));
-        Curves rc = curvesOf(s, b->second, "Lcl Rotation");
-        if (!rc.ok) { ok = false; return out; }
-        const double rx = glm::radians(rc.values[0].at(frame)), ry = glm::radians(rc.values[1].at(frame)), rz = glm::radians(rc.values[2].at(frame));
+        glm::dvec3 r(vecProp(model, "Lcl Rotation"));
+        if (frame >= 0) {
+            Curves tc = curvesOf(s, b->second, "Lcl Translation");
+            if (tc.ok) t = glm::dvec3(tc.values[0].at(frame), tc.values[1].at(frame), tc.values[2].at(frame));
+            Curves rc = curvesOf(s, b->second, "Lcl Rotation");
+            if (!rc.ok) { ok = false; return G; }
+            r = glm::dvec3(rc.values[0].at(frame), rc.values[1].at(frame), rc.values[2].at(frame));
+        }
+        const double rx = glm::radians(r.x), ry = glm::radians(r.y), rz = glm::radians(r.z);
         glm::dmat4 L = glm::translate(glm::dmat4(1.0), t);
         L = glm::rotate(L, rz, glm::dvec3(0, 0, 1));
         L = glm::rotate(L, ry, glm::dvec3(0, 1, 0));
@@ -160,9 +164,29 @@ std::array<vec3, kNumJoints> fkFromFile(const Scene& s, int frame, bool& ok) {
             if (parentId != s.bones.at(jointName(pj))) ok = false;
             G[j] = G[pj] * L;
         }
-        out[j] = vec3(G[j][3]) / 100.0f;  // centimetres -> metres
     }
+    return G;
+}
+std::array<vec3, kNumJoints> fkFromFile(const Scene& s, int frame, bool& ok) {
+    const auto G = fkMatricesFromFile(s, frame, ok);
+    std::array<vec3, kNumJoints> out{};
+    for (int j = 0; j < kNumJoints && ok; ++j) out[j] = vec3(G[j][3]) / 100.0f;  // centimetres -> metres
     return out;
+}
+
+glm::dmat4 matrixOf(const DNode& obj, const char* field, bool& ok) {  // a 16-double column-major record
+    const DNode* n = obj.child(field);
+    glm::dmat4 M(1.0);
+    if (!n || n->props.empty() || n->props[0].nums.size() != 16) { ok = false; return M; }
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r) M[c][r] = n->props[0].nums[size_t(4 * c + r)];
+    return M;
+}
+double maxAbsDiff(const glm::dmat4& a, const glm::dmat4& b) {
+    double d = 0;
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r) d = std::max(d, std::fabs(a[c][r] - b[c][r]));
+    return d;
 }
 
 std::vector<uint8_t> readAll(const std::filesystem::path& p) {
@@ -292,6 +316,94 @@ TEST_CASE("FBX Euler angles use eEulerXYZ (R = Rz Ry Rx) and stay continuous") {
     }
     CHECK(maxStep < 3.5f);
     CHECK(std::fabs(prev.x) + std::fabs(prev.z) + std::fabs(prev.y - 1080.0f) < 1.0f);
+}
+
+// Blender places the mesh's bind pose at TransformLink x Transform (bone-space storage) and skins with
+// the bones' current matrices times inverse(TransformLink); assimp uses inverse(TransformLink) x the
+// mesh's matrix. Both must give back our rest mesh at the rest pose and our skinning at any frame.
+TEST_CASE("FBX skin clusters bind the mesh where the skeleton is") {
+    Motion m = smoothMotion(12, 5);
+    Skeleton big = m.skeleton;
+    for (vec3& o : big.offsets) o *= 1.07f;  // a body on its own skeleton: bind = the body's rest pose
+    const BodyMesh body = buildMannequin(big);
+    auto bytes = fbxBytes(m, body);
+    REQUIRE(bytes);
+    Decoded d = decode(*bytes);
+    REQUIRE_MESSAGE(d.err.empty(), d.err);
+    Scene s = scan(d);
+    std::map<int64_t, int> jointOfBone;
+    for (int j = 0; j < kNumJoints; ++j) jointOfBone[s.bones.at(jointName(j))] = j;
+    // Cluster -> bone (OO bone, cluster) and the cluster's matrices, indices and weights.
+    struct Cl { int joint = -1; glm::dmat4 T{1.0}, TL{1.0}; std::vector<double> idx, w; };
+    std::map<int64_t, Cl> clusters;
+    bool ok = true;
+    for (auto& [id, o] : s.objects)
+        if (o->name == "Deformer" && o->props[2].s == "Cluster") {
+            Cl c;
+            c.T = matrixOf(*o, "Transform", ok);
+            c.TL = matrixOf(*o, "TransformLink", ok);
+            bool assocOk = true;
+            CHECK(maxAbsDiff(matrixOf(*o, "TransformAssociateModel", assocOk), glm::dmat4(1.0)) < 1e-12);
+            CHECK(assocOk);
+            if (const DNode* n = o->child("Indexes")) c.idx = n->props[0].nums;
+            if (const DNode* n = o->child("Weights")) c.w = n->props[0].nums;
+            clusters[id] = c;
+        }
+    REQUIRE(ok);
+    REQUIRE(clusters.size() == size_t(kNumJoints));
+    for (const DNode& e : d.find("Connections")->children)
+        if (e.props[0].s == "OO" && clusters.count(e.props[2].i) && jointOfBone.count(e.props[1].i))
+            clusters[e.props[2].i].joint = jointOfBone[e.props[1].i];
+    bool restOk = false;
+    const auto Grest = fkMatricesFromFile(s, -1, restOk);
+    REQUIRE(restOk);
+    // BindPose matrices per node id.
+    std::map<int64_t, glm::dmat4> bindPose;
+    for (auto& [id, o] : s.objects)
+        if (o->name == "Pose")
+            for (const DNode* pn : o->all("PoseNode")) bindPose[int64_t(pn->child("Node")->props[0].i)] = matrixOf(*pn, "Matrix", ok);
+    double meshBindErr = 0, linkErr = 0, poseErr = 0;
+    for (auto& [id, c] : clusters) {
+        REQUIRE(c.joint >= 0);
+        meshBindErr = std::max(meshBindErr, maxAbsDiff(c.TL * c.T, glm::dmat4(1.0)));  // the mesh model is at the identity
+        linkErr = std::max(linkErr, maxAbsDiff(c.TL, Grest[c.joint]));
+        const int64_t boneId = s.bones.at(jointName(c.joint));
+        REQUIRE(bindPose.count(boneId));
+        poseErr = std::max(poseErr, maxAbsDiff(bindPose[boneId], c.TL));
+    }
+    CHECK(meshBindErr < 1e-6);
+    CHECK(linkErr < 1e-3);  // centimetres
+    CHECK(poseErr < 1e-9);
+    // LBS with the file's matrices: v' = sum w G_j inverse(TL_j) (TL_j T_j) v.
+    auto skinFromFile = [&](const std::array<glm::dmat4, kNumJoints>& G) {
+        std::vector<glm::dvec3> out(body.numVertices(), glm::dvec3(0.0));
+        for (auto& [id, c] : clusters) {
+            const glm::dmat4 M = G[c.joint] * glm::inverse(c.TL) * (c.TL * c.T);
+            for (size_t k = 0; k < c.idx.size(); ++k) {
+                const size_t v = size_t(c.idx[k]);
+                out[v] += c.w[k] * glm::dvec3(M * glm::dvec4(glm::dvec3(body.positions[v]) * 100.0, 1.0));
+            }
+        }
+        return out;
+    };
+    auto restSkin = skinFromFile(Grest);
+    double restErr = 0;
+    for (size_t v = 0; v < body.numVertices(); ++v)
+        restErr = std::max(restErr, glm::length(restSkin[v] / 100.0 - glm::dvec3(body.positions[v])));
+    CHECK(restErr < 1e-4);
+    // An animated frame: the file's skinning equals ours on the body's skeleton (root shifted as exported).
+    for (int f : {3, 11}) {
+        bool fok = false;
+        auto posed = skinFromFile(fkMatricesFromFile(s, f, fok));
+        REQUIRE(fok);
+        Pose p = m.frames[f];
+        p.root += big.offsets[0] - m.skeleton.offsets[0];
+        std::vector<vec3> want;
+        skinCPU(body, skinningMatrices(big, p), want);
+        double err = 0;
+        for (size_t v = 0; v < body.numVertices(); ++v) err = std::max(err, glm::length(posed[v] / 100.0 - glm::dvec3(want[v])));
+        CHECK(err < 1e-4);
+    }
 }
 
 TEST_CASE("FBX file decodes cleanly and its curves reproduce the joint positions") {
@@ -424,6 +536,27 @@ TEST_CASE("FBX file decodes cleanly and its curves reproduce the joint positions
                                     std::to_string(frames) + " '" + pelvisFile.string() + "' > '" +
                                     (test::outputDir() / "fbx_blender.txt").string() + "' 2>&1";
             CHECK_MESSAGE(std::system(cmd.c_str()) == 0, "Blender import check failed, see fbx_blender.txt");
+            // The skinned mesh as Blender evaluates it, for this .fbx and the same motion as .glb.
+            const auto skinFile = test::outputDir() / "fbx_skin_expected.txt";
+            {
+                std::ofstream sf(skinFile);
+                std::vector<vec3> pos;
+                for (int f : {0, frames / 2, frames - 1}) {
+                    skinCPU(body, skinningMatrices(m.skeleton, m.frames[f]), pos);
+                    sf << "frame " << f << '\n';
+                    for (const vec3& v : pos) sf << v.x << ' ' << v.y << ' ' << v.z << '\n';
+                }
+            }
+            const auto glb = test::outputDir() / "fbx_mannequin.glb";
+            REQUIRE(writeMotionFile(m, glb));
+            for (const auto& file : {path, glb}) {
+                const auto log = test::outputDir() / (file.filename().string() + "_blender_skin.txt");
+                const std::string skin = "blender -b --factory-startup --python-exit-code 1 --python '" +
+                                         (test::sourceDir() / "tests/tools/check_skin.py").string() + "' -- '" + file.string() + "' '" +
+                                         skinFile.string() + "' " + std::to_string(int(m.fps)) + " > '" + log.string() + "' 2>&1";
+                const std::string why = "Blender skinned-mesh check failed, see " + log.string();
+                CHECK_MESSAGE(std::system(skin.c_str()) == 0, why);
+            }
         } else {
             MESSAGE("blender not installed: import check skipped");
         }

@@ -12,9 +12,11 @@ constexpr size_t kNullRecord = 13;  // end offset, property count, list length (
 
 template <class T>
 void put(std::vector<uint8_t>& out, T v) {
-    uint8_t b[sizeof(T)];
-    std::memcpy(b, &v, sizeof(T));  // little-endian hosts only (x86-64, arm64), as the format is
-    out.insert(out.end(), b, b + sizeof(T));
+    // resize + memcpy rather than insert(range): GCC 12 reports a false -Wstringop-overflow for the
+    // inlined range insert of a few bytes. Little-endian hosts only (x86-64, arm64), as the format is.
+    const size_t at = out.size();
+    out.resize(at + sizeof(T));
+    std::memcpy(out.data() + at, &v, sizeof(T));
 }
 
 template <class T>
@@ -117,6 +119,7 @@ Result<std::vector<uint8_t>> encode(const std::vector<Node>& topLevel, uint32_t 
     if (version >= 7500) return R::error(Code::Unsupported, "FBX versions 7.5 and later (64-bit offsets) are not written");
     try {
         std::vector<uint8_t> out;
+        out.reserve(1u << 16);
         static const char kMagic[] = "Kaydara FBX Binary  \0\x1a";  // + implicit '\0': 23 bytes
         out.insert(out.end(), kMagic, kMagic + 23);
         put<uint32_t>(out, version);

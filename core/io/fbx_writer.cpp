@@ -292,6 +292,7 @@ Result<std::vector<uint8_t>> fbxBytes(const Motion& m, const BodyMesh& body) {
             skin.prop(fbx::i64(skinId)).prop(fbx::str(fbx::objectName("Skin", "Deformer"))).prop(fbx::str("Skin"));
             single(skin, "Version", fbx::i32(101));
             single(skin, "Link_DeformAcuracy", fbx::f64(50.0));
+            single(skin, "SkinningType", fbx::str("Linear"));
             std::array<std::vector<int32_t>, kNumJoints> idx;
             std::array<std::vector<double>, kNumJoints> wts;
             for (size_t v = 0; v < body.numVertices(); ++v)
@@ -311,8 +312,14 @@ Result<std::vector<uint8_t>> fbxBytes(const Motion& m, const BodyMesh& body) {
                     single(c, "Indexes", fbx::i32Array(idx[j]));
                     single(c, "Weights", fbx::f64Array(wts[j]));
                 }
-                single(c, "Transform", fbx::f64Array(translationMatrix(vec3(0.0f))));
+                // Stored in bone space, as Blender's exporter writes them and its importer reads them
+                // (bind = TransformLink x Transform): Transform = inverse(bone bind) x mesh matrix,
+                // TransformLink = the bone's bind (rest) matrix, TransformAssociateModel = the matrix
+                // of the model the bones hang under (the scene root). The mesh and the root are at the
+                // identity and rest bones are pure translations, so the inverse is T(-rest).
+                single(c, "Transform", fbx::f64Array(translationMatrix(-restWorld[j] * float(kCm))));
                 single(c, "TransformLink", fbx::f64Array(translationMatrix(restWorld[j] * float(kCm))));
+                single(c, "TransformAssociateModel", fbx::f64Array(translationMatrix(vec3(0.0f))));
             }
         }
         {

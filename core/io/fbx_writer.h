@@ -1,7 +1,9 @@
 // Binary FBX 7.4 export of a motion on a skinned body (DESIGN §4.7), written by Marionette itself.
 // The file holds the body mesh (Geometry + Model "Mesh", one Material), one LimbNode Model per SMPL
 // joint (named as jointName(), rest offsets of the BODY's skeleton as Lcl Translation), a Skin with
-// one Cluster per joint, a BindPose, and one take ("Take 001") with an "R" curve node per joint
+// one Cluster per joint (Transform = inverse(bone bind) x mesh matrix, TransformLink = bone bind,
+// TransformAssociateModel = identity: bone-space storage as Blender writes and reads it, so
+// TransformLink x Transform is the mesh's bind matrix), a BindPose, and one take ("Take 001") with an "R" curve node per joint
 // and a "T" curve node on the pelvis.
 // Conventions: Y up, front +Z, centimetres (UnitScaleFactor 1), key times in FBX ticks
 // (46186158000 per second) at the motion's fps. Rotations are Euler angles in degrees in FBX's
