@@ -13,6 +13,7 @@
 #include "app/inputs.h"
 #include "core/io/asf_amc.h"
 #include "core/io/bvh.h"
+#include "core/io/bvh_retarget.h"
 #include "core/io/motion_file.h"
 #include "core/io/motion_json.h"
 #include "core/timeline/composer.h"
@@ -144,6 +145,18 @@ int cmdImport(const ArgList& argv) {
             timeline::Composer c;
             if (Status s = writeMotionFile(c.compose(*doc).motion, *out); !s) return fail(s.message());
         }
+    } else if (fileExtension(in) == "bvh") {
+        // The import report: how the skeleton was read and what placement corrected.
+        RetargetReport rep;
+        RetargetOptions ro;
+        ro.groundFromSoles = true;
+        auto m = importBvhFile(in, &rep, ro);
+        if (!m) return fail(m.message());
+        if (rep.skeletonKind != "smpl") {
+            std::printf("%s skeleton, %s\n", rep.skeletonKind.c_str(), groundingSummary(rep).c_str());
+            for (const auto& w : rep.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+        }
+        if (Status s = writeMotionFile(*m, *out); !s) return fail(s.message());
     } else {
         auto m = readMotionFile(in);
         if (!m) return fail(m.message());

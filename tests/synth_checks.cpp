@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <vector>
 
+#include "core/body/mannequin.h"
 #include "core/rig/anatomy.h"
 #include "core/plan/catalog.h"
 #include "core/rig/foot_contact.h"
@@ -93,6 +94,19 @@ float soleHeight(const Motion& m, const JointPositions& p) {
     float lo = FLT_MAX;
     for (int j : {LeftAnkle, RightAnkle, LeftFoot, RightFoot}) lo = std::min(lo, p[j].y - r[j].y);
     return lo;
+}
+
+std::vector<float> meshLows(const Motion& m, int step) {
+    const BodyMesh body = buildMannequin(m.skeleton);
+    std::vector<float> lows;
+    std::vector<vec3> pos;
+    for (int f = 0; f < m.numFrames(); f += step) {
+        skinCPU(body, skinningMatrices(m.skeleton, m.frames[f]), pos);
+        float lo = FLT_MAX;
+        for (const vec3& v : pos) lo = std::min(lo, v.y);
+        lows.push_back(lo);
+    }
+    return lows;
 }
 
 vec3 facing(const JointPositions& p) {

@@ -2,6 +2,7 @@
 // penetration, jerk, determinism and seed variation.
 #pragma once
 #include <string>
+#include <vector>
 
 #include "core/synth/synth.h"
 
@@ -29,6 +30,8 @@ void checkWave(const Motion& m, Side side);
 
 // Lowest of the ankles and feet above their rest height (how far the soles are off the floor).
 float soleHeight(const Motion& m, const JointPositions& p);
+// Lowest vertex of the mannequin's skinned mesh, every `step`-th frame: where the viewer's feet are.
+std::vector<float> meshLows(const Motion& m, int step = 1);
 // Horizontal facing direction from the hip and shoulder lines (unit, y = 0).
 vec3 facing(const JointPositions& p);
 

@@ -14,6 +14,7 @@
 #include <random>
 #include <set>
 
+#include "core/body/mannequin.h"
 #include "core/io/bvh_retarget.h"
 #include "core/motion/demo_motion.h"
 #include "core/motion/kinematics.h"
@@ -22,10 +23,13 @@
 using namespace mar;
 using mar::test::facing;
 using mar::test::soleHeight;
+using mar::test::meshLows;
 
 namespace {
 
 bool contains(const std::string& s, const char* what) { return s.find(what) != std::string::npos; }
+
+
 
 // A hierarchy from (name, parent, offset) triples, every joint with 3 rotation channels (root 6),
 // one End Site on leaves, `frames` frames of zero rotations with the root at its OFFSET.
@@ -435,6 +439,20 @@ TEST_CASE("BVH retarget: real captures import as plausible figures") {
         for (const auto& p : P) lo = std::min(lo, soleHeight(m, p));
         CHECK(lo > -0.05f);
         CHECK(lo < 0.03f);
+        // Grounded from the mannequin's soles (as `marionette import` does): its lowest vertex on the
+        // floor at the 5th percentile of the clip (within 1.5 cm: every 5th frame is sampled here,
+        // the importer grounds before resampling to 30 fps), never more than 8 cm under (toe dips).
+        RetargetOptions soleOpt;
+        soleOpt.groundFromSoles = true;
+        RetargetReport soleRep;
+        Result<Motion> soled = importBvhFile(path, &soleRep, soleOpt);
+        REQUIRE(soled.isOk());
+        std::vector<float> lows = meshLows(*soled, 5);
+        CHECK(*std::min_element(lows.begin(), lows.end()) > -0.08f);
+        std::nth_element(lows.begin(), lows.begin() + (lows.size() - 1) / 20, lows.end());
+        CHECK(std::fabs(lows[(lows.size() - 1) / 20]) < 0.015f);
+        CHECK(soleRep.groundedFrom == "foot soles");
+        MESSAGE(name << ": " << groundingSummary(soleRep));
         // Facing +Z at the start.
         CHECK(angleDeg(facing(P[0]), vec3(0, 0, 1)) < 30.0f);
 
@@ -585,4 +603,51 @@ TEST_CASE("BVH retarget: Character Creator rigs (split hip, pelvis and waist; RL
     // Z up with RL_BoneRoot gives the same figure as Y up.
     for (size_t f = 0; f < results[0].size(); ++f)
         for (int j = 0; j < kNumJoints; ++j) CHECK(glm::length(results[0][f][j] - results[1][f][j]) < 1e-3f);
+}
+
+// Grounding from the soles: a figure on tiptoe (ankles plantar-flexed 60 degrees, toes in the
+// air below the balls) on a rig whose ankle sits 10.8 cm above its toe tip, named like the CRLF
+// "mocapbank" files (Hips/Chest/Chest2). The joint estimate (ankle and ball above their rest
+// heights) would sink the toe tips under the floor; the mesh's soles land on it.
+TEST_CASE("BVH retarget: feet are grounded from the soles and toe tips and the report says what was corrected") {
+    auto joints = humanoid(true, true, true);
+    std::get<0>(joints[1]) = "Chest";
+    std::get<0>(joints[2]) = "Chest2";
+    std::get<2>(joints[0]) = vec3(0, 100, 0);
+    std::vector<int> ankles;
+    for (size_t i = 0; i < joints.size(); ++i) {
+        auto& [name, parent, off] = joints[i];
+        if (name.find("Leg") != std::string::npos && name.find("Up") == std::string::npos) off = vec3(0, -38, 0);
+        if (name.find("Foot") != std::string::npos) { off = vec3(0, -37, 0); ankles.push_back(int(i)); }
+        if (name.find("ToeBase") != std::string::npos) off = vec3(0, -9, 10);
+    }
+    for (bool tiptoe : {false, true}) {
+        CAPTURE(tiptoe);
+        std::string text = chainBvh(joints, 3);
+        Result<BvhClip> parsed = parseBvh(text);
+        REQUIRE_MESSAGE(parsed.isOk(), parsed.message());
+        BvhClip clip = *parsed;
+        if (tiptoe)
+            for (auto& frame : clip.channels)
+                for (int a : ankles)  // channels Zrotation Xrotation Yrotation: X is the second
+                    frame[clip.skel.joints[a].firstChannel + 1] = 60.0f;
+        std::string crlf;  // the same file with CRLF line ends parses alike
+        for (char c : text) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
+        REQUIRE(parseBvh(crlf).isOk());
+        RetargetOptions opt;
+        opt.groundFromSoles = true;
+        RetargetReport rep;
+        Result<Motion> m = retargetBvh(clip, opt, &rep);
+        REQUIRE_MESSAGE(m.isOk(), m.message());
+        CHECK(rep.groundedFrom == "foot soles");
+        for (float lo : meshLows(*m)) CHECK(std::fabs(lo) < 0.005f);
+        const std::string line = groundingSummary(rep);
+        CAPTURE(line);
+        CHECK(contains(line, "soles"));
+        if (tiptoe) {
+            // The joint estimate would have left the toe tips centimetres under the floor; the report says so.
+            CHECK(rep.groundCorrectionM < -0.01f);
+            CHECK(contains(line, "under the floor"));
+        }
+    }
 }

@@ -4,9 +4,11 @@
 #include <cctype>
 #include <cfloat>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <set>
 
+#include "core/body/mannequin.h"
 #include "core/motion/kinematics.h"
 #include "core/util/file_io.h"
 
@@ -806,16 +808,55 @@ Result<Motion> retargetBvh(const BvhClip& clip, const RetargetOptions& opt, Reta
             // The floor is the lowest sole of the frame at the 5th percentile, not the minimum of the
             // first second: converters prepend reference poses (cgspeed, iClone T-poses) at other
             // heights, and brief toe dips through the floor should not lift the whole clip.
+            auto percentile5 = [&](std::vector<float> lows) {
+                auto at = lows.begin() + (N - 1) / 20;
+                std::nth_element(lows.begin(), at, lows.end());
+                return *at;
+            };
+            // Ankle estimate: SMPL ankle/foot joints above their rest heights. It assumes the source's
+            // ankle sits as high above its sole as SMPL's, which rigs do not (CMU-style skeletons float,
+            // a kneel on a plantar-flexed foot sinks), so it is only the fallback.
             const auto r = m.skeleton.restPositions();
             const int soles[] = {LeftAnkle, RightAnkle, LeftFoot, RightFoot};
-            std::vector<float> lows(static_cast<size_t>(N), FLT_MAX);
+            std::vector<float> ankleLows(static_cast<size_t>(N), FLT_MAX);
             for (int f = 0; f < N; ++f) {
                 JointPositions jp = jointPositions(m.skeleton, m.frames[f]);
-                for (int j : soles) lows[f] = std::min(lows[f], jp[j].y - r[j].y);
+                for (int j : soles) ankleLows[f] = std::min(ankleLows[f], jp[j].y - r[j].y);
             }
-            auto at = lows.begin() + (N - 1) / 20;
-            std::nth_element(lows.begin(), at, lows.end());
-            const float lo = *at;
+            const float ankleLo = percentile5(ankleLows);
+            // The soles themselves: the body's foot vertices within 2 cm of the floor at rest (heels,
+            // balls, toe tips), skinned every frame. A plantar-flexed foot in a kneel puts its toe
+            // tips far below the ball joint, and a rig whose ankle sits higher or lower than SMPL's
+            // shifts the joint estimate; the mesh sees both.
+            const BodyMesh body = opt.groundFromSoles ? buildMannequin(m.skeleton) : BodyMesh{};
+            std::vector<size_t> soleVerts;
+            for (size_t v = 0; v < body.numVertices(); ++v) {
+                int best = 0;
+                for (int k = 1; k < 4; ++k)
+                    if (body.weights[v][k] > body.weights[v][best]) best = k;
+                const int dom = body.joints[v][best];
+                const bool foot = dom == LeftAnkle || dom == RightAnkle || dom == LeftFoot || dom == RightFoot;
+                if (foot && body.positions[v].y < 0.02f * scale) soleVerts.push_back(v);
+            }
+            float lo = ankleLo;
+            if (!opt.groundFromSoles) soleVerts.clear();
+            if (!soleVerts.empty()) {
+                std::vector<float> soleLows(static_cast<size_t>(N), FLT_MAX);
+                for (int f = 0; f < N; ++f) {
+                    const JointMatrices M = skinningMatrices(m.skeleton, m.frames[f]);
+                    for (size_t v : soleVerts) {
+                        vec4 p(0.0f);
+                        for (int k = 0; k < 4; ++k) p += body.weights[v][k] * (M[body.joints[v][k]] * vec4(body.positions[v], 1.0f));
+                        soleLows[f] = std::min(soleLows[f], p.y);
+                    }
+                }
+                lo = percentile5(soleLows);
+                rep.groundedFrom = "foot soles";
+                rep.groundCorrectionM = lo - ankleLo;
+            } else {
+                rep.groundedFrom = "ankle joints";
+            }
+            rep.groundShiftM = -lo;
             for (Pose& p : m.frames) p.root.y -= lo;
         }
         sanitize(m);
@@ -826,6 +867,18 @@ Result<Motion> retargetBvh(const BvhClip& clip, const RetargetOptions& opt, Reta
     } catch (const std::exception& e) {
         return Result<Motion>::error(std::string("BVH retargeting failed: ") + e.what());
     }
+}
+
+std::string groundingSummary(const RetargetReport& r) {
+    if (r.groundedFrom.empty()) return "feet not grounded";
+    char buf[200];
+    const float cm = r.groundCorrectionM * 100.0f;
+    if (r.groundedFrom == "foot soles" && std::fabs(cm) >= 0.5f)
+        std::snprintf(buf, sizeof buf, "feet grounded from the soles and toe tips (root moved %+.1f cm); the ankle joints would have left them %.1f cm %s the floor",
+                      r.groundShiftM * 100.0f, std::fabs(cm), cm > 0 ? "above" : "under");
+    else
+        std::snprintf(buf, sizeof buf, "feet grounded from the %s (root moved %+.1f cm)", r.groundedFrom.c_str(), r.groundShiftM * 100.0f);
+    return buf;
 }
 
 Result<Motion> importBvhFile(const std::filesystem::path& path, RetargetReport* report, const RetargetOptions& opt) {

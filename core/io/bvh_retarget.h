@@ -43,9 +43,13 @@
 //    right hips plus shoulders). The SMPL skeleton is the default one scaled uniformly so its leg
 //    length equals the source's; Pose.root puts the SMPL hip midpoint on the source's.
 // 5. Floor and placement: the root is shifted horizontally so the pelvis starts above the origin,
-//    and vertically so the lowest sole point (ankle or toe joint height above its rest height) is
-//    at y = 0 on the frame at the 5th percentile of those heights over the clip (robust to a
-//    prepended reference pose at another height and to brief toe dips). Finally the clip is
+//    and vertically so the lowest sole point is at y = 0 on the frame at the 5th percentile of
+//    those heights over the clip (robust to a prepended reference pose at another height and to
+//    brief toe dips). With groundFromSoles the soles are the body's own: the mannequin's foot
+//    vertices near the floor at rest (heels, balls, toe tips), skinned each frame, so a kneel on a plantar-flexed foot or
+//    a rig whose ankle sits higher or lower than SMPL's still lands on the floor. (The older
+//    estimate, SMPL ankle/ball joints above their rest heights, missed the toe tips: 2-6 cm off on
+//    the shared captures.) The report says how far that estimate would have been off. Finally the clip is
 //    resampled by time to targetFps.
 //
 // Position channels are used from the file's root down to the pelvis only; on other joints they
@@ -69,6 +73,10 @@ struct RetargetOptions {
     bool faceForward = true;      // yaw the clip so the figure faces +Z at frame 0
     bool centerRoot = true;       // pelvis starts at x = z = 0
     bool groundFeet = true;       // lowest sole at y = 0 on the 5th-percentile frame
+    // Soles = the mannequin's sole vertices (heels, balls, toe tips); false: the SMPL ankle/ball joints
+    // above their rest heights. Off by default until the CMU library is re-validated with it (its
+    // dance and golf clips on pointed toes rise 6-7 cm); `marionette import` turns it on.
+    bool groundFromSoles = false;
     int referenceFrame = -1;      // calibration pose: -1 = rest pose if standing, else frame 0; >= 0 = that frame
     Status validate() const;
 };
@@ -83,8 +91,15 @@ struct RetargetReport {
     float statureM = 0.0f;                // stature of the source estimated from bone lengths, metres
     float skeletonScale = 1.0f;           // scale applied to the default SMPL skeleton
     std::string referencePose;            // "rest" or "frame N"
+    std::string groundedFrom;             // "foot soles", "ankle joints" (no sole vertices), or "" (not grounded)
+    float groundShiftM = 0.0f;            // vertical shift applied to put the soles on the floor, metres
+    // How far the ankle-joint estimate (SMPL ankle/foot rest heights) would have left the soles off
+    // the floor (+ = above, - = under): what grounding from the soles corrected.
+    float groundCorrectionM = 0.0f;
     std::vector<std::string> warnings;    // things the user may want to know (ignored channels, guesses)
 };
+// One line for the import report: where the feet were grounded from and what that corrected.
+std::string groundingSummary(const RetargetReport& r);
 
 // Retargets any humanoid BVH clip onto the SMPL skeleton. Errors (one line): not humanoid
 // (naming the missing part), no frames, invalid options.
