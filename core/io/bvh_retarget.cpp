@@ -524,6 +524,17 @@ Status RetargetOptions::validate() const {
     return Status::ok();
 }
 
+Result<HumanoidMapping> mapHumanoidSkeleton(const BvhSkeletonData& sk) {
+    try {
+        if (sk.joints.empty()) return Result<HumanoidMapping>::error("skeleton has no joints");
+        Result<Mapping> m = mapSkeleton(sk);
+        if (!m) return m.status();
+        return HumanoidMapping{m->src, m->kind, m->warnings};
+    } catch (const std::exception& e) {
+        return Result<HumanoidMapping>::error(std::string("skeleton mapping failed: ") + e.what());
+    }
+}
+
 Result<Motion> retargetBvh(const BvhClip& clip, const RetargetOptions& opt, RetargetReport* report) {
     try {
         if (Status s = opt.validate(); !s) return s;

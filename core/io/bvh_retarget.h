@@ -55,6 +55,7 @@
 // Position channels are used from the file's root down to the pelvis only; on other joints they
 // are ignored (bone lengths are fixed) with a warning.
 #pragma once
+#include <array>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -100,6 +101,16 @@ struct RetargetReport {
 };
 // One line for the import report: where the feet were grounded from and what that corrected.
 std::string groundingSummary(const RetargetReport& r);
+
+// Step 1 alone, for other rigs (a glTF character's skin): which source joint drives each SMPL joint
+// (-1 = none), the skeleton kind as in the report, and the mapping's warnings. Offsets are rest
+// offsets with zero rotations (world deltas), any unit. Errors as retargetBvh's "not humanoid".
+struct HumanoidMapping {
+    std::array<int, kNumJoints> src{};
+    std::string kind;
+    std::vector<std::string> warnings;
+};
+Result<HumanoidMapping> mapHumanoidSkeleton(const BvhSkeletonData& sk);
 
 // Retargets any humanoid BVH clip onto the SMPL skeleton. Errors (one line): not humanoid
 // (naming the missing part), no frames, invalid options.

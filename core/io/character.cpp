@@ -1,0 +1,387 @@
+// Same configuration as the implementation in gltf_import.cpp (no image loading).
+#define TINYGLTF_NO_STB_IMAGE
+#define TINYGLTF_NO_STB_IMAGE_WRITE
+#define TINYGLTF_NO_EXTERNAL_IMAGE
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wunused-parameter"
+#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
+#include <tiny_gltf.h>
+#pragma GCC diagnostic pop
+
+#include "core/io/character.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <sstream>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/type_ptr.hpp>
+
+#include "core/io/bvh_retarget.h"
+#include "core/io/gltf_import.h"
+#include "core/motion/kinematics.h"
+
+namespace mar {
+namespace {
+
+mat4 trs(const vec3& t, const quat& r, const vec3& s) {
+    return glm::translate(mat4(1.0f), t) * glm::mat4_cast(r) * glm::scale(mat4(1.0f), s);
+}
+
+// Rotation part of a matrix with (uniform or not) scale removed.
+quat rotationOf(const mat4& m) {
+    mat3 r(m);
+    for (int i = 0; i < 3; ++i) {
+        float l = glm::length(r[i]);
+        if (l > 1e-12f) r[i] /= l;
+    }
+    return glm::normalize(glm::quat_cast(r));
+}
+
+vec3 posOf(const mat4& m) { return vec3(m[3]); }
+
+quat arc(const vec3& a, const vec3& b) {
+    vec3 x = glm::normalize(a), y = glm::normalize(b);
+    float d = glm::dot(x, y);
+    if (d < -0.999999f) {
+        vec3 ax = glm::cross(x, std::fabs(x.x) < 0.9f ? vec3(1, 0, 0) : vec3(0, 1, 0));
+        return glm::angleAxis(3.14159265f, glm::normalize(ax));
+    }
+    vec3 c = glm::cross(x, y);
+    return glm::normalize(quat(1.0f + d, c.x, c.y, c.z));
+}
+
+// Rotation mapping +X onto `a` and +Y onto `b` made orthogonal to it.
+quat frameOf(const vec3& a, const vec3& b) {
+    vec3 x = glm::normalize(a);
+    vec3 y = b - glm::dot(b, x) * x;
+    if (glm::length(y) < 1e-6f) y = glm::cross(x, std::fabs(x.z) < 0.9f ? vec3(0, 0, 1) : vec3(1, 0, 0));
+    y = glm::normalize(y);
+    return glm::normalize(glm::quat_cast(mat3(x, y, glm::cross(x, y))));
+}
+
+bool usable(const vec3& v) { return glm::length(v) > 1e-6f && std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+
+// Floats of a FLOAT accessor of `comps` components, checked against its view and buffer.
+bool readFloats(const tinygltf::Model& m, int index, int comps, std::vector<float>& out) {
+    if (index < 0 || index >= static_cast<int>(m.accessors.size())) return false;
+    const tinygltf::Accessor& a = m.accessors[index];
+    if (a.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT || a.bufferView < 0 || a.bufferView >= static_cast<int>(m.bufferViews.size()))
+        return false;
+    const tinygltf::BufferView& v = m.bufferViews[a.bufferView];
+    if (v.buffer < 0 || v.buffer >= static_cast<int>(m.buffers.size())) return false;
+    const auto& data = m.buffers[v.buffer].data;
+    size_t elem = 4u * comps, stride = v.byteStride ? v.byteStride : elem;
+    size_t start = v.byteOffset + a.byteOffset;
+    if (a.count == 0 || v.byteOffset + v.byteLength > data.size() || a.byteOffset + stride * (a.count - 1) + elem > v.byteLength) return false;
+    out.resize(a.count * comps);
+    for (size_t i = 0; i < a.count; ++i) std::memcpy(&out[i * comps], data.data() + start + i * stride, elem);
+    return true;
+}
+
+// SMPL child whose direction orients joint j's bone (-1: leaf, inherits its parent's reference).
+int boneChild(int j) {
+    switch (j) {
+        case LeftHip: return LeftKnee;      case RightHip: return RightKnee;
+        case LeftKnee: return LeftAnkle;    case RightKnee: return RightAnkle;
+        case LeftAnkle: return LeftFoot;    case RightAnkle: return RightFoot;
+        case Spine1: return Spine2;         case Spine2: return Spine3;
+        case Neck: return Head;
+        case LeftCollar: return LeftShoulder;   case RightCollar: return RightShoulder;
+        case LeftShoulder: return LeftElbow;    case RightShoulder: return RightElbow;
+        case LeftElbow: return LeftWrist;       case RightElbow: return RightWrist;
+        case LeftWrist: return LeftHand;        case RightWrist: return RightHand;
+        default: return -1;
+    }
+}
+
+Result<Character> fromModel(std::shared_ptr<tinygltf::Model> model) {
+    using R = Result<Character>;
+    const tinygltf::Model& m = *model;
+    Character c;
+    const int n = static_cast<int>(m.nodes.size());
+    c.nodes.resize(n);
+    for (int i = 0; i < n; ++i) {
+        const tinygltf::Node& nd = m.nodes[i];
+        CharacterNode& cn = c.nodes[i];
+        cn.name = nd.name;
+        if (nd.matrix.size() == 16) {
+            mat4 mm;
+            for (int k = 0; k < 16; ++k) glm::value_ptr(mm)[k] = static_cast<float>(nd.matrix[k]);
+            cn.t = posOf(mm);
+            cn.s = vec3(glm::length(vec3(mm[0])), glm::length(vec3(mm[1])), glm::length(vec3(mm[2])));
+            cn.r = rotationOf(mm);
+        } else {
+            if (nd.translation.size() == 3) cn.t = vec3(nd.translation[0], nd.translation[1], nd.translation[2]);
+            if (nd.rotation.size() == 4)
+                cn.r = glm::normalize(quat(static_cast<float>(nd.rotation[3]), static_cast<float>(nd.rotation[0]),
+                                           static_cast<float>(nd.rotation[1]), static_cast<float>(nd.rotation[2])));
+            if (nd.scale.size() == 3) cn.s = vec3(nd.scale[0], nd.scale[1], nd.scale[2]);
+        }
+        for (int ch : nd.children) {
+            if (ch < 0 || ch >= n || c.nodes[ch].parent >= 0 || ch == i) return R::error("character glTF: node hierarchy is not a tree (node " + std::to_string(ch) + ")");
+            c.nodes[ch].parent = i;
+        }
+    }
+    // Parents before children; a cycle leaves nodes unvisited.
+    std::vector<int> state(n, 0);
+    std::function<void(int)> visit = [&](int i) {
+        state[i] = 1;
+        c.order.push_back(i);
+        for (int ch : m.nodes[i].children) if (!state[ch]) visit(ch);
+    };
+    for (int i = 0; i < n; ++i) if (c.nodes[i].parent < 0) visit(i);
+    if (static_cast<int>(c.order.size()) != n) return R::error("character glTF: node hierarchy has a cycle");
+    for (int i : c.order) {
+        const CharacterNode& cn = c.nodes[i];
+        mat4 local = trs(cn.t, cn.r, cn.s);
+        c.nodes[i].world = cn.parent >= 0 ? c.nodes[cn.parent].world * local : local;
+    }
+
+    if (m.skins.empty() || m.skins[0].joints.empty()) return R::error("character glTF has no skin (a rigged, skinned character is needed)");
+    const tinygltf::Skin& skin = m.skins[0];
+    for (int j : skin.joints)
+        if (j < 0 || j >= n) return R::error("character glTF: skin joint index out of range");
+    c.skinJoints = skin.joints;
+    c.inverseBind.assign(skin.joints.size(), mat4(1.0f));
+    if (skin.inverseBindMatrices >= 0) {
+        std::vector<float> f;
+        if (!readFloats(m, skin.inverseBindMatrices, 16, f) || f.size() != 16 * skin.joints.size())
+            return R::error("character glTF: bad inverse bind matrices");
+        for (size_t k = 0; k < skin.joints.size(); ++k) std::memcpy(glm::value_ptr(c.inverseBind[k]), &f[16 * k], 64);
+    }
+    for (const auto& mesh : m.meshes)
+        for (const auto& p : mesh.primitives)
+            if (p.attributes.count("JOINTS_0") && p.attributes.count("WEIGHTS_0")) ++c.skinnedPrimitives;
+    if (c.skinnedPrimitives == 0) return R::error("character glTF has a skin but no mesh with JOINTS_0/WEIGHTS_0");
+
+    // The skin joints as a BVH-like skeleton (parents first, offsets = world rest deltas).
+    std::vector<int> inSkin(n, -1);
+    for (int j : skin.joints) inSkin[j] = 0;
+    BvhSkeletonData sk;
+    std::vector<int> nodeOf;
+    std::vector<int> skIndex(n, -1);
+    for (int i : c.order) {
+        if (inSkin[i] < 0) continue;
+        int p = c.nodes[i].parent;
+        while (p >= 0 && inSkin[p] < 0) p = c.nodes[p].parent;
+        BvhJoint bj;
+        bj.name = c.nodes[i].name.empty() ? "node" + std::to_string(i) : c.nodes[i].name;
+        bj.parent = p >= 0 ? skIndex[p] : -1;
+        bj.offset = posOf(c.nodes[i].world) - (p >= 0 ? posOf(c.nodes[p].world) : vec3(0.0f));
+        skIndex[i] = static_cast<int>(sk.joints.size());
+        sk.joints.push_back(bj);
+        nodeOf.push_back(i);
+    }
+    auto mapped = mapHumanoidSkeleton(sk);
+    if (!mapped) return R::error("character: " + mapped.message());
+    c.kind = mapped->kind;
+    c.warnings = mapped->warnings;
+    for (int j = 0; j < kNumJoints; ++j) c.smplToNode[j] = mapped->src[j] >= 0 ? nodeOf[mapped->src[j]] : -1;
+    if (c.hips() < 0) return R::error("character: no joint maps onto the hips");
+    if (!(posOf(c.nodes[c.hips()].world).y > 0.0f)) return R::error("character: the hips are not above the floor (y = 0) at rest");
+    c.model = std::move(model);
+    return c;
+}
+
+}  // namespace
+
+Result<Character> readCharacterGlbFromMemory(std::span<const uint8_t> bytes) {
+    try {
+        if (bytes.size() > kGltfMaxFileBytes) return Result<Character>::error("character glb is too large");
+        auto model = std::make_shared<tinygltf::Model>();
+        tinygltf::TinyGLTF loader;
+        std::string err, warn;
+        if (!loader.LoadBinaryFromMemory(model.get(), &err, &warn, bytes.data(), static_cast<unsigned>(bytes.size())))
+            return Result<Character>::error("character glb: " + (err.empty() ? std::string("cannot parse") : err.substr(0, err.find('\n'))));
+        return fromModel(std::move(model));
+    } catch (const std::exception& e) {
+        return Result<Character>::error(std::string("character glb: ") + e.what());
+    }
+}
+
+Result<Character> readCharacterGlb(const std::filesystem::path& path) {
+    std::ifstream f(path, std::ios::binary);
+    if (!f) return Result<Character>::error("cannot open character '" + path.string() + "'");
+    std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    auto c = readCharacterGlbFromMemory(bytes);
+    if (!c) return Result<Character>::error(path.filename().string() + ": " + c.message());
+    return c;
+}
+
+Result<CharacterAnimation> retargetToCharacter(const Motion& m, const Character& c) {
+    using R = Result<CharacterAnimation>;
+    if (Status s = m.validate(); !s) return R::error("cannot retarget: " + s.message());
+    if (c.hips() < 0) return R::error("cannot retarget: character has no hips");
+    const auto& map = c.smplToNode;
+    const auto ours = m.skeleton.restPositions();
+    auto cpos = [&](int j) { return posOf(c.nodes[map[j]].world); };
+    auto mappedPair = [&](int a, int b) { return map[a] >= 0 && map[b] >= 0; };
+
+    // Gref: SMPL global rotations laying our rest bones along the character's.
+    std::array<quat, kNumJoints> gref;
+    for (int j = 0; j < kNumJoints; ++j) {
+        quat parent = j == 0 ? quat(1, 0, 0, 0) : gref[kJointParents[j]];
+        gref[j] = parent;
+        if (map[j] < 0) continue;
+        if (j == Pelvis || j == Spine3) {
+            int l = j == Pelvis ? LeftHip : (map[LeftShoulder] >= 0 ? LeftShoulder : LeftCollar);
+            int r = j == Pelvis ? RightHip : (map[RightShoulder] >= 0 ? RightShoulder : RightCollar);
+            int up = j == Pelvis ? (map[Spine1] >= 0 ? Spine1 : map[Spine2] >= 0 ? Spine2 : Spine3) : (map[Neck] >= 0 ? Neck : Head);
+            if (mappedPair(l, r) && map[up] >= 0) {
+                vec3 lat = cpos(l) - cpos(r), upv = cpos(up) - cpos(j);
+                vec3 olat = ours[l] - ours[r], oup = ours[up] - ours[j];
+                if (usable(lat) && usable(upv)) gref[j] = frameOf(lat, upv) * glm::inverse(frameOf(olat, oup));
+            }
+            continue;
+        }
+        int ch = boneChild(j);
+        if (ch < 0 || map[ch] < 0) continue;
+        vec3 d = cpos(ch) - cpos(j), od = ours[ch] - ours[j];
+        if (!usable(d) || !usable(od)) continue;
+        gref[j] = arc(parent * od, d) * parent;
+    }
+    std::vector<int> smplOfNode(c.nodes.size(), -1);
+    for (int j = kNumJoints - 1; j >= 0; --j)
+        if (map[j] >= 0) smplOfNode[map[j]] = j;  // several SMPL joints on one node: the shallowest drives it
+    std::vector<quat> restWorldRot(c.nodes.size());
+    for (size_t i = 0; i < c.nodes.size(); ++i) restWorldRot[i] = rotationOf(c.nodes[i].world);
+
+    CharacterAnimation a;
+    a.fps = m.fps;
+    const int hips = c.hips();
+    const vec3 hipsRest = posOf(c.nodes[hips].world);
+    a.legRatio = hipsRest.y / ours[Pelvis].y;
+    std::vector<int> slot(c.nodes.size(), -1);
+    for (int i : c.order)
+        if (smplOfNode[i] >= 0) {
+            slot[i] = static_cast<int>(a.nodes.size());
+            a.nodes.push_back(i);
+        }
+    a.local.assign(a.nodes.size(), std::vector<quat>(m.numFrames()));
+    a.hipsLocal.resize(m.numFrames());
+    std::vector<quat> world(c.nodes.size());
+    std::vector<mat4> worldM(c.nodes.size());
+    for (int f = 0; f < m.numFrames(); ++f) {
+        const Pose& p = m.frames[f];
+        auto g = globalRotations(p);
+        for (int i : c.order) {
+            const CharacterNode& cn = c.nodes[i];
+            quat pw = cn.parent >= 0 ? world[cn.parent] : quat(1, 0, 0, 0);
+            if (smplOfNode[i] < 0) {
+                world[i] = cn.parent >= 0 ? glm::normalize(pw * cn.r) : restWorldRot[i];
+                worldM[i] = cn.parent >= 0 ? worldM[cn.parent] * trs(cn.t, cn.r, cn.s) : cn.world;
+                continue;
+            }
+            int j = smplOfNode[i];
+            world[i] = glm::normalize(g[j] * glm::inverse(gref[j]) * restWorldRot[i]);
+            quat local = glm::normalize(glm::inverse(pw) * world[i]);
+            if (f > 0 && glm::dot(local, a.local[slot[i]][f - 1]) < 0.0f) local = -local;
+            a.local[slot[i]][f] = local;
+            vec3 t = cn.t;
+            if (i == hips) {
+                vec3 target = hipsRest + a.legRatio * (p.root - ours[Pelvis]);
+                mat4 parentM = cn.parent >= 0 ? worldM[cn.parent] : mat4(1.0f);
+                t = vec3(glm::inverse(parentM) * vec4(target, 1.0f));
+                a.hipsLocal[f] = t;
+            }
+            worldM[i] = (cn.parent >= 0 ? worldM[cn.parent] : mat4(1.0f)) * trs(t, local, cn.s);
+        }
+    }
+    return a;
+}
+
+Result<std::vector<uint8_t>> characterGlbBytes(const Character& c, const CharacterAnimation& a) {
+    using R = Result<std::vector<uint8_t>>;
+    try {
+        if (!c.model) return R::error("character has no glTF model");
+        if (a.hipsLocal.empty()) return R::error("animation has no frames");
+        tinygltf::Model m = *c.model;
+        m.animations.clear();
+        if (m.buffers.empty()) m.buffers.emplace_back();
+        auto& bin = m.buffers[0].data;
+        auto add = [&](const void* data, size_t bytes, size_t count, int type, bool minmax) {
+            while (bin.size() % 4) bin.push_back(0);
+            tinygltf::BufferView v;
+            v.buffer = 0;
+            v.byteOffset = bin.size();
+            v.byteLength = bytes;
+            const auto* p = static_cast<const uint8_t*>(data);
+            bin.insert(bin.end(), p, p + bytes);
+            m.bufferViews.push_back(v);
+            tinygltf::Accessor acc;
+            acc.bufferView = static_cast<int>(m.bufferViews.size()) - 1;
+            acc.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+            acc.count = count;
+            acc.type = type;
+            if (minmax) {
+                const auto* fl = static_cast<const float*>(data);
+                acc.minValues = {fl[0]};
+                acc.maxValues = {fl[count - 1]};
+            }
+            m.accessors.push_back(acc);
+            return static_cast<int>(m.accessors.size()) - 1;
+        };
+        const size_t nf = a.hipsLocal.size();
+        std::vector<float> times(nf);
+        for (size_t f = 0; f < nf; ++f) times[f] = static_cast<float>(f) / a.fps;
+        int timeAcc = add(times.data(), nf * 4, nf, TINYGLTF_TYPE_SCALAR, true);
+        tinygltf::Animation anim;
+        anim.name = "Marionette";
+        auto channel = [&](int node, const char* path, int output) {
+            tinygltf::AnimationSampler s;
+            s.input = timeAcc;
+            s.output = output;
+            s.interpolation = "LINEAR";
+            anim.samplers.push_back(s);
+            tinygltf::AnimationChannel ch;
+            ch.sampler = static_cast<int>(anim.samplers.size()) - 1;
+            ch.target_node = node;
+            ch.target_path = path;
+            anim.channels.push_back(ch);
+        };
+        for (size_t k = 0; k < a.nodes.size(); ++k) {
+            std::vector<float> q(4 * nf);
+            for (size_t f = 0; f < nf; ++f) {
+                const quat& r = a.local[k][f];
+                q[4 * f] = r.x, q[4 * f + 1] = r.y, q[4 * f + 2] = r.z, q[4 * f + 3] = r.w;  // glTF: x,y,z,w
+            }
+            channel(a.nodes[k], "rotation", add(q.data(), q.size() * 4, nf, TINYGLTF_TYPE_VEC4, false));
+        }
+        std::vector<float> t(3 * nf);
+        for (size_t f = 0; f < nf; ++f) std::memcpy(&t[3 * f], &a.hipsLocal[f], 12);
+        channel(c.hips(), "translation", add(t.data(), t.size() * 4, nf, TINYGLTF_TYPE_VEC3, false));
+        m.animations.push_back(std::move(anim));
+        m.buffers[0].uri.clear();
+        tinygltf::TinyGLTF w;
+        std::ostringstream os;
+        if (!w.WriteGltfSceneToStream(&m, os, false, true)) return R::error("cannot serialise the character glb");
+        std::string s = os.str();
+        return std::vector<uint8_t>(s.begin(), s.end());
+    } catch (const std::exception& e) {
+        return R::error(std::string("character glb export: ") + e.what());
+    }
+}
+
+Status writeCharacterGlb(const Motion& m, const Character& c, const std::filesystem::path& out) {
+    auto a = retargetToCharacter(m, c);
+    if (!a) return a.status();
+    auto bytes = characterGlbBytes(c, *a);
+    if (!bytes) return bytes.status();
+    std::filesystem::path tmp = out;
+    tmp += ".tmp";
+    {
+        std::ofstream f(tmp, std::ios::binary);
+        f.write(reinterpret_cast<const char*>(bytes->data()), static_cast<std::streamsize>(bytes->size()));
+        if (!f) return Status::error("cannot write '" + out.string() + "'");
+    }
+    std::error_code ec;
+    std::filesystem::rename(tmp, out, ec);
+    if (ec) return Status::error("cannot write '" + out.string() + "': " + ec.message());
+    return Status();
+}
+
+}  // namespace mar

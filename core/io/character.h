@@ -1,0 +1,83 @@
+// The user's own character (issue 14): a skinned glTF (.glb) rig that our motion is retargeted
+// onto, written back with its own mesh and skin plus the animation.
+//
+// Reading: the first skin's joints (with their inverse bind matrices, kept as written), every
+// node's rest TRS and world rest matrix, and the mesh primitives that carry JOINTS_0/WEIGHTS_0.
+// The skin joints are mapped onto the 24 SMPL joints by the BVH retargeter's mapping
+// (mapHumanoidSkeleton: Mixamo "mixamorig:", Unreal "pelvis/thigh_l", CC_Base_, Rigify "DEF-",
+// CMU, generic) on offsets = world rest deltas.
+//
+// Retargeting (per frame, SMPL global rotations G by FK): each mapped node n (SMPL joint j) gets the
+// world rotation G(j) * Gref(j)^-1 * Qrest(n), where Qrest(n) is its world rest rotation and Gref(j)
+// the SMPL global rotation that lays SMPL's rest bones along the character's rest bones
+// (parent's Gref then the shortest arc onto the character's bone to the node mapped to the next
+// SMPL joint; pelvis and chest: full frames from up + left-right). So SMPL at rest in the
+// character's rest pose reproduces that rest pose, and a T-posed SMPL drives an A- or arms-down
+// character correctly. Unmapped nodes (fingers, twist, toe ends, nodes above the hips) hold their
+// rest local transform. The hips node's world position is rest + ratio * (our pelvis - our rest
+// pelvis), ratio = character hip height / ours (rest, above y = 0): the root path scales with the
+// legs. Not done yet: foot IK for legs whose proportions differ from ours (feet are exact only when
+// the leg segments scale alike), non-uniform node scale inside the skeleton (rotations assume
+// uniform scale).
+//
+// Writing: the character's glTF model copied as is, its animations replaced by one LINEAR
+// animation "Marionette": a rotation channel per mapped node, a translation channel on the hips,
+// keys at frame / fps seconds, all data appended to buffer 0.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/motion/motion.h"
+
+namespace tinygltf {
+class Model;
+}
+
+namespace mar {
+
+struct CharacterNode {
+    std::string name;
+    int parent = -1;         // glTF node index of the parent, -1 at the scene root
+    vec3 t{0.0f};            // rest local translation
+    quat r{1, 0, 0, 0};      // rest local rotation
+    vec3 s{1.0f};            // rest local scale
+    mat4 world{1.0f};        // rest world matrix
+};
+
+struct Character {
+    std::vector<CharacterNode> nodes;              // all glTF nodes, glTF order
+    std::vector<int> order;                        // nodes, parents before children
+    std::vector<int> skinJoints;                   // first skin's joints (node indices)
+    std::vector<mat4> inverseBind;                 // per skin joint (identity when absent)
+    std::array<int, kNumJoints> smplToNode{};      // node driving each SMPL joint, -1 = none
+    std::string kind;                              // mapping kind: "mixamo", "cc", "generic", ...
+    int skinnedPrimitives = 0;                     // primitives with JOINTS_0 + WEIGHTS_0
+    std::vector<std::string> warnings;
+    std::shared_ptr<const tinygltf::Model> model;  // the file as read, for writing back
+    int hips() const { return smplToNode[Pelvis]; }
+};
+
+// Errors (one line): unreadable glb, no skin, no skinned mesh, skeleton not humanoid / no hips.
+Result<Character> readCharacterGlb(const std::filesystem::path& path);
+Result<Character> readCharacterGlbFromMemory(std::span<const uint8_t> bytes);
+
+struct CharacterAnimation {
+    float fps = kDefaultFps;
+    float legRatio = 1.0f;                   // character hip height / ours
+    std::vector<int> nodes;                  // animated (mapped) nodes
+    std::vector<std::vector<quat>> local;    // [node k][frame] local rotations
+    std::vector<vec3> hipsLocal;             // [frame] hips node local translation
+};
+
+Result<CharacterAnimation> retargetToCharacter(const Motion& m, const Character& c);
+// The character's glb with the animation (see header comment).
+Result<std::vector<uint8_t>> characterGlbBytes(const Character& c, const CharacterAnimation& a);
+// retargetToCharacter + characterGlbBytes, written via a temporary sibling + rename.
+Status writeCharacterGlb(const Motion& m, const Character& c, const std::filesystem::path& out);
+
+}  // namespace mar
