@@ -17,6 +17,7 @@
 #include "core/io/motion_file.h"
 #include "core/io/motion_json.h"
 #include "core/timeline/composer.h"
+#include "core/io/character.h"
 #include "core/timeline/project_json.h"
 #include "core/timeline/stmc_text.h"
 #include "core/timeline/validate.h"
@@ -30,6 +31,7 @@ const std::vector<OptionSpec> kExportOptions = {
     {"--shard", true, "k/n: process only every n-th input starting at the k-th (cluster job arrays)"},
     {"--bvh-order", true, "BVH rotation order, a permutation of XYZ (default ZXY)"},
     {"--bvh-units", true, "BVH units: m (default) or cm"},
+    {"--character", true, "retarget onto this skinned character (.glb) and write its mesh + skin (-o .glb)"},
     {"--quiet", false, "no progress lines"},
     modelOption(),
     {"--help", false, "show this help"},
@@ -74,6 +76,19 @@ int cmdExport(const ArgList& argv) {
     if (!models) return fail(models.message());
     std::string fmt = args->get("--format").value_or("");
     const auto& inputs = args->positional;
+    if (auto charPath = args->get("--character")) {
+        // The user's own rig: one motion in, the character's glb with the animation out.
+        if (inputs.size() != 1) return fail("--character takes exactly one input motion");
+        if (fileExtension(*charPath) != "glb") return fail("--character needs a .glb character (fbx/bvh characters are not read yet)");
+        if (fileExtension(*out) != "glb") return fail("--character writes .glb only for now (-o OUT.glb)");
+        auto ch = readCharacterGlb(*charPath);
+        if (!ch) return fail(ch.message());
+        auto m = loadMotionOrTimeline(inputs[0], *models);
+        if (!m) return fail(inputs[0] + ": " + m.message());
+        if (Status st = writeCharacterGlb(*m, *ch, *out); !st) return fail(st.message());
+        if (!args->has("--quiet")) std::printf("%s -> %s (%s rig)\n", inputs[0].c_str(), out->c_str(), ch->kind.c_str());
+        return 0;
+    }
     size_t mine = 0;
     for (size_t i = 0; i < inputs.size(); ++i) mine += shard.contains(i);
     size_t done = 0, failed = 0;
