@@ -19,6 +19,7 @@
 #include "core/io/motion_file.h"
 #include "core/io/motion_json.h"
 #include "core/timeline/composer.h"
+#include "core/io/character.h"
 #include "core/timeline/project_json.h"
 #include "core/timeline/stmc_text.h"
 #include "core/timeline/validate.h"
@@ -33,6 +34,7 @@ const std::vector<OptionSpec> kExportOptions = {
     {"--jobs", true, "N: export N inputs at a time (default: one per core)"},
     {"--bvh-order", true, "BVH rotation order, a permutation of XYZ (default ZXY)"},
     {"--bvh-units", true, "BVH units: m (default) or cm"},
+    {"--character", true, "retarget onto this skinned character (.glb) and write its mesh + skin (-o .glb)"},
     {"--quiet", false, "no progress lines"},
     modelOption(),
     {"--help", false, "show this help"},
@@ -79,6 +81,19 @@ int cmdExport(const ArgList& argv) {
     if (!jobs) return fail(jobs.message());
     std::string fmt = args->get("--format").value_or("");
     const auto& inputs = args->positional;
+    if (auto charPath = args->get("--character")) {
+        // The user's own rig: one motion in, the character's glb with the animation out.
+        if (inputs.size() != 1) return fail("--character takes exactly one input motion");
+        if (fileExtension(*charPath) != "glb") return fail("--character needs a .glb character (fbx/bvh characters are not read yet)");
+        if (fileExtension(*out) != "glb") return fail("--character writes .glb only for now (-o OUT.glb)");
+        auto ch = readCharacterGlb(*charPath);
+        if (!ch) return fail(ch.message());
+        auto m = loadMotionOrTimeline(inputs[0], *models);
+        if (!m) return fail(inputs[0] + ": " + m.message());
+        if (Status st = writeCharacterGlb(*m, *ch, *out); !st) return fail(st.message());
+        if (!args->has("--quiet")) std::printf("%s -> %s (%s rig)\n", inputs[0].c_str(), out->c_str(), ch->kind.c_str());
+        return 0;
+    }
     std::vector<size_t> mine;
     for (size_t i = 0; i < inputs.size(); ++i)
         if (shard.contains(i)) mine.push_back(i);
