@@ -411,3 +411,35 @@ TEST_CASE("mocap walk from the committed library keeps the captured trunk motion
         CHECK(at(Figure::KneeStepMax) < 31.0f);
     }
 }
+
+TEST_CASE("the committed library: what auto sends to mocap stays an upright walker at every length") {
+    std::string note;
+    auto db = mocap::loadLibrary({}, &note);
+    if (!db) {
+        MESSAGE("skipped: " << note);
+        return;
+    }
+    mocap::MocapModel mm(db);
+    // Curved paths need walking-while-turning data the library lacks: matching them froze the
+    // body on one captured frame and let it drift to lying on the floor (a 9 s circle).
+    ActionSpec circle = spec("walk", Direction::CounterClockwise);
+    CHECK_FALSE(mm.covers(circle));
+    for (Direction d : {Direction::Forward, Direction::Backward}) {
+        ActionSpec s = spec("walk", d);
+        if (!mm.covers(s)) continue;
+        for (float T : {4.0f, 7.0f, 9.0f, 12.0f}) {
+            CAPTURE(T);
+            model::StepRequest r;
+            r.spec = s;
+            r.duration = T;
+            auto out = mm.generate(r);
+            REQUIRE(out);
+            float lowestHead = 1e9f;
+            for (const Pose& p : out->motion.frames) {
+                auto j = jointPositions(out->motion.skeleton, p);
+                lowestHead = std::min(lowestHead, j[Head].y - j[Pelvis].y);
+            }
+            CHECK(lowestHead > 0.4f);
+        }
+    }
+}

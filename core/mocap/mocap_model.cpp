@@ -240,6 +240,10 @@ bool MocapModel::covers(const ActionSpec& spec) const {
         auto d = spec.params.direction;
         if (d == Direction::Backward) return dirSeconds(a, Direction::Backward) >= 2.0f;
         if (d == Direction::Left || d == Direction::Right) return index_->secondsOf("side_step") + dirSeconds(a, *d) >= 2.0f;
+        // A circle or curve needs walking-while-turning data, as a turn does: with a few seconds of
+        // it, matching a long curved path keeps jumping between the same few frames (a body frozen
+        // on one frame and drifting, seen on a 9 s circle).
+        if (d == Direction::Clockwise || d == Direction::CounterClockwise) return index_->secondsOf("turn") >= 30.0f;
         return true;
     }
     // Standing still stays the procedural stance (also the fallback plan of unknown prompts).
