@@ -4,15 +4,7 @@
 // moves the hips along our root path x the leg ratio.
 #include <doctest/doctest.h>
 
-// Same configuration as the implementation in gltf_import.cpp (no image loading).
-#define TINYGLTF_NO_STB_IMAGE
-#define TINYGLTF_NO_STB_IMAGE_WRITE
-#define TINYGLTF_NO_EXTERNAL_IMAGE
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wunused-parameter"
-#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
-#include <tiny_gltf.h>
-#pragma GCC diagnostic pop
+#include "core/io/tinygltf.h"
 
 #include <cmath>
 #include <cstring>

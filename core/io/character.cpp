@@ -1,12 +1,4 @@
-// Same configuration as the implementation in gltf_import.cpp (no image loading).
-#define TINYGLTF_NO_STB_IMAGE
-#define TINYGLTF_NO_STB_IMAGE_WRITE
-#define TINYGLTF_NO_EXTERNAL_IMAGE
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wunused-parameter"
-#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
-#include <tiny_gltf.h>
-#pragma GCC diagnostic pop
+#include "core/io/tinygltf.h"
 
 #include "core/io/character.h"
 

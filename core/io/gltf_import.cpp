@@ -1,13 +1,6 @@
 // The one translation unit that compiles tinygltf's implementation (images and stb disabled).
 #define TINYGLTF_IMPLEMENTATION
-#define TINYGLTF_NO_STB_IMAGE
-#define TINYGLTF_NO_STB_IMAGE_WRITE
-#define TINYGLTF_NO_EXTERNAL_IMAGE
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wunused-parameter"
-#pragma GCC diagnostic ignored "-Wmissing-field-initializers"
-#include <tiny_gltf.h>
-#pragma GCC diagnostic pop
+#include "core/io/tinygltf.h"
 
 #include "core/io/gltf_import.h"
 
