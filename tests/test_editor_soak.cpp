@@ -233,6 +233,9 @@ TEST_CASE("editor soak: random input, corrupt files, undo to the start restores 
     // Menu picks may save or export with the default names: into the soak folder.
     const auto cwd = std::filesystem::current_path();
     std::filesystem::current_path(dir);
+    // The 3D view at a quarter of the frame's resolution: software GL shading was two thirds of
+    // the run's CPU, and the soak is about input and documents, not pixels.
+    h.state().view.resolution = 0.25f;
     // Keep every step of the run so undo can reach its start.
     h.state().history = timeline::History(h.state().doc, 1000000);
 

@@ -98,7 +98,7 @@ void EditorApp::viewportPanel() {
     // at half resolution and is scaled up (a quarter of the pixels on software GL); a still view,
     // screenshots and exports (renderViewportImage) are always full resolution.
     const bool moving = st.playing || impl_->viewportDragging || timeline_.drag == TimelineView::Drag::Scrub;
-    const float rs = moving && !st.view.fullQualityPlayback ? 0.5f : 1.0f;
+    const float rs = (moving && !st.view.fullQualityPlayback ? 0.5f : 1.0f) * std::clamp(st.view.resolution, 0.1f, 1.0f);
     int pw = std::max(1, static_cast<int>(size.x * io.DisplayFramebufferScale.x * rs));
     int ph = std::max(1, static_cast<int>(size.y * io.DisplayFramebufferScale.y * rs));
     ImVec2 pos = ImGui::GetCursorScreenPos();

@@ -56,6 +56,7 @@ struct ViewToggles {
     bool follow = true;         // the camera target follows the pelvis over the ground
     bool fullQualityPlayback = false;  // off: the 3D view renders at half resolution while moving
     bool stats = false;         // debug figures (frames, compose time, view size) in the viewport
+    float resolution = 1.0f;    // 3D view pixels per screen pixel; below 1 is cheaper (long soak runs, slow GL)
 };
 
 // Composes documents on a background thread. post() hands over a copy and its revision; the
