@@ -28,6 +28,38 @@ bool isTakeOff(const std::vector<ActionSpec>& step) {
     return std::any_of(step.begin(), step.end(), [](const ActionSpec& a) { return a.action == "jump" || a.action == "hop"; });
 }
 
+vec3 flat(vec3 v) { return {v.x, 0.0f, v.z}; }
+float reach(const Motion& m) { return m.frames.empty() ? 0.0f : glm::length(flat(m.frames.back().root - m.frames.front().root)); }
+
+// Out and back ("walk back to where you started", "turn and sprint home"): the return leg heads
+// for the start from wherever the body actually is. Its heading is eased over the first
+// kSteerS seconds (the first frame stays, so the TEACH alignment keeps it) by the angle between
+// where it goes and where home is, at most kSteerMaxDeg (a leg that goes elsewhere is left).
+constexpr float kSteerS = 0.8f;
+constexpr float kSteerMaxDeg = 30.0f;
+
+void steerTowards(Motion& m, vec3 home) {
+    const int n = m.numFrames();
+    if (n < 3) return;
+    for (int pass = 0; pass < 2; ++pass) {  // the eased turn covers less than its angle: once more
+        vec3 go = flat(m.frames.back().root - m.frames.front().root), want = flat(home - m.frames.front().root);
+        if (glm::length(go) < 0.2f || glm::length(want) < 0.2f) return;
+        float delta = std::atan2(go.z * want.x - go.x * want.z, glm::dot(go, want));
+        if (std::abs(delta) > deg2rad(kSteerMaxDeg)) return;
+        const int ramp = std::max(1, std::min(n - 1, static_cast<int>(std::lround(kSteerS * m.fps))));
+        vec3 prev = m.frames[0].root, placed = prev;
+        for (int f = 1; f < n; ++f) {
+            float w = static_cast<float>(std::min(f, ramp)) / static_cast<float>(ramp);
+            quat r = yawRotation(delta * (3 * w * w - 2 * w * w * w));
+            vec3 step = m.frames[f].root - prev;
+            prev = m.frames[f].root;
+            placed += r * step;
+            m.frames[f].root = placed;
+            m.frames[f].rot[0] = normalizeSafe(r * m.frames[f].rot[0]);
+        }
+    }
+}
+
 }  // namespace
 
 Result<PlanMotion> motionFromPlan(const ActionPlan& plan, const PlanOptions& opt) {
@@ -80,6 +112,25 @@ Result<PlanMotion> motionFromPlan(const ActionPlan& plan, const PlanOptions& opt
             }
             auto r = model.generate(req);
             if (!r) return r.status();
+            // A return leg covers the distance the body is from the start: its length grows with
+            // its duration, so two secant updates of the duration bring it within a few cm.
+            if (step.size() == 1 && step[0].returnToStart && !carryOut && !out.motion.frames.empty()) {
+                const float need = glm::length(flat(out.motion.frames.front().root - out.motion.frames.back().root));
+                float d0 = *req.duration, a0 = reach(r->motion);
+                if (need > 0.3f && a0 > 0.1f) {
+                    float d1 = std::clamp(d0 * need / a0, 0.5f * d0, 3.0f * d0);
+                    for (int it = 0; it < 3 && std::abs(a0 - need) > 0.05f; ++it) {
+                        req.duration = d1;
+                        auto r1 = model.generate(req);
+                        if (!r1) break;
+                        const float a1 = reach(r1->motion);
+                        r = std::move(r1);
+                        if (std::abs(a1 - need) <= 0.05f || std::abs(a1 - a0) < 1e-3f) break;
+                        const float d2 = std::clamp(d1 + (need - a1) * (d1 - d0) / (a1 - a0), 0.3f, 120.0f);
+                        d0 = d1, a0 = a1, d1 = d2;
+                    }
+                }
+            }
             for (auto& note : r->notes) out.notes.push_back(step[ai].action + ": " + note);
             motions.push_back(std::move(r->motion));
             parts.push_back({nullptr, r->parts, step[ai].action});
@@ -116,6 +167,10 @@ Result<PlanMotion> motionFromPlan(const ActionPlan& plan, const PlanOptions& opt
         for (const auto& a : step) info.actions.push_back(a.action);
         info.models = std::move(stepModels);
         for (const auto& p : parts) info.parts |= p.parts;
+        if (step.size() == 1 && step[0].returnToStart && !out.motion.frames.empty()) {
+            st.motion = alignTo(out.motion.frames.back(), st.motion);
+            steerTowards(st.motion, flat(out.motion.frames.front().root));
+        }
         AppendReport rep = appendTeach(out.motion, st.motion, si == 0 ? 0 : opt.transitionFrames, true);
         info.firstFrame = rep.boundaryFrame;
         if (carryIn && glm::length(v0) > 1e-3f) {

@@ -35,6 +35,7 @@ struct ActionSpec {
     ActionParams params;
     PartSet parts = 0;                      // body parts the action drives (DESIGN §4.2)
     std::vector<std::string> words;         // the input words that produced this action and its params
+    bool returnToStart = false;             // out and back: this leg ends where the plan started
 };
 
 struct ActionPlan {

@@ -58,6 +58,14 @@ float defaultDuration(const ActionSpec& spec) {
         float radius = fast ? 2.5f : 1.3f, v = (fast ? 2.6f : 1.2f) * speed;
         return std::clamp(2.0f * kPi * radius * turns / v + 1.2f, 0.5f, 120.0f);
     }
+    // Turning on the spot: a half turn takes the catalog's time, more turns take longer (pivot
+    // steps keep their pace instead of the pelvis lagging behind the asked angle).
+    if (spec.action == "turn" || spec.action == "spin") {
+        const float nominal = spec.action == "spin" ? 360.0f : 180.0f;  // what the catalog's time is for
+        const float one = spec.action == "spin" ? 360.0f : p.direction == Direction::Around ? 180.0f : 90.0f;
+        float angle = p.angleDeg ? *p.angleDeg : one * static_cast<float>(p.count && *p.count > 1 ? std::min(*p.count, 3) : 1);
+        if (angle > nominal) return std::clamp(d * std::min(angle, 1080.0f) / nominal / speed, 0.3f, 120.0f);
+    }
     if (p.count && *p.count > 0) {
         int n = std::min(*p.count, 200);
         float per = repetitionTable().perRepetitionS(spec.action);  // assets/actions/repetitions.json

@@ -428,6 +428,16 @@ struct Analyzer {
         return (V.fillers.count(k) && V.fillers.at(k) == "subject") || state.count(k);
     }
 
+    // A combo whose part word has "left" or "right" before it ("the right arm").
+    bool namesOneSide(const Act& a) const {
+        for (int t : a.toks) {
+            if (t <= 0 || !V.parts.count(c.w[static_cast<size_t>(t)].key)) continue;
+            const std::string& s = c.w[static_cast<size_t>(t - 1)].key;
+            if (s == "left" || s == "right") return true;
+        }
+        return false;
+    }
+
     // -- actions -----------------------------------------------------------------------------
     void findCombos(std::vector<Act>& acts) {
         for (const Combo& cb : V.combos) {
@@ -586,6 +596,8 @@ struct Analyzer {
                                 (ab != V.absorbs.end() && std::find(ab->second.begin(), ab->second.end(), acts[j].id) != ab->second.end());
                     if (acts[i].id == acts[j].id && j < i) continue;  // keep the first of duplicates
                     if (!eats) continue;
+                    // "stretches the right arm up": one named arm reaches up, the other stays.
+                    if (acts[i].id == "stretch" && acts[j].id == "raise_arm" && acts[j].combo && namesOneSide(acts[j])) std::swap(i, j);
                     absorb(acts[i], acts[j]);
                     if (acts[j].combo && !acts[i].combo) {
                         acts[i].opposite = acts[i].opposite || acts[j].opposite;
@@ -940,6 +952,15 @@ struct Analyzer {
                 continue;
             }
             bool isAnchor = std::any_of(acts.begin(), acts.end(), [&](const Act& a) { return a.anchor == tok; });
+            // "half way around", "halfway round": half a full turn, not a smaller amplitude.
+            if ((k == "half way" || k == "halfway" || k == "half") && valid(static_cast<long>(p) + 1) &&
+                (key(p + 1) == "around" || key(p + 1) == "round")) {
+                Event e = makeEvent(tok, Field::Angle);
+                e.num = 180.0;
+                push(e);
+                mark(p, WordRole::Parameter, "angle=180");
+                continue;
+            }
             // Numbers and the units they count.
             if (numberEvent(p, ev, r, rotational)) continue;
             if (V.fractions.count(k)) {
@@ -1183,6 +1204,27 @@ void outAndBack(Ctx& c, std::vector<std::vector<ActionSpec>>& steps) {
         }
         if (next.params.direction == Direction::Backward) next.params.direction.reset();
     }
+    // A leg that goes back after the body went somewhere ("... and walks back to where they
+    // started", "comes back the same way", "turn and sprint home") ends at the start: the
+    // composer gives it the distance and direction the body actually is from there.
+    // "back up the same amount" after counted steps takes the same count.
+    bool moved = false;
+    for (size_t i = 0; i < steps.size(); ++i) {
+        if (steps[i].size() != 1) {
+            moved = moved || std::any_of(steps[i].begin(), steps[i].end(), [](const ActionSpec& a) { return isLocomotion(a.action); });
+            continue;
+        }
+        ActionSpec& a = steps[i][0];
+        const bool loco = isLocomotion(a.action) || a.action == "step";
+        if (moved && loco && (home || said(a, {"back", "home", "return", "returns", "returning", "same"}))) {
+            if (said(a, {"same"}) && !a.params.count && i > 0 && steps[i - 1].size() == 1 && steps[i - 1][0].params.count) {
+                a.params.count = steps[i - 1][0].params.count;
+                if (a.action == "step" && *a.params.count > 1) a.action = "walk";
+            }
+            if (a.action != "step" && a.action != "side_step" && a.action != "climb_stairs" && a.action != "crawl") a.returnToStart = true;
+        }
+        moved = moved || loco;
+    }
 }
 
 // A turn performed together with a jump or hop is the jump's rotation in the air ("a half-turn
@@ -1204,7 +1246,10 @@ void foldTurningJumps(Ctx& c, std::vector<std::vector<ActionSpec>>& steps, std::
         if (jump == step.end() || turn == step.end()) continue;
         ActionParams& j = jump->params;
         const ActionParams& t = turn->params;
-        float angle = t.angleDeg ? *t.angleDeg : (turn->action == "spin" ? 360.0f : t.direction == Direction::Around ? 180.0f : 90.0f);
+        // The angle may have gone to the jump ("jump with three quarters of a turn").
+        float angle = t.angleDeg   ? *t.angleDeg
+                      : j.angleDeg ? *j.angleDeg
+                                   : (turn->action == "spin" ? 360.0f : t.direction == Direction::Around ? 180.0f : 90.0f);
         std::optional<Direction> d = t.direction;
         if (!d || *d == Direction::Around) d = j.direction;  // "a half-turn jump to the left": the side is the turn's
         bool right = d == Direction::Right || d == Direction::Clockwise;
@@ -1213,6 +1258,46 @@ void foldTurningJumps(Ctx& c, std::vector<std::vector<ActionSpec>>& steps, std::
         jump->parts |= turn->parts;
         for (const auto& w : turn->words) jump->words.push_back(w);
         notes.push_back("turn folded into the " + jump->action + " (" + std::to_string(static_cast<int>(angle)) + " deg in the air)");
+        step.erase(turn);
+    }
+}
+
+// One body walks one path: two copies of a gait in the same step ("curve a quarter of a circle
+// to the right while walking": the path's implicit walk and the named one) are one gait, and a
+// gait while turning ("walks forward while gradually turning to the left") walks a curve: the
+// turn's side and angle (a quarter circle by default) become the gait's.
+void foldSimultaneousGaits(std::vector<std::vector<ActionSpec>>& steps, std::vector<std::string>& notes) {
+    auto gaitLike = [](const std::string& id) { return id == "walk" || id == "run" || id == "jog" || id == "march" || id == "sneak"; };
+    for (auto& step : steps) {
+        for (size_t i = 0; i < step.size(); ++i)
+            for (size_t j = i + 1; j < step.size();) {
+                if (step[j].action != step[i].action || !gaitLike(step[i].action)) {
+                    ++j;
+                    continue;
+                }
+                ActionParams& a = step[i].params;
+                const ActionParams& b = step[j].params;
+                auto fill = [](auto& x, const auto& y) {
+                    if (!x && y) x = y;
+                };
+                fill(a.direction, b.direction), fill(a.angleDeg, b.angleDeg), fill(a.count, b.count), fill(a.speed, b.speed);
+                fill(a.style, b.style), fill(a.durationS, b.durationS), fill(a.object, b.object);
+                step[i].parts |= step[j].parts;
+                for (const auto& w : step[j].words) step[i].words.push_back(w);
+                step.erase(step.begin() + static_cast<long>(j));
+                notes.push_back("one " + step[i].action + " for the step (named twice)");
+            }
+        auto gait = std::find_if(step.begin(), step.end(), [&](const ActionSpec& a) { return gaitLike(a.action); });
+        auto turn = std::find_if(step.begin(), step.end(), [](const ActionSpec& a) { return a.action == "turn"; });
+        if (gait == step.end() || turn == step.end()) continue;
+        const ActionParams& t = turn->params;
+        ActionParams& g = gait->params;
+        if (g.direction && g.direction != Direction::Forward) continue;  // a side or backward walk keeps its way
+        const bool right = t.direction == Direction::Right || t.direction == Direction::Clockwise;
+        g.direction = right ? Direction::Clockwise : Direction::CounterClockwise;
+        if (!g.angleDeg) g.angleDeg = t.angleDeg ? *t.angleDeg : t.direction == Direction::Around ? 180.0f : 90.0f;
+        for (const auto& w : turn->words) gait->words.push_back(w);
+        notes.push_back(gait->action + " while turning: a curve of " + std::to_string(static_cast<int>(*g.angleDeg)) + " deg");
         step.erase(turn);
     }
 }
@@ -1554,6 +1639,7 @@ PromptAnalysis analyze(std::string_view text) {
         }
     }
     foldTurningJumps(c, steps, c.notes);
+    foldSimultaneousGaits(steps, c.notes);
     outAndBack(c, steps);
     repeatWhenAsked(c, steps);
     holdWhenAsked(c, steps);
