@@ -197,6 +197,13 @@ OpResult opDirection(Work& w, const EditOperator& op, const Env& env) {
             }
         }
     }
+    if (travel < 0.2f && std::fabs(unwrappedTurn(w.m)) > deg2rad(10.0f)) {
+        // A turn on the spot reversed turns the other way.
+        PartSet s = env.ctx.sourceParts ? env.ctx.sourceParts | kLegsAndRoot : kAllParts;
+        float before = unwrappedTurn(w.m);
+        applyMirrored(w, mirrorMotion(w.m), s, r);
+        return fmt("turns the other way (%.0f -> %.0f deg)", rad2deg(before), rad2deg(unwrappedTurn(w.m)));
+    }
     if (travel < 0.2f) return OpResult::error("reverse direction: the clip does not travel (moves " + fmt("%.2f m)", travel));
     // Played backwards in time, re-anchored at the first frame: a backward walk.
     Motion src = w.m;

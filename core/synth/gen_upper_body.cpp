@@ -101,7 +101,9 @@ void genLean(Kit& k, Motion& m) {
     Direction d = k.direction().value_or(Direction::Forward);
     Env env = gestureEnv(k, 0.8f, 0.8f);
     float F = 0, L = 0;
-    float a = k.amp * k.c.var.uniform(0.9f, 1.1f);
+    // "lean a little" is still a visible lean: at least 0.9 of the normal one (a real walk's
+    // trunk already tilts ~5 deg, calibration in core/metrics/semantic_calibration).
+    float a = std::max(k.amp, 0.9f) * k.c.var.uniform(0.9f, 1.1f);
     if (d == Direction::Backward) F = -20.0f * a;
     else if (d == Direction::Left) L = 22.0f * a;
     else if (d == Direction::Right) L = -22.0f * a;

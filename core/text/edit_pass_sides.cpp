@@ -27,8 +27,10 @@ void Analyzer::sidesAndDirections(const std::string& vclass, int negPos) {
             if (x.key != "other_way" && x.key != "other_side") continue;
         }
         if (x.key == "other_way") {
+            // "reverse the direction", "the opposite direction": the way it goes, not a mirror.
+            const bool direction = x.surface.find("direction") != std::string::npos || x.surface.find("revers") != std::string::npos;
             if (turn) emit(EditOp::Direction, "turn_other_way", p, false);
-            else if (travel) emit(EditOp::Direction, "reverse", p, false);
+            else if (travel || direction) emit(EditOp::Direction, "reverse", p, false);
             else emit(EditOp::Mirror, "", p, false);
             ops.back().magnitude.factor = 1.0f;
             markVerb(vclass);
@@ -109,6 +111,18 @@ void Analyzer::sidesAndDirections(const std::string& vclass, int negPos) {
         else if (travel || vclass.empty() || vclass == "move") emit(EditOp::Direction, d, p, false);
         else continue;
         ops.back().magnitude.factor = 1.0f;
+    }
+    // A bare direction ("to the right", "go right instead") on a clip that goes some way: that
+    // way (the operator turns or mirrors the clip when it goes the other way, or says it already does).
+    if (ops.size() == before && parts.empty() && negPos < 0 && (vclass.empty() || travel || turn || vclass == "move")) {
+        for (size_t p = 0; p < idx.size(); ++p) {
+            auto d = at(p).used ? std::nullopt : directionAt(p);
+            if (!d || (*d != "left" && *d != "right" && *d != "forward" && *d != "backward")) continue;
+            emit(EditOp::Direction, *d, p, false);
+            ops.back().magnitude.factor = 1.0f;
+            markVerb(vclass);
+            break;
+        }
     }
     // "use the right arm", "do it with the left leg": the side to use.
     bool otherOps = std::any_of(ops.begin() + static_cast<long>(opsBefore), ops.end(), [](const EditOperator& o) { return o.op != EditOp::SideSwap; });

@@ -211,6 +211,24 @@ void mergePhrases(Ctx& c, bool rewriteOnly) {
     w = std::move(out);
 }
 
+// "a person backs up then walks", "back up the same amount": "back up" opening a clause is
+// walking backwards; after a verb ("stands back up", "gets back up") it means "again".
+void backingUp(Ctx& c) {
+    auto& w = c.w;
+    for (size_t i = 0; i + 1 < w.size(); ++i) {
+        if (w[i].brk || w[i].key != "back" || w[i + 1].key != "up") continue;
+        bool opens = i == 0 || w[i - 1].brk || c.V.connectives.count(w[i - 1].key) ||
+                     (c.V.fillers.count(w[i - 1].key) && c.V.fillers.at(w[i - 1].key) == "subject");
+        if (!opens) continue;
+        W m = w[i];
+        m.key = "walk_backward";
+        m.known = true;
+        m.surface += " " + w[i + 1].surface;
+        w[i] = m;
+        w.erase(w.begin() + static_cast<long>(i) + 1);
+    }
+}
+
 // ---------------------------------------------------------------------------------------------
 // [SECTION] clauses
 // ---------------------------------------------------------------------------------------------
@@ -429,13 +447,17 @@ struct Analyzer {
     }
 
     // A combo whose part word has "left" or "right" before it ("the right arm").
-    bool namesOneSide(const Act& a) const {
-        for (int t : a.toks) {
-            if (t <= 0 || !V.parts.count(c.w[static_cast<size_t>(t)].key)) continue;
+    std::optional<Side> namesOneSide(const Act& a) const {
+        std::vector<int> toks = a.toks;
+        toks.push_back(a.anchor);
+        for (int t : toks) {
+            if (t <= 0 || t >= static_cast<int>(c.w.size())) continue;
+            const std::string& k = c.w[static_cast<size_t>(t)].key;
+            if (!V.parts.count(k) && k != "hands_up") continue;
             const std::string& s = c.w[static_cast<size_t>(t - 1)].key;
-            if (s == "left" || s == "right") return true;
+            if (s == "left" || s == "right") return s == "left" ? Side::Left : Side::Right;
         }
-        return false;
+        return std::nullopt;
     }
 
     // -- actions -----------------------------------------------------------------------------
@@ -597,7 +619,12 @@ struct Analyzer {
                     if (acts[i].id == acts[j].id && j < i) continue;  // keep the first of duplicates
                     if (!eats) continue;
                     // "stretches the right arm up": one named arm reaches up, the other stays.
-                    if (acts[i].id == "stretch" && acts[j].id == "raise_arm" && acts[j].combo && namesOneSide(acts[j])) std::swap(i, j);
+                    if (acts[i].id == "stretch" && acts[j].id == "raise_arm") {
+                        if (auto sd = namesOneSide(acts[j])) {
+                            acts[j].p.side = *sd;
+                            std::swap(i, j);
+                        }
+                    }
                     absorb(acts[i], acts[j]);
                     if (acts[j].combo && !acts[i].combo) {
                         acts[i].opposite = acts[i].opposite || acts[j].opposite;
@@ -1208,6 +1235,7 @@ void outAndBack(Ctx& c, std::vector<std::vector<ActionSpec>>& steps) {
     // started", "comes back the same way", "turn and sprint home") ends at the start: the
     // composer gives it the distance and direction the body actually is from there.
     // "back up the same amount" after counted steps takes the same count.
+    const bool same = std::any_of(c.w.begin(), c.w.end(), [](const W& x) { return x.key == "same"; });
     bool moved = false;
     for (size_t i = 0; i < steps.size(); ++i) {
         if (steps[i].size() != 1) {
@@ -1216,8 +1244,8 @@ void outAndBack(Ctx& c, std::vector<std::vector<ActionSpec>>& steps) {
         }
         ActionSpec& a = steps[i][0];
         const bool loco = isLocomotion(a.action) || a.action == "step";
-        if (moved && loco && (home || said(a, {"back", "home", "return", "returns", "returning", "same"}))) {
-            if (said(a, {"same"}) && !a.params.count && i > 0 && steps[i - 1].size() == 1 && steps[i - 1][0].params.count) {
+        if (moved && loco && (home || same || said(a, {"back", "home", "return", "returns", "returning"}))) {
+            if (same && !a.params.count && i > 0 && steps[i - 1].size() == 1 && steps[i - 1][0].params.count) {
                 a.params.count = steps[i - 1][0].params.count;
                 if (a.action == "step" && *a.params.count > 1) a.action = "walk";
             }
@@ -1485,6 +1513,7 @@ PromptAnalysis analyze(std::string_view text) {
     readNumbers(c);
     mergePhrases(c, true);
     mergePhrases(c, false);
+    backingUp(c);
 
     std::vector<Segment> segs = splitClauses(c);
     std::vector<Clause> clauses;
