@@ -40,7 +40,7 @@ EditProgram rewriteDepth(const EditProgram& program, const EditContext& ctx) {
     for (const auto& op : program.ops) {
         bool bendOp = op.op == EditOp::Posture && std::holds_alternative<PostureKind>(op.detail) &&
                       (std::get<PostureKind>(op.detail) == PostureKind::Bend || std::get<PostureKind>(op.detail) == PostureKind::KneesBent);
-        bool heightOp = op.op == EditOp::Height && op.parts == 0 && hasWord(op.words, {"lower", "low", "higher", "high"}) && low;
+        bool heightOp = op.op == EditOp::Height && op.parts == 0 && hasWord(op.words, {"lower", "low", "higher", "high"}) && (low || bend);
         bool ampOp = op.op == EditOp::Amplitude && hasWord(op.words, depthWords) ;
         bool strideOp = op.op == EditOp::Stride && hasWord(program.unused, {"down"});
         if (bendOp || heightOp || ampOp || strideOp) {

@@ -245,6 +245,17 @@ OpResult opTiming(Work& w, const EditOperator& op, const Env& env) {
 OpResult opRepetitions(Work& w, const EditOperator& op, const Env& env) {
     Cycles c = detectCycles(w.m, op.parts);
     if (c.count < 1 || c.bounds.size() < 2) return OpResult::error("repetitions: found no repeated movement in the clip");
+    // Repetitions that never come back all the way up ("squat twice" with a shallow rise between)
+    // read as one returning movement: the prompt's count says how many it holds, evenly timed.
+    const int said = env.ctx.sourceAction && env.ctx.sourceAction->params.count ? *env.ctx.sourceAction->params.count : 0;
+    if (c.signal == "action" && c.count == 1 && c.bounds.size() == 2 && said > 1 && said <= 50 && c.bounds[1] - c.bounds[0] >= 4 * said) {
+        const int a = c.bounds[0], b = c.bounds[1];
+        c.bounds.clear();
+        c.occurrences.clear();
+        for (int i = 0; i <= said; ++i) c.bounds.push_back(a + (b - a) * i / said);
+        for (int i = 0; i < said; ++i) c.occurrences.push_back({c.bounds[i], c.bounds[i + 1]});
+        c.count = said;
+    }
     int target;
     int amount = op.magnitude.count ? std::clamp(*op.magnitude.count, 0, 200) : 1;
     if (detailIs(op, RepetitionKind::Add)) target = c.count + amount;

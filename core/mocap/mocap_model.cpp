@@ -252,12 +252,19 @@ bool MocapModel::covers(const ActionSpec& spec) const {
     // (rig::lockFeet, heel/toe pins) cannot follow: a turn needs plenty of data to be preferred.
     if (a == "turn") return index_->secondsOf(a) >= 30.0f;
     if (isLocomotion(a)) return index_->secondsOf(a) >= 2.0f;
+    // Punches and kicks stay procedural: the captured punches are boxing combinations that move
+    // both fists alike (a "right punch" fails which-hand-moves, 0.71/0.71 m) and the captured
+    // kicks stay low (ankle 0.37 m below the pelvis, a front kick reaches ~0.1), seen with
+    // `marionette bench --semantics` (issue 13).
+    if (a == "punch" || a == "kick") return false;
     // Discrete actions: hand-labelled segments only (whole-trial labels from descriptions are too coarse).
     // A direction the prompt asks for ("jump to the left", a turning jump) must be in the data:
-    // a captured jump in place is not a jump to the left.
+    // a captured jump in place is not a jump to the left. So must both sides ("raise both
+    // arms": a one-arm raise is not it).
+    const bool both = spec.params.side == Side::Both;
     for (const Segment& s : index_->segments)
         if (s.action == a && (s.quality == Quality::Good || s.quality == Quality::Ok) && s.end - s.start >= 0.3f &&
-            (!spec.params.direction || s.direction == spec.params.direction))
+            (!spec.params.direction || s.direction == spec.params.direction) && (!both || s.side == Side::Both))
             return true;
     return false;
 }
