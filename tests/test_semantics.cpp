@@ -7,6 +7,8 @@
 
 #include "core/math/rotation.h"
 #include "core/metrics/semantic_suite.h"
+#include "core/models/builtin.h"
+#include "core/text/prompt_parser.h"
 #include "support.h"
 
 using namespace mar;
@@ -148,4 +150,85 @@ TEST_CASE("the semantic test set loads and a sample passes above a floor") {
     MESSAGE("sample pass rate: prompts " << 100.0 * p << " %, edits " << 100.0 * e << " %");
     CHECK(p >= 0.6);
     CHECK(e >= 0.5);
+}
+
+// Issue 13, categories fixed in general (each case failed before its fix, procedural model):
+// half and full turns, out and back, a gait while turning, arms named by their side, backing
+// up, a little lean; edits: "speed it up", reversing, a bare direction, depth on a bow, counts
+// held in one returning movement.
+TEST_CASE("words obeyed: the categories fixed for issue 13 pass on the procedural model") {
+    const model::MotionModel* proc = models::defaultModels().find("procedural");
+    REQUIRE(proc);
+    struct Row {
+        const char *prompt, *edit, *predicates;
+    };
+    const Row rows[] = {
+        {"someone turns to face the other way", "", "aturn >= 150; aturn <= 220"},
+        {"turn around 360 degrees", "", "aturn >= 300"},
+        {"a person jumps turning left half way around", "", "flights >= 1; turn >= 130; turn <= 230"},
+        {"jump with three quarters of a turn counter-clockwise", "", "flights >= 1; turn >= 220"},
+        {"run forward, turn around and run back", "", "net <= 1.2; path >= 2.0"},
+        {"a person walks forward then turns around and walks back to where they started", "", "net <= 1.2; path >= 2.0"},
+        {"A person walks forward while gradually turning to the left.", "", "turn >= 60; turn <= 130; fwd >= 0.4"},
+        {"curve a quarter of a circle to the right while walking", "", "turn <= -60; turn >= -130; fwd >= 0.4"},
+        {"both arms go up", "", "hand both; wrist:both-shoulder >= 0"},
+        {"a person stretches the right arm up high", "", "wrist:R-head >= 0; wrist:L-shoulder <= -0.15"},
+        {"a person backs up then walks", "", "h1.back >= 0.3; h2.fwd >= 0.3"},
+        {"lean forwards a little", "", "tilt >= 8; low >= 0.8"},
+        {"wave with the right hand", "speed it up", "r.tempo >= 1.15; hand R"},
+        {"walk forward", "reverse the direction", "back >= 0.4"},
+        {"turn left", "to the right", "turn <= -45"},
+        {"bow", "lower", "d.tilt >= 5"},
+        {"squat twice", "add another squat", "d.dips == 1"},
+    };
+    for (const Row& r : rows) {
+        SemanticCase c;
+        c.prompt = r.prompt;
+        c.edit = r.edit;
+        auto p = parsePredicates(r.predicates);
+        REQUIRE(p);
+        c.predicates = *p;
+        SemanticOutcome o = runSemanticCase(c, 1, proc);
+        std::string why = o.error;
+        for (const auto& x : o.predicates)
+            if (!x.pass) why += x.detail + "; ";
+        CHECK_MESSAGE(o.pass, r.prompt << " + " << r.edit << ": " << why);
+    }
+}
+
+TEST_CASE("words obeyed: the plan says what the words mean") {
+    auto only = [](const char* text) {
+        ActionPlan p = parsePrompt(text);
+        REQUIRE(p.steps.size() >= 1);
+        return p;
+    };
+    ActionPlan face = only("someone turns to face the other way");
+    REQUIRE(face.steps.size() == 1);
+    CHECK(face.steps[0][0].action == "turn");
+    CHECK(face.steps[0][0].params.angleDeg.value_or(0) == doctest::Approx(180));
+    ActionPlan arms = only("both arms go up");
+    CHECK(arms.steps[0][0].action == "raise_arm");
+    CHECK(arms.steps[0][0].params.side == Side::Both);
+    ActionPlan stretch = only("a person stretches the right arm up high");
+    CHECK(stretch.steps[0][0].action == "raise_arm");
+    CHECK(stretch.steps[0][0].params.side == Side::Right);
+    ActionPlan curve = only("curve a quarter of a circle to the right while walking");
+    REQUIRE(curve.steps.size() == 1);
+    CHECK(curve.steps[0].size() == 1);  // one walk, not two at once
+    CHECK(curve.steps[0][0].params.direction == Direction::Clockwise);
+    ActionPlan back = only("a person backs up then walks");
+    REQUIRE(back.steps.size() == 2);
+    CHECK(back.steps[0][0].params.direction == Direction::Backward);
+    CHECK(!back.steps[1][0].params.direction.has_value());
+    // "stands back up" is getting up again, not backing up.
+    for (const auto& step : only("someone sits down then stands back up").steps)
+        for (const auto& a : step) CHECK(a.action != "walk");
+    ActionPlan ret = only("walk forward, turn around and walk back");
+    REQUIRE(ret.steps.size() == 3);
+    CHECK(!ret.steps[0][0].returnToStart);
+    CHECK(ret.steps[2][0].returnToStart);
+    ActionPlan same = only("take a few steps forward then back up the same amount");
+    REQUIRE(same.steps.size() == 2);
+    CHECK(same.steps[1][0].params.count == same.steps[0][0].params.count);
+    CHECK(same.steps[1][0].params.direction == Direction::Backward);
 }

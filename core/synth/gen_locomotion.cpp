@@ -97,8 +97,8 @@ void turn(const GaitAction& a, const GaitTable& t, GenContext& c, Motion& m, flo
     float deg = c.spec.params.angleDeg ? *c.spec.params.angleDeg : defaultDeg;
     // "turn around" is a half turn; "spin around" stays a full one.
     if (c.spec.params.direction == Direction::Around && !c.spec.params.angleDeg) deg = std::max(deg, 180.0f);
-    // "spin around twice": the count repeats the turn.
-    if (!c.spec.params.angleDeg && countParam(c) > 1) deg *= static_cast<float>(countParam(c));
+    // "spin around twice", "turn left three times": the count repeats the turn.
+    if (countParam(c) > 1) deg *= static_cast<float>(std::min(countParam(c), 6));
     deg = std::clamp(deg, 5.0f, 1080.0f);
     bool right = c.spec.params.direction == Direction::Right || c.spec.params.direction == Direction::Clockwise ||
                  (!c.spec.params.direction && c.spec.params.side == Side::Right);

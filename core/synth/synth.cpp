@@ -63,7 +63,7 @@ float defaultDuration(const ActionSpec& spec) {
     if (spec.action == "turn" || spec.action == "spin") {
         const float nominal = spec.action == "spin" ? 360.0f : 180.0f;  // what the catalog's time is for
         const float one = spec.action == "spin" ? 360.0f : p.direction == Direction::Around ? 180.0f : 90.0f;
-        float angle = p.angleDeg ? *p.angleDeg : one * static_cast<float>(p.count && *p.count > 1 ? std::min(*p.count, 3) : 1);
+        float angle = (p.angleDeg ? *p.angleDeg : one) * static_cast<float>(p.count && *p.count > 1 ? std::min(*p.count, 6) : 1);
         if (angle > nominal) return std::clamp(d * std::min(angle, 1080.0f) / nominal / speed, 0.3f, 120.0f);
     }
     if (p.count && *p.count > 0) {

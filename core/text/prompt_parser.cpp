@@ -176,6 +176,12 @@ void mergePhrases(Ctx& c, bool rewriteOnly) {
                 const int gaps = hit->gaps;
                 // "hand on hip height" is a height, not hands on hips.
                 if (j < w.size() && V.heightMarkers.count(w[j].key) && V.heights.count(p.words.back())) continue;
+                // "hands over the head" is a height, not handing something over.
+                if (p.words.back() == "over") {
+                    size_t q = j;
+                    while (q < w.size() && !w[q].brk && V.gapWords.count(w[q].key)) ++q;
+                    if (q < w.size() && (V.heights.count(w[q].key) || V.parts.count(w[q].key))) continue;
+                }
                 // "to the right hand" is a hand, not a direction.
                 if (p.keys.size() == 1 && j < w.size() && V.parts.count(w[j].key) && V.directions.count(p.keys[0]) &&
                     (p.words.back() == "left" || p.words.back() == "right"))
