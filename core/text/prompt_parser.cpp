@@ -176,6 +176,12 @@ void mergePhrases(Ctx& c, bool rewriteOnly) {
                 const int gaps = hit->gaps;
                 // "hand on hip height" is a height, not hands on hips.
                 if (j < w.size() && V.heightMarkers.count(w[j].key) && V.heights.count(p.words.back())) continue;
+                // "hands over the head" is a height, not handing something over.
+                if (p.words.back() == "over") {
+                    size_t q = j;
+                    while (q < w.size() && !w[q].brk && V.gapWords.count(w[q].key)) ++q;
+                    if (q < w.size() && (V.heights.count(w[q].key) || V.parts.count(w[q].key))) continue;
+                }
                 // "to the right hand" is a hand, not a direction.
                 if (p.keys.size() == 1 && j < w.size() && V.parts.count(w[j].key) && V.directions.count(p.keys[0]) &&
                     (p.words.back() == "left" || p.words.back() == "right"))
@@ -209,6 +215,24 @@ void mergePhrases(Ctx& c, bool rewriteOnly) {
         if (!merged) out.push_back(w[i++]);
     }
     w = std::move(out);
+}
+
+// "a person backs up then walks", "back up the same amount": "back up" opening a clause is
+// walking backwards; after a verb ("stands back up", "gets back up") it means "again".
+void backingUp(Ctx& c) {
+    auto& w = c.w;
+    for (size_t i = 0; i + 1 < w.size(); ++i) {
+        if (w[i].brk || w[i].key != "back" || w[i + 1].key != "up") continue;
+        bool opens = i == 0 || w[i - 1].brk || c.V.connectives.count(w[i - 1].key) ||
+                     (c.V.fillers.count(w[i - 1].key) && c.V.fillers.at(w[i - 1].key) == "subject");
+        if (!opens) continue;
+        W m = w[i];
+        m.key = "walk_backward";
+        m.known = true;
+        m.surface += " " + w[i + 1].surface;
+        w[i] = m;
+        w.erase(w.begin() + static_cast<long>(i) + 1);
+    }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -428,6 +452,20 @@ struct Analyzer {
         return (V.fillers.count(k) && V.fillers.at(k) == "subject") || state.count(k);
     }
 
+    // A combo whose part word has "left" or "right" before it ("the right arm").
+    std::optional<Side> namesOneSide(const Act& a) const {
+        std::vector<int> toks = a.toks;
+        toks.push_back(a.anchor);
+        for (int t : toks) {
+            if (t <= 0 || t >= static_cast<int>(c.w.size())) continue;
+            const std::string& k = c.w[static_cast<size_t>(t)].key;
+            if (!V.parts.count(k) && k != "hands_up") continue;
+            const std::string& s = c.w[static_cast<size_t>(t - 1)].key;
+            if (s == "left" || s == "right") return s == "left" ? Side::Left : Side::Right;
+        }
+        return std::nullopt;
+    }
+
     // -- actions -----------------------------------------------------------------------------
     void findCombos(std::vector<Act>& acts) {
         for (const Combo& cb : V.combos) {
@@ -586,6 +624,13 @@ struct Analyzer {
                                 (ab != V.absorbs.end() && std::find(ab->second.begin(), ab->second.end(), acts[j].id) != ab->second.end());
                     if (acts[i].id == acts[j].id && j < i) continue;  // keep the first of duplicates
                     if (!eats) continue;
+                    // "stretches the right arm up": one named arm reaches up, the other stays.
+                    if (acts[i].id == "stretch" && acts[j].id == "raise_arm") {
+                        if (auto sd = namesOneSide(acts[j])) {
+                            acts[j].p.side = *sd;
+                            std::swap(i, j);
+                        }
+                    }
                     absorb(acts[i], acts[j]);
                     if (acts[j].combo && !acts[i].combo) {
                         acts[i].opposite = acts[i].opposite || acts[j].opposite;
@@ -940,6 +985,15 @@ struct Analyzer {
                 continue;
             }
             bool isAnchor = std::any_of(acts.begin(), acts.end(), [&](const Act& a) { return a.anchor == tok; });
+            // "half way around", "halfway round": half a full turn, not a smaller amplitude.
+            if ((k == "half way" || k == "halfway" || k == "half") && valid(static_cast<long>(p) + 1) &&
+                (key(p + 1) == "around" || key(p + 1) == "round")) {
+                Event e = makeEvent(tok, Field::Angle);
+                e.num = 180.0;
+                push(e);
+                mark(p, WordRole::Parameter, "angle=180");
+                continue;
+            }
             // Numbers and the units they count.
             if (numberEvent(p, ev, r, rotational)) continue;
             if (V.fractions.count(k)) {
@@ -1183,6 +1237,28 @@ void outAndBack(Ctx& c, std::vector<std::vector<ActionSpec>>& steps) {
         }
         if (next.params.direction == Direction::Backward) next.params.direction.reset();
     }
+    // A leg that goes back after the body went somewhere ("... and walks back to where they
+    // started", "comes back the same way", "turn and sprint home") ends at the start: the
+    // composer gives it the distance and direction the body actually is from there.
+    // "back up the same amount" after counted steps takes the same count.
+    const bool same = std::any_of(c.w.begin(), c.w.end(), [](const W& x) { return x.key == "same"; });
+    bool moved = false;
+    for (size_t i = 0; i < steps.size(); ++i) {
+        if (steps[i].size() != 1) {
+            moved = moved || std::any_of(steps[i].begin(), steps[i].end(), [](const ActionSpec& a) { return isLocomotion(a.action); });
+            continue;
+        }
+        ActionSpec& a = steps[i][0];
+        const bool loco = isLocomotion(a.action) || a.action == "step";
+        if (moved && loco && (home || same || said(a, {"back", "home", "return", "returns", "returning"}))) {
+            if (same && !a.params.count && i > 0 && steps[i - 1].size() == 1 && steps[i - 1][0].params.count) {
+                a.params.count = steps[i - 1][0].params.count;
+                if (a.action == "step" && *a.params.count > 1) a.action = "walk";
+            }
+            if (a.action != "step" && a.action != "side_step" && a.action != "climb_stairs" && a.action != "crawl") a.returnToStart = true;
+        }
+        moved = moved || loco;
+    }
 }
 
 // A turn performed together with a jump or hop is the jump's rotation in the air ("a half-turn
@@ -1204,7 +1280,10 @@ void foldTurningJumps(Ctx& c, std::vector<std::vector<ActionSpec>>& steps, std::
         if (jump == step.end() || turn == step.end()) continue;
         ActionParams& j = jump->params;
         const ActionParams& t = turn->params;
-        float angle = t.angleDeg ? *t.angleDeg : (turn->action == "spin" ? 360.0f : t.direction == Direction::Around ? 180.0f : 90.0f);
+        // The angle may have gone to the jump ("jump with three quarters of a turn").
+        float angle = t.angleDeg   ? *t.angleDeg
+                      : j.angleDeg ? *j.angleDeg
+                                   : (turn->action == "spin" ? 360.0f : t.direction == Direction::Around ? 180.0f : 90.0f);
         std::optional<Direction> d = t.direction;
         if (!d || *d == Direction::Around) d = j.direction;  // "a half-turn jump to the left": the side is the turn's
         bool right = d == Direction::Right || d == Direction::Clockwise;
@@ -1213,6 +1292,46 @@ void foldTurningJumps(Ctx& c, std::vector<std::vector<ActionSpec>>& steps, std::
         jump->parts |= turn->parts;
         for (const auto& w : turn->words) jump->words.push_back(w);
         notes.push_back("turn folded into the " + jump->action + " (" + std::to_string(static_cast<int>(angle)) + " deg in the air)");
+        step.erase(turn);
+    }
+}
+
+// One body walks one path: two copies of a gait in the same step ("curve a quarter of a circle
+// to the right while walking": the path's implicit walk and the named one) are one gait, and a
+// gait while turning ("walks forward while gradually turning to the left") walks a curve: the
+// turn's side and angle (a quarter circle by default) become the gait's.
+void foldSimultaneousGaits(std::vector<std::vector<ActionSpec>>& steps, std::vector<std::string>& notes) {
+    auto gaitLike = [](const std::string& id) { return id == "walk" || id == "run" || id == "jog" || id == "march" || id == "sneak"; };
+    for (auto& step : steps) {
+        for (size_t i = 0; i < step.size(); ++i)
+            for (size_t j = i + 1; j < step.size();) {
+                if (step[j].action != step[i].action || !gaitLike(step[i].action)) {
+                    ++j;
+                    continue;
+                }
+                ActionParams& a = step[i].params;
+                const ActionParams& b = step[j].params;
+                auto fill = [](auto& x, const auto& y) {
+                    if (!x && y) x = y;
+                };
+                fill(a.direction, b.direction), fill(a.angleDeg, b.angleDeg), fill(a.count, b.count), fill(a.speed, b.speed);
+                fill(a.style, b.style), fill(a.durationS, b.durationS), fill(a.object, b.object);
+                step[i].parts |= step[j].parts;
+                for (const auto& w : step[j].words) step[i].words.push_back(w);
+                step.erase(step.begin() + static_cast<long>(j));
+                notes.push_back("one " + step[i].action + " for the step (named twice)");
+            }
+        auto gait = std::find_if(step.begin(), step.end(), [&](const ActionSpec& a) { return gaitLike(a.action); });
+        auto turn = std::find_if(step.begin(), step.end(), [](const ActionSpec& a) { return a.action == "turn"; });
+        if (gait == step.end() || turn == step.end()) continue;
+        const ActionParams& t = turn->params;
+        ActionParams& g = gait->params;
+        if (g.direction && g.direction != Direction::Forward) continue;  // a side or backward walk keeps its way
+        const bool right = t.direction == Direction::Right || t.direction == Direction::Clockwise;
+        g.direction = right ? Direction::Clockwise : Direction::CounterClockwise;
+        if (!g.angleDeg) g.angleDeg = t.angleDeg ? *t.angleDeg : t.direction == Direction::Around ? 180.0f : 90.0f;
+        for (const auto& w : turn->words) gait->words.push_back(w);
+        notes.push_back(gait->action + " while turning: a curve of " + std::to_string(static_cast<int>(*g.angleDeg)) + " deg");
         step.erase(turn);
     }
 }
@@ -1400,6 +1519,7 @@ PromptAnalysis analyze(std::string_view text) {
     readNumbers(c);
     mergePhrases(c, true);
     mergePhrases(c, false);
+    backingUp(c);
 
     std::vector<Segment> segs = splitClauses(c);
     std::vector<Clause> clauses;
@@ -1554,6 +1674,7 @@ PromptAnalysis analyze(std::string_view text) {
         }
     }
     foldTurningJumps(c, steps, c.notes);
+    foldSimultaneousGaits(steps, c.notes);
     outAndBack(c, steps);
     repeatWhenAsked(c, steps);
     holdWhenAsked(c, steps);
