@@ -56,7 +56,7 @@ std::vector<FootContact> detectContacts(const Motion& m, const ContactOptions& o
     return c;
 }
 
-float lockFeet(Motion& m, int blendFrames, const std::vector<uint8_t>* only) {
+float lockFeet(Motion& m, int blendFrames, const std::vector<uint8_t>* only, bool keepLevel) {
     if (m.frames.empty()) return 0.0f;
     if (!m.hasContacts()) m.contacts = detectContacts(m);
     const int n = m.numFrames();
@@ -78,6 +78,7 @@ float lockFeet(Motion& m, int blendFrames, const std::vector<uint8_t>* only) {
             // the toe under the floor).
             SolePoints s0 = solePoints(m.skeleton, m.frames[f], sd);
             vec3 heelPin = s0.heel, toePin = s0.toe;
+            const float level = keepLevel ? std::min(s0.heel.y, s0.toe.y) : 0.0f;
             vec3 lastOff(0.0f);
             for (int k = f; k < e; ++k) {
                 SolePoints s = solePoints(m.skeleton, m.frames[k], sd);
@@ -85,7 +86,7 @@ float lockFeet(Motion& m, int blendFrames, const std::vector<uint8_t>* only) {
                 vec3 cur = heel ? s.heel : s.toe;
                 vec3 pin = heel ? heelPin : toePin;
                 vec3 off = pin - cur;
-                off.y = -std::min(s.heel.y, s.toe.y);
+                off.y = level - std::min(s.heel.y, s.toe.y);
                 offset[k] = off;
                 weight[k] = 1.0f;
                 lastOff = off;

@@ -20,7 +20,8 @@ std::vector<FootContact> detectContacts(const Motion& m, const ContactOptions& o
 // Uses m.contacts (detects them first when absent). Returns the mean correction applied (m).
 // `only` (optional, one flag per frame) limits the corrections to flagged frames; contact
 // intervals and pins are still found over the whole motion. Corrections under 0.5 mm are skipped.
-float lockFeet(Motion& m, int blendFrames = 4, const std::vector<uint8_t>* only = nullptr);
+// `keepLevel`: each contact stays at the height where it starts (a stair tread) instead of the floor.
+float lockFeet(Motion& m, int blendFrames = 4, const std::vector<uint8_t>* only = nullptr, bool keepLevel = false);
 
 // Lifts the root on frames where a sole point is below the floor, so nothing penetrates.
 void clampToGround(Motion& m);

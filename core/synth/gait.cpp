@@ -122,6 +122,21 @@ vec3 foldSwingLeg(const Skeleton& sk, const Pose& p, Side sd, const vec3& ankle,
     return hipW + d * (rMax / glm::length(d));
 }
 
+// Pelvis height gained on stairs at time t: one rise per step, during the single support on the
+// new tread going up (the leading leg pushes the body up), during the swing going down (the
+// stance knee lowers the body onto the next tread). Monotonic, so it never jumps or dips.
+float stairHeight(const GaitStyle& st, int N, float t0, float Ts, float Tsw, float t) {
+    if (st.rise == 0.0f) return 0.0f;
+    float y = 0.0f;
+    for (int k = 0; k < N; ++k) {
+        float tLift = t0 + k * Ts, tLand = tLift + Tsw;
+        float a = st.rise > 0.0f ? tLand - 0.15f * Ts : tLift + 0.25f * Tsw;
+        float b = st.rise > 0.0f ? tLand + 0.75f * Ts : tLand + 0.3f * Ts;
+        y += st.rise * minJerk(clamp01((t - a) / (b - a)));
+    }
+    return y;
+}
+
 }  // namespace
 
 void generateGait(GenContext& ctx, const GaitPlan& plan, Motion& m) {
@@ -180,7 +195,8 @@ void generateGait(GenContext& ctx, const GaitPlan& plan, Motion& m) {
         PathSample ps = path.at(tp);
         float side = left ? 1.0f : -1.0f;
         vec3 a = ps.pos + lateralAxis(ps.heading) * (side * width);
-        a.y = fg.ankleH + st.rise * (k + 1);
+        // Stairs: step k lands on tread k + 1; the closing step joins the last tread.
+        a.y = fg.ankleH + st.rise * std::min(k + 1, N);
         float toeOut = side * deg2rad(4.0f);
         plants[s].back().tLift = tLift;
         plants[s].push_back({a, ps.heading + toeOut, tLand, INFINITY});
@@ -229,6 +245,15 @@ void generateGait(GenContext& ctx, const GaitPlan& plan, Motion& m) {
                 vec3 to = pivotAnkle(nxt, fg, st.heelStrike);
                 float e = minJerk(phi);
                 vec3 a = glm::mix(from, to, e);
+                if (st.rise != 0.0f) {
+                    // Stairs: going up the foot rises first and then moves over the tread (the toe
+                    // clears the riser); going down it moves out over the edge first, then lowers.
+                    bool up = to.y > from.y + 0.01f, down = to.y < from.y - 0.01f;
+                    float ev = up ? minJerk(clamp01(phi / 0.6f)) : down ? minJerk(clamp01((phi - 0.3f) / 0.7f)) : e;
+                    float eh = up ? minJerk(clamp01((phi - 0.15f) / 0.85f)) : down ? minJerk(clamp01(phi / 0.75f)) : e;
+                    a = glm::mix(from, to, eh);
+                    a.y = glm::mix(from.y, to.y, ev);
+                }
                 // Running folds the swing leg early (heel towards the buttock), walking peaks mid-swing.
                 float lift = liftBump(phi, flight ? 0.32f : 0.42f);
                 a.y += (st.clearance + st.kneeLift) * lift;
@@ -257,8 +282,9 @@ void generateGait(GenContext& ctx, const GaitPlan& plan, Motion& m) {
         float lowPhase = flight ? (2.0f * st.swingFrac + (1.0f - st.swingFrac)) : 2.0f * st.swingFrac;
         float activity = std::max(ps.speed01, plan.turnTotal != 0.0f || st.speed < 0.05f ? window(t, tA, tB, 0.2f) * 0.5f : 0.0f);
         float bob = -st.bob * std::cos(2.0f * kPi * (psi - lowPhase)) * activity;
-        float riseY = st.rise > 0 ? st.rise * clamp01((t - t0) / std::max(N * Ts + Tsw, 1e-3f)) * (N + 1) : 0.0f;
-        float stopY = standY - 0.01f + st.rise * (N + 1);
+        float riseY = stairHeight(st, N, t0, Ts, Tsw, t);
+        // Standing height at the level reached so far (the start and the stop blend towards it).
+        float stopY = standY - 0.01f + riseY;
         float y = t < tA ? glm::mix(start.root.y, h + bob + riseY, minJerk(t / std::max(tA, 1e-3f)))
                          : glm::mix(stopY, h + bob + riseY, moving);
         // The body speeds up and slows down within each step (fastest around double support).

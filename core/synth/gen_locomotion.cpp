@@ -88,7 +88,14 @@ void stairs(const GaitAction& a, const GaitTable& t, GenContext& c, Motion& m) {
     GaitPlan p;
     p.style = styleFor(a, t, c, MoveDir::Forward);
     p.steps = countParam(c);
-    if (c.spec.params.direction == Direction::Down) c.notes.push_back("stairs are climbed upwards (descending is not modelled yet)");
+    c.onTreads = true;
+    if (c.spec.params.direction == Direction::Down) {
+        // Down: the same treads below the start level, landing on the ball of the foot.
+        p.style.rise = -p.style.rise;
+        p.style.trunkLean = 2.0f;
+        p.style.heelStrike = -12.0f;
+        c.belowFloor = true;
+    }
     gait(c, m, p);
 }
 
@@ -174,7 +181,13 @@ void jump(GenContext& c, Motion& m) {
     float yawPerJump = turning ? deg2rad(c.spec.params.angleDeg.value_or(180.0f)) *
                                      (c.spec.params.direction == Direction::Clockwise ? -1.0f : 1.0f)
                                : 0.0f;
-    const float prep = 0.4f, push = 0.22f, land = 0.4f, drop = 0.16f * c.var.jitter(1.0f, 0.1f), landDrop = 0.12f;
+    // A jump forward crouches deeper, lands deeper (real: up to ~44 cm) and takes longer to absorb it.
+    const bool travelFwd = dist > 0.01f;
+    const float prep = 0.4f, push = 0.22f, land = travelFwd ? 0.6f : 0.4f;
+    const float drop = (travelFwd ? 0.22f : 0.16f) * c.var.jitter(1.0f, 0.1f);
+    const float landDrop = travelFwd ? std::clamp(0.3f * amp, 0.18f, 0.4f) : 0.12f;
+    const float lean = travelFwd ? 0.13f : 0.0f;  // pelvis ahead of the feet at take-off, behind them at landing
+    const float vx = travelFwd ? (dist - 2.0f * lean) / std::max(flightT, 0.05f) : 0.0f;
     float cycle = prep + push + flightT + land;
     const float lead = 0.15f;
     float avail = c.duration - lead - 0.3f;
@@ -197,10 +210,14 @@ void jump(GenContext& c, Motion& m) {
         if (t >= n * cycle) tl = cycle;
         float y = 0, fwd = dist * k, lat = side * k, yaw = yawPerJump * k, air = 0;
         float tFly0 = prep + push, tFly1 = tFly0 + flightT;
+        float pOff = 0.0f, tuck = 0.0f, leanDeg = 0.0f;  // pelvis ahead of the feet (m), feet drawn up (m), trunk lean
         if (tl < prep) {
             y = -drop * minJerk(tl / prep);
+            pOff = -0.4f * lean * minJerk(tl / prep);  // the hips sit back in the crouch
         } else if (tl < tFly0) {
             y = hermite((tl - prep) / push, -drop, 0.0f, 0.0f, v0, push);
+            pOff = hermite((tl - prep) / push, -0.4f * lean, 0.0f, lean, vx, push);
+            leanDeg = 16.0f * minJerk((tl - prep) / push);
         } else if (tl < tFly1) {
             float u = tl - tFly0;
             y = v0 * u - 0.5f * g * u * u;
@@ -208,6 +225,10 @@ void jump(GenContext& c, Motion& m) {
             lat += side * minJerk(u / flightT);
             yaw += yawPerJump * minJerk(u / flightT);
             air = 1;
+            // Ballistic: the pelvis moves at a constant speed while the legs swing through under it.
+            pOff = lean + vx * u - dist * minJerk(u / flightT);
+            tuck = (travelFwd ? 0.2f : 0.08f) * amp * std::sin(kPi * u / flightT);
+            leanDeg = 16.0f * (1.0f - minJerk(u / flightT));
         } else {
             float u = (tl - tFly1) / land;
             fwd += dist;
@@ -215,27 +236,31 @@ void jump(GenContext& c, Motion& m) {
             yaw += yawPerJump;
             y = u < 0.4f ? hermite(u / 0.4f, 0.0f, -v0, -landDrop, 0.0f, 0.4f * land)
                          : -landDrop * (1.0f - minJerk((u - 0.4f) / 0.6f));
+            pOff = hermite(std::min(1.0f, u / 0.6f), -lean, vx, 0.0f, 0.0f, 0.6f * land);
         }
         // Horizontal travel needs the pelvis to lead a little before take-off.
         float crouch = std::clamp(-y / drop, 0.0f, 1.2f);
         Pose p = base;
         const quat spin = yawRotation(yaw);
         const vec3 centre(base.root.x + lat, 0.0f, base.root.z + fwd);
-        p.root = vec3(centre.x, standY + y, centre.z);
-        p.rot[Pelvis] = spin * anat::rot(Pelvis, Dof::Flexion, 22.0f * crouch);
+        p.root = vec3(centre.x, standY + y, centre.z) + spin * vec3(0.0f, 0.0f, pOff);
+        p.rot[Pelvis] = spin * anat::rot(Pelvis, Dof::Flexion, (travelFwd ? 28.0f : 22.0f) * crouch + leanDeg);
         p.rot[Spine1] = anat::rot(Spine1, Dof::Flexion, 8.0f * crouch);
         p.rot[Spine2] = anat::rot(Spine2, Dof::Flexion, 4.0f * crouch);
         p.rot[Neck] = anat::rot(Neck, Dof::Flexion, -14.0f * crouch);
         p.rot[Head] = anat::rot(Head, Dof::Flexion, -6.0f * crouch);
         // Arms: back in the crouch, up through the push, down for the landing.
         float armT = tl;
-        float swing = keyframes(armT, {{0.0f, 0.0f}, {0.8f * prep, -35.0f}, {tFly0 + 0.5f * flightT, 125.0f * std::min(amp, 1.1f)},
-                                       {tFly1 + 0.1f, 25.0f}, {cycle, 0.0f}});
+        // Forward: the arms drive forward at take-off and stay forward to balance the landing.
+        float swing = travelFwd ? keyframes(armT, {{0.0f, 0.0f}, {0.8f * prep, -55.0f}, {tFly0, 95.0f}, {tFly0 + 0.5f * flightT, 115.0f * std::min(amp, 1.1f)},
+                                                   {tFly1 + 0.15f, 60.0f}, {cycle, 0.0f}})
+                                : keyframes(armT, {{0.0f, 0.0f}, {0.8f * prep, -35.0f}, {tFly0 + 0.5f * flightT, 125.0f * std::min(amp, 1.1f)},
+                                                   {tFly1 + 0.1f, 25.0f}, {cycle, 0.0f}});
         for (int s = 0; s < 2; ++s) {
             Side sd = s == 0 ? Side::Left : Side::Right;
             vec3 a = centre + spin * (feet[s] - vec3(base.root.x, 0.0f, base.root.z));
             a.y = feet[s].y;
-            if (air) a.y += std::max(0.0f, y) * 0.9f;  // legs tuck a little in flight
+            if (air) a.y += std::max(0.0f, y) * 0.9f + tuck;  // the legs tuck in flight
             legIK(sk, p, sd, a, spin * vec3(0.15f * sideSign(sd), 0, 1));
             float pitch = air ? -18.0f * std::min(1.0f, y / std::max(height, 0.01f)) : 0.0f;
             setFootOrientation(p, sd, yaw, pitch);
@@ -247,18 +272,24 @@ void jump(GenContext& c, Motion& m) {
     }
 }
 
-// Hopping on one foot: the other knee is held up, small repeated hops.
+// Hopping on one foot: the other knee is held up; each hop is a ballistic flight (~12 cm of
+// pelvis rise, the stance foot tucking up under it for ~25 cm of clearance) and a ground phase in
+// which the stance knee absorbs the landing and pushes off again. The pelvis height is one C1
+// curve (Hermite ground phases matched to the take-off speed), so nothing pops.
 void hop(GenContext& c, Motion& m) {
     const Skeleton& sk = c.skel;
     Side stand = c.spec.params.side.value_or(Side::Right) == Side::Left ? Side::Left : Side::Right;
     if (c.spec.params.side == Side::Both) stand = Side::Right;
     Side free = stand == Side::Left ? Side::Right : Side::Left;
     int n = c.spec.params.count ? std::clamp(*c.spec.params.count, 1, 60) : -1;
-    float period = 0.55f / std::clamp(speedParam(c), 0.5f, 2.0f);
-    float height = 0.1f * c.var.amp;
-    float lead = 0.5f;
-    if (n < 0) n = std::max(1, static_cast<int>((c.duration - lead - 0.5f) / period));
-    n = std::min(n, std::max(1, static_cast<int>((c.duration - lead - 0.4f) / period)));
+    const float g = 9.81f, tempo = std::clamp(speedParam(c), 0.5f, 2.0f);
+    const float rise = std::clamp(0.12f * c.var.amp * c.spec.params.amplitude.value_or(1.0f), 0.05f, 0.2f);
+    const float tuck = 0.11f * c.var.jitter(1.0f, 0.15f);  // the stance foot draws up in flight
+    const float v0 = std::sqrt(2.0f * g * rise), Tf = 2.0f * v0 / g;
+    const float Tg = 0.24f / tempo, prep = 0.35f, settle = 0.4f;
+    const float lead = 0.45f, period = Tf + Tg;
+    if (n < 0) n = std::max(1, static_cast<int>((c.duration - lead - prep - settle - 0.2f + Tg) / period));
+    n = std::min(n, std::max(1, static_cast<int>((c.duration - lead - prep - settle + Tg) / period)));
     // Travel per hop along the asked direction ("hop sideways to the right", "hop backwards").
     const auto dir = c.spec.params.direction;
     const vec3 adv = dir == Direction::Forward ? vec3(0, 0, 0.3f) : dir == Direction::Backward ? vec3(0, 0, -0.2f)
@@ -268,44 +299,58 @@ void hop(GenContext& c, Motion& m) {
     int sa = sideJoint(stand, LeftAnkle);
     vec3 foot = j0[sa];
     foot.y = sk.restPositions()[LeftAnkle].y;
+    const float tEnd = lead + prep + n * Tf + (n - 1) * Tg;  // last landing
     for (int f = 0; f < c.frames; ++f) {
         float t = c.t(f);
         float lift = minJerk(t / lead);  // raise the free leg, shift weight over the stance foot
-        float endF = 1.0f - minJerk((t - (lead + n * period)) / 0.35f);
+        float endF = 1.0f - minJerk((t - tEnd - settle) / 0.35f);
         lift = std::min(lift, endF);
-        float ht = t - lead;
-        float y = 0, squash = 0;
+        float y = 0.0f, air = 0.0f;
         vec3 z(0.0f);
-        int k = static_cast<int>(std::floor(ht / period));
-        if (ht >= 0 && k < n) {
-            float u = ht / period - k;
-            float air = 0.6f;
-            if (u < air) {
-                y = height * 4 * (u / air) * (1 - u / air);
-                if (k == 0) y *= minJerk(u / air);  // the first take-off builds up: no knee snap from standing
-            } else {
-                squash = std::sin(kPi * (u - air) / (1 - air));
+        float ht = t - lead;
+        if (ht < 0.0f) {
+        } else if (ht < prep) {  // the first push-off: dip and drive up to the take-off speed
+            float u = ht / prep;
+            y = (u * u * u - u * u) * v0 * prep;
+        } else if (t < tEnd) {
+            float tt = ht - prep;
+            int k = static_cast<int>(std::floor(tt / period));
+            float tl = tt - k * period;
+            z = adv * static_cast<float>(k);
+            if (tl < Tf) {
+                y = v0 * tl - 0.5f * g * tl * tl;
+                air = 1.0f;
+                z += adv * minJerk(tl / Tf);
+            } else {  // ground: land at -v0, absorb, push off at +v0
+                float u = (tl - Tf) / Tg;
+                y = -v0 * Tg * u * (1.0f - u);
+                z += adv;
             }
-            z = adv * (static_cast<float>(k) + minJerk(u / air));
-        } else if (ht >= 0) {
+        } else {  // the last landing is absorbed and the body comes to rest
+            float u = clamp01((t - tEnd) / settle);
+            y = (u * u * u - 2 * u * u + u) * (-v0 * settle);
             z = adv * static_cast<float>(n);
         }
         Pose p = base;
         vec3 shift = vec3(foot.x * 0.8f * lift, 0, 0);
-        p.root = vec3(base.root.x + shift.x + z.x, base.root.y - 0.03f - 0.025f * squash + y, base.root.z + z.z);
-        p.rot[Spine1] = anat::rot(Spine1, Dof::LateralBend, -4.0f * sideSign(stand) * lift);
-        vec3 a = foot + vec3(z.x, y, z.z);
+        p.root = vec3(base.root.x + shift.x + z.x, base.root.y - 0.03f * lift + y, base.root.z + z.z);
+        float crouch = std::max(0.0f, -y) / 0.1f;
+        p.rot[Pelvis] = glm::angleAxis(deg2rad(4.0f * lift + 10.0f * crouch), vec3(1, 0, 0));
+        p.rot[Spine1] = anat::rot(Spine1, Dof::LateralBend, -4.0f * sideSign(stand) * lift) * anat::rot(Spine1, Dof::Flexion, 4.0f * crouch);
+        const float up = air * std::max(0.0f, y) / rise;  // 0 at take-off and landing, 1 at the top
+        vec3 a = foot + vec3(z.x, std::max(0.0f, y) + tuck * up, z.z);
         legIK(sk, p, stand, a, vec3(0, 0, 1));
-        setFootOrientation(p, stand, 0.0f, y > 0.01f ? -10.0f : 0.0f);
+        setFootOrientation(p, stand, 0.0f, -18.0f * up);
         int hip = sideJoint(free, LeftHip);
-        p.rot[hip] = anat::joint3(hip, 45.0f * lift, 4.0f, 0.0f);
+        p.rot[hip] = anat::joint3(hip, (45.0f + 10.0f * air) * lift, 4.0f, 0.0f);
         p.rot[hip + 3] = anat::rot(hip + 3, Dof::Flexion, 80.0f * lift);
         p.rot[hip + 6] = anat::rot(hip + 6, Dof::Flexion, -20.0f * lift);
+        // The arms go out for balance and lift with each take-off.
         for (Side sd : {Side::Left, Side::Right}) {
             int sh = sideJoint(sd, LeftShoulder);
-            float out = 30.0f * lift;
+            float out = (30.0f + 12.0f * up) * lift;
             p.rot[sh] = anat::rot(sh, Dof::Abduction, -74.0f + out);
-            p.rot[sh + 2] = anat::rot(sh + 2, Dof::Flexion, 25.0f);
+            p.rot[sh + 2] = anat::rot(sh + 2, Dof::Flexion, 25.0f + 15.0f * crouch);
         }
         m.frames.push_back(p);
     }

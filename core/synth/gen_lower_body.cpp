@@ -144,28 +144,87 @@ void standUpKeys(Seq& q) {
     q.add(0.75f * P, vary(q, standAngles(), 0.5f), kFeet, Ease::Out);
 }
 
-// From sitting on the floor (knees up, hands behind) to standing: rock forward over the feet
-// into a low crouch, then rise.
+// Aims both arms (out `out`, forward `fwd`, chest frame) down until the palms reach the height of
+// the `ref` contact (a foot or the seat already on the floor), so a key that puts the hands on
+// the floor really has them there rather than leaving the IK to drag the body down to them.
+void palmsToFloor(BodyAngles& b, Contact ref, float out, float fwd, float elbow = 8.0f) {
+    const Skeleton& sk = defaultSkeleton();
+    for (int i = 0; i < 2; ++i) {
+        b.arm[i].relaxed = false;
+        b.arm[i].elbow = elbow;
+    }
+    auto gap = [&](float down) {
+        for (int i = 0; i < 2; ++i) b.arm[i].dir = glm::normalize(vec3(i == 0 ? out : -out, -down, fwd));
+        Pose p = buildPose(b);
+        auto j = jointPositions(sk, p);
+        auto g = globalRotations(p);
+        float palm = 0.5f * (contactPoint(sk, j, g, Contact::LPalm).y + contactPoint(sk, j, g, Contact::RPalm).y);
+        return palm - contactPoint(sk, j, g, ref).y;
+    };
+    float lo = 0.0f, hi = 8.0f;  // dir.y from level to nearly straight down
+    if (gap(hi) > 0.0f) return;  // out of reach: straight down, the pins take the rest
+    for (int it = 0; it < 24; ++it) {
+        float mid = 0.5f * (lo + hi);
+        (gap(mid) > 0.0f ? lo : hi) = mid;
+    }
+    gap(hi);
+}
+
+// From sitting on the floor (knees up, hands behind) to standing, the way people do it: the feet
+// tuck in under the knees and the hands go to the floor beside the hips; the hands push and the
+// body rolls forward until the pelvis is over the feet (hands still down in front of the hips);
+// then the hands come off and the legs push up from the deep squat. The pelvis is over the
+// support (seat, feet, hands) throughout.
 void floorSitToStand(Seq& q) {
     float P = q.pace;
+    float side = q.c.var.uniform(-1.0f, 1.0f);  // seeded: how far out the hands go, trunk turn
+    // The feet draw in under the knees while the seat and the hands behind it hold the body.
+    BodyAngles tuck = floorSitAngles();
+    for (LegAngles& l : tuck.leg) {
+        l.hip = 124.0f;
+        l.knee = 145.0f;
+        l.abd = 14.0f;
+    }
+    q.add(0.6f * P, tuck, kPalms | cbit(Contact::Seat), Ease::MinJerk);
+    tuck.spineTwist = 6.0f * side;
+    // The trunk comes forward and the hands go down in front, beside the feet...
+    BodyAngles reach = tuck;
+    reach.pitch = 26.0f;
+    reach.spineFlex = 36.0f;
+    reach.neckFlex = -14.0f;
+    palmsToFloor(reach, Contact::Seat, 0.4f + 0.05f * side, 0.6f, 12.0f);
+    q.add(0.45f * P, reach, kFeet | cbit(Contact::Seat), Ease::MinJerk);
+    // ...and the body rolls forward over the feet onto the hands: the pelvis leaves the floor
+    // only once it is over the support of the feet and hands.
+    BodyAngles roll = squatAngles(1.0f);
+    roll.pitch = 36.0f;
+    roll.spineFlex = 30.0f;
+    roll.neckFlex = -22.0f;
+    for (LegAngles& l : roll.leg) {
+        l.knee = 132.0f;
+        l.hip = 122.0f;
+        l.abd = 14.0f;
+    }
+    palmsToFloor(roll, Contact::LSole, 0.35f + 0.05f * side, 0.35f, 12.0f);
+    q.add(0.6f * P, roll, kFeet | kPalms, Ease::Out);  // the pelvis comes forward early, then up
     BodyAngles crouch = squatAngles(1.0f);
-    crouch.pitch = 26.0f;
-    crouch.spineFlex = 34.0f;
+    crouch.pitch = 34.0f;
+    crouch.spineFlex = 30.0f;
     crouch.neckFlex = -20.0f;
     for (LegAngles& l : crouch.leg) {
-        l.knee = 124.0f;
-        l.hip = 120.0f;
+        l.knee = 128.0f;
+        l.hip = 118.0f;
     }
     for (int i = 0; i < 2; ++i) {
         crouch.arm[i].relaxed = false;
-        crouch.arm[i].dir = vec3(i == 0 ? 0.3f : -0.3f, -0.6f, 0.75f);
-        crouch.arm[i].elbow = 20.0f;
+        crouch.arm[i].dir = vec3(i == 0 ? 0.3f : -0.3f, -0.8f, 0.5f);
+        crouch.arm[i].elbow = 25.0f;
     }
-    q.add(0.8f * P, crouch, kFeet, Ease::MinJerk);
+    q.add(0.45f * P, crouch, kFeet, Ease::MinJerk);
     BodyAngles mid = squatAngles(0.5f);
-    mid.pitch = 20.0f;
+    mid.pitch = 22.0f;
     mid.spineFlex = 14.0f;
-    q.add(0.6f * P, mid, kFeet, Ease::Linear);
+    q.add(0.55f * P, mid, kFeet, Ease::Linear);
     q.add(0.6f * P, vary(q, standAngles(), 0.5f), kFeet, Ease::Out);
 }
 
@@ -264,7 +323,11 @@ void standFirst(Seq& q) {
     if (p == Posture::Standing) return;
     switch (p) {
         case Posture::Sitting: standUpKeys(q); break;
-        case Posture::Crouching: q.add(0.9f * q.pace, standAngles(), kFeet); break;
+        case Posture::Crouching:
+            // Sitting on the floor reads as a crouch (pelvis low, knees up): get up off the floor.
+            if (q.c.start.root.y < 0.3f) floorSitToStand(q);
+            else q.add(0.9f * q.pace, standAngles(), kFeet);
+            break;
         case Posture::Kneeling: {
             auto j = jointPositions(q.c.skel, q.c.start);
             kneelToStand(q, j[LeftKnee].y < j[RightKnee].y ? kL : kR);
@@ -445,11 +508,11 @@ void genGetUp(GenContext& c, Motion& m) {
         case Posture::Standing: c.notes.push_back("already standing"); break;
         case Posture::Sitting: q.pace = q.fit(1.8f); standUpKeys(q); break;
         case Posture::Lying:
-            q.pace = q.fit(3.3f);
+            q.pace = q.fit(4.3f);
             supineToFloorSit(q);
             floorSitToStand(q);
             break;
-        default: q.pace = q.fit(2.0f); standFirst(q); break;
+        default: q.pace = q.fit(c.start.root.y < 0.3f ? 3.0f : 2.0f); standFirst(q); break;
     }
     q.finish(m);
 }
@@ -652,15 +715,36 @@ void genKick(GenContext& c, Motion& m) {
         ch.L(k).flat = false;
         BodyAngles ex = ch;
         if (!sideKick) {
-            ch.pitch = -6.0f;
-            // Real front kicks (Bandai capture) bring the ankle to about pelvis height.
-            ch.L(k).hip = std::min(88.0f * a, 110.0f);
-            ch.L(k).knee = 110.0f;
+            // Real front kicks: the trunk leans back ~33 deg, the pelvis turns the kicking hip
+            // forward while the shoulders turn against it (~44 deg of twist), the foot reaches
+            // ~1 m; the arms go out for balance, the kicking side's arm back.
+            float ks = sideSign(k);
+            ch.pitch = -10.0f;
+            ch.spineFlex = -4.0f;
+            ch.yaw = -10.0f * ks;
+            ch.spineTwist = 10.0f * ks;
+            ch.L(k).hip = std::min(96.0f * a, 112.0f);
+            ch.L(k).knee = 118.0f;
             ch.L(k).ankle = -20.0f;
-            ex.pitch = -12.0f;
-            ex.L(k).hip = std::min(84.0f * a, 108.0f);
-            ex.L(k).knee = 6.0f;
+            ex = ch;
+            ex.pitch = -20.0f * std::min(a, 1.1f);
+            ex.spineFlex = -12.0f;
+            ex.neckFlex = 14.0f;  // the eyes stay on the target
+            ex.yaw = -22.0f * ks * a;
+            ex.spineTwist = 22.0f * ks * a;
+            ex.L(k).hip = std::min(112.0f * a, 118.0f);
+            ex.L(k).knee = 4.0f;
             ex.L(k).ankle = -35.0f;
+            for (BodyAngles* b : {&ch, &ex}) {
+                float w = b == &ex ? 1.0f : 0.6f;
+                ArmAngles& ka = b->A(k);
+                ArmAngles& oa = b->A(sp);
+                ka.relaxed = oa.relaxed = false;
+                ka.dir = vec3(ks * 0.75f, -0.45f * w - 0.3f, -0.45f * w);  // out and back
+                ka.elbow = 30.0f;
+                oa.dir = vec3(-ks * 0.7f, -0.15f * w - 0.35f, 0.55f * w);  // out and forward
+                oa.elbow = 45.0f;
+            }
         } else {
             float away = sideSign(sp);  // lean towards the support side
             ch.roll = 10.0f * away;
@@ -750,76 +834,6 @@ void genJumpingJacks(GenContext& c, Motion& m) {
         q.add(0.18f * P, jack(apart, i + 1 == 2 * n ? false : true), kFeet, Ease::Smooth);
     }
     q.add(0.35f * P, vary(q, standAngles(), 0.5f), kFeet, Ease::MinJerk);
-    q.finish(m);
-}
-
-void genDance(GenContext& c, Motion& m) {
-    Seq q(c);
-    standFirst(q);
-    const float beat = 0.5f * q.pace;  // ~2 Hz
-    int style = static_cast<int>(c.var.uniform(0.0f, 2.99f));
-    float a = std::clamp(q.amp, 0.6f, 1.4f);
-    float t0 = q.t;
-    int beats = std::max(2, static_cast<int>(std::floor((c.duration - q.t - 0.6f) / beat)));
-    beats -= beats % 2;
-    Side first = c.var.asym < 0 ? kL : kR;
-    // Step-touch: step out on one beat, bring the other foot in (touch) on the next.
-    for (int b = 0; b < beats; ++b) {
-        Side mover = ((b / 2) % 2 == 0) ? first : other(first);
-        bool stepOut = (b % 2) == 0;
-        Side sw = stepOut ? mover : other(mover);
-        BodyAngles lift = standAngles();
-        lift.L(sw).hip = 25.0f;
-        lift.L(sw).knee = 40.0f;
-        lift.L(sw).flat = false;
-        lift.L(sw).abd = stepOut ? 14.0f * a : 0.0f;
-        lift.L(other(sw)).knee = 8.0f;
-        lift.L(other(sw)).abd = stepOut ? -2.0f : 6.0f;
-        lift.roll = 4.0f * a * sideSign(other(sw));
-        q.add(0.5f * beat, lift, sole(other(sw)), b == 0 ? Ease::MinJerk : Ease::Linear);
-        BodyAngles land = standAngles();
-        for (LegAngles& l : land.leg) l.knee = 22.0f, l.hip = 14.0f;
-        land.L(sw).abd = stepOut ? 12.0f * a : 2.0f;
-        land.L(other(sw)).abd = stepOut ? 6.0f : 2.0f;
-        land.roll = 5.0f * a * sideSign(sw);
-        q.add(0.5f * beat, land, kFeet, Ease::Linear);
-    }
-    q.add(0.6f * q.pace, vary(q, standAngles(), 0.5f), kFeet, Ease::MinJerk);
-    float t1 = q.t, ph = c.var.phase;
-    float period = 2.0f * beat;
-    q.kt.overlay = [=](Pose& p, float tt) {
-        Seq::breathe(p, tt, ph);
-        float w = window(tt, t0, t1, 0.4f);
-        if (w <= 0.0f) return;
-        float ph2 = 2.0f * kPi * (tt - t0) / period;  // one step-touch pair
-        float bob = std::fabs(std::sin(2.0f * kPi * (tt - t0) / beat * 0.5f));
-        pb::neck(p, 4.0f + w * (10.0f * bob - 4.0f), w * 8.0f * std::sin(ph2 * 0.5f), w * 5.0f * std::sin(ph2 * 0.5f));
-        p.rot[Spine2] = normalizeSafe(p.rot[Spine2] * anat::rot(Spine2, anat::Dof::LateralBend, -w * 5.0f * a * std::sin(ph2 * 0.5f)));
-        p.rot[Spine3] = normalizeSafe(p.rot[Spine3] * anat::rot(Spine3, anat::Dof::Rotation, w * 7.0f * a * std::sin(ph2)));
-        Pose armsPose = p;
-        for (int i = 0; i < 2; ++i) {
-            Side sd = i == 0 ? kL : kR;
-            float sg = i == 0 ? 1.0f : -1.0f;
-            float s1 = std::sin(ph2 + (i ? kPi : 0.0f));
-            vec3 dir;
-            float elbow;
-            if (style == 0) {  // forearm pumps, elbows bent
-                dir = vec3(sg * 0.35f, -0.85f, 0.35f + 0.3f * s1);
-                elbow = 95.0f + 20.0f * s1;
-            } else if (style == 1) {  // arms swing side to side in front
-                float sw = std::sin(ph2 * 0.5f);
-                dir = vec3(sg * 0.45f + 0.5f * sw, -0.6f + 0.15f * bob, 0.6f);
-                elbow = 70.0f;
-            } else {  // alternating point up / down (disco)
-                float up = 0.5f + 0.5f * std::sin(ph2 * 0.5f + (i ? kPi : 0.0f));
-                dir = vec3(sg * 0.5f, -0.8f + 1.6f * up, 0.35f);
-                elbow = 25.0f + 40.0f * (1.0f - up);
-            }
-            pb::arm(armsPose, sd, dir, elbow, -sg * 35.0f, 10.0f);
-            for (int j : {sideJoint(sd, LeftCollar), sideJoint(sd, LeftShoulder), sideJoint(sd, LeftElbow), sideJoint(sd, LeftWrist)})
-                p.rot[j] = slerpShortest(p.rot[j], armsPose.rot[j], w);
-        }
-    };
     q.finish(m);
 }
 
@@ -1235,7 +1249,6 @@ void registerLowerBody(std::vector<std::pair<std::string, Generator>>& out) {
     out.push_back({"kick", genKick});
     out.push_back({"stomp", genStomp});
     out.push_back({"jumping_jacks", genJumpingJacks});
-    out.push_back({"dance", genDance});
     out.push_back({"crawl", genCrawl});
     out.push_back({"push_up", genPushUp});
     out.push_back({"sit_up", genSitUp});

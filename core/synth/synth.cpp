@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 
+#include "core/motion/kinematics.h"
 #include "core/rig/anatomy.h"
 #include "core/plan/catalog.h"
 #include "core/synth/action_data.h"
@@ -23,6 +24,7 @@ const std::map<std::string, Generator>& registry() {
         registerLocomotion(all);
         registerLowerBody(all);
         registerUpperBody(all);
+        registerDance(all);
         std::map<std::string, Generator> m;
         for (auto& [id, g] : all) m[id] = std::move(g);
         return m;
@@ -96,6 +98,18 @@ Result<SynthOutput> synthesize(const SynthRequest& req) {
     m.skeleton = skel;
     (*gen)(ctx, m);
     if (m.numFrames() != ctx.frames) m.frames.resize(ctx.frames, m.frames.empty() ? start : m.frames.back());
+    // The generator's own stance flags, kept where a foot stands above or below the floor (a
+    // stair tread), which contact detection (soles near y = 0) cannot see.
+    std::vector<FootContact> planted = ctx.onTreads && m.contacts.size() == m.frames.size() ? m.contacts : std::vector<FootContact>{};
+    auto withTreads = [&](std::vector<FootContact> c) {
+        if (planted.empty()) return c;
+        const float rest = skel.restPositions()[LeftAnkle].y;
+        auto J = motionJointPositions(m);
+        for (size_t f = 0; f < c.size(); ++f)
+            for (int s = 0; s < 2; ++s)
+                if (planted[f][s] && std::fabs(J[f][s == 0 ? LeftAnkle : RightAnkle].y - rest) > 0.03f) c[f][s] = true;
+        return c;
+    };
 
     PartSet parts = actionCatalog().partsFor(*info, req.spec.params.side);
     if (req.spec.parts) parts = req.spec.parts;
@@ -126,16 +140,17 @@ Result<SynthOutput> synthesize(const SynthRequest& req) {
     }
     if (parts & kLegsAndRoot) {
         // Pinning can bend a knee quickly again: bound once more, leaving planted legs alone.
-        m.contacts = detectContacts(m);
-        lockFeet(m);
+        m.contacts = withTreads(detectContacts(m));
+        lockFeet(m, 4, nullptr, ctx.onTreads);
         limitJointRates(m, {}, &m.contacts);
         // A pin that lands the foot with a jump (end of a hop) is smoothed too, as a last resort.
         if (largestJointStep(m).deg > kMaxJointStepDeg) limitJointRates(m);
     }
-    clampToGround(m);
+    if (!ctx.belowFloor) clampToGround(m);
+    if (ctx.onTreads) m.contacts = withTreads(detectContacts(m));
     for (Pose& p : m.frames) p = frame.toWorld(p);
     sanitize(m);
-    m.contacts = detectContacts(m);
+    if (!ctx.onTreads) m.contacts = detectContacts(m);
     SynthOutput out;
     out.motion = std::move(m);
     out.parts = parts;

@@ -44,6 +44,8 @@ struct GenContext {
     float fps;
     Variation var;
     std::vector<std::string> notes;
+    bool onTreads = false;                 // feet stand on stair treads: m.contacts are the stances, kept at their height
+    bool belowFloor = false;               // the body goes below the start level (down the stairs): no ground clamp
     float t(int f) const { return f / fps; }
     float u(int f) const { return frames > 1 ? static_cast<float>(f) / (frames - 1) : 0.0f; }
 };
@@ -64,5 +66,6 @@ Result<SynthOutput> synthesize(const SynthRequest& req);
 void registerLocomotion(std::vector<std::pair<std::string, Generator>>& out);
 void registerLowerBody(std::vector<std::pair<std::string, Generator>>& out);
 void registerUpperBody(std::vector<std::pair<std::string, Generator>>& out);
+void registerDance(std::vector<std::pair<std::string, Generator>>& out);
 
 }  // namespace mar::synth

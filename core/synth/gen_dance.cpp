@@ -1,0 +1,221 @@
+// Dancing: footwork on the beat (step-touches, grapevines, box steps, kick-ball-changes, turns),
+// the weight carried over the foot that lands, a bounce in the knees, the hips and shoulders
+// twisting against each other, and arm figures that change every phrase. The seed picks the
+// style: which figures, their order, tempo, bounce and arm carriage. The feet are posed with IK
+// on their own plants (they never slide); m.contacts says which are down.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <vector>
+
+#include "core/rig/anatomy.h"
+#include "core/synth/pose_keys.h"
+#include "core/synth/synth.h"
+
+namespace mar::synth {
+namespace {
+
+using anat::Dof;
+
+// One foot move on one beat, in the body frame of the moment (x left, z forward), relative to
+// the foot that stays down: where the moving foot lands, how the body turns, how high it lifts.
+struct Move {
+    int foot;          // 0 = the phrase's lead foot, 1 = the other
+    float x, z;        // landing offset from the stance foot (x outward of the lead side), m
+    float turn;        // heading change over the beat (deg, + = towards the lead side)
+    float lift;        // peak ankle lift (m)
+    float kick = 0.0f; // forward flick of the foot at mid-swing (m)
+};
+
+using Figure = std::vector<Move>;
+
+// Figures of eight beats (x is along the lead foot's side: + = further out on that side).
+const std::vector<Figure>& figures() {
+    static const std::vector<Figure> f = {
+        // step-touch, out and back
+        {{0, 0.42f, 0.02f, 0, 0.08f}, {1, -0.16f, 0.0f, 0, 0.06f}, {1, -0.42f, 0.02f, 0, 0.08f}, {0, 0.16f, 0.0f, 0, 0.06f},
+         {0, 0.42f, 0.05f, 0, 0.08f}, {1, -0.16f, 0.0f, 0, 0.06f}, {1, -0.42f, -0.05f, 0, 0.08f}, {0, 0.16f, 0.0f, 0, 0.06f}},
+        // grapevine: side, behind, side, touch; and back
+        {{0, 0.40f, 0.0f, 0, 0.07f}, {1, 0.16f, -0.16f, 0, 0.07f}, {0, 0.40f, 0.14f, 0, 0.07f}, {1, -0.16f, 0.0f, 0, 0.12f},
+         {1, -0.40f, 0.0f, 0, 0.07f}, {0, -0.16f, -0.16f, 0, 0.07f}, {1, -0.40f, 0.14f, 0, 0.07f}, {0, 0.16f, 0.0f, 0, 0.12f}},
+        // box step
+        {{0, 0.14f, 0.40f, 0, 0.07f}, {1, -0.34f, 0.0f, 0, 0.07f}, {0, 0.17f, -0.40f, 0, 0.07f}, {1, -0.17f, 0.0f, 0, 0.07f},
+         {0, 0.14f, 0.40f, 0, 0.07f}, {1, -0.34f, 0.0f, 0, 0.07f}, {0, 0.17f, -0.40f, 0, 0.07f}, {1, -0.17f, 0.0f, 0, 0.07f}},
+        // kick-ball-change and a turn on the spot in four steps
+        {{0, 0.17f, 0.10f, 0, 0.30f, 0.35f}, {0, 0.17f, -0.12f, 0, 0.05f}, {1, -0.17f, 0.10f, 0, 0.05f},
+         {1, -0.17f, 0.0f, 0, 0.06f}, {0, 0.26f, 0.0f, 90, 0.07f}, {1, -0.20f, 0.0f, 90, 0.07f},
+         {0, 0.26f, 0.0f, 90, 0.07f}, {1, -0.20f, 0.0f, 90, 0.07f}},
+    };
+    return f;
+}
+
+// Arm carriage of a figure (chest frame directions per arm at the beat phase u in [0,1) of a
+// two-beat cycle); `s` = +1 for the lead arm, -1 for the other.
+struct ArmShape {
+    vec3 dir;
+    float elbow;
+};
+ArmShape armShape(int motif, float u, float s, float lat) {
+    float c = std::cos(2.0f * kPi * u), sn = std::sin(2.0f * kPi * u);
+    switch (motif) {
+        case 0:  // forearms pumping in front, elbows bent
+            return {vec3(lat * 0.35f, -0.85f, 0.35f + 0.3f * c * s), 95.0f + 20.0f * c * s};
+        case 1:  // disco: one arm points up across, the other down
+            return {vec3(lat * 0.5f, -0.8f + 1.6f * (0.5f + 0.5f * c * s), 0.35f), 25.0f + 40.0f * (0.5f - 0.5f * c * s)};
+        case 2:  // arms swing side to side in front of the chest
+            return {vec3(lat * 0.4f + 0.6f * sn, -0.45f, 0.65f), 70.0f};
+        case 3:  // both hands up, swaying overhead
+            return {vec3(lat * 0.45f + 0.25f * sn, 1.0f, 0.2f), 45.0f + 15.0f * c};
+        default:  // open arms, rolling
+            return {vec3(lat * 0.85f, -0.2f + 0.3f * c * s, 0.45f), 35.0f + 20.0f * sn};
+    }
+}
+
+}  // namespace
+
+void genDance(GenContext& c, Motion& m) {
+    if (c.posture != Posture::Standing) c.notes.push_back("dancing starts from standing");
+    const Skeleton& sk = c.skel;
+    Variation& v = c.var;
+    const float speed = c.spec.params.speed ? std::clamp(*c.spec.params.speed, 0.5f, 2.0f) : 1.0f;
+    const float amp = std::clamp(c.spec.params.amplitude.value_or(1.0f) * v.amp, 0.5f, 1.5f);
+    // The seed's style: tempo, bounce, which figures in which order, arm motifs, lead side.
+    const float beat = 60.0f / (v.uniform(112.0f, 132.0f) * speed);
+    const float bounce = v.uniform(0.025f, 0.05f) * amp;
+    const float twistAmp = v.uniform(22.0f, 32.0f) * amp;
+    const int nFig = static_cast<int>(figures().size());
+    std::array<int, 4> order{0, 1, 2, 3};
+    for (int i = 3; i > 0; --i) std::swap(order[i], order[static_cast<int>(v.uniform(0.0f, i + 0.999f))]);
+    std::array<int, 4> motifs{0, 1, 2, 3};
+    for (int i = 3; i > 0; --i) std::swap(motifs[i], motifs[static_cast<int>(v.uniform(0.0f, i + 0.999f))]);
+    if (v.uniform(0.0f, 1.0f) < 0.4f) motifs[static_cast<int>(v.uniform(0.0f, 3.999f))] = 4;
+    const int lead0 = v.asym < 0.0f ? 0 : 1;  // 0 = left foot leads the first figure
+
+    const auto rest = sk.restPositions();
+    const float ankleH = rest[LeftAnkle].y;
+    auto j0 = jointPositions(sk, c.start);
+    std::array<vec3, 2> foot{vec3(j0[LeftAnkle].x, ankleH, j0[LeftAnkle].z), vec3(j0[RightAnkle].x, ankleH, j0[RightAnkle].z)};
+    float heading = 0.0f;
+    const float lead = 0.3f, tail = 0.6f;
+    const int beats = std::max(4, static_cast<int>((c.duration - lead - tail) / beat));
+
+    // Plan: per beat, which foot moves from where to where, and the heading over it.
+    struct Step {
+        int foot;
+        vec3 from, to;
+        float h0, h1, lift, kick;
+    };
+    std::vector<Step> steps;
+    for (int b = 0; b < beats; ++b) {
+        int fig = order[(b / 8) % 4] % nFig;
+        int leadFoot = ((b / 8) % 2 == 0) ? lead0 : 1 - lead0;
+        const Move& mv = figures()[fig][b % 8];
+        int fm = mv.foot == 0 ? leadFoot : 1 - leadFoot;
+        float out = leadFoot == 0 ? 1.0f : -1.0f;  // +x is the left side
+        float turn = deg2rad(mv.turn) * out;
+        float h1 = heading + turn;
+        // The last beats come home: feet under the hips, facing where the dance started.
+        bool closing = b >= beats - 2;
+        vec3 stance = foot[1 - fm];
+        vec3 off = yawRotation(h1) * vec3(mv.x * out * amp, 0.0f, mv.z * amp);
+        if (closing) {
+            h1 = std::round(heading / (2.0f * kPi)) * 2.0f * kPi;
+            off = yawRotation(h1) * vec3((fm == 0 ? 1.0f : -1.0f) * 0.17f, 0.0f, 0.0f);
+        }
+        vec3 to = stance + off;
+        // Feet never cross through each other: keep the moving foot at least 12 cm from the stance foot.
+        vec3 d = to - stance;
+        if (glm::length(d) < 0.12f) to = stance + (glm::length(d) > 1e-4f ? d / glm::length(d) : vec3(0.12f, 0, 0)) * 0.12f;
+        to.y = ankleH;
+        steps.push_back({fm, foot[fm], to, heading, h1, mv.lift * amp, mv.kick * amp});
+        foot[fm] = to;
+        heading = h1;
+    }
+
+    m.frames.clear();
+    m.contacts.clear();
+    const float standY = sk.offsets[0].y;
+    Pose base = neutralStance(sk);
+    vec3 smooth(0.0f);
+    for (int f = 0; f < c.frames; ++f) {
+        const float t = c.t(f);
+        const float tb = (t - lead) / beat;
+        const float on = window(t, lead - 0.2f, lead + beats * beat + 0.1f, 0.35f);  // dancing at all
+        Pose p = base;
+        std::array<vec3, 2> ank{vec3(j0[LeftAnkle].x, ankleH, j0[LeftAnkle].z), vec3(j0[RightAnkle].x, ankleH, j0[RightAnkle].z)};
+        std::array<float, 2> fh{0.0f, 0.0f}, pitch{0.0f, 0.0f};
+        FootContact contact{true, true};
+        float hd = 0.0f;
+        // Replay the plan up to now: completed steps are planted, the current one swings.
+        int cur = std::clamp(static_cast<int>(std::floor(tb)), -1, beats - 1);
+        for (int b = 0; b <= cur && b < beats; ++b) {
+            const Step& st = steps[b];
+            float u = b < cur ? 1.0f : clamp01((tb - b) / 0.7f);  // swing over 70% of the beat
+            float e = minJerk(u);
+            ank[st.foot] = glm::mix(st.from, st.to, e);
+            ank[st.foot].y = ankleH + st.lift * liftBump(u, 0.45f);
+            if (st.kick > 0.0f) ank[st.foot] += yawRotation(st.h0) * vec3(0, 0, st.kick * liftBump(u, 0.5f));
+            fh[st.foot] = st.h0 + (st.h1 - st.h0) * e;
+            fh[1 - st.foot] = b < cur ? st.h1 : fh[1 - st.foot];
+            hd = st.h0 + (st.h1 - st.h0) * minJerk(clamp01((tb - b) / 1.0f));
+            if (b == cur && u < 1.0f) {
+                contact[st.foot] = false;
+                pitch[st.foot] = -20.0f * liftBump(u, 0.3f) + (st.kick > 0.0f ? 25.0f * liftBump(u, 0.5f) : 0.0f);
+                fh[1 - st.foot] = st.h0 + (st.h1 - st.h0) * e;  // pivot on the stance foot while turning
+            }
+        }
+        // The weight: over the stance foot while the other swings, between the feet once it is down.
+        vec3 mid = 0.5f * (ank[0] + ank[1]);
+        vec3 centre = mid;
+        if (cur >= 0 && cur < beats) {
+            const Step& st = steps[cur];
+            float u = clamp01(tb - cur);
+            vec3 stance = ank[1 - st.foot];
+            float over = 0.55f * std::sin(kPi * clamp01(u / 0.8f));
+            centre = glm::mix(mid, stance, over);
+        }
+        centre.y = 0.0f;
+        if (f == 0) smooth = vec3(mid.x, 0.0f, mid.z);
+        smooth += (centre - smooth) * 0.3f;  // the body lags the footwork a little
+        float phase = tb - std::floor(tb);
+        float down = bounce * on * (0.6f + 0.4f * std::cos(2.0f * kPi * phase));
+        p.root = vec3(smooth.x, standY - 0.02f * on - down, smooth.z);
+        // Hips twist with the footwork, shoulders against them; a side lean over the stance leg.
+        float tw = twistAmp * on * std::sin(kPi * tb + v.phase * 2.0f * kPi);
+        float lean = 6.0f * amp * on * std::sin(kPi * tb);
+        p.rot[Pelvis] = yawRotation(hd + deg2rad(0.45f * tw)) * glm::angleAxis(deg2rad(4.0f * on), vec3(1, 0, 0)) *
+                        glm::angleAxis(deg2rad(0.3f * lean), vec3(0, 0, 1));
+        keys::pb::spine(p, 4.0f * on + 4.0f * on * std::cos(2.0f * kPi * phase), -lean, -1.0f * tw);
+        keys::pb::neck(p, -2.0f + 6.0f * on * std::fabs(std::sin(kPi * tb)), 0.55f * tw, 0.5f * lean);
+        for (int s = 0; s < 2; ++s) {
+            Side sd = s == 0 ? Side::Left : Side::Right;
+            vec3 kneeDir = yawRotation(fh[s]) * vec3(0.25f * (s == 0 ? 1.0f : -1.0f), 0.0f, 1.0f);
+            legIK(sk, p, sd, ank[s], kneeDir);
+            setFootOrientation(p, sd, fh[s], pitch[s]);
+        }
+        // Arms: one motif per eight-beat phrase, blended across phrase changes.
+        int phrase = std::max(0, static_cast<int>(std::floor(tb / 8.0f)));
+        float inPhrase = tb / 8.0f - phrase;
+        float blend = minJerk(clamp01((inPhrase - 0.9f) / 0.1f));
+        float u2 = 0.5f * tb;  // two-beat cycle
+        for (int s = 0; s < 2; ++s) {
+            Side sd = s == 0 ? Side::Left : Side::Right;
+            float lat = s == 0 ? 1.0f : -1.0f, sgn = (s == lead0) ? 1.0f : -1.0f;
+            ArmShape a0 = armShape(motifs[phrase % 4], u2, sgn, lat), a1 = armShape(motifs[(phrase + 1) % 4], u2, sgn, lat);
+            Pose pa = p, pb2 = p, pr = p;
+            keys::pb::arm(pa, sd, a0.dir, a0.elbow, -lat * 35.0f, 10.0f);
+            keys::pb::arm(pb2, sd, a1.dir, a1.elbow, -lat * 35.0f, 10.0f);
+            relaxArm(pr, sd, 0.0f, 14.0f);
+            for (int j : {sideJoint(sd, LeftCollar), sideJoint(sd, LeftShoulder), sideJoint(sd, LeftElbow), sideJoint(sd, LeftWrist)}) {
+                quat q = slerpShortest(pa.rot[j], pb2.rot[j], blend);
+                p.rot[j] = slerpShortest(pr.rot[j], q, on);
+            }
+        }
+        m.frames.push_back(p);
+        m.contacts.push_back(contact);
+    }
+}
+
+void registerDance(std::vector<std::pair<std::string, Generator>>& out) { out.push_back({"dance", genDance}); }
+
+}  // namespace mar::synth

@@ -1,0 +1,246 @@
+// The rebuilt procedural actions of issue 12 (stairs, floor work, dance, hop, strikes, bow, waves,
+// jumps, side steps, kneeling), measured from joint positions the way the review measured the real
+// clips. The figures case (skipped; run with --no-skip) prints them for the closing note.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "core/motion/kinematics.h"
+#include "core/rig/foot_contact.h"
+#include "core/synth/synth.h"
+#include "synth_checks.h"
+
+using namespace mar;
+using namespace mar::test;
+
+namespace {
+
+struct Figures {
+    float pelvisMinY = 1e9f, pelvisMaxY = -1e9f, pelvisStartY = 0, pelvisEndY = 0;
+    float pelvisMaxStepY = 0;    // largest one-frame pelvis height change (m)
+    float pelvisTravel = 0;      // largest horizontal pelvis distance from frame 0 (m)
+    float stanceDrift = 0;       // largest ankle move within one contact interval (m)
+    float contactFrac = 0;       // frames with a foot in contact
+    float footSpeed = 0;         // mean horizontal ankle speed over both feet (m/s)
+    float footMaxY = 0;          // highest ankle above its rest height (m)
+    float footPeakSpeed = 0;     // fastest ankle (m/s)
+    int airFrames = 0;           // frames with both ankles > 4 cm above rest
+    float shoulderYaw = 0, hipYaw = 0, twist = 0;  // ranges (deg)
+    float trunkFwd = 0, trunkBack = 0;             // pelvis->neck tilt from vertical along facing, max (deg)
+    float handsOverHead = -1e9f; // max over frames of min(wrist y) - head y (m)
+    float handOverHead = -1e9f;  // the higher wrist
+    float elbowAtTop = 0;        // mean elbow flexion on that frame (deg)
+    float wristBehind = 0;       // furthest a wrist is behind the pelvis along the start facing (m)
+    float pelvisBack = 0;        // furthest the pelvis moves backwards (m)
+};
+
+float yawOf(vec3 line) { return std::atan2(-line.z, line.x); }
+float angleDeg(vec3 a, vec3 b) {
+    return rad2deg(std::acos(std::clamp(glm::dot(glm::normalize(a), glm::normalize(b)), -1.0f, 1.0f)));
+}
+
+Figures figures(const Motion& m) {
+    auto J = motionJointPositions(m);
+    const int n = static_cast<int>(J.size());
+    const float ankleRest = m.skeleton.restPositions()[LeftAnkle].y;
+    std::vector<FootContact> c = m.hasContacts() ? m.contacts : rig::detectContacts(m);
+    Figures g;
+    g.pelvisStartY = J[0][Pelvis].y;
+    g.pelvisEndY = J[n - 1][Pelvis].y;
+    vec3 fwd0 = facing(J[0]);
+    float shLo = 1e9f, shHi = -1e9f, hpLo = 1e9f, hpHi = -1e9f, twLo = 1e9f, twHi = -1e9f;
+    double speed = 0;
+    int contactN = 0;
+    vec3 pin[2];
+    bool in[2] = {false, false};
+    for (int f = 0; f < n; ++f) {
+        const auto& j = J[f];
+        g.pelvisMinY = std::min(g.pelvisMinY, j[Pelvis].y);
+        g.pelvisMaxY = std::max(g.pelvisMaxY, j[Pelvis].y);
+        vec3 d = j[Pelvis] - J[0][Pelvis];
+        g.pelvisTravel = std::max(g.pelvisTravel, std::hypot(d.x, d.z));
+        g.pelvisBack = std::max(g.pelvisBack, -glm::dot(d, fwd0));
+        if (f > 0) {
+            g.pelvisMaxStepY = std::max(g.pelvisMaxStepY, std::fabs(j[Pelvis].y - J[f - 1][Pelvis].y));
+            for (int a : {LeftAnkle, RightAnkle}) {
+                vec3 v = (j[a] - J[f - 1][a]) * m.fps;
+                speed += std::hypot(v.x, v.z) / (2.0 * (n - 1));
+                g.footPeakSpeed = std::max(g.footPeakSpeed, glm::length(v));
+            }
+        }
+        for (int s = 0; s < 2; ++s) {
+            int a = s == 0 ? LeftAnkle : RightAnkle;
+            if (c[f][s]) {
+                if (!in[s]) pin[s] = j[a];
+                in[s] = true;
+                g.stanceDrift = std::max(g.stanceDrift, glm::length(j[a] - pin[s]));
+            } else {
+                in[s] = false;
+            }
+            g.footMaxY = std::max(g.footMaxY, j[a].y - ankleRest);
+        }
+        if (c[f][0] || c[f][1]) ++contactN;
+        if (std::min(j[LeftAnkle].y, j[RightAnkle].y) - ankleRest > 0.04f) ++g.airFrames;
+        float sh = rad2deg(yawOf(j[LeftShoulder] - j[RightShoulder])), hp = rad2deg(yawOf(j[LeftHip] - j[RightHip]));
+        float tw = rad2deg(std::remainder(deg2rad(sh - hp), 2.0f * kPi));
+        shLo = std::min(shLo, sh), shHi = std::max(shHi, sh), hpLo = std::min(hpLo, hp), hpHi = std::max(hpHi, hp);
+        twLo = std::min(twLo, tw), twHi = std::max(twHi, tw);
+        vec3 up = j[Neck] - j[Pelvis];
+        vec3 fw = facing(j);
+        float tilt = rad2deg(std::atan2(glm::dot(up, fw), up.y));
+        g.trunkFwd = std::max(g.trunkFwd, tilt);
+        g.trunkBack = std::max(g.trunkBack, -tilt);
+        g.handOverHead = std::max(g.handOverHead, std::max(j[LeftWrist].y, j[RightWrist].y) - j[Head].y);
+        float over = std::min(j[LeftWrist].y, j[RightWrist].y) - j[Head].y;
+        if (over > g.handsOverHead) {
+            g.handsOverHead = over;
+            g.elbowAtTop = 0.5f * (180.0f - angleDeg(j[LeftShoulder] - j[LeftElbow], j[LeftWrist] - j[LeftElbow]) +
+                                   180.0f - angleDeg(j[RightShoulder] - j[RightElbow], j[RightWrist] - j[RightElbow]));
+        }
+        for (int w : {LeftWrist, RightWrist}) g.wristBehind = std::max(g.wristBehind, -glm::dot(j[w] - j[Pelvis], fw));
+    }
+    g.shoulderYaw = shHi - shLo;
+    g.hipYaw = hpHi - hpLo;
+    g.twist = twHi - twLo;
+    g.footSpeed = static_cast<float>(speed);
+    g.contactFrac = static_cast<float>(contactN) / n;
+    return g;
+}
+
+void print(const char* what, const Figures& g) {
+    std::printf("%-22s pelvis y %.2f..%.2f (start %.2f end %.2f, max step %.3f) travel %.2f back %.2f | stance drift %.3f "
+                "contact %.0f%% | feet %.2f m/s peak %.1f m/s high %.2f air %d | yaw sh %.0f hip %.0f twist %.0f | trunk fwd %.0f "
+                "back %.0f | hands-head %.2f (one %.2f) elbow %.0f wrist behind %.2f\n",
+                what, g.pelvisMinY, g.pelvisMaxY, g.pelvisStartY, g.pelvisEndY, g.pelvisMaxStepY, g.pelvisTravel, g.pelvisBack,
+                g.stanceDrift, 100 * g.contactFrac, g.footSpeed, g.footPeakSpeed, g.footMaxY, g.airFrames, g.shoulderYaw,
+                g.hipYaw, g.twist, g.trunkFwd, g.trunkBack, g.handsOverHead, g.handOverHead, g.elbowAtTop, g.wristBehind);
+}
+
+ActionSpec with(const std::string& id, void (*set)(ActionParams&)) {
+    ActionSpec s = spec(id);
+    set(s.params);
+    return s;
+}
+
+Pose lastPoseOf(const ActionSpec& s) { return synthOrDie(s, 1).frames.back(); }
+
+}  // namespace
+
+TEST_CASE("action figures (prints; run with --no-skip)" * doctest::skip()) {
+    for (uint32_t seed = 1; seed <= 2; ++seed) {
+        std::printf("-- seed %u\n", seed);
+        print("climb_stairs", figures(synthOrDie(spec("climb_stairs"), seed)));
+        print("climb_stairs down", figures(synthOrDie(with("climb_stairs", [](ActionParams& p) { p.direction = Direction::Down; }), seed)));
+        print("sit floor", figures(synthOrDie(with("sit_down", [](ActionParams& p) { p.height = TargetHeight::Floor; }), seed)));
+        print("lie_down", figures(synthOrDie(spec("lie_down"), seed)));
+        print("get_up (lying)", figures(synthOrDie(spec("get_up"), seed, lastPoseOf(spec("lie_down")))));
+        print("get_up (floor sit)", figures(synthOrDie(spec("get_up"), seed,
+                                                       lastPoseOf(with("sit_down", [](ActionParams& p) { p.height = TargetHeight::Floor; })))));
+        print("dance", figures(synthOrDie(spec("dance"), seed, std::nullopt, 6.0f)));
+        print("hop", figures(synthOrDie(spec("hop"), seed)));
+        print("punch", figures(synthOrDie(spec("punch"), seed)));
+        print("kick", figures(synthOrDie(spec("kick"), seed)));
+        print("bow", figures(synthOrDie(spec("bow"), seed)));
+        print("wave both", figures(synthOrDie(with("wave", [](ActionParams& p) { p.side = Side::Both; }), seed)));
+        print("wave overhead", figures(synthOrDie(with("wave", [](ActionParams& p) { p.height = TargetHeight::Overhead; }), seed)));
+        print("jump forward", figures(synthOrDie(with("jump", [](ActionParams& p) { p.direction = Direction::Forward; }), seed)));
+        print("jump", figures(synthOrDie(spec("jump"), seed)));
+        print("side_step", figures(synthOrDie(spec("side_step"), seed)));
+        print("kneel", figures(synthOrDie(spec("kneel"), seed)));
+    }
+}
+
+// Largest sole drift over any contact interval: per interval, the stiller of heel and ball (a
+// rolling foot pivots on one of them), from where the interval starts (m).
+float stanceSoleDrift(const Motion& m) {
+    float worst = 0.0f;
+    for (int sd = 0; sd < 2; ++sd) {
+        Side side = sd == 0 ? Side::Left : Side::Right;
+        rig::SolePoints pin{};
+        float heel = 0.0f, toe = 0.0f;
+        for (int f = 0; f < m.numFrames(); ++f) {
+            if (!m.contacts[f][sd]) {
+                worst = std::max(worst, std::min(heel, toe));
+                heel = toe = 0.0f;
+                continue;
+            }
+            rig::SolePoints s = rig::solePoints(m.skeleton, m.frames[f], side);
+            if (f == 0 || !m.contacts[f - 1][sd]) pin = s;
+            heel = std::max(heel, glm::length(s.heel - pin.heel));
+            toe = std::max(toe, glm::length(s.toe - pin.toe));
+        }
+        worst = std::max(worst, std::min(heel, toe));
+    }
+    return worst;
+}
+
+TEST_CASE("stairs: one 17 cm tread per step, the stance foot fixed on it, the pelvis rising once per step, no jump") {
+    for (uint32_t seed = 1; seed <= 3; ++seed) {
+        CAPTURE(seed);
+        ActionSpec s = spec("climb_stairs");
+        s.params.count = 4;
+        Motion m = synthOrDie(s, seed);
+        auto J = motionJointPositions(m);
+        Figures g = figures(m);
+        CHECK(g.pelvisMaxStepY < 0.03f);               // was a 38 cm jump in one frame
+        CHECK(stanceSoleDrift(m) < 0.03f);
+        CHECK(g.pelvisEndY - g.pelvisStartY == doctest::Approx(4 * 0.17f).epsilon(0.08));
+        // Every contact starts on a tread: a whole number of 17 cm rises above the floor.
+        int starts = 0;
+        for (int f = 1; f < m.numFrames(); ++f)
+            for (int sd = 0; sd < 2; ++sd)
+                if (m.contacts[f][sd] && !m.contacts[f - 1][sd]) {
+                    rig::SolePoints sp = rig::solePoints(m.skeleton, m.frames[f], sd == 0 ? Side::Left : Side::Right);
+                    float h = std::min(sp.heel.y, sp.toe.y) / 0.17f;
+                    CHECK(std::fabs(h - std::round(h)) < 0.2f);
+                    ++starts;
+                }
+        CHECK(starts >= 4);
+        // The pelvis climbs: it never drops more than 5 cm (the gait's knee bend) below the height reached.
+        float top = J[0][Pelvis].y;
+        for (const auto& j : J) {
+            top = std::max(top, j[Pelvis].y);
+            CHECK(j[Pelvis].y > top - 0.05f);
+        }
+        ActionSpec d = s;
+        d.params.direction = Direction::Down;
+        Figures gd = figures(synthOrDie(d, seed));
+        CHECK(gd.pelvisStartY - gd.pelvisEndY == doctest::Approx(4 * 0.17f).epsilon(0.08));
+        CHECK(gd.pelvisMaxStepY < 0.045f);
+    }
+}
+
+TEST_CASE("floor: sitting on the floor puts the pelvis below 0.25 m; getting up uses the hands, the pelvis over the support") {
+    ActionSpec sitFloor = spec("sit_down");
+    sitFloor.params.height = TargetHeight::Floor;
+    for (uint32_t seed = 1; seed <= 3; ++seed) {
+        CAPTURE(seed);
+        Motion sit = synthOrDie(sitFloor, seed);
+        CHECK(figures(sit).pelvisMinY < 0.25f);
+        Motion up = synthOrDie(spec("get_up"), seed, sit.frames.back());
+        auto J = motionJointPositions(up);
+        CHECK(J.back()[Pelvis].y > 0.85f);
+        float handLow = 1e9f;
+        for (const auto& j : J) handLow = std::min(handLow, std::max(j[LeftHand].y, j[RightHand].y));
+        CHECK(handLow < 0.12f);  // both hands on the floor at some point (the hand joint is ~5 cm above the palm)
+        // Once the seat is off the floor (pelvis joint above 0.35 m: sitting pitched forward it is
+        // up to ~0.32 m) and the pelvis still low, it is over the support:
+        // along the facing, not behind the feet's heels and the hands on the floor.
+        vec3 fw = facing(J[0]);
+        for (size_t f = 0; f < J.size(); ++f) {
+            const auto& j = J[f];
+            if (j[Pelvis].y < 0.35f || j[Pelvis].y > 0.6f) continue;
+            float back = 1e9f;
+            for (int a : {LeftAnkle, RightAnkle}) back = std::min(back, glm::dot(j[a], fw) - 0.06f);
+            for (int h : {LeftHand, RightHand})
+                if (j[h].y < 0.12f) back = std::min(back, glm::dot(j[h], fw));
+            CAPTURE(f);
+            CHECK(glm::dot(j[Pelvis], fw) > back - 0.05f);
+        }
+    }
+}
