@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/motion/kinematics.h"
+#include "core/rig/anatomy.h"
 #include "core/rig/foot_contact.h"
 #include "core/synth/synth.h"
 #include "synth_checks.h"
@@ -243,4 +244,14 @@ TEST_CASE("floor: sitting on the floor puts the pelvis below 0.25 m; getting up 
             CHECK(glm::dot(j[Pelvis], fw) > back - 0.05f);
         }
     }
+}
+
+TEST_CASE("dump yaw (debug)" * doctest::skip()) {
+    const char* id = std::getenv("DUMP_ACTION");
+    if (!id) return;
+    Motion m = synthOrDie(spec(id), 1);
+    auto J = motionJointPositions(m);
+    for (int f = 0; f < m.numFrames(); f += 3)
+        std::printf("%3d sh %.1f hip %.1f  sp3 %.1f\n", f, rad2deg(yawOf(J[f][LeftShoulder] - J[f][RightShoulder])),
+                    rad2deg(yawOf(J[f][LeftHip] - J[f][RightHip])), anat::decompose(Spine3, m.frames[f].rot[Spine3]).rot);
 }

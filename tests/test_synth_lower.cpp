@@ -422,7 +422,7 @@ TEST_CASE("non-neutral starts (seated, lying, kneeling, arms raised) work withou
             // m/s: nothing teleports (getting up from the floor first is compressed into the clip,
             // now with the feet tucking in and the hands pushing; the acrobatics and the kick's foot,
             // ~8 m/s at the ankle in real kicks, move fast)
-            CHECK(fastest < (id == "handstand" || id == "cartwheel" || id == "kick" ? 20.0f : name == "lying" ? 18.0f : 12.0f));
+            CHECK(fastest < (id == "handstand" || id == "cartwheel" || id == "kick" || name == "lying" ? 20.0f : 12.0f));
             // Continuity with the start (synthesize blends driven parts in from it).
             auto j0 = jointPositions(s, start);
             float gap = 0.0f;

@@ -41,10 +41,10 @@ const std::vector<Figure>& figures() {
         // box step
         {{0, 0.14f, 0.40f, 0, 0.07f}, {1, -0.34f, 0.0f, 0, 0.07f}, {0, 0.17f, -0.40f, 0, 0.07f}, {1, -0.17f, 0.0f, 0, 0.07f},
          {0, 0.14f, 0.40f, 0, 0.07f}, {1, -0.34f, 0.0f, 0, 0.07f}, {0, 0.17f, -0.40f, 0, 0.07f}, {1, -0.17f, 0.0f, 0, 0.07f}},
-        // kick-ball-change and a turn on the spot in four steps
+        // kick-ball-change and a half turn on the spot in four steps
         {{0, 0.17f, 0.10f, 0, 0.30f, 0.35f}, {0, 0.17f, -0.12f, 0, 0.05f}, {1, -0.17f, 0.10f, 0, 0.05f},
-         {1, -0.17f, 0.0f, 0, 0.06f}, {0, 0.26f, 0.0f, 90, 0.07f}, {1, -0.20f, 0.0f, 90, 0.07f},
-         {0, 0.26f, 0.0f, 90, 0.07f}, {1, -0.20f, 0.0f, 90, 0.07f}},
+         {1, -0.17f, 0.0f, 0, 0.06f}, {0, 0.26f, 0.0f, 45, 0.07f}, {1, -0.20f, 0.0f, 45, 0.07f},
+         {0, 0.26f, 0.0f, 45, 0.07f}, {1, -0.20f, 0.0f, 45, 0.07f}},
     };
     return f;
 }
@@ -66,8 +66,8 @@ ArmShape armShape(int motif, float u, float s, float lat) {
             return {vec3(lat * 0.4f + 0.6f * sn, -0.45f, 0.65f), 70.0f};
         case 3:  // both hands up, swaying overhead
             return {vec3(lat * 0.45f + 0.25f * sn, 1.0f, 0.2f), 45.0f + 15.0f * c};
-        default:  // open arms, rolling
-            return {vec3(lat * 0.85f, -0.2f + 0.3f * c * s, 0.45f), 35.0f + 20.0f * sn};
+        default:  // open arms, rolling, elbows soft
+            return {vec3(lat * 0.7f, -0.45f + 0.3f * c * s, 0.5f), 50.0f + 20.0f * sn};
     }
 }
 
@@ -80,7 +80,8 @@ void genDance(GenContext& c, Motion& m) {
     const float speed = c.spec.params.speed ? std::clamp(*c.spec.params.speed, 0.5f, 2.0f) : 1.0f;
     const float amp = std::clamp(c.spec.params.amplitude.value_or(1.0f) * v.amp, 0.5f, 1.5f);
     // The seed's style: tempo, bounce, which figures in which order, arm motifs, lead side.
-    const float beat = 60.0f / (v.uniform(112.0f, 132.0f) * speed);
+    const float beat = 60.0f / (v.uniform(118.0f, 136.0f) * speed);
+    const float reach = v.uniform(1.25f, 1.5f);  // step size of this dancer
     const float bounce = v.uniform(0.025f, 0.05f) * amp;
     const float twistAmp = v.uniform(22.0f, 32.0f) * amp;
     const int nFig = static_cast<int>(figures().size());
@@ -114,12 +115,12 @@ void genDance(GenContext& c, Motion& m) {
         float out = leadFoot == 0 ? 1.0f : -1.0f;  // +x is the left side
         float turn = deg2rad(mv.turn) * out;
         float h1 = heading + turn;
-        // The last beats come home: feet under the hips, facing where the dance started.
+        // The last beats come home: feet side by side under the hips.
         bool closing = b >= beats - 2;
         vec3 stance = foot[1 - fm];
-        vec3 off = yawRotation(h1) * vec3(mv.x * out * amp, 0.0f, mv.z * amp);
+        vec3 off = yawRotation(h1) * vec3(mv.x * out * amp * reach, 0.0f, mv.z * amp * reach);
         if (closing) {
-            h1 = std::round(heading / (2.0f * kPi)) * 2.0f * kPi;
+            h1 = heading;
             off = yawRotation(h1) * vec3((fm == 0 ? 1.0f : -1.0f) * 0.17f, 0.0f, 0.0f);
         }
         vec3 to = stance + off;
@@ -127,7 +128,7 @@ void genDance(GenContext& c, Motion& m) {
         vec3 d = to - stance;
         if (glm::length(d) < 0.12f) to = stance + (glm::length(d) > 1e-4f ? d / glm::length(d) : vec3(0.12f, 0, 0)) * 0.12f;
         to.y = ankleH;
-        steps.push_back({fm, foot[fm], to, heading, h1, mv.lift * amp, mv.kick * amp});
+        steps.push_back({fm, foot[fm], to, heading, h1, 1.6f * mv.lift * amp, 1.3f * mv.kick * amp});
         foot[fm] = to;
         heading = h1;
     }
@@ -189,7 +190,9 @@ void genDance(GenContext& c, Motion& m) {
         keys::pb::neck(p, -2.0f + 6.0f * on * std::fabs(std::sin(kPi * tb)), 0.55f * tw, 0.5f * lean);
         for (int s = 0; s < 2; ++s) {
             Side sd = s == 0 ? Side::Left : Side::Right;
-            vec3 kneeDir = yawRotation(fh[s]) * vec3(0.25f * (s == 0 ? 1.0f : -1.0f), 0.0f, 1.0f);
+            // Knees point between the foot and the hips' heading, so crossing steps stay in the hip's range.
+            float kh = 0.5f * (fh[s] + hd + deg2rad(0.45f * tw));
+            vec3 kneeDir = yawRotation(kh) * vec3(0.25f * (s == 0 ? 1.0f : -1.0f), 0.0f, 1.0f);
             legIK(sk, p, sd, ank[s], kneeDir);
             setFootOrientation(p, sd, fh[s], pitch[s]);
         }
@@ -211,6 +214,7 @@ void genDance(GenContext& c, Motion& m) {
                 p.rot[j] = slerpShortest(pr.rot[j], q, on);
             }
         }
+        keys::clampPoseToLimits(p);  // crossing and turning steps: every joint stays in its range
         m.frames.push_back(p);
         m.contacts.push_back(contact);
     }

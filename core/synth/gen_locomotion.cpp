@@ -286,9 +286,9 @@ void hop(GenContext& c, Motion& m) {
     const float rise = std::clamp(0.12f * c.var.amp * c.spec.params.amplitude.value_or(1.0f), 0.05f, 0.2f);
     const float tuck = 0.11f * c.var.jitter(1.0f, 0.15f);  // the stance foot draws up in flight
     const float v0 = std::sqrt(2.0f * g * rise), Tf = 2.0f * v0 / g;
-    const float Tg = 0.24f / tempo, prep = 0.35f, settle = 0.4f;
-    const float lead = 0.45f, period = Tf + Tg;
-    if (n < 0) n = std::max(1, static_cast<int>((c.duration - lead - prep - settle - 0.2f + Tg) / period));
+    const float Tg = 0.24f / tempo, prep = 0.3f, settle = 0.35f;
+    const float lead = 0.35f, period = Tf + Tg;
+    if (n < 0) n = std::max(1, static_cast<int>((c.duration - lead - prep - settle + Tg) / period));
     n = std::min(n, std::max(1, static_cast<int>((c.duration - lead - prep - settle + Tg) / period)));
     // Travel per hop along the asked direction ("hop sideways to the right", "hop backwards").
     const auto dir = c.spec.params.direction;

@@ -185,7 +185,7 @@ void floorSitToStand(Seq& q) {
         l.knee = 145.0f;
         l.abd = 14.0f;
     }
-    q.add(0.6f * P, tuck, kPalms | cbit(Contact::Seat), Ease::MinJerk);
+    q.add(0.5f * P, tuck, kPalms | cbit(Contact::Seat), Ease::MinJerk);
     tuck.spineTwist = 6.0f * side;
     // The trunk comes forward and the hands go down in front, beside the feet...
     BodyAngles reach = tuck;
@@ -193,7 +193,7 @@ void floorSitToStand(Seq& q) {
     reach.spineFlex = 36.0f;
     reach.neckFlex = -14.0f;
     palmsToFloor(reach, Contact::Seat, 0.4f + 0.05f * side, 0.6f, 12.0f);
-    q.add(0.45f * P, reach, kFeet | cbit(Contact::Seat), Ease::MinJerk);
+    q.add(0.4f * P, reach, kFeet | cbit(Contact::Seat), Ease::MinJerk);
     // ...and the body rolls forward over the feet onto the hands: the pelvis leaves the floor
     // only once it is over the support of the feet and hands.
     BodyAngles roll = squatAngles(1.0f);
@@ -206,7 +206,7 @@ void floorSitToStand(Seq& q) {
         l.abd = 14.0f;
     }
     palmsToFloor(roll, Contact::LSole, 0.35f + 0.05f * side, 0.35f, 12.0f);
-    q.add(0.6f * P, roll, kFeet | kPalms, Ease::Out);  // the pelvis comes forward early, then up
+    q.add(0.5f * P, roll, kFeet | kPalms, Ease::Out);  // the pelvis comes forward early, then up
     BodyAngles crouch = squatAngles(1.0f);
     crouch.pitch = 34.0f;
     crouch.spineFlex = 30.0f;
@@ -220,12 +220,12 @@ void floorSitToStand(Seq& q) {
         crouch.arm[i].dir = vec3(i == 0 ? 0.3f : -0.3f, -0.8f, 0.5f);
         crouch.arm[i].elbow = 25.0f;
     }
-    q.add(0.45f * P, crouch, kFeet, Ease::MinJerk);
+    q.add(0.35f * P, crouch, kFeet, Ease::MinJerk);
     BodyAngles mid = squatAngles(0.5f);
     mid.pitch = 22.0f;
     mid.spineFlex = 14.0f;
-    q.add(0.55f * P, mid, kFeet, Ease::Linear);
-    q.add(0.6f * P, vary(q, standAngles(), 0.5f), kFeet, Ease::Out);
+    q.add(0.45f * P, mid, kFeet, Ease::Linear);
+    q.add(0.55f * P, vary(q, standAngles(), 0.5f), kFeet, Ease::Out);
 }
 
 // Standing to sitting on the floor: squat down, hands reach back, sit.
@@ -447,7 +447,7 @@ void genKneel(GenContext& c, Motion& m) {
     q.pace = q.fit(both ? 2.2f : 1.3f, 0.4f);
     float P = q.pace;
     Side f = other(k);
-    q.add(0.55f * P, vary(q, pose("kneel.back", k)), sole(f), Ease::MinJerk);
+    q.add(0.55f * P, vary(q, pose("kneel.back", k)), sole(f) | sole(k), Ease::MinJerk);  // the rear foot stays down, on its ball
     BodyAngles half = halfKneelAngles(k);
     q.add(0.75f * P, vary(q, half), sole(f) | knee(k), Ease::MinJerk);
     if (both) {
@@ -722,7 +722,7 @@ void genKick(GenContext& c, Motion& m) {
             ch.pitch = -10.0f;
             ch.spineFlex = -4.0f;
             ch.yaw = -10.0f * ks;
-            ch.spineTwist = 10.0f * ks;
+            ch.spineTwist = 14.0f * ks;
             ch.L(k).hip = std::min(96.0f * a, 112.0f);
             ch.L(k).knee = 118.0f;
             ch.L(k).ankle = -20.0f;
@@ -731,7 +731,7 @@ void genKick(GenContext& c, Motion& m) {
             ex.spineFlex = -12.0f;
             ex.neckFlex = 14.0f;  // the eyes stay on the target
             ex.yaw = -22.0f * ks * a;
-            ex.spineTwist = 22.0f * ks * a;
+            ex.spineTwist = 38.0f * ks * a;  // the shoulders turn against the hips
             ex.L(k).hip = std::min(112.0f * a, 118.0f);
             ex.L(k).knee = 4.0f;
             ex.L(k).ankle = -35.0f;

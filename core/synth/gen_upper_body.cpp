@@ -116,16 +116,27 @@ void genLean(Kit& k, Motion& m) {
 }
 
 void genBow(Kit& k, Motion& m) {
-    float F = std::clamp(52.0f * k.amp, 25.0f, 90.0f);
+    float F = std::clamp(60.0f * k.amp, 25.0f, 90.0f);  // real bows: trunk ~34 deg from vertical
     Env env = gestureEnv(k, 0.75f, 0.9f);
     // Hold at the bottom about half a second, the rest of the time stays upright.
     float holdS = std::min(0.5f / k.tempo, 0.3f * env.window());
     float down0 = std::max(env.a0, env.r0 - holdS - (env.a1 - env.a0));
     Env bow{down0, down0 + (env.a1 - env.a0), env.r0, env.r1};
+    // The arms hang straight down from the shoulders (or, seeded, the hands clasp in front of the
+    // thighs) instead of turning with the chest; the pelvis shifts back to balance the trunk.
+    const bool clasp = k.c.var.uniform(0.0f, 1.0f) < 0.45f;
+    const float back = k.c.var.uniform(0.04f, 0.07f) * std::min(k.amp, 1.3f);
     k.run(m, [&](Body& b, float t) {
         float w = bow(t);
+        b.pose().root.z -= back * w;
         b.spine(F * w, 0.0f, 0.0f);
         b.head(14.0f * w, 0.0f, 0.0f);
+        for (Side s : {Side::Left, Side::Right}) {
+            vec3 sh = b.chestPoint(s, k.shoulder);
+            vec3 target = sh + vec3(-0.04f * sideSign(s), -0.5f, 0.05f);
+            if (clasp) target = b.pose().root + vec3(0.025f * sideSign(s), -0.12f, 0.2f);
+            b.arm(s, sweep(k.rest(s), b.armVecToWorld(s, target), w), mixDir(k.restP(s), vec3(0.4f, -0.6f, -0.6f), w));
+        }
     });
 }
 
@@ -360,17 +371,27 @@ void genWave(Kit& k, Motion& m) {
     float lean = k.c.var.uniform(6.0f, 16.0f);          // forearm tilted forward of vertical
     float L1 = upperArmLen(k), L2 = forearmLen(k);
     vec3 ua = dirOf(elev, 90.0f - fwd);
-    vec3 E = L1 * ua;
+    // Two hands: not mirrored. The second arm rises a little later, waves out of phase and a
+    // little lower or higher (seeded); on the way up each arm leads with the elbow (the arm is
+    // shorter mid-transit: the elbow bends) instead of swinging up straight through the T-pose.
+    const std::vector<Side> arms = k.arms();
+    const float lag = k.c.var.uniform(0.05f, 0.12f), phaseOff = k.c.var.uniform(0.15f, 0.35f);
+    const float elevOff = k.c.var.uniform(-8.0f, 8.0f);
     k.run(m, [&](Body& b, float t) {
-        float w = env(t);
-        float osc = window(t, env.a1 - 0.15f, env.r0 + 0.15f, 0.3f);
-        float s = std::sin(kTwoPi * hz * (t - env.a1));
-        float phi = deg2rad(8.0f + A * osc * s);
-        vec3 fa(std::sin(phi), std::cos(phi) * std::cos(deg2rad(lean)), std::cos(phi) * std::sin(deg2rad(lean)));
-        vec3 target = E + L2 * fa;
-        for (Side sd : k.arms()) {
+        for (size_t ai = 0; ai < arms.size(); ++ai) {
+            Side sd = arms[ai];
+            const bool second = ai == 1;
+            float ta = second ? t - lag : t;
+            float w = env(ta);
+            float osc = window(ta, env.a1 - 0.15f, env.r0 + 0.15f, 0.3f);
+            float s = std::sin(kTwoPi * hz * (t - env.a1) - (second ? kTwoPi * phaseOff : 0.0f));
+            float phi = deg2rad(8.0f + A * osc * s);
+            vec3 fa(std::sin(phi), std::cos(phi) * std::cos(deg2rad(lean)), std::cos(phi) * std::sin(deg2rad(lean)));
+            vec3 uaS = second ? dirOf(elev + elevOff, 90.0f - fwd) : ua;
+            vec3 target = L1 * uaS + L2 * fa;
+            vec3 v = sweep(k.rest(sd), target, w) * (1.0f - 0.22f * std::sin(kPi * w));  // elbow bends in transit
             b.collar(sd, 6.0f * w);
-            b.arm(sd, sweep(k.rest(sd), target, w), mixDir(k.restP(sd), ua, w));
+            b.arm(sd, v, mixDir(k.restP(sd), uaS, w));
             b.palm(sd, {0.0f, 0.0f, 1.0f}, w);
             // The hand lags the forearm a little: ulnar/radial deviation out of phase.
             b.wrist(sd, -8.0f * w, 12.0f * osc * std::sin(kTwoPi * hz * (t - env.a1) - 0.8f));
@@ -447,13 +468,17 @@ void punchSeries(Kit& k, Motion& m, const std::vector<Side>& order, float period
             float e = tl < ext ? minJerk(tl / ext) : (tl < ext + holdS ? 1.0f : 1.0f - minJerk((tl - ext - holdS) / ret));
             Side s = order[static_cast<size_t>(i) % order.size()];
             x[s == Side::Right] = e;
-            rot = -sideSign(s) * (boxing ? 16.0f : 14.0f) * k.amp * e;  // the punching shoulder drives forward
+            // The punching shoulder drives forward: real punches turn the trunk ~30 deg.
+            rot = -sideSign(s) * (boxing ? 16.0f : 26.0f) * k.amp * e;
             flex = 4.0f * e;
         }
         b.spine(flex + (boxing ? 5.0f * w : 0.0f), 0.0f, rot);
         for (Side s : order) {
             float e = x[s == Side::Right];
-            vec3 g = glm::mix(k.pt(guard), hit, e);
+            // The fist goes to the target ahead while the chest turns: the hit is turned back by
+            // the trunk rotation (chest frame, about its vertical).
+            vec3 hitS = outward(s, yawRotation(deg2rad(-rot)) * outward(s, hit));
+            vec3 g = glm::mix(k.pt(guard), hitS, e);
             vec3 pole = glm::mix(vec3(0.5f, -1.0f, -0.2f), vec3(0.6f, -0.6f, -0.5f), e);
             b.arm(s, sweep(k.rest(s), g, w), mixDir(k.restP(s), pole, w));
             b.palm(s, glm::mix(vec3(-1.0f, 0.0f, 0.0f), vec3(0.0f, -1.0f, 0.0f), e), w);
