@@ -246,12 +246,100 @@ TEST_CASE("floor: sitting on the floor puts the pelvis below 0.25 m; getting up 
     }
 }
 
-TEST_CASE("dump yaw (debug)" * doctest::skip()) {
-    const char* id = std::getenv("DUMP_ACTION");
-    if (!id) return;
-    Motion m = synthOrDie(spec(id), 1);
+TEST_CASE("dance: steps that travel, weight over the stance foot, hips and shoulders twisting; seeds change the style") {
+    std::vector<std::vector<vec3>> wrists;
+    for (uint32_t seed = 1; seed <= 3; ++seed) {
+        CAPTURE(seed);
+        Motion m = synthOrDie(spec("dance"), seed, std::nullopt, 6.0f);
+        Figures g = figures(m);
+        CHECK(g.footSpeed > 0.22f);   // was 0.19 m/s (step-touch in place); real 0.73-0.80
+        CHECK(g.twist > 35.0f);       // was 13 deg; real ~60
+        CHECK(g.footMaxY > 0.1f);     // knee lifts and kicks (was 0.07)
+        CHECK(stanceSoleDrift(m) < 0.04f);  // planted feet; a turn pivots the foot about the ankle (ball moves <= 4 cm)
+        // The arm figure, time-averaged wrist positions relative to the pelvis (not timing).
+        auto J = motionJointPositions(m);
+        std::vector<vec3> w(2, vec3(0.0f));
+        for (const auto& j : J) {
+            quat inv = glm::inverse(yawRotation(std::atan2(facing(j).x, facing(j).z)));
+            w[0] += inv * (j[LeftWrist] - j[Pelvis]) / static_cast<float>(J.size());
+            w[1] += inv * (j[RightWrist] - j[Pelvis]) / static_cast<float>(J.size());
+        }
+        wrists.push_back(w);
+    }
+    float best = 0.0f;
+    for (int a = 0; a < 3; ++a)
+        for (int b = a + 1; b < 3; ++b)
+            best = std::max(best, glm::length(wrists[a][0] - wrists[b][0]) + glm::length(wrists[a][1] - wrists[b][1]));
+    CHECK(best > 0.08f);
+}
+
+TEST_CASE("hop: a clear flight each hop (~25 cm foot clearance), the stance knee absorbing the landing") {
+    for (uint32_t seed = 1; seed <= 3; ++seed) {
+        CAPTURE(seed);
+        ActionSpec s = spec("hop");
+        s.params.count = 3;
+        Motion m = synthOrDie(s, seed);
+        auto J = motionJointPositions(m);
+        const float ankleRest = m.skeleton.restPositions()[LeftAnkle].y;
+        // Flights: both feet off the floor (> 4 cm), counted as separate runs of frames.
+        int flights = 0, run = 0, longest = 0;
+        float clear = 0.0f, kneeMax = 0.0f;
+        for (const auto& j : J) {
+            float low = std::min(j[LeftAnkle].y, j[RightAnkle].y) - ankleRest;
+            if (low > 0.04f) {
+                if (run++ == 0) ++flights;
+                longest = std::max(longest, run);
+            } else {
+                run = 0;
+            }
+            clear = std::max(clear, j[RightAnkle].y - ankleRest);
+            vec3 a = j[RightHip] - j[RightKnee], b = j[RightAnkle] - j[RightKnee];
+            if (low < 0.02f) kneeMax = std::max(kneeMax, 180.0f - angleDeg(a, b));
+        }
+        CHECK(flights == 3);           // was 5 airborne frames in all
+        CHECK(longest >= 5);
+        CHECK(clear > 0.2f);           // was 6 cm
+        CHECK(kneeMax > 30.0f);        // the stance knee bends on the ground
+    }
+}
+
+TEST_CASE("strikes, bow, waves, jumps: the reviewed figures") {
+    for (uint32_t seed = 1; seed <= 3; ++seed) {
+        CAPTURE(seed);
+        Figures kick = figures(synthOrDie(spec("kick"), seed));
+        CHECK(kick.footMaxY > 0.9f);     // was 0.78 m; real ~1.0
+        CHECK(kick.trunkBack > 22.0f);   // was 14 deg; real ~33
+        CHECK(kick.twist > 25.0f);       // was none; real ~44
+        Figures bow = figures(synthOrDie(spec("bow"), seed));
+        CHECK(bow.trunkFwd > 30.0f);     // real ~34
+        CHECK(bow.pelvisBack > 0.03f);   // the pelvis shifts back
+        CHECK(bow.wristBehind < 0.1f);   // the arms no longer stick out backwards with the chest
+        Figures punch = figures(synthOrDie(spec("punch"), seed));
+        CHECK(punch.shoulderYaw > 20.0f);  // real ~30
+        ActionSpec both = spec("wave");
+        both.params.side = Side::Both;
+        Figures wave = figures(synthOrDie(both, seed));
+        CHECK(wave.handsOverHead > 0.0f);  // both hands at or above the head
+        CHECK(wave.elbowAtTop > 30.0f);    // with bent elbows
+        ActionSpec fwd = spec("jump");
+        fwd.params.direction = Direction::Forward;
+        Figures jf = figures(synthOrDie(fwd, seed)), jp = figures(synthOrDie(spec("jump"), seed));
+        CHECK(jf.pelvisStartY - jf.pelvisMinY > 0.2f);  // absorbing landing (was 12 cm)
+        CHECK(jf.pelvisTravel > 0.5f);
+        CHECK(jf.trunkFwd > jp.trunkFwd + 3.0f);         // take-off lean, not the in-place jump shifted
+    }
+}
+
+TEST_CASE("two-hand waves are not mirrored: the arms differ in phase and height") {
+    ActionSpec both = spec("wave");
+    both.params.side = Side::Both;
+    Motion m = synthOrDie(both, 2);
     auto J = motionJointPositions(m);
-    for (int f = 0; f < m.numFrames(); f += 3)
-        std::printf("%3d sh %.1f hip %.1f  sp3 %.1f\n", f, rad2deg(yawOf(J[f][LeftShoulder] - J[f][RightShoulder])),
-                    rad2deg(yawOf(J[f][LeftHip] - J[f][RightHip])), anat::decompose(Spine3, m.frames[f].rot[Spine3]).rot);
+    float diff = 0.0f;
+    for (const auto& j : J) {
+        vec3 l = j[LeftWrist] - j[Pelvis], r = j[RightWrist] - j[Pelvis];
+        r.x = -r.x;  // mirror the right hand onto the left side
+        diff = std::max(diff, glm::length(l - r));
+    }
+    CHECK(diff > 0.05f);
 }
