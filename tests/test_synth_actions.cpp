@@ -13,6 +13,7 @@
 #include "core/motion/kinematics.h"
 #include "core/rig/anatomy.h"
 #include "core/rig/foot_contact.h"
+#include "core/rig/joint_rate.h"
 #include "core/synth/synth.h"
 #include "synth_checks.h"
 
@@ -342,4 +343,23 @@ TEST_CASE("two-hand waves are not mirrored: the arms differ in phase and height"
         diff = std::max(diff, glm::length(l - r));
     }
     CHECK(diff > 0.05f);
+}
+
+TEST_CASE("no one-frame joint change above the bound in the rebuilt variants x 3 seeds (stairs down, floor, jump forward, two-hand wave)") {
+    ActionSpec down = spec("climb_stairs"), floorSit = spec("sit_down"), jf = spec("jump"), both = spec("wave"), over = spec("wave");
+    down.params.direction = Direction::Down;
+    floorSit.params.height = TargetHeight::Floor;
+    jf.params.direction = Direction::Forward;
+    both.params.side = Side::Both;
+    over.params.height = TargetHeight::Overhead;
+    for (uint32_t seed = 1; seed <= 3; ++seed) {
+        CAPTURE(seed);
+        Motion sit = synthOrDie(floorSit, seed);
+        for (const Motion& m : {synthOrDie(down, seed), sit, synthOrDie(spec("get_up"), seed, sit.frames.back()),
+                                synthOrDie(jf, seed), synthOrDie(both, seed), synthOrDie(over, seed)}) {
+            rig::JointStep s = rig::largestJointStep(m);
+            CAPTURE(s.joint);
+            CHECK(s.deg <= rig::kMaxJointStepDeg);
+        }
+    }
 }
