@@ -7,7 +7,10 @@
 #include "core/io/tinygltf.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <fstream>
+#include <functional>
 #include <map>
 #include <sstream>
 
@@ -16,6 +19,7 @@
 
 #include "core/io/character.h"
 #include "core/motion/kinematics.h"
+#include "support.h"
 #include "synth_checks.h"
 
 using namespace mar;
@@ -25,17 +29,24 @@ using mar::test::synthOrDie;
 namespace {
 
 struct Bone {
-    const char* name;
-    const char* parent;
-    vec3 pos;  // world rest position
+    std::string name;
+    std::string parent;  // "" at the root
+    vec3 pos;            // world rest position
 };
 
 constexpr float kLeg = 1.2f;
 
-std::vector<Bone> mixamoBones() {
+// Leg proportions of a test rig relative to ours: hip width, thigh, shin, ankle-to-toe (and ankle height).
+struct LegScale {
+    float hipWidth = kLeg, thigh = kLeg, shin = kLeg, foot = kLeg;
+};
+
+std::vector<Bone> mixamoBones(LegScale ls = {}) {
     auto o = defaultSkeleton().restPositions();
-    auto leg = [&](int j) { return kLeg * o[j]; };  // legs (and hips height) 1.2x about the floor
-    vec3 hips = leg(Pelvis);
+    // The hips stand so the ankles are at `foot` x our ankle height: the legs reach the floor.
+    vec3 hips = kLeg * o[Pelvis];
+    hips.y = ls.foot * o[LeftAnkle].y - (ls.hipWidth * (o[LeftHip].y - o[Pelvis].y) + ls.thigh * (o[LeftKnee].y - o[LeftHip].y) +
+                                        ls.shin * (o[LeftAnkle].y - o[LeftKnee].y));
     auto up = [&](int j) { return hips + (o[j] - o[Pelvis]); };  // spine and head our size
     std::vector<Bone> b = {
         {"mixamorig:Hips", "", hips},
@@ -52,17 +63,17 @@ std::vector<Bone> mixamoBones() {
         int ankle = s == 0 ? LeftAnkle : RightAnkle, foot = s == 0 ? LeftFoot : RightFoot;
         int collar = s == 0 ? LeftCollar : RightCollar, sh = s == 0 ? LeftShoulder : RightShoulder;
         int el = s == 0 ? LeftElbow : RightElbow, wr = s == 0 ? LeftWrist : RightWrist;
-        static std::vector<std::string> names;  // keep the c_str()s alive
-        auto nm = [&](const std::string& n) { names.push_back("mixamorig:" + side + n); return names.back().c_str(); };
-        names.reserve(64);
-        const char* upLeg = nm("UpLeg"); const char* lLeg = nm("Leg"); const char* f = nm("Foot"); const char* toe = nm("ToeBase");
-        b.push_back({upLeg, "mixamorig:Hips", leg(hip) + (hips - leg(Pelvis))});
-        b.push_back({lLeg, upLeg, leg(knee)});
-        b.push_back({f, lLeg, leg(ankle)});
-        b.push_back({toe, f, leg(foot)});
+        auto nm = [&](const std::string& n) { return "mixamorig:" + side + n; };
+        const std::string upLeg = nm("UpLeg"), lLeg = nm("Leg"), f = nm("Foot"), toe = nm("ToeBase");
+        vec3 ph = hips + ls.hipWidth * (o[hip] - o[Pelvis]);
+        vec3 pk = ph + ls.thigh * (o[knee] - o[hip]);
+        vec3 pa = pk + ls.shin * (o[ankle] - o[knee]);
+        b.push_back({upLeg, "mixamorig:Hips", ph});
+        b.push_back({lLeg, upLeg, pk});
+        b.push_back({f, lLeg, pa});
+        b.push_back({toe, f, pa + ls.foot * (o[foot] - o[ankle])});
         // Arms hang down from the shoulder: the same bone lengths as ours, straight below.
-        const char* shoulder = nm("Shoulder"); const char* arm = nm("Arm"); const char* fore = nm("ForeArm"); const char* hand = nm("Hand");
-        const char* finger = nm("HandIndex1");
+        const std::string shoulder = nm("Shoulder"), arm = nm("Arm"), fore = nm("ForeArm"), hand = nm("Hand"), finger = nm("HandIndex1");
         vec3 ps = up(sh);
         float ua = glm::length(o[el] - o[sh]), fa = glm::length(o[wr] - o[el]);
         b.push_back({shoulder, "mixamorig:Spine2", up(collar)});
@@ -93,8 +104,7 @@ void putFloats(tinygltf::Model& m, const std::vector<float>& v, int type, int co
 
 // The character glb: bones with arbitrary world rest rotations (as Blender's bone frames are), one
 // triangle per bone skinned to it; `withSkin` false leaves the skin out.
-std::vector<uint8_t> makeCharacter(bool withSkin) {
-    std::vector<Bone> bones = mixamoBones();
+std::vector<uint8_t> makeCharacterFrom(const std::vector<Bone>& bones, bool withSkin) {
     tinygltf::Model m;
     m.asset.version = "2.0";
     m.buffers.emplace_back();
@@ -109,7 +119,7 @@ std::vector<uint8_t> makeCharacter(bool withSkin) {
     for (size_t i = 0; i < bones.size(); ++i) {
         tinygltf::Node& n = m.nodes[i];
         n.name = bones[i].name;
-        int p = *bones[i].parent ? idx.at(bones[i].parent) : -1;
+        int p = bones[i].parent.empty() ? -1 : idx.at(bones[i].parent);
         quat pr = p >= 0 ? wr[p] : quat(1, 0, 0, 0);
         vec3 pp = p >= 0 ? bones[p].pos : vec3(0.0f);
         vec3 t = glm::inverse(pr) * (bones[i].pos - pp);
@@ -147,6 +157,7 @@ std::vector<uint8_t> makeCharacter(bool withSkin) {
     m.accessors.back().count = jts.size() / 4;
     int jAcc = static_cast<int>(m.accessors.size()) - 1;
     tinygltf::Primitive prim;
+    prim.mode = TINYGLTF_MODE_TRIANGLES;
     prim.attributes["POSITION"] = posAcc;
     if (withSkin) {
         prim.attributes["WEIGHTS_0"] = wAcc;
@@ -178,8 +189,10 @@ std::vector<uint8_t> makeCharacter(bool withSkin) {
     return {s.begin(), s.end()};
 }
 
-// World positions of every node at animation key `f`, from the file's node TRS and its channels.
-std::vector<vec3> evaluate(const tinygltf::Model& m, int f) {
+std::vector<uint8_t> makeCharacter(bool withSkin, LegScale ls = {}) { return makeCharacterFrom(mixamoBones(ls), withSkin); }
+
+// World matrices of every node at animation key `f`, from the file's node TRS and its channels.
+std::vector<mat4> evaluateMatrices(const tinygltf::Model& m, int f) {
     const size_t n = m.nodes.size();
     std::vector<vec3> t(n, vec3(0.0f));
     std::vector<quat> r(n, quat(1, 0, 0, 0));
@@ -200,16 +213,28 @@ std::vector<vec3> evaluate(const tinygltf::Model& m, int f) {
     std::vector<int> parent(n, -1);
     for (size_t i = 0; i < n; ++i) for (int c : m.nodes[i].children) parent[c] = static_cast<int>(i);
     std::vector<bool> done(n, false);
-    std::vector<vec3> out(n);
     for (size_t pass = 0; pass < n; ++pass)
         for (size_t i = 0; i < n; ++i) {
             if (done[i] || (parent[i] >= 0 && !done[parent[i]])) continue;
             mat4 l = glm::translate(mat4(1.0f), t[i]) * glm::mat4_cast(glm::normalize(r[i]));
             w[i] = parent[i] >= 0 ? w[parent[i]] * l : l;
-            out[i] = vec3(w[i][3]);
             done[i] = true;
         }
+    return w;
+}
+
+std::vector<vec3> evaluate(const tinygltf::Model& m, int f) {
+    std::vector<vec3> out;
+    for (const mat4& w : evaluateMatrices(m, f)) out.push_back(vec3(w[3]));
     return out;
+}
+
+tinygltf::Model load(const std::vector<uint8_t>& bytes) {
+    tinygltf::Model back;
+    tinygltf::TinyGLTF loader;
+    std::string err, warn;
+    REQUIRE_MESSAGE(loader.LoadBinaryFromMemory(&back, &err, &warn, bytes.data(), static_cast<unsigned>(bytes.size())), err);
+    return back;
 }
 
 int nodeNamed(const tinygltf::Model& m, const std::string& name) {
@@ -285,4 +310,265 @@ TEST_CASE("a character without a skin or without hips is refused with a reason")
     CHECK(noSkin.message().find("no skin") != std::string::npos);
     std::vector<uint8_t> junk = {'g', 'l', 'T', 'F', 2, 0, 0, 0};
     CHECK_FALSE(readCharacterGlbFromMemory(junk));
+}
+
+TEST_CASE("foot IK keeps a long-thighed, short-shinned character's feet planted on the floor") {
+    // Thighs 1.35x, shins 1.05x, feet 0.9x ours, hips 1.1x wider, arms down, every bone rotated at rest.
+    const LegScale ls{1.1f, 1.35f, 1.05f, 0.9f};
+    auto bytes = makeCharacter(true, ls);
+    auto ch = readCharacterGlbFromMemory(bytes);
+    REQUIRE_MESSAGE(ch, ch.message());
+    Motion walk = synthOrDie(spec("walk"), 1, std::nullopt, 4.0f);
+    auto anim = retargetToCharacter(walk, *ch);
+    REQUIRE_MESSAGE(anim, anim.message());
+    CHECK(anim->ikLegs == 2);
+    auto noIk = retargetToCharacter(walk, *ch, false);
+    REQUIRE(noIk);
+    auto out = characterGlbBytes(*ch, *anim);
+    auto outNoIk = characterGlbBytes(*ch, *noIk);
+    REQUIRE(out);
+    REQUIRE(outNoIk);
+    tinygltf::Model back = load(*out), backNoIk = load(*outNoIk);
+
+    const auto o = defaultSkeleton().restPositions();
+    const float r = anim->legRatio;
+    const vec3 hipsRest = mixamoBones(ls)[0].pos;
+    CHECK(r == doctest::Approx(hipsRest.y / o[Pelvis].y).epsilon(1e-4));
+    const int hips = nodeNamed(back, "mixamorig:Hips");
+    const int lUp = nodeNamed(back, "mixamorig:LeftUpLeg"), rUp = nodeNamed(back, "mixamorig:RightUpLeg");
+    const int ankles[2] = {nodeNamed(back, "mixamorig:LeftFoot"), nodeNamed(back, "mixamorig:RightFoot")};
+    const int toes[2] = {nodeNamed(back, "mixamorig:LeftToeBase"), nodeNamed(back, "mixamorig:RightToeBase")};
+    const int ourAnkle[2] = {LeftAnkle, RightAnkle};
+    const float restAnkleY = ls.foot * o[LeftAnkle].y;
+    auto ours = motionJointPositions(walk);
+    float worstAnkle = 0.0f, worstAnkleNoIk = 0.0f, worstRoot = 0.0f, worstFacingDeg = 0.0f, lowest = 1e9f;
+    float plantedHeight = 0.0f, ourLowestAnkle = 1e9f;
+    for (int f = 0; f < walk.numFrames(); ++f)
+        for (int s = 0; s < 2; ++s) ourLowestAnkle = std::min(ourLowestAnkle, ours[f][ourAnkle[s]].y);
+    for (int f = 0; f < walk.numFrames(); ++f) {
+        auto p = evaluate(back, f), q = evaluate(backNoIk, f);
+        worstRoot = std::max(worstRoot, glm::length(p[hips] - (hipsRest + r * (walk.frames[f].root - o[Pelvis]))));
+        for (int s = 0; s < 2; ++s) {
+            // Ours scaled by the leg ratio about the root; heights above the rest ankle height.
+            vec3 want = hipsRest + r * (ours[f][ourAnkle[s]] - o[Pelvis]);
+            want.y = restAnkleY + r * (ours[f][ourAnkle[s]].y - o[ourAnkle[s]].y);
+            worstAnkle = std::max(worstAnkle, glm::length(p[ankles[s]] - want));
+            worstAnkleNoIk = std::max(worstAnkleNoIk, glm::length(q[ankles[s]] - want));
+            lowest = std::min({lowest, p[ankles[s]].y, p[toes[s]].y});
+            // Where our ankle is at its lowest (planted), the character's is at its own rest height.
+            if (ours[f][ourAnkle[s]].y < ourLowestAnkle + 0.005f) plantedHeight = std::max(plantedHeight, std::fabs(p[ankles[s]].y - restAnkleY));
+        }
+        auto facing = [](vec3 lat) { return std::atan2(-lat.z, lat.x); };
+        float d = std::remainder(facing(p[lUp] - p[rUp]) - facing(ours[f][LeftHip] - ours[f][RightHip]), 6.2831853f);
+        worstFacingDeg = std::max(worstFacingDeg, std::fabs(d) * 57.29578f);
+    }
+    MESSAGE("leg ratio " << r << ": ankles off by " << worstAnkle << " m with IK, " << worstAnkleNoIk << " m without; root off by "
+            << worstRoot << " m, facing off by " << worstFacingDeg << " deg, lowest foot joint " << lowest
+            << " m, planted ankle height off by " << plantedHeight << " m");
+    CHECK(worstAnkle < 0.02f);
+    CHECK(worstAnkleNoIk > 0.04f);  // the proportions really differ: without IK the feet slide or float
+    CHECK(worstRoot < 0.02f);
+    CHECK(worstFacingDeg < 3.0f);
+    CHECK(lowest > -0.001f);
+    CHECK(plantedHeight < 0.01f);
+
+    // Through Blender: its evaluated mesh (one triangle per bone, rigid) matches the file's own skinning.
+    if (std::system("command -v blender > /dev/null 2>&1") != 0) {
+        MESSAGE("blender not installed: Blender check of the character export skipped");
+        return;
+    }
+    const auto glb = test::outputDir() / "character_ik.glb";
+    const auto expected = test::outputDir() / "character_ik_expected.txt";
+    {
+        std::ofstream g(glb, std::ios::binary);
+        g.write(reinterpret_cast<const char*>(out->data()), static_cast<std::streamsize>(out->size()));
+        std::ofstream e(expected);
+        tinygltf::Model restModel = load(bytes);
+        std::vector<mat4> restW(back.nodes.size());
+        {
+            // Rest world matrices from the character file itself (no animation).
+            restModel.animations.clear();
+            tinygltf::Animation none;
+            restModel.animations.push_back(none);
+            restW = evaluateMatrices(restModel, 0);
+        }
+        const auto& skin = back.skins.at(0);
+        for (int f : {0, walk.numFrames() / 2, walk.numFrames() - 1}) {
+            auto w = evaluateMatrices(back, f);
+            e << "frame " << f << '\n';
+            for (size_t i = 0; i < skin.joints.size(); ++i) {
+                const int n = skin.joints[i];
+                vec3 c = vec3(restW[n][3]);
+                for (vec3 d : {vec3(0.02f, 0, 0), vec3(-0.02f, 0, 0), vec3(0, 0.02f, 0.02f)}) {
+                    vec3 v = vec3(w[n] * glm::inverse(restW[n]) * vec4(c + d, 1.0f));
+                    e << v.x << ' ' << v.y << ' ' << v.z << '\n';
+                }
+            }
+        }
+    }
+    const auto log = test::outputDir() / "character_ik_blender.txt";
+    const std::string cmd = "blender -b --factory-startup --python-exit-code 1 --python '" +
+                            (test::sourceDir() / "tests/tools/check_skin.py").string() + "' -- '" + glb.string() + "' '" +
+                            expected.string() + "' " + std::to_string(int(walk.fps)) + " > '" + log.string() + "' 2>&1";
+    CHECK_MESSAGE(std::system(cmd.c_str()) == 0, "Blender check of the character export failed, see " << log.string());
+}
+
+namespace {
+
+// The Mixamo test rig renamed into another naming family, with the family's extra joints: `rename`
+// maps a Mixamo name without its prefix ("LeftUpLeg") to the family's; `extra` adds joints.
+struct Family {
+    std::string kind;
+    std::function<std::string(const std::string&)> rename;
+    std::function<void(std::vector<Bone>&)> extra;
+    std::vector<std::string> heldAtRest;  // extra joints that must not move relative to their parent
+};
+
+std::string sidePart(const std::string& n, bool& left, bool& sided) {
+    sided = n.rfind("Left", 0) == 0 || n.rfind("Right", 0) == 0;
+    left = n.rfind("Left", 0) == 0;
+    return sided ? n.substr(left ? 4 : 5) : n;
+}
+
+std::vector<Bone> familyBones(const Family& fam) {
+    std::vector<Bone> b = mixamoBones();
+    auto strip = [](const std::string& n) { return n.empty() ? n : n.substr(std::string("mixamorig:").size()); };
+    for (Bone& x : b) {
+        x.name = fam.rename(strip(x.name));
+        x.parent = x.parent.empty() ? "" : fam.rename(strip(x.parent));
+    }
+    if (fam.extra) fam.extra(b);
+    return b;
+}
+
+const Bone& boneNamed(const std::vector<Bone>& b, const std::string& n) {
+    for (const Bone& x : b) if (x.name == n) return x;
+    FAIL("no bone " << n);
+    return b[0];
+}
+
+// A joint between `parent` and its children `kids`, at the parent's position (CMU LHipJoint, CC_Base_Pelvis).
+void insertBetween(std::vector<Bone>& b, const std::string& parent, const std::vector<std::string>& kids, const std::string& name) {
+    b.push_back({name, parent, boneNamed(b, parent).pos});
+    for (Bone& x : b) for (const auto& k : kids) if (x.name == k) x.parent = name;
+}
+
+// A leaf joint halfway along the bone from `from` to `to`, parented to `from` (twist bones).
+void twist(std::vector<Bone>& b, const std::string& from, const std::string& to, const std::string& name) {
+    b.push_back({name, from, 0.5f * (boneNamed(b, from).pos + boneNamed(b, to).pos)});
+}
+
+// A root joint at the origin above the hips (Unreal "root", CC_Base_BoneRoot).
+void rootAbove(std::vector<Bone>& b, const std::string& name) {
+    b.insert(b.begin(), Bone{name, "", vec3(0.0f)});
+    b[1].parent = name;
+}
+
+std::vector<Family> families() {
+    std::vector<Family> f;
+    f.push_back({"unreal", [](const std::string& n) {
+        static const std::map<std::string, std::string> t = {{"Hips", "pelvis"}, {"Spine", "spine_01"}, {"Spine1", "spine_02"},
+            {"Spine2", "spine_03"}, {"Neck", "neck_01"}, {"Head", "head"}, {"HeadTop_End", "head_end"}, {"UpLeg", "thigh"}, {"Leg", "calf"},
+            {"Foot", "foot"}, {"ToeBase", "ball"}, {"Shoulder", "clavicle"}, {"Arm", "upperarm"}, {"ForeArm", "lowerarm"}, {"Hand", "hand"},
+            {"HandIndex1", "index_01"}};
+        bool left, sided;
+        std::string p = sidePart(n, left, sided);
+        return t.at(p) + (sided ? (left ? "_l" : "_r") : "");
+    }, [](std::vector<Bone>& b) {
+        rootAbove(b, "root");
+        for (const char* s : {"l", "r"}) {
+            twist(b, std::string("upperarm_") + s, std::string("lowerarm_") + s, std::string("upperarm_twist_01_") + s);
+            twist(b, std::string("thigh_") + s, std::string("calf_") + s, std::string("thigh_twist_01_") + s);
+        }
+    }, {"upperarm_twist_01_l", "thigh_twist_01_r", "index_01_l"}});
+    f.push_back({"cc", [](const std::string& n) {
+        static const std::map<std::string, std::string> t = {{"Hips", "Hip"}, {"Spine", "Waist"}, {"Spine1", "Spine01"},
+            {"Spine2", "Spine02"}, {"Neck", "NeckTwist01"}, {"Head", "Head"}, {"HeadTop_End", "Head_End"}, {"UpLeg", "Thigh"}, {"Leg", "Calf"},
+            {"Foot", "Foot"}, {"ToeBase", "ToeBase"}, {"Shoulder", "Clavicle"}, {"Arm", "Upperarm"}, {"ForeArm", "Forearm"}, {"Hand", "Hand"},
+            {"HandIndex1", "Index1"}};
+        bool left, sided;
+        std::string p = sidePart(n, left, sided);
+        return "CC_Base_" + std::string(sided ? (left ? "L_" : "R_") : "") + t.at(p);
+    }, [](std::vector<Bone>& b) {
+        rootAbove(b, "CC_Base_BoneRoot");
+        insertBetween(b, "CC_Base_Hip", {"CC_Base_L_Thigh", "CC_Base_R_Thigh"}, "CC_Base_Pelvis");
+        twist(b, "CC_Base_L_Upperarm", "CC_Base_L_Forearm", "CC_Base_L_UpperarmTwist01");
+    }, {"CC_Base_L_UpperarmTwist01", "CC_Base_R_Index1"}});
+    f.push_back({"rigify", [](const std::string& n) {
+        static const std::map<std::string, std::string> t = {{"Hips", "spine"}, {"Spine", "spine.001"}, {"Spine1", "spine.002"},
+            {"Spine2", "spine.003"}, {"Neck", "spine.004"}, {"Head", "spine.006"}, {"HeadTop_End", "spine.007"}, {"UpLeg", "thigh"},
+            {"Leg", "shin"}, {"Foot", "foot"}, {"ToeBase", "toe"}, {"Shoulder", "shoulder"}, {"Arm", "upper_arm"}, {"ForeArm", "forearm"},
+            {"Hand", "hand"}, {"HandIndex1", "f_index.01"}};
+        bool left, sided;
+        std::string p = sidePart(n, left, sided);
+        return "DEF-" + t.at(p) + (sided ? (left ? ".L" : ".R") : "");
+    }, nullptr, {"DEF-f_index.01.L"}});
+    f.push_back({"cmu", [](const std::string& n) {
+        static const std::map<std::string, std::string> t = {{"Spine", "LowerBack"}, {"Spine1", "Spine"}, {"Spine2", "Spine1"},
+            {"HeadTop_End", "Head_End"}, {"HandIndex1", "HandIndex1"}};
+        return t.count(n) ? t.at(n) : n;
+    }, [](std::vector<Bone>& b) {
+        insertBetween(b, "Hips", {"LeftUpLeg"}, "LHipJoint");
+        insertBetween(b, "Hips", {"RightUpLeg"}, "RHipJoint");
+    }, {"LeftHandIndex1"}});
+    f.push_back({"generic", [](const std::string& n) {
+        static const std::map<std::string, std::string> t = {{"Hips", "hip"}, {"Spine", "abdomen"}, {"Spine1", "abdomen2"},
+            {"Spine2", "chest"}, {"Neck", "neck"}, {"Head", "head"}, {"HeadTop_End", "head_end"}, {"UpLeg", "Thigh"}, {"Leg", "Shin"},
+            {"Foot", "Foot"}, {"ToeBase", "Toe"}, {"Shoulder", "Collar"}, {"Arm", "Shldr"}, {"ForeArm", "ForeArm"}, {"Hand", "Hand"},
+            {"HandIndex1", "Index1"}};
+        bool left, sided;
+        std::string p = sidePart(n, left, sided);
+        return (sided ? std::string(left ? "l" : "r") : std::string()) + t.at(p);
+    }, nullptr, {"lIndex1"}});
+    return f;
+}
+
+}  // namespace
+
+TEST_CASE("characters named like Unreal, Character Creator, Rigify, CMU and generic rigs retarget like Mixamo's") {
+    Motion walk = synthOrDie(spec("walk"), 1, std::nullopt, 2.0f);
+    auto ours = motionJointPositions(walk);
+    for (const Family& fam : families()) {
+        CAPTURE(fam.kind);
+        const std::vector<Bone> bones = familyBones(fam);
+        auto ch = readCharacterGlbFromMemory(makeCharacterFrom(bones, true));
+        REQUIRE_MESSAGE(ch, ch.message());
+        CHECK(ch->kind == fam.kind);
+        // The mapped joints are the family's hips, knee, elbow, ankle and head (same rig underneath).
+        auto nameOf = [&](int j) { return ch->smplToNode[j] >= 0 ? ch->model->nodes[ch->smplToNode[j]].name : std::string("-"); };
+        auto expectName = [&](const char* mixamo) { return fam.rename(mixamo); };
+        CHECK(nameOf(Pelvis) == expectName("Hips"));
+        CHECK(nameOf(LeftKnee) == expectName("LeftLeg"));
+        CHECK(nameOf(RightElbow) == expectName("RightForeArm"));
+        CHECK(nameOf(LeftWrist) == expectName("LeftHand"));
+        CHECK(nameOf(RightAnkle) == expectName("RightFoot"));
+        CHECK(nameOf(Head) == expectName("Head"));
+
+        auto anim = retargetToCharacter(walk, *ch);
+        REQUIRE_MESSAGE(anim, anim.message());
+        auto out = characterGlbBytes(*ch, *anim);
+        REQUIRE(out);
+        tinygltf::Model back = load(*out);
+        const int hips = nodeNamed(back, expectName("Hips")), lAnkle = nodeNamed(back, expectName("LeftFoot"));
+        std::vector<int> held;
+        for (const auto& n : fam.heldAtRest) held.push_back(nodeNamed(back, n));
+        float worstRoot = 0.0f, worstAnkle = 0.0f, worstHeld = 0.0f;
+        for (int f = 0; f < walk.numFrames(); ++f) {
+            auto w = evaluateMatrices(back, f);
+            worstRoot = std::max(worstRoot, glm::length(vec3(w[hips][3]) - kLeg * walk.frames[f].root));
+            worstAnkle = std::max(worstAnkle, glm::length(vec3(w[lAnkle][3]) - kLeg * ours[f][LeftAnkle]));
+            for (int h : held) {
+                // Held at rest: its local transform (parent^-1 * world) is the file's rest local.
+                const int p = [&] { for (size_t i = 0; i < back.nodes.size(); ++i) for (int c : back.nodes[i].children) if (c == h) return int(i); return -1; }();
+                mat4 local = glm::inverse(w[p]) * w[h];
+                mat4 restLocal = glm::translate(mat4(1.0f), vec3(back.nodes[h].translation[0], back.nodes[h].translation[1], back.nodes[h].translation[2])) *
+                                 glm::mat4_cast(quat(float(back.nodes[h].rotation[3]), float(back.nodes[h].rotation[0]), float(back.nodes[h].rotation[1]), float(back.nodes[h].rotation[2])));
+                for (int k = 0; k < 4; ++k) worstHeld = std::max(worstHeld, glm::length(local[k] - restLocal[k]));
+            }
+        }
+        MESSAGE(fam.kind << ": root off by " << worstRoot << " m, left ankle off by " << worstAnkle << " m, extra joints off rest by " << worstHeld);
+        CHECK(worstRoot < 0.02f);
+        CHECK(worstAnkle < 0.02f);
+        CHECK(worstHeld < 1e-4f);
+    }
 }

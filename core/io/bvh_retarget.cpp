@@ -121,6 +121,14 @@ NameInfo analyseName(std::string_view raw) {
     if (has(k, "hand") || has(k, "wrist") || has(k, "palm")) n.cls |= kHand;
     if (has(k, "head") && !tipWord) n.cls |= kHead;
     if (has(k, "neck")) n.cls |= kNeck;
+    // Rigify / the Blender metarig number the trunk: spine.004-.005 are the neck, spine.006 the head.
+    for (const char* pre : {"", "DEF-", "ORG-"}) {
+        std::string base = std::string(pre) + "spine.00";
+        if (raw.size() == base.size() + 1 && raw.substr(0, base.size()) == base) {
+            if (raw.back() == '6') n.cls |= kHead;
+            if (raw.back() == '4' || raw.back() == '5') n.cls |= kNeck;
+        }
+    }
     return n;
 }
 
@@ -313,6 +321,9 @@ std::string skeletonKind(const BvhSkeletonData& sk) {
     for (const BvhJoint& j : sk.joints)
         if (lowerAscii(j.name).rfind("mixamorig", 0) == 0) return "mixamo";
     if (sk.find("CC_Base_Hip") >= 0) return "cc";  // Reallusion Character Creator / iClone
+    if (sk.find("pelvis") >= 0 && sk.find("thigh_l") >= 0 && sk.find("upperarm_l") >= 0) return "unreal";  // UE Mannequin
+    for (const BvhJoint& j : sk.joints)  // Rigify deform bones, or the Blender metarig itself
+        if (j.name.rfind("DEF-", 0) == 0 || j.name == "spine.001") return "rigify";
     if (sk.find("joint_Root") >= 0 || (sk.find("Toes_L") >= 0 && sk.find("UpperArm_L") >= 0)) return "bandai";
     // CMU conversions: fairmotion/cgspeed (LHipJoint, LowerBack) and the Daz-friendly naming (lButtock, abdomen).
     for (const char* n : {"LHipJoint", "RHipJoint", "LowerBack", "lowerneck", "lButtock", "rButtock"})

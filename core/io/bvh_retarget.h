@@ -87,7 +87,7 @@ struct RetargetOptions {
 };
 
 struct RetargetReport {
-    std::string skeletonKind;             // "cmu", "bandai", "mixamo", "cc" (Character Creator), "smpl" or "generic"
+    std::string skeletonKind;             // "cmu", "bandai", "mixamo", "cc" (Character Creator), "unreal", "rigify", "smpl" or "generic"
     std::map<int, std::string> mapping;   // SMPL joint index -> source joint name (mapped joints only)
     float unitScale = 1.0f;               // file units per metre used
     std::string upAxis;                   // source up axis: "Y", "Z", "-Z", "X", "-X" or "-Y"

@@ -204,7 +204,7 @@ Result<Character> readCharacterGlb(const std::filesystem::path& path) {
     return c;
 }
 
-Result<CharacterAnimation> retargetToCharacter(const Motion& m, const Character& c) {
+Result<CharacterAnimation> retargetToCharacter(const Motion& m, const Character& c, bool footIk) {
     using R = Result<CharacterAnimation>;
     if (Status s = m.validate(); !s) return R::error("cannot retarget: " + s.message());
     if (c.hips() < 0) return R::error("cannot retarget: character has no hips");
@@ -255,33 +255,85 @@ Result<CharacterAnimation> retargetToCharacter(const Motion& m, const Character&
         }
     a.local.assign(a.nodes.size(), std::vector<quat>(m.numFrames()));
     a.hipsLocal.resize(m.numFrames());
+    // Foot IK per leg (hip, knee, ankle nodes, all distinct): the ankle's target is ours scaled by
+    // the leg ratio about the root, its height measured from the character's own rest ankle height
+    // (so a foot flat on our floor is flat on the character's when its foot is taller or shorter),
+    // and never so low that a foot node goes under the floor.
+    struct Leg { int h, k, a, ankle; float restAnkleY; std::vector<int> foot; };
+    std::vector<Leg> legs;
+    for (auto [hj, kj, aj] : {std::array{LeftHip, LeftKnee, LeftAnkle}, std::array{RightHip, RightKnee, RightAnkle}}) {
+        Leg l{map[hj], map[kj], map[aj], aj, 0.0f, {}};
+        if (l.h < 0 || l.k < 0 || l.a < 0 || l.h == l.k || l.k == l.a || l.h == l.a) continue;
+        l.restAnkleY = posOf(c.nodes[l.a].world).y;
+        for (int i : c.order)  // the ankle's subtree (order lists parents first)
+            for (int q = c.nodes[i].parent; q >= 0; q = c.nodes[q].parent)
+                if (q == l.a) { l.foot.push_back(i); break; }
+        if (footIk) legs.push_back(std::move(l));
+    }
+    a.ikLegs = static_cast<int>(legs.size());
     std::vector<quat> world(c.nodes.size());
     std::vector<mat4> worldM(c.nodes.size());
+    std::vector<quat> want(c.nodes.size());  // world rotations of the mapped nodes
     for (int f = 0; f < m.numFrames(); ++f) {
         const Pose& p = m.frames[f];
         auto g = globalRotations(p);
-        for (int i : c.order) {
-            const CharacterNode& cn = c.nodes[i];
-            quat pw = cn.parent >= 0 ? world[cn.parent] : quat(1, 0, 0, 0);
-            if (smplOfNode[i] < 0) {
-                world[i] = cn.parent >= 0 ? glm::normalize(pw * cn.r) : restWorldRot[i];
-                worldM[i] = cn.parent >= 0 ? worldM[cn.parent] * trs(cn.t, cn.r, cn.s) : cn.world;
-                continue;
+        const vec3 hipsTarget = hipsRest + a.legRatio * (p.root - ours[Pelvis]);
+        // Forward kinematics with the mapped nodes at their wanted world rotations.
+        auto fk = [&]() {
+            for (int i : c.order) {
+                const CharacterNode& cn = c.nodes[i];
+                const mat4 parentM = cn.parent >= 0 ? worldM[cn.parent] : mat4(1.0f);
+                quat pw = cn.parent >= 0 ? world[cn.parent] : quat(1, 0, 0, 0);
+                if (smplOfNode[i] < 0) {
+                    world[i] = cn.parent >= 0 ? glm::normalize(pw * cn.r) : restWorldRot[i];
+                    worldM[i] = cn.parent >= 0 ? parentM * trs(cn.t, cn.r, cn.s) : cn.world;
+                    continue;
+                }
+                world[i] = want[i];
+                quat local = glm::normalize(glm::inverse(pw) * world[i]);
+                vec3 t = i == hips ? vec3(glm::inverse(parentM) * vec4(hipsTarget, 1.0f)) : cn.t;
+                worldM[i] = parentM * trs(t, local, cn.s);
             }
-            int j = smplOfNode[i];
-            world[i] = glm::normalize(g[j] * glm::inverse(gref[j]) * restWorldRot[i]);
-            quat local = glm::normalize(glm::inverse(pw) * world[i]);
+        };
+        for (int i : c.order)
+            if (smplOfNode[i] >= 0) want[i] = glm::normalize(g[smplOfNode[i]] * glm::inverse(gref[smplOfNode[i]]) * restWorldRot[i]);
+        fk();
+        if (!legs.empty()) {
+            const auto oj = jointPositions(m.skeleton, p);
+            const vec3 left = legs.size() == 2 ? posOf(worldM[legs[0].h]) - posOf(worldM[legs[1].h]) : vec3(0.0f);
+            for (size_t s = 0; s < legs.size(); ++s) {
+                const Leg& l = legs[s];
+                const vec3 H = posOf(worldM[l.h]), K = posOf(worldM[l.k]), A = posOf(worldM[l.a]);
+                const int aj = l.ankle;
+                vec3 T = hipsTarget + a.legRatio * (oj[aj] - p.root);
+                T.y = l.restAnkleY + a.legRatio * (oj[aj].y - ours[aj].y);
+                float below = 0.0f;  // how far the foot's lowest node sits under the ankle
+                for (int i : l.foot) below = std::max(below, A.y - posOf(worldM[i]).y);
+                T.y = std::max(T.y, below);
+                const float la = glm::length(K - H), lb = glm::length(A - K);
+                if (la < 1e-6f || lb < 1e-6f) continue;
+                const float d = std::clamp(glm::length(T - H), std::fabs(la - lb) * 1.001f + 1e-6f, (la + lb) * 0.99999f);
+                const float cosCur = std::clamp(glm::dot(glm::normalize(H - K), glm::normalize(A - K)), -1.0f, 1.0f);
+                const float cosWant = std::clamp((la * la + lb * lb - d * d) / (2.0f * la * lb), -1.0f, 1.0f);
+                vec3 axis = glm::cross(K - H, A - K);  // bending about it opens the knee angle's complement
+                if (glm::length(axis) < 1e-5f * la * lb) axis = usable(left) ? left : vec3(1, 0, 0);  // straight leg: bend forward
+                const quat dk = glm::angleAxis(std::acos(cosCur) - std::acos(cosWant), glm::normalize(axis));
+                const vec3 A1 = K + dk * (A - K);
+                const quat dh = usable(A1 - H) && usable(T - H) ? arc(A1 - H, T - H) : quat(1, 0, 0, 0);
+                want[l.h] = glm::normalize(dh * want[l.h]);
+                want[l.k] = glm::normalize(dh * dk * want[l.k]);
+            }
+            fk();
+        }
+        for (int i : c.order) {
+            if (smplOfNode[i] < 0) continue;
+            const int pi = c.nodes[i].parent;
+            quat local = glm::normalize(glm::inverse(pi >= 0 ? world[pi] : quat(1, 0, 0, 0)) * world[i]);
             if (f > 0 && glm::dot(local, a.local[slot[i]][f - 1]) < 0.0f) local = -local;
             a.local[slot[i]][f] = local;
-            vec3 t = cn.t;
-            if (i == hips) {
-                vec3 target = hipsRest + a.legRatio * (p.root - ours[Pelvis]);
-                mat4 parentM = cn.parent >= 0 ? worldM[cn.parent] : mat4(1.0f);
-                t = vec3(glm::inverse(parentM) * vec4(target, 1.0f));
-                a.hipsLocal[f] = t;
-            }
-            worldM[i] = (cn.parent >= 0 ? worldM[cn.parent] : mat4(1.0f)) * trs(t, local, cn.s);
         }
+        const int hp = c.nodes[hips].parent;
+        a.hipsLocal[f] = vec3(glm::inverse(hp >= 0 ? worldM[hp] : mat4(1.0f)) * vec4(hipsTarget, 1.0f));
     }
     return a;
 }

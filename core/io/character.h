@@ -16,9 +16,11 @@
 // character correctly. Unmapped nodes (fingers, twist, toe ends, nodes above the hips) hold their
 // rest local transform. The hips node's world position is rest + ratio * (our pelvis - our rest
 // pelvis), ratio = character hip height / ours (rest, above y = 0): the root path scales with the
-// legs. Not done yet: foot IK for legs whose proportions differ from ours (feet are exact only when
-// the leg segments scale alike), non-uniform node scale inside the skeleton (rotations assume
-// uniform scale).
+// legs. Then two-bone IK per leg (hip, knee, ankle nodes; bend plane kept, the ankle's world
+// rotation kept) puts each ankle at ours scaled the same way about the root, its height counted from
+// the character's rest ankle height, raised where a foot node would go under the floor, so legs
+// whose segments scale unlike ours keep their feet planted. Not handled: non-uniform node scale
+// inside the skeleton (rotations assume uniform scale).
 //
 // Writing: the character's glTF model copied as is, its animations replaced by one LINEAR
 // animation "Marionette": a rotation channel per mapped node, a translation channel on the hips,
@@ -69,12 +71,14 @@ Result<Character> readCharacterGlbFromMemory(std::span<const uint8_t> bytes);
 struct CharacterAnimation {
     float fps = kDefaultFps;
     float legRatio = 1.0f;                   // character hip height / ours
+    int ikLegs = 0;                          // legs solved by foot IK (0-2)
     std::vector<int> nodes;                  // animated (mapped) nodes
     std::vector<std::vector<quat>> local;    // [node k][frame] local rotations
     std::vector<vec3> hipsLocal;             // [frame] hips node local translation
 };
 
-Result<CharacterAnimation> retargetToCharacter(const Motion& m, const Character& c);
+// footIk false: no leg IK (for comparison; the export always uses it).
+Result<CharacterAnimation> retargetToCharacter(const Motion& m, const Character& c, bool footIk = true);
 // The character's glb with the animation (see header comment).
 Result<std::vector<uint8_t>> characterGlbBytes(const Character& c, const CharacterAnimation& a);
 // retargetToCharacter + characterGlbBytes, written via a temporary sibling + rename.
