@@ -14,6 +14,7 @@
 #include "app/cmd_parse.h"
 #include "app/edit_coverage.h"
 #include "app/mocap_reference.h"
+#include "bench/bench_character.h"
 #include "bench/bench_editor.h"
 #include "bench/bench_sheet.h"
 #include "bench/bench_semantics.h"
@@ -226,6 +227,7 @@ const std::vector<OptionSpec> kBenchOptions = {
     {"--quick", false, "fewer repetitions"},
     {"--prompts", true, "prompt coverage of a text file (one prompt per line) instead of the timings"},
     {"--edits", true, "edit-text coverage of a file (one edit per line) and edit timing"},
+    {"--character", false, "the user's character: 60 s clip retargeted onto a 65-bone rig made here, glb export"},
     {"--io", false, "file I/O figures: BVH import MB/s, glb/fbx export, assimp side by side"},
     {"--editor", false, "editor UI frame time, prompt-to-motion latency, peak memory (OSMesa)"},
     {"--sheet", false, "contact sheet and single-frame render commands: wall time and peak memory"},
@@ -310,6 +312,7 @@ int cmdBench(const ArgList& argv) {
     if (args->has("--timeline")) return benchTimeline(args->has("--quick") ? 5 : 15);
     if (args->has("--editor")) return runEditorBench();
     if (args->has("--sheet")) return runSheetBench(args->has("--peer"), args->has("--quick") ? 3 : 5);
+    if (args->has("--character")) return runCharacterBench(args->has("--quick") ? 3 : 7);
     if (args->has("--io")) return benchIo(args->has("--quick") ? 3 : 7);
     const int reps = args->has("--quick") ? 5 : 25;
     std::printf("marionette bench (median of %d runs)\n", reps);
