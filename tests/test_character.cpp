@@ -18,6 +18,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "core/io/character.h"
+#include "core/io/gltf_import.h"
 #include "core/motion/kinematics.h"
 #include "support.h"
 #include "synth_checks.h"
@@ -571,4 +572,41 @@ TEST_CASE("characters named like Unreal, Character Creator, Rigify, CMU and gene
         CHECK(worstAnkle < 0.02f);
         CHECK(worstHeld < 1e-4f);
     }
+}
+
+TEST_CASE("our glb import reads a Mixamo-named character's animation through the retargeter") {
+    auto ch = readCharacterGlbFromMemory(makeCharacter(true, LegScale{1.1f, 1.3f, 1.1f, 1.0f}));
+    REQUIRE_MESSAGE(ch, ch.message());
+    Motion walk = synthOrDie(spec("walk"), 1, std::nullopt, 3.0f);
+    auto anim = retargetToCharacter(walk, *ch);
+    REQUIRE(anim);
+    auto out = characterGlbBytes(*ch, *anim);
+    REQUIRE(out);
+    auto back = readGlbFromMemory(*out);  // used to fail: "glTF skin has no joint named 'pelvis'"
+    REQUIRE_MESSAGE(back, back.message());
+    CHECK(back->numFrames() == walk.numFrames());
+    tinygltf::Model file = load(*out);
+    const int hips = nodeNamed(file, "mixamorig:Hips");
+    auto theirs = motionJointPositions(*back), ours = motionJointPositions(walk);
+    float worstRoot = 0.0f, worstKneeDeg = 0.0f, worstFacingDeg = 0.0f, hipsDy0 = 0.0f;
+    for (int f = 0; f < walk.numFrames(); ++f) {
+        const vec3 h = evaluate(file, f)[hips];
+        if (f == 0) hipsDy0 = back->frames[0].root.y - h.y;  // grounding may move it up or down once
+        vec3 d = back->frames[f].root - h;
+        d.y -= hipsDy0;
+        worstRoot = std::max(worstRoot, glm::length(d));
+        auto knee = [](const JointPositions& p, int a, int b, int c) {
+            return std::acos(std::clamp(glm::dot(glm::normalize(p[a] - p[b]), glm::normalize(p[c] - p[b])), -1.0f, 1.0f)) * 57.29578f;
+        };
+        worstKneeDeg = std::max(worstKneeDeg, std::fabs(knee(theirs[f], LeftHip, LeftKnee, LeftAnkle) - knee(ours[f], LeftHip, LeftKnee, LeftAnkle)));
+        auto facing = [](vec3 lat) { return std::atan2(-lat.z, lat.x); };
+        float a = std::remainder(facing(theirs[f][LeftHip] - theirs[f][RightHip]) - facing(ours[f][LeftHip] - ours[f][RightHip]), 6.2831853f);
+        worstFacingDeg = std::max(worstFacingDeg, std::fabs(a) * 57.29578f);
+    }
+    MESSAGE("imported: root off the file's hips by " << worstRoot << " m (grounding moved it " << hipsDy0 << " m), knee angle off ours by "
+            << worstKneeDeg << " deg (IK on other proportions), facing off by " << worstFacingDeg << " deg");
+    CHECK(worstRoot < 0.02f);
+    CHECK(std::fabs(hipsDy0) < 0.05f);
+    CHECK(worstFacingDeg < 3.0f);
+    CHECK(worstKneeDeg < 10.0f);
 }

@@ -151,11 +151,18 @@ TEST_CASE("glTF import rejects invalid and hostile files") {
         CHECK(rs.code() == Code::Unsupported);
     }
     {
+        // A joint without its SMPL name: read through the BVH retargeter (foreign rigs) instead.
         json d = doc;
         d["nodes"][7]["name"] = "ankle_of_someone";
         auto rs = readGlbFromMemory(makeGlb(d, bin));
-        CHECK(rs.code() == Code::Unsupported);
-        CHECK(rs.message().find("left_ankle") != std::string::npos);  // names the missing joint
+        CHECK_MESSAGE(rs, rs.message());
+        // No humanoid names at all: refused, naming the missing SMPL joint and what the retargeter missed.
+        for (int i = 0; i < 24; ++i) d["nodes"][i]["name"] = "bone" + std::to_string(i);
+        rs = readGlbFromMemory(makeGlb(d, bin));
+        REQUIRE_FALSE(rs);
+        MESSAGE("no names: " << rs.message());
+        CHECK(rs.message().find("'pelvis' missing") != std::string::npos);
+        CHECK(rs.message().find("not humanoid") != std::string::npos);
     }
     {
         json d = doc;

@@ -4,11 +4,15 @@
 
 #include "core/io/gltf_import.h"
 
+#include "core/io/bvh.h"
+#include "core/io/bvh_retarget.h"
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -201,6 +205,78 @@ bool skipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int
     return true;  // images are irrelevant to motion
 }
 
+// The skin joints as a BVH clip for the retargeter: offsets are world rest deltas, rotations the
+// world rotation relative to the rest world rotation (BVH's zero-rotation rest pose), ZXY degrees;
+// joints with a moving translation (and the top joint) also get position channels.
+Result<BvhClip> foreignClip(const tinygltf::Model& model, const tinygltf::Skin& skin, const std::vector<int>& parent,
+                            const std::vector<int>& order, int nf, const std::function<void(int, std::vector<Rigid>&)>& sample) {
+    const int nn = int(model.nodes.size());
+    std::vector<char> isJoint(nn, 0);
+    if (nf < 1) return Result<BvhClip>::error(Code::Unsupported, "glTF animation has no frames");
+    for (int n : skin.joints) isJoint[n] = 1;
+    BvhClip clip;
+    clip.frameTime = 1.0f / kOutFps;
+    std::vector<int> jointOf(nn, -1), nodeOf;
+    std::vector<Rigid> rest(nn), W(nn);
+    sample(-1, rest);  // f < 0: rest pose
+    for (int n : order) {
+        if (!isJoint[n]) continue;
+        int p = parent[n];
+        while (p >= 0 && !isJoint[p]) p = parent[p];
+        BvhJoint j;
+        j.name = model.nodes[n].name.empty() ? "node" + std::to_string(n) : model.nodes[n].name;
+        j.parent = p >= 0 ? jointOf[p] : -1;
+        j.offset = rest[n].t - (p >= 0 ? rest[p].t : vec3(0.0f));
+        jointOf[n] = int(clip.skel.joints.size());
+        nodeOf.push_back(n);
+        clip.skel.joints.push_back(j);
+    }
+    if (clip.skel.joints.empty()) return Result<BvhClip>::error(Code::Unsupported, "glTF skin has no joints");
+    // Two passes over the frames (sampled twice rather than held: an hour of a 100-joint rig is large).
+    const size_t nj = clip.skel.joints.size();
+    std::vector<char> moves(nj, 0);
+    for (size_t k = 0; k < nj; ++k) moves[k] = clip.skel.joints[k].parent < 0;
+    for (int f = 0; f < nf; ++f) {
+        sample(f, W);
+        for (size_t k = 0; k < nj; ++k) {
+            if (moves[k]) continue;
+            const int n = nodeOf[k], p = nodeOf[clip.skel.joints[k].parent];
+            const vec3 d = glm::inverse(W[p].r) * (W[n].t - W[p].t);
+            moves[k] = glm::length(d - glm::inverse(rest[p].r) * (rest[n].t - rest[p].t)) > 1e-5f;
+        }
+    }
+    int ch = 0;
+    for (size_t k = 0; k < nj; ++k) {
+        BvhJoint& j = clip.skel.joints[k];
+        j.firstChannel = ch;
+        if (moves[k]) j.channels = {BvhChannel::Xposition, BvhChannel::Yposition, BvhChannel::Zposition};
+        for (BvhChannel c : {BvhChannel::Zrotation, BvhChannel::Xrotation, BvhChannel::Yrotation}) j.channels.push_back(c);
+        ch += int(j.channels.size());
+    }
+    clip.skel.numChannels = ch;
+    const std::array<int, 3> zxy{2, 0, 1};
+    clip.channels.assign(nf, std::vector<float>(ch, 0.0f));
+    std::vector<quat> Q(nj);
+    for (int f = 0; f < nf; ++f) {
+        sample(f, W);
+        auto& row = clip.channels[f];
+        for (size_t k = 0; k < nj; ++k) {
+            const BvhJoint& j = clip.skel.joints[k];
+            const int n = nodeOf[k];
+            Q[k] = normalizeSafe(W[n].r * glm::inverse(rest[n].r));
+            const quat qp = j.parent >= 0 ? Q[j.parent] : quat(1, 0, 0, 0);
+            int c = j.firstChannel;
+            if (moves[k]) {
+                const vec3 t = j.parent >= 0 ? glm::inverse(qp) * (W[n].t - W[nodeOf[j.parent]].t) : W[n].t;
+                row[c++] = t.x, row[c++] = t.y, row[c++] = t.z;
+            }
+            const vec3 e = quatToEulerDegrees(normalizeSafe(glm::inverse(qp) * Q[k]), zxy);
+            row[c++] = e.x, row[c++] = e.y, row[c++] = e.z;  // Z, X, Y as the channels are listed
+        }
+    }
+    return clip;
+}
+
 Result<Motion> motionFromModel(const tinygltf::Model& model) {
     Loaded L{model};
     const int nn = int(model.nodes.size());
@@ -237,17 +313,22 @@ Result<Motion> motionFromModel(const tinygltf::Model& model) {
         if (jnode[*j] != -1) return R::error(Code::Corrupt, std::string("glTF skin has two nodes for joint '") + jointName(*j) + "'");
         jnode[*j] = n;
     }
-    for (int j = 0; j < 22; ++j)
-        if (jnode[j] < 0)
-            return R::error(Code::Unsupported, std::string("glTF skin has no joint named '") + jointName(j) +
-                            "' (SMPL joint names are required)");
+    // A rig without the SMPL names (Mixamo, Unreal, CC_Base_, Rigify, ...): every skin joint is
+    // read and the BVH retargeter maps it.
+    int missing = -1;
+    for (int j = 0; j < 22 && missing < 0; ++j)
+        if (jnode[j] < 0) missing = j;
+    const bool foreign = missing >= 0;
 
     // Nodes whose transforms matter: the joints and all their ancestors, ordered top-down.
     std::vector<int> order;
     std::vector<char> inSet(nn, 0);
-    for (int j = 0; j < kNumJoints; ++j) {
+    std::vector<int> wanted;
+    if (foreign) wanted = skin.joints;
+    else for (int j = 0; j < kNumJoints; ++j) if (jnode[j] >= 0) wanted.push_back(jnode[j]);
+    for (int start : wanted) {
         std::vector<int> chain;
-        for (int n = jnode[j], steps = 0; n >= 0 && !inSet[n]; n = parent[n], ++steps) {
+        for (int n = start, steps = 0; n >= 0 && !inSet[n]; n = parent[n], ++steps) {
             if (steps > nn) return R::error(Code::Corrupt, "glTF node hierarchy has a cycle");
             chain.push_back(n);
             inSet[n] = 1;
@@ -259,7 +340,7 @@ Result<Motion> motionFromModel(const tinygltf::Model& model) {
     std::vector<int> jointOfNode(nn, -1);
     for (int j = 0; j < kNumJoints; ++j)
         if (jnode[j] >= 0) jointOfNode[jnode[j]] = j;
-    for (int j = 1; j < kNumJoints; ++j) {
+    for (int j = 1; j < kNumJoints && !foreign; ++j) {
         if (jnode[j] < 0) continue;
         int n = parent[jnode[j]];
         while (n >= 0 && jointOfNode[n] < 0) n = parent[n];
@@ -287,7 +368,7 @@ Result<Motion> motionFromModel(const tinygltf::Model& model) {
             if (ch.target_node < 0 || ch.target_node >= nn) return R::error(Code::Corrupt, "glTF animation channel targets an invalid node");
             if (!inSet[ch.target_node]) continue;
             bool rot = ch.target_path == "rotation";
-            bool tr = ch.target_path == "translation" && isPelvisChain[ch.target_node];
+            bool tr = ch.target_path == "translation" && (isPelvisChain[ch.target_node] || foreign);
             if (!rot && !tr) continue;
             if (ch.sampler < 0 || ch.sampler >= int(an.samplers.size()))
                 return R::error(Code::Corrupt, "glTF animation channel has an invalid sampler index");
@@ -325,6 +406,20 @@ Result<Motion> motionFromModel(const tinygltf::Model& model) {
 
     std::vector<Rigid> W(nn);
     worlds(false, 0.0, W);
+    if (foreign) {
+        auto clip = foreignClip(model, skin, parent, order, nf, [&](int f, std::vector<Rigid>& w) {
+            worlds(any && f >= 0, f >= 0 ? std::min(t0 + f / double(kOutFps), t1) : 0.0, w);
+        });
+        if (!clip) return clip.status();
+        RetargetOptions opt;
+        opt.unitScale = 1.0f;      // glTF is in metres
+        opt.faceForward = false;   // keep the file's placement and facing
+        opt.centerRoot = false;
+        auto m = retargetBvh(*clip, opt);
+        if (!m) return R::error(m.code(), "glTF skin has no SMPL joint names ('" + std::string(jointName(missing)) +
+                                "' missing) and cannot be retargeted: " + m.message());
+        return m;
+    }
     std::array<vec3, kNumJoints> restPos;
     std::array<quat, kNumJoints> restRotInv;
     const auto defRest = defaultSkeleton().restPositions();

@@ -3,8 +3,12 @@
 //
 // The first skin's joints are mapped onto SMPL joints by node name: SMPL names as jointName()
 // writes them, case-insensitively, also "L_Hip"/"R_Hip" style and prefixes such as "m_avg_" or
-// "armature:" . The 22 body joints must be present; missing hand joints (22, 23) stay at rest.
-// Each mapped joint's SMPL parent must be its nearest mapped node ancestor.
+// "armature:" . Missing hand joints (22, 23) stay at rest. Each mapped joint's SMPL parent must be
+// its nearest mapped node ancestor. A skin without all 22 body names (Mixamo, Unreal, CC_Base_,
+// Rigify, CMU, generic rigs) goes through the BVH retargeter instead (bvh_retarget.h): its joints
+// become a clip (offsets = world rest deltas, rotations relative to the rest world rotations,
+// position channels where a joint's translation moves), mapped and retargeted onto SMPL in metres
+// with the file's placement and facing kept, feet grounded.
 //
 // Rest pose = the nodes' static transforms (not the inverse bind matrices). Bones may have rest
 // rotations (Blender exports do): rotations are re-expressed relative to the rest pose in
