@@ -34,7 +34,7 @@ const std::vector<OptionSpec> kExportOptions = {
     {"--jobs", true, "N: export N inputs at a time (default: one per core)"},
     {"--bvh-order", true, "BVH rotation order, a permutation of XYZ (default ZXY)"},
     {"--bvh-units", true, "BVH units: m (default) or cm"},
-    {"--character", true, "retarget onto this skinned character (.glb) and write its mesh + skin (-o .glb)"},
+    {"--character", true, "retarget onto this character: a skinned .glb (-o .glb: its mesh + skin, or .bvh) or a .bvh skeleton (-o .bvh)"},
     {"--quiet", false, "no progress lines"},
     modelOption(),
     {"--help", false, "show this help"},
@@ -82,15 +82,18 @@ int cmdExport(const ArgList& argv) {
     std::string fmt = args->get("--format").value_or("");
     const auto& inputs = args->positional;
     if (auto charPath = args->get("--character")) {
-        // The user's own rig: one motion in, the character's glb with the animation out.
+        // The user's own rig: one motion in, the character (glb: mesh + skin; bvh: skeleton) animated out.
         if (inputs.size() != 1) return fail("--character takes exactly one input motion");
-        if (fileExtension(*charPath) != "glb") return fail("--character needs a .glb character (fbx/bvh characters are not read yet)");
-        if (fileExtension(*out) != "glb") return fail("--character writes .glb only for now (-o OUT.glb)");
-        auto ch = readCharacterGlb(*charPath);
+        const std::string ce = fileExtension(*charPath), oe = fileExtension(*out);
+        if (ce != "glb" && ce != "bvh") return fail("--character needs a .glb or .bvh character (FBX characters are not read yet: export it from Blender as .glb)");
+        if (oe != "glb" && oe != "bvh") return fail("--character writes .glb or .bvh (-o OUT.glb|OUT.bvh)");
+        if (oe == "glb" && ce != "glb") return fail("a .glb output needs a .glb character (its mesh and skin); write a BVH character's motion as .bvh");
+        auto ch = readCharacter(*charPath);
         if (!ch) return fail(ch.message());
+        for (const auto& w : ch->warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
         auto m = loadMotionOrTimeline(inputs[0], *models);
         if (!m) return fail(inputs[0] + ": " + m.message());
-        if (Status st = writeCharacterGlb(*m, *ch, *out); !st) return fail(st.message());
+        if (Status st = writeCharacterFile(*m, *ch, *out); !st) return fail(st.message());
         if (!args->has("--quiet")) std::printf("%s -> %s (%s rig)\n", inputs[0].c_str(), out->c_str(), ch->kind.c_str());
         return 0;
     }

@@ -18,6 +18,8 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "core/io/character.h"
+#include "core/io/bvh.h"
+#include "core/io/bvh_retarget.h"
 #include "core/io/gltf_import.h"
 #include "core/motion/kinematics.h"
 #include "support.h"
@@ -609,4 +611,121 @@ TEST_CASE("our glb import reads a Mixamo-named character's animation through the
     CHECK(std::fabs(hipsDy0) < 0.05f);
     CHECK(worstFacingDeg < 3.0f);
     CHECK(worstKneeDeg < 10.0f);
+}
+
+namespace {
+
+// BVH text of a rig: OFFSETs = world rest deltas x `unit`, the root at `rootAt` (file units), no frames used.
+std::string bvhOf(const std::vector<Bone>& b, float unit, vec3 rootAt) {
+    std::string s = "HIERARCHY\n";
+    std::function<void(size_t, int)> emit = [&](size_t i, int depth) {
+        std::string ind(2 * depth, ' ');
+        vec3 off = b[i].parent.empty() ? rootAt : unit * (b[i].pos - boneNamed(b, b[i].parent).pos);
+        s += ind + (b[i].parent.empty() ? "ROOT " : "JOINT ") + b[i].name + "\n" + ind + "{\n" + ind + "  OFFSET " + std::to_string(off.x) + " " +
+             std::to_string(off.y) + " " + std::to_string(off.z) + "\n" + ind +
+             (b[i].parent.empty() ? "  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n" : "  CHANNELS 3 Zrotation Xrotation Yrotation\n");
+        bool kids = false;
+        for (size_t k = 0; k < b.size(); ++k)
+            if (b[k].parent == b[i].name) emit(k, depth + 1), kids = true;
+        if (!kids) s += ind + "  End Site\n" + ind + "  {\n" + ind + "    OFFSET 0 " + std::to_string(b[i].name.find("Foot") != std::string::npos ? -3.0f : 3.0f) + " 0\n" + ind + "  }\n";
+        s += ind + "}\n";
+    };
+    emit(0, 0);
+    int channels = 6 + 3 * (int(b.size()) - 1);
+    s += "MOTION\nFrames: 1\nFrame Time: 0.0333333\n";
+    for (int c = 0; c < channels; ++c) s += c < 3 ? (c == 1 ? std::to_string(rootAt.y) : std::to_string(c == 0 ? rootAt.x : rootAt.z)) + " " : "0 ";
+    return s + "\n";
+}
+
+// World positions of every joint of a parsed clip at frame f.
+std::vector<vec3> bvhWorld(const BvhClip& clip, int f) {
+    std::vector<mat4> w(clip.skel.joints.size());
+    std::vector<vec3> p(w.size());
+    for (size_t j = 0; j < w.size(); ++j) {
+        mat4 l = glm::translate(mat4(1.0f), bvhJointTranslation(clip, f, int(j))) * glm::mat4_cast(bvhJointRotation(clip, f, int(j)));
+        w[j] = clip.skel.joints[j].parent >= 0 ? w[clip.skel.joints[j].parent] * l : l;
+        p[j] = vec3(w[j][3]);
+    }
+    return p;
+}
+
+}  // namespace
+
+TEST_CASE("a BVH skeleton in centimetres as the character: the motion comes out as BVH on that skeleton") {
+    // The CMU-named rig (LHipJoint/RHipJoint) with long thighs, in cm, ROOT at the origin (feet under it).
+    Family cmu = families()[3];
+    REQUIRE(cmu.kind == "cmu");
+    std::vector<Bone> bones = mixamoBones(LegScale{1.0f, 1.3f, 1.1f, 1.0f});
+    {
+        Family f = cmu;
+        auto strip = [](const std::string& n) { return n.empty() ? n : n.substr(std::string("mixamorig:").size()); };
+        for (Bone& x : bones) {
+            x.name = f.rename(strip(x.name));
+            x.parent = x.parent.empty() ? "" : f.rename(strip(x.parent));
+        }
+        f.extra(bones);
+    }
+    auto ch = readCharacterBvhText(bvhOf(bones, 100.0f, vec3(0.0f)));
+    REQUIRE_MESSAGE(ch, ch.message());
+    CHECK(ch->kind == "cmu");
+    CHECK(ch->format == "bvh");
+    CHECK_FALSE(ch->model);
+    Motion walk = synthOrDie(spec("walk"), 1, std::nullopt, 3.0f);
+    auto anim = retargetToCharacter(walk, *ch);
+    REQUIRE_MESSAGE(anim, anim.message());
+    const float r = anim->legRatio;  // includes the unit: ~100 x the leg ratio
+    auto text = characterBvhText(*ch, *anim);
+    REQUIRE_MESSAGE(text, text.message());
+    auto clip = parseBvh(*text);
+    REQUIRE_MESSAGE(clip, clip.message());
+    REQUIRE(clip->numFrames() == walk.numFrames());
+    CHECK(clip->skel.joints.size() == bones.size());
+    const int hips = clip->skel.find("Hips"), lFoot = clip->skel.find("LeftFoot"), rToe = clip->skel.find("RightToeBase");
+    REQUIRE(hips >= 0);
+    const auto o = defaultSkeleton().restPositions();
+    const auto rest = clip->skel.restPositions();
+    const vec3 hipsRest = rest[hips];
+    const float restAnkleY = rest[lFoot].y;
+    auto ours = motionJointPositions(walk);
+    float worstRoot = 0.0f, worstAnkle = 0.0f, lowest = 1e9f;
+    for (int f = 0; f < walk.numFrames(); ++f) {
+        auto p = bvhWorld(*clip, f);
+        worstRoot = std::max(worstRoot, glm::length(p[hips] - (hipsRest + r * (walk.frames[f].root - o[Pelvis]))));
+        vec3 want = hipsRest + r * (ours[f][LeftAnkle] - o[Pelvis]);
+        want.y = restAnkleY + r * (ours[f][LeftAnkle].y - o[LeftAnkle].y);
+        worstAnkle = std::max(worstAnkle, glm::length(p[lFoot] - want));
+        lowest = std::min({lowest, p[lFoot].y, p[rToe].y});
+    }
+    MESSAGE("BVH character (cm, ratio " << r << "): root off by " << worstRoot << " cm, ankle off by " << worstAnkle << " cm, lowest foot joint "
+            << lowest << " cm");
+    CHECK(restAnkleY > 0.0f);  // the rest pose was lifted onto the floor
+    CHECK(worstRoot < 2.0f);
+    CHECK(worstAnkle < 2.0f);
+    CHECK(lowest > -0.1f);
+    // Our own importer reads it back as a CMU clip.
+    auto back = retargetBvh(*clip);
+    CHECK_MESSAGE(back, back.message());
+}
+
+TEST_CASE("a glb character's motion written as BVH has the glb's joint positions") {
+    auto ch = readCharacterGlbFromMemory(makeCharacter(true, LegScale{1.1f, 1.35f, 1.05f, 0.9f}));
+    REQUIRE(ch);
+    Motion walk = synthOrDie(spec("walk"), 1, std::nullopt, 2.0f);
+    auto anim = retargetToCharacter(walk, *ch);
+    REQUIRE(anim);
+    auto glb = characterGlbBytes(*ch, *anim);
+    auto text = characterBvhText(*ch, *anim);
+    REQUIRE(glb);
+    REQUIRE(text);
+    auto clip = parseBvh(*text);
+    REQUIRE_MESSAGE(clip, clip.message());
+    tinygltf::Model file = load(*glb);
+    float worst = 0.0f;
+    for (int f = 0; f < walk.numFrames(); f += 5) {
+        auto g = evaluate(file, f);
+        auto b = bvhWorld(*clip, f);
+        for (size_t j = 0; j < clip->skel.joints.size(); ++j) worst = std::max(worst, glm::length(b[j] - g[nodeNamed(file, clip->skel.joints[j].name)]));
+    }
+    MESSAGE("BVH vs glb joints: " << worst << " m");
+    CHECK(worst < 1e-4f);
 }

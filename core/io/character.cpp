@@ -90,6 +90,50 @@ int boneChild(int j) {
     }
 }
 
+// Maps the skin joints onto SMPL (as a BVH-like skeleton: parents first, offsets = world rest deltas).
+}  // namespace
+
+Status mapCharacter(Character& c) {
+    const int n = static_cast<int>(c.nodes.size());
+    for (int i : c.order) {
+        const CharacterNode& cn = c.nodes[i];
+        mat4 local = trs(cn.t, cn.r, cn.s);
+        c.nodes[i].world = cn.parent >= 0 ? c.nodes[cn.parent].world * local : local;
+    }
+    std::vector<int> inSkin(n, -1);
+    for (int j : c.skinJoints) inSkin[j] = 0;
+    BvhSkeletonData sk;
+    std::vector<int> nodeOf;
+    std::vector<int> skIndex(n, -1);
+    for (int i : c.order) {
+        if (inSkin[i] < 0) continue;
+        int p = c.nodes[i].parent;
+        while (p >= 0 && inSkin[p] < 0) p = c.nodes[p].parent;
+        BvhJoint bj;
+        bj.name = c.nodes[i].name.empty() ? "node" + std::to_string(i) : c.nodes[i].name;
+        bj.parent = p >= 0 ? skIndex[p] : -1;
+        bj.offset = posOf(c.nodes[i].world) - (p >= 0 ? posOf(c.nodes[p].world) : vec3(0.0f));
+        skIndex[i] = static_cast<int>(sk.joints.size());
+        sk.joints.push_back(bj);
+        nodeOf.push_back(i);
+    }
+    auto mapped = mapHumanoidSkeleton(sk);
+    if (!mapped) return Status::error("character: " + mapped.message());
+    c.kind = mapped->kind;
+    c.warnings = mapped->warnings;
+    for (int j = 0; j < kNumJoints; ++j) c.smplToNode[j] = mapped->src[j] >= 0 ? nodeOf[mapped->src[j]] : -1;
+    if (c.hips() < 0) return Status::error("character: no joint maps onto the hips");
+    if (!(posOf(c.nodes[c.hips()].world).y > 0.0f)) return Status::error("character: the hips are not above the floor (y = 0) at rest");
+    // Bandai-style rigs fold up at zero rotation: bones are still matched one by one, but the
+    // pelvis and chest frames assume an upright trunk.
+    const int head = c.smplToNode[Head];
+    if (head >= 0 && !(posOf(c.nodes[head].world).y > posOf(c.nodes[c.hips()].world).y))
+        c.warnings.push_back("the character's rest pose is not upright (head not above the hips): check the result");
+    return Status();
+}
+
+namespace {
+
 Result<Character> fromModel(std::shared_ptr<tinygltf::Model> model) {
     using R = Result<Character>;
     const tinygltf::Model& m = *model;
@@ -150,31 +194,8 @@ Result<Character> fromModel(std::shared_ptr<tinygltf::Model> model) {
             if (p.attributes.count("JOINTS_0") && p.attributes.count("WEIGHTS_0")) ++c.skinnedPrimitives;
     if (c.skinnedPrimitives == 0) return R::error("character glTF has a skin but no mesh with JOINTS_0/WEIGHTS_0");
 
-    // The skin joints as a BVH-like skeleton (parents first, offsets = world rest deltas).
-    std::vector<int> inSkin(n, -1);
-    for (int j : skin.joints) inSkin[j] = 0;
-    BvhSkeletonData sk;
-    std::vector<int> nodeOf;
-    std::vector<int> skIndex(n, -1);
-    for (int i : c.order) {
-        if (inSkin[i] < 0) continue;
-        int p = c.nodes[i].parent;
-        while (p >= 0 && inSkin[p] < 0) p = c.nodes[p].parent;
-        BvhJoint bj;
-        bj.name = c.nodes[i].name.empty() ? "node" + std::to_string(i) : c.nodes[i].name;
-        bj.parent = p >= 0 ? skIndex[p] : -1;
-        bj.offset = posOf(c.nodes[i].world) - (p >= 0 ? posOf(c.nodes[p].world) : vec3(0.0f));
-        skIndex[i] = static_cast<int>(sk.joints.size());
-        sk.joints.push_back(bj);
-        nodeOf.push_back(i);
-    }
-    auto mapped = mapHumanoidSkeleton(sk);
-    if (!mapped) return R::error("character: " + mapped.message());
-    c.kind = mapped->kind;
-    c.warnings = mapped->warnings;
-    for (int j = 0; j < kNumJoints; ++j) c.smplToNode[j] = mapped->src[j] >= 0 ? nodeOf[mapped->src[j]] : -1;
-    if (c.hips() < 0) return R::error("character: no joint maps onto the hips");
-    if (!(posOf(c.nodes[c.hips()].world).y > 0.0f)) return R::error("character: the hips are not above the floor (y = 0) at rest");
+    if (Status st = mapCharacter(c); !st) return R::error(st.message());
+    c.format = "glb";
     c.model = std::move(model);
     return c;
 }
@@ -410,11 +431,10 @@ Result<std::vector<uint8_t>> characterGlbBytes(const Character& c, const Charact
     }
 }
 
-Status writeCharacterGlb(const Motion& m, const Character& c, const std::filesystem::path& out) {
-    auto a = retargetToCharacter(m, c);
-    if (!a) return a.status();
-    auto bytes = characterGlbBytes(c, *a);
-    if (!bytes) return bytes.status();
+namespace {
+
+Status writeAtomically(const std::vector<uint8_t>* bytesPtr, const std::filesystem::path& out) {
+    const std::vector<uint8_t>* bytes = bytesPtr;
     std::filesystem::path tmp = out;
     tmp += ".tmp";
     {
@@ -426,6 +446,33 @@ Status writeCharacterGlb(const Motion& m, const Character& c, const std::filesys
     std::filesystem::rename(tmp, out, ec);
     if (ec) return Status::error("cannot write '" + out.string() + "': " + ec.message());
     return Status();
+}
+
+}  // namespace
+
+Status writeCharacterGlb(const Motion& m, const Character& c, const std::filesystem::path& out) {
+    if (!c.model) return Status::error("a .glb output needs a .glb character (its mesh and skin); a BVH character is written as .bvh");
+    auto a = retargetToCharacter(m, c);
+    if (!a) return a.status();
+    auto bytes = characterGlbBytes(c, *a);
+    if (!bytes) return bytes.status();
+    return writeAtomically(&*bytes, out);
+}
+
+Status writeCharacterFile(const Motion& m, const Character& c, const std::filesystem::path& out) {
+    std::string ext = out.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+    if (ext == ".glb") return writeCharacterGlb(m, c, out);
+    if (ext == ".bvh") {
+        auto a = retargetToCharacter(m, c);
+        if (!a) return a.status();
+        auto text = characterBvhText(c, *a);
+        if (!text) return text.status();
+        std::vector<uint8_t> bytes(text->begin(), text->end());
+        return writeAtomically(&bytes, out);
+    }
+    if (ext == ".fbx") return Status::error("--character writes .glb or .bvh (FBX with the character's mesh is not written yet)");
+    return Status::error("unknown character output format '" + ext + "' (need .glb or .bvh)");
 }
 
 }  // namespace mar

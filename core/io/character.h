@@ -32,6 +32,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/motion/motion.h"
@@ -60,13 +61,23 @@ struct Character {
     std::string kind;                              // mapping kind: "mixamo", "cc", "generic", ...
     int skinnedPrimitives = 0;                     // primitives with JOINTS_0 + WEIGHTS_0
     std::vector<std::string> warnings;
-    std::shared_ptr<const tinygltf::Model> model;  // the file as read, for writing back
+    std::shared_ptr<const tinygltf::Model> model;  // the glb as read, for writing back (null for BVH characters)
+    std::vector<std::vector<vec3>> endSites;       // per node: a BVH character's End Site offsets (file units)
+    std::string format;                            // "glb" or "bvh": where the character came from
     int hips() const { return smplToNode[Pelvis]; }
 };
 
 // Errors (one line): unreadable glb, no skin, no skinned mesh, skeleton not humanoid / no hips.
 Result<Character> readCharacterGlb(const std::filesystem::path& path);
 Result<Character> readCharacterGlbFromMemory(std::span<const uint8_t> bytes);
+// A BVH skeleton as a character (skeleton only, no mesh): its joints with their OFFSETs (zero
+// rotations = its rest pose, in the file's units), moved up so the lowest joint or End Site of the
+// rest pose is on y = 0; Y up expected. The frames in the file are ignored.
+Result<Character> readCharacterBvhText(std::string_view text);
+// By extension: .glb or .bvh (.fbx: not read yet, says so).
+Result<Character> readCharacter(const std::filesystem::path& path);
+// Fills world rest matrices from the nodes' TRS (along `order`) and maps `skinJoints` onto SMPL.
+Status mapCharacter(Character& c);
 
 struct CharacterAnimation {
     float fps = kDefaultFps;
@@ -81,7 +92,14 @@ struct CharacterAnimation {
 Result<CharacterAnimation> retargetToCharacter(const Motion& m, const Character& c, bool footIk = true);
 // The character's glb with the animation (see header comment).
 Result<std::vector<uint8_t>> characterGlbBytes(const Character& c, const CharacterAnimation& a);
+// The animation as BVH on the character's skeleton (its skin joints, names as in the file): offsets
+// = world rest deltas (a BVH character's own OFFSETs), rotations relative to the rest world
+// rotations, ZXY; position channels on the joints from the top down to the hips; End Sites from a
+// BVH character, else each leaf bone continued by a quarter of its length. Units: the character's.
+Result<std::string> characterBvhText(const Character& c, const CharacterAnimation& a);
 // retargetToCharacter + characterGlbBytes, written via a temporary sibling + rename.
 Status writeCharacterGlb(const Motion& m, const Character& c, const std::filesystem::path& out);
+// By the output's extension: .glb (a glb character: its mesh and skin) or .bvh (any character).
+Status writeCharacterFile(const Motion& m, const Character& c, const std::filesystem::path& out);
 
 }  // namespace mar
