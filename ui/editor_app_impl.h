@@ -15,7 +15,7 @@
 namespace mar::ui {
 
 enum class FileAction {
-    None, Open, SaveAs, ImportMotion, ImportSmpl, ImportStmcAdd, ImportStmcReplace,
+    None, Open, SaveAs, ImportMotion, ImportSmpl, LoadCharacter, ImportStmcAdd, ImportStmcReplace,
     ExportMotion, ExportStmc, ExportPng, ExportPngSequence, ExportContactSheet
 };
 enum class AfterConfirm { None, New, Open, Quit, ImportStmc };

@@ -561,6 +561,8 @@ void EditorApp::menuBar() {
             if (ImGui::MenuItem("SMPL body model (.npz)...")) askFile(FileAction::ImportSmpl, "SMPL_NEUTRAL.npz");
             ImGui::EndMenu();
         }
+        if (ImGui::MenuItem("Character...")) askFile(FileAction::LoadCharacter, st.characterPath.empty() ? "character.glb" : st.characterPath.string());
+        if (st.character && ImGui::MenuItem("Clear character")) st.clearCharacter();
         if (ImGui::BeginMenu("Export")) {
             const bool sel = st.primarySelection() != kNoId;
             if (!sel) im.exportSelectedOnly = false;
@@ -736,6 +738,7 @@ void EditorApp::runFileAction() {
         case FileAction::SaveAs: ok = saveChecked(p); break;
         case FileAction::ImportMotion: ok = st.importMotion(p); break;
         case FileAction::ImportSmpl: ok = importSmpl(p); break;
+        case FileAction::LoadCharacter: ok = st.loadCharacter(p); break;
         case FileAction::ImportStmcAdd: ok = st.importStmcAdd(p); break;
         case FileAction::ImportStmcReplace: ok = st.open(p); break;
         case FileAction::ExportMotion: ok = st.exportMotion(p, clip); break;
@@ -874,6 +877,7 @@ void EditorApp::modals() {
             case FileAction::SaveAs: what = "Save project as"; break;
             case FileAction::ImportMotion: what = "Import motion (.bvh, .json, .glb, .npz) onto the current lane"; break;
             case FileAction::ImportSmpl: what = "Import an SMPL body model (.npz): replaces the drawn body"; break;
+            case FileAction::LoadCharacter: what = "Character (.glb skinned or .bvh skeleton): .glb/.bvh exports are retargeted onto it"; break;
             case FileAction::ImportStmcAdd: what = "Import STMC timeline text: its lanes are added (one undo step)"; break;
             case FileAction::ImportStmcReplace: what = "Import STMC timeline text (replaces the project)"; break;
             case FileAction::ExportMotion: what = "Export motion (.json .bvh .glb .fbx .npz, by extension)"; break;

@@ -475,7 +475,7 @@ bool EditorState::exportMotion(const std::filesystem::path& p, ClipId clip) {
     }
     Status s = Status::ok();
     try {  // a writer still being built must not take the editor down
-        s = writeMotionFile(m, p);
+        s = writeExportFile(m, p);
     } catch (const std::exception& e) {
         s = Status::error(e.what());
     }

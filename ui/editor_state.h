@@ -21,6 +21,10 @@
 #include "core/timeline/validate.h"
 #include "render/camera.h"
 
+namespace mar {
+struct Character;
+}
+
 namespace mar::ui {
 
 using timeline::ClipId;
@@ -160,6 +164,14 @@ public:
     // (unknown extension, write failures) become messages.
     bool exportMotion(const std::filesystem::path& p, ClipId clip = kNoId);
     bool exportStmcText(const std::filesystem::path& p);  // the document as STMC timeline text
+    // File > Character... (ui/editor_character.cpp): the user's rig (.glb skinned, or .bvh
+    // skeleton; core/io/character.h). While one is loaded, .glb and .bvh exports are retargeted onto
+    // it (a .glb output needs a .glb character); other formats write our skeleton as before.
+    std::shared_ptr<const Character> character;
+    std::filesystem::path characterPath;
+    bool loadCharacter(const std::filesystem::path& p);
+    void clearCharacter();
+    Status writeExportFile(const Motion& m, const std::filesystem::path& p) const;
     // The composed motion, whole or one clip's span (frames clamped to the composition); empty
     // Motion (0 frames) when nothing is composed or the clip does not exist.
     Motion exportedMotion(ClipId clip = kNoId) const;
