@@ -284,7 +284,7 @@ Result<CharacterAnimation> retargetToCharacter(const Motion& m, const Character&
     std::vector<Leg> legs;
     for (auto [hj, kj, aj] : {std::array{LeftHip, LeftKnee, LeftAnkle}, std::array{RightHip, RightKnee, RightAnkle}}) {
         Leg l{map[hj], map[kj], map[aj], aj, 0.0f, {}};
-        if (l.h < 0 || l.k < 0 || l.a < 0 || l.h == l.k || l.k == l.a || l.h == l.a) continue;
+        if (l.h < 0 || l.k < 0 || l.a < 0 || l.h == l.k || l.k == l.a || l.h == l.a || l.h == hips) continue;  // the hips node must not swing the body
         l.restAnkleY = posOf(c.nodes[l.a].world).y;
         for (int i : c.order)  // the ankle's subtree (order lists parents first)
             for (int q = c.nodes[i].parent; q >= 0; q = c.nodes[q].parent)

@@ -1,5 +1,6 @@
-// The user's own character (issue 14): a skinned glTF (.glb) rig that our motion is retargeted
-// onto, written back with its own mesh and skin plus the animation.
+// The user's own character (issue 14): a skinned glTF (.glb) rig, or a BVH skeleton
+// (character_bvh.cpp), that our motion is retargeted onto, written back as .glb with its own mesh
+// and skin plus the animation, or as .bvh on its skeleton. FBX characters are not read yet.
 //
 // Reading: the first skin's joints (with their inverse bind matrices, kept as written), every
 // node's rest TRS and world rest matrix, and the mesh primitives that carry JOINTS_0/WEIGHTS_0.
@@ -22,7 +23,7 @@
 // whose segments scale unlike ours keep their feet planted. Not handled: non-uniform node scale
 // inside the skeleton (rotations assume uniform scale).
 //
-// Writing: the character's glTF model copied as is, its animations replaced by one LINEAR
+// Writing (.glb): the character's glTF model copied as is, its animations replaced by one LINEAR
 // animation "Marionette": a rotation channel per mapped node, a translation channel on the hips,
 // keys at frame / fps seconds, all data appended to buffer 0.
 #pragma once
