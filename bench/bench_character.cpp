@@ -166,10 +166,16 @@ int runCharacterBench(int reps) {
         auto out = characterGlbBytes(*ch, *anim);
         bytes = out ? out->size() : 0;
     });
+    size_t bvhBytes = 0;
+    double bvhMs = medianMs(reps, [&] {
+        auto out = characterBvhText(*ch, *anim);
+        bvhBytes = out ? out->size() : 0;
+    });
     std::printf("  read character glb              %8.2f ms  (%.0f KiB, kind %s, %zu animated joints)\n", readMs, glb.size() / 1024.0,
                 ch->kind.c_str(), anim->nodes.size());
     std::printf("  retarget 60 s, foot IK          %8.2f ms  (without IK %.2f ms)\n", retargetMs, noIkMs);
     std::printf("  glb export (mesh + skin + anim) %8.2f ms  (%.0f KiB)\n", glbMs, bytes / 1024.0);
+    std::printf("  bvh export (its skeleton)       %8.2f ms  (%.0f KiB)\n", bvhMs, bvhBytes / 1024.0);
     std::printf("  retarget + glb export           %8.2f ms\n", retargetMs + glbMs);
     return 0;
 }
