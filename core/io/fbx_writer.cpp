@@ -32,12 +32,10 @@ void pVec(Node& n, const char* name, const char* type, const char* label, const 
 }
 void single(Node& parent, const char* name, fbx::Property p) { parent.add(name).prop(std::move(p)); }
 
-std::vector<double> translationMatrix(const vec3& tCm) {  // FBX stores 4x4 column-major: translation at 12..14
-    std::vector<double> m(16, 0.0);
-    m[0] = m[5] = m[10] = m[15] = 1.0;
-    m[12] = tCm.x;
-    m[13] = tCm.y;
-    m[14] = tCm.z;
+std::vector<double> matrix(const mat4& a) {  // FBX stores 4x4 column-major, as glm does
+    std::vector<double> m(16);
+    for (int c = 0; c < 4; ++c)
+        for (int r = 0; r < 4; ++r) m[4 * c + r] = a[c][r];
     return m;
 }
 
@@ -54,7 +52,8 @@ struct Ids {
     int64_t operator()() { return next++; }
 };
 
-Node model(int64_t id, const std::string& name, const char* cls, const vec3& tCm) {
+Node model(int64_t id, const std::string& name, const char* cls, const vec3& t, const quat& r = quat(1, 0, 0, 0),
+           const vec3& sc = vec3(1.0f)) {
     Node n("Model");
     n.prop(fbx::i64(id)).prop(fbx::str(fbx::objectName(name, "Model"))).prop(fbx::str(cls));
     single(n, "Version", fbx::i32(232));
@@ -62,9 +61,10 @@ Node model(int64_t id, const std::string& name, const char* cls, const vec3& tCm
     pInt(p, "RotationOrder", "enum", 0);   // eEulerXYZ
     pInt(p, "InheritType", "enum", 1);
     pInt(p, "DefaultAttributeIndex", "int", 0);
-    pVec(p, "Lcl Translation", "Lcl Translation", "", "A", tCm.x, tCm.y, tCm.z);
-    pVec(p, "Lcl Rotation", "Lcl Rotation", "", "A", 0, 0, 0);
-    pVec(p, "Lcl Scaling", "Lcl Scaling", "", "A", 1, 1, 1);
+    const vec3 e = r == quat(1, 0, 0, 0) ? vec3(0.0f) : fbxEulerXYZ(r);
+    pVec(p, "Lcl Translation", "Lcl Translation", "", "A", t.x, t.y, t.z);
+    pVec(p, "Lcl Rotation", "Lcl Rotation", "", "A", e.x, e.y, e.z);
+    pVec(p, "Lcl Scaling", "Lcl Scaling", "", "A", sc.x, sc.y, sc.z);
     single(n, "Shading", fbx::boolProp(true));
     single(n, "Culling", fbx::str("CullingOff"));
     return n;
@@ -122,22 +122,79 @@ Result<std::vector<uint8_t>> fbxBytes(const Motion& m, const BodyMesh& body) {
     if (Status s = m.validate(); !s) return R::error(s.code(), "cannot export FBX: " + s.message());
     if (Status s = body.validate(); !s) return R::error(s.code(), "cannot export FBX: body: " + s.message());
     if (body.numTriangles() == 0) return R::error(Code::InvalidArgument, "cannot export FBX: the body mesh has no triangles");
-    if (body.numVertices() > 0x7fffffffu / 4 || m.frames.size() > 0x7fffffffu / 8)
+    // The body as a rig in centimetres: rest bones are pure translations, the bind is the rest pose.
+    const Skeleton& sk = body.skeleton;
+    const auto restWorld = sk.restPositions();
+    const vec3 rootShift = sk.offsets[0] - m.skeleton.offsets[0];
+    const float cm = float(kCm);
+    FbxRig rig;
+    rig.bones.resize(kNumJoints);
+    for (int j = 0; j < kNumJoints; ++j) {
+        FbxBone& b = rig.bones[j];
+        b.name = jointName(j);
+        b.parent = j == 0 ? -1 : jointParent(j);
+        b.t = sk.offsets[j] * cm;
+        b.bind[3] = vec4(restWorld[j] * cm, 1.0f);  // set directly: -0.0 stays -0.0, as the file always had
+        b.bindInverse[3] = vec4(-restWorld[j] * cm, 1.0f);
+    }
+    rig.positions = body.positions;
+    rig.positionScale = kCm;
+    rig.normals = body.normals;
+    rig.indices.assign(body.indices.begin(), body.indices.end());
+    rig.vertexBones.resize(body.numVertices());
+    rig.vertexWeights.resize(body.numVertices());
+    for (size_t v = 0; v < body.numVertices(); ++v)
+        for (int k = 0; k < 4; ++k) {
+            rig.vertexBones[v][k] = body.joints[v][k];
+            rig.vertexWeights[v][k] = body.weights[v][k];
+        }
+    rig.unitScaleFactor = 1.0;
+    rig.fps = m.fps;
+    rig.frames = m.numFrames();
+    rig.rot.assign(kNumJoints, std::vector<quat>(m.numFrames()));
+    for (int j = 0; j < kNumJoints; ++j) {
+        rig.rotBones.push_back(j);
+        for (int f = 0; f < m.numFrames(); ++f) rig.rot[j][f] = m.frames[f].rot[j];
+    }
+    rig.transBone = 0;
+    for (int f = 0; f < m.numFrames(); ++f) rig.trans.push_back((m.frames[f].root + rootShift) * cm);
+    return fbxRigBytes(rig);
+}
+
+Result<std::vector<uint8_t>> fbxRigBytes(const FbxRig& rig) {
+    using R = Result<std::vector<uint8_t>>;
+    const int NB = static_cast<int>(rig.bones.size());
+    const size_t NV = rig.positions.size();
+    if (NB == 0) return R::error(Code::InvalidArgument, "cannot export FBX: no bones");
+    if (rig.frames < 1 || !(rig.fps > 0.0f)) return R::error(Code::InvalidArgument, "cannot export FBX: no frames or no frame rate");
+    if (rig.indices.empty() || rig.indices.size() % 3) return R::error(Code::InvalidArgument, "cannot export FBX: the mesh has no triangles");
+    if (rig.vertexBones.size() != NV || rig.vertexWeights.size() != NV || (!rig.normals.empty() && rig.normals.size() != NV))
+        return R::error(Code::InvalidArgument, "cannot export FBX: per-vertex data sizes differ");
+    if (NV > 0x7fffffffu / 4 || size_t(rig.frames) > 0x7fffffffu / 8)
         return R::error(Code::OutOfRange, "cannot export FBX: mesh or motion too large");
+    for (uint32_t i : rig.indices)
+        if (i >= NV) return R::error(Code::InvalidArgument, "cannot export FBX: triangle index out of range");
+    for (int b = 0; b < NB; ++b)
+        if (rig.bones[b].parent >= b) return R::error(Code::InvalidArgument, "cannot export FBX: bones must list parents first");
+    if (rig.rot.size() != rig.rotBones.size() || rig.trans.size() != size_t(rig.frames) || rig.transBone < 0 || rig.transBone >= NB)
+        return R::error(Code::InvalidArgument, "cannot export FBX: animation does not match the bones");
+    for (size_t k = 0; k < rig.rotBones.size(); ++k)
+        if (rig.rotBones[k] < 0 || rig.rotBones[k] >= NB || rig.rot[k].size() != size_t(rig.frames))
+            return R::error(Code::InvalidArgument, "cannot export FBX: animation does not match the bones");
     try {
-        const Skeleton& sk = body.skeleton;
-        const auto restWorld = sk.restPositions();
-        const vec3 rootShift = sk.offsets[0] - m.skeleton.offsets[0];
-        const int F = m.numFrames();
-        const int64_t lastTick = std::llround(double(F - 1) * double(kFbxTicksPerSecond) / double(m.fps));
+        const int F = rig.frames;
+        const int NR = static_cast<int>(rig.rotBones.size());
+        int NC = 0;
+        for (const FbxBone& b : rig.bones) NC += b.limb && b.cluster;
+        const int64_t lastTick = std::llround(double(F - 1) * double(kFbxTicksPerSecond) / double(rig.fps));
         std::vector<int64_t> keyTimes(F);
-        for (int f = 0; f < F; ++f) keyTimes[f] = std::llround(double(f) * double(kFbxTicksPerSecond) / double(m.fps));
+        for (int f = 0; f < F; ++f) keyTimes[f] = std::llround(double(f) * double(kFbxTicksPerSecond) / double(rig.fps));
 
         Ids ids;
         const int64_t geomId = ids(), meshModelId = ids(), materialId = ids(), skinId = ids(), poseId = ids();
         const int64_t stackId = ids(), layerId = ids(), docId = ids();
-        std::array<int64_t, kNumJoints> boneId{}, attrId{}, clusterId{}, rotNodeId{};
-        for (int j = 0; j < kNumJoints; ++j) {
+        std::vector<int64_t> boneId(NB), attrId(NB), clusterId(NB), rotNodeId(NB);
+        for (int j = 0; j < NB; ++j) {
             boneId[j] = ids();
             attrId[j] = ids();
             clusterId[j] = ids();
@@ -185,16 +242,16 @@ Result<std::vector<uint8_t>> fbxBytes(const Motion& m, const BodyMesh& body) {
             pInt(p, "CoordAxisSign", "int", 1);
             pInt(p, "OriginalUpAxis", "int", 1);
             pInt(p, "OriginalUpAxisSign", "int", 1);
-            pDouble(p, "UnitScaleFactor", 1.0);
-            pDouble(p, "OriginalUnitScaleFactor", 1.0);
+            pDouble(p, "UnitScaleFactor", rig.unitScaleFactor);
+            pDouble(p, "OriginalUnitScaleFactor", rig.unitScaleFactor);
             pVec(p, "AmbientColor", "ColorRGB", "Color", "", 0, 0, 0);
             P(p, "DefaultCamera", "KString", "", "").prop(fbx::str("Producer Perspective"));
-            pInt(p, "TimeMode", "enum", timeMode(m.fps));
+            pInt(p, "TimeMode", "enum", timeMode(rig.fps));
             pInt(p, "TimeProtocol", "enum", 2);
             pInt(p, "SnapOnFrameMode", "enum", 0);
             pTime(p, "TimeSpanStart", 0);
             pTime(p, "TimeSpanStop", lastTick);
-            pDouble(p, "CustomFrameRate", m.fps);
+            pDouble(p, "CustomFrameRate", rig.fps);
         }
         // --- documents, references
         {
@@ -213,10 +270,10 @@ Result<std::vector<uint8_t>> fbxBytes(const Motion& m, const BodyMesh& body) {
             Node& d = top.emplace_back("Definitions");
             single(d, "Version", fbx::i32(100));
             const std::pair<const char*, int> types[] = {
-                {"GlobalSettings", 1}, {"Model", kNumJoints + 1}, {"NodeAttribute", kNumJoints},
-                {"Geometry", 1}, {"Material", 1}, {"Deformer", kNumJoints + 1}, {"Pose", 1},
-                {"AnimationStack", 1}, {"AnimationLayer", 1}, {"AnimationCurveNode", kNumJoints + 1},
-                {"AnimationCurve", 3 * (kNumJoints + 1)}};
+                {"GlobalSettings", 1}, {"Model", NB + 1}, {"NodeAttribute", NB},
+                {"Geometry", 1}, {"Material", 1}, {"Deformer", NC + 1}, {"Pose", 1},
+                {"AnimationStack", 1}, {"AnimationLayer", 1}, {"AnimationCurveNode", NR + 1},
+                {"AnimationCurve", 3 * (NR + 1)}};
             int total = 0;
             for (auto& t : types) total += t.second;
             single(d, "Count", fbx::i32(total));
@@ -230,14 +287,18 @@ Result<std::vector<uint8_t>> fbxBytes(const Motion& m, const BodyMesh& body) {
         Node& objs = top.emplace_back("Objects");
         {
             Node& g = objs.add("Geometry");
-            g.prop(fbx::i64(geomId)).prop(fbx::str(fbx::objectName("Body", "Geometry"))).prop(fbx::str("Mesh"));
+            g.prop(fbx::i64(geomId)).prop(fbx::str(fbx::objectName(rig.meshName, "Geometry"))).prop(fbx::str("Mesh"));
             g.add("Properties70");
             single(g, "GeometryVersion", fbx::i32(124));
             std::vector<double> verts, normals;
-            verts.reserve(body.numVertices() * 3);
-            for (const vec3& v : body.positions) { verts.push_back(v.x * kCm); verts.push_back(v.y * kCm); verts.push_back(v.z * kCm); }
-            for (const vec3& n : body.normals) { normals.push_back(n.x); normals.push_back(n.y); normals.push_back(n.z); }
-            std::vector<int32_t> poly(body.indices.begin(), body.indices.end());
+            verts.reserve(NV * 3);
+            for (const vec3& v : rig.positions) {
+                verts.push_back(v.x * rig.positionScale);
+                verts.push_back(v.y * rig.positionScale);
+                verts.push_back(v.z * rig.positionScale);
+            }
+            for (const vec3& n : rig.normals) { normals.push_back(n.x); normals.push_back(n.y); normals.push_back(n.z); }
+            std::vector<int32_t> poly(rig.indices.begin(), rig.indices.end());
             for (size_t i = 2; i < poly.size(); i += 3) poly[i] = -poly[i] - 1;  // last corner of a polygon: -(i+1)
             single(g, "Vertices", fbx::f64Array(verts));
             single(g, "PolygonVertexIndex", fbx::i32Array(poly));
@@ -269,43 +330,51 @@ Result<std::vector<uint8_t>> fbxBytes(const Motion& m, const BodyMesh& body) {
             single(le, "Type", fbx::str("LayerElementMaterial"));
             single(le, "TypedIndex", fbx::i32(0));
         }
-        objs.children.push_back(model(meshModelId, "Body", "Mesh", vec3(0.0f)));
+        objs.children.push_back(model(meshModelId, rig.meshName, "Mesh", vec3(0.0f)));
         {
             Node& mat = objs.add("Material");
-            mat.prop(fbx::i64(materialId)).prop(fbx::str(fbx::objectName("Body", "Material"))).prop(fbx::str(""));
+            mat.prop(fbx::i64(materialId)).prop(fbx::str(fbx::objectName(rig.meshName, "Material"))).prop(fbx::str(""));
             single(mat, "Version", fbx::i32(102));
             single(mat, "ShadingModel", fbx::str("phong"));
             single(mat, "MultiLayer", fbx::i32(0));
             Node& p = mat.add("Properties70");
             pVec(p, "DiffuseColor", "Color", "", "A", 0.8, 0.75, 0.7);
         }
-        for (int j = 0; j < kNumJoints; ++j) {
+        for (int j = 0; j < NB; ++j) {
+            const FbxBone& b = rig.bones[j];
             Node& a = objs.add("NodeAttribute");
-            a.prop(fbx::i64(attrId[j])).prop(fbx::str(fbx::objectName(jointName(j), "NodeAttribute"))).prop(fbx::str("LimbNode"));
-            pDouble(a.add("Properties70"), "Size", 10.0);
-            single(a, "TypeFlags", fbx::str("Skeleton"));
-            objs.children.push_back(model(boneId[j], jointName(j), "LimbNode", sk.offsets[j] * float(kCm)));
+            a.prop(fbx::i64(attrId[j])).prop(fbx::str(fbx::objectName(b.name, "NodeAttribute"))).prop(fbx::str(b.limb ? "LimbNode" : "Null"));
+            if (b.limb) {
+                pDouble(a.add("Properties70"), "Size", 10.0);
+                single(a, "TypeFlags", fbx::str("Skeleton"));
+            } else {
+                a.add("Properties70");
+                single(a, "TypeFlags", fbx::str("Null"));
+            }
+            objs.children.push_back(model(boneId[j], b.name, b.limb ? "LimbNode" : "Null", b.t, b.r, b.s));
         }
-        // Skin: one cluster per joint with its vertices; bind = rest pose (mesh at identity).
+        // Skin: one cluster per limb with its vertices (mesh at identity).
         {
             Node& skin = objs.add("Deformer");
             skin.prop(fbx::i64(skinId)).prop(fbx::str(fbx::objectName("Skin", "Deformer"))).prop(fbx::str("Skin"));
             single(skin, "Version", fbx::i32(101));
             single(skin, "Link_DeformAcuracy", fbx::f64(50.0));
             single(skin, "SkinningType", fbx::str("Linear"));
-            std::array<std::vector<int32_t>, kNumJoints> idx;
-            std::array<std::vector<double>, kNumJoints> wts;
-            for (size_t v = 0; v < body.numVertices(); ++v)
+            std::vector<std::vector<int32_t>> idx(NB);
+            std::vector<std::vector<double>> wts(NB);
+            for (size_t v = 0; v < NV; ++v)
                 for (int k = 0; k < 4; ++k) {
-                    const float w = body.weights[v][k];
-                    if (w > 0.0f) {
-                        idx[body.joints[v][k]].push_back(static_cast<int32_t>(v));
-                        wts[body.joints[v][k]].push_back(w);
+                    const float w = rig.vertexWeights[v][k];
+                    const int b = rig.vertexBones[v][k];
+                    if (w > 0.0f && b >= 0 && b < NB && rig.bones[b].limb && rig.bones[b].cluster) {
+                        idx[b].push_back(static_cast<int32_t>(v));
+                        wts[b].push_back(w);
                     }
                 }
-            for (int j = 0; j < kNumJoints; ++j) {
+            for (int j = 0; j < NB; ++j) {
+                if (!rig.bones[j].limb || !rig.bones[j].cluster) continue;
                 Node& c = objs.add("Deformer");
-                c.prop(fbx::i64(clusterId[j])).prop(fbx::str(fbx::objectName(jointName(j), "SubDeformer"))).prop(fbx::str("Cluster"));
+                c.prop(fbx::i64(clusterId[j])).prop(fbx::str(fbx::objectName(rig.bones[j].name, "SubDeformer"))).prop(fbx::str("Cluster"));
                 single(c, "Version", fbx::i32(100));
                 c.add("UserData").prop(fbx::str("")).prop(fbx::str(""));
                 if (!idx[j].empty()) {
@@ -315,11 +384,10 @@ Result<std::vector<uint8_t>> fbxBytes(const Motion& m, const BodyMesh& body) {
                 // Stored in bone space, as Blender's exporter writes them and its importer reads them
                 // (bind = TransformLink x Transform): Transform = inverse(bone bind) x mesh matrix,
                 // TransformLink = the bone's bind (rest) matrix, TransformAssociateModel = the matrix
-                // of the model the bones hang under (the scene root). The mesh and the root are at the
-                // identity and rest bones are pure translations, so the inverse is T(-rest).
-                single(c, "Transform", fbx::f64Array(translationMatrix(-restWorld[j] * float(kCm))));
-                single(c, "TransformLink", fbx::f64Array(translationMatrix(restWorld[j] * float(kCm))));
-                single(c, "TransformAssociateModel", fbx::f64Array(translationMatrix(vec3(0.0f))));
+                // of the model the bones hang under (the scene root). The mesh is at the identity.
+                single(c, "Transform", fbx::f64Array(matrix(rig.bones[j].bindInverse)));
+                single(c, "TransformLink", fbx::f64Array(matrix(rig.bones[j].bind)));
+                single(c, "TransformAssociateModel", fbx::f64Array(matrix(mat4(1.0f))));
             }
         }
         {
@@ -327,14 +395,15 @@ Result<std::vector<uint8_t>> fbxBytes(const Motion& m, const BodyMesh& body) {
             pose.prop(fbx::i64(poseId)).prop(fbx::str(fbx::objectName("BindPose", "Pose"))).prop(fbx::str("BindPose"));
             single(pose, "Type", fbx::str("BindPose"));
             single(pose, "Version", fbx::i32(100));
-            single(pose, "NbPoseNodes", fbx::i32(kNumJoints + 1));
+            single(pose, "NbPoseNodes", fbx::i32(NC + 1));
             Node& pm = pose.add("PoseNode");
             single(pm, "Node", fbx::i64(meshModelId));
-            single(pm, "Matrix", fbx::f64Array(translationMatrix(vec3(0.0f))));
-            for (int j = 0; j < kNumJoints; ++j) {
+            single(pm, "Matrix", fbx::f64Array(matrix(mat4(1.0f))));
+            for (int j = 0; j < NB; ++j) {
+                if (!rig.bones[j].limb || !rig.bones[j].cluster) continue;
                 Node& pn = pose.add("PoseNode");
                 single(pn, "Node", fbx::i64(boneId[j]));
-                single(pn, "Matrix", fbx::f64Array(translationMatrix(restWorld[j] * float(kCm))));
+                single(pn, "Matrix", fbx::f64Array(matrix(rig.bones[j].bind)));
             }
         }
         // --- animation
@@ -380,30 +449,32 @@ Result<std::vector<uint8_t>> fbxBytes(const Motion& m, const BodyMesh& body) {
         connect(conns, geomId, meshModelId);
         connect(conns, materialId, meshModelId);
         connect(conns, skinId, geomId);
-        for (int j = 0; j < kNumJoints; ++j) {
-            connect(conns, boneId[j], j == 0 ? 0 : boneId[jointParent(j)]);
+        for (int j = 0; j < NB; ++j) {
+            const FbxBone& b = rig.bones[j];
+            connect(conns, boneId[j], b.parent < 0 ? 0 : boneId[b.parent]);
             connect(conns, attrId[j], boneId[j]);
-            connect(conns, clusterId[j], skinId);
-            connect(conns, boneId[j], clusterId[j]);
+            if (b.limb && b.cluster) {
+                connect(conns, clusterId[j], skinId);
+                connect(conns, boneId[j], clusterId[j]);
+            }
         }
         connect(conns, layerId, stackId);
-        for (int j = 0; j < kNumJoints; ++j) {
+        for (int k = 0; k < NR; ++k) {
+            const int j = rig.rotBones[k];
             std::array<std::vector<float>, 3> e;
             for (auto& v : e) v.reserve(F);
             vec3 prev(0.0f);
             for (int f = 0; f < F; ++f) {
-                prev = fbxEulerXYZ(m.frames[f].rot[j], prev);
+                prev = fbxEulerXYZ(rig.rot[k][f], prev);
                 for (int a = 0; a < 3; ++a) e[a].push_back(prev[a]);
             }
             curveNode(rotNodeId[j], "R", e, boneId[j], "Lcl Rotation");
         }
         {
             std::array<std::vector<float>, 3> t;
-            for (int f = 0; f < F; ++f) {
-                const vec3 r = (m.frames[f].root + rootShift) * float(kCm);
-                for (int a = 0; a < 3; ++a) t[a].push_back(r[a]);
-            }
-            curveNode(transNodeId, "T", t, boneId[0], "Lcl Translation");
+            for (int f = 0; f < F; ++f)
+                for (int a = 0; a < 3; ++a) t[a].push_back(rig.trans[f][a]);
+            curveNode(transNodeId, "T", t, boneId[rig.transBone], "Lcl Translation");
         }
         top.push_back(std::move(conns));
         {
@@ -420,6 +491,7 @@ Result<std::vector<uint8_t>> fbxBytes(const Motion& m, const BodyMesh& body) {
         return R::error(Code::Internal, std::string("cannot export FBX: ") + e.what());
     }
 }
+
 
 Status writeFbx(const Motion& m, const BodyMesh& body, const std::filesystem::path& out) {
     auto bytes = fbxBytes(m, body);
