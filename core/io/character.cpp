@@ -90,6 +90,50 @@ int boneChild(int j) {
     }
 }
 
+// Maps the skin joints onto SMPL (as a BVH-like skeleton: parents first, offsets = world rest deltas).
+}  // namespace
+
+Status mapCharacter(Character& c) {
+    const int n = static_cast<int>(c.nodes.size());
+    for (int i : c.order) {
+        const CharacterNode& cn = c.nodes[i];
+        mat4 local = trs(cn.t, cn.r, cn.s);
+        c.nodes[i].world = cn.parent >= 0 ? c.nodes[cn.parent].world * local : local;
+    }
+    std::vector<int> inSkin(n, -1);
+    for (int j : c.skinJoints) inSkin[j] = 0;
+    BvhSkeletonData sk;
+    std::vector<int> nodeOf;
+    std::vector<int> skIndex(n, -1);
+    for (int i : c.order) {
+        if (inSkin[i] < 0) continue;
+        int p = c.nodes[i].parent;
+        while (p >= 0 && inSkin[p] < 0) p = c.nodes[p].parent;
+        BvhJoint bj;
+        bj.name = c.nodes[i].name.empty() ? "node" + std::to_string(i) : c.nodes[i].name;
+        bj.parent = p >= 0 ? skIndex[p] : -1;
+        bj.offset = posOf(c.nodes[i].world) - (p >= 0 ? posOf(c.nodes[p].world) : vec3(0.0f));
+        skIndex[i] = static_cast<int>(sk.joints.size());
+        sk.joints.push_back(bj);
+        nodeOf.push_back(i);
+    }
+    auto mapped = mapHumanoidSkeleton(sk);
+    if (!mapped) return Status::error("character: " + mapped.message());
+    c.kind = mapped->kind;
+    c.warnings = mapped->warnings;
+    for (int j = 0; j < kNumJoints; ++j) c.smplToNode[j] = mapped->src[j] >= 0 ? nodeOf[mapped->src[j]] : -1;
+    if (c.hips() < 0) return Status::error("character: no joint maps onto the hips");
+    if (!(posOf(c.nodes[c.hips()].world).y > 0.0f)) return Status::error("character: the hips are not above the floor (y = 0) at rest");
+    // Bandai-style rigs fold up at zero rotation: bones are still matched one by one, but the
+    // pelvis and chest frames assume an upright trunk.
+    const int head = c.smplToNode[Head];
+    if (head >= 0 && !(posOf(c.nodes[head].world).y > posOf(c.nodes[c.hips()].world).y))
+        c.warnings.push_back("the character's rest pose is not upright (head not above the hips): check the result");
+    return Status();
+}
+
+namespace {
+
 Result<Character> fromModel(std::shared_ptr<tinygltf::Model> model) {
     using R = Result<Character>;
     const tinygltf::Model& m = *model;
@@ -150,31 +194,8 @@ Result<Character> fromModel(std::shared_ptr<tinygltf::Model> model) {
             if (p.attributes.count("JOINTS_0") && p.attributes.count("WEIGHTS_0")) ++c.skinnedPrimitives;
     if (c.skinnedPrimitives == 0) return R::error("character glTF has a skin but no mesh with JOINTS_0/WEIGHTS_0");
 
-    // The skin joints as a BVH-like skeleton (parents first, offsets = world rest deltas).
-    std::vector<int> inSkin(n, -1);
-    for (int j : skin.joints) inSkin[j] = 0;
-    BvhSkeletonData sk;
-    std::vector<int> nodeOf;
-    std::vector<int> skIndex(n, -1);
-    for (int i : c.order) {
-        if (inSkin[i] < 0) continue;
-        int p = c.nodes[i].parent;
-        while (p >= 0 && inSkin[p] < 0) p = c.nodes[p].parent;
-        BvhJoint bj;
-        bj.name = c.nodes[i].name.empty() ? "node" + std::to_string(i) : c.nodes[i].name;
-        bj.parent = p >= 0 ? skIndex[p] : -1;
-        bj.offset = posOf(c.nodes[i].world) - (p >= 0 ? posOf(c.nodes[p].world) : vec3(0.0f));
-        skIndex[i] = static_cast<int>(sk.joints.size());
-        sk.joints.push_back(bj);
-        nodeOf.push_back(i);
-    }
-    auto mapped = mapHumanoidSkeleton(sk);
-    if (!mapped) return R::error("character: " + mapped.message());
-    c.kind = mapped->kind;
-    c.warnings = mapped->warnings;
-    for (int j = 0; j < kNumJoints; ++j) c.smplToNode[j] = mapped->src[j] >= 0 ? nodeOf[mapped->src[j]] : -1;
-    if (c.hips() < 0) return R::error("character: no joint maps onto the hips");
-    if (!(posOf(c.nodes[c.hips()].world).y > 0.0f)) return R::error("character: the hips are not above the floor (y = 0) at rest");
+    if (Status st = mapCharacter(c); !st) return R::error(st.message());
+    c.format = "glb";
     c.model = std::move(model);
     return c;
 }
@@ -204,7 +225,7 @@ Result<Character> readCharacterGlb(const std::filesystem::path& path) {
     return c;
 }
 
-Result<CharacterAnimation> retargetToCharacter(const Motion& m, const Character& c) {
+Result<CharacterAnimation> retargetToCharacter(const Motion& m, const Character& c, bool footIk) {
     using R = Result<CharacterAnimation>;
     if (Status s = m.validate(); !s) return R::error("cannot retarget: " + s.message());
     if (c.hips() < 0) return R::error("cannot retarget: character has no hips");
@@ -255,33 +276,85 @@ Result<CharacterAnimation> retargetToCharacter(const Motion& m, const Character&
         }
     a.local.assign(a.nodes.size(), std::vector<quat>(m.numFrames()));
     a.hipsLocal.resize(m.numFrames());
+    // Foot IK per leg (hip, knee, ankle nodes, all distinct): the ankle's target is ours scaled by
+    // the leg ratio about the root, its height measured from the character's own rest ankle height
+    // (so a foot flat on our floor is flat on the character's when its foot is taller or shorter),
+    // and never so low that a foot node goes under the floor.
+    struct Leg { int h, k, a, ankle; float restAnkleY; std::vector<int> foot; };
+    std::vector<Leg> legs;
+    for (auto [hj, kj, aj] : {std::array{LeftHip, LeftKnee, LeftAnkle}, std::array{RightHip, RightKnee, RightAnkle}}) {
+        Leg l{map[hj], map[kj], map[aj], aj, 0.0f, {}};
+        if (l.h < 0 || l.k < 0 || l.a < 0 || l.h == l.k || l.k == l.a || l.h == l.a || l.h == hips) continue;  // the hips node must not swing the body
+        l.restAnkleY = posOf(c.nodes[l.a].world).y;
+        for (int i : c.order)  // the ankle's subtree (order lists parents first)
+            for (int q = c.nodes[i].parent; q >= 0; q = c.nodes[q].parent)
+                if (q == l.a) { l.foot.push_back(i); break; }
+        if (footIk) legs.push_back(std::move(l));
+    }
+    a.ikLegs = static_cast<int>(legs.size());
     std::vector<quat> world(c.nodes.size());
     std::vector<mat4> worldM(c.nodes.size());
+    std::vector<quat> want(c.nodes.size());  // world rotations of the mapped nodes
     for (int f = 0; f < m.numFrames(); ++f) {
         const Pose& p = m.frames[f];
         auto g = globalRotations(p);
-        for (int i : c.order) {
-            const CharacterNode& cn = c.nodes[i];
-            quat pw = cn.parent >= 0 ? world[cn.parent] : quat(1, 0, 0, 0);
-            if (smplOfNode[i] < 0) {
-                world[i] = cn.parent >= 0 ? glm::normalize(pw * cn.r) : restWorldRot[i];
-                worldM[i] = cn.parent >= 0 ? worldM[cn.parent] * trs(cn.t, cn.r, cn.s) : cn.world;
-                continue;
+        const vec3 hipsTarget = hipsRest + a.legRatio * (p.root - ours[Pelvis]);
+        // Forward kinematics with the mapped nodes at their wanted world rotations.
+        auto fk = [&]() {
+            for (int i : c.order) {
+                const CharacterNode& cn = c.nodes[i];
+                const mat4 parentM = cn.parent >= 0 ? worldM[cn.parent] : mat4(1.0f);
+                quat pw = cn.parent >= 0 ? world[cn.parent] : quat(1, 0, 0, 0);
+                if (smplOfNode[i] < 0) {
+                    world[i] = cn.parent >= 0 ? glm::normalize(pw * cn.r) : restWorldRot[i];
+                    worldM[i] = cn.parent >= 0 ? parentM * trs(cn.t, cn.r, cn.s) : cn.world;
+                    continue;
+                }
+                world[i] = want[i];
+                quat local = glm::normalize(glm::inverse(pw) * world[i]);
+                vec3 t = i == hips ? vec3(glm::inverse(parentM) * vec4(hipsTarget, 1.0f)) : cn.t;
+                worldM[i] = parentM * trs(t, local, cn.s);
             }
-            int j = smplOfNode[i];
-            world[i] = glm::normalize(g[j] * glm::inverse(gref[j]) * restWorldRot[i]);
-            quat local = glm::normalize(glm::inverse(pw) * world[i]);
+        };
+        for (int i : c.order)
+            if (smplOfNode[i] >= 0) want[i] = glm::normalize(g[smplOfNode[i]] * glm::inverse(gref[smplOfNode[i]]) * restWorldRot[i]);
+        fk();
+        if (!legs.empty()) {
+            const auto oj = jointPositions(m.skeleton, p);
+            const vec3 left = legs.size() == 2 ? posOf(worldM[legs[0].h]) - posOf(worldM[legs[1].h]) : vec3(0.0f);
+            for (size_t s = 0; s < legs.size(); ++s) {
+                const Leg& l = legs[s];
+                const vec3 H = posOf(worldM[l.h]), K = posOf(worldM[l.k]), A = posOf(worldM[l.a]);
+                const int aj = l.ankle;
+                vec3 T = hipsTarget + a.legRatio * (oj[aj] - p.root);
+                T.y = l.restAnkleY + a.legRatio * (oj[aj].y - ours[aj].y);
+                float below = 0.0f;  // how far the foot's lowest node sits under the ankle
+                for (int i : l.foot) below = std::max(below, A.y - posOf(worldM[i]).y);
+                T.y = std::max(T.y, below);
+                const float la = glm::length(K - H), lb = glm::length(A - K);
+                if (la < 1e-6f || lb < 1e-6f) continue;
+                const float d = std::clamp(glm::length(T - H), std::fabs(la - lb) * 1.001f + 1e-6f, (la + lb) * 0.99999f);
+                const float cosCur = std::clamp(glm::dot(glm::normalize(H - K), glm::normalize(A - K)), -1.0f, 1.0f);
+                const float cosWant = std::clamp((la * la + lb * lb - d * d) / (2.0f * la * lb), -1.0f, 1.0f);
+                vec3 axis = glm::cross(K - H, A - K);  // bending about it opens the knee angle's complement
+                if (glm::length(axis) < 1e-5f * la * lb) axis = usable(left) ? left : vec3(1, 0, 0);  // straight leg: bend forward
+                const quat dk = glm::angleAxis(std::acos(cosCur) - std::acos(cosWant), glm::normalize(axis));
+                const vec3 A1 = K + dk * (A - K);
+                const quat dh = usable(A1 - H) && usable(T - H) ? arc(A1 - H, T - H) : quat(1, 0, 0, 0);
+                want[l.h] = glm::normalize(dh * want[l.h]);
+                want[l.k] = glm::normalize(dh * dk * want[l.k]);
+            }
+            fk();
+        }
+        for (int i : c.order) {
+            if (smplOfNode[i] < 0) continue;
+            const int pi = c.nodes[i].parent;
+            quat local = glm::normalize(glm::inverse(pi >= 0 ? world[pi] : quat(1, 0, 0, 0)) * world[i]);
             if (f > 0 && glm::dot(local, a.local[slot[i]][f - 1]) < 0.0f) local = -local;
             a.local[slot[i]][f] = local;
-            vec3 t = cn.t;
-            if (i == hips) {
-                vec3 target = hipsRest + a.legRatio * (p.root - ours[Pelvis]);
-                mat4 parentM = cn.parent >= 0 ? worldM[cn.parent] : mat4(1.0f);
-                t = vec3(glm::inverse(parentM) * vec4(target, 1.0f));
-                a.hipsLocal[f] = t;
-            }
-            worldM[i] = (cn.parent >= 0 ? worldM[cn.parent] : mat4(1.0f)) * trs(t, local, cn.s);
         }
+        const int hp = c.nodes[hips].parent;
+        a.hipsLocal[f] = vec3(glm::inverse(hp >= 0 ? worldM[hp] : mat4(1.0f)) * vec4(hipsTarget, 1.0f));
     }
     return a;
 }
@@ -358,11 +431,10 @@ Result<std::vector<uint8_t>> characterGlbBytes(const Character& c, const Charact
     }
 }
 
-Status writeCharacterGlb(const Motion& m, const Character& c, const std::filesystem::path& out) {
-    auto a = retargetToCharacter(m, c);
-    if (!a) return a.status();
-    auto bytes = characterGlbBytes(c, *a);
-    if (!bytes) return bytes.status();
+namespace {
+
+Status writeAtomically(const std::vector<uint8_t>* bytesPtr, const std::filesystem::path& out) {
+    const std::vector<uint8_t>* bytes = bytesPtr;
     std::filesystem::path tmp = out;
     tmp += ".tmp";
     {
@@ -374,6 +446,33 @@ Status writeCharacterGlb(const Motion& m, const Character& c, const std::filesys
     std::filesystem::rename(tmp, out, ec);
     if (ec) return Status::error("cannot write '" + out.string() + "': " + ec.message());
     return Status();
+}
+
+}  // namespace
+
+Status writeCharacterGlb(const Motion& m, const Character& c, const std::filesystem::path& out) {
+    if (!c.model) return Status::error("a .glb output needs a .glb character (its mesh and skin); a BVH character is written as .bvh");
+    auto a = retargetToCharacter(m, c);
+    if (!a) return a.status();
+    auto bytes = characterGlbBytes(c, *a);
+    if (!bytes) return bytes.status();
+    return writeAtomically(&*bytes, out);
+}
+
+Status writeCharacterFile(const Motion& m, const Character& c, const std::filesystem::path& out) {
+    std::string ext = out.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+    if (ext == ".glb") return writeCharacterGlb(m, c, out);
+    if (ext == ".bvh") {
+        auto a = retargetToCharacter(m, c);
+        if (!a) return a.status();
+        auto text = characterBvhText(c, *a);
+        if (!text) return text.status();
+        std::vector<uint8_t> bytes(text->begin(), text->end());
+        return writeAtomically(&bytes, out);
+    }
+    if (ext == ".fbx") return Status::error("--character writes .glb or .bvh (FBX with the character's mesh is not written yet)");
+    return Status::error("unknown character output format '" + ext + "' (need .glb or .bvh)");
 }
 
 }  // namespace mar

@@ -1,5 +1,6 @@
-// The user's own character (issue 14): a skinned glTF (.glb) rig that our motion is retargeted
-// onto, written back with its own mesh and skin plus the animation.
+// The user's own character (issue 14): a skinned glTF (.glb) rig, or a BVH skeleton
+// (character_bvh.cpp), that our motion is retargeted onto, written back as .glb with its own mesh
+// and skin plus the animation, or as .bvh on its skeleton. FBX characters are not read yet.
 //
 // Reading: the first skin's joints (with their inverse bind matrices, kept as written), every
 // node's rest TRS and world rest matrix, and the mesh primitives that carry JOINTS_0/WEIGHTS_0.
@@ -16,11 +17,13 @@
 // character correctly. Unmapped nodes (fingers, twist, toe ends, nodes above the hips) hold their
 // rest local transform. The hips node's world position is rest + ratio * (our pelvis - our rest
 // pelvis), ratio = character hip height / ours (rest, above y = 0): the root path scales with the
-// legs. Not done yet: foot IK for legs whose proportions differ from ours (feet are exact only when
-// the leg segments scale alike), non-uniform node scale inside the skeleton (rotations assume
-// uniform scale).
+// legs. Then two-bone IK per leg (hip, knee, ankle nodes; bend plane kept, the ankle's world
+// rotation kept) puts each ankle at ours scaled the same way about the root, its height counted from
+// the character's rest ankle height, raised where a foot node would go under the floor, so legs
+// whose segments scale unlike ours keep their feet planted. Not handled: non-uniform node scale
+// inside the skeleton (rotations assume uniform scale).
 //
-// Writing: the character's glTF model copied as is, its animations replaced by one LINEAR
+// Writing (.glb): the character's glTF model copied as is, its animations replaced by one LINEAR
 // animation "Marionette": a rotation channel per mapped node, a translation channel on the hips,
 // keys at frame / fps seconds, all data appended to buffer 0.
 #pragma once
@@ -30,6 +33,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/motion/motion.h"
@@ -58,26 +62,45 @@ struct Character {
     std::string kind;                              // mapping kind: "mixamo", "cc", "generic", ...
     int skinnedPrimitives = 0;                     // primitives with JOINTS_0 + WEIGHTS_0
     std::vector<std::string> warnings;
-    std::shared_ptr<const tinygltf::Model> model;  // the file as read, for writing back
+    std::shared_ptr<const tinygltf::Model> model;  // the glb as read, for writing back (null for BVH characters)
+    std::vector<std::vector<vec3>> endSites;       // per node: a BVH character's End Site offsets (file units)
+    std::string format;                            // "glb" or "bvh": where the character came from
     int hips() const { return smplToNode[Pelvis]; }
 };
 
 // Errors (one line): unreadable glb, no skin, no skinned mesh, skeleton not humanoid / no hips.
 Result<Character> readCharacterGlb(const std::filesystem::path& path);
 Result<Character> readCharacterGlbFromMemory(std::span<const uint8_t> bytes);
+// A BVH skeleton as a character (skeleton only, no mesh): its joints with their OFFSETs (zero
+// rotations = its rest pose, in the file's units), moved up so the lowest joint or End Site of the
+// rest pose is on y = 0; Y up expected. The frames in the file are ignored.
+Result<Character> readCharacterBvhText(std::string_view text);
+// By extension: .glb or .bvh (.fbx: not read yet, says so).
+Result<Character> readCharacter(const std::filesystem::path& path);
+// Fills world rest matrices from the nodes' TRS (along `order`) and maps `skinJoints` onto SMPL.
+Status mapCharacter(Character& c);
 
 struct CharacterAnimation {
     float fps = kDefaultFps;
     float legRatio = 1.0f;                   // character hip height / ours
+    int ikLegs = 0;                          // legs solved by foot IK (0-2)
     std::vector<int> nodes;                  // animated (mapped) nodes
     std::vector<std::vector<quat>> local;    // [node k][frame] local rotations
     std::vector<vec3> hipsLocal;             // [frame] hips node local translation
 };
 
-Result<CharacterAnimation> retargetToCharacter(const Motion& m, const Character& c);
+// footIk false: no leg IK (for comparison; the export always uses it).
+Result<CharacterAnimation> retargetToCharacter(const Motion& m, const Character& c, bool footIk = true);
 // The character's glb with the animation (see header comment).
 Result<std::vector<uint8_t>> characterGlbBytes(const Character& c, const CharacterAnimation& a);
+// The animation as BVH on the character's skeleton (its skin joints, names as in the file): offsets
+// = world rest deltas (a BVH character's own OFFSETs), rotations relative to the rest world
+// rotations, ZXY; position channels on the joints from the top down to the hips; End Sites from a
+// BVH character, else each leaf bone continued by a quarter of its length. Units: the character's.
+Result<std::string> characterBvhText(const Character& c, const CharacterAnimation& a);
 // retargetToCharacter + characterGlbBytes, written via a temporary sibling + rename.
 Status writeCharacterGlb(const Motion& m, const Character& c, const std::filesystem::path& out);
+// By the output's extension: .glb (a glb character: its mesh and skin) or .bvh (any character).
+Status writeCharacterFile(const Motion& m, const Character& c, const std::filesystem::path& out);
 
 }  // namespace mar
