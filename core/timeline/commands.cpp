@@ -109,6 +109,7 @@ Status AddLane::apply(Document& doc) {
     before_ = doc.lanes;
     nextIdBefore_ = doc.nextId;
     Lane l;
+    l.color = nextLaneColor(doc);
     l.id = doc.newId();
     l.name = name_;
     size_t at = index_ < 0 ? doc.lanes.size() : static_cast<size_t>(index_);
@@ -179,15 +180,16 @@ void ReorderLane::undo(Document& doc) { doc.lanes = std::move(before_); }
 Status SetLaneFlag::apply(Document& doc) {
     Lane* l = doc.lane(lane_);
     if (!l) return noLane(lane_);
-    bool& f = flag_ == LaneFlag::Mute ? l->mute : l->solo;
+    bool& f = flag_ == LaneFlag::Mute ? l->mute : flag_ == LaneFlag::Solo ? l->solo : l->locked;
     old_ = f;
     f = value_;
     return Status::ok();
 }
 void SetLaneFlag::undo(Document& doc) {
-    if (Lane* l = doc.lane(lane_)) (flag_ == LaneFlag::Mute ? l->mute : l->solo) = old_;
+    if (Lane* l = doc.lane(lane_)) (flag_ == LaneFlag::Mute ? l->mute : flag_ == LaneFlag::Solo ? l->solo : l->locked) = old_;
 }
 std::string SetLaneFlag::label() const {
+    if (flag_ == LaneFlag::Lock) return value_ ? "Lock lane" : "Unlock lane";
     return std::string(value_ ? "" : "Un") + (flag_ == LaneFlag::Mute ? (value_ ? "Mute lane" : "mute lane")
                                                                        : (value_ ? "Solo lane" : "solo lane"));
 }
@@ -335,6 +337,7 @@ void copyField(ClipField f, const Clip& c, ClipValue& v) {
         case ClipField::Mute: v.mute = c.mute; break;
         case ClipField::Model: v.model = c.model; break;
         case ClipField::Extend: v.extend = c.extend; break;
+        case ClipField::Name: v.name = c.name; break;
     }
 }
 void storeField(ClipField f, const ClipValue& v, Clip& c) {
@@ -349,6 +352,7 @@ void storeField(ClipField f, const ClipValue& v, Clip& c) {
         case ClipField::Mute: c.mute = v.mute; break;
         case ClipField::Model: c.model = v.model; break;
         case ClipField::Extend: c.extend = v.extend; break;
+        case ClipField::Name: c.name = v.name; break;
     }
 }
 Status checkRange(double x, double lo, double hi, const char* what) {
@@ -359,6 +363,7 @@ Status checkRange(double x, double lo, double hi, const char* what) {
 Status checkField(ClipField f, const ClipValue& v) {
     switch (f) {
         case ClipField::Prompt: return checkText(v.prompt, "a prompt");
+        case ClipField::Name: return v.name.size() > 200 ? Status::error("a clip name is at most 200 characters") : Status::ok();
         case ClipField::Parts:
             if (v.parts && (*v.parts & ~kAllParts))
                 return Status::error("the parts override names an unknown part (bits outside the 7 parts)");
@@ -412,6 +417,7 @@ std::string SetClipField::label() const {
         case ClipField::Mute: return value_.mute ? "Mute clip" : "Unmute clip";
         case ClipField::Model: return "Set model";
         case ClipField::Extend: return "Set hold after end";
+        case ClipField::Name: return value_.name.empty() ? "Clear clip name" : "Rename clip";
     }
     return "Set clip field";
 }
@@ -450,6 +456,11 @@ CommandPtr setSpeed(ClipId clip, double speed) {
     ClipValue v;
     v.number = speed;
     return std::make_unique<SetClipField>(clip, ClipField::Speed, std::move(v));
+}
+CommandPtr setClipName(ClipId clip, std::string name) {
+    ClipValue v;
+    v.name = std::move(name);
+    return std::make_unique<SetClipField>(clip, ClipField::Name, std::move(v));
 }
 CommandPtr setClipExtend(ClipId clip, Extend extend) {
     ClipValue v;
@@ -552,17 +563,88 @@ void AddVersion::undo(Document& doc) {
     doc.nextId = nextIdBefore_;
 }
 
+Status SetMarkers::apply(Document& doc) {
+    for (const auto& m : markers_) {
+        if (!std::isfinite(m.time) || m.time < 0) return Status::error("a marker time must be a number >= 0");
+        if (Status s = checkText(m.name, "a marker name"); !s) return s;
+    }
+    old_ = doc.markers;
+    doc.markers = markers_;
+    std::stable_sort(doc.markers.begin(), doc.markers.end(), [](const Marker& a, const Marker& b) { return a.time < b.time; });
+    return Status::ok();
+}
+void SetMarkers::undo(Document& doc) { doc.markers = old_; }
+
+Status AddBakedVersion::apply(Document& doc) {
+    Clip* c = doc.clip(clip_);
+    if (!c) return noClip(clip_);
+    if (!source_ || source_->numFrames() == 0) return Status::error("there is no motion to bake");
+    if (Status s = source_->validate(); !s) return Status::error("the baked motion is unusable: " + s.message());
+    if (!c->current()) return Status::error(describeClip(*c) + " has no current version");
+    nextIdBefore_ = doc.nextId;
+    oldCurrent_ = c->currentVersion;
+    Version v;
+    v.id = doc.newId();
+    v.parent = c->currentVersion;
+    v.source = source_;
+    c->versions.push_back(std::move(v));
+    c->currentVersion = created_ = c->versions.back().id;
+    return Status::ok();
+}
+void AddBakedVersion::undo(Document& doc) {
+    if (Clip* c = doc.clip(clip_)) {
+        std::erase_if(c->versions, [&](const Version& v) { return v.id == created_; });
+        c->currentVersion = oldCurrent_;
+    }
+    doc.nextId = nextIdBefore_;
+}
+
+Status ChangePrompt::apply(Document& doc) {
+    Clip* c = doc.clip(clip_);
+    if (!c) return noClip(clip_);
+    if (Status s = checkText(prompt_, "a prompt"); !s) return s;
+    if (!c->current()) return Status::error(describeClip(*c) + " has no current version");
+    before_ = *c;
+    nextIdBefore_ = doc.nextId;
+    created_ = kNoId;
+    const bool firstPrompt = isBlank(c->prompt) && c->versions.size() == 1 && !c->versions.front().source;
+    if (firstPrompt || prompt_ == c->prompt) {
+        c->prompt = prompt_;
+        if (!c->versions.front().prompt.empty()) c->versions.front().prompt = prompt_;
+        return Status::ok();
+    }
+    if (c->versions.front().prompt.empty()) c->versions.front().prompt = c->prompt;
+    Version v;
+    v.id = doc.newId();
+    v.parent = c->currentVersion;
+    v.prompt = prompt_;
+    c->versions.push_back(std::move(v));
+    c->currentVersion = c->versions.back().id;
+    c->prompt = prompt_;
+    created_ = c->currentVersion;
+    return Status::ok();
+}
+void ChangePrompt::undo(Document& doc) {
+    if (Clip* c = doc.clip(clip_); c && before_) *c = *before_;
+    doc.nextId = nextIdBefore_;
+}
+
 Status SetCurrentVersion::apply(Document& doc) {
     Clip* c = doc.clip(clip_);
     if (!c) return noClip(clip_);
     if (!c->version(version_))
         return Status::error(describeClip(*c) + " has no version " + std::to_string(version_));
     old_ = c->currentVersion;
+    oldPrompt_ = c->prompt;
     c->currentVersion = version_;
+    c->prompt = c->promptOf(version_);
     return Status::ok();
 }
 void SetCurrentVersion::undo(Document& doc) {
-    if (Clip* c = doc.clip(clip_)) c->currentVersion = old_;
+    if (Clip* c = doc.clip(clip_)) {
+        c->currentVersion = old_;
+        c->prompt = oldPrompt_;
+    }
 }
 bool SetCurrentVersion::mergeWith(const Command& next) {
     auto* n = dynamic_cast<const SetCurrentVersion*>(&next);

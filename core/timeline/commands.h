@@ -136,7 +136,7 @@ private:
     std::vector<Lane> before_;
 };
 
-enum class LaneFlag { Mute, Solo };
+enum class LaneFlag { Mute, Solo, Lock };
 class SetLaneFlag : public Command {
 public:
     SetLaneFlag(LaneId lane, LaneFlag flag, bool value) : lane_(lane), flag_(flag), value_(value) {}
@@ -249,10 +249,11 @@ private:
 };
 
 // Sets one plain field of a clip. Each kind checks its value's range before changing anything.
-enum class ClipField { Prompt, Parts, Seed, TransitionIn, BlendOverlap, Speed, Repeat, Mute, Model, Extend };
+enum class ClipField { Prompt, Parts, Seed, TransitionIn, BlendOverlap, Speed, Repeat, Mute, Model, Extend, Name };
 struct ClipValue {
     std::string prompt;
     std::string model;    // motion model id, "" = the default
+    std::string name;     // the clip's own name
     std::optional<PartSet> parts;
     uint32_t seed = 1;
     double number = 0.0;  // transition-in, blend overlap (seconds, >= 0) or speed
@@ -285,6 +286,21 @@ CommandPtr setRepeat(ClipId clip, int repeat);
 CommandPtr setClipMute(ClipId clip, bool mute);
 CommandPtr setClipModel(ClipId clip, std::string model);  // "" = the composer's default
 CommandPtr setClipExtend(ClipId clip, Extend extend);
+CommandPtr setClipName(ClipId clip, std::string name);  // "" = the automatic name
+
+// Replaces the timeline markers (added, moved, renamed or removed in one step); kept sorted by time.
+class SetMarkers : public Command {
+public:
+    explicit SetMarkers(std::vector<Marker> markers, std::string label = "Set markers")
+        : markers_(std::move(markers)), label_(std::move(label)) {}
+    Status apply(Document& doc) override;
+    void undo(Document& doc) override;
+    std::string label() const override { return label_; }
+
+private:
+    std::vector<Marker> markers_, old_;
+    std::string label_;
+};
 
 // Splits a clip at `time` (seconds, strictly inside it, both pieces at least kMinClipDuration long).
 class SplitClip : public Command {
@@ -342,6 +358,46 @@ private:
     int64_t nextIdBefore_ = 0;
 };
 
+// Changing a clip's prompt so the version list stays an honest history: the first prompt of an
+// empty clip is simply set; any later change adds a "re-prompt" version (child of the current
+// one, Version::prompt = the new text, no edit text) that becomes current, so the old prompt's
+// edit chain is not applied to the new prompt and switching back to an older version brings
+// its prompt back. The root records the original prompt the first time.
+class ChangePrompt : public Command {
+public:
+    ChangePrompt(ClipId clip, std::string prompt) : clip_(clip), prompt_(std::move(prompt)) {}
+    Status apply(Document& doc) override;
+    void undo(Document& doc) override;
+    std::string label() const override { return "Change prompt to \"" + prompt_ + "\""; }
+    VersionId createdId() const { return created_; }  // kNoId when the prompt was simply set
+
+private:
+    ClipId clip_;
+    std::string prompt_;
+    std::optional<Clip> before_;
+    VersionId created_ = kNoId;
+    int64_t nextIdBefore_ = 0;
+};
+
+// "Bake to keys": a version whose motion is `source` (the clip's composed motion), a child of
+// the current version that becomes current; like a re-prompt, earlier edits are not applied to
+// it, later edits and exports treat it as an imported source.
+class AddBakedVersion : public Command {
+public:
+    AddBakedVersion(ClipId clip, Motion source) : clip_(clip), source_(std::move(source)) {}
+    Status apply(Document& doc) override;
+    void undo(Document& doc) override;
+    std::string label() const override { return "Bake to keys"; }
+    VersionId createdId() const { return created_; }
+
+private:
+    ClipId clip_;
+    MotionRef source_;
+    VersionId created_ = kNoId, oldCurrent_ = kNoId;
+    int64_t nextIdBefore_ = 0;
+};
+
+// Switching versions also switches to the prompt that version was generated from (promptOf).
 class SetCurrentVersion : public Command {
 public:
     SetCurrentVersion(ClipId clip, VersionId v) : clip_(clip), version_(v) {}
@@ -353,6 +409,7 @@ public:
 private:
     ClipId clip_;
     VersionId version_, old_ = kNoId;
+    std::string oldPrompt_;
 };
 
 class DeleteVersion : public Command {

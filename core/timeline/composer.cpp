@@ -16,6 +16,7 @@
 #include "core/rig/ground_frame.h"
 #include "core/rig/rig.h"
 #include "core/text/prompt_parser.h"
+#include "core/timeline/validate.h"
 
 namespace mar::timeline {
 namespace {
@@ -72,6 +73,7 @@ uint64_t Composer::clipKey(const Clip& c, const model::MotionModel* m, int frame
         h.str(ver->editText);
         h.pod(ver->editStrength);
         h.pod(ver->source.hash());
+        if (ver->parent != kNoId && (!ver->prompt.empty() || ver->source)) break;  // a re-prompt or a bake starts the chain
         v = ver->parent;
     }
     h.pod(prevKey);
@@ -125,6 +127,7 @@ Composer::Entry Composer::generateEntry(const Clip& c, const model::MotionModel*
         e.motion.frames.assign(static_cast<size_t>(std::max(frames, 1)), prevEnd.value_or(rig::neutralStance(skel)));
         return e;
     }
+    // The version generation starts from: the root, or the nearest re-prompt (Version::prompt).
     const Version* root = c.versions.empty() ? nullptr : &c.versions.front();
     // Fits a generated or imported motion to the clip's frames (time-warped by the speed) and
     // puts its first frame at the origin facing +Z.
@@ -142,6 +145,10 @@ Composer::Entry Composer::generateEntry(const Clip& c, const model::MotionModel*
     for (VersionId v = c.currentVersion; v != kNoId;) {
         const Version* ver = c.version(v);
         if (!ver || chain.size() > 10000) break;
+        if (ver->parent != kNoId && (!ver->prompt.empty() || ver->source)) {  // a re-prompt or a bake: its ancestors' edits do not apply
+            root = ver;
+            break;
+        }
         if (ver->parent != kNoId && !ver->editText.empty()) chain.push_back(ver);
         v = ver->parent;
     }
@@ -222,6 +229,46 @@ PartSet clipParts(const Clip& c) {
     for (const auto& step : plan.steps)
         for (const auto& a : step) p |= a.parts;
     return p ? p : kAllParts;
+}
+
+Result<BakedClip> bakeClip(const Document& doc, ClipId id, Composer& composer) {
+    const Clip* c = doc.clip(id);
+    if (!c) return Result<BakedClip>::error(Code::NotFound, "no clip " + std::to_string(id));
+    Document alone = doc;
+    alone.clips.clear();
+    alone.clips.push_back(*c);
+    alone.clips.back().mute = false;
+    for (Lane& l : alone.lanes) l.mute = l.solo = false;
+    Composition comp = composer.compose(alone);
+    const ClipResult* r = comp.result(id);
+    if (!r || !r->ok || !r->error.empty())
+        return Result<BakedClip>::error("cannot bake " + describeClip(*c) + ": " + (r && !r->error.empty() ? r->error : std::string("it did not compose")));
+    const int n = comp.motion.numFrames();
+    const int a = std::clamp(r->firstFrame, 0, std::max(0, n - 1)), b = std::clamp(r->endFrame, a + 1, n);
+    BakedClip out;
+    out.parts = r->parts ? r->parts : kAllParts;
+    out.motion.fps = comp.motion.fps;
+    out.motion.skeleton = comp.motion.skeleton;
+    out.motion.frames.assign(comp.motion.frames.begin() + a, comp.motion.frames.begin() + b);
+    if (comp.motion.contacts.size() == comp.motion.frames.size())
+        out.motion.contacts.assign(comp.motion.contacts.begin() + a, comp.motion.contacts.begin() + b);
+    return out;
+}
+
+double naturalDuration(const std::string& prompt, const std::string& modelName) {
+    if (prompt.find_first_not_of(" \t\r\n") == std::string::npos) return 0.0;
+    const model::ModelSet& models = models::defaultModels();
+    const model::MotionModel* m = models.find(modelName);
+    if (!m) m = models.defaultModel();
+    if (!m) return 0.0;
+    ActionPlan plan = parsePrompt(prompt);
+    double total = 0;
+    for (const auto& step : plan.steps) {
+        float d = 0;
+        for (const auto& a : step) d = std::max(d, m->naturalDuration(a));
+        total += d;
+    }
+    return total;
 }
 
 void Composer::trimCache() {
@@ -451,7 +498,14 @@ Composition Composer::composeFresh(const Document& doc, const ComposeOptions& op
                     blendPart(frames[b + i], last, target, part, w);
                 }
             } else {
-                double ov = tp ? tp->clip->blendOverlap : (fp ? fp->clip->blendOverlap : 0.5);
+                // The clip whose edge makes the handover sets the crossfade: the one starting
+                // here (its blend in), else the one ending here (its blend out, the editor's
+                // out-handle), else whichever is there.
+                const bool fromEnds = fp && (fp->f1 == b || fp->holdEnd == b);
+                double ov = tp && tp->f0 == b ? tp->clip->blendOverlap
+                            : fromEnds        ? fp->clip->blendOverlap
+                            : tp              ? tp->clip->blendOverlap
+                                              : (fp ? fp->clip->blendOverlap : 0.5);
                 // Across lanes the two poses are unrelated: a cut would pop every joint of the
                 // part in one frame, so even a zero blend fades over kMinFadeHalf frames a side.
                 int half = std::clamp(static_cast<int>(std::lround(std::clamp(ov, 0.0, 5.0) * kFps * 0.5)), kMinFadeHalf, 90);

@@ -112,5 +112,17 @@ private:
 
 // Parts a clip drives: its override, or the union of its prompt's actions' parts.
 PartSet clipParts(const Clip& c);
+// "Bake to keys": the motion clip `id` plays, composed alone (the other clips left out, its
+// lane unmuted), over its span [firstFrame, endFrame) of that composition, with its parts.
+struct BakedClip {
+    Motion motion;
+    PartSet parts = 0;
+};
+Result<BakedClip> bakeClip(const Document& doc, ClipId id, Composer& composer);
+
+// The length a prompt's motion has unsqueezed: per plan step the longest action's natural
+// duration (explicit durations as asked), summed; the model is the clip's ("" = the default).
+// New clips in the editor get this duration. 0 when the prompt is blank.
+double naturalDuration(const std::string& prompt, const std::string& model = "");
 
 }  // namespace mar::timeline

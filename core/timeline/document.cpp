@@ -4,6 +4,16 @@
 
 namespace mar::timeline {
 
+const std::string& Clip::promptOf(VersionId v) const {
+    for (int guard = 0; v != kNoId && guard < 100000; ++guard) {
+        const Version* ver = version(v);
+        if (!ver) break;
+        if (!ver->prompt.empty()) return ver->prompt;
+        v = ver->parent;
+    }
+    return prompt;
+}
+
 const Version* Clip::version(VersionId v) const {
     for (const auto& x : versions)
         if (x.id == v) return &x;
@@ -37,8 +47,17 @@ double Document::duration() const {
     return d;
 }
 
+uint32_t nextLaneColor(const Document& d) {
+    static constexpr uint32_t kPalette[] = {0x4C8BF5FFu, 0xF5A04CFFu, 0x5CC85CFFu, 0xB07CF0FFu,
+                                            0xF0607AFFu, 0x4CCFD0FFu, 0xE0D050FFu, 0xA0A0A8FFu};
+    for (uint32_t c : kPalette)
+        if (std::none_of(d.lanes.begin(), d.lanes.end(), [&](const Lane& l) { return l.color == c; })) return c;
+    return kPalette[d.lanes.size() % std::size(kPalette)];
+}
+
 Lane& addLane(Document& d, const std::string& name) {
     Lane l;
+    l.color = nextLaneColor(d);
     l.id = d.newId();
     l.name = name;
     l.order = static_cast<int>(d.lanes.size());

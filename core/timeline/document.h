@@ -25,6 +25,7 @@ struct Lane {
     uint32_t color = 0x4C8BF5FFu;   // RGBA
     bool mute = false;
     bool solo = false;
+    bool locked = false;            // the editor makes no changes to the lane's clips
     int order = 0;                  // display order, top to bottom
     bool operator==(const Lane&) const = default;
 };
@@ -37,6 +38,10 @@ struct Version {
     std::string editText;           // empty for the root
     float editStrength = 1.0f;      // 0..2: how far the edit moves from its parent
     MotionRef source;               // an imported motion (root versions of "source" clips); empty = generated
+    // The prompt this version was generated from when it starts over from a new prompt (a
+    // "re-prompt": its edit chain ends here, its parent's edits are not applied); on the root,
+    // the prompt before the first re-prompt. Empty = the clip's prompt (older documents).
+    std::string prompt;
     bool operator==(const Version&) const = default;  // sources compare by content hash
 };
 
@@ -54,6 +59,7 @@ struct Clip {
     double start = 0.0;             // seconds from the timeline start, >= 0
     double duration = 3.0;          // seconds, > 0
     std::string prompt;
+    std::string name;                      // a name the animator gave it ("" = "Clip N · prompt")
     std::string model;                     // motion model id ("auto", "procedural", ...); "" = the composer's default
     std::optional<PartSet> partsOverride;  // none = parts from the text
     uint32_t seed = 1;
@@ -68,14 +74,26 @@ struct Clip {
     double end() const { return start + duration; }
     const Version* version(VersionId v) const;
     const Version* current() const { return version(currentVersion); }
+    // The prompt version v is generated from: the nearest recorded prompt on its way to the
+    // root, else the clip's prompt.
+    const std::string& promptOf(VersionId v) const;
     bool operator==(const Clip&) const = default;
 };
+
+// A named point in time on the timeline ruler (a beat, a cue); no effect on the motion.
+struct Marker {
+    double time = 0.0;              // seconds, >= 0
+    std::string name;
+    bool operator==(const Marker&) const = default;
+};
+
 
 struct Document {
     std::string name = "untitled";
     double fps = 30.0;
     std::vector<Lane> lanes;
     std::vector<Clip> clips;
+    std::vector<Marker> markers;    // sorted by time
     int64_t nextId = 1;             // ids are never reused within a document
 
     int64_t newId() { return nextId++; }
@@ -88,6 +106,10 @@ struct Document {
     double duration() const;        // end of the last clip (0 when empty)
     bool operator==(const Document&) const = default;
 };
+
+// Distinct lane colours: the first colour of a fixed palette (blue, orange, green, violet, ...)
+// that no lane of `d` uses yet, cycling once all are taken. New lanes get it.
+uint32_t nextLaneColor(const Document& d);
 
 // Helpers that build valid objects (ids assigned from the document).
 Lane& addLane(Document& d, const std::string& name);

@@ -163,6 +163,7 @@ Version readVersion(const json& j, const std::string& path, std::vector<std::str
     const json* parent = o.find("parent");
     v.parent = (!parent || parent->is_null()) ? kNoId : Obj::toInteger(*parent, at(path, "parent"), 0, kMaxId);
     v.editText = o.string("edit", std::string());
+    v.prompt = o.string("prompt", std::string());
     double strength = o.number("strength", 1.0);
     if (std::fabs(strength) > 1e30) fail(at(path, "strength"), "is out of range", Code::OutOfRange);
     v.editStrength = static_cast<float>(strength);
@@ -205,6 +206,7 @@ Clip readClip(const json& j, const std::string& path, std::vector<std::string>* 
     c.speed = o.number("speed", c.speed);
     c.repeat = static_cast<int>(o.integer("repeat", std::numeric_limits<int>::min(), std::numeric_limits<int>::max(), 1));
     c.mute = o.boolean("mute", false);
+    c.name = o.string("name", std::string());
     {
         std::string e = o.string("extend", std::string("auto"));
         auto x = extendFromName(e);
@@ -228,6 +230,7 @@ Lane readLane(const json& j, const std::string& path, std::vector<std::string>* 
     if (const json* c = o.find("color")) l.color = parseColor(*c, at(path, "color"));
     l.mute = o.boolean("mute", false);
     l.solo = o.boolean("solo", false);
+    l.locked = o.boolean("locked", false);
     l.order = static_cast<int>(o.integer("order", std::numeric_limits<int>::min(), std::numeric_limits<int>::max(), 0));
     o.finish();
     return l;
@@ -248,6 +251,18 @@ Document readV2(const json& root, std::vector<std::string>* w) {
     const json& clips = o.array("clips", kMaxClips);
     d.clips.reserve(clips.size());
     for (size_t i = 0; i < clips.size(); ++i) d.clips.push_back(readClip(clips[i], at("clips", i), w));
+    if (const json* ms = o.find("markers"); ms && !ms->is_null()) {
+        if (!ms->is_array() || ms->size() > 10000) fail("markers", "must be an array of at most 10000 markers");
+        for (size_t i = 0; i < ms->size(); ++i) {
+            Obj mo((*ms)[i], at("markers", i), w);
+            Marker m;
+            m.time = mo.number("time", 0.0);
+            if (!std::isfinite(m.time) || m.time < 0) fail(at(at("markers", i), "time"), "must be a number >= 0", Code::OutOfRange);
+            m.name = mo.string("name", std::string());
+            mo.finish();
+            d.markers.push_back(std::move(m));
+        }
+    }
     o.finish();
 
     int64_t maxId = 0;
@@ -366,8 +381,10 @@ json motionObject(const Motion& m) {
 }
 
 json laneJson(const Lane& l) {
-    return json{{"id", l.id},     {"name", l.name}, {"color", colorText(l.color)},
-                {"mute", l.mute}, {"solo", l.solo}, {"order", l.order}};
+    json j{{"id", l.id},     {"name", l.name}, {"color", colorText(l.color)},
+           {"mute", l.mute}, {"solo", l.solo}, {"order", l.order}};
+    if (l.locked) j["locked"] = true;  // files without it read as unlocked
+    return j;
 }
 
 json clipJson(const Clip& c) {
@@ -392,6 +409,7 @@ json clipJson(const Clip& c) {
     j["speed"] = c.speed;
     j["repeat"] = c.repeat;
     j["mute"] = c.mute;
+    if (!c.name.empty()) j["name"] = c.name;
     if (c.extend != Extend::Auto) j["extend"] = extendName(c.extend);  // files without it read as auto
     j["current_version"] = c.currentVersion;
     json versions = json::array();
@@ -400,6 +418,7 @@ json clipJson(const Clip& c) {
         jv["id"] = v.id;
         jv["parent"] = v.parent == kNoId ? json(nullptr) : json(v.parent);
         jv["edit"] = v.editText;
+        if (!v.prompt.empty()) jv["prompt"] = v.prompt;  // re-prompts (absent in older files)
         jv["strength"] = static_cast<double>(v.editStrength);
         if (v.source) jv["source"] = motionObject(*v.source);
         versions.push_back(std::move(jv));
@@ -460,8 +479,13 @@ std::string projectToJson(const Document& d) {
     out += d.lanes.empty() ? "],\n" : "\n],\n";
     out += "\"clips\": [";
     for (size_t i = 0; i < d.clips.size(); ++i) out += (i ? ",\n  " : "\n  ") + dumpLine(clipJson(d.clips[i]));
-    out += d.clips.empty() ? "]\n" : "\n]\n";
-    out += "}\n";
+    out += d.clips.empty() ? "]" : "\n]";
+    if (!d.markers.empty()) {  // absent when there are none, as older files have it
+        json ms = json::array();
+        for (const auto& m : d.markers) ms.push_back(json{{"time", m.time}, {"name", m.name}});
+        out += ",\n\"markers\": " + dumpLine(ms);
+    }
+    out += "\n}\n";
     return out;
 }
 

@@ -153,7 +153,7 @@ private:
                 clipIssue("bad-strength", c,
                           vname + " edit strength " + num(v.editStrength) + " is outside [" + num(kMinEditStrength) + ", " +
                               num(kMaxEditStrength) + "]");
-            if (v.parent != kNoId && isBlank(v.editText)) clipIssue("empty-edit", c, vname + " has no edit text", false);
+            if (v.parent != kNoId && isBlank(v.editText) && v.prompt.empty() && !v.source) clipIssue("empty-edit", c, vname + " has no edit text", false);
             if (v.source) {
                 if (Status s = v.source->validate(); !s)
                     clipIssue("bad-source", c, vname + " has an unusable source motion: " + s.message());
