@@ -98,7 +98,7 @@ TEST_CASE("save under fire: SIGKILL during save and autosave leaves the old or t
     std::filesystem::remove_all(dir, ec);
     std::filesystem::create_directories(dir / "state");
     const auto project = dir / "project.json";
-    const auto autosave = dir / "state" / "autosave.json";
+    const auto autosave = dir / "state" / ui::EditorState::autosaveName(project);
 
     std::set<std::string> valid;
     for (int k = 0; k < kVersions; ++k) valid.insert(projectToJson(edited(k)));
@@ -142,7 +142,7 @@ TEST_CASE("save under fire: SIGKILL during save and autosave leaves the old or t
         }
         seen.insert(text);
         interruptedProject += countTemps(dir, "project.json") > 0;
-        interruptedAutosave += countTemps(dir / "state", "autosave.json") > 0;
+        interruptedAutosave += countTemps(dir / "state", autosave.filename().string()) > 0;
     }
 
     // The editor opens the project and recovers the autosave, never a temporary beside them.

@@ -264,8 +264,18 @@ void EditorApp::frame(int fbWidth, int fbHeight, const std::function<void()>& bi
     const float W = io.DisplaySize.x, H = io.DisplaySize.y;
     const float top = ImGui::GetFrameHeight();
     const float s = impl_->contentScale;
-    const float timelineH = std::clamp(H * 0.34f, 150.0f * s, 420.0f * s);
-    const float rightW = std::clamp(W * 0.30f, 260.0f * s, 520.0f * s);
+    // Panel sizes: the splitters' values when dragged, else sizes that fit the lanes; both are
+    // clamped every frame so a small window (640x400) keeps the lanes, the transport and the
+    // inspector usable.
+    const float laneRows = static_cast<float>(std::clamp(static_cast<int>(state_->doc.lanes.size()), 1, 5));
+    // Title bar, padding, toolbar, ruler and the lanes.
+    const float fitLanes = ImGui::GetFrameHeight() + 2.0f * ImGui::GetStyle().WindowPadding.y + ImGui::GetFrameHeightWithSpacing() +
+                           timeline_.rulerHeight + laneRows * timeline_.laneHeight + 6.0f * s;
+    const float minMid = std::min(H * 0.45f, 150.0f * s);  // the 3D view and the transport
+    float timelineH = impl_->timelineH > 0 ? impl_->timelineH : std::clamp(std::max(H * 0.34f, fitLanes), 150.0f * s, 420.0f * s);
+    timelineH = std::clamp(timelineH, std::min(80.0f * s, H * 0.3f), std::max(60.0f, H - top - minMid));
+    float rightW = impl_->rightW > 0 ? impl_->rightW : std::clamp(W * 0.30f, 260.0f * s, 520.0f * s);
+    rightW = std::clamp(rightW, std::min(180.0f * s, W * 0.3f), std::max(120.0f, W * 0.6f));
     const float midH = std::max(50.0f, H - top - timelineH);
     const float viewW = std::max(50.0f, W - rightW);
     const ImGuiWindowFlags fixed = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
@@ -308,6 +318,7 @@ void EditorApp::frame(int fbWidth, int fbHeight, const std::function<void()>& bi
     if (ImGui::Begin("Timeline", nullptr, fixed | ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse)) drawTimeline(*state_, timeline_);
     ImGui::End();
 
+    splitters(W, top, midH, viewW);
     modals();
     toastAndStatus();
     ImGui::Render();
@@ -316,6 +327,40 @@ void EditorApp::frame(int fbWidth, int fbHeight, const std::function<void()>& bi
     gl::ClearColor(0.1f, 0.1f, 0.11f, 1.0f);
     gl::Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     impl_->gui.render(ImGui::GetDrawData(), fbWidth, fbHeight);
+}
+
+// The two splitters: between the 3D view / side panels and the timeline, and between the 3D
+// view and the side panels. Thin windows above the panels, dragged with the left button.
+void EditorApp::splitters(float W, float top, float midH, float viewW) {
+    const float s = impl_->contentScale, t = 6.0f * s;
+    const ImGuiWindowFlags f = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoMove |
+                               ImGuiWindowFlags_NoBackground | ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoNav;
+    const float H = ImGui::GetIO().DisplaySize.y;
+    auto one = [&](const char* id, ImVec2 pos, ImVec2 size, bool horizontal) {
+        ImGui::SetNextWindowPos(pos);
+        ImGui::SetNextWindowSize(size);
+        ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(0, 0));
+        ImGui::PushStyleVar(ImGuiStyleVar_WindowMinSize, ImVec2(1, 1));
+        if (ImGui::Begin(id, nullptr, f)) {
+            ImGui::InvisibleButton("##bar", size);
+            timeline_.noteWidget(std::string("split.") + (horizontal ? "timeline" : "side"));
+            const bool hot = ImGui::IsItemHovered() || ImGui::IsItemActive();
+            if (hot) ImGui::SetMouseCursor(horizontal ? ImGuiMouseCursor_ResizeNS : ImGuiMouseCursor_ResizeEW);
+            if (ImGui::IsItemActive()) {
+                const ImVec2 m = ImGui::GetIO().MousePos;
+                if (horizontal) impl_->timelineH = std::max(1.0f, H - m.y);
+                else impl_->rightW = std::max(1.0f, W - m.x);
+            }
+            if (hot) {
+                ImDrawList* dl = ImGui::GetWindowDrawList();
+                dl->AddRectFilled(pos, ImVec2(pos.x + size.x, pos.y + size.y), IM_COL32(110, 150, 230, 120));
+            }
+        }
+        ImGui::End();
+        ImGui::PopStyleVar(2);
+    };
+    one("##split_timeline", ImVec2(0, top + midH - t * 0.5f), ImVec2(W, t), true);
+    one("##split_side", ImVec2(viewW - t * 0.5f, top), ImVec2(t, midH - t * 0.5f), false);
 }
 
 // [SECTION] window host

@@ -84,6 +84,7 @@ private:
     // Saves to p, or first asks (modal) when the project has validation errors; false when not saved now.
     bool saveChecked(const std::filesystem::path& p);
     void toastAndStatus();
+    void splitters(float W, float top, float midH, float viewW);
 
     std::unique_ptr<EditorState> state_;
     TimelineView timeline_;

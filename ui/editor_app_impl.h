@@ -9,6 +9,7 @@
 #include "render/render_target.h"
 #include "render/renderer.h"
 #include "ui/editor_app.h"
+#include "ui/file_browser.h"
 #include "ui/imgui_renderer.h"
 #include "ui/viewport_scene.h"
 
@@ -30,10 +31,12 @@ struct EditorApp::Impl {
 
     FileAction fileAction = FileAction::None;
     bool openFileDialog = false;
-    std::string pathText;
+    std::string pathText;              // the default path for the browser, then its choice
+    FileBrowser browser;
     bool exportSelectedOnly = false;   // exports: the selected clip's span instead of the timeline
     int exportW = 1280, exportH = 720; // PNG exports
     float pendingScale = 0;            // content scale change to apply before the next frame
+    float timelineH = 0, rightW = 0;   // splitter positions (pixels); 0 = sized from the window
 
     AfterConfirm afterConfirm = AfterConfirm::None;
     bool openConfirm = false;
@@ -47,6 +50,8 @@ struct EditorApp::Impl {
 
     ClipId promptClip = kNoId;
     std::string promptText;
+    ClipId nameClip = kNoId;
+    std::string nameText;
     std::string analyzedPrompt;
     bool analysisValid = false;
     text::PromptAnalysis analysis;

@@ -151,6 +151,7 @@ void EditorApp::playbackBar() {
     if (ImGui::Button("<")) st.stepFrames(-1);
     ImGui::SameLine();
     if (ImGui::Button(st.playing ? "Pause" : " Play ", ImVec2(60 * impl_->contentScale, 0))) st.playing = !st.playing;
+    timeline_.noteWidget("transport.play");
     ImGui::SameLine();
     if (ImGui::Button(">")) st.stepFrames(1);
     ImGui::SameLine();
@@ -201,6 +202,25 @@ void EditorApp::inspectorPanel() {
     ImGui::Text("%s on %s", printable(clipName(st.doc, *c), 60).c_str(), lane ? printable(lane->name, 40).c_str() : "?");
     ImGui::SameLine();
     ImGui::TextColored(kDim, "%s-%s", formatNumber(c->start, "%.2f").c_str(), formatNumber(c->end(), "%.2f s").c_str());
+    // A locked lane's clip is shown, not changed.
+    const bool locked = lane && lane->locked;
+    if (locked) ImGui::TextColored(kAmber, "The lane is locked (L in its header): nothing here can change.");
+    ImGui::BeginDisabled(locked);
+    struct EndDisabled {
+        ~EndDisabled() { ImGui::EndDisabled(); }
+    } endDisabled;
+    if (im.nameClip != id || (!ImGui::IsAnyItemActive() && im.nameText != c->name)) {
+        im.nameClip = id;
+        im.nameText = c->name;
+    }
+    ImGui::SetNextItemWidth(-110);
+    inputString("Name", &im.nameText);
+    timeline_.noteWidget("inspector.name");
+    if (ImGui::IsItemDeactivatedAfterEdit() && im.nameText != c->name) {
+        st.execute(timeline::setClipName(id, im.nameText));
+        c = st.doc.clip(id);
+        if (!c) return;
+    }
 
     // Prompt.
     if (im.promptClip != id || (!ImGui::IsAnyItemActive() && im.promptText != c->prompt)) {
@@ -210,7 +230,7 @@ void EditorApp::inspectorPanel() {
     ImGui::TextUnformatted("Prompt");
     inputStringMultiline("##prompt", &im.promptText, -1, ImGui::GetTextLineHeight() * 3.2f);
     if (ImGui::IsItemDeactivatedAfterEdit() && im.promptText != c->prompt) {
-        st.execute(timeline::setPrompt(id, im.promptText));
+        commitPrompt(st, id, im.promptText);
         c = st.doc.clip(id);
         if (!c) return;
     }
@@ -374,6 +394,12 @@ void EditorApp::versionsPanel() {
         ImGui::TextColored(kDim, "Select a clip to edit it with text (\"faster, and higher\").");
         return;
     }
+    const bool locked = laneLocked(st, c->lane);
+    if (locked) ImGui::TextColored(kAmber, "The lane is locked: unlock it to edit or switch versions.");
+    ImGui::BeginDisabled(locked);
+    struct EndDisabled {
+        ~EndDisabled() { ImGui::EndDisabled(); }
+    } endDisabled;
     ImGui::TextUnformatted("Edit the selected clip");
     ImGui::SetNextItemWidth(-80);
     bool enter = inputString("##edittext", &im.editText, ImGuiInputTextFlags_EnterReturnsTrue);
@@ -430,12 +456,15 @@ void EditorApp::versionsPanel() {
     ImGui::BeginChild("##versions", ImVec2(0, 0), false);
     for (size_t i = 0; i < order.size(); ++i) {
         const auto* v = order[i].first;
-        std::string label = v->parent == kNoId ? std::string(v->source ? "original (imported)" : "original (from prompt)")
-                                               : "\"" + printable(v->editText, 80) + "\"";
+        std::string label = v->parent == kNoId      ? std::string(v->source ? "original (imported)" : "original (from prompt)")
+                            : !v->prompt.empty() ? "new prompt: \"" + printable(v->prompt, 80) + "\""
+                            : v->source          ? std::string("baked to keys")
+                                                 : "\"" + printable(v->editText, 80) + "\"";
+        if (v->parent == kNoId && !v->prompt.empty()) label += ": \"" + printable(v->prompt, 60) + "\"";
         char tail[48];
         std::snprintf(tail, sizeof tail, "  v%d", versionNumber(*c, v->id));
         label += tail;
-        if (v->parent != kNoId) {
+        if (v->parent != kNoId && v->prompt.empty() && !v->source) {
             char s[24];
             std::snprintf(s, sizeof s, "  x%.2f", v->editStrength);
             label += s;
@@ -588,13 +617,17 @@ void EditorApp::menuBar() {
         if (ImGui::MenuItem(("Redo " + printable(r, 40)).c_str(), "Ctrl+Shift+Z", false, st.history.canRedo())) st.redo();
         ImGui::Separator();
         bool any = st.primarySelection() != kNoId;
-        if (ImGui::MenuItem("Delete", "Del", false, any)) {
-            st.history.beginGroup("Delete clips");
-            for (ClipId c : std::vector<ClipId>(st.selection)) st.execute(std::make_unique<timeline::RemoveClip>(c));
-            st.history.endGroup();
-        }
-        if (ImGui::MenuItem("Duplicate", "Ctrl+D", false, any)) st.execute(std::make_unique<timeline::DuplicateClip>(st.primarySelection()));
-        if (ImGui::MenuItem("Split at playhead", nullptr, false, any)) st.execute(std::make_unique<timeline::SplitClip>(st.primarySelection(), st.playhead));
+        if (ImGui::MenuItem("Delete", "Del", false, any)) deleteSelection(st);
+        if (ImGui::MenuItem("Duplicate", "Ctrl+D", false, any) && !refuseLocked(st, st.primarySelection()))
+            st.execute(std::make_unique<timeline::DuplicateClip>(st.primarySelection()));
+        if (ImGui::MenuItem("Split at playhead", nullptr, false, any) && !refuseLocked(st, st.primarySelection()))
+            st.execute(std::make_unique<timeline::SplitClip>(st.primarySelection(), st.playhead));
+        if (ImGui::MenuItem("Bake to keys", nullptr, false, any) && !refuseLocked(st, st.primarySelection())) bakeToKeys(st, st.primarySelection());
+        ImGui::Separator();
+        if (ImGui::MenuItem("Playback range: in at playhead", "I")) setRangeIn(st);
+        if (ImGui::MenuItem("Playback range: out at playhead", "O")) setRangeOut(st);
+        if (ImGui::MenuItem("Clear playback range", nullptr, false, st.rangeIn >= 0 || st.rangeOut >= 0)) st.rangeIn = st.rangeOut = -1;
+        if (ImGui::MenuItem("Marker at playhead", "M")) addMarkerAtPlayhead(st);
         ImGui::Separator();
         if (ImGui::MenuItem("New clip at playhead", "N")) newClipAtPlayhead(st, timeline_);
         ImGui::EndMenu();
@@ -646,7 +679,7 @@ void EditorApp::shortcuts() {
         // No repeat: a ctrl+z held across slow frames undoes once.
         if (pressed(GLFW_KEY_Z)) io.KeyShift ? st.redo() : st.undo();
         if (pressed(GLFW_KEY_Y)) st.redo();
-        if (pressed(GLFW_KEY_D) && st.primarySelection() != kNoId) {
+        if (pressed(GLFW_KEY_D) && st.primarySelection() != kNoId && !refuseLocked(st, st.primarySelection())) {
             auto cmd = std::make_unique<timeline::DuplicateClip>(st.primarySelection());
             auto* raw = cmd.get();
             if (st.execute(std::move(cmd))) st.select(raw->createdId(), false);
@@ -677,11 +710,10 @@ void EditorApp::shortcuts() {
         if (pressed(GLFW_KEY_Q)) requestQuit();
         return;
     }
-    if ((pressed(GLFW_KEY_DELETE) || pressed(GLFW_KEY_BACKSPACE)) && !st.selection.empty()) {
-        st.history.beginGroup("Delete clips");
-        for (ClipId c : std::vector<ClipId>(st.selection)) st.execute(std::make_unique<timeline::RemoveClip>(c));
-        st.history.endGroup();
-    }
+    if ((pressed(GLFW_KEY_DELETE) || pressed(GLFW_KEY_BACKSPACE)) && !st.selection.empty()) deleteSelection(st);
+    if (pressed(GLFW_KEY_I)) setRangeIn(st);
+    if (pressed(GLFW_KEY_O)) setRangeOut(st);
+    if (pressed(GLFW_KEY_M)) addMarkerAtPlayhead(st);
     if (pressed(GLFW_KEY_HOME)) st.playhead = 0;
     if (pressed(GLFW_KEY_END)) st.playhead = st.duration();
     if (pressed(GLFW_KEY_LEFT, true)) st.stepFrames(-1);
@@ -691,6 +723,41 @@ void EditorApp::shortcuts() {
 }
 
 // [SECTION] modals and file actions
+
+namespace {
+
+// What the browser lists for each file action, and whether it saves (asks before overwriting).
+std::vector<std::string> browserExtensions(FileAction a) {
+    switch (a) {
+        case FileAction::Open: return {".json", ".txt"};
+        case FileAction::SaveAs: return {".json"};
+        case FileAction::ImportMotion: return {".bvh", ".json", ".glb", ".npz"};
+        case FileAction::ImportSmpl: return {".npz"};
+        case FileAction::ImportStmcAdd:
+        case FileAction::ImportStmcReplace:
+        case FileAction::ExportStmc: return {".txt"};
+        case FileAction::ExportMotion: return {".json", ".bvh", ".glb", ".fbx", ".npz"};
+        case FileAction::ExportPng:
+        case FileAction::ExportContactSheet: return {".png"};
+        case FileAction::ExportPngSequence:
+        case FileAction::None: break;
+    }
+    return {};
+}
+
+FileBrowser::Mode browserMode(FileAction a) {
+    switch (a) {
+        case FileAction::SaveAs:
+        case FileAction::ExportMotion:
+        case FileAction::ExportStmc:
+        case FileAction::ExportPng:
+        case FileAction::ExportContactSheet: return FileBrowser::Mode::Save;
+        case FileAction::ExportPngSequence: return FileBrowser::Mode::Folder;
+        default: return FileBrowser::Mode::Open;
+    }
+}
+
+}  // namespace
 
 bool EditorApp::saveChecked(const std::filesystem::path& p) {
     EditorState& st = *state_;
@@ -777,15 +844,25 @@ void EditorApp::modals() {
         im.openRecovery = false;
     }
     if (ImGui::BeginPopupModal("Recover unsaved work?", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
-        ImGui::Text("An autosave from an earlier session exists:\n%s", st.autosavePath().string().c_str());
-        if (ImGui::Button("Recover")) {
-            st.recover();
-            ImGui::CloseCurrentPopup();
-        }
-        ImGui::SameLine();
-        if (ImGui::Button("Discard")) {
-            st.discardRecovery();
-            ImGui::CloseCurrentPopup();
+        // The newest autosave: which project and when; the others stay for the next start.
+        const auto all = st.recoveries();
+        if (all.empty()) ImGui::CloseCurrentPopup();
+        else {
+            const auto& r = all.front();
+            ImGui::TextWrapped("Unsaved work from an earlier session: %s", printable(r.describe(), 300).c_str());
+            ImGui::TextColored(kDim, "%s", printable(r.autosave.string(), 200).c_str());
+            if (all.size() > 1) ImGui::TextColored(kDim, "(%zu older autosaves are kept for later)", all.size() - 1);
+            if (ImGui::Button("Recover")) {
+                st.recover(r);
+                ImGui::CloseCurrentPopup();
+            }
+            timeline_.noteWidget("recovery.recover");
+            ImGui::SameLine();
+            if (ImGui::Button("Discard")) {
+                st.discardRecovery(r);
+                ImGui::CloseCurrentPopup();
+            }
+            timeline_.noteWidget("recovery.discard");
         }
         ImGui::EndPopup();
     }
@@ -865,9 +942,15 @@ void EditorApp::modals() {
     if (im.openFileDialog) {
         ImGui::OpenPopup("File");
         im.openFileDialog = false;
+        im.browser.open(im.pathText, browserExtensions(im.fileAction), browserMode(im.fileAction));
+        if (!im.browser.error.empty()) st.notify(Message::Level::Error, im.browser.error);
     }
-    ImGui::SetNextWindowSize(ImVec2(560 * im.contentScale, 0));
-    if (ImGui::BeginPopupModal("File", nullptr, ImGuiWindowFlags_NoResize)) {
+    {
+        const ImVec2 ds = ImGui::GetIO().DisplaySize;
+        ImGui::SetNextWindowSize(ImVec2(std::min(ds.x - 16.0f, 640.0f * im.contentScale), std::min(ds.y - 16.0f, 480.0f * im.contentScale)));
+        ImGui::SetNextWindowPos(ImVec2(ds.x * 0.5f, ds.y * 0.5f), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
+    }
+    if (ImGui::BeginPopupModal("File", nullptr, ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoMove)) {
         const char* what = "";
         switch (im.fileAction) {
             case FileAction::Open: what = "Open project (.json) or STMC timeline (.txt)"; break;
@@ -888,10 +971,16 @@ void EditorApp::modals() {
         const bool isPng = im.fileAction == FileAction::ExportPng || im.fileAction == FileAction::ExportPngSequence ||
                            im.fileAction == FileAction::ExportContactSheet;
         ImGui::TextUnformatted(what);
-        if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
-        ImGui::SetNextItemWidth(-1);
-        bool enter = inputString("##path", &im.pathText, ImGuiInputTextFlags_EnterReturnsTrue);
-        ImGui::TextColored(kDim, "Path relative to %s", std::filesystem::current_path().string().c_str());
+        // Room below the listing: name, error, buttons and the export options.
+        const float line = ImGui::GetFrameHeightWithSpacing();
+        const float below = line * (4.2f + (isExport ? 1.0f : 0.0f) + (isPng ? 1.0f : 0.0f));
+        const std::string errorBefore = im.browser.error;
+        FileBrowser::Result r = im.browser.draw(im.contentScale, ImGui::GetContentRegionAvail().y - below, timeline_.widgets);
+        if (!im.browser.error.empty() && im.browser.error != errorBefore) st.notify(Message::Level::Error, im.browser.error);
+        const bool enter = r == FileBrowser::Result::Chosen;
+        if (enter) im.pathText = im.browser.target().string();
+        if (r == FileBrowser::Result::Chosen && im.browser.mode == FileBrowser::Mode::Folder && im.browser.name.empty())
+            im.pathText = im.browser.dir.string();
         if (isExport) {
             const bool sel = st.primarySelection() != kNoId;
             int which = im.exportSelectedOnly && sel ? 1 : 0;
@@ -910,12 +999,10 @@ void EditorApp::modals() {
                 im.exportH = std::clamp(wh[1], 16, 8192);
             }
         }
-        if (ImGui::Button("OK") || enter) {
+        if (enter) {
             ImGui::CloseCurrentPopup();
             runFileAction();
-        }
-        ImGui::SameLine();
-        if (ImGui::Button("Cancel") || ImGui::IsKeyPressed(GLFW_KEY_ESCAPE)) {
+        } else if (r == FileBrowser::Result::Cancelled) {
             im.fileAction = FileAction::None;
             im.afterConfirm = AfterConfirm::None;
             ImGui::CloseCurrentPopup();

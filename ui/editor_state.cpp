@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <ctime>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -159,6 +161,7 @@ std::string clipName(const timeline::Document& doc, const timeline::Clip& c) {
     size_t n = 0;
     while (n < doc.clips.size() && doc.clips[n].id != c.id) ++n;
     std::string name = "Clip " + std::to_string(n + 1);
+    if (!c.name.empty()) return name + " \u00b7 " + c.name.substr(0, 60) + (c.name.size() > 60 ? "..." : "");  // renamed
     std::string prompt = c.prompt.substr(0, 60);
     if (!prompt.empty()) name += " \u00b7 " + prompt + (c.prompt.size() > 60 ? "..." : "");
     return name;
@@ -210,7 +213,18 @@ void EditorState::update(double dt) {
     if (playing && std::isfinite(dt) && dt > 0) {
         playhead += dt * speed;
         double d = duration();
-        if (playhead > d) {
+        if (hasRange()) {
+            // The playback range: play from its in to its out, looping inside it.
+            const double a = std::min(rangeIn, d), b = std::min(rangeOut, d);
+            if (playhead < a - 1e-9) playhead = a;
+            if (playhead > b) {
+                if (loop && b > a) playhead = a + std::fmod(playhead - a, b - a);
+                else {
+                    playhead = b;
+                    playing = false;
+                }
+            }
+        } else if (playhead > d) {
             if (loop && d > 0) playhead = std::fmod(playhead, d);
             else {
                 playhead = d;
@@ -226,8 +240,10 @@ void EditorState::update(double dt) {
             sinceAutosave_ = 0;
             std::error_code ec;
             std::filesystem::create_directories(autosavePath().parent_path(), ec);
-            if (Status s = timeline::saveProject(doc, autosavePath()); s) autosavedRevision_ = rev;
-            else warn("Autosave failed: " + s.message());
+            if (Status s = timeline::saveProject(doc, autosavePath()); s) {
+                autosavedRevision_ = rev;
+                writeOrigin();
+            } else warn("Autosave failed: " + s.message());
         }
     }
 }
@@ -296,11 +312,11 @@ bool EditorState::save(const std::filesystem::path& p) {
         error("Cannot save " + p.string() + ": " + s.message());
         return false;
     }
+    discardRecovery();  // the autosave under the old name (untitled, or the project saved as another)
     projectPath = p;
     addRecent(p);
     savedRevision_ = history.revision();
-    std::error_code ec;
-    std::filesystem::remove(autosavePath(), ec);
+    discardRecovery();
     notify(Message::Level::Info, "Saved " + fullPath(p));
     return true;
 }
@@ -353,7 +369,80 @@ std::filesystem::path EditorState::stateDir() const {
     return dir;
 }
 
-std::filesystem::path EditorState::autosavePath() const { return stateDir() / "autosave.json"; }
+namespace {
+
+std::string utcText(int64_t ms) {
+    const std::time_t t = static_cast<std::time_t>(ms / 1000);
+    std::tm tm{};
+    gmtime_r(&t, &tm);
+    char buf[40];
+    std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M:%S UTC", &tm);
+    return buf;
+}
+
+std::filesystem::path originPath(const std::filesystem::path& autosave) { return autosave.string() + ".origin"; }
+
+}  // namespace
+
+std::string EditorState::autosaveName(const std::filesystem::path& project) {
+    if (project.empty()) return "autosave-untitled.json";
+    // The stem keeps the name readable; the hash of the absolute path keeps two projects with
+    // the same name apart.
+    const std::string abs = fullPath(project);
+    uint32_t h = 2166136261u;
+    for (unsigned char c : abs) h = (h ^ c) * 16777619u;
+    std::string stem;
+    for (char c : project.stem().string()) {
+        if (stem.size() >= 40) break;
+        stem.push_back(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' ? c : '_');
+    }
+    char hex[12];
+    std::snprintf(hex, sizeof hex, "%08x", h);
+    return "autosave-" + (stem.empty() ? std::string("project") : stem) + "-" + hex + ".json";
+}
+
+std::filesystem::path EditorState::autosavePath() const { return stateDir() / autosaveName(projectPath); }
+
+void EditorState::writeOrigin() const {
+    const int64_t ms = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+    std::ofstream o(originPath(autosavePath()), std::ios::trunc);
+    o << (projectPath.empty() ? std::string() : fullPath(projectPath)) << "\n" << ms << "\n";
+}
+
+std::string EditorState::Recovery::describe() const {
+    const std::string what = project.empty() ? std::string("an untitled project") : project.filename().string() + " (" + project.string() + ")";
+    return what + ", autosaved " + taken;
+}
+
+std::vector<EditorState::Recovery> EditorState::recoveries() const {
+    std::vector<Recovery> out;
+    if (!opt_.autosave) return out;
+    std::error_code ec;
+    for (std::filesystem::directory_iterator it(stateDir(), ec), end; !ec && it != end; it.increment(ec)) {
+        const std::string name = it->path().filename().string();
+        if (name.rfind("autosave", 0) != 0 || it->path().extension() != ".json") continue;
+        Recovery r;
+        r.autosave = it->path();
+        std::ifstream in(originPath(r.autosave));
+        std::string projectLine, msLine;
+        if (in && std::getline(in, projectLine) && std::getline(in, msLine)) {
+            r.project = projectLine;
+            r.takenMs = std::strtoll(msLine.c_str(), nullptr, 10);
+        } else {  // no sidecar (an older autosave): the file's time
+            std::error_code e2;
+            auto ft = std::filesystem::last_write_time(r.autosave, e2);
+            if (!e2)
+                r.takenMs = std::chrono::duration_cast<std::chrono::milliseconds>(
+                                std::chrono::file_clock::to_sys(ft).time_since_epoch()).count();
+        }
+        r.taken = utcText(r.takenMs);
+        out.push_back(std::move(r));
+    }
+    std::sort(out.begin(), out.end(), [](const Recovery& a, const Recovery& b) {
+        return a.takenMs != b.takenMs ? a.takenMs > b.takenMs : a.autosave < b.autosave;
+    });
+    return out;
+}
 std::filesystem::path EditorState::recentListPath() const { return stateDir() / "recent.txt"; }
 
 // The list is only persisted where the user's state is (autosave on) or a test named a folder,
@@ -526,6 +615,7 @@ void EditorState::updateCompare() {
         copy.lane = l.id;
         copy.mute = false;
         copy.currentVersion = v->parent;
+        copy.prompt = c->promptOf(v->parent);  // a re-prompt's parent had another prompt
         d.clips.push_back(std::move(copy));
         d.nextId = doc.nextId;
         compareWorker_.post(d, ++compareRevision_);
@@ -538,27 +628,40 @@ void EditorState::updateCompare() {
     }
 }
 
-bool EditorState::recoveryAvailable() const {
-    std::error_code ec;
-    return opt_.autosave && std::filesystem::exists(autosavePath(), ec);
-}
+bool EditorState::recoveryAvailable() const { return !recoveries().empty(); }
 
 bool EditorState::recover() {
-    std::vector<std::string> warnings;
-    auto d = timeline::loadProject(autosavePath(), &warnings);
-    if (!d) {
-        error("Cannot recover the autosave: " + d.message());
+    auto all = recoveries();
+    if (all.empty()) {
+        error("There is no autosave to recover");
         return false;
     }
-    replaceDocument(std::move(*d), {});
+    return recover(all.front());
+}
+
+bool EditorState::recover(const Recovery& r) {
+    std::vector<std::string> warnings;
+    auto d = timeline::loadProject(r.autosave, &warnings);
+    if (!d) {
+        error("Cannot recover the autosave " + r.autosave.string() + ": " + d.message());
+        return false;
+    }
+    replaceDocument(std::move(*d), r.project);  // the link to the project file comes back
     savedRevision_ = history.revision() - 1;  // recovered work is unsaved
-    info("Recovered unsaved work from " + autosavePath().string());
+    notify(Message::Level::Info, "Recovered " + r.describe());
     return true;
 }
 
 void EditorState::discardRecovery() {
     std::error_code ec;
     std::filesystem::remove(autosavePath(), ec);
+    std::filesystem::remove(originPath(autosavePath()), ec);
+}
+
+void EditorState::discardRecovery(const Recovery& r) {
+    std::error_code ec;
+    std::filesystem::remove(r.autosave, ec);
+    std::filesystem::remove(originPath(r.autosave), ec);
 }
 
 }  // namespace mar::ui

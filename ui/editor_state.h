@@ -111,6 +111,9 @@ public:
     bool playing = false;
     bool loop = true;
     float speed = 1.0f;
+    // Playback range (in/out, seconds; < 0 = unset): playing loops inside it when both are set.
+    double rangeIn = -1, rangeOut = -1;
+    bool hasRange() const { return rangeIn >= 0 && rangeOut > rangeIn; }
     double duration() const;          // composed length, at least the document's
     int frame() const;                // playhead frame in the composition
     void stepFrames(int n);
@@ -181,11 +184,24 @@ public:
     bool compareReady() const { return compareMotion() != nullptr; }
     void replaceDocument(timeline::Document d, const std::filesystem::path& path);
 
-    // Autosave and recovery.
-    std::filesystem::path autosavePath() const;
-    bool recoveryAvailable() const;   // an autosave from an earlier session exists
-    bool recover();
-    void discardRecovery();
+    // Autosave and recovery: one autosave per project, named for it (autosaveName), with a
+    // sidecar "<autosave>.origin" that records the project's absolute path and when the autosave
+    // was taken, so recovery says which project and when, and restores the link to its file.
+    static std::string autosaveName(const std::filesystem::path& project);  // "autosave-walk-1a2b3c4d.json"
+    std::filesystem::path autosavePath() const;  // the current project's
+    struct Recovery {
+        std::filesystem::path autosave;
+        std::filesystem::path project;  // empty: untitled (or an autosave of an older version)
+        int64_t takenMs = 0;            // Unix time, milliseconds
+        std::string taken;              // "2026-12-17 01:04 UTC"
+        std::string describe() const;   // "walk.json (/path/walk.json), autosaved 2026-12-17 01:04 UTC"
+    };
+    std::vector<Recovery> recoveries() const;  // every autosave in the state folder, newest first
+    bool recoveryAvailable() const;   // an autosave exists
+    bool recover();                   // the newest autosave
+    bool recover(const Recovery& r);  // loads it; the project path comes back, the work stays unsaved
+    void discardRecovery();           // removes the current project's autosave
+    void discardRecovery(const Recovery& r);
 
     // A lane to put new clips on (creates "Lane 1" when the document has none).
     LaneId ensureLane();
@@ -195,6 +211,7 @@ private:
     void loadRecent();
     void saveRecent();
     void updateCompare();
+    void writeOrigin() const;  // the autosave's sidecar: project path and time
     std::filesystem::path stateDir() const;
     EditorOptions opt_;
     ComposeWorker worker_;

@@ -135,8 +135,31 @@ void requeueCharacters(std::vector<unsigned>& held) {
 
 }  // namespace
 
+bool laneLocked(const EditorState& st, LaneId lane) {
+    const Lane* l = st.doc.lane(lane);
+    return l && l->locked;
+}
+
+bool refuseLocked(EditorState& st, ClipId clip) {
+    const Clip* c = st.doc.clip(clip);
+    if (!c || !laneLocked(st, c->lane)) return false;
+    st.notify(Message::Level::Warning, "\"" + st.doc.lane(c->lane)->name + "\" is locked: unlock it (L) to change " + clipName(st.doc, *c));
+    return true;
+}
+
+void deleteSelection(EditorState& st) {
+    st.history.beginGroup("Delete clips");
+    for (ClipId c : std::vector<ClipId>(st.selection))
+        if (!refuseLocked(st, c)) st.execute(std::make_unique<timeline::RemoveClip>(c));
+    st.history.endGroup();
+}
+
 ClipId newClip(EditorState& st, TimelineView& v, LaneId lane, double t) {
     if (!st.doc.lane(lane)) return kNoId;
+    if (laneLocked(st, lane)) {
+        st.notify(Message::Level::Warning, "\"" + st.doc.lane(lane)->name + "\" is locked: unlock it (L) to add clips");
+        return kNoId;
+    }
     t = std::max(0.0, t);
     // Inside a clip: the new one starts where that one ends (never hidden under it).
     for (const Clip* o : st.doc.clipsOnLane(lane))
@@ -163,6 +186,62 @@ ClipId newClipAtPlayhead(EditorState& st, TimelineView& v) {
     return lane == kNoId ? kNoId : newClip(st, v, lane, st.playhead);
 }
 
+void setRangeIn(EditorState& st) {
+    st.rangeIn = st.playhead;
+    if (st.rangeOut >= 0 && st.rangeOut <= st.rangeIn) st.rangeOut = -1;
+}
+
+void setRangeOut(EditorState& st) {
+    st.rangeOut = st.playhead;
+    if (st.rangeIn < 0 || st.rangeIn >= st.rangeOut) st.rangeIn = st.rangeOut > 0 ? 0.0 : -1.0;
+}
+
+void addMarkerAtPlayhead(EditorState& st) {
+    std::vector<timeline::Marker> ms = st.doc.markers;
+    for (const auto& m : ms)
+        if (std::fabs(m.time - st.playhead) < 0.5 / st.doc.fps) return;  // one marker per frame
+    ms.push_back({st.playhead, "M" + std::to_string(st.doc.markers.size() + 1)});
+    st.execute(std::make_unique<timeline::SetMarkers>(std::move(ms), "Add marker"));
+}
+
+bool bakeToKeys(EditorState& st, ClipId id) {
+    const Clip* c = st.doc.clip(id);
+    if (!c) return false;
+    timeline::Composer composer;
+    auto baked = timeline::bakeClip(st.doc, id, composer);
+    if (!baked) {
+        st.error(baked.message());
+        return false;
+    }
+    // The baked motion is already timed and repeated, and drives the parts the clip drove.
+    st.history.beginGroup("Bake to keys");
+    bool ok = st.execute(std::make_unique<timeline::AddBakedVersion>(id, std::move(baked->motion)));
+    if (ok && st.doc.clip(id)->speed != 1.0) ok = st.execute(timeline::setSpeed(id, 1.0));
+    if (ok && st.doc.clip(id)->repeat != 1) ok = st.execute(timeline::setRepeat(id, 1));
+    if (ok && !st.doc.clip(id)->partsOverride) ok = st.execute(timeline::setPartsOverride(id, baked->parts));
+    st.history.endGroup();
+    if (ok) st.notify(Message::Level::Info, "Baked " + clipName(st.doc, *st.doc.clip(id)) + " to keys: its motion is now an imported source (v" +
+                                                std::to_string(st.doc.clip(id)->versions.size()) + ")");
+    return ok;
+}
+
+void commitPrompt(EditorState& st, ClipId id, const std::string& prompt) {
+    const Clip* c = st.doc.clip(id);
+    if (!c || prompt == c->prompt || refuseLocked(st, id)) return;
+    const bool first = c->prompt.find_first_not_of(" \t") == std::string::npos && c->versions.size() == 1 &&
+                       !c->versions.front().source;
+    st.history.beginGroup(first ? "Set prompt" : "Change prompt");
+    if (st.execute(std::make_unique<timeline::ChangePrompt>(id, prompt)) && first) {
+        c = st.doc.clip(id);
+        double dur = timeline::naturalDuration(prompt, c->model);
+        for (const Clip* o : st.doc.clipsOnLane(c->lane))
+            if (o->id != id && o->start > c->start + 1e-9) dur = std::min(dur, o->start - c->start);
+        if (dur >= timeline::kMinClipDuration && std::fabs(dur - c->duration) > 1e-6)
+            st.execute(std::make_unique<timeline::ResizeClip>(id, timeline::Edge::End, c->start + dur));
+    }
+    st.history.endGroup();
+}
+
 void drawTimeline(EditorState& st, TimelineView& v) {
     ImGuiIO& io = ImGui::GetIO();
     timeline::Document& doc = st.doc;
@@ -181,25 +260,42 @@ void drawTimeline(EditorState& st, TimelineView& v) {
     ImGui::SameLine();
     const ClipId sel = st.primarySelection();
     ImGui::BeginDisabled(sel == kNoId);
-    if (ImGui::SmallButton("Split at playhead") && sel != kNoId) st.execute(std::make_unique<timeline::SplitClip>(sel, st.playhead));
+    if (ImGui::SmallButton("Split at playhead") && sel != kNoId && !refuseLocked(st, sel))
+        st.execute(std::make_unique<timeline::SplitClip>(sel, st.playhead));
     ImGui::SameLine();
-    if (ImGui::SmallButton("Duplicate") && sel != kNoId) {
+    if (ImGui::SmallButton("Duplicate") && sel != kNoId && !refuseLocked(st, sel)) {
         auto cmd = std::make_unique<timeline::DuplicateClip>(sel);
         auto* raw = cmd.get();
         if (st.execute(std::move(cmd))) st.select(raw->createdId(), false);
     }
     ImGui::SameLine();
-    if (ImGui::SmallButton("Delete") && sel != kNoId) {
-        st.history.beginGroup("Delete clips");
-        for (ClipId c : std::vector<ClipId>(st.selection)) st.execute(std::make_unique<timeline::RemoveClip>(c));
-        st.history.endGroup();
-        st.selection.clear();
-    }
+    if (ImGui::SmallButton("Delete") && sel != kNoId) deleteSelection(st);
     ImGui::EndDisabled();
     ImGui::SameLine();
     ImGui::Checkbox("Snap", &v.snap);
     ImGui::SameLine();
-    ImGui::TextDisabled("double-click a lane: new clip | drag: move | edges: resize | ctrl+wheel: zoom | wheel/middle: pan");
+    ImGui::Checkbox("Frames", &v.rulerFrames);
+    v.noteWidget("timeline.frames");
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("Ruler in frame numbers instead of seconds");
+    ImGui::SameLine();
+    if (ImGui::SmallButton("In")) setRangeIn(st);
+    v.noteWidget("timeline.in");
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("Playback range starts at the playhead (I)");
+    ImGui::SameLine();
+    if (ImGui::SmallButton("Out")) setRangeOut(st);
+    v.noteWidget("timeline.out");
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("Playback range ends at the playhead (O)");
+    if (st.rangeIn >= 0 || st.rangeOut >= 0) {
+        ImGui::SameLine();
+        if (ImGui::SmallButton("Clear range")) st.rangeIn = st.rangeOut = -1;
+        v.noteWidget("timeline.clear_range");
+    }
+    ImGui::SameLine();
+    if (ImGui::SmallButton("+ Marker")) addMarkerAtPlayhead(st);
+    v.noteWidget("timeline.add_marker");
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("Marker at the playhead (M); click a marker to jump, right-click to remove");
+    ImGui::SameLine();
+    ImGui::TextDisabled("double-click a lane: new clip | drag: move | edges: resize (alt: time-scale) | knobs: blend | ctrl+wheel: zoom");
 
     // ---- geometry ----
     ImDrawList* dl = ImGui::GetWindowDrawList();
@@ -232,9 +328,25 @@ void drawTimeline(EditorState& st, TimelineView& v) {
         dl->AddLine(ImVec2(x, v.tracksY - 8), ImVec2(x, v.tracksY), IM_COL32(160, 160, 160, 255));
         dl->AddLine(ImVec2(x, v.tracksY), ImVec2(x, y1), IM_COL32(255, 255, 255, 14));
         char buf[32];
-        if (step < 1.0) std::snprintf(buf, sizeof buf, "%.1fs", t);
+        if (v.rulerFrames) std::snprintf(buf, sizeof buf, "%ld", std::lround(t * doc.fps));
+        else if (step < 1.0) std::snprintf(buf, sizeof buf, "%.1fs", t);
         else std::snprintf(buf, sizeof buf, "%.0fs", t);
         dl->AddText(ImVec2(x + 3, origin.y + 2), IM_COL32(200, 200, 200, 255), buf);
+    }
+    // The playback range (shaded outside it) and the markers (flags on the ruler).
+    if (st.rangeIn >= 0 || st.rangeOut >= 0) {
+        const float a = st.rangeIn >= 0 ? v.xAt(st.rangeIn) : v.tracksX, b = st.rangeOut >= 0 ? v.xAt(st.rangeOut) : x1;
+        dl->AddRectFilled(ImVec2(v.tracksX, origin.y), ImVec2(std::max(v.tracksX, a), y1), IM_COL32(0, 0, 0, 90));
+        dl->AddRectFilled(ImVec2(std::min(x1, b), origin.y), ImVec2(x1, y1), IM_COL32(0, 0, 0, 90));
+        dl->AddRectFilled(ImVec2(a, v.tracksY - 4), ImVec2(b, v.tracksY), IM_COL32(90, 200, 120, 220));
+    }
+    for (size_t i = 0; i < doc.markers.size(); ++i) {
+        const float x = v.xAt(doc.markers[i].time);
+        if (x < v.tracksX - 40 || x > x1) continue;
+        dl->AddTriangleFilled(ImVec2(x, v.tracksY - 2), ImVec2(x - 5, v.tracksY - 11), ImVec2(x + 5, v.tracksY - 11), IM_COL32(250, 210, 70, 255));
+        dl->AddLine(ImVec2(x, v.tracksY), ImVec2(x, y1), IM_COL32(250, 210, 70, 60));
+        dl->AddText(ImVec2(x + 6, v.tracksY - 14), IM_COL32(250, 210, 70, 255), displayText(doc.markers[i].name, 24).c_str());
+        v.widgets["marker." + std::to_string(i)] = {x - 5, v.tracksY - 12, 10, 12};
     }
     dl->PopClipRect();
 
@@ -242,6 +354,7 @@ void drawTimeline(EditorState& st, TimelineView& v) {
     struct ClipRect {
         ClipId id;
         float x0, y0, x1, y1;
+        float hin = 0, hout = 0;  // blend handle knobs (x)
     };
     std::vector<ClipRect> rects;
     auto laneIndexAt = [&](float y) -> int {
@@ -298,11 +411,18 @@ void drawTimeline(EditorState& st, TimelineView& v) {
         flagButton("S", lane.solo, timeline::LaneFlag::Solo);
         if (ImGui::IsItemHovered()) ImGui::SetTooltip("Solo lane");
         ImGui::SameLine();
+        flagButton("L", lane.locked, timeline::LaneFlag::Lock);
+        v.noteWidget("lane." + std::to_string(i) + ".lock");
+        if (ImGui::IsItemHovered()) ImGui::SetTooltip(lane.locked ? "Unlock lane" : "Lock lane: no changes to its clips");
+        ImGui::SameLine();
         if (ImGui::SmallButton("x")) removeLane = lane.id;
         if (ImGui::IsItemHovered()) ImGui::SetTooltip("Remove lane and its clips");
         ImGui::PopID();
     }
-    if (removeLane != kNoId) st.execute(std::make_unique<timeline::RemoveLane>(removeLane));
+    if (removeLane != kNoId) {
+        if (laneLocked(st, removeLane)) st.notify(Message::Level::Warning, "The lane is locked: unlock it (L) before removing it");
+        else st.execute(std::make_unique<timeline::RemoveLane>(removeLane));
+    }
 
     // ---- clips ----
     const timeline::Composition* comp = st.composition();
@@ -314,7 +434,7 @@ void drawTimeline(EditorState& st, TimelineView& v) {
         for (const Clip* c : doc.clipsOnLane(lane.id)) {
             float cx0 = v.xAt(c->start), cx1 = std::max(cx0 + 3.0f, v.xAt(c->end()));
             if (cx1 < v.tracksX || cx0 > x1) continue;
-            ClipRect r{c->id, cx0, ly0 + 2, cx1, ly0 + v.laneHeight - 3};
+            ClipRect r{c->id, cx0, ly0 + 2, cx1, ly0 + v.laneHeight - 3, cx0, cx1};
             rects.push_back(r);
             ClipState cs = clipState(st, *c);
             ImU32 fill = darken(lane.color, 0.75f), border = IM_COL32(0, 0, 0, 160);
@@ -332,8 +452,13 @@ void drawTimeline(EditorState& st, TimelineView& v) {
                 dl->AddRectFilled(ImVec2(r.x0, r.y0), ImVec2(r.x1, r.y0 + 3), IM_COL32(190, 110, 230, 255), 4.0f);
             if (st.isSelected(c->id)) border = IM_COL32(255, 255, 255, 255);
             dl->AddRect(ImVec2(r.x0, r.y0), ImVec2(r.x1, r.y1), border, 4.0f, 0, st.isSelected(c->id) ? 2.0f : 1.0f);
+            if (lane.locked)  // hatched: nothing on a locked lane can be changed
+                for (float hx = r.x0 - (r.y1 - r.y0); hx < r.x1; hx += 9.0f)
+                    dl->AddLine(ImVec2(std::max(r.x0, hx), r.y1 - (std::max(r.x0, hx) - hx)),
+                                ImVec2(std::min(r.x1, hx + (r.y1 - r.y0)), r.y1 - (std::min(r.x1, hx + (r.y1 - r.y0)) - hx)),
+                                IM_COL32(0, 0, 0, 70), 1.0f);
             dl->PushClipRect(ImVec2(std::max(r.x0 + 3, v.tracksX), r.y0), ImVec2(std::min(r.x1 - 3, x1), r.y1), true);
-            std::string label = c->prompt.empty() ? std::string("(empty prompt)") : displayText(c->prompt);
+            std::string label = !c->name.empty() ? displayText(c->name) : c->prompt.empty() ? std::string("(empty prompt)") : displayText(c->prompt);
             if (c->versions.size() > 1) label += "  [v" + std::to_string(c->versions.size()) + "]";
             dl->AddText(ImVec2(r.x0 + 5, r.y0 + 2), IM_COL32(255, 255, 255, 255), label.c_str());
             if (*tag) dl->AddText(ImVec2(r.x0 + 5 + 7 * 10, r.y1 - 15), IM_COL32(255, 255, 255, 170), tag);
@@ -346,6 +471,20 @@ void drawTimeline(EditorState& st, TimelineView& v) {
                 if (c->partsOverride) dl->AddRect(ImVec2(bx - 1, by - 1), ImVec2(bx + 8, by + 8), IM_COL32(255, 220, 80, 255));
             }
             dl->PopClipRect();
+            // Blend handles: the ramp in (transition-in) from the start, the ramp out (crossfade
+            // when the clip lets go of its parts) to the end; the knob on top drags each.
+            const float hin = std::min(r.x1, r.x0 + static_cast<float>(c->transitionIn * v.pixelsPerSecond));
+            const float hout = std::max(r.x0, r.x1 - static_cast<float>(c->blendOverlap * v.pixelsPerSecond));
+            const ImU32 ramp = IM_COL32(255, 255, 255, st.isSelected(c->id) ? 150 : 70);
+            dl->AddLine(ImVec2(r.x0, r.y1), ImVec2(hin, r.y0), ramp, 1.5f);
+            dl->AddLine(ImVec2(hout, r.y0), ImVec2(r.x1, r.y1), ramp, 1.5f);
+            const float k = 4.0f;
+            dl->AddRectFilled(ImVec2(hin - k, r.y0), ImVec2(hin + k, r.y0 + 2 * k), IM_COL32(120, 230, 255, 235), 2.0f);
+            dl->AddRectFilled(ImVec2(hout - k, r.y0), ImVec2(hout + k, r.y0 + 2 * k), IM_COL32(255, 190, 90, 235), 2.0f);
+            v.widgets["clip." + std::to_string(c->id) + ".blend_in"] = {hin - k, r.y0, 2 * k, 2 * k};
+            v.widgets["clip." + std::to_string(c->id) + ".blend_out"] = {hout - k, r.y0, 2 * k, 2 * k};
+            rects.back().hin = hin;
+            rects.back().hout = hout;
         }
     }
     // Playhead.
@@ -384,7 +523,15 @@ void drawTimeline(EditorState& st, TimelineView& v) {
     v.scrollSeconds = std::max(-0.5, v.scrollSeconds);
 
     if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Middle)) v.drag = TimelineView::Drag::Pan;
-    if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Right)) {
+    if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Right) && mp.y < v.tracksY) {
+        for (size_t i = 0; i < doc.markers.size(); ++i)
+            if (mp.y >= v.tracksY - 14 && std::fabs(mp.x - v.xAt(doc.markers[i].time)) <= 6) {
+                std::vector<timeline::Marker> ms = doc.markers;
+                ms.erase(ms.begin() + static_cast<std::ptrdiff_t>(i));
+                st.execute(std::make_unique<timeline::SetMarkers>(std::move(ms), "Remove marker"));
+                break;
+            }
+    } else if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Right)) {
         if (const ClipRect* r = hitClip(mp.x, mp.y)) {
             if (!st.isSelected(r->id)) st.select(r->id, false);
             ImGui::OpenPopup("##clipmenu");
@@ -394,11 +541,20 @@ void drawTimeline(EditorState& st, TimelineView& v) {
     if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
         const ClipRect* r = hitClip(mp.x, mp.y);
         const bool dbl = ImGui::IsMouseDoubleClicked(ImGuiMouseButton_Left);
-        if (mp.y < v.tracksY) {
+        int onMarker = -1;
+        for (size_t i = 0; i < doc.markers.size(); ++i)
+            if (mp.y < v.tracksY && mp.y >= v.tracksY - 14 && std::fabs(mp.x - v.xAt(doc.markers[i].time)) <= 6) onMarker = static_cast<int>(i);
+        if (onMarker >= 0) {
+            st.playing = false;
+            st.playhead = doc.markers[static_cast<size_t>(onMarker)].time;
+            v.drag = TimelineView::Drag::None;
+        } else if (mp.y < v.tracksY) {
             v.drag = TimelineView::Drag::Scrub;
         } else if (dbl) {
             v.drag = TimelineView::Drag::None;
-            if (r) {
+            if (r && refuseLocked(st, r->id)) {
+                st.select(r->id, false);
+            } else if (r) {
                 v.editingClip = r->id;
                 v.editText = doc.clip(r->id)->prompt;
                 v.editFocus = true;
@@ -418,7 +574,8 @@ void drawTimeline(EditorState& st, TimelineView& v) {
                     float bx = r->x0 + 5 + p * 9.0f;
                     if (mp.x >= bx - 1 && mp.x <= bx + 8) badge = p;
                 }
-            if (badge >= 0 && c) {
+            const bool locked = c && laneLocked(st, c->lane);
+            if (badge >= 0 && c && !locked) {
                 unsigned parts = partsFor(v, st, *c) ^ (1u << badge);
                 st.execute(timeline::setPartsOverride(c->id, parts));
                 v.drag = TimelineView::Drag::None;
@@ -428,10 +585,13 @@ void drawTimeline(EditorState& st, TimelineView& v) {
                 else if (!st.isSelected(r->id)) st.select(r->id, false);
                 else st.currentLane = c ? c->lane : st.currentLane;
                 const float edge = std::min(6.0f, (r->x1 - r->x0) / 4);
-                v.pendingMode = mp.x <= r->x0 + edge ? TimelineView::Drag::ResizeStart
+                const bool knobRow = mp.y <= r->y0 + 9;
+                v.pendingMode = knobRow && std::fabs(mp.x - r->hin) <= 5 ? TimelineView::Drag::BlendIn
+                                : knobRow && std::fabs(mp.x - r->hout) <= 5 ? TimelineView::Drag::BlendOut
+                                : mp.x <= r->x0 + edge ? TimelineView::Drag::ResizeStart
                                 : mp.x >= r->x1 - edge ? TimelineView::Drag::ResizeEnd
                                                        : TimelineView::Drag::Move;
-                v.drag = st.isSelected(r->id) ? TimelineView::Drag::Pending : TimelineView::Drag::None;
+                v.drag = st.isSelected(r->id) && !locked ? TimelineView::Drag::Pending : TimelineView::Drag::None;
                 v.dragClip = r->id;
                 v.pressX = mp.x;
                 v.pressY = mp.y;
@@ -465,8 +625,15 @@ void drawTimeline(EditorState& st, TimelineView& v) {
             v.drag = TimelineView::Drag::None;
         } else if (std::fabs(mp.x - v.pressX) > 3 || std::fabs(mp.y - v.pressY) > 3) {
             v.drag = v.pendingMode;
-            st.history.beginGroup(v.drag == TimelineView::Drag::Move ? "Move clip" : "Resize clip");
+            st.history.beginGroup(v.drag == TimelineView::Drag::Move      ? "Move clip"
+                                  : v.drag == TimelineView::Drag::BlendIn  ? "Blend in"
+                                  : v.drag == TimelineView::Drag::BlendOut ? "Blend out"
+                                                                           : "Resize clip");
             v.groupOpen = true;
+            if (const Clip* dc = doc.clip(v.dragClip)) {
+                v.scaleDuration0 = dc->duration;
+                v.scaleSpeed0 = dc->speed;
+            }
             v.mergeId = (static_cast<uint64_t>(ImGui::GetFrameCount()) << 20) ^ static_cast<uint64_t>(v.dragClip) ^ 0x9E3779B97F4A7C15ull;
         }
     }
@@ -479,7 +646,7 @@ void drawTimeline(EditorState& st, TimelineView& v) {
             double base = it != v.dragOrigins.end() ? it->second : c->start;
             LaneId targetLane = c->lane;
             if (v.dragOrigins.size() == 1)
-                if (int li = laneIndexAt(mp.y); li >= 0) targetLane = doc.lanes[static_cast<size_t>(li)].id;
+                if (int li = laneIndexAt(mp.y); li >= 0 && !doc.lanes[static_cast<size_t>(li)].locked) targetLane = doc.lanes[static_cast<size_t>(li)].id;
             double newStart = snapTime(st, v, std::max(0.0, base + dt), c->duration, targetLane, v.dragOrigins);
             double shift = std::max(newStart - base, -[&] {
                 double m = 1e300;
@@ -501,14 +668,44 @@ void drawTimeline(EditorState& st, TimelineView& v) {
             if (v.drag == TimelineView::Drag::ResizeStart) t = std::min(t, c->end() - timeline::kMinClipDuration);
             else t = std::max(t, c->start + timeline::kMinClipDuration);
             bool changed = v.drag == TimelineView::Drag::ResizeStart ? std::fabs(t - c->start) > 1e-12 : std::fabs(t - c->end()) > 1e-12;
+            // Alt-drag time-scales: the speed follows the length so the same content plays
+            // slower or faster; a plain resize keeps the speed (more or less of the motion).
+            if (io.KeyAlt && v.scaleSpeed0 > 0) {
+                const double d = v.drag == TimelineView::Drag::ResizeStart ? c->end() - t : t - c->start;
+                const double lo = v.scaleDuration0 * v.scaleSpeed0 / timeline::kMaxSpeed, hi = v.scaleDuration0 * v.scaleSpeed0 / timeline::kMinSpeed;
+                const double dc = std::clamp(d, lo, hi);
+                t = v.drag == TimelineView::Drag::ResizeStart ? c->end() - dc : c->start + dc;
+                changed = v.drag == TimelineView::Drag::ResizeStart ? std::fabs(t - c->start) > 1e-12 : std::fabs(t - c->end()) > 1e-12;
+            }
             if (changed) {
                 auto cmd = std::make_unique<timeline::ResizeClip>(
                     c->id, v.drag == TimelineView::Drag::ResizeStart ? timeline::Edge::Start : timeline::Edge::End, t);
                 cmd->setMergeId(v.mergeId);
-                st.execute(std::move(cmd));
+                const ClipId id = c->id;
+                if (st.execute(std::move(cmd)) && io.KeyAlt && v.scaleSpeed0 > 0)
+                    if (const Clip* now = doc.clip(id)) {
+                        auto sp = timeline::setSpeed(id, std::clamp(v.scaleSpeed0 * v.scaleDuration0 / now->duration, timeline::kMinSpeed, timeline::kMaxSpeed));
+                        sp->setMergeId(v.mergeId);
+                        st.execute(std::move(sp));
+                    }
             }
         }
         if (!ImGui::IsMouseDown(ImGuiMouseButton_Left)) v.drag = TimelineView::Drag::None;
+    }
+    if (v.drag == TimelineView::Drag::BlendIn || v.drag == TimelineView::Drag::BlendOut) {
+        if (const Clip* c = doc.clip(v.dragClip)) {
+            const bool in = v.drag == TimelineView::Drag::BlendIn;
+            double secs = in ? v.timeAt(mp.x) - c->start : c->end() - v.timeAt(mp.x);
+            secs = std::round(std::max(0.0, secs) * doc.fps) / doc.fps;  // whole frames
+            secs = std::min(secs, in ? std::min(c->duration, timeline::kMaxTransitionIn) : timeline::kMaxBlendOverlap);
+            if (std::fabs(secs - (in ? c->transitionIn : c->blendOverlap)) > 1e-9) {
+                auto cmd = in ? timeline::setTransitionIn(c->id, secs) : timeline::setBlendOverlap(c->id, secs);
+                cmd->setMergeId(v.mergeId);
+                st.execute(std::move(cmd));
+            }
+            ImGui::SetTooltip("%s %s", in ? "blend in" : "blend out", formatNumber(secs, "%.2f s").c_str());
+        }
+        if (!ImGui::IsMouseDown(ImGuiMouseButton_Left) || !doc.clip(v.dragClip)) v.drag = TimelineView::Drag::None;
     }
     if (v.drag == TimelineView::Drag::None && v.groupOpen) {
         st.history.endGroup();
@@ -533,22 +730,19 @@ void drawTimeline(EditorState& st, TimelineView& v) {
     // Context menu.
     if (ImGui::BeginPopup("##clipmenu")) {
         ClipId c = st.primarySelection();
-        if (ImGui::MenuItem("Edit prompt") && c != kNoId) {
+        if (ImGui::MenuItem("Edit prompt") && c != kNoId && !refuseLocked(st, c)) {
             v.editingClip = c;
             v.editText = doc.clip(c)->prompt;
             v.editFocus = true;
                     v.editAge = 0;
             v.editCreated = false;
         }
-        if (ImGui::MenuItem("Split at playhead") && c != kNoId) st.execute(std::make_unique<timeline::SplitClip>(c, st.playhead));
-        if (ImGui::MenuItem("Duplicate", "Ctrl+D") && c != kNoId) st.execute(std::make_unique<timeline::DuplicateClip>(c));
+        if (ImGui::MenuItem("Split at playhead") && c != kNoId && !refuseLocked(st, c)) st.execute(std::make_unique<timeline::SplitClip>(c, st.playhead));
+        if (ImGui::MenuItem("Duplicate", "Ctrl+D") && c != kNoId && !refuseLocked(st, c)) st.execute(std::make_unique<timeline::DuplicateClip>(c));
         if (const Clip* cl = doc.clip(c))
-            if (ImGui::MenuItem(cl->mute ? "Unmute" : "Mute")) st.execute(timeline::setClipMute(c, !cl->mute));
-        if (ImGui::MenuItem("Delete", "Del")) {
-            st.history.beginGroup("Delete clips");
-            for (ClipId s : std::vector<ClipId>(st.selection)) st.execute(std::make_unique<timeline::RemoveClip>(s));
-            st.history.endGroup();
-        }
+            if (ImGui::MenuItem(cl->mute ? "Unmute" : "Mute") && !refuseLocked(st, c)) st.execute(timeline::setClipMute(c, !cl->mute));
+        if (ImGui::MenuItem("Bake to keys", nullptr, false, c != kNoId) && !refuseLocked(st, c)) bakeToKeys(st, c);
+        if (ImGui::MenuItem("Delete", "Del")) deleteSelection(st);
         ImGui::EndPopup();
     }
 
@@ -598,7 +792,7 @@ void drawTimeline(EditorState& st, TimelineView& v) {
                     else v.editText += {static_cast<char>(0xE0 | (ch >> 12)), static_cast<char>(0x80 | ((ch >> 6) & 0x3F)), static_cast<char>(0x80 | (ch & 0x3F))};
                 }
                 v.heldChars.clear();
-                if (v.editText != c->prompt) st.execute(timeline::setPrompt(c->id, v.editText));
+                commitPrompt(st, c->id, v.editText);
                 if (const Clip* now = doc.clip(v.editingClip); now && now->prompt.find_first_not_of(" \t") == std::string::npos &&
                     std::none_of(now->versions.begin(), now->versions.end(), [](const timeline::Version& x) { return static_cast<bool>(x.source); }))
                     st.notify(Message::Level::Warning, clipName(doc, *now) + " has no prompt: type one in the Inspector, or delete the clip");

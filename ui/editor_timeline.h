@@ -1,7 +1,9 @@
 // The timeline widget: lanes (add/remove/rename/mute/solo), clips (create by double-click with an
 // inline prompt editor, move with snapping, resize by the edges, split, duplicate, delete,
 // multi-select with ctrl/shift, part badges that override parts), a ruler in seconds with
-// playhead scrubbing, zoom (ctrl+wheel) and pan (wheel, middle drag).
+// playhead scrubbing, zoom (ctrl+wheel) and pan (wheel, middle drag). Alt-dragging an edge
+// time-scales the clip (sets its speed). Knobs on a clip's top edge drag its blend in
+// (Clip::transitionIn) and blend out (Clip::blendOverlap, the crossfade when it lets go).
 //
 // All of its view and gesture state lives in a caller-owned TimelineView (no statics); every
 // document change goes through EditorState::execute, and a drag is one undo step (History group).
@@ -24,8 +26,9 @@ struct TimelineView {
     float headerWidth = 168.0f;
     float rulerHeight = 22.0f;
     bool snap = true;
+    bool rulerFrames = false;       // ruler labels in frame numbers instead of seconds
 
-    enum class Drag { None, Pending, Move, ResizeStart, ResizeEnd, Scrub, Pan };
+    enum class Drag { None, Pending, Move, ResizeStart, ResizeEnd, Scrub, Pan, BlendIn, BlendOut };
     Drag drag = Drag::None;
     Drag pendingMode = Drag::None;  // what a Pending press becomes once the mouse moves
     ClipId dragClip = kNoId;
@@ -33,6 +36,7 @@ struct TimelineView {
     double pressTime = 0;
     std::map<ClipId, double> dragOrigins;  // selected clips' starts at the press
     uint64_t mergeId = 0;
+    double scaleDuration0 = 0, scaleSpeed0 = 0;  // the dragged clip's length and speed at the press (alt-drag)
     bool groupOpen = false;
 
     // Inline prompt editor (opened by double-click).
@@ -68,6 +72,23 @@ void drawTimeline(EditorState& st, TimelineView& v);
 ClipId newClip(EditorState& st, TimelineView& v, LaneId lane, double t);
 // The same at the playhead on the selected lane (a lane is created when there is none).
 ClipId newClipAtPlayhead(EditorState& st, TimelineView& v);
+// Lane lock: a locked lane's clips are not changed; refuseLocked says so (status line, toast)
+// and returns true when `clip` is on a locked lane.
+bool laneLocked(const EditorState& st, LaneId lane);
+bool refuseLocked(EditorState& st, ClipId clip);
+void deleteSelection(EditorState& st);  // skips (and reports) clips on locked lanes
+// Playback range ends at the playhead (I / O) and a marker at the playhead (M).
+void setRangeIn(EditorState& st);
+void setRangeOut(EditorState& st);
+void addMarkerAtPlayhead(EditorState& st);
+// "Bake to keys": the clip's composed motion over its span becomes its imported source (a new
+// root version), so edits and exports treat it like any imported clip. One undo step.
+bool bakeToKeys(EditorState& st, ClipId clip);
+
+// Commits a typed prompt (one undo step): a changed prompt starts a new version
+// (timeline::ChangePrompt); the first prompt of an empty clip also gives the clip the prompt's
+// natural duration (timeline::naturalDuration), up to the next clip on its lane.
+void commitPrompt(EditorState& st, ClipId clip, const std::string& prompt);
 
 // ImGui::InputText over a std::string of any length (grows through the resize callback).
 bool inputString(const char* label, std::string* s, int flags = 0);

@@ -94,16 +94,16 @@ render::Scene buildScene(const EditorState& st, const SceneInputs& in, int frame
         }
         scene.bodies.push_back(body);
         if (compare) {
-            // The clip alone starts where its document puts it; shift it (over the ground) to
-            // where the composed timeline has the body at the clip's first frame.
-            const int c0 = std::clamp(static_cast<int>(std::lround(cc->start * m.fps)), 0, m.numFrames() - 1);
+            // The parent overlaps the body: its pelvis is moved over the ground to where the
+            // body's is at this frame, so the two differ only in pose (an edit that walks
+            // faster would otherwise put the parent metres behind, beside the body).
+            const int ff = std::clamp(f, 0, m.numFrames() - 1);
             const int sf = std::clamp(f, 0, src->numFrames() - 1);
-            const int s0 = std::clamp(c0, 0, src->numFrames() - 1);
             Motion shifted;
             shifted.fps = src->fps;
             shifted.skeleton = src->skeleton;
             shifted.frames.push_back(src->frames[static_cast<size_t>(sf)]);
-            vec3 off = m.frames[static_cast<size_t>(c0)].root - src->frames[static_cast<size_t>(s0)].root;
+            vec3 off = m.frames[static_cast<size_t>(ff)].root - src->frames[static_cast<size_t>(sf)].root;
             off.y = 0;
             shifted.frames[0].root += off;
             render::BodyDraw sb = render::bodyAt(mesh, in.meshHandle, shifted, 0);
