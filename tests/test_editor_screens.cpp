@@ -64,7 +64,8 @@ TEST_CASE("editor screens at 1600x900 and 640x400") {
         CHECK(h.timeline().widgets.count("toast") == 1);
         CHECK(h.screenshot(dir / ("toast_" + tag + ".png")));
 
-        st.projectPath = dir / "project.json";
+        std::filesystem::create_directories(dir / "takes");
+        REQUIRE(st.save(dir / "project.json"));
         h.key(GLFW_KEY_O, true);  // Open: the browser lists the shots folder
         h.frame(3);
         CHECK(h.timeline().widgets.count("browser.name") == 1);

@@ -269,7 +269,8 @@ void EditorApp::frame(int fbWidth, int fbHeight, const std::function<void()>& bi
     // inspector usable.
     const float laneRows = static_cast<float>(std::clamp(static_cast<int>(state_->doc.lanes.size()), 1, 5));
     // Title bar, padding, toolbar, ruler and the lanes.
-    const float fitLanes = ImGui::GetFrameHeight() + 2.0f * ImGui::GetStyle().WindowPadding.y + ImGui::GetFrameHeightWithSpacing() +
+    const float fitLanes = ImGui::GetFrameHeight() + 2.0f * ImGui::GetStyle().WindowPadding.y +
+                           static_cast<float>(std::max(1, timeline_.toolbarLines)) * ImGui::GetFrameHeightWithSpacing() +
                            timeline_.rulerHeight + laneRows * timeline_.laneHeight + 6.0f * s;
     const float minMid = std::min(H * 0.45f, 150.0f * s);  // the 3D view and the transport
     float timelineH = impl_->timelineH > 0 ? impl_->timelineH : std::clamp(std::max(H * 0.34f, fitLanes), 150.0f * s, 420.0f * s);

@@ -136,10 +136,11 @@ void EditorApp::viewportPanel() {
         std::snprintf(buf, sizeof buf, "%d frames, composed in %.0f ms (%d generated, %d reused), view %dx%d", comp->motion.numFrames(),
                       st.lastComposeSeconds() * 1000.0, comp->generated, comp->reused, pw, ph);
     if (buf[0]) dl->AddText(ImVec2(pos.x + 8, pos.y + 6), st.generating() ? IM_COL32(255, 210, 90, 255) : IM_COL32(235, 235, 235, 220), buf);
-    if (st.doc.clips.empty())
-        dl->AddText(ImVec2(pos.x + 8, pos.y + 24), IM_COL32(235, 235, 235, 230),
-                    "Add a clip: press N (or \"+ Clip\", or double-click the lane below), type what the body should do\n"
-                    "(e.g. \"walk forward then sit down\") and press Enter.");
+    if (st.doc.clips.empty())  // wrapped to the view, so a small window shows all of it
+        dl->AddText(ImGui::GetFont(), ImGui::GetFontSize(), ImVec2(pos.x + 8, pos.y + 24), IM_COL32(235, 235, 235, 230),
+                    "Add a clip: press N (or \"+ Clip\", or double-click the lane below), type what the body should do "
+                    "(e.g. \"walk forward then sit down\") and press Enter.",
+                    nullptr, std::max(100.0f, size.x - 16.0f));
     playbackBar();
 }
 
@@ -658,8 +659,9 @@ void EditorApp::menuBar() {
                                                                         : ImVec4(0.75f, 0.9f, 0.75f, 1.0f);
         ImGui::Separator();
         const float room = ImGui::GetWindowWidth() - ImGui::GetCursorPosX() - tw - 40;
-        const size_t chars = static_cast<size_t>(std::max(0.0f, room / std::max(1.0f, ImGui::CalcTextSize("M").x * 0.6f)));
-        if (chars > 8) ImGui::TextColored(col, "%s", printable(st.status.text, chars).c_str());
+        // Characters that fit before the title (the default font is fixed-width).
+        const size_t chars = static_cast<size_t>(std::max(0.0f, room / std::max(1.0f, ImGui::CalcTextSize("M").x)));
+        if (chars > 8) ImGui::TextColored(col, "%s", printable(st.status.text, chars - 3).c_str());
         if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", printable(st.status.text, 600).c_str());
     }
     ImGui::SameLine(ImGui::GetWindowWidth() - tw - 16);
@@ -773,7 +775,8 @@ bool EditorApp::saveChecked(const std::filesystem::path& p) {
 // top of the 3D view for EditorState::kToastSeconds, fading out in its last half second.
 void EditorApp::toastAndStatus() {
     EditorState& st = *state_;
-    if (st.toastSeconds <= 0 || st.status.text.empty()) return;
+    // Not over a dialog (the file browser shows its own errors; the status line keeps the text).
+    if (st.toastSeconds <= 0 || st.status.text.empty() || ImGui::IsPopupOpen("", ImGuiPopupFlags_AnyPopupId)) return;
     const float s = impl_->contentScale;
     const float alpha = static_cast<float>(std::min(1.0, st.toastSeconds / 0.5));
     ImDrawList* dl = ImGui::GetForegroundDrawList();
@@ -950,7 +953,13 @@ void EditorApp::modals() {
         ImGui::SetNextWindowSize(ImVec2(std::min(ds.x - 16.0f, 640.0f * im.contentScale), std::min(ds.y - 16.0f, 480.0f * im.contentScale)));
         ImGui::SetNextWindowPos(ImVec2(ds.x * 0.5f, ds.y * 0.5f), ImGuiCond_Always, ImVec2(0.5f, 0.5f));
     }
-    if (ImGui::BeginPopupModal("File", nullptr, ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoMove)) {
+    // Opaque: the listing must not show the body through it.
+    ImVec4 opaque = ImGui::GetStyleColorVec4(ImGuiCol_WindowBg);
+    opaque.w = 1.0f;
+    ImGui::PushStyleColor(ImGuiCol_PopupBg, opaque);
+    const bool fileOpen = ImGui::BeginPopupModal("File", nullptr, ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoMove);
+    ImGui::PopStyleColor();
+    if (fileOpen) {
         const char* what = "";
         switch (im.fileAction) {
             case FileAction::Open: what = "Open project (.json) or STMC timeline (.txt)"; break;

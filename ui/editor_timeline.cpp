@@ -247,56 +247,70 @@ void drawTimeline(EditorState& st, TimelineView& v) {
     timeline::Document& doc = st.doc;
 
     // ---- toolbar ----
+    // Wraps to more lines in a narrow window (the layout makes room: TimelineView::toolbarLines).
+    static const char* const kHint = "double-click a lane: new clip | drag: move | edges: resize (alt: time-scale) | knobs: blend | ctrl+wheel: zoom";
+    int lines = 1;
+    bool hintFits = true;
+    const float rightEdge = ImGui::GetWindowPos().x + ImGui::GetWindowContentRegionMax().x;
+    auto flow = [&](const char* label, bool checkbox, bool hint = false) {
+        const ImGuiStyle& sty = ImGui::GetStyle();
+        float w = ImGui::CalcTextSize(label).x + (hint ? 0.0f : 2.0f * sty.FramePadding.x);
+        if (checkbox) w += ImGui::GetFrameHeight() + sty.ItemInnerSpacing.x;
+        if (ImGui::GetItemRectMax().x + sty.ItemSpacing.x + w <= rightEdge) ImGui::SameLine();
+        else if (hint) hintFits = false;  // the hint is left out rather than given a line of its own
+        else ++lines;
+    };
     if (ImGui::SmallButton("+ Lane")) {
         auto cmd = std::make_unique<timeline::AddLane>("Lane " + std::to_string(doc.lanes.size() + 1));
         auto* raw = cmd.get();
         if (st.execute(std::move(cmd))) st.currentLane = raw->createdId();
     }
     v.noteWidget("timeline.add_lane");
-    ImGui::SameLine();
+    flow("+ Clip", false);
     if (ImGui::SmallButton("+ Clip")) newClipAtPlayhead(st, v);
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("New clip at the playhead on the selected lane (N)");
     v.noteWidget("timeline.add_clip");
-    ImGui::SameLine();
+    flow("Split at playhead", false);
     const ClipId sel = st.primarySelection();
     ImGui::BeginDisabled(sel == kNoId);
     if (ImGui::SmallButton("Split at playhead") && sel != kNoId && !refuseLocked(st, sel))
         st.execute(std::make_unique<timeline::SplitClip>(sel, st.playhead));
-    ImGui::SameLine();
+    flow("Duplicate", false);
     if (ImGui::SmallButton("Duplicate") && sel != kNoId && !refuseLocked(st, sel)) {
         auto cmd = std::make_unique<timeline::DuplicateClip>(sel);
         auto* raw = cmd.get();
         if (st.execute(std::move(cmd))) st.select(raw->createdId(), false);
     }
-    ImGui::SameLine();
+    flow("Delete", false);
     if (ImGui::SmallButton("Delete") && sel != kNoId) deleteSelection(st);
     ImGui::EndDisabled();
-    ImGui::SameLine();
+    flow("Snap", true);
     ImGui::Checkbox("Snap", &v.snap);
-    ImGui::SameLine();
+    flow("Frames", true);
     ImGui::Checkbox("Frames", &v.rulerFrames);
     v.noteWidget("timeline.frames");
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("Ruler in frame numbers instead of seconds");
-    ImGui::SameLine();
+    flow("In", false);
     if (ImGui::SmallButton("In")) setRangeIn(st);
     v.noteWidget("timeline.in");
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("Playback range starts at the playhead (I)");
-    ImGui::SameLine();
+    flow("Out", false);
     if (ImGui::SmallButton("Out")) setRangeOut(st);
     v.noteWidget("timeline.out");
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("Playback range ends at the playhead (O)");
     if (st.rangeIn >= 0 || st.rangeOut >= 0) {
-        ImGui::SameLine();
+        flow("Clear range", false);
         if (ImGui::SmallButton("Clear range")) st.rangeIn = st.rangeOut = -1;
         v.noteWidget("timeline.clear_range");
     }
-    ImGui::SameLine();
+    flow("+ Marker", false);
     if (ImGui::SmallButton("+ Marker")) addMarkerAtPlayhead(st);
     v.noteWidget("timeline.add_marker");
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("Marker at the playhead (M); click a marker to jump, right-click to remove");
-    ImGui::SameLine();
-    ImGui::TextDisabled("double-click a lane: new clip | drag: move | edges: resize (alt: time-scale) | knobs: blend | ctrl+wheel: zoom");
+    flow(kHint, false, true);
+    if (hintFits) ImGui::TextDisabled("%s", kHint);  // only when it fits on the last line
 
+    v.toolbarLines = lines;
     // ---- geometry ----
     ImDrawList* dl = ImGui::GetWindowDrawList();
     ImVec2 origin = ImGui::GetCursorScreenPos();
@@ -334,12 +348,6 @@ void drawTimeline(EditorState& st, TimelineView& v) {
         dl->AddText(ImVec2(x + 3, origin.y + 2), IM_COL32(200, 200, 200, 255), buf);
     }
     // The playback range (shaded outside it) and the markers (flags on the ruler).
-    if (st.rangeIn >= 0 || st.rangeOut >= 0) {
-        const float a = st.rangeIn >= 0 ? v.xAt(st.rangeIn) : v.tracksX, b = st.rangeOut >= 0 ? v.xAt(st.rangeOut) : x1;
-        dl->AddRectFilled(ImVec2(v.tracksX, origin.y), ImVec2(std::max(v.tracksX, a), y1), IM_COL32(0, 0, 0, 90));
-        dl->AddRectFilled(ImVec2(std::min(x1, b), origin.y), ImVec2(x1, y1), IM_COL32(0, 0, 0, 90));
-        dl->AddRectFilled(ImVec2(a, v.tracksY - 4), ImVec2(b, v.tracksY), IM_COL32(90, 200, 120, 220));
-    }
     for (size_t i = 0; i < doc.markers.size(); ++i) {
         const float x = v.xAt(doc.markers[i].time);
         if (x < v.tracksX - 40 || x > x1) continue;
@@ -486,6 +494,16 @@ void drawTimeline(EditorState& st, TimelineView& v) {
             rects.back().hin = hin;
             rects.back().hout = hout;
         }
+    }
+    // Outside the playback range is shaded over lanes and clips; the range is a bar under the ruler.
+    if (st.rangeIn >= 0 || st.rangeOut >= 0) {
+        const float a = std::max(v.tracksX, st.rangeIn >= 0 ? v.xAt(st.rangeIn) : v.tracksX);
+        const float b = std::min(x1, st.rangeOut >= 0 ? v.xAt(st.rangeOut) : x1);
+        dl->PushClipRect(ImVec2(v.tracksX, origin.y), ImVec2(x1, y1), true);
+        if (a > v.tracksX) dl->AddRectFilled(ImVec2(v.tracksX, v.tracksY), ImVec2(a, y1), IM_COL32(0, 0, 0, 110));
+        if (b < x1) dl->AddRectFilled(ImVec2(b, v.tracksY), ImVec2(x1, y1), IM_COL32(0, 0, 0, 110));
+        if (b > a) dl->AddRectFilled(ImVec2(a, v.tracksY - 4), ImVec2(b, v.tracksY), IM_COL32(90, 200, 120, 220));
+        dl->PopClipRect();
     }
     // Playhead.
     float px = v.xAt(st.playhead);

@@ -27,6 +27,7 @@ struct TimelineView {
     float rulerHeight = 22.0f;
     bool snap = true;
     bool rulerFrames = false;       // ruler labels in frame numbers instead of seconds
+    int toolbarLines = 1;           // lines the toolbar wrapped to in the last frame (the layout makes room)
 
     enum class Drag { None, Pending, Move, ResizeStart, ResizeEnd, Scrub, Pan, BlendIn, BlendOut };
     Drag drag = Drag::None;
