@@ -272,7 +272,7 @@ void EditorApp::frame(int fbWidth, int fbHeight, const std::function<void()>& bi
     const float fitLanes = ImGui::GetFrameHeight() + 2.0f * ImGui::GetStyle().WindowPadding.y +
                            static_cast<float>(std::max(1, timeline_.toolbarLines)) * ImGui::GetFrameHeightWithSpacing() +
                            timeline_.rulerHeight + laneRows * timeline_.laneHeight + 6.0f * s;
-    const float minMid = std::min(H * 0.45f, 150.0f * s);  // the 3D view and the transport
+    const float minMid = std::min(H * 0.33f, 150.0f * s);  // the 3D view and the transport
     float timelineH = impl_->timelineH > 0 ? impl_->timelineH : std::clamp(std::max(H * 0.34f, fitLanes), 150.0f * s, 420.0f * s);
     timelineH = std::clamp(timelineH, std::min(80.0f * s, H * 0.3f), std::max(60.0f, H - top - minMid));
     float rightW = impl_->rightW > 0 ? impl_->rightW : std::clamp(W * 0.30f, 260.0f * s, 520.0f * s);
