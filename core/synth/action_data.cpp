@@ -395,7 +395,7 @@ const std::vector<std::string>& requiredKeyPoses() {
     static const std::vector<std::string> names = {
         "stand", "chair_sit", "floor_sit", "supine_knees_up", "supine", "tall_kneel", "half_kneel", "quadruped",
         "sit_down.lean", "sit_down.transfer", "stand_up.off", "kneel_to_stand.lift", "kneel_to_stand.rise",
-        "kneel.back", "kneel.lift", "lunge.swing", "lunge.land", "lunge.low", "lunge.rise", "stomp.lift", "stomp.hit"};
+        "kneel.back", "kneel.tuck", "kneel.lift", "kneel.lower", "lunge.swing", "lunge.land", "lunge.low", "lunge.rise", "stomp.lift", "stomp.hit"};
     return names;
 }
 

@@ -452,8 +452,13 @@ void genKneel(GenContext& c, Motion& m) {
     q.add(0.75f * P, vary(q, half), sole(f) | knee(k), Ease::MinJerk);
     if (both) {
         q.hold(0.2f * P);
-        q.add(0.4f * P, pose("kneel.lift", k), knee(k), Ease::Linear);
-        q.add(0.35f * P, vary(q, tallKneelAngles()), kKnees, Ease::Out);
+        // The front foot folds up first, the thigh swings down with the shin folded, the foot lands
+        // last: going straight from the half kneel swept the foot through the floor and the anti-penetration lift raised the
+        // whole body 15 cm off its kneeling knee.
+        q.add(0.25f * P, pose("kneel.tuck", k), knee(k), Ease::MinJerk);
+        q.add(0.25f * P, pose("kneel.lift", k), knee(k), Ease::Linear);
+        q.add(0.2f * P, pose("kneel.lower", k), knee(k), Ease::Linear);
+        q.add(0.3f * P, vary(q, tallKneelAngles()), kKnees, Ease::Out);
     }
     q.finish(m);
 }
