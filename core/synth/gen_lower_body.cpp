@@ -444,7 +444,7 @@ void genKneel(GenContext& c, Motion& m) {
         return;
     }
     standFirst(q);
-    q.pace = q.fit(both ? 2.2f : 1.3f, 0.4f);
+    q.pace = q.fit(both ? 2.5f : 1.3f, 0.4f);
     float P = q.pace;
     Side f = other(k);
     q.add(0.55f * P, vary(q, pose("kneel.back", k)), sole(f) | sole(k), Ease::MinJerk);  // the rear foot stays down, on its ball
@@ -455,10 +455,11 @@ void genKneel(GenContext& c, Motion& m) {
         // The front foot folds up first, the thigh swings down with the shin folded, the foot lands
         // last: going straight from the half kneel swept the foot through the floor and the anti-penetration lift raised the
         // whole body 15 cm off its kneeling knee.
-        q.add(0.25f * P, pose("kneel.tuck", k), knee(k), Ease::MinJerk);
-        q.add(0.25f * P, pose("kneel.lift", k), knee(k), Ease::Linear);
+        q.add(std::max(0.3f * P, 0.25f), pose("kneel.tuck", k), knee(k), Ease::MinJerk);  // the front foot lets go of its pin here: not in one frame
+        q.add(0.2f * P, pose("kneel.lift", k), knee(k), Ease::In);
         q.add(0.2f * P, pose("kneel.lower", k), knee(k), Ease::Linear);
-        q.add(0.3f * P, vary(q, tallKneelAngles()), kKnees, Ease::Out);
+        q.add(0.3f * P, vary(q, tallKneelAngles()), knee(k), Ease::Out);
+        q.hold(0.1f * P).anchors = kKnees;  // the landed knee takes weight once it is down (pinning it in flight flipped the foot)
     }
     q.finish(m);
 }
