@@ -7,6 +7,8 @@
 #include "app/cli.h"
 #include "core/io/motion_file.h"
 #include "core/metrics/metrics.h"
+#include "core/plan/catalog.h"
+#include "core/rig/joint_rate.h"
 
 namespace mar::app {
 namespace {
@@ -16,13 +18,14 @@ const std::vector<OptionSpec> kMetricsOptions = {
     {"--boundaries", true, "comma-separated frames where a next action starts (transition boundaries)"},
     {"--window", true, "frames either side of a boundary for the local acceleration/jerk peaks (default 8)"},
     {"--unblended", true, "the same motion before the transition blend: reports the distance before it too"},
+    {"--action", true, "the catalog action the motion performs: flags one-frame joint changes against its bound (strikes turn faster)"},
     {"--help", false, "show this help"},
 };
 
 void usage() {
     std::printf(
         "usage: marionette metrics MOTION.(json|bvh) [--json] [--boundaries f1,f2,...] [--window N]\n"
-        "                          [--unblended MOTION]\n"
+        "                          [--unblended MOTION] [--action ID]\n"
         "Measures a motion: root path, speed and heading; foot contacts, slide and ground\n"
         "penetration; peak joint acceleration and jerk; joint-limit violations; per-part activity;\n"
         "and the transition distance at each boundary (TEACH's metric, with its published figures).\n\n%s",
@@ -65,6 +68,11 @@ int cmdMetrics(const ArgList& argv) {
         auto v = parseInt(*w, "--window", 0, 1000);
         if (!v) return fail(v.message());
         opt.window = *v;
+    }
+    if (auto a = args->get("--action")) {
+        const ActionInfo* info = actionCatalog().find(*a);
+        if (!info) return fail("unknown action '" + *a + "' (see marionette generate --list-actions)");
+        opt.jointStepBoundDeg = rig::jointStepFlagDeg(info->jointRateDeg);
     }
     auto motion = readMotionFile(args->positional[0]);
     if (!motion) return fail(motion.message());

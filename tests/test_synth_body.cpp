@@ -80,7 +80,7 @@ GaitFigures gaitFigures(const Motion& m) {
 
 }  // namespace
 
-TEST_CASE("no one-frame joint change above the bound in any catalog action x 3 seeds") {
+TEST_CASE("no one-frame joint change above the action's bound in any catalog action x 3 seeds") {
     for (const ActionInfo& a : actionCatalog().actions())
         for (uint32_t seed = 1; seed <= 3; ++seed) {
             CAPTURE(a.id);
@@ -89,7 +89,7 @@ TEST_CASE("no one-frame joint change above the bound in any catalog action x 3 s
             rig::JointStep s = rig::largestJointStep(m);
             CAPTURE(s.joint);
             CAPTURE(s.frame);
-            CHECK(s.deg <= rig::kMaxJointStepDeg);
+            CHECK(s.deg <= rig::jointStepFlagDeg(a.jointRateDeg));  // strikes have their own, higher bound
         }
 }
 

@@ -185,9 +185,10 @@ MotionMetrics compute(const Motion& m, const MetricsOptions& opt) {
         }
     out.peakAccel = windowPeak(accelAt, 0, n - 1);
     out.peakJerk = windowPeak(jerkAt, 0, n - 1);
+    out.jointStepBoundDeg = opt.jointStepBoundDeg;
     if (rig::JointStep js = rig::largestJointStep(m); js.joint >= 0) {
         out.maxJointStep = {js.deg, js.joint, js.frame};
-        out.jointStepFlagged = js.deg > rig::kMaxJointStepDeg;
+        out.jointStepFlagged = js.deg > opt.jointStepBoundDeg;
     }
 
     if (n > 1) {

@@ -16,6 +16,7 @@
 
 #include "core/motion/motion.h"
 #include "core/rig/foot_contact.h"
+#include "core/rig/joint_rate.h"
 
 namespace mar::metrics {
 
@@ -35,6 +36,9 @@ struct MetricsOptions {
     // generators' (0.30 m/s) so that a foot sliding faster than 1 cm/frame still counts as
     // planted and shows up as slide instead of silently becoming "not in contact".
     rig::ContactOptions contact{0.035f, 0.75f, 3};
+    // Flag bound of the largest one-frame joint change; a strike's own is higher
+    // (rig::jointStepFlagDeg of the catalog's joint_rate_deg).
+    float jointStepBoundDeg = rig::kMaxJointStepDeg;
 };
 
 // The largest value of a per-joint quantity and where it occurs.
@@ -93,9 +97,10 @@ struct MotionMetrics {
     Peak peakAccel;                      // joint acceleration over the whole motion, m/s^2
     Peak peakJerk;                       // joint jerk over the whole motion, m/s^3
     // Largest one-frame change of a local joint rotation, degrees per frame at 30 fps (a pop);
-    // flagged above rig::kMaxJointStepDeg (real walking stays within ~20 degrees per frame).
+    // flagged above MetricsOptions::jointStepBoundDeg (real walking stays within ~20 degrees per frame).
     Peak maxJointStep;
     bool jointStepFlagged = false;
+    float jointStepBoundDeg = rig::kMaxJointStepDeg;  // the bound it was flagged against
     LimitMetrics limits;
     std::array<float, kNumParts> partAngularSpeed{};  // mean local angular speed per part, deg/s
     float rootLinearSpeed = 0.0f;        // mean 3D pelvis speed, m/s

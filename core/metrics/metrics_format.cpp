@@ -90,7 +90,7 @@ std::string metricsToJson(const MotionMetrics& m) {
     j["dynamics"] = {{"peak_accel_mps2", peakJson(m.peakAccel)},
                      {"peak_jerk_mps3", peakJson(m.peakJerk)},
                      {"max_joint_step_deg", peakJson(m.maxJointStep)},
-                     {"joint_step_bound_deg", num(rig::kMaxJointStepDeg)},
+                     {"joint_step_bound_deg", num(m.jointStepBoundDeg)},
                      {"joint_step_flagged", m.jointStepFlagged}};
     j["limits"] = {{"violations", m.limits.violations}, {"frames", m.limits.frames}, {"messages", m.limits.messages}};
 
@@ -152,7 +152,7 @@ std::string metricsToText(const MotionMetrics& m) {
     s += row("peak acceleration", peakText(m.peakAccel, "m/s^2"));
     s += row("peak jerk", peakText(m.peakJerk, "m/s^3"));
     s += row("largest one-frame change", peakText(m.maxJointStep, "deg") +
-                                             (m.jointStepFlagged ? format("  POP (over %.0f deg/frame)", d(rig::kMaxJointStepDeg)) : ""));
+                                             (m.jointStepFlagged ? format("  POP (over %.0f deg/frame)", d(m.jointStepBoundDeg)) : ""));
 
     s += "joint limits\n";
     s += row("violations (5 deg margin)", format("%d in %d frames", m.limits.violations, m.limits.frames));

@@ -71,6 +71,8 @@ Result<ActionCatalog> ActionCatalog::fromJson(const std::string& text) {
         if (!(info.duration > 0.0f && info.duration < 600.0f)) return R::error("action '" + info.id + "' has a bad duration");
         info.category = a.value("category", std::string());
         info.description = a.value("description", std::string());
+        info.jointRateDeg = a.value("joint_rate_deg", 0.0f);
+        if (!(info.jointRateDeg >= 0.0f && info.jointRateDeg <= 90.0f)) return R::error("action '" + info.id + "' has a bad joint_rate_deg");
         if (c.find(info.id)) return R::error("action '" + info.id + "' is listed twice");
         c.actions_.push_back(std::move(info));
     }

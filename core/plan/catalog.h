@@ -19,6 +19,10 @@ struct ActionInfo {
     float duration = 2.0f;           // natural default duration, seconds
     std::string category;
     std::string description;
+    // Strikes (kick, punch, throw) turn joints faster than the general joint-rate
+    // bound allows: their own speed bound, degrees per frame at 30 fps; 0 = the general one.
+    // Measured on real strikes (../shared/data/bvh): a kick's knee 39.2, a jab's elbow 51.6.
+    float jointRateDeg = 0.0f;
 };
 
 class ActionCatalog {

@@ -4,11 +4,17 @@
 // `marionette metrics` reports the largest change. Bounds are given per frame at 30 fps (real
 // walking changes a joint by at most ~20 degrees per frame) and scale with the motion's fps.
 #pragma once
+#include <algorithm>
+
 #include "core/motion/motion.h"
 
 namespace mar::rig {
 
 constexpr float kMaxJointStepDeg = 20.0f;  // flag bound: degrees per frame at 30 fps
+
+// The flag bound for an action with its own speed bound (`rateDeg`, 0 = the general 16): the
+// rate plus the same 4 degree margin the general pair keeps, never below kMaxJointStepDeg.
+inline float jointStepFlagDeg(float rateDeg) { return rateDeg > 0.0f ? std::max(kMaxJointStepDeg, rateDeg + 4.0f) : kMaxJointStepDeg; }
 
 // The largest geodesic change of a local joint rotation (pelvis orientation included) between
 // consecutive frames, in degrees per frame scaled to 30 fps. `frame` is the later frame.

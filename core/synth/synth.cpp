@@ -131,9 +131,16 @@ Result<SynthOutput> synthesize(const SynthRequest& req) {
     sanitize(m);
     // No pops: joint speed and acceleration bounded (the feet are re-pinned just below). A
     // smoothed support (hands in a cartwheel) must not sink the body into the floor.
+    // Strikes have their own, higher speed bound (catalog joint_rate_deg); acceleration scales with it.
+    RateLimits rate;
+    if (info->jointRateDeg > 0.0f) {
+        rate.accelDeg *= info->jointRateDeg / rate.stepDeg;
+        rate.stepDeg = info->jointRateDeg;
+    }
+    const float flag = jointStepFlagDeg(info->jointRateDeg);
     std::vector<float> lowBefore(m.numFrames());
     for (int f = 0; f < m.numFrames(); ++f) lowBefore[f] = keys::lowestBodyPoint(skel, m.frames[f]);
-    limitJointRates(m);
+    limitJointRates(m, rate);
     for (int f = 0; f < m.numFrames(); ++f) {
         float low = keys::lowestBodyPoint(skel, m.frames[f]);
         if (low < std::min(lowBefore[f], 0.0f)) m.frames[f].root.y += std::min(lowBefore[f], 0.0f) - low;
@@ -142,9 +149,9 @@ Result<SynthOutput> synthesize(const SynthRequest& req) {
         // Pinning can bend a knee quickly again: bound once more, leaving planted legs alone.
         m.contacts = withTreads(detectContacts(m));
         lockFeet(m, 4, nullptr, ctx.onTreads);
-        limitJointRates(m, {}, &m.contacts);
+        limitJointRates(m, rate, &m.contacts);
         // A pin that lands the foot with a jump (end of a hop) is smoothed too, as a last resort.
-        if (largestJointStep(m).deg > kMaxJointStepDeg) limitJointRates(m);
+        if (largestJointStep(m).deg > flag) limitJointRates(m, rate);
     }
     if (!ctx.belowFloor) clampToGround(m);
     if (ctx.onTreads) m.contacts = withTreads(detectContacts(m));
