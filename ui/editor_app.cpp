@@ -281,21 +281,28 @@ void EditorApp::frame(int fbWidth, int fbHeight, const std::function<void()>& bi
     const float viewW = std::max(50.0f, W - rightW);
     const ImGuiWindowFlags fixed = ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
                                    ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoBringToFrontOnFocus;
+    // The four panels tile the window, so they draw no background of their own (alpha 0: ImGui
+    // skips the quad but keeps the border; NoBackground would drop the border): the clear is
+    // their background colour (below). On software GL every full-window layer costs ~10 ms.
+    auto panelBackground = [] { ImGui::SetNextWindowBgAlpha(0.0f); };
 
     ImGui::SetNextWindowPos(ImVec2(0, top));
     ImGui::SetNextWindowSize(ImVec2(viewW, midH));
     ImGui::PushStyleVar(ImGuiStyleVar_WindowPadding, ImVec2(2, 2));
+    panelBackground();
     if (ImGui::Begin("Viewport", nullptr, fixed | ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse)) viewportPanel();
     ImGui::End();
     ImGui::PopStyleVar();
 
     ImGui::SetNextWindowPos(ImVec2(viewW, top));
     ImGui::SetNextWindowSize(ImVec2(W - viewW, midH * 0.58f));
+    panelBackground();
     if (ImGui::Begin("Inspector", nullptr, fixed)) inspectorPanel();
     ImGui::End();
 
     ImGui::SetNextWindowPos(ImVec2(viewW, top + midH * 0.58f));
     ImGui::SetNextWindowSize(ImVec2(W - viewW, midH * 0.42f));
+    panelBackground();
     if (ImGui::Begin("##side", nullptr, fixed | ImGuiWindowFlags_NoTitleBar)) {
         if (ImGui::BeginTabBar("##sidetabs")) {
             if (ImGui::BeginTabItem("Edit & versions")) {
@@ -316,6 +323,7 @@ void EditorApp::frame(int fbWidth, int fbHeight, const std::function<void()>& bi
 
     ImGui::SetNextWindowPos(ImVec2(0, top + midH));
     ImGui::SetNextWindowSize(ImVec2(W, H - top - midH));
+    panelBackground();
     if (ImGui::Begin("Timeline", nullptr, fixed | ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse)) drawTimeline(*state_, timeline_);
     ImGui::End();
 
@@ -325,7 +333,9 @@ void EditorApp::frame(int fbWidth, int fbHeight, const std::function<void()>& bi
     ImGui::Render();
     bindTarget();
     gl::Viewport(0, 0, fbWidth, fbHeight);
-    gl::ClearColor(0.1f, 0.1f, 0.11f, 1.0f);
+    // The panels' WindowBg as it looked blended over the old clear colour (0.1, 0.1, 0.11).
+    const ImVec4 bg = ImGui::GetStyleColorVec4(ImGuiCol_WindowBg);
+    gl::ClearColor(bg.x * bg.w + 0.1f * (1 - bg.w), bg.y * bg.w + 0.1f * (1 - bg.w), bg.z * bg.w + 0.11f * (1 - bg.w), 1.0f);
     gl::Clear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     impl_->gui.render(ImGui::GetDrawData(), fbWidth, fbHeight);
 }

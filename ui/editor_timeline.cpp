@@ -325,7 +325,18 @@ void drawTimeline(EditorState& st, TimelineView& v) {
     v.firstLane = std::clamp(v.firstLane, 0, std::max(0, numLanes - visibleLanes));
     const float x1 = v.tracksX + v.tracksW, y1 = v.tracksY + v.tracksH;
 
-    dl->AddRectFilled(ImVec2(origin.x, origin.y), ImVec2(x1, y1), IM_COL32(30, 32, 36, 255));
+    // The background shows only at the ruler's corner, between the lane rows and below them;
+    // painting it under the rows too would double the timeline's fill on software GL.
+    const ImU32 background = IM_COL32(30, 32, 36, 255);
+    dl->AddRectFilled(ImVec2(origin.x, origin.y), ImVec2(v.tracksX, v.tracksY), background);
+    float rowsEnd = v.tracksY;
+    for (int i = v.firstLane; i < numLanes && i < v.firstLane + visibleLanes + 1; ++i) {
+        const float ly1 = v.tracksY + static_cast<float>(i - v.firstLane + 1) * v.laneHeight;
+        if (ly1 - v.laneHeight >= y1) break;
+        dl->AddRectFilled(ImVec2(origin.x, ly1 - 1), ImVec2(x1, std::min(ly1, y1)), background);
+        rowsEnd = ly1;
+    }
+    if (rowsEnd < y1) dl->AddRectFilled(ImVec2(origin.x, rowsEnd), ImVec2(x1, y1), background);
 
     // ---- ruler ----
     double step = kStepChoices[std::size(kStepChoices) - 1];
