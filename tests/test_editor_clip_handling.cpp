@@ -63,6 +63,38 @@ TEST_CASE("prompt change: a new version whose edits start over; switching back r
     CHECK(*back == d);
 }
 
+TEST_CASE("deleting a re-prompt version: its children keep the prompt they were made with") {
+    timeline::Document d;
+    timeline::History hist(d);
+    LaneId lane = timeline::addLane(d, "Body").id;
+    const ClipId c = timeline::addClip(d, lane, 0.0, 3.0, "walk forward").id;
+    REQUIRE(hist.execute(std::make_unique<timeline::AddVersion>(c, "faster")));
+    REQUIRE(hist.execute(std::make_unique<timeline::ChangePrompt>(c, "jump")));
+    const VersionId reprompt = d.clip(c)->currentVersion;
+    REQUIRE(hist.execute(std::make_unique<timeline::AddVersion>(c, "higher")));
+    const VersionId child = d.clip(c)->currentVersion;
+    const timeline::Document before = d;
+    REQUIRE(d.clip(c)->promptOf(child) == "jump");
+    REQUIRE(hist.execute(std::make_unique<timeline::DeleteVersion>(c, reprompt)));
+    CHECK(d.clip(c)->version(child)->parent != reprompt);
+    CHECK(d.clip(c)->promptOf(child) == "jump");  // not "walk forward" with "faster" under it
+    CHECK(timeline::validate(d).empty());
+    // It composes as "jump" then "higher", as before the deletion.
+    timeline::Document fresh;
+    LaneId fl = timeline::addLane(fresh, "Body").id;
+    const ClipId fc = timeline::addClip(fresh, fl, 0.0, 3.0, "jump").id;
+    timeline::History fh(fresh);
+    REQUIRE(fh.execute(std::make_unique<timeline::AddVersion>(fc, "higher")));
+    timeline::Composer comp;
+    const Motion a = comp.compose(d).motion, b = comp.compose(fresh).motion;
+    REQUIRE(a.numFrames() == b.numFrames());
+    float worst = 0;
+    for (int f = 0; f < a.numFrames(); ++f) worst = std::max(worst, glm::length(a.frames[f].root - b.frames[f].root));
+    CHECK(worst < 1e-4f);
+    hist.undo();
+    CHECK(d == before);
+}
+
 TEST_CASE("new clips take the prompt's natural duration, up to the next clip") {
     EditorHarness h(1280, 720);
     REQUIRE_MESSAGE(h.status(), h.status().message());

@@ -86,8 +86,8 @@ TEST_CASE("lanes: distinct colours; lock stops every change; rename, frames rule
     h.key(GLFW_KEY_I);
     st.playhead = 2.0;
     h.key(GLFW_KEY_O);
-    CHECK(st.rangeIn == doctest::Approx(1.0));
-    CHECK(st.rangeOut == doctest::Approx(2.0));
+    CHECK(st.doc.rangeIn == doctest::Approx(1.0));
+    CHECK(st.doc.rangeOut == doctest::Approx(2.0));
     st.playhead = 0.2;
     st.playing = true;
     for (int i = 0; i < 12; ++i) {
@@ -106,6 +106,19 @@ TEST_CASE("lanes: distinct colours; lock stops every change; rename, frames rule
     st.playhead = 2.5;
     REQUIRE(h.clickWidget("marker.0"));
     CHECK(st.playhead == doctest::Approx(0.5));
+    // A double-click on the flag renames it; Enter commits (one undo step).
+    h.frame(20);  // past the double-click time of the click above
+    {
+        auto r = tv.widgets.at("marker.0");
+        h.doubleClick(r[0] + r[2] * 0.5f, r[1] + r[3] * 0.5f);
+    }
+    CHECK(tv.renamingMarker == 0);
+    h.type("chorus");
+    h.key(GLFW_KEY_ENTER);
+    h.frame();
+    REQUIRE(st.doc.markers.size() == 1);
+    CHECK(st.doc.markers[0].name == "chorus");
+    CHECK(tv.renamingMarker == -1);
 
     // Lock, name and markers survive a save.
     st.execute(std::make_unique<timeline::SetLaneFlag>(st.doc.lanes[1].id, timeline::LaneFlag::Lock, true));
@@ -114,9 +127,22 @@ TEST_CASE("lanes: distinct colours; lock stops every change; rename, frames rule
     auto back = timeline::loadProject(path);
     REQUIRE(back);
     CHECK(*back == st.doc);
-    st.undo();
-    st.undo();
+    CHECK(back->rangeIn == doctest::Approx(1.0));  // the playback range is saved with the project
+    CHECK(back->rangeOut == doctest::Approx(2.0));
+    CHECK(back->markers[0].name == "chorus");
+    st.undo();  // lock
+    st.undo();  // rename
+    st.undo();  // add
     CHECK(st.doc.markers.empty());
+    st.undo();  // out
+    st.undo();  // in
+    CHECK_FALSE(st.hasRange());
+    // A project without "range" (older files) loads with no range.
+    REQUIRE(timeline::saveProject(st.doc, path));
+    auto old = timeline::loadProject(path);
+    REQUIRE(old);
+    CHECK(old->rangeIn < 0);
+    CHECK(old->rangeOut < 0);
 }
 
 namespace {

@@ -52,8 +52,7 @@ TEST_CASE("editor screens at 1600x900 and 640x400") {
         st.select(st.doc.clips[2].id, false);
         REQUIRE(h.waitForComposition(180.0));
         st.playhead = 2.0;
-        st.rangeIn = 0.5;
-        st.rangeOut = 4.5;
+        st.setRange(0.5, 4.5);
         h.frame(3);
         CHECK(h.timeline().widgets.count("clip." + std::to_string(st.doc.clips[2].id) + ".blend_in") == 1);
         CHECK(h.timeline().laneCenterY(2) < h.timeline().tracksY + h.timeline().tracksH);

@@ -160,12 +160,26 @@ void EditorApp::playbackBar() {
     ImGui::SameLine();
     ImGui::Checkbox("Loop", &st.loop);
     ImGui::SameLine();
-    ImGui::SetNextItemWidth(110 * impl_->contentScale);
-    ImGui::SliderFloat("##speed", &st.speed, 0.1f, 4.0f, "speed %.2fx", ImGuiSliderFlags_Logarithmic);
-    ImGui::SameLine();
+    // The time text is never cut: in a narrow view the speed slider gives way first, then the
+    // frame numbers, then the duration.
     const timeline::Composition* comp = st.composition();
     int frames = comp ? comp->motion.numFrames() : 0;
-    ImGui::Text("%6.2f / %.2f s   frame %d / %d", st.playhead, st.duration(), st.frame(), std::max(0, frames - 1));
+    char full[96], shorter[64], shortest[32];
+    std::snprintf(full, sizeof full, "%6.2f / %.2f s   frame %d / %d", st.playhead, st.duration(), st.frame(), std::max(0, frames - 1));
+    std::snprintf(shorter, sizeof shorter, "%.2f / %.2f s", st.playhead, st.duration());
+    std::snprintf(shortest, sizeof shortest, "%.2f s", st.playhead);
+    const float avail = ImGui::GetContentRegionAvail().x - ImGui::GetStyle().ItemSpacing.x;
+    const float sliderMin = 70 * impl_->contentScale, sliderMax = 110 * impl_->contentScale;
+    const char* timeText = shortest;
+    for (const char* t : {full, shorter})
+        if (sliderMin + ImGui::CalcTextSize(t).x <= avail) {
+            timeText = t;
+            break;
+        }
+    ImGui::SetNextItemWidth(std::clamp(avail - ImGui::CalcTextSize(timeText).x, sliderMin, sliderMax));
+    ImGui::SliderFloat("##speed", &st.speed, 0.1f, 4.0f, "speed %.2fx", ImGuiSliderFlags_Logarithmic);
+    ImGui::SameLine();
+    ImGui::TextUnformatted(timeText);
     if (st.generating()) {
         ImGui::SameLine();
         const char spin[] = "|/-\\";
@@ -627,7 +641,7 @@ void EditorApp::menuBar() {
         ImGui::Separator();
         if (ImGui::MenuItem("Playback range: in at playhead", "I")) setRangeIn(st);
         if (ImGui::MenuItem("Playback range: out at playhead", "O")) setRangeOut(st);
-        if (ImGui::MenuItem("Clear playback range", nullptr, false, st.rangeIn >= 0 || st.rangeOut >= 0)) st.rangeIn = st.rangeOut = -1;
+        if (ImGui::MenuItem("Clear playback range", nullptr, false, st.doc.rangeIn >= 0 || st.doc.rangeOut >= 0)) st.setRange(-1, -1);
         if (ImGui::MenuItem("Marker at playhead", "M")) addMarkerAtPlayhead(st);
         ImGui::Separator();
         if (ImGui::MenuItem("New clip at playhead", "N")) newClipAtPlayhead(st, timeline_);

@@ -133,6 +133,11 @@ void EditorState::stepFrames(int n) {
     playhead = std::clamp((frame() + n) / fps, 0.0, duration());
 }
 
+void EditorState::setRange(double in, double out) {
+    if (in == doc.rangeIn && out == doc.rangeOut) return;
+    execute(std::make_unique<timeline::SetPlaybackRange>(in, out));
+}
+
 bool EditorState::execute(timeline::CommandPtr cmd) {
     std::string label = cmd ? cmd->label() : "";
     Status s = history.execute(std::move(cmd));
@@ -215,7 +220,7 @@ void EditorState::update(double dt) {
         double d = duration();
         if (hasRange()) {
             // The playback range: play from its in to its out, looping inside it.
-            const double a = std::min(rangeIn, d), b = std::min(rangeOut, d);
+            const double a = std::min(doc.rangeIn, d), b = std::min(doc.rangeOut, d);
             if (playhead < a - 1e-9) playhead = a;
             if (playhead > b) {
                 if (loop && b > a) playhead = a + std::fmod(playhead - a, b - a);

@@ -111,9 +111,9 @@ public:
     bool playing = false;
     bool loop = true;
     float speed = 1.0f;
-    // Playback range (in/out, seconds; < 0 = unset): playing loops inside it when both are set.
-    double rangeIn = -1, rangeOut = -1;
-    bool hasRange() const { return rangeIn >= 0 && rangeOut > rangeIn; }
+    // The playback range lives in the document (saved with the project, undoable).
+    bool hasRange() const { return doc.rangeIn >= 0 && doc.rangeOut > doc.rangeIn; }
+    void setRange(double in, double out);
     double duration() const;          // composed length, at least the document's
     int frame() const;                // playhead frame in the composition
     void stepFrames(int n);

@@ -187,13 +187,13 @@ ClipId newClipAtPlayhead(EditorState& st, TimelineView& v) {
 }
 
 void setRangeIn(EditorState& st) {
-    st.rangeIn = st.playhead;
-    if (st.rangeOut >= 0 && st.rangeOut <= st.rangeIn) st.rangeOut = -1;
+    const double out = st.doc.rangeOut >= 0 && st.doc.rangeOut <= st.playhead ? -1.0 : st.doc.rangeOut;
+    st.setRange(st.playhead, out);
 }
 
 void setRangeOut(EditorState& st) {
-    st.rangeOut = st.playhead;
-    if (st.rangeIn < 0 || st.rangeIn >= st.rangeOut) st.rangeIn = st.rangeOut > 0 ? 0.0 : -1.0;
+    const double in = st.doc.rangeIn < 0 || st.doc.rangeIn >= st.playhead ? (st.playhead > 0 ? 0.0 : -1.0) : st.doc.rangeIn;
+    st.setRange(in, st.playhead);
 }
 
 void addMarkerAtPlayhead(EditorState& st) {
@@ -298,15 +298,15 @@ void drawTimeline(EditorState& st, TimelineView& v) {
     if (ImGui::SmallButton("Out")) setRangeOut(st);
     v.noteWidget("timeline.out");
     if (ImGui::IsItemHovered()) ImGui::SetTooltip("Playback range ends at the playhead (O)");
-    if (st.rangeIn >= 0 || st.rangeOut >= 0) {
+    if (st.doc.rangeIn >= 0 || st.doc.rangeOut >= 0) {
         flow("Clear range", false);
-        if (ImGui::SmallButton("Clear range")) st.rangeIn = st.rangeOut = -1;
+        if (ImGui::SmallButton("Clear range")) st.setRange(-1, -1);
         v.noteWidget("timeline.clear_range");
     }
     flow("+ Marker", false);
     if (ImGui::SmallButton("+ Marker")) addMarkerAtPlayhead(st);
     v.noteWidget("timeline.add_marker");
-    if (ImGui::IsItemHovered()) ImGui::SetTooltip("Marker at the playhead (M); click a marker to jump, right-click to remove");
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("Marker at the playhead (M); click a marker to jump, double-click to rename, right-click to remove");
     flow(kHint, false, true);
     if (hintFits) ImGui::TextDisabled("%s", kHint);  // only when it fits on the last line
 
@@ -368,6 +368,26 @@ void drawTimeline(EditorState& st, TimelineView& v) {
         v.widgets["marker." + std::to_string(i)] = {x - 5, v.tracksY - 12, 10, 12};
     }
     dl->PopClipRect();
+    if (v.renamingMarker >= static_cast<int>(doc.markers.size())) v.renamingMarker = -1;
+    if (v.renamingMarker >= 0) {
+        const size_t mi = static_cast<size_t>(v.renamingMarker);
+        const float w = 140.0f * ImGui::GetFontSize() / 13.0f;
+        ImGui::SetCursorScreenPos(ImVec2(std::clamp(v.xAt(doc.markers[mi].time) + 6, v.tracksX, std::max(v.tracksX, x1 - w)), origin.y));
+        ImGui::SetNextItemWidth(w);
+        if (v.markerFocus) {
+            ImGui::SetKeyboardFocusHere();
+            v.markerFocus = false;
+        }
+        bool done = inputString("##markername", &v.markerText, ImGuiInputTextFlags_EnterReturnsTrue | ImGuiInputTextFlags_AutoSelectAll);
+        if (done || ImGui::IsItemDeactivated()) {
+            if (!ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape)) && v.markerText != doc.markers[mi].name) {
+                std::vector<timeline::Marker> ms = doc.markers;
+                ms[mi].name = v.markerText;
+                st.execute(std::make_unique<timeline::SetMarkers>(std::move(ms), "Rename marker"));
+            }
+            v.renamingMarker = -1;
+        }
+    }
 
     // ---- lanes: headers and rows ----
     struct ClipRect {
@@ -507,9 +527,9 @@ void drawTimeline(EditorState& st, TimelineView& v) {
         }
     }
     // Outside the playback range is shaded over lanes and clips; the range is a bar under the ruler.
-    if (st.rangeIn >= 0 || st.rangeOut >= 0) {
-        const float a = std::max(v.tracksX, st.rangeIn >= 0 ? v.xAt(st.rangeIn) : v.tracksX);
-        const float b = std::min(x1, st.rangeOut >= 0 ? v.xAt(st.rangeOut) : x1);
+    if (doc.rangeIn >= 0 || doc.rangeOut >= 0) {
+        const float a = std::max(v.tracksX, doc.rangeIn >= 0 ? v.xAt(doc.rangeIn) : v.tracksX);
+        const float b = std::min(x1, doc.rangeOut >= 0 ? v.xAt(doc.rangeOut) : x1);
         dl->PushClipRect(ImVec2(v.tracksX, origin.y), ImVec2(x1, y1), true);
         if (a > v.tracksX) dl->AddRectFilled(ImVec2(v.tracksX, v.tracksY), ImVec2(a, y1), IM_COL32(0, 0, 0, 110));
         if (b < x1) dl->AddRectFilled(ImVec2(b, v.tracksY), ImVec2(x1, y1), IM_COL32(0, 0, 0, 110));
@@ -577,6 +597,11 @@ void drawTimeline(EditorState& st, TimelineView& v) {
             st.playing = false;
             st.playhead = doc.markers[static_cast<size_t>(onMarker)].time;
             v.drag = TimelineView::Drag::None;
+            if (dbl) {  // rename it
+                v.renamingMarker = onMarker;
+                v.markerText = doc.markers[static_cast<size_t>(onMarker)].name;
+                v.markerFocus = true;
+            }
         } else if (mp.y < v.tracksY) {
             v.drag = TimelineView::Drag::Scrub;
         } else if (dbl) {

@@ -52,6 +52,9 @@ struct TimelineView {
     LaneId renamingLane = kNoId;
     std::string renameText;
     bool renameFocus = false;
+    int renamingMarker = -1;  // index of the marker whose name is edited (double-click on its flag)
+    std::string markerText;
+    bool markerFocus = false;
 
     // Screen rectangle of the tracks after the last draw (tests and the harness use it).
     float tracksX = 0, tracksY = 0, tracksW = 0, tracksH = 0;

@@ -575,6 +575,19 @@ Status SetMarkers::apply(Document& doc) {
 }
 void SetMarkers::undo(Document& doc) { doc.markers = old_; }
 
+Status SetPlaybackRange::apply(Document& doc) {
+    if (!std::isfinite(in_) || !std::isfinite(out_)) return Status::error("a playback range needs finite times");
+    oldIn_ = doc.rangeIn;
+    oldOut_ = doc.rangeOut;
+    doc.rangeIn = in_ < 0 ? -1.0 : in_;
+    doc.rangeOut = out_ < 0 ? -1.0 : out_;
+    return Status::ok();
+}
+void SetPlaybackRange::undo(Document& doc) {
+    doc.rangeIn = oldIn_;
+    doc.rangeOut = oldOut_;
+}
+
 Status AddBakedVersion::apply(Document& doc) {
     Clip* c = doc.clip(clip_);
     if (!c) return noClip(clip_);
@@ -664,10 +677,17 @@ Status DeleteVersion::apply(Document& doc) {
     removed_ = c->versions[i];
     oldCurrent_ = c->currentVersion;
     reparented_.clear();
+    // Children of a re-prompt or a bake keep what they were made from: they take over its
+    // prompt (or baked source), so they never silently move onto the parent's prompt.
+    const bool startsChain = !removed_->prompt.empty() || removed_->source;
     for (auto& v : c->versions)
         if (v.parent == version_) {
+            reparented_.push_back(v);
             v.parent = removed_->parent;
-            reparented_.push_back(v.id);
+            if (startsChain && v.prompt.empty() && !v.source) {
+                v.prompt = removed_->prompt;
+                v.source = removed_->source;
+            }
         }
     if (c->currentVersion == version_) c->currentVersion = removed_->parent;
     c->versions.erase(c->versions.begin() + static_cast<std::ptrdiff_t>(i));
@@ -677,7 +697,8 @@ void DeleteVersion::undo(Document& doc) {
     Clip* c = doc.clip(clip_);
     if (!c || !removed_) return;
     for (auto& v : c->versions)
-        if (std::find(reparented_.begin(), reparented_.end(), v.id) != reparented_.end()) v.parent = version_;
+        for (const Version& before : reparented_)
+            if (v.id == before.id) v = before;
     c->versions.insert(c->versions.begin() + static_cast<std::ptrdiff_t>(std::min(index_, c->versions.size())),
                        std::move(*removed_));
     removed_.reset();

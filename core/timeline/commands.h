@@ -20,8 +20,9 @@
 //    so both halves look and edit as the clip did. Imported source motions are copied as they are
 //    (the document has no source offset field yet, so the right piece replays the source from 0).
 //  - DeleteVersion: the root cannot be deleted; the deleted version's children are re-parented to
-//    its parent (later edits are kept, now applied on top of the grandparent); when the deleted
-//    version was current, its parent becomes current.
+//    its parent (later edits are kept, now applied on top of the grandparent; children of a
+//    re-prompt or a bake take over its prompt or source); when the deleted version was current,
+//    its parent becomes current.
 //  - RemoveLane removes the lane's clips as well; undo puts them back at their old positions.
 //  - ReorderLane moves the lane within Document::lanes and renumbers every Lane::order to its index.
 #pragma once
@@ -302,6 +303,18 @@ private:
     std::string label_;
 };
 
+// Sets the playback range (in/out seconds, < 0 = unset); saved with the project.
+class SetPlaybackRange : public Command {
+public:
+    SetPlaybackRange(double in, double out) : in_(in), out_(out) {}
+    Status apply(Document& doc) override;
+    void undo(Document& doc) override;
+    std::string label() const override { return "Set playback range"; }
+
+private:
+    double in_, out_, oldIn_ = -1, oldOut_ = -1;
+};
+
 // Splits a clip at `time` (seconds, strictly inside it, both pieces at least kMinClipDuration long).
 class SplitClip : public Command {
 public:
@@ -424,7 +437,7 @@ private:
     VersionId version_;
     size_t index_ = 0;
     std::optional<Version> removed_;
-    std::vector<VersionId> reparented_;
+    std::vector<Version> reparented_;  // the children as they were
     VersionId oldCurrent_ = kNoId;
 };
 

@@ -147,6 +147,8 @@ Composer::Entry Composer::generateEntry(const Clip& c, const model::MotionModel*
         if (!ver || chain.size() > 10000) break;
         if (ver->parent != kNoId && (!ver->prompt.empty() || ver->source)) {  // a re-prompt or a bake: its ancestors' edits do not apply
             root = ver;
+            // Its own edit does (a child of a deleted re-prompt takes over its prompt, DeleteVersion).
+            if (!ver->editText.empty()) chain.push_back(ver);
             break;
         }
         if (ver->parent != kNoId && !ver->editText.empty()) chain.push_back(ver);

@@ -94,6 +94,8 @@ struct Document {
     std::vector<Lane> lanes;
     std::vector<Clip> clips;
     std::vector<Marker> markers;    // sorted by time
+    // Playback range (in/out, seconds; < 0 = unset): playing loops inside it when both are set.
+    double rangeIn = -1, rangeOut = -1;
     int64_t nextId = 1;             // ids are never reused within a document
 
     int64_t newId() { return nextId++; }

@@ -263,6 +263,15 @@ Document readV2(const json& root, std::vector<std::string>* w) {
             d.markers.push_back(std::move(m));
         }
     }
+    if (const json* r = o.find("range"); r && !r->is_null()) {
+        Obj ro(*r, "range", w);
+        d.rangeIn = ro.number("in", -1.0);
+        d.rangeOut = ro.number("out", -1.0);
+        ro.finish();
+        if (!std::isfinite(d.rangeIn) || !std::isfinite(d.rangeOut)) fail("range", "in and out must be numbers", Code::OutOfRange);
+        d.rangeIn = std::max(-1.0, d.rangeIn);
+        d.rangeOut = std::max(-1.0, d.rangeOut);
+    }
     o.finish();
 
     int64_t maxId = 0;
@@ -485,6 +494,8 @@ std::string projectToJson(const Document& d) {
         for (const auto& m : d.markers) ms.push_back(json{{"time", m.time}, {"name", m.name}});
         out += ",\n\"markers\": " + dumpLine(ms);
     }
+    if (d.rangeIn >= 0 || d.rangeOut >= 0)  // absent when unset, as older files have it
+        out += ",\n\"range\": " + dumpLine(json{{"in", d.rangeIn}, {"out", d.rangeOut}});
     out += "\n}\n";
     return out;
 }
