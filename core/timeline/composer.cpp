@@ -4,7 +4,10 @@
 #include <cmath>
 #include <cstring>
 #include <future>
+#include <chrono>
+#include <cstdio>
 
+#include "core/compose/finish.h"
 #include "core/compose/plan_motion.h"
 #include "core/compose/sinc.h"
 #include "core/models/builtin.h"
@@ -230,6 +233,8 @@ void Composer::trimCache() {
 }
 
 Composition Composer::compose(const Document& doc, const ComposeOptions& opt) {
+    static bool tdbg = getenv("MAR_TDBG");
+    auto t0 = std::chrono::steady_clock::now();
     if (last_ && last_->opt == opt && last_->doc == doc) {
         Composition out = last_->result;
         out.reused = static_cast<int>(out.clips.size());
@@ -237,12 +242,20 @@ Composition Composer::compose(const Document& doc, const ComposeOptions& opt) {
         for (ClipResult& r : out.clips) r.cached = true;
         return out;
     }
+    auto t1 = std::chrono::steady_clock::now();
     Composition out = composeFresh(doc, opt);
+    auto t2 = std::chrono::steady_clock::now();
     last_.emplace(Last{doc, opt, out});
+    auto t3 = std::chrono::steady_clock::now();
+    if (tdbg) fprintf(stderr, "cmp %.3f fresh %.3f keep %.3f\n", std::chrono::duration<double, std::milli>(t1-t0).count(), std::chrono::duration<double, std::milli>(t2-t1).count(), std::chrono::duration<double, std::milli>(t3-t2).count());
     return out;
 }
 
+#define TMARK(i) if (tdbg) tm[i] = std::chrono::steady_clock::now()
 Composition Composer::composeFresh(const Document& doc, const ComposeOptions& opt) {
+    static bool tdbg = getenv("MAR_TDBG");
+    std::chrono::steady_clock::time_point tm[8];
+    TMARK(0);
     ++tick_;
     Composition out;
     const Skeleton& skel = defaultSkeleton();
@@ -306,6 +319,7 @@ Composition Composer::composeFresh(const Document& doc, const ComposeOptions& op
         if (!lanes.empty()) runLane(lanes[0], work[0]);
         for (auto& t : tasks) t.get();
     }
+    TMARK(1);
     std::vector<Placed> placed;
     for (auto& w : work) {
         for (auto& [key, entry] : w.fresh) {
@@ -404,6 +418,7 @@ Composition Composer::composeFresh(const Document& doc, const ComposeOptions& op
         for (int f = a; f < std::min(b, N); ++f) ownerIdx[f] = own;
     }
 
+    TMARK(2);
     // 3) Raw composition frame by frame; clips are anchored where the body is when they start
     //    and again whenever they take over the root.
     std::vector<Pose> raw(N);
@@ -417,14 +432,26 @@ Composition Composer::composeFresh(const Document& doc, const ComposeOptions& op
             }
         }
         Pose cur = prev;
+        // Each owner's placed pose once per frame (parts usually share one or two owners).
+        std::array<int, kNumParts> srcOf;
+        std::array<Pose, kNumParts> src;
+        int nSrc = 0;
         for (int part = 0; part < kNumParts; ++part) {
             int o = ownerIdx[f][part];
-            if (o >= 0) rig::copyParts(cur, placed[o].at(f), partBit(static_cast<Part>(part)));
+            if (o < 0) continue;
+            int k = 0;
+            while (k < nSrc && srcOf[k] != o) ++k;
+            if (k == nSrc) {
+                srcOf[nSrc] = o;
+                src[nSrc++] = placed[o].at(f);
+            }
+            rig::copyParts(cur, src[k], partBit(static_cast<Part>(part)));
         }
         raw[f] = cur;
         prev = cur;
     }
 
+    TMARK(3);
     // 4) Handovers: TEACH Slerp after a lane predecessor, else a crossfade around the boundary.
     std::vector<Pose> frames = raw;
     for (int part = 0; part < kNumParts; ++part) {
@@ -471,28 +498,24 @@ Composition Composer::composeFresh(const Document& doc, const ComposeOptions& op
         }
     }
 
-    Motion& m = out.motion;
-    m.fps = static_cast<float>(kFps);
-    m.skeleton = skel;
-    m.frames = std::move(frames);
-    sanitize(m);
-    if (opt.footLock) {
-        // Clips arrive with planted feet; sliding can only appear where the legs or the root
-        // change hands or a clip is re-anchored, so the lock works around those frames.
-        std::vector<uint8_t> near(N, 0);
-        auto mark = [&](int b) {
-            for (int f = std::max(0, b - 24); f < std::min(N, b + 24); ++f) near[f] = 1;
-        };
-        for (int f = 1; f < N; ++f)
-            for (Part p : {Part::Root, Part::LeftLeg, Part::RightLeg})
-                if (ownerIdx[f][static_cast<int>(p)] != ownerIdx[f - 1][static_cast<int>(p)]) mark(f);
-        for (const auto& p : placed)
-            for (const auto& a : p.anchors) mark(a.first);
-        m.contacts = rig::detectContacts(m);
-        rig::lockFeet(m, 4, &near);
-    }
-    if (opt.groundClamp) rig::clampToGround(m);
-    m.contacts = rig::detectContacts(m);
+    TMARK(4);
+    // 5) Finish (sign continuity, foot locking around handovers, ground, contacts): kept
+    //    between calls, so only the frames a change reaches are recomputed.
+    // Clips arrive with planted feet; sliding can only appear where the legs or the root
+    // change hands or a clip is re-anchored, so the lock works around those frames.
+    std::vector<uint8_t> near(N, 0);
+    auto mark = [&](int b) {
+        for (int f = std::max(0, b - 24); f < std::min(N, b + 24); ++f) near[f] = 1;
+    };
+    for (int f = 1; f < N; ++f)
+        for (Part p : {Part::Root, Part::LeftLeg, Part::RightLeg})
+            if (ownerIdx[f][static_cast<int>(p)] != ownerIdx[f - 1][static_cast<int>(p)]) mark(f);
+    for (const auto& p : placed)
+        for (const auto& a : p.anchors) mark(a.first);
+    out.motion = finish_.run(frames, near, compose::FinishOptions{opt.footLock, opt.groundClamp});
+    out.motion.skeleton = skel;
+    TMARK(5);
+    if (tdbg) { for (int i = 1; i < 6; ++i) fprintf(stderr, " %.3f", std::chrono::duration<double, std::milli>(tm[i]-tm[i-1]).count()); fprintf(stderr, " | locked %d\n", finish_.lastRecomputed()); }
     out.owner.resize(N);
     for (int f = 0; f < N; ++f)
         for (int p = 0; p < kNumParts; ++p) out.owner[f][p] = ownerIdx[f][p] >= 0 ? placed[ownerIdx[f][p]].clip->id : kNoId;

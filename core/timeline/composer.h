@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "core/compose/finish.h"
 #include "core/model/motion_model.h"
 #include "core/timeline/document.h"
 
@@ -79,6 +80,7 @@ public:
     void clearCache() {
         cache_.clear();
         last_.reset();
+        finish_.clear();
     }
     // Drops entries not used by the last compose() (called automatically past a size limit).
     void trimCache();
@@ -107,6 +109,7 @@ private:
         Composition result;
     };
     std::optional<Last> last_;
+    compose::IncrementalFinish finish_;  // the last call's finishing stages (compose/finish.h)
     uint64_t tick_ = 0;
 };
 

@@ -1,0 +1,48 @@
+// The timeline composer's last stage, kept between calls so a small change costs only its span:
+// sign continuity (sanitize), foot contacts, foot locking near handovers, the ground clamp and
+// the final contacts. Each stage keeps its previous output; a call compares its input with the
+// last one frame by frame and recomputes only the frames a change can reach:
+//   sanitize   sequential: from a changed frame until the output meets the previous one again;
+//   contacts   a flag depends on the frames 3 either side (speed, then the 3-frame minimum);
+//   foot lock  a pin holds over a whole contact interval: recomputed between "clean" frames
+//              (5 frames without contact on either foot and without change), where no
+//              interval or blend-out crosses;
+//   clamp      per frame.
+// The result is bit-identical to running the stages over the whole motion (`finishMotion`).
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "core/motion/motion.h"
+
+namespace mar::compose {
+
+struct FinishOptions {
+    bool footLock = true;
+    bool groundClamp = true;
+    bool operator==(const FinishOptions&) const = default;
+};
+
+// The whole-motion reference: sanitize, contacts, lockFeet(4 blend frames, only `near` frames),
+// clampToGround, contacts again.
+Motion finishMotion(std::vector<Pose> frames, const std::vector<uint8_t>& near, const FinishOptions& opt);
+
+class IncrementalFinish {
+public:
+    // Same result as finishMotion(frames, near, opt); `frames` and `near` have one entry per frame.
+    const Motion& run(const std::vector<Pose>& frames, const std::vector<uint8_t>& near, const FinishOptions& opt);
+    void clear() { valid_ = false; }
+    int lastRecomputed() const { return recomputed_; }  // frames foot-locked by the last run (statistics)
+
+private:
+    bool valid_ = false;
+    FinishOptions opt_;
+    std::vector<Pose> in_;                 // the last input
+    std::vector<uint8_t> near_;
+    std::vector<Pose> sane_;               // after sanitize
+    std::vector<FootContact> contacts_;    // of sane_
+    Motion out_;                           // locked and clamped frames, final contacts
+    int recomputed_ = 0;
+};
+
+}  // namespace mar::compose
