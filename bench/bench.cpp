@@ -9,12 +9,14 @@
 #include <cstdlib>
 #include <filesystem>
 #include <random>
+#include <thread>
 
 #include "app/cli.h"
 #include "app/cmd_parse.h"
 #include "app/edit_coverage.h"
 #include "app/mocap_reference.h"
 #include "bench/bench_editor.h"
+#include "bench/bench_goals.h"
 #include "bench/bench_sheet.h"
 #include "bench/bench_semantics.h"
 #include "app/inputs.h"
@@ -181,7 +183,7 @@ int benchIo(int reps) {
     return 0;
 }
 
-int benchTimeline(int reps) {
+int benchTimeline(int reps, GoalTable* goals) {
     timeline::Document d = benchDocument(60.0, 4, 30);
     std::printf("timeline composition (%zu clips on %zu lanes, %.0f s)\n", d.clips.size(), d.lanes.size(), d.duration());
     double cold = medianMs(std::max(3, reps / 5), [&] {
@@ -210,15 +212,74 @@ int benchTimeline(int reps) {
     std::printf("  recompose, nothing changed      %8.2f ms  (goal < 0.5: %s)\n", cached, goal(cached, 0.5));
     std::printf("  recompose after editing 1 clip  %8.2f ms  (goal < 3: %s)\n", edited, goal(edited, 3));
     std::printf("  recompose after dragging 1 clip %8.2f ms  (goal < 2: %s)\n", dragged, goal(dragged, 2));
+    if (goals) {
+        goals->add("compose 60 s/4 lanes/30 clips: nothing changed", fmt("%.3f ms", cached), "< 0.5 ms", cached < 0.5);
+        goals->add("compose 60 s: one clip edited", fmt("%.2f ms", edited), "< 3 ms", edited < 3);
+        goals->add("compose 60 s: one clip dragged", fmt("%.2f ms", dragged), "< 2 ms", dragged < 2);
+        goals->add("compose 60 s: cold", fmt("%.1f ms", cold), "< 30 ms", cold < 30);
+    }
+    double perMinute[3] = {0, 0, 0};
+    int k = 0;
     for (double minutes : {1.0, 5.0, 10.0}) {
         timeline::Document big = benchDocument(minutes * 60.0, 4, 30);
         auto a = Clock::now();
         timeline::Composer c;
         auto r = c.compose(big);
         double ms = std::chrono::duration<double, std::milli>(Clock::now() - a).count();
+        perMinute[k++] = ms / minutes;
         std::printf("  %4.0f min timeline (%4zu clips)  %8.1f ms cold, %d frames\n", minutes, big.clips.size(), ms, r.motion.numFrames());
     }
+    if (goals) {
+        // Linear: the cost per minute of the 10-minute timeline within 1.5x of the 1-minute one.
+        double ratio = perMinute[2] / std::max(1e-9, perMinute[0]);
+        goals->add("compose cost per minute, 1/5/10 min", fmt("%.0f", perMinute[0]) + fmt("/%.0f", perMinute[1]) + fmt("/%.0f ms", perMinute[2]),
+                   "linear (10 min/1 min per minute <= 1.5)", ratio <= 1.5);
+    }
     std::printf("  peak memory (max RSS)           %8.1f MiB\n", peakRssKiB() / 1024.0);
+    return 0;
+}
+
+// Batch export and render as a user runs them: one job, then one per core (default --jobs).
+int benchBatch(GoalTable* goals) {
+    namespace fs = std::filesystem;
+    fs::path tmp = fs::temp_directory_path() / ("marionette_bench_batch_" + std::to_string(::getpid()));
+    fs::create_directories(tmp / "in");
+    const int nExport = 20, nRender = 6;
+    std::vector<std::string> inputs;
+    for (int i = 0; i < nExport; ++i) {
+        fs::path p = tmp / "in" / ("clip" + std::to_string(i) + ".json");
+        (void)writeMotionFile(demoMotion(2.0f + 0.1f * i), p);
+        inputs.push_back(p.string());
+    }
+    const std::string self = fs::read_symlink("/proc/self/exe").string();
+    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+    auto run = [&](const char* cmd, int n, int jobs, const char* ext) {
+        std::vector<std::string> argv{self, cmd};
+        argv.insert(argv.end(), inputs.begin(), inputs.begin() + n);
+        fs::path out = tmp / (std::string(cmd) + std::to_string(jobs));
+        fs::create_directories(out);
+        for (auto s : {std::string("-o"), out.string(), std::string("--jobs"), std::to_string(jobs)}) argv.push_back(s);
+        if (std::string(cmd) == "export") argv.insert(argv.end(), {"--format", ext});
+        ChildRun r = runChild(argv);
+        return std::pair{r.ok ? n / (r.ms / 1000.0) : 0.0, r.cpuMs / std::max(1e-9, r.ms)};
+    };
+    std::printf("batch (%d clips exported to glb, %d rendered; 1 job, then %u)\n", nExport, nRender, cores);
+    auto [e1, ec1] = run("export", nExport, 1, "glb");
+    auto [eN, ecN] = run("export", nExport, static_cast<int>(cores), "glb");
+    auto [r1, rc1] = run("render", nRender, 1, "");
+    auto [rN, rcN] = run("render", nRender, static_cast<int>(cores), "");
+    // Cores busy = CPU time / wall time: above 1 only when the work really ran on several cores
+    // (on a machine other jobs saturate, the wall-time ratio cannot show it).
+    std::printf("  export: %.1f clips/s with 1 job (%.2f cores busy), %.1f with %u (%.2f cores busy)\n", e1, ec1, eN, cores, ecN);
+    std::printf("  render: %.1f clips/s with 1 job (%.2f cores busy), %.1f with %u (%.2f cores busy)\n", r1, rc1, rN, cores, rcN);
+    if (goals) {
+        goals->add("batch export: clips/s, cores busy (1 job -> all)", fmt("%.1f", e1) + fmt(" -> %.1f/s", eN) + fmt(", %.2f", ec1) + fmt(" -> %.2f", ecN),
+                   "both cores used (> 1.5x)", eN > 1.5 * e1);
+        goals->add("batch render: clips/s, cores busy (1 job -> all)", fmt("%.1f", r1) + fmt(" -> %.1f/s", rN) + fmt(", %.2f", rc1) + fmt(" -> %.2f", rcN),
+                   "both cores used (> 1.5x)", rN > 1.5 * r1);
+    }
+    std::error_code ec;
+    fs::remove_all(tmp, ec);
     return 0;
 }
 
@@ -230,6 +291,8 @@ const std::vector<OptionSpec> kBenchOptions = {
     {"--editor", false, "editor UI frame time, prompt-to-motion latency, peak memory (OSMesa)"},
     {"--sheet", false, "contact sheet and single-frame render commands: wall time and peak memory"},
     {"--peer", false, "with --sheet: Blender renders the same frames in the same run, when installed"},
+    {"--editor-memory", false, "the editor with a 10-minute, 300-clip timeline: its peak memory"},
+    {"--batch", false, "batch export and render with 1 job and with one per core: clips per second"},
     {"--timeline", false, "timeline composition figures only (cold, after one edit, 1/5/10 minute timelines)"},
     {"--mocap", true, "reference figures (speed, cadence, bob, wave rate, part activity) of the BVH files in a folder"},
     {"--naturalness", false, "naturalness figures, real clips (DIR... or ../shared/data) against both models, per action"},
@@ -307,12 +370,30 @@ int cmdBench(const ArgList& argv) {
         return rc;
     }
     if (auto d = args->get("--mocap")) return compareWithMocap(*d);
-    if (args->has("--timeline")) return benchTimeline(args->has("--quick") ? 5 : 15);
+    if (args->has("--timeline")) {
+        GoalTable goals;
+        int rc = benchTimeline(args->has("--quick") ? 5 : 15, &goals);
+        goals.print();
+        return rc;
+    }
+    if (args->has("--editor-memory")) return runEditorMemory(benchDocument(600.0, 4, 30));
+    if (args->has("--batch")) {
+        GoalTable goals;
+        int rc = benchBatch(&goals);
+        goals.print();
+        return rc;
+    }
     if (args->has("--editor")) return runEditorBench();
-    if (args->has("--sheet")) return runSheetBench(args->has("--peer"), args->has("--quick") ? 3 : 5);
+    if (args->has("--sheet")) {
+        GoalTable goals;
+        int rc = runSheetBench(args->has("--peer"), args->has("--quick") ? 3 : 5, &goals);
+        goals.print();
+        return rc;
+    }
     if (args->has("--io")) return benchIo(args->has("--quick") ? 3 : 7);
     const int reps = args->has("--quick") ? 5 : 25;
     std::printf("marionette bench (median of %d runs)\n", reps);
+    GoalTable goals;
 
     BodyMesh mannequin;
     double buildMs = medianMs(3, [&] { mannequin = meshMannequin(); });
@@ -337,6 +418,7 @@ int cmdBench(const ArgList& argv) {
         double renderMs = run("render " + (tmp / "one.json").string() + " -o " + (tmp / "one.png").string());
         std::printf("  command: --help                 %8.1f ms\n", help);
         std::printf("  command: export 1 frame to glb  %8.1f ms  (goal < 150: %s)\n", exportMs, exportMs < 150 ? "met" : "NOT met");
+        goals.add("start-up: export 1 frame to glb (whole command)", fmt("%.0f ms", exportMs), "< 150 ms", exportMs < 150);
         std::printf("  command: render 1 frame 640x480 %8.1f ms  (goal < 400: %s)\n", renderMs, renderMs < 400 ? "met" : "NOT met");
         std::error_code ec;
         fs::remove_all(tmp, ec);
@@ -429,7 +511,19 @@ int cmdBench(const ArgList& argv) {
         }
     }
     std::printf("  peak memory (max RSS)           %8.1f MiB\n\n", peakRssKiB() / 1024.0);
-    return benchTimeline(reps);
+    int rc = benchTimeline(reps, &goals);
+    std::printf("\n");
+    rc |= runSheetBench(args->has("--peer"), args->has("--quick") ? 3 : 5, &goals);
+    std::printf("\n");
+    rc |= benchBatch(&goals);
+    {
+        const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
+        ChildRun ed = runChild({self, "bench", "--editor-memory"});
+        std::printf("\neditor with a 10-minute, 300-clip timeline (child process): peak %.0f MiB%s\n", ed.peakMiB, ed.ok ? "" : " (failed)");
+        goals.add("editor memory, 10 min / 300 clips", ed.ok ? fmt("%.0f MiB", ed.peakMiB) : "failed", "< 300 MiB", ed.ok && ed.peakMiB < 300);
+    }
+    goals.print();
+    return rc;
 }
 
 }  // namespace mar::app

@@ -138,4 +138,30 @@ int runEditorBench() {
     return 0;
 }
 
+int runEditorMemory(timeline::Document doc) {
+    EditorHarness h(1280, 720, EditorHarness::defaultOptions(), render::Backend::OSMesa);
+    if (!h.status()) {
+        std::fprintf(stderr, "marionette: bench --editor-memory: no OSMesa context: %s\n", h.status().message().c_str());
+        return 1;
+    }
+    EditorState& st = h.state();
+    auto t0 = std::chrono::steady_clock::now();
+    st.replaceDocument(std::move(doc), {});
+    if (!h.waitForComposition(600.0)) {
+        std::fprintf(stderr, "marionette: bench --editor-memory: composition timed out\n");
+        return 1;
+    }
+    double cold = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    st.select(st.doc.clips[st.doc.clips.size() / 2].id, false);
+    st.playing = true;
+    h.frame(60);
+    st.playing = false;
+    h.frame(2);
+    rusage ru{};
+    getrusage(RUSAGE_SELF, &ru);
+    std::printf("editor with %zu clips on %zu lanes, %.0f s: composed in %.0f ms, peak memory (RSS) %.0f MiB\n", st.doc.clips.size(),
+                st.doc.lanes.size(), st.duration(), cold * 1000.0, static_cast<double>(ru.ru_maxrss) / 1024.0);
+    return 0;
+}
+
 }  // namespace mar::app

@@ -1,5 +1,7 @@
 #include "bench/bench_sheet.h"
 
+#include "bench/bench_goals.h"
+
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -19,47 +21,8 @@ namespace mar::app {
 namespace {
 namespace fs = std::filesystem;
 
-struct RunFigures {
-    double ms = 0;
-    double peakMiB = 0;
-    bool ok = false;
-};
-
-// Runs argv as a child, timing it and reading its own peak RSS (not ours) from wait4.
-RunFigures runChild(const std::vector<std::string>& argv) {
-    RunFigures r;
-    std::vector<char*> a;
-    for (const auto& s : argv) a.push_back(const_cast<char*>(s.c_str()));
-    a.push_back(nullptr);
-    auto t0 = std::chrono::steady_clock::now();
-    pid_t pid = fork();
-    if (pid == 0) {
-        FILE* devnull = std::fopen("/dev/null", "w");
-        if (devnull) {
-            dup2(fileno(devnull), 1);
-            dup2(fileno(devnull), 2);
-        }
-        execvp(a[0], a.data());
-        _exit(127);
-    }
-    if (pid < 0) return r;
-    int status = 0;
-    rusage ru{};
-    if (wait4(pid, &status, 0, &ru) < 0) return r;
-    r.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    r.peakMiB = ru.ru_maxrss / 1024.0;
-    r.ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-    return r;
-}
-
-RunFigures median(int reps, const std::vector<std::string>& argv) {
-    std::vector<RunFigures> runs;
-    for (int i = 0; i < reps; ++i) runs.push_back(runChild(argv));
-    std::sort(runs.begin(), runs.end(), [](const RunFigures& a, const RunFigures& b) { return a.ms < b.ms; });
-    RunFigures m = runs[runs.size() / 2];
-    for (const auto& r : runs) m.ok = m.ok && r.ok;
-    return m;
-}
+using RunFigures = ChildRun;
+RunFigures median(int reps, const std::vector<std::string>& argv) { return medianChild(reps, argv); }
 
 bool haveBlender() { return std::system("command -v blender > /dev/null 2>&1") == 0; }
 
@@ -86,7 +49,7 @@ for i, f in enumerate(range(0, 144, 13)):
 
 }  // namespace
 
-int runSheetBench(bool peer, int reps) {
+int runSheetBench(bool peer, int reps, GoalTable* goals) {
     fs::path tmp = fs::temp_directory_path() / ("marionette_bench_sheet_" + std::to_string(::getpid()));
     fs::create_directories(tmp);
     Motion clip = demoMotion(5.0f);
@@ -107,6 +70,11 @@ int runSheetBench(bool peer, int reps) {
     RunFigures one = median(reps, {self, "render", (tmp / "clip.json").string(), "-o", (tmp / "one.png").string(), "--frame", "30"});
     std::printf("  marionette render --frame       %8.0f ms  peak %6.1f MiB  (goal < 400 ms: %s)\n", one.ms, one.peakMiB,
                 one.ms < 400 ? "met" : "NOT met");
+    if (goals) {
+        goals->add("contact sheet peak memory", fmt("%.1f MiB", ours.peakMiB), "< 100 MiB", ours.peakMiB < 100);
+        goals->add("single-frame render command", fmt("%.0f ms", one.ms), "< 400 ms", one.ms < 400);
+    }
+    bool blenderRan = false;
     if (peer) {
         if (!haveBlender()) {
             std::printf("  peer: blender is not installed (Debian package blender): no side-by-side figure\n");
@@ -117,11 +85,18 @@ int runSheetBench(bool peer, int reps) {
             RunFigures b = median(std::max(1, reps / 2), {"blender", "-b", "--factory-startup", "-noaudio", "--python", (tmp / "sheet.py").string(),
                                                           "--", (tmp / "clip.glb").string(), (tmp / "blender").string()});
             if (!b.ok) std::printf("  peer: blender failed to render the frames\n");
-            else
+            else if (goals) {
+                blenderRan = true;
+                goals->add("contact sheet vs Blender (same run)", fmt("%.1fx faster", b.ms / ours.ms) + fmt(" (%.0f ms", ours.ms) + fmt(" vs %.0f ms)", b.ms),
+                           ">= 10x", b.ms / ours.ms >= 10);
+            }
+            if (b.ok)
                 std::printf("  blender 12 frames (workbench)   %8.0f ms  peak %6.1f MiB  -> we are %.1fx faster (goal >= 10x: %s)\n", b.ms,
                             b.peakMiB, b.ms / ours.ms, b.ms / ours.ms >= 10 ? "met" : "NOT met");
         }
     }
+    if (goals && !blenderRan)
+        goals->add("contact sheet vs Blender (same run)", peer ? "blender not run" : "not run (add --peer)", ">= 10x", false);
     std::error_code ec;
     fs::remove_all(tmp, ec);
     return 0;

@@ -5,5 +5,7 @@
 #pragma once
 
 namespace mar::app {
-int runSheetBench(bool peer, int reps);
+struct GoalTable;
+// Adds its figures to `goals` when given.
+int runSheetBench(bool peer, int reps, GoalTable* goals = nullptr);
 }  // namespace mar::app
