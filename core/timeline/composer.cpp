@@ -4,8 +4,6 @@
 #include <cmath>
 #include <cstring>
 #include <future>
-#include <chrono>
-#include <cstdio>
 
 #include "core/compose/finish.h"
 #include "core/compose/plan_motion.h"
@@ -60,7 +58,7 @@ void blendPart(Pose& dst, const Pose& a, const Pose& b, int part, float w) {
 Composer::Composer() : models_(models::defaultModels()) {}
 Composer::Composer(model::ModelSet models) : models_(std::move(models)) {}
 
-uint64_t Composer::clipKey(const Clip& c, const model::MotionModel* m, int frames, double speed, int repeat, uint64_t prevKey) {
+uint64_t Composer::clipKey(const Clip& c, const model::MotionModel* m, int frames, double speed, int repeat, uint64_t startKey) {
     Fnv1a h;
     h.str(c.prompt);
     h.str(m ? m->cacheKey() : "unknown:" + c.model);
@@ -77,7 +75,7 @@ uint64_t Composer::clipKey(const Clip& c, const model::MotionModel* m, int frame
         h.pod(ver->source.hash());
         v = ver->parent;
     }
-    h.pod(prevKey);
+    h.pod(startKey);
     return h.h;
 }
 
@@ -233,8 +231,6 @@ void Composer::trimCache() {
 }
 
 Composition Composer::compose(const Document& doc, const ComposeOptions& opt) {
-    static bool tdbg = getenv("MAR_TDBG");
-    auto t0 = std::chrono::steady_clock::now();
     if (last_ && last_->opt == opt && last_->doc == doc) {
         Composition out = last_->result;
         out.reused = static_cast<int>(out.clips.size());
@@ -242,20 +238,12 @@ Composition Composer::compose(const Document& doc, const ComposeOptions& opt) {
         for (ClipResult& r : out.clips) r.cached = true;
         return out;
     }
-    auto t1 = std::chrono::steady_clock::now();
     Composition out = composeFresh(doc, opt);
-    auto t2 = std::chrono::steady_clock::now();
     last_.emplace(Last{doc, opt, out});
-    auto t3 = std::chrono::steady_clock::now();
-    if (tdbg) fprintf(stderr, "cmp %.3f fresh %.3f keep %.3f\n", std::chrono::duration<double, std::milli>(t1-t0).count(), std::chrono::duration<double, std::milli>(t2-t1).count(), std::chrono::duration<double, std::milli>(t3-t2).count());
     return out;
 }
 
-#define TMARK(i) if (tdbg) tm[i] = std::chrono::steady_clock::now()
 Composition Composer::composeFresh(const Document& doc, const ComposeOptions& opt) {
-    static bool tdbg = getenv("MAR_TDBG");
-    std::chrono::steady_clock::time_point tm[8];
-    TMARK(0);
     ++tick_;
     Composition out;
     const Skeleton& skel = defaultSkeleton();
@@ -281,8 +269,9 @@ Composition Composer::composeFresh(const Document& doc, const ComposeOptions& op
         std::vector<LaneItem> items;
         std::vector<std::pair<uint64_t, Entry>> fresh;
     };
-    auto runLane = [&](const Lane* lane, LaneWork& work) {
-        uint64_t prevKey = 0;
+    // Returns false, leaving `work` empty, when a clip is not cached and !mayGenerate.
+    auto runLane = [&](const Lane* lane, LaneWork& work, bool mayGenerate) {
+        uint64_t startKey = 0;  // the conditioning pose's bytes, hashed (0: none)
         std::optional<Pose> prevEnd;
         int prevEndFrame = -1000;
         for (const Clip* c : doc.clipsOnLane(lane->id)) {
@@ -295,32 +284,45 @@ Composition Composer::composeFresh(const Document& doc, const ComposeOptions& op
             double speed = std::isfinite(c->speed) ? std::clamp(c->speed, 0.1, 10.0) : 1.0;
             int repeat = std::clamp(c->repeat, 1, 100);
             const model::MotionModel* model = models_.find(c->model);
-            uint64_t key = clipKey(*c, model, frames, speed, repeat, prevKey);
+            uint64_t key = clipKey(*c, model, frames, speed, repeat, startKey);
             const Entry* e = nullptr;
             auto it = cache_.find(key);
             bool hit = it != cache_.end();
             if (hit) {
                 e = &it->second;
+            } else if (!mayGenerate) {
+                work = {};
+                return false;
             } else {
                 work.fresh.emplace_back(key, generateEntry(*c, model, frames, speed, repeat, prevEnd));
                 e = &work.fresh.back().second;
             }
             work.items.push_back({c, key, f0, f1, hit, f0 <= prevEndFrame + 1});
-            prevKey = key;
             prevEnd = rig::canonicalPose(e->motion.frames.back());
+            // Successors are keyed by the pose they start from, not by their predecessor: an
+            // edit that leaves the end pose as it was regenerates nothing after it.
+            Fnv1a ph;
+            ph.pod(*prevEnd);
+            startKey = ph.h | 1u;
             prevEndFrame = f1;
         }
+        return true;
     };
     std::vector<LaneWork> work(lanes.size());
     {
+        // Lanes served from the cache are done here; only lanes with a clip to generate get a
+        // thread (starting one costs more than a whole cached lane).
+        std::vector<size_t> toGenerate;
+        for (size_t i = 0; i < lanes.size(); ++i)
+            if (!runLane(lanes[i], work[i], false)) toGenerate.push_back(i);
         std::vector<std::future<void>> tasks;
-        for (size_t i = 1; i < lanes.size(); ++i)
-            tasks.push_back(std::async(std::launch::async, [&, i] { runLane(lanes[i], work[i]); }));
-        if (!lanes.empty()) runLane(lanes[0], work[0]);
+        for (size_t k = 1; k < toGenerate.size(); ++k)
+            tasks.push_back(std::async(std::launch::async, [&, i = toGenerate[k]] { runLane(lanes[i], work[i], true); }));
+        if (!toGenerate.empty()) runLane(lanes[toGenerate[0]], work[toGenerate[0]], true);
         for (auto& t : tasks) t.get();
     }
-    TMARK(1);
     std::vector<Placed> placed;
+    std::vector<uint64_t> keyOf, placedIds;  // per placed clip: its cache key, its identity (step 3)
     for (auto& w : work) {
         for (auto& [key, entry] : w.fresh) {
             cache_.insert_or_assign(key, std::move(entry));
@@ -331,6 +333,7 @@ Composition Composer::composeFresh(const Document& doc, const ComposeOptions& op
             e.lastUse = tick_;
             if (li.hit) ++out.reused;
             placed.push_back(Placed{li.clip, &e, &e.motion, e.parts, li.f0, li.f1, li.follows, {}});
+            keyOf.push_back(li.key);
             ClipResult r;
             r.clip = li.clip->id;
             r.ok = e.error.empty();
@@ -417,13 +420,51 @@ Composition Composer::composeFresh(const Document& doc, const ComposeOptions& op
         }
         for (int f = a; f < std::min(b, N); ++f) ownerIdx[f] = own;
     }
-
-    TMARK(2);
     // 3) Raw composition frame by frame; clips are anchored where the body is when they start
     //    and again whenever they take over the root.
-    std::vector<Pose> raw(N);
-    Pose prev = rig::neutralStance(skel);
-    for (int f = 0; f < N; ++f) {
+    //    Kept between calls: raw frames before the first frame whose owners differ from the
+    //    last call's (or where a clip that was not there before starts) are the same as then,
+    //    and so are the anchors clips took before it; the loop resumes there.
+    std::vector<std::array<uint64_t, kNumParts>> ownerIds(N);
+    {
+        std::vector<uint64_t> ident(placed.size());
+        for (size_t i = 0; i < placed.size(); ++i) {
+            const Placed& p = placed[i];
+            Fnv1a h;
+            h.pod(keyOf[i]);
+            h.pod(p.clip->id);
+            h.pod(p.clip->lane);
+            h.pod(p.f0);
+            h.pod(p.f1);
+            h.pod(p.holdEnd);
+            ident[i] = h.h | 1u;  // never 0 (= held)
+        }
+        for (int f = 0; f < N; ++f)
+            for (int part = 0; part < kNumParts; ++part) ownerIds[f][part] = ownerIdx[f][part] >= 0 ? ident[ownerIdx[f][part]] : 0;
+        placedIds.swap(ident);
+    }
+    int resume = 0;
+    if (raw_.valid) {
+        resume = std::min<int>(N, static_cast<int>(raw_.owners.size()));
+        for (int f = 0; f < resume; ++f)
+            if (ownerIds[f] != raw_.owners[f]) {
+                resume = f;
+                break;
+            }
+        for (size_t i = 0; i < placed.size(); ++i)
+            if (!raw_.anchors.count(placedIds[i])) resume = std::min(resume, placed[i].f0);
+        for (size_t i = 0; i < placed.size(); ++i) {
+            auto it = raw_.anchors.find(placedIds[i]);
+            if (it == raw_.anchors.end()) continue;
+            for (const auto& a : it->second)
+                if (a.first < resume) placed[i].anchors.push_back(a);
+        }
+    }
+    std::vector<Pose> raw = raw_.valid ? std::move(raw_.raw) : std::vector<Pose>();
+    raw.resize(N);
+    raw_.valid = false;
+    Pose prev = resume > 0 ? raw[resume - 1] : rig::neutralStance(skel);
+    for (int f = resume; f < N; ++f) {
         for (auto& p : placed) {
             if (f == p.f0 || (f > p.f0 && f < std::max(p.f1, p.holdEnd) && ownerIdx[f][0] == static_cast<int>(&p - &placed[0]) &&
                               ownerIdx[f - 1][0] != static_cast<int>(&p - &placed[0]))) {
@@ -450,8 +491,6 @@ Composition Composer::composeFresh(const Document& doc, const ComposeOptions& op
         raw[f] = cur;
         prev = cur;
     }
-
-    TMARK(3);
     // 4) Handovers: TEACH Slerp after a lane predecessor, else a crossfade around the boundary.
     std::vector<Pose> frames = raw;
     for (int part = 0; part < kNumParts; ++part) {
@@ -497,8 +536,6 @@ Composition Composer::composeFresh(const Document& doc, const ComposeOptions& op
             }
         }
     }
-
-    TMARK(4);
     // 5) Finish (sign continuity, foot locking around handovers, ground, contacts): kept
     //    between calls, so only the frames a change reaches are recomputed.
     // Clips arrive with planted feet; sliding can only appear where the legs or the root
@@ -513,9 +550,12 @@ Composition Composer::composeFresh(const Document& doc, const ComposeOptions& op
     for (const auto& p : placed)
         for (const auto& a : p.anchors) mark(a.first);
     out.motion = finish_.run(frames, near, compose::FinishOptions{opt.footLock, opt.groundClamp});
+    raw_.raw = std::move(raw);
+    raw_.owners = std::move(ownerIds);
+    raw_.anchors.clear();
+    for (size_t i = 0; i < placed.size(); ++i) raw_.anchors[placedIds[i]] = placed[i].anchors;
+    raw_.valid = true;
     out.motion.skeleton = skel;
-    TMARK(5);
-    if (tdbg) { for (int i = 1; i < 6; ++i) fprintf(stderr, " %.3f", std::chrono::duration<double, std::milli>(tm[i]-tm[i-1]).count()); fprintf(stderr, " | locked %d\n", finish_.lastRecomputed()); }
     out.owner.resize(N);
     for (int f = 0; f < N; ++f)
         for (int p = 0; p < kNumParts; ++p) out.owner[f][p] = ownerIdx[f][p] >= 0 ? placed[ownerIdx[f][p]].clip->id : kNoId;

@@ -17,18 +17,23 @@
 //   motion, so blend boundaries add no foot sliding.
 // - Deterministic for a given document; generated clips are cached by content (prompt, seed,
 //   timing, parts, edits, the model's cache key, an imported source's content hash, and the
-//   conditioning pose), so changing one clip regenerates only it
-//   and the clips after it on its lane; moving a clip in time regenerates nothing.
+//   conditioning pose's bytes), so changing one clip regenerates only it and the clips after it
+//   on its lane whose start pose changed; moving a clip in time regenerates nothing.
+// - Incremental: the raw pass resumes at the first frame whose owners changed, and the finishing
+//   stages (compose/finish.h) recompute only the frames a change reaches; the result is
+//   bit-identical to a fresh composer's.
 #pragma once
 #include <array>
 #include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "core/compose/finish.h"
 #include "core/model/motion_model.h"
+#include "core/rig/ground_frame.h"
 #include "core/timeline/document.h"
 
 namespace mar::timeline {
@@ -81,6 +86,7 @@ public:
         cache_.clear();
         last_.reset();
         finish_.clear();
+        raw_ = {};
     }
     // Drops entries not used by the last compose() (called automatically past a size limit).
     void trimCache();
@@ -95,7 +101,7 @@ private:
         std::string model;
         uint64_t lastUse = 0;
     };
-    static uint64_t clipKey(const Clip& c, const model::MotionModel* m, int frames, double speed, int repeat, uint64_t prevKey);
+    static uint64_t clipKey(const Clip& c, const model::MotionModel* m, int frames, double speed, int repeat, uint64_t startKey);
     Entry generateEntry(const Clip& c, const model::MotionModel* m, int frames, double speed, int repeat,
                         const std::optional<Pose>& prevEnd) const;
     Composition composeFresh(const Document& doc, const ComposeOptions& opt);
@@ -109,6 +115,15 @@ private:
         Composition result;
     };
     std::optional<Last> last_;
+    // The last call's raw frames (before handovers), per-frame owner identities and each placed
+    // clip's anchors, by identity: the next call resumes the raw pass where they differ.
+    struct RawState {
+        bool valid = false;
+        std::vector<Pose> raw;
+        std::vector<std::array<uint64_t, kNumParts>> owners;
+        std::unordered_map<uint64_t, std::vector<std::pair<int, rig::GroundFrame>>> anchors;
+    };
+    RawState raw_;
     compose::IncrementalFinish finish_;  // the last call's finishing stages (compose/finish.h)
     uint64_t tick_ = 0;
 };
