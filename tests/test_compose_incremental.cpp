@@ -123,3 +123,29 @@ TEST_CASE("incremental composer: random edits, drags, mutes and deletes equal a 
     }
     CHECK(changedFrames > 0);
 }
+
+TEST_CASE("incremental composer: dragging or editing an overlay near the end recomposes only from there") {
+    Document d;
+    LaneId l1 = addLane(d, "body").id;
+    LaneId l2 = addLane(d, "upper").id;
+    for (int k = 0; k < 5; ++k) addClip(d, l1, 3.0 * k, 3.0, k % 2 ? "turn left" : "walk forward");
+    addClip(d, l2, 1.0, 2.0, "clap");
+    ClipId wave = addClip(d, l2, 11.0, 2.0, "wave with the right hand").id;
+    Composer c;
+    Composition first = c.compose(d);
+    const int n = first.motion.numFrames();
+    CHECK(first.rawFrom == 0);
+    CHECK(first.relocked == n);
+    d.clip(wave)->start = 11.5;  // a drag
+    Composition moved = c.compose(d);
+    CHECK(moved.generated == 0);
+    CHECK(moved.rawFrom >= 11 * 30 - 1);
+    CHECK(moved.relocked < n / 2);
+    CHECK(sameMotion(moved.motion, Composer().compose(d).motion));
+    d.clip(wave)->seed = 9;  // an edit: only the wave regenerates
+    Composition edited = c.compose(d);
+    CHECK(edited.generated == 1);
+    CHECK(edited.rawFrom >= 11 * 30);
+    CHECK(edited.relocked < n / 2);
+    CHECK(sameMotion(edited.motion, Composer().compose(d).motion));
+}

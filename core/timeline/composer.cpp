@@ -550,6 +550,8 @@ Composition Composer::composeFresh(const Document& doc, const ComposeOptions& op
     for (const auto& p : placed)
         for (const auto& a : p.anchors) mark(a.first);
     out.motion = finish_.run(frames, near, compose::FinishOptions{opt.footLock, opt.groundClamp});
+    out.rawFrom = resume;
+    out.relocked = finish_.lastRecomputed();
     raw_.raw = std::move(raw);
     raw_.owners = std::move(ownerIds);
     raw_.anchors.clear();

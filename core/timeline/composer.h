@@ -64,6 +64,8 @@ struct Composition {
     std::vector<ComposeConflict> conflicts;
     std::vector<int> boundaries;                     // frames where a clip starts (for metrics)
     int generated = 0, reused = 0;                   // cache statistics of this call
+    int rawFrom = 0;                                 // first frame the raw pass recomputed (N: none)
+    int relocked = 0;                                // frames the foot-lock stage recomputed
     const ClipResult* result(ClipId id) const;
 };
 
