@@ -19,6 +19,7 @@
 #include "app/commands.h"
 #include "app/inputs.h"
 #include "core/io/motion_file.h"
+#include "render/antialias.h"
 #include "render/motion_view.h"
 
 namespace mar::app {
@@ -215,7 +216,8 @@ int cmdRender(const ArgList& argv) {
     if (!body) return fail(body.message());
     render::OffscreenRenderer r;
     std::vector<std::string> log;
-    if (Status s = r.init(backend, w, h, 4, &log); !s) return fail(s.message());
+    // Single-sampled, edges smoothed on the CPU afterwards: llvmpipe's MSAA was ~40% of a sheet's CPU.
+    if (Status s = r.init(backend, w, h, 0, &log); !s) return fail(s.message());
     for (const auto& l : log) std::fprintf(stderr, "marionette: %s; trying the next backend\n", l.c_str());
     auto handle = r.addMesh(*body);
     if (!handle) return fail(handle.message());
@@ -228,6 +230,7 @@ int cmdRender(const ArgList& argv) {
         float aspect = static_cast<float>(w) / static_cast<float>(h);
         for (size_t i = 0; i < frames.size(); ++i) {
             render::Image img = r.render(render::sceneAt(*body, *handle, *motion, frames[i], aspect, view));
+            render::smoothEdges(img);
             char name[32];
             std::snprintf(name, sizeof name, "f%06zu.png", i);
             if (Status s = render::writePng(tmp / name, img); !s) return fail(s.message());
@@ -250,6 +253,7 @@ int cmdRender(const ArgList& argv) {
         overlay = std::move(*om);
     }
     render::Image img = render::contactSheet(r, *body, *handle, *motion, frames, sheet ? cols : 1, view, overlay ? &*overlay : nullptr);
+    render::smoothEdges(img);
     if (Status s = render::writePng(*out, img); !s) return fail(s.message());
     std::printf("wrote %s (%dx%d, %zu frame%s, %s)\n", out->c_str(), img.width, img.height, frames.size(),
                 frames.size() == 1 ? "" : "s", r.context().description().c_str());
