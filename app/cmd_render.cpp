@@ -179,9 +179,16 @@ int cmdRender(const ArgList& argv) {
         view.yaw = deg2rad(static_cast<float>(*py));
     }
 
-    auto models = modelsFromArgs(*args);
-    if (!models) return fail(models.message());
-    auto motion = loadMotionOrTimeline(args->positional[0], *models);
+    // The model set (and its motion database index) only for timelines, which are composed, or
+    // to refuse an unknown --model name.
+    Result<Motion> motion = Result<Motion>::error("no input");
+    if (isTimelineFile(args->positional[0]) || args->has("--model")) {
+        auto models = modelsFromArgs(*args);
+        if (!models) return fail(models.message());
+        motion = loadMotionOrTimeline(args->positional[0], *models);
+    } else {
+        motion = readMotionFile(args->positional[0]);
+    }
     if (!motion) return fail(motion.message());
     std::vector<int> frames;
     if (video) {
