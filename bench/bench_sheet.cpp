@@ -7,11 +7,13 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "core/io/motion_file.h"
@@ -58,17 +60,21 @@ int runSheetBench(bool peer, int reps, GoalTable* goals) {
         return 1;
     }
     const std::string self = fs::read_symlink("/proc/self/exe").string();
-    std::printf("contact sheet: 12 frames of a 5 s clip, 480x270 tiles (median of %d whole commands)\n", reps);
+    // Other work on the machine inflates wall times; only same-run ratios compare across runs.
+    double load[3] = {0, 0, 0};
+    if (getloadavg(load, 3) < 1) load[0] = -1;
+    std::printf("contact sheet: 12 frames of a 5 s clip, 480x270 tiles (median of %d whole commands; load average %.2f on %u cores)\n",
+                reps, load[0], std::thread::hardware_concurrency());
     RunFigures ours = median(reps, {self, "render", (tmp / "clip.json").string(), "-o", (tmp / "sheet.png").string(), "--sheet",
                                     "--frames", "0:150:13", "--size", "480x270"});
     if (!ours.ok) {
         std::fprintf(stderr, "bench: the contact sheet command failed\n");
         return 1;
     }
-    std::printf("  marionette render --sheet       %8.0f ms  peak %6.1f MiB  (goal < 100 MiB: %s)\n", ours.ms, ours.peakMiB,
+    std::printf("  marionette render --sheet       %8.0f ms  (CPU %4.0f ms)  peak %6.1f MiB  (goal < 100 MiB: %s)\n", ours.ms, ours.cpuMs, ours.peakMiB,
                 ours.peakMiB < 100 ? "met" : "NOT met");
     RunFigures one = median(reps, {self, "render", (tmp / "clip.json").string(), "-o", (tmp / "one.png").string(), "--frame", "30"});
-    std::printf("  marionette render --frame       %8.0f ms  peak %6.1f MiB  (goal < 400 ms: %s)\n", one.ms, one.peakMiB,
+    std::printf("  marionette render --frame       %8.0f ms  (CPU %4.0f ms)  peak %6.1f MiB  (goal < 400 ms: %s)\n", one.ms, one.cpuMs, one.peakMiB,
                 one.ms < 400 ? "met" : "NOT met");
     if (goals) {
         goals->add("contact sheet peak memory", fmt("%.1f MiB", ours.peakMiB), "< 100 MiB", ours.peakMiB < 100);
@@ -91,8 +97,8 @@ int runSheetBench(bool peer, int reps, GoalTable* goals) {
                            ">= 10x", b.ms / ours.ms >= 10);
             }
             if (b.ok)
-                std::printf("  blender 12 frames (workbench)   %8.0f ms  peak %6.1f MiB  -> we are %.1fx faster (goal >= 10x: %s)\n", b.ms,
-                            b.peakMiB, b.ms / ours.ms, b.ms / ours.ms >= 10 ? "met" : "NOT met");
+                std::printf("  blender 12 frames (workbench)   %8.0f ms  (CPU %4.0f ms)  peak %6.1f MiB  -> we are %.1fx faster (goal >= 10x: %s)\n", b.ms,
+                            b.cpuMs, b.peakMiB, b.ms / ours.ms, b.ms / ours.ms >= 10 ? "met" : "NOT met");
         }
     }
     if (goals && !blenderRan)

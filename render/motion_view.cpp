@@ -89,9 +89,19 @@ Result<std::vector<int>> parseFrameRange(const std::string& spec, int n) {
 
 Image contactSheet(OffscreenRenderer& r, const BodyMesh& mesh, int meshHandle, const Motion& m,
                    const std::vector<int>& frames, int cols, const ViewOptions& v, const Motion* overlay) {
-    std::vector<Image> tiles;
+    // Each tile goes into the sheet as soon as it is read back (as tile() lays them out), so the
+    // tiles are never all held at once.
+    if (frames.empty() || cols <= 0) return {};
+    const int n = static_cast<int>(frames.size()), tw = r.width(), th = r.height();
+    const int rows = (n + cols - 1) / cols;
+    Image sheet(std::min(cols, n) * tw, rows * th);
+    for (size_t i = 0; i < sheet.rgba.size(); i += 4) {
+        sheet.rgba[i] = sheet.rgba[i + 1] = sheet.rgba[i + 2] = 40;
+        sheet.rgba[i + 3] = 255;
+    }
     float aspect = static_cast<float>(r.width()) / static_cast<float>(std::max(1, r.height()));
-    for (int f : frames) {
+    for (int i = 0; i < n; ++i) {
+        const int f = frames[i];
         Scene s = sceneAt(mesh, meshHandle, m, f, aspect, v);
         if (overlay && !overlay->frames.empty()) {
             s.bodies[0].color = vec3(0.15f, 0.35f, 0.9f);
@@ -101,9 +111,12 @@ Image contactSheet(OffscreenRenderer& r, const BodyMesh& mesh, int meshHandle, c
             src.castShadow = false;
             s.bodies.push_back(src);
         }
-        tiles.push_back(r.render(s));
+        Image t = r.render(s);
+        const int ox = (i % cols) * tw, oy = (i / cols) * th;
+        for (int y = 0; y < std::min(t.height, th); ++y)
+            std::copy(t.pixel(0, y), t.pixel(0, y) + std::min(t.width, tw) * 4, sheet.pixel(ox, oy + y));
     }
-    return tile(tiles, cols);
+    return sheet;
 }
 
 }  // namespace mar::render
