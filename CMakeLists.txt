@@ -58,6 +58,15 @@ string(MD5 MESHER_HASH "${MESHER_HASH}")
 set_property(SOURCE core/body/mannequin_cache.cpp APPEND PROPERTY COMPILE_DEFINITIONS MARIONETTE_MESHER_HASH="${MESHER_HASH}")
 set_property(SOURCE core/mocap/mocap_model.cpp APPEND PROPERTY COMPILE_DEFINITIONS MARIONETTE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_link_libraries(marionette_core PUBLIC glm::glm nlohmann_json::nlohmann_json ZLIB::ZLIB Threads::Threads)
+# assimp (libassimp-dev) reads FBX characters (--character RIG.fbx); optional: without it the reader says so.
+find_package(assimp QUIET)
+if(assimp_FOUND)
+  target_link_libraries(marionette_core PRIVATE assimp::assimp)
+  target_compile_definitions(marionette_core PUBLIC MARIONETTE_HAVE_ASSIMP)
+  message(STATUS "assimp ${assimp_VERSION}: FBX characters enabled")
+else()
+  message(STATUS "assimp not found: FBX characters disabled (install libassimp-dev)")
+endif()
 
 # ---- shaders embedded into the binary at build time ----
 file(GLOB SHADER_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/shaders/*.vert ${CMAKE_SOURCE_DIR}/shaders/*.frag)

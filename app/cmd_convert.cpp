@@ -34,7 +34,7 @@ const std::vector<OptionSpec> kExportOptions = {
     {"--jobs", true, "N: export N inputs at a time (default: one per core)"},
     {"--bvh-order", true, "BVH rotation order, a permutation of XYZ (default ZXY)"},
     {"--bvh-units", true, "BVH units: m (default) or cm"},
-    {"--character", true, "retarget onto this character: a skinned .glb (-o .glb: its mesh + skin, or .bvh) or a .bvh skeleton (-o .bvh)"},
+    {"--character", true, "retarget onto this character: a skinned .glb (-o .glb/.fbx: its mesh + skin, or .bvh), a skinned .fbx (-o .fbx or .bvh) or a .bvh skeleton (-o .bvh)"},
     {"--quiet", false, "no progress lines"},
     modelOption(),
     {"--help", false, "show this help"},
@@ -82,12 +82,13 @@ int cmdExport(const ArgList& argv) {
     std::string fmt = args->get("--format").value_or("");
     const auto& inputs = args->positional;
     if (auto charPath = args->get("--character")) {
-        // The user's own rig: one motion in, the character (glb: mesh + skin; bvh: skeleton) animated out.
+        // The user's own rig: one motion in, the character (glb/fbx: mesh + skin; bvh: skeleton) animated out.
         if (inputs.size() != 1) return fail("--character takes exactly one input motion");
         const std::string ce = fileExtension(*charPath), oe = fileExtension(*out);
-        if (ce != "glb" && ce != "bvh") return fail("--character needs a .glb or .bvh character (FBX characters are not read yet: export it from Blender as .glb)");
-        if (oe != "glb" && oe != "bvh") return fail("--character writes .glb or .bvh (-o OUT.glb|OUT.bvh)");
-        if (oe == "glb" && ce != "glb") return fail("a .glb output needs a .glb character (its mesh and skin); write a BVH character's motion as .bvh");
+        if (ce != "glb" && ce != "fbx" && ce != "bvh") return fail("--character needs a .glb, .fbx or .bvh character");
+        if (oe != "glb" && oe != "fbx" && oe != "bvh") return fail("--character writes .glb, .fbx or .bvh (-o OUT.glb|OUT.fbx|OUT.bvh)");
+        if (oe == "glb" && ce != "glb") return fail("a .glb output needs a .glb character (its glTF model); write an FBX character's motion as .fbx and a BVH character's as .bvh");
+        if (oe == "fbx" && ce == "bvh") return fail("an .fbx output needs a character with a skinned mesh (.glb or .fbx); write a BVH character's motion as .bvh");
         auto ch = readCharacter(*charPath);
         if (!ch) return fail(ch.message());
         for (const auto& w : ch->warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());

@@ -6,6 +6,7 @@ set -euo pipefail
 PACKAGES=(
   build-essential cmake pkg-config git ca-certificates
   libglm-dev nlohmann-json3-dev libtinygltf-dev doctest-dev libstb-dev libpng-dev zlib1g-dev
+  libassimp-dev
   libglfw3-dev libimgui-dev libgl-dev libegl-dev libosmesa6-dev libegl-mesa0 libgl1-mesa-dri
   xvfb xauth
   clang libclang-rt-14-dev

@@ -6,6 +6,7 @@
 
 #include "core/io/tinygltf.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -728,4 +729,155 @@ TEST_CASE("a glb character's motion written as BVH has the glb's joint positions
     }
     MESSAGE("BVH vs glb joints: " << worst << " m");
     CHECK(worst < 1e-4f);
+}
+
+// FBX characters (issue 14): our character FBX writer and the assimp reader agree with the glb; the
+// Blender checks make the FBX with Blender itself and read Blender's evaluated mesh of ours.
+namespace {
+
+std::map<std::string, vec3> restJoints(const Character& c) {
+    std::map<std::string, vec3> out;
+    for (int j : c.skinJoints) out[c.nodes[j].name] = vec3(c.nodes[j].world[3]);
+    return out;
+}
+
+float worstJointGap(const Character& a, const Character& b) {
+    auto ja = restJoints(a), jb = restJoints(b);
+    REQUIRE(ja.size() == jb.size());
+    float worst = 0.0f;
+    for (const auto& [name, p] : ja) {
+        REQUIRE_MESSAGE(jb.count(name), "no joint " << name);
+        worst = std::max(worst, glm::length(p - jb[name]));
+    }
+    return worst;
+}
+
+// Farthest any vertex of `a` is from the nearest of `b` (importers may split vertices).
+float worstVertexGap(const std::vector<vec3>& a, const std::vector<vec3>& b) {
+    float worst = 0.0f;
+    for (const vec3& p : a) {
+        float best = 1e30f;
+        for (const vec3& q : b) best = std::min(best, glm::length(p - q));
+        worst = std::max(worst, best);
+    }
+    return worst;
+}
+
+void writeBytes(const std::filesystem::path& p, const std::vector<uint8_t>& b) {
+    std::ofstream f(p, std::ios::binary);
+    f.write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
+}
+
+bool haveBlender() { return std::system("command -v blender > /dev/null 2>&1") == 0; }
+
+std::string blenderCmd(const std::string& script, const std::string& args, const std::filesystem::path& log) {
+    return "blender -b --factory-startup --python-exit-code 1 --python '" + (test::sourceDir() / "tests/tools" / script).string() +
+           "' -- " + args + " > '" + log.string() + "' 2>&1";
+}
+
+}  // namespace
+
+TEST_CASE("a glb character written as FBX with its mesh and skin reads back through assimp unchanged") {
+    auto ch = readCharacterGlbFromMemory(makeCharacter(true));
+    REQUIRE_MESSAGE(ch, ch.message());
+    REQUIRE(ch->mesh.positions.size() == 3 * ch->skinJoints.size());  // one triangle per bone
+    Motion walk = synthOrDie(spec("walk"), 1, std::nullopt, 2.0f);
+    auto anim = retargetToCharacter(walk, *ch);
+    REQUIRE_MESSAGE(anim, anim.message());
+    auto fbx = characterFbxBytes(*ch, *anim);
+    REQUIRE_MESSAGE(fbx, fbx.message());
+    const auto path = test::outputDir() / "character_walk.fbx";
+    writeBytes(path, *fbx);
+    if (!characterFbxSupported()) {
+        CHECK_FALSE(readCharacterFbx(path));
+        MESSAGE("built without assimp: FBX character read-back skipped");
+        return;
+    }
+    auto back = readCharacterFbx(path);
+    REQUIRE_MESSAGE(back, back.message());
+    CHECK(back->format == "fbx");
+    CHECK(back->kind == ch->kind);
+    for (int j = 0; j < kNumJoints; ++j) {
+        REQUIRE((back->smplToNode[j] >= 0) == (ch->smplToNode[j] >= 0));
+        if (ch->smplToNode[j] >= 0) CHECK(back->nodes[back->smplToNode[j]].name == ch->nodes[ch->smplToNode[j]].name);
+    }
+    const float joints = worstJointGap(*ch, *back);
+    // The rest mesh skinned with the file's inverse binds is ours, and so is a retargeted frame.
+    const auto restOurs = skinCharacterMesh(*ch, characterWorldMatrices(*ch, CharacterAnimation{}, 0));
+    const auto restBack = skinCharacterMesh(*back, characterWorldMatrices(*back, CharacterAnimation{}, 0));
+    REQUIRE(restBack.size() == restOurs.size());
+    const float rest = std::max(worstVertexGap(restOurs, restBack), worstVertexGap(restBack, restOurs));
+    auto animBack = retargetToCharacter(walk, *back);
+    REQUIRE_MESSAGE(animBack, animBack.message());
+    const int mid = walk.numFrames() / 2;
+    const auto a = skinCharacterMesh(*ch, characterWorldMatrices(*ch, *anim, mid));
+    const auto b = skinCharacterMesh(*back, characterWorldMatrices(*back, *animBack, mid));
+    const float posed = std::max(worstVertexGap(a, b), worstVertexGap(b, a));
+    MESSAGE("FBX character read back: joints within " << joints << " m, rest mesh within " << rest << " m, retargeted frame " << mid
+                                                       << " within " << posed << " m");
+    CHECK(joints < 1e-4f);
+    CHECK(rest < 1e-4f);
+    CHECK(posed < 1e-3f);
+
+    // Junk and skinless files are refused with a reason.
+    const auto junk = test::outputDir() / "character_junk.fbx";
+    writeBytes(junk, std::vector<uint8_t>(100, 7));
+    CHECK_FALSE(readCharacterFbx(junk));
+}
+
+TEST_CASE("Blender's own FBX of a character reads like the glb, and Blender binds our character FBX right") {
+    if (!haveBlender() || !characterFbxSupported()) {
+        MESSAGE("blender or assimp not available: Blender FBX character checks skipped");
+        return;
+    }
+    const auto bytes = makeCharacter(true);
+    auto ch = readCharacterGlbFromMemory(bytes);
+    REQUIRE_MESSAGE(ch, ch.message());
+    const auto glb = test::outputDir() / "character_rest.glb", fbx = test::outputDir() / "character_blender.fbx";
+    writeBytes(glb, bytes);
+    const auto log1 = test::outputDir() / "character_blender_fbx.txt";
+    REQUIRE_MESSAGE(std::system(blenderCmd("glb_to_fbx.py", "'" + glb.string() + "' '" + fbx.string() + "'", log1).c_str()) == 0,
+                    "Blender could not convert the character, see " << log1.string());
+    auto fromBlender = readCharacterFbx(fbx);
+    REQUIRE_MESSAGE(fromBlender, fromBlender.message());
+    CHECK(fromBlender->kind == ch->kind);
+    const float joints = worstJointGap(*ch, *fromBlender);
+    // Blender's bones have their own rest frames; retargeting is rest-relative, so the retargeted
+    // joints land where the glb's do.
+    Motion walk = synthOrDie(spec("walk"), 1, std::nullopt, 2.0f);
+    auto a = retargetToCharacter(walk, *ch);
+    auto b = retargetToCharacter(walk, *fromBlender);
+    REQUIRE(a);
+    REQUIRE(b);
+    float posed = 0.0f;
+    for (int f : {0, walk.numFrames() / 2, walk.numFrames() - 1}) {
+        auto wa = characterWorldMatrices(*ch, *a, f), wb = characterWorldMatrices(*fromBlender, *b, f);
+        for (int j = 0; j < kNumJoints; ++j)
+            if (ch->smplToNode[j] >= 0)
+                posed = std::max(posed, glm::length(vec3(wa[ch->smplToNode[j]][3]) - vec3(wb[fromBlender->smplToNode[j]][3])));
+    }
+    const auto restA = skinCharacterMesh(*ch, characterWorldMatrices(*ch, CharacterAnimation{}, 0));
+    const auto restB = skinCharacterMesh(*fromBlender, characterWorldMatrices(*fromBlender, CharacterAnimation{}, 0));
+    const float mesh = std::max(worstVertexGap(restA, restB), worstVertexGap(restB, restA));
+    MESSAGE("Blender's FBX of the character: joints within " << joints << " m, rest mesh within " << mesh
+                                                             << " m, retargeted joints within " << posed << " m");
+    CHECK(joints < 0.001f);
+    CHECK(mesh < 0.001f);
+    CHECK(posed < 0.001f);
+
+    // Our FBX of the walk on the character, through Blender's importer: its evaluated mesh vs ours.
+    auto out = characterFbxBytes(*ch, *a);
+    REQUIRE_MESSAGE(out, out.message());
+    const auto ours = test::outputDir() / "character_walk_blender.fbx", expected = test::outputDir() / "character_walk_expected.txt";
+    writeBytes(ours, *out);
+    {
+        std::ofstream e(expected);
+        for (int f : {0, walk.numFrames() / 2, walk.numFrames() - 1}) {
+            e << "frame " << f << '\n';
+            for (const vec3& v : skinCharacterMesh(*ch, characterWorldMatrices(*ch, *a, f))) e << v.x << ' ' << v.y << ' ' << v.z << '\n';
+        }
+    }
+    const auto log2 = test::outputDir() / "character_walk_blender.txt";
+    const std::string args = "'" + ours.string() + "' '" + expected.string() + "' " + std::to_string(int(walk.fps));
+    CHECK_MESSAGE(std::system(blenderCmd("check_skin.py", args, log2).c_str()) == 0, "Blender check of the character FBX failed, see " << log2.string());
 }

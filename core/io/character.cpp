@@ -13,6 +13,7 @@
 #include <glm/gtc/type_ptr.hpp>
 
 #include "core/io/bvh_retarget.h"
+#include "core/io/fbx_writer.h"
 #include "core/io/gltf_import.h"
 #include "core/motion/kinematics.h"
 
@@ -72,6 +73,88 @@ bool readFloats(const tinygltf::Model& m, int index, int comps, std::vector<floa
     out.resize(a.count * comps);
     for (size_t i = 0; i < a.count; ++i) std::memcpy(&out[i * comps], data.data() + start + i * stride, elem);
     return true;
+}
+
+// Any accessor of `comps` components as floats (normalized integers scaled to [0, 1]).
+bool readAny(const tinygltf::Model& m, int index, int comps, std::vector<float>& out) {
+    if (index < 0 || index >= static_cast<int>(m.accessors.size())) return false;
+    const tinygltf::Accessor& a = m.accessors[index];
+    if (a.componentType == TINYGLTF_COMPONENT_TYPE_FLOAT) return tinygltf::GetNumComponentsInType(a.type) == comps && readFloats(m, index, comps, out);
+    if (tinygltf::GetNumComponentsInType(a.type) != comps || a.bufferView < 0 || a.bufferView >= static_cast<int>(m.bufferViews.size())) return false;
+    size_t cs = 0;
+    double maxv = 1.0;
+    switch (a.componentType) {
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: cs = 1; maxv = 255.0; break;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: cs = 2; maxv = 65535.0; break;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: cs = 4; maxv = 4294967295.0; break;
+        default: return false;
+    }
+    const tinygltf::BufferView& v = m.bufferViews[a.bufferView];
+    if (v.buffer < 0 || v.buffer >= static_cast<int>(m.buffers.size())) return false;
+    const auto& data = m.buffers[v.buffer].data;
+    size_t elem = cs * comps, stride = v.byteStride ? v.byteStride : elem;
+    size_t start = v.byteOffset + a.byteOffset;
+    if (a.count == 0 || v.byteOffset + v.byteLength > data.size() || a.byteOffset + stride * (a.count - 1) + elem > v.byteLength) return false;
+    out.resize(a.count * comps);
+    for (size_t i = 0; i < a.count; ++i)
+        for (int k = 0; k < comps; ++k) {
+            const uint8_t* p = data.data() + start + i * stride + k * cs;
+            uint32_t x = cs == 1 ? *p : cs == 2 ? uint32_t(p[0] | p[1] << 8) : uint32_t(p[0] | p[1] << 8 | p[2] << 16) | uint32_t(p[3]) << 24;
+            out[i * comps + k] = a.normalized ? static_cast<float>(x / maxv) : static_cast<float>(x);
+        }
+    return true;
+}
+
+// The skinned triangle primitives of the meshes on nodes using skin 0 (all meshes when no node names
+// a skin), appended into one mesh.
+Status readSkinnedMesh(const tinygltf::Model& m, size_t numJoints, CharacterMesh& out) {
+    std::vector<int> meshes;
+    for (const auto& nd : m.nodes)
+        if (nd.mesh >= 0 && nd.mesh < static_cast<int>(m.meshes.size()) && nd.skin == 0) meshes.push_back(nd.mesh);
+    if (meshes.empty())
+        for (size_t i = 0; i < m.meshes.size(); ++i) meshes.push_back(static_cast<int>(i));
+    std::sort(meshes.begin(), meshes.end());
+    meshes.erase(std::unique(meshes.begin(), meshes.end()), meshes.end());
+    for (int mi : meshes)
+        for (const auto& p : m.meshes[mi].primitives) {
+            if (p.mode != -1 && p.mode != TINYGLTF_MODE_TRIANGLES) continue;
+            auto at = [&](const char* k) { auto it = p.attributes.find(k); return it == p.attributes.end() ? -1 : it->second; };
+            if (at("JOINTS_0") < 0 || at("WEIGHTS_0") < 0) continue;
+            std::vector<float> pos, nrm, jn, wt, idx;
+            if (!readAny(m, at("POSITION"), 3, pos) || !readAny(m, at("JOINTS_0"), 4, jn) || !readAny(m, at("WEIGHTS_0"), 4, wt))
+                return Status::error("character glTF: bad skinned primitive (positions, joints or weights)");
+            const size_t nv = pos.size() / 3;
+            if (jn.size() != 4 * nv || wt.size() != 4 * nv) return Status::error("character glTF: skinned primitive attributes differ in length");
+            const bool hasN = at("NORMAL") >= 0 && readAny(m, at("NORMAL"), 3, nrm) && nrm.size() == pos.size();
+            if (p.indices >= 0) {
+                if (!readAny(m, p.indices, 1, idx)) return Status::error("character glTF: bad triangle indices");
+            } else {
+                for (size_t i = 0; i < nv; ++i) idx.push_back(static_cast<float>(i));
+            }
+            const uint32_t base = static_cast<uint32_t>(out.positions.size());
+            if (hasN != !out.normals.empty() && base > 0) out.normals.clear();  // mixed: drop normals
+            for (size_t i = 0; i < nv; ++i) {
+                out.positions.emplace_back(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]);
+                if (hasN && (base == 0 || !out.normals.empty())) out.normals.emplace_back(nrm[3 * i], nrm[3 * i + 1], nrm[3 * i + 2]);
+                std::array<int, 4> j{};
+                std::array<float, 4> w{};
+                for (int k = 0; k < 4; ++k) {
+                    j[k] = static_cast<int>(jn[4 * i + k]);
+                    w[k] = wt[4 * i + k];
+                    if (w[k] > 0.0f && (j[k] < 0 || static_cast<size_t>(j[k]) >= numJoints)) return Status::error("character glTF: vertex joint out of range");
+                }
+                out.joints.push_back(j);
+                out.weights.push_back(w);
+            }
+            for (size_t t = 0; t + 2 < idx.size(); t += 3)
+                for (int k = 0; k < 3; ++k) {
+                    const uint32_t v = static_cast<uint32_t>(idx[t + k]);
+                    if (v >= nv) return Status::error("character glTF: triangle index out of range");
+                    out.indices.push_back(base + v);
+                }
+        }
+    if (!out.normals.empty() && out.normals.size() != out.positions.size()) out.normals.clear();
+    return Status();
 }
 
 // SMPL child whose direction orients joint j's bone (-1: leaf, inherits its parent's reference).
@@ -193,6 +276,7 @@ Result<Character> fromModel(std::shared_ptr<tinygltf::Model> model) {
         for (const auto& p : mesh.primitives)
             if (p.attributes.count("JOINTS_0") && p.attributes.count("WEIGHTS_0")) ++c.skinnedPrimitives;
     if (c.skinnedPrimitives == 0) return R::error("character glTF has a skin but no mesh with JOINTS_0/WEIGHTS_0");
+    if (Status st = readSkinnedMesh(m, c.skinJoints.size(), c.mesh); !st) return R::error(st.message());
 
     if (Status st = mapCharacter(c); !st) return R::error(st.message());
     c.format = "glb";
@@ -431,6 +515,97 @@ Result<std::vector<uint8_t>> characterGlbBytes(const Character& c, const Charact
     }
 }
 
+std::vector<mat4> characterWorldMatrices(const Character& c, const CharacterAnimation& a, int frame) {
+    std::vector<int> slot(c.nodes.size(), -1);
+    for (size_t k = 0; k < a.nodes.size(); ++k) slot[a.nodes[k]] = static_cast<int>(k);
+    const int nf = static_cast<int>(a.hipsLocal.size());
+    const int f = std::clamp(frame, 0, std::max(0, nf - 1));
+    std::vector<mat4> w(c.nodes.size());
+    for (int i : c.order) {
+        const CharacterNode& cn = c.nodes[i];
+        quat r = slot[i] >= 0 && f < static_cast<int>(a.local[slot[i]].size()) ? a.local[slot[i]][f] : cn.r;
+        vec3 t = i == c.hips() && f < nf ? a.hipsLocal[f] : cn.t;
+        const mat4 local = trs(t, r, cn.s);
+        w[i] = cn.parent >= 0 ? w[cn.parent] * local : local;
+    }
+    return w;
+}
+
+std::vector<vec3> skinCharacterMesh(const Character& c, const std::vector<mat4>& world) {
+    const CharacterMesh& m = c.mesh;
+    std::vector<mat4> skin(c.skinJoints.size());
+    for (size_t k = 0; k < skin.size(); ++k) skin[k] = world[c.skinJoints[k]] * c.inverseBind[k];
+    std::vector<vec3> out(m.positions.size());
+    for (size_t v = 0; v < out.size(); ++v) {
+        vec4 p(0.0f), x(m.positions[v], 1.0f);
+        float sum = 0.0f;
+        for (int k = 0; k < 4; ++k) {
+            const float wt = m.weights[v][k];
+            if (wt <= 0.0f) continue;
+            p += wt * (skin[m.joints[v][k]] * x);
+            sum += wt;
+        }
+        out[v] = sum > 0.0f ? vec3(p) / sum : m.positions[v];
+    }
+    return out;
+}
+
+Result<std::vector<uint8_t>> characterFbxBytes(const Character& c, const CharacterAnimation& a) {
+    using R = Result<std::vector<uint8_t>>;
+    if (c.mesh.positions.empty() || c.mesh.indices.empty())
+        return R::error("an .fbx output needs a character with a skinned mesh (.glb or .fbx); write a BVH character's motion as .bvh");
+    if (a.hipsLocal.empty()) return R::error("animation has no frames");
+    const int n = static_cast<int>(c.nodes.size());
+    // Bones: skin joints and their ancestors, parents first.
+    std::vector<char> keep(n, 0), joint(n, 0);
+    for (int j : c.skinJoints) {
+        joint[j] = 1;
+        for (int p = j; p >= 0 && !keep[p]; p = c.nodes[p].parent) keep[p] = 1;
+    }
+    FbxRig rig;
+    std::vector<int> boneOf(n, -1);
+    std::vector<int> inverseOf(n, -1);
+    for (size_t k = 0; k < c.skinJoints.size(); ++k) inverseOf[c.skinJoints[k]] = static_cast<int>(k);
+    for (int i : c.order) {
+        if (!keep[i]) continue;
+        const CharacterNode& cn = c.nodes[i];
+        FbxBone b;
+        b.name = cn.name.empty() ? "node" + std::to_string(i) : cn.name;
+        b.parent = cn.parent >= 0 ? boneOf[cn.parent] : -1;
+        b.limb = joint[i] || (b.parent >= 0 && rig.bones[b.parent].limb);  // above the top joint: a Null
+        b.cluster = joint[i];
+        b.t = cn.t;
+        b.r = cn.r;
+        b.s = cn.s;
+        if (joint[i]) {
+            b.bindInverse = c.inverseBind[inverseOf[i]];
+            b.bind = glm::inverse(b.bindInverse);
+        }
+        boneOf[i] = static_cast<int>(rig.bones.size());
+        rig.bones.push_back(b);
+    }
+    rig.meshName = "Mesh";
+    rig.positions = c.mesh.positions;
+    rig.normals = c.mesh.normals;
+    rig.indices = c.mesh.indices;
+    rig.vertexBones.resize(rig.positions.size());
+    rig.vertexWeights = c.mesh.weights;
+    for (size_t v = 0; v < rig.positions.size(); ++v)
+        for (int k = 0; k < 4; ++k) rig.vertexBones[v][k] = boneOf[c.skinJoints[c.mesh.joints[v][k]]];
+    rig.unitScaleFactor = 100.0;  // metres
+    rig.fps = a.fps;
+    rig.frames = static_cast<int>(a.hipsLocal.size());
+    for (size_t k = 0; k < a.nodes.size(); ++k) {
+        if (boneOf[a.nodes[k]] < 0) continue;
+        rig.rotBones.push_back(boneOf[a.nodes[k]]);
+        rig.rot.push_back(a.local[k]);
+    }
+    rig.transBone = boneOf[c.hips()];
+    if (rig.transBone < 0) return R::error("character: the hips are not in the skin");
+    rig.trans = a.hipsLocal;
+    return fbxRigBytes(rig);
+}
+
 namespace {
 
 Status writeAtomically(const std::vector<uint8_t>* bytesPtr, const std::filesystem::path& out) {
@@ -471,8 +646,15 @@ Status writeCharacterFile(const Motion& m, const Character& c, const std::filesy
         std::vector<uint8_t> bytes(text->begin(), text->end());
         return writeAtomically(&bytes, out);
     }
-    if (ext == ".fbx") return Status::error("--character writes .glb or .bvh (FBX with the character's mesh is not written yet)");
-    return Status::error("unknown character output format '" + ext + "' (need .glb or .bvh)");
+    if (ext == ".fbx") {
+        if (c.mesh.positions.empty()) return Status::error("an .fbx output needs a character with a skinned mesh (.glb or .fbx); write a BVH character's motion as .bvh");
+        auto a = retargetToCharacter(m, c);
+        if (!a) return a.status();
+        auto bytes = characterFbxBytes(c, *a);
+        if (!bytes) return bytes.status();
+        return writeAtomically(&*bytes, out);
+    }
+    return Status::error("unknown character output format '" + ext + "' (need .glb, .fbx or .bvh)");
 }
 
 }  // namespace mar

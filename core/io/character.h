@@ -1,6 +1,7 @@
 // The user's own character (issue 14): a skinned glTF (.glb) rig, or a BVH skeleton
 // (character_bvh.cpp), that our motion is retargeted onto, written back as .glb with its own mesh
-// and skin plus the animation, or as .bvh on its skeleton. FBX characters are not read yet.
+// and skin plus the animation (or .fbx, also for FBX characters read with assimp), or as .bvh on its
+// skeleton.
 //
 // Reading: the first skin's joints (with their inverse bind matrices, kept as written), every
 // node's rest TRS and world rest matrix, and the mesh primitives that carry JOINTS_0/WEIGHTS_0.
@@ -53,6 +54,15 @@ struct CharacterNode {
     mat4 world{1.0f};        // rest world matrix
 };
 
+// The skinned mesh, as glTF skins it: positions in the skeleton's space at bind time (a vertex
+// moves by world(joint) * inverseBind(joint)); joints index skinJoints; triangles only.
+struct CharacterMesh {
+    std::vector<vec3> positions, normals;  // normals empty or one per vertex
+    std::vector<uint32_t> indices;
+    std::vector<std::array<int, 4>> joints;
+    std::vector<std::array<float, 4>> weights;
+};
+
 struct Character {
     std::vector<CharacterNode> nodes;              // all glTF nodes, glTF order
     std::vector<int> order;                        // nodes, parents before children
@@ -64,7 +74,8 @@ struct Character {
     std::vector<std::string> warnings;
     std::shared_ptr<const tinygltf::Model> model;  // the glb as read, for writing back (null for BVH characters)
     std::vector<std::vector<vec3>> endSites;       // per node: a BVH character's End Site offsets (file units)
-    std::string format;                            // "glb" or "bvh": where the character came from
+    std::string format;                            // "glb", "fbx" or "bvh": where the character came from
+    CharacterMesh mesh;                            // the skinned primitives (empty for BVH characters)
     int hips() const { return smplToNode[Pelvis]; }
 };
 
@@ -75,7 +86,13 @@ Result<Character> readCharacterGlbFromMemory(std::span<const uint8_t> bytes);
 // rotations = its rest pose, in the file's units), moved up so the lowest joint or End Site of the
 // rest pose is on y = 0; Y up expected. The frames in the file are ignored.
 Result<Character> readCharacterBvhText(std::string_view text);
-// By extension: .glb or .bvh (.fbx: not read yet, says so).
+// An FBX character read with assimp (character_fbx.cpp; "FBX characters need assimp" when built
+// without it): its node tree (assimp's pivot helpers folded), the first skinned mesh's bones
+// (with the bones' offset matrices as inverse binds) and every mesh skinned by those bones,
+// converted to metres and Y up from the file's UnitScaleFactor and axis settings.
+Result<Character> readCharacterFbx(const std::filesystem::path& path);
+bool characterFbxSupported();
+// By extension: .glb, .fbx or .bvh.
 Result<Character> readCharacter(const std::filesystem::path& path);
 // Fills world rest matrices from the nodes' TRS (along `order`) and maps `skinJoints` onto SMPL.
 Status mapCharacter(Character& c);
@@ -98,9 +115,19 @@ Result<std::vector<uint8_t>> characterGlbBytes(const Character& c, const Charact
 // rotations, ZXY; position channels on the joints from the top down to the hips; End Sites from a
 // BVH character, else each leaf bone continued by a quarter of its length. Units: the character's.
 Result<std::string> characterBvhText(const Character& c, const CharacterAnimation& a);
+// World matrices of all nodes at one frame of the animation (rest TRS for unanimated nodes).
+std::vector<mat4> characterWorldMatrices(const Character& c, const CharacterAnimation& a, int frame);
+// The character's mesh skinned by those matrices (linear blend, as glTF and FBX define it).
+std::vector<vec3> skinCharacterMesh(const Character& c, const std::vector<mat4>& world);
+// The animation as binary FBX with the character's own mesh and skin (core/io/fbx_writer's rig
+// encoder): every skin joint and its ancestors as LimbNodes (non-joint ancestors as Nulls), rest
+// TRS as Lcl properties, clusters binding with the skin's inverse bind matrices, metres
+// (UnitScaleFactor 100), Y up. Needs a character with a mesh (glb or fbx).
+Result<std::vector<uint8_t>> characterFbxBytes(const Character& c, const CharacterAnimation& a);
 // retargetToCharacter + characterGlbBytes, written via a temporary sibling + rename.
 Status writeCharacterGlb(const Motion& m, const Character& c, const std::filesystem::path& out);
-// By the output's extension: .glb (a glb character: its mesh and skin) or .bvh (any character).
+// By the output's extension: .glb (a glb character: its mesh and skin), .fbx (a glb or fbx
+// character: its mesh and skin) or .bvh (any character).
 Status writeCharacterFile(const Motion& m, const Character& c, const std::filesystem::path& out);
 
 }  // namespace mar

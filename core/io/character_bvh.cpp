@@ -77,8 +77,8 @@ Result<Character> readCharacter(const std::filesystem::path& path) {
         if (!c) return Result<Character>::error(path.filename().string() + ": " + c.message());
         return c;
     }
-    if (ext == ".fbx") return Result<Character>::error("FBX characters are not read yet: export the character from Blender as .glb (or its skeleton as .bvh)");
-    return Result<Character>::error("character '" + path.string() + "': unknown format (need .glb or .bvh)");
+    if (ext == ".fbx") return readCharacterFbx(path);
+    return Result<Character>::error("character '" + path.string() + "': unknown format (need .glb, .fbx or .bvh)");
 }
 
 Result<std::string> characterBvhText(const Character& c, const CharacterAnimation& a) {
