@@ -10,7 +10,9 @@
 #include "core/io/motion_file.h"
 #include "core/timeline/commands.h"
 #include "support.h"
+#include "core/body/mannequin.h"
 #include "ui/editor_harness.h"
+#include "ui/viewport_scene.h"
 
 using namespace mar;
 using namespace mar::ui;
@@ -68,4 +70,57 @@ TEST_CASE("editor: File > Character loads a rig and the BVH export is on its ske
     st.clearCharacter();
     CHECK_FALSE(st.character);
     REQUIRE(st.exportMotion(dir / "ours.glb"));
+}
+
+TEST_CASE("editor: a loaded character is previewed in the viewport instead of the mannequin, and .fbx exports use it") {
+    EditorHarness h(960, 600);
+    REQUIRE_MESSAGE(h.status(), h.status().message());
+    EditorState& st = h.state();
+    LaneId lane = st.ensureLane();
+    st.execute(std::make_unique<timeline::AddClip>(lane, 0.0, 2.0, "walk forward"));
+    REQUIRE(h.waitForComposition());
+    const auto dir = test::outputDir() / "editor_character_preview";
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    // A skinned glb character: our own glb export (the mannequin on our skeleton).
+    REQUIRE(writeMotionFile(st.exportedMotion(), dir / "body.glb"));
+    REQUIRE(st.loadCharacter(dir / "body.glb"));
+    REQUIRE(st.character);
+    REQUIRE_FALSE(st.character->mesh.positions.empty());
+
+    const BodyMesh mesh = buildMannequin(st.exportedMotion().skeleton);
+    CharacterPreview preview;
+    preview.update(st);
+    REQUIRE(preview.active());
+    const Character& c = *st.character;
+    const int last = st.exportedMotion().numFrames() - 1;
+    vec3 hipsAt[2];
+    for (int k = 0; k < 2; ++k) {
+        const int f = k == 0 ? 0 : last;
+        render::Scene scene = buildScene(st, SceneInputs{&mesh, 0, nullptr, &preview}, f);
+        CHECK(scene.bodies.empty());
+        // Mesh edges (3 per triangle) and one bone per skin joint below the top one.
+        CHECK(scene.lines.size() == 2 * (c.mesh.indices.size() + c.skinJoints.size() - 1));
+        const auto world = characterWorldMatrices(c, preview.animation(), f);
+        hipsAt[k] = vec3(world[c.hips()][3]);
+        bool hipsDrawn = false;
+        for (const auto& v : scene.lines) hipsDrawn = hipsDrawn || glm::length(v.pos - hipsAt[k]) < 1e-6f;
+        CHECK(hipsDrawn);
+    }
+    // The preview walks: its hips travel what ours do (this rig is ours, so the ratio is 1).
+    const Motion ours = st.exportedMotion();
+    CHECK(glm::length((hipsAt[1] - hipsAt[0]) - (ours.frames.back().root - ours.frames.front().root)) < 1e-3f);
+
+    // Exports use it for .fbx too (its own mesh and skin); without a character the body is back.
+    REQUIRE(st.exportMotion(dir / "on_character.fbx"));
+    if (characterFbxSupported()) {
+        auto back = readCharacterFbx(dir / "on_character.fbx");
+        REQUIRE_MESSAGE(back, back.message());
+        CHECK(back->mesh.positions.size() == c.mesh.positions.size());
+        CHECK(back->skinJoints.size() == c.skinJoints.size());
+    }
+    st.clearCharacter();
+    preview.update(st);
+    CHECK_FALSE(preview.active());
+    CHECK(buildScene(st, SceneInputs{&mesh, 0, nullptr, &preview}, 0).bodies.size() >= 1);
 }

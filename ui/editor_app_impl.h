@@ -52,6 +52,7 @@ struct EditorApp::Impl {
     text::PromptAnalysis analysis;
 
     JointPathCache paths;  // joint positions of the shown composition (trajectories, contacts)
+    CharacterPreview character;  // File › Character…'s rig, retargeted, drawn instead of the body
 
     size_t messagesSeen = 0;
     bool viewportDragging = false;

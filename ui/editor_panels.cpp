@@ -71,8 +71,9 @@ render::Scene viewportScene(EditorState& st, EditorApp::Impl& im, float aspect, 
     if (im.meshHandle >= 0) {
         updateViewportCamera(st, aspect, frameOverride);
         im.paths.update(st);
+        im.character.update(st);
     }
-    return buildScene(st, SceneInputs{&im.mesh, im.meshHandle, &im.paths.positions()}, frameOverride);
+    return buildScene(st, SceneInputs{&im.mesh, im.meshHandle, &im.paths.positions(), &im.character}, frameOverride);
 }
 
 }  // namespace

@@ -92,7 +92,11 @@ render::Scene buildScene(const EditorState& st, const SceneInputs& in, int frame
                 body.partColor[static_cast<size_t>(p)] = l ? laneLinear(l->color) * 0.85f + vec3(0.08f) : vec3(0.45f, 0.42f, 0.40f);
             }
         }
-        scene.bodies.push_back(body);
+        const bool preview = in.character && in.character->active();
+        if (preview)
+            in.character->appendLines(f, scene.lines);
+        else
+            scene.bodies.push_back(body);
         if (compare) {
             // The clip alone starts where its document puts it; shift it (over the ground) to
             // where the composed timeline has the body at the clip's first frame.

@@ -9,6 +9,7 @@
 
 #include "core/body/body_mesh.h"
 #include "render/renderer.h"
+#include "ui/character_preview.h"
 #include "ui/editor_state.h"
 
 namespace mar::ui {
@@ -40,6 +41,8 @@ struct SceneInputs {
     // Joint positions per composed frame; overlays that need them are left out unless the count
     // matches the composition.
     const std::vector<JointPositions>* positions = nullptr;
+    // File › Character…'s preview: when active, drawn instead of the composed body.
+    const CharacterPreview* character = nullptr;
 };
 
 // Bodies: the composed pose at viewportFrame(st, frameOverride), lane part colours, or blue with

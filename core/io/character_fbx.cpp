@@ -80,8 +80,8 @@ Result<Character> readCharacterFbx(const std::filesystem::path& path) {
     const std::string name = path.filename().string();
     Assimp::Importer im;
     im.SetPropertyBool(AI_CONFIG_IMPORT_FBX_PRESERVE_PIVOTS, false);  // no $AssimpFbx$ helper nodes
-    im.SetPropertyInteger(AI_CONFIG_PP_LBW_MAX_WEIGHTS, 4);
-    const aiScene* s = im.ReadFile(path.string(), aiProcess_Triangulate | aiProcess_LimitBoneWeights);
+    im.SetPropertyInteger(AI_CONFIG_PP_LBW_MAX_WEIGHTS, 4);  // FBX meshes come per face corner: weld them back
+    const aiScene* s = im.ReadFile(path.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_LimitBoneWeights);
     if (!s || !s->mRootNode) return R::error(name + ": " + (im.GetErrorString()[0] ? im.GetErrorString() : "cannot read the FBX file"));
     auto conv = fileToOurs(s);
     if (!conv) return R::error(name + ": " + conv.message());
