@@ -227,7 +227,7 @@ const std::vector<OptionSpec> kBenchOptions = {
     {"--quick", false, "fewer repetitions"},
     {"--prompts", true, "prompt coverage of a text file (one prompt per line) instead of the timings"},
     {"--edits", true, "edit-text coverage of a file (one edit per line) and edit timing"},
-    {"--character", false, "the user's character: 60 s clip retargeted onto a 65-bone rig made here, glb export"},
+    {"--character", false, "the user's character: 60 s clip retargeted onto a 65-bone rig made here, glb, bvh and fbx export, fbx read back"},
     {"--io", false, "file I/O figures: BVH import MB/s, glb/fbx export, assimp side by side"},
     {"--editor", false, "editor UI frame time, prompt-to-motion latency, peak memory (OSMesa)"},
     {"--sheet", false, "contact sheet and single-frame render commands: wall time and peak memory"},

@@ -6,6 +6,8 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <sstream>
 #include <string>
@@ -171,11 +173,29 @@ int runCharacterBench(int reps) {
         auto out = characterBvhText(*ch, *anim);
         bvhBytes = out ? out->size() : 0;
     });
+    size_t fbxBytes = 0;
+    double fbxMs = medianMs(reps, [&] {
+        auto out = characterFbxBytes(*ch, *anim);
+        fbxBytes = out ? out->size() : 0;
+    });
+    // The FBX read back (assimp), when this build has it.
+    double fbxReadMs = -1.0;
+    if (characterFbxSupported() && fbxBytes > 0) {
+        const auto tmp = std::filesystem::temp_directory_path() / "marionette_bench_character.fbx";
+        if (auto out = characterFbxBytes(*ch, *anim)) {
+            std::ofstream(tmp, std::ios::binary).write(reinterpret_cast<const char*>(out->data()), static_cast<std::streamsize>(out->size()));
+            fbxReadMs = medianMs(reps, [&] { (void)readCharacterFbx(tmp); });
+        }
+        std::error_code ec;
+        std::filesystem::remove(tmp, ec);
+    }
     std::printf("  read character glb              %8.2f ms  (%.0f KiB, kind %s, %zu animated joints)\n", readMs, glb.size() / 1024.0,
                 ch->kind.c_str(), anim->nodes.size());
     std::printf("  retarget 60 s, foot IK          %8.2f ms  (without IK %.2f ms)\n", retargetMs, noIkMs);
     std::printf("  glb export (mesh + skin + anim) %8.2f ms  (%.0f KiB)\n", glbMs, bytes / 1024.0);
     std::printf("  bvh export (its skeleton)       %8.2f ms  (%.0f KiB)\n", bvhMs, bvhBytes / 1024.0);
+    std::printf("  fbx export (mesh + skin + anim) %8.2f ms  (%.0f KiB)\n", fbxMs, fbxBytes / 1024.0);
+    if (fbxReadMs >= 0.0) std::printf("  read that fbx back (assimp)     %8.2f ms\n", fbxReadMs);
     std::printf("  retarget + glb export           %8.2f ms\n", retargetMs + glbMs);
     return 0;
 }

@@ -87,6 +87,8 @@ TEST_CASE("editor: a loaded character is previewed in the viewport instead of th
     REQUIRE(st.loadCharacter(dir / "body.glb"));
     REQUIRE(st.character);
     REQUIRE_FALSE(st.character->mesh.positions.empty());
+    h.frame(2);
+    CHECK(h.screenshot(dir / "preview.png"));  // the whole editor with the preview, to look at
 
     const BodyMesh mesh = buildMannequin(st.exportedMotion().skeleton);
     CharacterPreview preview;
