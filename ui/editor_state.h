@@ -164,9 +164,10 @@ public:
     // (unknown extension, write failures) become messages.
     bool exportMotion(const std::filesystem::path& p, ClipId clip = kNoId);
     bool exportStmcText(const std::filesystem::path& p);  // the document as STMC timeline text
-    // File > Character... (ui/editor_character.cpp): the user's rig (.glb skinned, or .bvh
-    // skeleton; core/io/character.h). While one is loaded, .glb and .bvh exports are retargeted onto
-    // it (a .glb output needs a .glb character); other formats write our skeleton as before.
+    // File > Character... (ui/editor_character.cpp): the user's rig (.glb/.fbx skinned, or .bvh
+    // skeleton; core/io/character.h). While one is loaded, .glb, .fbx and .bvh exports are
+    // retargeted onto it (.glb needs a .glb character, .fbx one with a mesh); other formats write
+    // our skeleton as before. The viewport previews it (ui/character_preview.h).
     std::shared_ptr<const Character> character;
     std::filesystem::path characterPath;
     bool loadCharacter(const std::filesystem::path& p);
