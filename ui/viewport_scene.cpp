@@ -92,7 +92,11 @@ render::Scene buildScene(const EditorState& st, const SceneInputs& in, int frame
                 body.partColor[static_cast<size_t>(p)] = l ? laneLinear(l->color) * 0.85f + vec3(0.08f) : vec3(0.45f, 0.42f, 0.40f);
             }
         }
-        scene.bodies.push_back(body);
+        const bool preview = in.character && in.character->active();
+        if (preview)
+            in.character->appendLines(f, scene.lines);
+        else
+            scene.bodies.push_back(body);
         if (compare) {
             // The parent overlaps the body: its pelvis is moved over the ground to where the
             // body's is at this frame, so the two differ only in pose (an edit that walks
