@@ -752,6 +752,7 @@ std::vector<std::string> browserExtensions(FileAction a) {
         case FileAction::SaveAs: return {".json"};
         case FileAction::ImportMotion: return {".bvh", ".json", ".glb", ".npz"};
         case FileAction::ImportSmpl: return {".npz"};
+        case FileAction::LoadCharacter: return {".glb", ".fbx", ".bvh"};
         case FileAction::ImportStmcAdd:
         case FileAction::ImportStmcReplace:
         case FileAction::ExportStmc: return {".txt"};
@@ -984,7 +985,7 @@ void EditorApp::modals() {
             case FileAction::SaveAs: what = "Save project as"; break;
             case FileAction::ImportMotion: what = "Import motion (.bvh, .json, .glb, .npz) onto the current lane"; break;
             case FileAction::ImportSmpl: what = "Import an SMPL body model (.npz): replaces the drawn body"; break;
-            case FileAction::LoadCharacter: what = "Character (.glb skinned or .bvh skeleton): .glb/.bvh exports are retargeted onto it"; break;
+            case FileAction::LoadCharacter: what = "Character (.glb or .fbx skinned, .bvh skeleton): exports are retargeted onto it"; break;
             case FileAction::ImportStmcAdd: what = "Import STMC timeline text: its lanes are added (one undo step)"; break;
             case FileAction::ImportStmcReplace: what = "Import STMC timeline text (replaces the project)"; break;
             case FileAction::ExportMotion: what = "Export motion (.json .bvh .glb .fbx .npz, by extension)"; break;
