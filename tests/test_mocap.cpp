@@ -412,6 +412,40 @@ TEST_CASE("mocap walk from the committed library keeps the captured trunk motion
     }
 }
 
+TEST_CASE("mocap run and jog from the committed library: no knee pop beyond the captured runs' largest") {
+    std::string note;
+    auto db = mocap::loadLibrary({}, &note);
+    if (!db) {
+        MESSAGE("skipped: " << note);
+        return;
+    }
+    mocap::MocapModel mm(db);
+    for (const char* gait : {"run", "jog"}) {
+        for (uint32_t seed = 1; seed <= 3; ++seed) {
+            CAPTURE(gait);
+            CAPTURE(seed);
+            model::StepRequest r;
+            r.spec = spec(gait);
+            r.duration = 6.0f;
+            r.seed = seed;
+            auto out = mm.generate(r);
+            REQUIRE(out);
+            // The library has few fast frames: a run borrows brisk walks (toe-off 31 deg/frame)
+            // and jumps often; before the leg rate limit it popped 31 (run) and 59 (jog) deg/frame.
+            metrics::Figures f = metrics::measureNaturalness(out->motion, partBit(Part::Head));
+            CHECK(f[static_cast<int>(metrics::Figure::KneeStepMax)] <= 20.7f);  // real runs: 16.4-20.7
+            float worst = 0;
+            const auto& fr = out->motion.frames;
+            for (size_t i = 1; i < fr.size(); ++i)
+                for (int j : {LeftHip, RightHip, LeftKnee, RightKnee, LeftAnkle, RightAnkle}) {
+                    float d = std::min(1.0f, std::fabs(glm::dot(fr[i - 1].rot[j], fr[i].rot[j])));
+                    worst = std::max(worst, glm::degrees(2.0f * std::acos(d)));
+                }
+            CHECK(worst <= 20.5f);
+        }
+    }
+}
+
 TEST_CASE("the committed library: what auto sends to mocap stays an upright walker at every length") {
     std::string note;
     auto db = mocap::loadLibrary({}, &note);

@@ -169,9 +169,29 @@ Pose fromCanonical(const Pose& c, float h, const vec3& o) {
     return w;
 }
 
+// Caps how far each leg joint (hips, knees, ankles) turns in one frame, carrying the rest over to
+// the next frames, so the leg never snaps. What snapped without it (bench --naturalness, mocap run
+// and jog): toe-off in the brisk walks a fast gait has to borrow (07_12: 31 deg/frame at 30 fps)
+// played up to 1.15x fast, the foot lock's IK releasing on top of that, and the first jumps away
+// from a standing start (46-59 deg/frame on a jog). Applied after foot locking, the last pose change.
+void limitLegRates(Motion& m, float maxStep) {
+    static constexpr int kLeg[] = {LeftHip, RightHip, LeftKnee, RightKnee, LeftAnkle, RightAnkle};
+    for (int f = 1; f < m.numFrames(); ++f) {
+        for (int j : kLeg) {
+            const quat& prev = m.frames[f - 1].rot[j];
+            quat& cur = m.frames[f].rot[j];
+            float d = std::min(1.0f, std::fabs(glm::dot(prev, cur)));
+            float angle = 2.0f * std::acos(d);
+            if (angle > maxStep) cur = normalizeSafe(slerpShortest(prev, cur, maxStep / angle));
+        }
+    }
+}
+
 // Finishes a canonical motion: blends in from the start pose, places it in the world, locks the feet.
 // `contacts` (one per frame, from the database's captured clips) are pinned by foot locking.
-Motion finish(std::vector<Pose> frames, std::vector<FootContact> contacts, const Pose& startCan, float blendIn, float h0, const vec3& org) {
+// `legStep` > 0: the most a leg joint may turn in one frame (radians, see limitLegRates).
+Motion finish(std::vector<Pose> frames, std::vector<FootContact> contacts, const Pose& startCan, float blendIn, float h0, const vec3& org,
+              float legStep = 0.0f) {
     int nb = std::min(static_cast<int>(frames.size()) - 1, static_cast<int>(std::lround(std::max(0.0f, blendIn) * kDefaultFps)));
     for (int f = 0; f < nb; ++f) frames[f] = lerpPose(startCan, frames[f], smoothstep((f + 1.0f) / (nb + 1.0f)));
     Motion m;
@@ -180,6 +200,7 @@ Motion finish(std::vector<Pose> frames, std::vector<FootContact> contacts, const
     sanitize(m);
     m.contacts = contacts.size() == m.frames.size() ? std::move(contacts) : rig::detectContacts(m);
     rig::lockFeet(m, 4);
+    if (legStep > 0) limitLegRates(m, legStep);
     rig::clampToGround(m);
     return m;
 }
@@ -455,7 +476,7 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
     }
     gStats.searchMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     model::StepMotion sm;
-    sm.motion = finish(std::move(out), std::move(contacts), startCan, req.blendIn, h0, org);
+    sm.motion = finish(std::move(out), std::move(contacts), startCan, req.blendIn, h0, org, glm::radians(opt_.maxLegStepDeg));
     sm.parts = req.spec.parts ? req.spec.parts : kAllParts;
     sm.model = id();
     return sm;

@@ -14,6 +14,9 @@ namespace mar::mocap {
 struct MatchOptions {
     int searchEvery = 5;            // frames between searches
     float blendTime = 0.25f;        // inertialization decay, seconds
+    // Most a hip, knee or ankle turns in one 30 fps frame (0 = no limit): the captured runs'
+    // largest one-frame knee change is 20.7 deg (02_03), the walks' 31 deg.
+    float maxLegStepDeg = 20.0f;
 };
 
 class MocapModel final : public model::MotionModel {
