@@ -2,6 +2,7 @@
 // `marionette library info FILE.mdb`: the motion database of the "mocap" model (DESIGN §5b).
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <sstream>
@@ -51,6 +52,18 @@ int info(const std::string& file) {
     int match = 0;
     for (auto m : db->matchable) match += m;
     std::printf("  locomotion matching: %d of %d frames\n", match, db->totalFrames());
+    // How fast the matchable data goes (root ground speed over +-4 frames): what a run can match.
+    int bySpeed[4] = {0, 0, 0, 0};  // < 1, 1-2, 2-3, >= 3 m/s
+    for (int g = 0; g < db->totalFrames(); ++g) {
+        if (!db->matchable[g]) continue;
+        const auto& c = db->clips[db->frameClip[g]];
+        int i = db->frameIndex[g], a = std::max(0, i - 4), b = std::min(c.numFrames() - 1, i + 4);
+        if (b <= a) continue;
+        float v = std::hypot(c.frames[b].root.x - c.frames[a].root.x, c.frames[b].root.z - c.frames[a].root.z) * 30.0f / (b - a);
+        bySpeed[std::min(3, static_cast<int>(v))]++;
+    }
+    std::printf("  matchable by speed: %d under 1 m/s, %d at 1-2, %d at 2-3, %d at 3 m/s or more (mirrors included)\n",
+                bySpeed[0], bySpeed[1], bySpeed[2], bySpeed[3]);
     return 0;
 }
 

@@ -89,6 +89,8 @@ struct RealClip {
     bool inDatabase = false;  // a trial the committed database holds (the mocap model may play it)
 };
 
+bool isGait(const std::string& action) { return action == "walk" || action == "run" || action == "jog"; }
+
 PartSet freePartsOf(const std::string& action) {
     const ActionInfo* info = actionCatalog().find(action);
     if (!info) return 0;
@@ -126,7 +128,7 @@ void collectReal(const fs::path& dir, const std::vector<std::string>& only, std:
             std::printf("  %s: not imported: %s\n", p.filename().string().c_str(), m.message().c_str());
             continue;
         }
-        out.push_back({stem, action, metrics::measureNaturalness(*m, freePartsOf(action)), inDatabase});
+        out.push_back({stem, action, metrics::measureNaturalness(*m, freePartsOf(action), isGait(action)), inDatabase});
     }
 }
 
@@ -150,7 +152,7 @@ Ours measureOurs(const model::MotionModel& mdl, const std::string& action, const
     Ours o;
     ActionSpec spec;
     spec.action = action;
-    bool gait = action == "walk" || action == "run" || action == "jog";
+    bool gait = isGait(action);
     std::array<double, metrics::kNumFigures> sum{};
     std::array<int, metrics::kNumFigures> cnt{};
     for (int s = 1; s <= kSeeds; ++s) {
@@ -163,7 +165,7 @@ Ours measureOurs(const model::MotionModel& mdl, const std::string& action, const
             o.note = out.message();
             return o;
         }
-        metrics::Figures f = metrics::measureNaturalness(out->motion, freePartsOf(action));
+        metrics::Figures f = metrics::measureNaturalness(out->motion, freePartsOf(action), gait);
         for (int k = 0; k < metrics::kNumFigures; ++k) {
             if (!std::isfinite(f[k])) continue;
             sum[k] += f[k];

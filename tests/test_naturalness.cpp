@@ -63,6 +63,30 @@ TEST_CASE("naturalness: a still body has no gait, no motion of free parts, no sl
     CHECK(std::isnan(fig(measureNaturalness(standing(1)), Figure::Speed)));
 }
 
+TEST_CASE("naturalness: a steady gait's speed variation leaves out the start and the stop") {
+    // The synthetic walk (+-20% within a stride, 1 m/s), preceded by 1 s of standing that ramps
+    // up over 0.5 s and followed by an abrupt stop: what a generated gait looks like, while a
+    // captured run is all steady.
+    Motion walk = synthWalk(), m = standing(30 + walk.numFrames() + 30);
+    const int n = walk.numFrames();
+    const float pre = 0.25f;  // metres covered by the ramp (0 -> 1 m/s over 0.5 s)
+    for (int f = 0; f < m.numFrames(); ++f) {
+        float t = f / m.fps;
+        if (f < 30) {
+            m.frames[f].root.z = t < 0.5f ? 0.0f : (t - 0.5f) * (t - 0.5f);
+        } else {
+            const Pose& w = walk.frames[std::min(f - 30, n - 1)];
+            if (f - 30 < n) m.frames[f] = w;
+            m.frames[f].root.z = pre + w.root.z;
+        }
+    }
+    float all = fig(measureNaturalness(m), Figure::SpeedVariation);
+    float steady = fig(measureNaturalness(m, 0, true), Figure::SpeedVariation);
+    float ref = fig(measureNaturalness(walk), Figure::SpeedVariation);
+    CHECK(all > ref + 5.0f);  // the start and the stop inflate it
+    CHECK(steady == doctest::Approx(ref).epsilon(0.15));
+}
+
 TEST_CASE("naturalness: the gait figures of a synthetic walk are those it was built with") {
     Figures f = measureNaturalness(synthWalk(), partBit(Part::Head));
     CHECK(fig(f, Figure::Speed) == doctest::Approx(1.0f).epsilon(0.05));

@@ -130,7 +130,7 @@ std::vector<int> stepFrames(const Motion& m, const std::vector<JointPositions>& 
     return merged;
 }
 
-Figures measureNaturalness(const Motion& m, PartSet freeParts) {
+Figures measureNaturalness(const Motion& m, PartSet freeParts, bool steadyGait) {
     Figures out;
     out.fill(NAN);
     const int n = m.numFrames();
@@ -165,9 +165,21 @@ Figures measureNaturalness(const Motion& m, PartSet freeParts) {
     if (std::isfinite(stepRate) && speed > 0.3f) {
         set(Figure::Cadence, 60.0f * stepRate);
         set(Figure::StepLength, speed / stepRate);
-        std::vector<float> trend = movingAverage(v, stride), rel;
-        for (int f = stride / 2; f < n - stride / 2; ++f)
-            if (trend[f] > 0.3f) rel.push_back(v[f] / trend[f] - 1.0f);
+        // steadyGait: a start or a stop changes the stride average itself, which is no variation
+        // within a stride, and would make a gait that starts from standing incomparable with a
+        // captured steady one.
+        std::vector<float> trend = movingAverage(v, stride), rel, inner;
+        for (int f = stride / 2; f < n - stride / 2; ++f) inner.push_back(trend[f]);
+        const float steady = inner.empty() ? 0.0f : percentile(inner, 0.5f);
+        // A frame counts when the stride around it is all steady (a stop's last steps are not).
+        std::vector<uint8_t> ok(n, 1);
+        if (steadyGait)
+            for (int f = 0; f < n; ++f) ok[f] = std::fabs(trend[f] - steady) <= 0.15f * steady;
+        for (int f = stride / 2; f < n - stride / 2; ++f) {
+            bool use = trend[f] > 0.3f;
+            for (int k = f - stride / 2; use && k <= f + stride / 2; ++k) use = ok[k] != 0;
+            if (use) rel.push_back(v[f] / trend[f] - 1.0f);
+        }
         if (rel.size() >= 5) set(Figure::SpeedVariation, 50.0f * (percentile(rel, 0.95f) - percentile(rel, 0.05f)));
     }
     if (steps.size() >= 2) set(Figure::PelvisBob, 100.0f * detrendedRange(ry, std::max(3, static_cast<int>(std::lround(fps))) | 1));

@@ -47,7 +47,9 @@ using Figures = std::array<float, kNumFigures>;
 // `freeParts`: parts the action does not drive (bit i = Part(i)); 0 = FreeMotion is NaN.
 // Foot contacts are always detected from the motion (ignoring its flags), so real clips and ours
 // are judged alike. An empty or one-frame motion gives all NaN.
-Figures measureNaturalness(const Motion& m, PartSet freeParts = 0);
+// `steadyGait` (walks, runs, jogs): SpeedVariation only where the stride-average speed is within
+// 15% of its median, so a start from standing or a stop is not counted as variation within a stride.
+Figures measureNaturalness(const Motion& m, PartSet freeParts = 0, bool steadyGait = false);
 
 // Building blocks shared with the reference figures of `bench --mocap`.
 // Percentile q in [0, 1] by linear interpolation; NaN for an empty vector.
