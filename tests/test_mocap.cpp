@@ -446,6 +446,39 @@ TEST_CASE("mocap run and jog from the committed library: no knee pop beyond the 
     }
 }
 
+TEST_CASE("mocap circles from the committed library keep walking: a foot stays on the floor") {
+    std::string note;
+    auto db = mocap::loadLibrary({}, &note);
+    if (!db) {
+        MESSAGE("skipped: " << note);
+        return;
+    }
+    mocap::MocapModel mm(db);
+    // Forced (auto does not send circles here): before the no-return rule, every search at the
+    // end of a short island of turning frames jumped back to its start, the body replayed those
+    // frames and the re-applied offsets folded the legs up (lower ankle 0.4-0.7 m off the floor
+    // for the whole circle at 4, 9, 10 and 12 s).
+    for (Direction d : {Direction::Clockwise, Direction::CounterClockwise}) {
+        for (float T : {4.0f, 9.0f, 12.0f}) {
+            CAPTURE(T);
+            model::StepRequest r;
+            r.spec = spec("walk", d);
+            r.duration = T;
+            r.seed = 2;
+            auto out = mm.generate(r);
+            REQUIRE(out);
+            float highestLowerAnkle = 0, lowestPelvis = 1e9f;
+            for (const Pose& p : out->motion.frames) {
+                auto j = jointPositions(out->motion.skeleton, p);
+                highestLowerAnkle = std::max(highestLowerAnkle, std::min(j[LeftAnkle].y, j[RightAnkle].y));
+                lowestPelvis = std::min(lowestPelvis, j[Pelvis].y);
+            }
+            CHECK(highestLowerAnkle < 0.32f);  // a walker's stance ankle: about 0.1-0.25 m
+            CHECK(lowestPelvis > 0.7f);
+        }
+    }
+}
+
 TEST_CASE("the committed library: what auto sends to mocap stays an upright walker at every length") {
     std::string note;
     auto db = mocap::loadLibrary({}, &note);

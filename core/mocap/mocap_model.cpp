@@ -367,13 +367,15 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
         return c;
     };
     // Best matchable frame; with `pick` > 0 the pick-th best distinct clip (seeded variety at the start).
+    // Global frames a search may not return: those just played (see kNoReturn below).
+    int avoidLo = -1, avoidHi = -1;
     auto search = [&](int pick) {
         ++gStats.searches;
         std::vector<std::pair<float, int>> best;  // per clip: (cost, frame), a few best clips
         float bound = 1e30f;
         std::map<int, std::pair<float, int>> perClip;
         for (int g = 0; g < db.totalFrames(); ++g) {
-            if (!db.matchable[g]) continue;
+            if (!db.matchable[g] || (g >= avoidLo && g <= avoidHi)) continue;
             float c = cost(g, pick > 0 ? 1e30f : bound);
             if (pick > 0) {
                 auto& e = perClip.try_emplace(db.frameClip[g], 1e30f, -1).first->second;
@@ -451,7 +453,15 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
             std::copy(db.feature(g), db.feature(g) + 15, q);
             setTrajectory(f);
             float curCost = db.matchable[g] && !atEnd ? cost(g, 1e30f) : 1e30f;
+            // No jump back into the frames just played: at the end of a short matchable island
+            // (a few frames of walking while turning) the best match was its own start again,
+            // every search, which froze the body on those frames while the offsets re-applied
+            // at each jump folded its legs up (a 9 s circle, issue 11).
+            constexpr int kNoReturn = 30;
+            avoidLo = g - std::min(idx, kNoReturn);
+            avoidHi = g - 4;
             auto b = search(0);
+            avoidLo = avoidHi = -1;
             bool near = b.second >= 0 && db.frameClip[b.second] == clip && std::abs(db.frameIndex[b.second] - idx) <= 3;
             if (b.second >= 0 && !near && b.first < curCost * 0.9f) {
                 // Inertialize: the offset from the new source to what would have played now.
