@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/motion/kinematics.h"
 #include "core/rig/anatomy.h"
 #include "core/synth/gesture_kit.h"
 #include "core/synth/synth.h"
@@ -856,29 +857,75 @@ void genPlayGuitar(Kit& k, Motion& m) {
     });
 }
 
+// Right-handed golf swing over the whole body (the catalog gives it the legs and root): an
+// athletic address (knees flexed, hinged at the hips, hips pushed back), a backswing that turns
+// the shoulders ~90 degrees over a ~45 degree hip turn with the hands above the trail shoulder,
+// the weight moving to the trail foot and then, hips first, to the lead foot; a high finish on
+// the lead leg with the trail heel up. The feet stay where they stand (leg IK every frame).
 void genGolfSwing(Kit& k, Motion& m) {
+    const Skeleton& sk = k.c.skel;
     float e = k.end();
-    float sc = std::clamp(k.T / 3.0f, 0.7f, 2.0f) / k.tempo;
-    float tAddr = 0.7f * sc, tSet = tAddr + 0.2f * sc, tTop = tSet + 0.8f * sc;
-    float tImp = tTop + 0.26f / k.tempo, tFin = tImp + 0.3f / k.tempo, tHold = tFin + 0.3f * sc;
-    float tEnd = tHold + 0.7f * sc;
+    float sc = std::clamp(k.T / 4.0f, 0.7f, 2.0f) / k.tempo;
+    float tAddr = 0.7f * sc, tSet = tAddr + 0.25f * sc, tTop = tSet + 0.75f * sc;
+    float tImp = tTop + 0.3f / k.tempo, tFin = tImp + 0.35f / k.tempo, tHold = tFin + 0.45f * sc;
+    float tEnd = tHold + 0.8f * sc;
     fitTimes({&tAddr, &tSet, &tTop, &tImp, &tFin, &tHold, &tEnd}, tEnd, e);
-    float a = k.amp;
-    float hi = k.c.var.uniform(-0.03f, 0.03f);
-    // Grip centre in chest-local WORLD-side coordinates (x + = character's left); right-handed golfer.
+    float a = std::clamp(k.amp, 0.85f, 1.15f);
+    // Seeded style: a shorter or longer backswing, a more or less upright posture, finish height.
+    float hi = k.c.var.uniform(-0.04f, 0.04f), turn = k.c.var.uniform(0.9f, 1.08f) * a;
+    float hinge = k.c.var.uniform(27.0f, 35.0f), fin = k.c.var.uniform(-0.05f, 0.05f);
+    // Grip centre in chest-local WORLD-side coordinates (x + = character's left).
     VTrack grip;
-    FTrack rot, flex, hrot;
-    vec3 addr(0.02f, -0.42f + hi, 0.29f);
-    grip.key(tAddr, addr).key(tSet, addr).key(tTop, vec3(-0.24f, 0.2f + hi, 0.36f))
-        .key(tImp, addr + vec3(0.0f, 0.0f, 0.03f)).key(tFin, vec3(0.28f, 0.24f, 0.3f)).key(tHold, vec3(0.28f, 0.26f, 0.28f));
-    rot.key(tAddr, 0).key(tSet, 0).key(tTop, -55 * a).key(tImp, 10 * a).key(tFin, 55 * a).key(tHold, 58 * a).key(tEnd, 0);
-    flex.key(0.05f, 0).key(tAddr, 26).key(tTop, 24).key(tImp, 26).key(tFin, 8).key(tHold, 6).key(tEnd, 0);
-    hrot.key(tAddr, 0).key(tSet, 0).key(tTop, 45 * a).key(tImp, -6 * a).key(tFin, -10 * a).key(tEnd, 0);
+    vec3 addr(0.03f, -0.44f, 0.27f);
+    grip.key(tAddr, addr).key(tSet, addr + vec3(-0.08f, 0.04f, 0.0f))
+        .key(tTop, vec3(-0.24f, 0.42f + hi, 0.22f)).key(glm::mix(tTop, tImp, 0.55f), vec3(-0.2f, -0.08f, 0.3f))  // the hands drop in front of the trail hip
+        .key(tImp, addr + vec3(0.0f, 0.0f, 0.03f))
+        .key(glm::mix(tImp, tFin, 0.4f), vec3(0.16f, -0.12f, 0.42f))  // both arms extended at the target
+        .key(tFin, vec3(0.14f, 0.44f + fin, 0.24f)).key(tHold, vec3(0.15f, 0.42f + fin, 0.2f));
+    FTrack hip, chest, flex, headYaw, shift, heel;
+    // Hip (pelvis) and chest (over the pelvis) yaw: shoulders = their sum; + = to the left (target).
+    hip.key(0.05f, 0).key(tAddr, 0).key(tSet, -8 * turn).key(tTop, -45 * turn).key(tImp, 30).key(tFin, 72).key(tHold, 74).key(tEnd, 0);
+    chest.key(0.05f, 0).key(tAddr, 0).key(tSet, -10 * turn).key(tTop, -44 * turn).key(tImp, -24).key(tFin, 50).key(tHold, 48).key(tEnd, 0);
+    flex.key(0.05f, 0).key(tAddr, 4).key(tTop, 2).key(tImp, 5).key(tFin, -6).key(tHold, -8).key(tEnd, 0);
+    headYaw.key(0.05f, 0).key(tAddr, 0).key(tTop, 40 * turn).key(tImp, 4).key(tFin, -20).key(tHold, -24).key(tEnd, 0);
+    // Weight: pelvis towards the trail foot (-X) at the top, then past the lead foot (+X).
+    shift.key(0.05f, 0).key(tAddr, 0).key(tTop, -0.04f).key(tImp, 0.06f).key(tFin, 0.1f).key(tHold, 0.1f).key(tEnd, 0);
+    heel.key(0.05f, 0).key(tImp, 0).key(tFin, 1).key(tHold, 1).key(glm::mix(tHold, tEnd, 0.75f), 0);
+    JointPositions j0 = jointPositions(sk, k.c.start);
+    const vec3 ankle0[2] = {j0[LeftAnkle], j0[RightAnkle]};
+    const vec3 pivot0[2] = {solePoints(sk, k.c.start, Side::Left).heel, solePoints(sk, k.c.start, Side::Right).toe};
+    auto g0 = globalRotations(k.c.start);
+    const float heading0[2] = {headingOf(g0[LeftAnkle]), headingOf(g0[RightAnkle])};
+    const vec3 root0 = k.c.start.root;
+    const quat pelvis0 = k.c.start.rot[Pelvis];
+    // Seated (or any other start): the upper body swings alone, the legs keep the start pose.
+    const bool standing = k.c.posture == Posture::Standing;
     k.run(m, [&](Body& b, float t) {
-        float w = window(t, 0.05f, tEnd, tAddr - 0.05f);
-        float headDown = 16.0f * window(t, 0.05f, tImp + 0.1f, tAddr - 0.05f);
-        b.spine(flex.at(t), 0.0f, rot.at(t));
-        b.head(headDown, 0.0f, hrot.at(t));
+        Pose& p = b.pose();
+        float w = window(t, 0.05f, tEnd, tAddr - 0.05f);  // the address posture
+        float hg = hinge * w * (1.0f - 0.75f * heel.at(t));  // stands up into the finish
+        if (!standing) hg = 0.0f;
+        if (standing) p.rot[Pelvis] = normalizeSafe(yawRotation(deg2rad(hip.at(t))) * glm::angleAxis(deg2rad(hg), vec3(1, 0, 0)) * pelvis0);
+        if (standing) p.root = root0 + vec3(shift.at(t), -0.04f * w, -0.06f * w * (1.0f - 0.6f * heel.at(t)));
+        for (Side s : standing ? std::vector<Side>{Side::Left, Side::Right} : std::vector<Side>{}) {
+            int i = s == Side::Right;
+            float up = i == 1 ? heel.at(t) : 0.0f;  // the trail foot rolls onto its ball
+            float open = deg2rad(i == 0 ? 30.0f : 40.0f) * heel.at(t);
+            // The foot turns open about a point that stays on the floor (the lead heel, the trail
+            // ball), so foot locking finds nothing to correct; the trail heel rises about the ball.
+            quat turn = yawRotation(open) * glm::angleAxis(deg2rad(38.0f * up), vec3(1, 0, 0));
+            vec3 an = pivot0[i] + turn * (ankle0[i] - pivot0[i]);
+            // The knees follow the hips part of the way (the lead knee kicks in on the backswing)
+            // and the lead foot pivots open into the finish: the hips stay inside their rotation.
+            float kneeYaw = deg2rad(0.45f * hip.at(t)) - sideSign(s) * 0.1f * w;
+            vec3 kneeDir = yawRotation(kneeYaw) * vec3(0.0f, 0.0f, 1.0f) + vec3(0.35f * up, 0.0f, 0.0f);
+            legIK(sk, p, s, an, glm::normalize(kneeDir));
+            // The trail foot turns on its ball too.
+            setFootOrientation(p, s, heading0[i] + open, -38.0f * up);
+        }
+        b.spine(flex.at(t) + (standing ? 0.0f : 0.6f * hinge * w), -6.0f * w, chest.at(t) + (standing ? 0.0f : 0.5f * hip.at(t)));
+        float headDown = 6.0f * window(t, 0.05f, tImp + 0.1f, tAddr - 0.05f);
+        b.head(headDown, 0.0f, headYaw.at(t) - 0.3f * hip.at(t));  // eyes stay on the ball
         vec3 g = grip.at(t);
         for (Side s : {Side::Left, Side::Right}) {
             // Left hand above the right on the club: 4 cm apart along it.
