@@ -124,3 +124,95 @@ TEST_CASE("golf swing: ~90 degree shoulder turn over a ~45 degree hip turn, hand
     CHECK(maxJointDifference(seeds[0], seeds[1]) > 0.05f);
     CHECK(maxJointDifference(seeds[1], seeds[2]) > 0.05f);
 }
+
+namespace {
+
+struct ThrowFigures {
+    float cockElbowOverShoulder = -1;  // throwing elbow height over its shoulder when cocked, m
+    float cockHandOverShoulder = -1;   // the hand over the shoulder then, m
+    float cockHandBehindHead = -1;     // how far behind the head the hand is then (along the throw), m
+    float stride = 0.0f;               // forward travel of the glove-side ankle, m
+    float shoulderRange = 0.0f;        // range of the shoulder-line yaw, degrees
+    bool releaseInFront = false;       // the hand passes 0.2 m in front of the head, above it
+    bool acrossBody = false;           // after that, below the chest on the far side of the midline
+};
+
+// Right-handed throw towards the facing direction at the first frame.
+ThrowFigures throwFigures(const Motion& m) {
+    ThrowFigures r;
+    auto J = motionJointPositions(m);
+    vec3 fwd = facing(J[0]), left = glm::cross(vec3(0, 1, 0), fwd);
+    // Cocked: the highest hand while it is still behind the shoulder.
+    int cock = -1;
+    float high = -1e9f;
+    for (size_t f = 0; f < J.size(); ++f) {
+        const auto& j = J[f];
+        float z = glm::dot(j[RightWrist] - j[RightShoulder], fwd), y = j[RightWrist].y - j[RightShoulder].y;
+        if (z < 0.0f && y > high) high = y, cock = static_cast<int>(f);
+    }
+    if (cock >= 0) {
+        const auto& j = J[cock];
+        r.cockElbowOverShoulder = j[RightElbow].y - j[RightShoulder].y;
+        r.cockHandOverShoulder = j[RightWrist].y - j[RightShoulder].y;
+        r.cockHandBehindHead = glm::dot(j[Head] - j[RightWrist], fwd);
+        for (size_t f = cock; f < J.size(); ++f) {
+            const auto& q = J[f];
+            if (!r.releaseInFront && glm::dot(q[RightWrist] - q[Head], fwd) > 0.2f && q[RightWrist].y > q[Head].y) r.releaseInFront = true;
+            float mid = glm::dot(q[RightWrist] - 0.5f * (q[LeftHip] + q[RightHip]), left);
+            if (r.releaseInFront && mid > 0.0f && q[RightWrist].y < q[Spine3].y) r.acrossBody = true;
+        }
+    }
+    float lo = 1e9f, hi = -1e9f;
+    for (const auto& j : J) {
+        float y = lineYaw(j, J[0], LeftShoulder, RightShoulder);
+        lo = std::min(lo, y), hi = std::max(hi, y);
+        r.stride = std::max(r.stride, glm::dot(j[LeftAnkle] - J[0][LeftAnkle], fwd));
+    }
+    r.shoulderRange = hi - lo;
+    return r;
+}
+
+void print(const char* what, const ThrowFigures& t) {
+    std::printf("%-10s cock: elbow %+.2f hand %+.2f over the shoulder, %.2f behind the head; stride %.2f m; shoulders %.0f deg; release %d across %d\n",
+                what, t.cockElbowOverShoulder, t.cockHandOverShoulder, t.cockHandBehindHead, t.stride, t.shoulderRange,
+                t.releaseInFront, t.acrossBody);
+}
+
+}  // namespace
+
+TEST_CASE("throw: elbow up and back behind the head, stride with the opposite foot, trunk turn, release in front, across the body") {
+    if (auto dir = sharedDataDir()) {
+        auto r = importAsfAmc(*dir / "cmu" / "124" / "124_01.amc");  // a baseball pitch
+        if (r.isOk()) print("124_01", throwFigures(r.value()));
+    } else {
+        MESSAGE("shared data absent: the real pitch not measured");
+    }
+    const ActionInfo* info = actionCatalog().find("throw");
+    REQUIRE(info);
+    std::vector<Motion> seeds;
+    for (uint32_t seed = 1; seed <= 3; ++seed) {
+        CAPTURE(seed);
+        ActionSpec s = spec("throw");
+        s.params.side = Side::Right;
+        Motion m = synthOrDie(s, seed);
+        ThrowFigures t = throwFigures(m);
+        print(("seed " + std::to_string(seed)).c_str(), t);
+        CHECK(t.cockElbowOverShoulder > -0.08f);  // the elbow up near shoulder height
+        CHECK(t.cockHandOverShoulder > 0.12f);
+        CHECK(t.cockHandBehindHead > 0.0f);       // was a sideways wind-up beside the body
+        CHECK(t.stride > 0.3f);                   // was no step
+        CHECK(t.shoulderRange > 50.0f);
+        CHECK(t.releaseInFront);
+        CHECK(t.acrossBody);
+        // The trail foot pivots on its ball: the toe stays put.
+        auto J = motionJointPositions(m);
+        float toe = 0.0f;
+        for (const auto& j : J) toe = std::max(toe, glm::length(vec2(j[RightFoot].x - J[0][RightFoot].x, j[RightFoot].z - J[0][RightFoot].z)));
+        CHECK(toe < 0.06f);
+        CHECK(rig::largestJointStep(m).deg <= rig::jointStepFlagDeg(info->jointRateDeg));
+        CHECK(rig::maxPenetration(m) < kMaxPenetration);
+        seeds.push_back(std::move(m));
+    }
+    CHECK(maxJointDifference(seeds[0], seeds[1]) > 0.05f);
+    CHECK(maxJointDifference(seeds[1], seeds[2]) > 0.05f);
+}

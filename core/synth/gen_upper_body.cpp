@@ -500,35 +500,93 @@ void genBox(Kit& k, Motion& m) {
     punchSeries(k, m, order, 0.55f / k.tempo, true);
 }
 
+// Overhand throw over the whole body (the catalog gives it the legs and root): the weight
+// goes back as the lead (glove-side) knee lifts and the arm swings down and back up; the lead
+// foot strides towards the target and lands while the hand is cocked behind the head (elbow up
+// at shoulder height, out and back), the hips open first, the chest follows, the hand is released
+// high in front, and the arm follows through across the body to the opposite hip with the trunk
+// bent forward over the lead leg and the trail heel up. Seated, the upper body throws alone.
 void genThrow(Kit& k, Motion& m) {
+    const Skeleton& sk = k.c.skel;
     Side s = k.side == Side::Both ? Side::Right : k.side;
+    Side o = s == Side::Right ? Side::Left : Side::Right;  // glove side: the striding leg
     float sg = sideSign(s);
     float sc = std::clamp(k.T / 2.5f, 0.7f, 2.0f);
     float e = k.end();
-    float tWind = 0.8f * sc / k.tempo, tCock = tWind + 0.2f / k.tempo;
-    float tRel = tCock + 0.2f / k.tempo, tFol = tRel + 0.28f / k.tempo;
+    float tWind = 0.8f * sc / k.tempo, tCock = tWind + 0.22f / k.tempo;
+    float tRel = tCock + 0.16f / k.tempo, tFol = tRel + 0.3f / k.tempo;
     float tBack = tFol + 0.9f * sc / k.tempo;
     fitTimes({&tWind, &tCock, &tRel, &tFol, &tBack}, tBack, e);
     float a = k.amp, hi = k.c.var.uniform(-0.03f, 0.04f);
-    ArmPath arm;
+    float stride = k.c.var.uniform(0.36f, 0.5f), slot = k.c.var.uniform(-0.04f, 0.04f);  // seeded arm slot
+    const vec3 sh = k.shoulder;
+    ArmPath arm, glove;
     arm.key(0.05f, k.rest(s), k.restP(s))
-        .key(tWind, k.pt(vec3(0.36f, 0.32f + hi, -0.3f)), vec3(0.8f, -0.5f, -0.2f))
-        .key(tCock, k.pt(vec3(0.33f, 0.34f + hi, -0.36f)), vec3(0.9f, -0.3f, -0.1f))
-        .key(tRel, 0.5f * glm::normalize(k.pt(vec3(0.12f, 0.5f + hi, 0.36f))), vec3(0.6f, -0.4f, -0.4f))
-        .key(tFol, 0.5f * glm::normalize(k.pt(vec3(-0.12f, -0.3f, 0.4f))), vec3(0.5f, -0.4f, -0.7f))
+        .key(glm::mix(0.05f, tWind, 0.55f), k.pt(sh + vec3(0.2f, -0.45f, -0.2f)), vec3(0.6f, -0.6f, -0.4f))
+        .key(tWind, k.pt(sh + vec3(0.3f, 0.05f + hi, -0.3f)), vec3(0.8f, -0.5f, -0.3f))
+        .key(tCock, k.pt(sh + vec3(0.26f + slot, 0.26f + hi, -0.14f)), vec3(1.0f, -0.15f, -0.35f))
+        .key(tRel, 0.5f * glm::normalize(k.pt(sh + vec3(0.02f, 0.2f + hi, 0.4f))), vec3(0.6f, -0.4f, -0.4f))
+        .key(tFol, k.pt(vec3(-0.24f, -0.32f, 0.5f)), vec3(0.5f, -0.4f, -0.7f))
         .key(tBack, k.rest(s), k.restP(s));
-    FTrack rot, flex, lat;
-    rot.key(0.05f, 0).key(tWind, sg * 34 * a).key(tCock, sg * 36 * a).key(tRel, -sg * 16 * a).key(tFol, -sg * 32 * a).key(tBack, 0);
-    flex.key(0.05f, 0).key(tWind, -8 * a).key(tCock, -9 * a).key(tRel, 10 * a).key(tFol, 26 * a).key(tBack, 0);
+    glove.key(0.05f, k.rest(o), k.restP(o))
+        .key(tWind, k.pt(sh + vec3(0.0f, 0.05f, 0.42f)), vec3(0.7f, -0.7f, 0.0f))   // pointing at the target
+        .key(tCock, k.pt(sh + vec3(0.05f, 0.0f, 0.4f)), vec3(0.8f, -0.6f, 0.0f))
+        .key(tRel, k.pt(vec3(0.24f, -0.12f, 0.2f)), vec3(0.5f, -1.0f, -0.4f))      // pulled in to the chest
+        .key(tFol, k.pt(vec3(0.3f, -0.2f, 0.12f)), vec3(0.4f, -1.0f, -0.5f))
+        .key(tBack, k.rest(o), k.restP(o));
+    FTrack hip, rot, flex, lat, heel;
+    hip.key(0.05f, 0).key(tWind, sg * 30 * a).key(tCock, sg * 12 * a).key(tRel, -sg * 28 * a).key(tFol, -sg * 40 * a).key(tBack, -sg * 8);
+    rot.key(0.05f, 0).key(tWind, sg * 22 * a).key(tCock, sg * 30 * a).key(tRel, -sg * 6 * a).key(tFol, -sg * 18 * a).key(tBack, 0);
+    flex.key(0.05f, 0).key(tWind, -6 * a).key(tCock, -8 * a).key(tRel, 12 * a).key(tFol, 24 * a).key(tBack, 0);
     lat.key(0.05f, 0).key(tWind, sg * 8 * a).key(tRel, -sg * 8 * a).key(tFol, -sg * 4 * a).key(tBack, 0);
+    heel.key(0.05f, 0).key(tRel, 0).key(tFol, 1).key(glm::mix(tFol, tBack, 0.7f), 0);
+    // Lead foot: lifts as the weight goes back, strides towards the target, lands before the release.
+    const bool standing = k.c.posture == Posture::Standing;
+    JointPositions j0 = jointPositions(sk, k.c.start);
+    const int ia = o == Side::Right, ib = s == Side::Right;
+    const vec3 ankle0[2] = {j0[LeftAnkle], j0[RightAnkle]};
+    const vec3 ball0 = solePoints(sk, k.c.start, s).toe;
+    auto g0 = globalRotations(k.c.start);
+    const float heading0[2] = {headingOf(g0[LeftAnkle]), headingOf(g0[RightAnkle])};
+    VTrack lead, root;
+    vec3 land = ankle0[ia] + vec3(0.0f, 0.0f, stride);
+    lead.key(0.05f, ankle0[ia]).key(glm::mix(0.05f, tWind, 0.4f), ankle0[ia])
+        .key(tWind, ankle0[ia] + vec3(0.0f, 0.14f, 0.06f)).key(tCock, land);
+    root.key(0.05f, vec3(0.0f)).key(glm::mix(0.05f, tWind, 0.4f), vec3(0.0f)).key(tWind, vec3(0.0f, -0.03f, -0.05f))
+        .key(tCock, vec3(0.0f, -0.07f, 0.35f * stride)).key(tRel, vec3(0.0f, -0.08f, 0.55f * stride))
+        .key(tFol, vec3(0.0f, -0.1f, 0.75f * stride)).key(tBack, vec3(0.0f, -0.02f, 0.5f * stride));
+    const vec3 root0 = k.c.start.root;
+    const quat pelvis0 = k.c.start.rot[Pelvis];
+    FTrack pitch;
+    pitch.key(0.05f, 0).key(tRel, 8 * a).key(tFol, 22 * a).key(tBack, 0);
     k.run(m, [&](Body& b, float t) {
-        b.spine(flex.at(t), lat.at(t), rot.at(t));
+        Pose& p = b.pose();
+        float hy = hip.at(t);
+        if (standing) {
+            p.rot[Pelvis] = normalizeSafe(yawRotation(deg2rad(hy)) * glm::angleAxis(deg2rad(pitch.at(t)), vec3(1, 0, 0)) * pelvis0);
+            p.root = root0 + root.at(t);
+            // Lead leg: on its path, the knee towards the target; trail foot rolls onto its ball.
+            vec3 kneeA = yawRotation(deg2rad(0.5f * hy)) * vec3(0.0f, 0.0f, 1.0f);
+            legIK(sk, p, o, lead.at(t), kneeA);
+            setFootOrientation(p, o, heading0[ia], 0.0f);
+            float up = heel.at(t), open = deg2rad(-sg * 50.0f) * up;
+            quat turn = yawRotation(open) * glm::angleAxis(deg2rad(40.0f * up), vec3(1, 0, 0));
+            vec3 an = ball0 + turn * (ankle0[ib] - ball0);
+            vec3 kneeB = yawRotation(deg2rad(0.6f * hy)) * vec3(0.0f, 0.0f, 1.0f);
+            legIK(sk, p, s, an, kneeB);
+            setFootOrientation(p, s, heading0[ib] + open, -40.0f * up);
+        }
+        b.spine(flex.at(t) + (standing ? 0.0f : pitch.at(t)), lat.at(t), rot.at(t) + (standing ? 0.0f : 0.5f * hy));
+        b.head(-0.3f * flex.at(t), 0.0f, -0.6f * (rot.at(t) + hy));  // eyes stay on the target
         vec3 v, pole;
         arm.at(t, v, pole);
         float cock = window(t, tWind - 0.2f, tRel, 0.15f);
         b.collar(s, 10.0f * cock, 0.0f);
         b.arm(s, v, pole);
         b.wrist(s, -30.0f * cock, 0.0f);  // wrist laid back before release
+        glove.at(t, v, pole);
+        b.arm(o, v, pole);
+        b.palm(o, vec3(0.0f, -0.3f, 1.0f), window(t, 0.05f, tRel, 0.3f));
     });
 }
 
