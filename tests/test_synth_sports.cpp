@@ -216,3 +216,35 @@ TEST_CASE("throw: elbow up and back behind the head, stride with the opposite fo
     CHECK(maxJointDifference(seeds[0], seeds[1]) > 0.05f);
     CHECK(maxJointDifference(seeds[1], seeds[2]) > 0.05f);
 }
+
+TEST_CASE("shrug: both shoulders rise 3-6 cm together, the head stays level, the free parts breathe") {
+    std::vector<Motion> seeds;
+    for (uint32_t seed = 1; seed <= 3; ++seed) {
+        CAPTURE(seed);
+        Motion m = synthOrDie(spec("shrug"), seed);
+        auto J = motionJointPositions(m);
+        float riseL = 0.0f, riseR = 0.0f, tilt = 0.0f, pelvis = 0.0f;
+        for (size_t f = 0; f < J.size(); ++f) {
+            const auto& j = J[f];
+            riseL = std::max(riseL, j[LeftShoulder].y - J[0][LeftShoulder].y);
+            riseR = std::max(riseR, j[RightShoulder].y - J[0][RightShoulder].y);
+            // Head roll: the head's up axis leaning sideways (against the body's left).
+            vec3 up = globalRotations(m.frames[f])[Head] * vec3(0, 1, 0);
+            vec3 left = glm::cross(vec3(0, 1, 0), facing(j));
+            tilt = std::max(tilt, std::abs(rad2deg(std::asin(std::clamp(glm::dot(up, left), -1.0f, 1.0f)))));
+            pelvis = std::max(pelvis, glm::length(j[Pelvis] - J[0][Pelvis]));
+        }
+        std::printf("shrug seed %u: shoulders +%.3f / +%.3f m, head roll %.1f deg, pelvis moves %.3f m\n", seed, riseL, riseR, tilt, pelvis);
+        CHECK(riseL > 0.03f);
+        CHECK(riseL < 0.065f);
+        CHECK(riseR > 0.03f);
+        CHECK(riseR < 0.065f);
+        CHECK(std::abs(riseL - riseR) < 0.015f);
+        CHECK(tilt < 6.0f);         // was up to 10 degrees of seeded head tilt
+        CHECK(pelvis > 0.002f);     // not frozen: breathing / sway on the free parts
+        CHECK(rig::largestJointStep(m).deg <= rig::kMaxJointStepDeg);
+        seeds.push_back(std::move(m));
+    }
+    CHECK(maxJointDifference(seeds[0], seeds[1]) > 0.03f);
+    CHECK(maxJointDifference(seeds[1], seeds[2]) > 0.03f);
+}

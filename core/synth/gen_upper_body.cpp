@@ -694,20 +694,31 @@ void genPushPull(Kit& k, Motion& m, bool push) {
     });
 }
 
+// Both shoulders up 3-6 cm with the head level (a small chin tuck, no tilt). The seed picks the
+// style: palms turned up and out ("who knows", at a seeded width), or arms left hanging, and how
+// high and how long; the free parts (legs, trunk) keep breathing through the whole-body layer.
 void genShrug(Kit& k, Motion& m) {
     Env env = gestureEnv(k, 0.4f, 0.6f);
-    float hold = std::min(0.35f, 0.4f * env.window());
+    float hold = std::min(k.c.var.uniform(0.2f, 0.45f), 0.4f * env.window());
     Env up{env.a0, env.a1, env.a1 + hold, env.a1 + hold + (env.r1 - env.r0)};
-    float E = std::clamp(24.0f * k.amp, 8.0f, 28.0f);
-    float tilt = k.c.var.uniform(-10.0f, 10.0f);
+    float E = std::clamp(k.c.var.uniform(30.0f, 38.0f) * k.amp, 12.0f, 40.0f);
+    float tilt = k.c.var.uniform(-3.0f, 3.0f);
+    bool palmsUp = k.c.var.uniform(0.0f, 1.0f) < 0.65f;
+    float width = k.c.var.uniform(0.26f, 0.38f);
+    float lag = k.c.var.uniform(0.0f, 0.06f);  // one shoulder a little behind the other
     k.run(m, [&](Body& b, float t) {
         float w = up(t);
-        b.head(-4.0f * w, tilt * w, 0.0f);
+        b.head(-3.0f * w, tilt * w, 0.0f);
         for (Side s : {Side::Left, Side::Right}) {
-            b.collar(s, E * w, 4.0f * w);
-            vec3 g = k.pt(vec3(0.32f, -0.26f + 0.05f * w, 0.2f));
-            b.arm(s, sweep(k.rest(s), g, w), mixDir(k.restP(s), vec3(0.3f, -0.6f, -1.0f), w));
-            b.palm(s, {0.2f, 1.0f, 0.2f}, w);  // palms up: "who knows"
+            float ws = s == Side::Left ? w : up(t - lag);
+            b.collar(s, E * ws, 4.0f * ws);
+            if (palmsUp) {
+                vec3 g = k.pt(vec3(width, -0.26f + 0.05f * ws, 0.2f));
+                b.arm(s, sweep(k.rest(s), g, ws), mixDir(k.restP(s), vec3(0.3f, -0.6f, -1.0f), ws));
+                b.palm(s, {0.2f, 1.0f, 0.2f}, ws);  // palms up: "who knows"
+            } else {
+                b.arm(s, k.rest(s), k.restP(s));    // the arms hang and ride up with the shoulders
+            }
         }
     });
 }
