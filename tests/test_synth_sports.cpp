@@ -12,6 +12,7 @@
 #include "core/plan/catalog.h"
 #include "core/rig/foot_contact.h"
 #include "core/rig/joint_rate.h"
+#include "core/synth/pose_keys.h"
 #include "synth_checks.h"
 #include "support.h"
 
@@ -247,4 +248,85 @@ TEST_CASE("shrug: both shoulders rise 3-6 cm together, the head stays level, the
     }
     CHECK(maxJointDifference(seeds[0], seeds[1]) > 0.03f);
     CHECK(maxJointDifference(seeds[1], seeds[2]) > 0.03f);
+}
+
+namespace {
+// Angle (degrees) between the shoulder->hip and hip->ankle lines: 0 = a straight body line.
+float bodyLineBend(const JointPositions& j) {
+    vec3 sh = 0.5f * (j[LeftShoulder] + j[RightShoulder]), hip = 0.5f * (j[LeftHip] + j[RightHip]), an = 0.5f * (j[LeftAnkle] + j[RightAnkle]);
+    return rad2deg(std::acos(std::clamp(glm::dot(glm::normalize(hip - sh), glm::normalize(an - hip)), -1.0f, 1.0f)));
+}
+// The trunk's angle from vertical-inverted (0 = pelvis straight above the shoulders).
+float fromInverted(const JointPositions& j) {
+    vec3 sh = 0.5f * (j[LeftShoulder] + j[RightShoulder]), hip = 0.5f * (j[LeftHip] + j[RightHip]);
+    return rad2deg(std::acos(std::clamp(glm::normalize(hip - sh).y, -1.0f, 1.0f)));
+}
+}  // namespace
+
+TEST_CASE("push-up: a straight body line, the chest near the floor at the bottom, hands under the shoulders") {
+    for (uint32_t seed = 1; seed <= 3; ++seed) {
+        CAPTURE(seed);
+        Motion m = synthOrDie(spec("push_up"), seed);
+        auto J = motionJointPositions(m);
+        // Bottom: the lowest chest while both hands are on the floor and the body is horizontal.
+        int bottom = -1;
+        for (size_t f = 0; f < J.size(); ++f) {
+            const auto& j = J[f];
+            bool plank = std::max(j[LeftWrist].y, j[RightWrist].y) < 0.12f && std::abs(j[Spine3].y - j[Pelvis].y) < 0.25f &&
+                         std::max(j[LeftKnee].y, j[RightKnee].y) > 0.1f;
+            if (plank && (bottom < 0 || j[Spine3].y < J[bottom][Spine3].y)) bottom = static_cast<int>(f);
+        }
+        REQUIRE(bottom >= 0);
+        const auto& j = J[bottom];
+        vec3 sh = 0.5f * (j[LeftShoulder] + j[RightShoulder]), wr = 0.5f * (j[LeftWrist] + j[RightWrist]);
+        float under = glm::length(vec2(sh.x - wr.x, sh.z - wr.z));
+        float bend = 0.0f;
+        // The body line over the plank frames: hands down, both legs back and straight.
+        auto straight = [](const JointPositions& q, int h, int k, int a) {
+            return glm::length(q[h] - q[a]) > 0.97f * (glm::length(q[h] - q[k]) + glm::length(q[k] - q[a]));
+        };
+        for (const auto& q : J)
+            if (std::max(q[LeftWrist].y, q[RightWrist].y) < 0.12f && std::max(q[LeftKnee].y, q[RightKnee].y) > 0.1f &&
+                straight(q, LeftHip, LeftKnee, LeftAnkle) && straight(q, RightHip, RightKnee, RightAnkle))
+                bend = std::max(bend, bodyLineBend(q));
+        std::printf("push-up seed %u: chest %.2f m at the bottom, hands %.2f m from under the shoulders, body line bend %.0f deg\n", seed,
+                    j[Spine3].y, under, bend);
+        CHECK(j[Spine3].y < 0.28f);  // was 0.32 m (elbows 95 deg, the body still tilted)
+        CHECK(under < 0.15f);
+        CHECK(bend < 20.0f);
+        CHECK(rig::maxPenetration(m) < kMaxPenetration);
+        CHECK(rig::largestJointStep(m).deg <= rig::kMaxJointStepDeg);
+    }
+}
+
+TEST_CASE("handstand and cartwheel: hands on the floor while inverted, the body through the vertical, nothing under the floor") {
+    for (const char* id : {"handstand", "cartwheel"}) {
+        std::vector<Motion> seeds;
+        for (uint32_t seed = 1; seed <= 3; ++seed) {
+            CAPTURE(id);
+            CAPTURE(seed);
+            Motion m = synthOrDie(spec(id), seed);
+            auto J = motionJointPositions(m);
+            float best = 180.0f, handsWhenInverted = 0.0f;
+            int inverted = 0;
+            for (const auto& j : J) {
+                float a = fromInverted(j);
+                best = std::min(best, a);
+                if (a < 30.0f) {
+                    ++inverted;
+                    handsWhenInverted = std::max(handsWhenInverted, std::min(j[LeftWrist].y, j[RightWrist].y));
+                }
+            }
+            float lowest = 1e9f;
+            for (const Pose& p : m.frames) lowest = std::min(lowest, synth::keys::lowestBodyPoint(m.skeleton, p));
+            std::printf("%s seed %u: closest to inverted %.0f deg, %d frames within 30 deg, supporting hand up to %.3f m, lowest point %.3f m\n",
+                        id, seed, best, inverted, handsWhenInverted, lowest);
+            CHECK(best < 15.0f);
+            CHECK(inverted >= 3);
+            CHECK(handsWhenInverted < 0.1f);  // a hand holds the body up whenever it is upside down
+            CHECK(lowest > -0.02f);
+            seeds.push_back(std::move(m));
+        }
+        CHECK(maxJointDifference(seeds[0], seeds[1]) > 0.03f);
+    }
 }

@@ -925,7 +925,7 @@ void genPushUp(GenContext& c, Motion& m) {
     int n = c.spec.params.count ? std::clamp(*c.spec.params.count, 1, 100)
                                 : std::max(1, static_cast<int>(std::floor((q.remaining() - 0.3f) / (per * q.pace))));
     q.pace = q.fit(n * per);
-    float depth = std::clamp(95.0f * q.amp, 60.0f, 110.0f);
+    float depth = std::clamp(105.0f * q.amp, 85.0f, 115.0f);
     for (int i = 0; i < n; ++i) {
         q.add(0.65f * q.pace, plankAngles(depth), kPalms | kFeet, Ease::MinJerk);
         q.add(0.5f * q.pace, plankAngles(0.0f), kPalms | kFeet, Ease::MinJerk);
@@ -1071,7 +1071,10 @@ void genCartwheel(GenContext& c, Motion& m) {
     float sg = sideSign(lead);  // +1 travels to +X (the left)
     q.pace = q.fit(2.4f, 0.1f);
     float P = q.pace;
-    auto armsV = [](BodyAngles& b, float spread) {
+    // Seeded style: how wide the legs split over the top, how wide the arms, the landing knee.
+    const float split = c.var.uniform(38.0f, 54.0f), wide = c.var.uniform(-0.1f, 0.1f), landKnee = c.var.uniform(12.0f, 28.0f);
+    auto armsV = [wide](BodyAngles& b, float spread) {
+        spread += wide;
         for (int i = 0; i < 2; ++i) {
             b.arm[i].relaxed = false;
             b.arm[i].dir = vec3(i == 0 ? spread : -spread, 1.0f, 0.05f);
@@ -1105,14 +1108,14 @@ void genCartwheel(GenContext& c, Motion& m) {
     BodyAngles inv = standAngles();
     armsV(inv, 0.3f);
     inv.roll = 180.0f * sg;
-    for (LegAngles& l : inv.leg) l.abd = 45.0f, l.knee = 4.0f, l.flat = false, l.ankle = -30.0f, l.hip = 4.0f, l.rot = 0.0f;
+    for (LegAngles& l : inv.leg) l.abd = split, l.knee = 4.0f, l.flat = false, l.ankle = -30.0f, l.hip = 4.0f, l.rot = 0.0f;
     q.add(0.35f * P, inv, kPalms, Ease::Linear);
     BodyAngles foot1 = standAngles();
     armsV(foot1, 0.5f);
     foot1.roll = 235.0f * sg;
     foot1.spineBend = -40.0f * sg;  // the landing leg reaches the floor by bending the trunk
-    foot1.L(tr).abd = 48.0f;
-    foot1.L(tr).knee = 20.0f;
+    foot1.L(tr).abd = split + 3.0f;
+    foot1.L(tr).knee = landKnee;
     foot1.L(lead).abd = 40.0f;
     foot1.L(lead).flat = false;
     q.add(0.35f * P, foot1, palm(tr) | sole(tr), Ease::Linear);

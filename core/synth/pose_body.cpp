@@ -63,7 +63,7 @@ BodyAngles quadrupedAngles() { return keyPoseTable().get("quadruped"); }
 BodyAngles plankAngles(float elbow) {
     float e = std::clamp(elbow / 90.0f, 0.0f, 1.2f);
     BodyAngles b;
-    b.pitch = 68.0f + 14.0f * e;
+    b.pitch = 68.0f + 18.0f * e;  // the body comes down level: the chest near the floor at the bottom
     b.spineFlex = 0.0f;
     b.neckFlex = -22.0f;
     for (int i = 0; i < 2; ++i) {
