@@ -307,10 +307,11 @@ TEST_CASE("handstand and cartwheel: hands on the floor while inverted, the body 
             CAPTURE(seed);
             Motion m = synthOrDie(spec(id), seed);
             auto J = motionJointPositions(m);
-            float best = 180.0f, handsWhenInverted = 0.0f;
+            float best = 180.0f, handsWhenInverted = 0.0f, head = 0.0f;
             int inverted = 0;
             for (const auto& j : J) {
                 float a = fromInverted(j);
+                if (a < best) head = j[Head].y;
                 best = std::min(best, a);
                 if (a < 30.0f) {
                     ++inverted;
@@ -319,8 +320,9 @@ TEST_CASE("handstand and cartwheel: hands on the floor while inverted, the body 
             }
             float lowest = 1e9f;
             for (const Pose& p : m.frames) lowest = std::min(lowest, synth::keys::lowestBodyPoint(m.skeleton, p));
-            std::printf("%s seed %u: closest to inverted %.0f deg, %d frames within 30 deg, supporting hand up to %.3f m, lowest point %.3f m\n",
-                        id, seed, best, inverted, handsWhenInverted, lowest);
+            std::printf("%s seed %u: closest to inverted %.0f deg (head %.2f m up), %d frames within 30 deg, supporting hand up to %.3f m, lowest point %.3f m\n",
+                        id, seed, best, head, inverted, handsWhenInverted, lowest);
+            CHECK(head > 0.15f);  // the arms hold the head off the floor
             CHECK(best < 15.0f);
             CHECK(inverted >= 3);
             CHECK(handsWhenInverted < 0.1f);  // a hand holds the body up whenever it is upside down
