@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/motion/kinematics.h"
 #include "core/rig/anatomy.h"
 #include "core/synth/gesture_kit.h"
 #include "core/synth/synth.h"
@@ -499,35 +500,93 @@ void genBox(Kit& k, Motion& m) {
     punchSeries(k, m, order, 0.55f / k.tempo, true);
 }
 
+// Overhand throw over the whole body (the catalog gives it the legs and root): the weight
+// goes back as the lead (glove-side) knee lifts and the arm swings down and back up; the lead
+// foot strides towards the target and lands while the hand is cocked behind the head (elbow up
+// at shoulder height, out and back), the hips open first, the chest follows, the hand is released
+// high in front, and the arm follows through across the body to the opposite hip with the trunk
+// bent forward over the lead leg and the trail heel up. Seated, the upper body throws alone.
 void genThrow(Kit& k, Motion& m) {
+    const Skeleton& sk = k.c.skel;
     Side s = k.side == Side::Both ? Side::Right : k.side;
+    Side o = s == Side::Right ? Side::Left : Side::Right;  // glove side: the striding leg
     float sg = sideSign(s);
     float sc = std::clamp(k.T / 2.5f, 0.7f, 2.0f);
     float e = k.end();
-    float tWind = 0.8f * sc / k.tempo, tCock = tWind + 0.2f / k.tempo;
-    float tRel = tCock + 0.2f / k.tempo, tFol = tRel + 0.28f / k.tempo;
+    float tWind = 0.8f * sc / k.tempo, tCock = tWind + 0.22f / k.tempo;
+    float tRel = tCock + 0.16f / k.tempo, tFol = tRel + 0.3f / k.tempo;
     float tBack = tFol + 0.9f * sc / k.tempo;
     fitTimes({&tWind, &tCock, &tRel, &tFol, &tBack}, tBack, e);
     float a = k.amp, hi = k.c.var.uniform(-0.03f, 0.04f);
-    ArmPath arm;
+    float stride = k.c.var.uniform(0.36f, 0.5f), slot = k.c.var.uniform(-0.04f, 0.04f);  // seeded arm slot
+    const vec3 sh = k.shoulder;
+    ArmPath arm, glove;
     arm.key(0.05f, k.rest(s), k.restP(s))
-        .key(tWind, k.pt(vec3(0.36f, 0.32f + hi, -0.3f)), vec3(0.8f, -0.5f, -0.2f))
-        .key(tCock, k.pt(vec3(0.33f, 0.34f + hi, -0.36f)), vec3(0.9f, -0.3f, -0.1f))
-        .key(tRel, 0.5f * glm::normalize(k.pt(vec3(0.12f, 0.5f + hi, 0.36f))), vec3(0.6f, -0.4f, -0.4f))
-        .key(tFol, 0.5f * glm::normalize(k.pt(vec3(-0.12f, -0.3f, 0.4f))), vec3(0.5f, -0.4f, -0.7f))
+        .key(glm::mix(0.05f, tWind, 0.55f), k.pt(sh + vec3(0.2f, -0.45f, -0.2f)), vec3(0.6f, -0.6f, -0.4f))
+        .key(tWind, k.pt(sh + vec3(0.3f, 0.05f + hi, -0.3f)), vec3(0.8f, -0.5f, -0.3f))
+        .key(tCock, k.pt(sh + vec3(0.26f + slot, 0.26f + hi, -0.14f)), vec3(1.0f, -0.15f, -0.35f))
+        .key(tRel, 0.5f * glm::normalize(k.pt(sh + vec3(0.02f, 0.2f + hi, 0.4f))), vec3(0.6f, -0.4f, -0.4f))
+        .key(tFol, k.pt(vec3(-0.24f, -0.32f, 0.5f)), vec3(0.5f, -0.4f, -0.7f))
         .key(tBack, k.rest(s), k.restP(s));
-    FTrack rot, flex, lat;
-    rot.key(0.05f, 0).key(tWind, sg * 34 * a).key(tCock, sg * 36 * a).key(tRel, -sg * 16 * a).key(tFol, -sg * 32 * a).key(tBack, 0);
-    flex.key(0.05f, 0).key(tWind, -8 * a).key(tCock, -9 * a).key(tRel, 10 * a).key(tFol, 26 * a).key(tBack, 0);
+    glove.key(0.05f, k.rest(o), k.restP(o))
+        .key(tWind, k.pt(sh + vec3(0.0f, 0.05f, 0.42f)), vec3(0.7f, -0.7f, 0.0f))   // pointing at the target
+        .key(tCock, k.pt(sh + vec3(0.05f, 0.0f, 0.4f)), vec3(0.8f, -0.6f, 0.0f))
+        .key(tRel, k.pt(vec3(0.24f, -0.12f, 0.2f)), vec3(0.5f, -1.0f, -0.4f))      // pulled in to the chest
+        .key(tFol, k.pt(vec3(0.3f, -0.2f, 0.12f)), vec3(0.4f, -1.0f, -0.5f))
+        .key(tBack, k.rest(o), k.restP(o));
+    FTrack hip, rot, flex, lat, heel;
+    hip.key(0.05f, 0).key(tWind, sg * 30 * a).key(tCock, sg * 12 * a).key(tRel, -sg * 28 * a).key(tFol, -sg * 40 * a).key(tBack, -sg * 8);
+    rot.key(0.05f, 0).key(tWind, sg * 22 * a).key(tCock, sg * 30 * a).key(tRel, -sg * 6 * a).key(tFol, -sg * 18 * a).key(tBack, 0);
+    flex.key(0.05f, 0).key(tWind, -6 * a).key(tCock, -8 * a).key(tRel, 12 * a).key(tFol, 24 * a).key(tBack, 0);
     lat.key(0.05f, 0).key(tWind, sg * 8 * a).key(tRel, -sg * 8 * a).key(tFol, -sg * 4 * a).key(tBack, 0);
+    heel.key(0.05f, 0).key(tRel, 0).key(tFol, 1).key(glm::mix(tFol, tBack, 0.7f), 0);
+    // Lead foot: lifts as the weight goes back, strides towards the target, lands before the release.
+    const bool standing = k.c.posture == Posture::Standing;
+    JointPositions j0 = jointPositions(sk, k.c.start);
+    const int ia = o == Side::Right, ib = s == Side::Right;
+    const vec3 ankle0[2] = {j0[LeftAnkle], j0[RightAnkle]};
+    const vec3 ball0 = solePoints(sk, k.c.start, s).toe;
+    auto g0 = globalRotations(k.c.start);
+    const float heading0[2] = {headingOf(g0[LeftAnkle]), headingOf(g0[RightAnkle])};
+    VTrack lead, root;
+    vec3 land = ankle0[ia] + vec3(0.0f, 0.0f, stride);
+    lead.key(0.05f, ankle0[ia]).key(glm::mix(0.05f, tWind, 0.4f), ankle0[ia])
+        .key(tWind, ankle0[ia] + vec3(0.0f, 0.14f, 0.06f)).key(tCock, land);
+    root.key(0.05f, vec3(0.0f)).key(glm::mix(0.05f, tWind, 0.4f), vec3(0.0f)).key(tWind, vec3(0.0f, -0.03f, -0.05f))
+        .key(tCock, vec3(0.0f, -0.07f, 0.35f * stride)).key(tRel, vec3(0.0f, -0.08f, 0.55f * stride))
+        .key(tFol, vec3(0.0f, -0.1f, 0.75f * stride)).key(tBack, vec3(0.0f, -0.02f, 0.5f * stride));
+    const vec3 root0 = k.c.start.root;
+    const quat pelvis0 = k.c.start.rot[Pelvis];
+    FTrack pitch;
+    pitch.key(0.05f, 0).key(tRel, 8 * a).key(tFol, 22 * a).key(tBack, 0);
     k.run(m, [&](Body& b, float t) {
-        b.spine(flex.at(t), lat.at(t), rot.at(t));
+        Pose& p = b.pose();
+        float hy = hip.at(t);
+        if (standing) {
+            p.rot[Pelvis] = normalizeSafe(yawRotation(deg2rad(hy)) * glm::angleAxis(deg2rad(pitch.at(t)), vec3(1, 0, 0)) * pelvis0);
+            p.root = root0 + root.at(t);
+            // Lead leg: on its path, the knee towards the target; trail foot rolls onto its ball.
+            vec3 kneeA = yawRotation(deg2rad(0.5f * hy)) * vec3(0.0f, 0.0f, 1.0f);
+            legIK(sk, p, o, lead.at(t), kneeA);
+            setFootOrientation(p, o, heading0[ia], 0.0f);
+            float up = heel.at(t), open = deg2rad(-sg * 50.0f) * up;
+            quat turn = yawRotation(open) * glm::angleAxis(deg2rad(40.0f * up), vec3(1, 0, 0));
+            vec3 an = ball0 + turn * (ankle0[ib] - ball0);
+            vec3 kneeB = yawRotation(deg2rad(0.6f * hy)) * vec3(0.0f, 0.0f, 1.0f);
+            legIK(sk, p, s, an, kneeB);
+            setFootOrientation(p, s, heading0[ib] + open, -40.0f * up);
+        }
+        b.spine(flex.at(t) + (standing ? 0.0f : pitch.at(t)), lat.at(t), rot.at(t) + (standing ? 0.0f : 0.5f * hy));
+        b.head(-0.3f * flex.at(t), 0.0f, -0.6f * (rot.at(t) + hy));  // eyes stay on the target
         vec3 v, pole;
         arm.at(t, v, pole);
         float cock = window(t, tWind - 0.2f, tRel, 0.15f);
         b.collar(s, 10.0f * cock, 0.0f);
         b.arm(s, v, pole);
         b.wrist(s, -30.0f * cock, 0.0f);  // wrist laid back before release
+        glove.at(t, v, pole);
+        b.arm(o, v, pole);
+        b.palm(o, vec3(0.0f, -0.3f, 1.0f), window(t, 0.05f, tRel, 0.3f));
     });
 }
 
@@ -635,20 +694,31 @@ void genPushPull(Kit& k, Motion& m, bool push) {
     });
 }
 
+// Both shoulders up 3-6 cm with the head level (a small chin tuck, no tilt). The seed picks the
+// style: palms turned up and out ("who knows", at a seeded width), or arms left hanging, and how
+// high and how long; the free parts (legs, trunk) keep breathing through the whole-body layer.
 void genShrug(Kit& k, Motion& m) {
     Env env = gestureEnv(k, 0.4f, 0.6f);
-    float hold = std::min(0.35f, 0.4f * env.window());
+    float hold = std::min(k.c.var.uniform(0.2f, 0.45f), 0.4f * env.window());
     Env up{env.a0, env.a1, env.a1 + hold, env.a1 + hold + (env.r1 - env.r0)};
-    float E = std::clamp(24.0f * k.amp, 8.0f, 28.0f);
-    float tilt = k.c.var.uniform(-10.0f, 10.0f);
+    float E = std::clamp(k.c.var.uniform(30.0f, 38.0f) * k.amp, 12.0f, 40.0f);
+    float tilt = k.c.var.uniform(-3.0f, 3.0f);
+    bool palmsUp = k.c.var.uniform(0.0f, 1.0f) < 0.65f;
+    float width = k.c.var.uniform(0.26f, 0.38f);
+    float lag = k.c.var.uniform(0.0f, 0.06f);  // one shoulder a little behind the other
     k.run(m, [&](Body& b, float t) {
         float w = up(t);
-        b.head(-4.0f * w, tilt * w, 0.0f);
+        b.head(-3.0f * w, tilt * w, 0.0f);
         for (Side s : {Side::Left, Side::Right}) {
-            b.collar(s, E * w, 4.0f * w);
-            vec3 g = k.pt(vec3(0.32f, -0.26f + 0.05f * w, 0.2f));
-            b.arm(s, sweep(k.rest(s), g, w), mixDir(k.restP(s), vec3(0.3f, -0.6f, -1.0f), w));
-            b.palm(s, {0.2f, 1.0f, 0.2f}, w);  // palms up: "who knows"
+            float ws = s == Side::Left ? w : up(t - lag);
+            b.collar(s, E * ws, 4.0f * ws);
+            if (palmsUp) {
+                vec3 g = k.pt(vec3(width, -0.26f + 0.05f * ws, 0.2f));
+                b.arm(s, sweep(k.rest(s), g, ws), mixDir(k.restP(s), vec3(0.3f, -0.6f, -1.0f), ws));
+                b.palm(s, {0.2f, 1.0f, 0.2f}, ws);  // palms up: "who knows"
+            } else {
+                b.arm(s, k.rest(s), k.restP(s));    // the arms hang and ride up with the shoulders
+            }
         }
     });
 }
@@ -856,29 +926,75 @@ void genPlayGuitar(Kit& k, Motion& m) {
     });
 }
 
+// Right-handed golf swing over the whole body (the catalog gives it the legs and root): an
+// athletic address (knees flexed, hinged at the hips, hips pushed back), a backswing that turns
+// the shoulders ~90 degrees over a ~45 degree hip turn with the hands above the trail shoulder,
+// the weight moving to the trail foot and then, hips first, to the lead foot; a high finish on
+// the lead leg with the trail heel up. The feet stay where they stand (leg IK every frame).
 void genGolfSwing(Kit& k, Motion& m) {
+    const Skeleton& sk = k.c.skel;
     float e = k.end();
-    float sc = std::clamp(k.T / 3.0f, 0.7f, 2.0f) / k.tempo;
-    float tAddr = 0.7f * sc, tSet = tAddr + 0.2f * sc, tTop = tSet + 0.8f * sc;
-    float tImp = tTop + 0.26f / k.tempo, tFin = tImp + 0.3f / k.tempo, tHold = tFin + 0.3f * sc;
-    float tEnd = tHold + 0.7f * sc;
+    float sc = std::clamp(k.T / 4.0f, 0.7f, 2.0f) / k.tempo;
+    float tAddr = 0.7f * sc, tSet = tAddr + 0.25f * sc, tTop = tSet + 0.75f * sc;
+    float tImp = tTop + 0.3f / k.tempo, tFin = tImp + 0.35f / k.tempo, tHold = tFin + 0.45f * sc;
+    float tEnd = tHold + 0.8f * sc;
     fitTimes({&tAddr, &tSet, &tTop, &tImp, &tFin, &tHold, &tEnd}, tEnd, e);
-    float a = k.amp;
-    float hi = k.c.var.uniform(-0.03f, 0.03f);
-    // Grip centre in chest-local WORLD-side coordinates (x + = character's left); right-handed golfer.
+    float a = std::clamp(k.amp, 0.85f, 1.15f);
+    // Seeded style: a shorter or longer backswing, a more or less upright posture, finish height.
+    float hi = k.c.var.uniform(-0.04f, 0.04f), turn = k.c.var.uniform(0.9f, 1.08f) * a;
+    float hinge = k.c.var.uniform(27.0f, 35.0f), fin = k.c.var.uniform(-0.05f, 0.05f);
+    // Grip centre in chest-local WORLD-side coordinates (x + = character's left).
     VTrack grip;
-    FTrack rot, flex, hrot;
-    vec3 addr(0.02f, -0.42f + hi, 0.29f);
-    grip.key(tAddr, addr).key(tSet, addr).key(tTop, vec3(-0.24f, 0.2f + hi, 0.36f))
-        .key(tImp, addr + vec3(0.0f, 0.0f, 0.03f)).key(tFin, vec3(0.28f, 0.24f, 0.3f)).key(tHold, vec3(0.28f, 0.26f, 0.28f));
-    rot.key(tAddr, 0).key(tSet, 0).key(tTop, -55 * a).key(tImp, 10 * a).key(tFin, 55 * a).key(tHold, 58 * a).key(tEnd, 0);
-    flex.key(0.05f, 0).key(tAddr, 26).key(tTop, 24).key(tImp, 26).key(tFin, 8).key(tHold, 6).key(tEnd, 0);
-    hrot.key(tAddr, 0).key(tSet, 0).key(tTop, 45 * a).key(tImp, -6 * a).key(tFin, -10 * a).key(tEnd, 0);
+    vec3 addr(0.03f, -0.44f, 0.27f);
+    grip.key(tAddr, addr).key(tSet, addr + vec3(-0.08f, 0.04f, 0.0f))
+        .key(tTop, vec3(-0.24f, 0.42f + hi, 0.22f)).key(glm::mix(tTop, tImp, 0.55f), vec3(-0.2f, -0.08f, 0.3f))  // the hands drop in front of the trail hip
+        .key(tImp, addr + vec3(0.0f, 0.0f, 0.03f))
+        .key(glm::mix(tImp, tFin, 0.4f), vec3(0.16f, -0.12f, 0.42f))  // both arms extended at the target
+        .key(tFin, vec3(0.14f, 0.44f + fin, 0.24f)).key(tHold, vec3(0.15f, 0.42f + fin, 0.2f));
+    FTrack hip, chest, flex, headYaw, shift, heel;
+    // Hip (pelvis) and chest (over the pelvis) yaw: shoulders = their sum; + = to the left (target).
+    hip.key(0.05f, 0).key(tAddr, 0).key(tSet, -8 * turn).key(tTop, -45 * turn).key(tImp, 30).key(tFin, 72).key(tHold, 74).key(tEnd, 0);
+    chest.key(0.05f, 0).key(tAddr, 0).key(tSet, -10 * turn).key(tTop, -44 * turn).key(tImp, -24).key(tFin, 50).key(tHold, 48).key(tEnd, 0);
+    flex.key(0.05f, 0).key(tAddr, 4).key(tTop, 2).key(tImp, 5).key(tFin, -6).key(tHold, -8).key(tEnd, 0);
+    headYaw.key(0.05f, 0).key(tAddr, 0).key(tTop, 40 * turn).key(tImp, 4).key(tFin, -20).key(tHold, -24).key(tEnd, 0);
+    // Weight: pelvis towards the trail foot (-X) at the top, then past the lead foot (+X).
+    shift.key(0.05f, 0).key(tAddr, 0).key(tTop, -0.04f).key(tImp, 0.06f).key(tFin, 0.1f).key(tHold, 0.1f).key(tEnd, 0);
+    heel.key(0.05f, 0).key(tImp, 0).key(tFin, 1).key(tHold, 1).key(glm::mix(tHold, tEnd, 0.75f), 0);
+    JointPositions j0 = jointPositions(sk, k.c.start);
+    const vec3 ankle0[2] = {j0[LeftAnkle], j0[RightAnkle]};
+    const vec3 pivot0[2] = {solePoints(sk, k.c.start, Side::Left).heel, solePoints(sk, k.c.start, Side::Right).toe};
+    auto g0 = globalRotations(k.c.start);
+    const float heading0[2] = {headingOf(g0[LeftAnkle]), headingOf(g0[RightAnkle])};
+    const vec3 root0 = k.c.start.root;
+    const quat pelvis0 = k.c.start.rot[Pelvis];
+    // Seated (or any other start): the upper body swings alone, the legs keep the start pose.
+    const bool standing = k.c.posture == Posture::Standing;
     k.run(m, [&](Body& b, float t) {
-        float w = window(t, 0.05f, tEnd, tAddr - 0.05f);
-        float headDown = 16.0f * window(t, 0.05f, tImp + 0.1f, tAddr - 0.05f);
-        b.spine(flex.at(t), 0.0f, rot.at(t));
-        b.head(headDown, 0.0f, hrot.at(t));
+        Pose& p = b.pose();
+        float w = window(t, 0.05f, tEnd, tAddr - 0.05f);  // the address posture
+        float hg = hinge * w * (1.0f - 0.75f * heel.at(t));  // stands up into the finish
+        if (!standing) hg = 0.0f;
+        if (standing) p.rot[Pelvis] = normalizeSafe(yawRotation(deg2rad(hip.at(t))) * glm::angleAxis(deg2rad(hg), vec3(1, 0, 0)) * pelvis0);
+        if (standing) p.root = root0 + vec3(shift.at(t), -0.04f * w, -0.06f * w * (1.0f - 0.6f * heel.at(t)));
+        for (Side s : standing ? std::vector<Side>{Side::Left, Side::Right} : std::vector<Side>{}) {
+            int i = s == Side::Right;
+            float up = i == 1 ? heel.at(t) : 0.0f;  // the trail foot rolls onto its ball
+            float open = deg2rad(i == 0 ? 30.0f : 40.0f) * heel.at(t);
+            // The foot turns open about a point that stays on the floor (the lead heel, the trail
+            // ball), so foot locking finds nothing to correct; the trail heel rises about the ball.
+            quat turn = yawRotation(open) * glm::angleAxis(deg2rad(38.0f * up), vec3(1, 0, 0));
+            vec3 an = pivot0[i] + turn * (ankle0[i] - pivot0[i]);
+            // The knees follow the hips part of the way (the lead knee kicks in on the backswing)
+            // and the lead foot pivots open into the finish: the hips stay inside their rotation.
+            float kneeYaw = deg2rad(0.45f * hip.at(t)) - sideSign(s) * 0.1f * w;
+            vec3 kneeDir = yawRotation(kneeYaw) * vec3(0.0f, 0.0f, 1.0f) + vec3(0.35f * up, 0.0f, 0.0f);
+            legIK(sk, p, s, an, glm::normalize(kneeDir));
+            // The trail foot turns on its ball too.
+            setFootOrientation(p, s, heading0[i] + open, -38.0f * up);
+        }
+        b.spine(flex.at(t) + (standing ? 0.0f : 0.6f * hinge * w), -6.0f * w, chest.at(t) + (standing ? 0.0f : 0.5f * hip.at(t)));
+        float headDown = 6.0f * window(t, 0.05f, tImp + 0.1f, tAddr - 0.05f);
+        b.head(headDown, 0.0f, headYaw.at(t) - 0.3f * hip.at(t));  // eyes stay on the ball
         vec3 g = grip.at(t);
         for (Side s : {Side::Left, Side::Right}) {
             // Left hand above the right on the club: 4 cm apart along it.
