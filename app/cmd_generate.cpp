@@ -18,6 +18,7 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include "render/antialias.h"
 #include "render/motion_view.h"
 
 namespace mar::app {
@@ -37,7 +38,7 @@ const std::vector<OptionSpec> kGenerateOptions = {
     {"--list-actions", false, "print the action catalog and exit"},
     {"--frames", true, "with a .png output: frames a:b:step for the sheet"},
     {"--size", true, "with a .png output: tile size WxH (default 240x320)"},
-    {"--backend", true, "with a .png output: osmesa, egl or auto"},
+    {"--backend", true, "with a .png output: cpu (default, no GL), osmesa, egl or auto (EGL, then OSMesa)"},
     {"--yaw", true, "with a .png output: camera yaw in degrees (0 = front, 90 = the character's left side)"},
     {"--cols", true, "with a .png output: tiles per row (default 6)"},
     {"--quiet", false, "print nothing on success"},
@@ -223,7 +224,7 @@ int cmdGenerate(const ArgList& argv) {
             if (!ps) return fail(ps.message());
             std::tie(w, h) = *ps;
         }
-        render::Backend backend = render::Backend::Auto;
+        render::Backend backend = render::Backend::CPU;  // no Mesa start-up (~0.3 s CPU)
         if (auto b = args->get("--backend")) {
             auto pb = render::parseBackend(*b);
             if (!pb) return fail(pb.message());
@@ -252,6 +253,7 @@ int cmdGenerate(const ArgList& argv) {
             cols = *pc;
         }
         render::Image img = render::contactSheet(r, *body, *handle, m, *frames, cols, view);
+        if (!r.usesGL()) render::smoothEdges(img);  // the CPU rasteriser is single-sampled
         if (Status s = render::writePng(*out, img); !s) return fail(s.message());
     } else if (Status s = writeMotionFile(pm->motion, *out); !s) {
         return fail(s.message());

@@ -32,7 +32,7 @@ const std::vector<OptionSpec> kRenderOptions = {
     {"--frames", true, "frames for the sheet, a:b:step (default: 8 frames spread over the motion)"},
     {"--cols", true, "tiles per row in a sheet (default 4)"},
     {"--size", true, "image (or tile) size WxH (default 640x480; 320x320 tiles for sheets)"},
-    {"--backend", true, "osmesa, egl or auto (default auto: EGL, then OSMesa)"},
+    {"--backend", true, "cpu (default: the CPU rasteriser, no GL), osmesa, egl or auto (EGL, then OSMesa)"},
     {"--body", true, "SMPL model .npz to draw instead of the mannequin"},
     {"--skeleton", false, "draw the skeleton over the body"},
     {"--overlay", true, "also draw this motion as a translucent red body (source vs edit: INPUT is blue)"},
@@ -152,7 +152,9 @@ int cmdRender(const ArgList& argv) {
     bool sheet = !video && (args->has("--sheet") || args->has("--frames"));
     if (sheet && args->has("--frame")) return fail("use either --frame or --sheet/--frames, not both");
 
-    render::Backend backend = render::Backend::Auto;
+    // The CPU rasteriser by default: it draws what the GL renderer draws (tests/test_soft_renderer)
+    // without Mesa's start-up, ~0.3 s of CPU per command before the first pixel.
+    render::Backend backend = render::Backend::CPU;
     if (auto b = args->get("--backend")) {
         auto pb = render::parseBackend(*b);
         if (!pb) return fail(pb.message());
@@ -263,7 +265,7 @@ int cmdRender(const ArgList& argv) {
     render::smoothEdges(img);
     if (Status s = render::writePng(*out, img); !s) return fail(s.message());
     std::printf("wrote %s (%dx%d, %zu frame%s, %s)\n", out->c_str(), img.width, img.height, frames.size(),
-                frames.size() == 1 ? "" : "s", r.context().description().c_str());
+                frames.size() == 1 ? "" : "s", r.description().c_str());
     return 0;
 }
 

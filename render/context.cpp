@@ -12,6 +12,7 @@ const char* backendName(Backend b) {
         case Backend::Window: return "window";
         case Backend::OSMesa: return "osmesa";
         case Backend::EGL: return "egl";
+        case Backend::CPU: return "cpu";
     }
     return "?";
 }
@@ -21,7 +22,8 @@ Result<Backend> parseBackend(std::string_view name) {
     if (name == "window" || name == "glfw") return Backend::Window;
     if (name == "osmesa") return Backend::OSMesa;
     if (name == "egl") return Backend::EGL;
-    return Result<Backend>::error("unknown backend '" + std::string(name) + "' (choose window, egl, osmesa or auto)");
+    if (name == "cpu") return Backend::CPU;
+    return Result<Backend>::error("unknown backend '" + std::string(name) + "' (choose window, egl, osmesa, cpu or auto)");
 }
 
 Result<std::unique_ptr<Context>> createContext(const ContextOptions& opt, std::vector<std::string>* log) {
@@ -30,11 +32,12 @@ Result<std::unique_ptr<Context>> createContext(const ContextOptions& opt, std::v
         case Backend::Window: order = {Backend::Window, Backend::EGL, Backend::OSMesa}; break;
         case Backend::EGL: order = {Backend::EGL, Backend::OSMesa}; break;
         case Backend::OSMesa: order = {Backend::OSMesa, Backend::EGL}; break;
+        case Backend::CPU:  // no GL context: callers that need one get the headless ones
         case Backend::Auto: {
             const char* disp = std::getenv("DISPLAY");
             const char* way = std::getenv("WAYLAND_DISPLAY");
             bool display = (disp && *disp) || (way && *way);
-            if (display && !opt.headless) order.push_back(Backend::Window);
+            if (display && !opt.headless && opt.backend == Backend::Auto) order.push_back(Backend::Window);
             order.push_back(Backend::EGL);
             order.push_back(Backend::OSMesa);
             break;

@@ -13,9 +13,10 @@ struct GLFWwindow;
 
 namespace mar::render {
 
-enum class Backend { Auto, Window, OSMesa, EGL };
+// CPU is no GL context: OffscreenRenderer draws with SoftRenderer (render/soft_renderer.h).
+enum class Backend { Auto, Window, OSMesa, EGL, CPU };
 const char* backendName(Backend b);
-// "window"/"glfw", "osmesa", "egl", "auto"; unknown names give an error listing the choices.
+// "window"/"glfw", "osmesa", "egl", "cpu", "auto"; unknown names give an error listing the choices.
 Result<Backend> parseBackend(std::string_view name);
 
 class Context {

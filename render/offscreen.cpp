@@ -5,6 +5,10 @@
 namespace mar::render {
 
 Status OffscreenRenderer::init(Backend backend, int width, int height, int samples, std::vector<std::string>* log) {
+    if (backend == Backend::CPU) {
+        cpu_ = true;
+        return resize(width, height, samples);
+    }
     ContextOptions opt;
     opt.backend = backend == Backend::Window ? Backend::Auto : backend;
     opt.headless = true;
@@ -16,12 +20,23 @@ Status OffscreenRenderer::init(Backend backend, int width, int height, int sampl
 }
 
 Status OffscreenRenderer::resize(int width, int height, int samples) {
+    if (cpu_) {
+        if (width <= 0 || height <= 0) return Status::error("render size must be positive");
+        width_ = width, height_ = height;  // single-sampled: edges are smoothed afterwards (render/antialias.h)
+        return Status::ok();
+    }
     if (!ctx_) return Status::error("offscreen renderer is not initialised");
     if (Status s = ctx_->makeCurrent(); !s) return s;
     return target_.create(width, height, samples);
 }
 
+std::string OffscreenRenderer::description() const {
+    if (cpu_) return "CPU rasteriser";
+    return ctx_ ? ctx_->description() : "not initialised";
+}
+
 Image OffscreenRenderer::render(const Scene& scene) {
+    if (cpu_) return soft_.render(scene, width_, height_);
     if (!ctx_) return {};
     ctx_->makeCurrent();
     target_.bind();

@@ -1,0 +1,32 @@
+// A CPU rasteriser for headless renders of a Scene: the same background, ground (grid, contact
+// shadow, fade), lit bodies, ghosts and line overlay as the GL renderer's shaders, without loading
+// Mesa. Loading Mesa and LLVM and compiling shaders was ~0.3 s of CPU before the first pixel; a
+// 480x270 mannequin frame costs a few milliseconds here.
+#pragma once
+#include <vector>
+
+#include "core/body/body_mesh.h"
+#include "render/image.h"
+#include "render/renderer.h"
+
+namespace mar::render {
+
+class SoftRenderer {
+public:
+    // Keeps a copy of the mesh; returns its handle. Fails on invalid meshes.
+    Result<int> addMesh(const BodyMesh& mesh);
+    // Draws the scene into a width x height RGBA image (row 0 at the top, as GL read-back gives it).
+    Image render(const Scene& scene, int width, int height);
+
+private:
+    struct Mesh {
+        BodyMesh mesh;
+        std::vector<int> part;  // per vertex: body part of its strongest joint
+    };
+    std::vector<Mesh> meshes_;
+    std::vector<float> depth_;
+    std::vector<float> color_;  // linear-free working colour, RGBA floats in [0, 1]
+    std::vector<vec3> pos_, nrm_;
+};
+
+}  // namespace mar::render

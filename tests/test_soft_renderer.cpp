@@ -1,0 +1,113 @@
+// CPU rasteriser (render/soft_renderer): matches the GL golden image and the GL renderer's output
+// for the scenes `marionette render` draws (plain, ghost overlay, skeleton, no grid), without a GL context.
+#include <doctest/doctest.h>
+
+#include <cstdio>
+#include <cstdlib>
+
+#include "core/body/mannequin.h"
+#include "render/motion_view.h"
+#include "support.h"
+
+using namespace mar;
+using namespace mar::render;
+
+namespace {
+
+Pose posed() {
+    Pose p = Pose::rest();
+    p.rot[LeftShoulder] = axisAngle(vec3(0, 0, 1), deg2rad(-70)) * axisAngle(vec3(0, 1, 0), deg2rad(-30));
+    p.rot[RightShoulder] = axisAngle(vec3(0, 0, 1), deg2rad(40));
+    p.rot[RightElbow] = axisAngle(vec3(0, 1, 0), deg2rad(80));
+    p.rot[LeftHip] = axisAngle(vec3(1, 0, 0), deg2rad(-50));
+    p.rot[LeftKnee] = axisAngle(vec3(1, 0, 0), deg2rad(70));
+    p.rot[Spine2] = axisAngle(vec3(0, 1, 0), deg2rad(15));
+    p.rot[Head] = axisAngle(vec3(1, 0, 0), deg2rad(10));
+    p.root = defaultSkeleton().offsets[0];
+    return p;
+}
+
+Motion single(const Pose& p) {
+    Motion m;
+    m.frames.push_back(p);
+    return m;
+}
+
+// Share of pixels whose largest channel difference exceeds 8/255.
+double offPixels(const Image& a, const Image& b) {
+    size_t off = 0;
+    for (size_t i = 0; i < a.rgba.size(); i += 4) {
+        int d = 0;
+        for (int c = 0; c < 3; ++c) d = std::max(d, std::abs(int(a.rgba[i + c]) - int(b.rgba[i + c])));
+        off += d > 8;
+    }
+    return static_cast<double>(off) / static_cast<double>(a.rgba.size() / 4);
+}
+
+}  // namespace
+
+TEST_CASE("the CPU rasteriser matches the GL golden image of a posed mannequin") {
+    OffscreenRenderer r;
+    REQUIRE(r.init(Backend::CPU, 320, 240));
+    CHECK_FALSE(r.usesGL());
+    BodyMesh mesh = buildMannequin();
+    auto h = r.addMesh(mesh);
+    REQUIRE(h);
+    ViewOptions v;
+    Image img = r.render(sceneAt(mesh, *h, single(posed()), 0, 320.0f / 240.0f, v));
+    REQUIRE(img.width == 320);
+    REQUIRE(img.height == 240);
+    auto golden = readPng(test::sourceDir() / "tests/golden/posed_mannequin_320x240.png");
+    REQUIRE(golden);
+    double d = *meanAbsDifference(img, *golden), off = offPixels(img, *golden);
+    std::printf("CPU rasteriser vs GL golden: mean abs difference %.4f, %.2f%% of pixels off by > 8/255\n", d, 100 * off);
+    if (d >= 2e-3) writePng(test::outputDir() / "soft_posed_actual.png", img);
+    CHECK(d < 2e-3);
+    CHECK(off < 0.005);
+    // The figure is drawn: an empty scene and another pose differ clearly.
+    Scene empty;
+    empty.camera = cameraFor(single(posed()), 0, 320.0f / 240.0f, v);
+    CHECK(*meanAbsDifference(img, r.render(empty)) > 0.01);
+    CHECK(*meanAbsDifference(img, r.render(sceneAt(mesh, *h, single(Pose::rest()), 0, 320.0f / 240.0f, v))) > 5e-3);
+}
+
+TEST_CASE("the CPU rasteriser draws what the GL renderer draws: ghosts, skeleton, no grid") {
+    OffscreenRenderer gl;
+    if (Status s = gl.init(Backend::OSMesa, 480, 270, 0); !s) {
+        MESSAGE("no GL context here, skipping the side-by-side comparison: " << s.message());
+        return;
+    }
+    OffscreenRenderer cpu;
+    REQUIRE(cpu.init(Backend::CPU, 480, 270));
+    BodyMesh mesh = buildMannequin();
+    auto hg = gl.addMesh(mesh), hc = cpu.addMesh(mesh);
+    REQUIRE(hg);
+    REQUIRE(hc);
+    const float aspect = 480.0f / 270.0f;
+    for (int variant = 0; variant < 4; ++variant) {
+        ViewOptions v;
+        v.skeleton = variant == 2;
+        v.grid = variant != 3;
+        v.yaw = 0.4f * variant;
+        auto scene = [&](int handle) {
+            Scene s = sceneAt(mesh, handle, single(posed()), 0, aspect, v);
+            if (variant == 1) {  // the edit overlay: blue source, translucent red edit
+                s.bodies[0].color = vec3(0.15f, 0.35f, 0.9f);
+                BodyDraw ghost = bodyAt(mesh, handle, single(Pose::rest()), 0);
+                ghost.color = vec3(0.9f, 0.15f, 0.12f);
+                ghost.alpha = 0.45f;
+                ghost.castShadow = false;
+                s.bodies.push_back(ghost);
+            }
+            return s;
+        };
+        Image a = gl.render(scene(*hg)), b = cpu.render(scene(*hc));
+        double d = *meanAbsDifference(a, b), off = offPixels(a, b);
+        std::printf("variant %d: CPU vs GL mean abs difference %.4f, %.2f%% of pixels off by > 8/255\n", variant, d, 100 * off);
+        if (d >= 2e-3 || off >= 0.005) {
+            writePng(test::outputDir() / ("soft_vs_gl_" + std::to_string(variant) + ".png"), diffImage(a, b));
+        }
+        CHECK(d < 2e-3);
+        CHECK(off < 0.005);
+    }
+}
