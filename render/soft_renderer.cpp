@@ -158,7 +158,9 @@ Image SoftRenderer::render(const Scene& s, int W, int H) {
     auto shadeGround = [&](int x, int y, const vec3& w, glm::vec2 fw) {
         glm::vec2 p(w.x, w.z);
         vec3 col = s.floor;
-        if (s.grid) {
+        const float fade = smoothstep(4.0f, 14.0f, glm::length(p - center));
+        if (fade >= 1.0f) col = s.skyBottom;  // fully faded into the horizon: grid and shadow unseen
+        else if (s.grid) {
             float minor = gridLine(p, fw, 0.25f, 1.0f);
             float major = gridLine(p, fw, 1.0f, 1.5f);
             col = mix(col, col * 0.86f, minor * 0.6f);
@@ -168,12 +170,12 @@ Image SoftRenderer::render(const Scene& s, int W, int H) {
             col = mix(col, vec3(0.62f, 0.33f, 0.30f), ax * (p.x >= 0.0f ? 0.7f : 0.0f));
             col = mix(col, vec3(0.30f, 0.40f, 0.62f), az * (p.y >= 0.0f ? 0.7f : 0.0f));
         }
-        if (shadowR > 0.0f && glm::length(p - shadowC) < shadowR) {
+        if (fade < 1.0f && shadowR > 0.0f && glm::length(p - shadowC) < shadowR) {
             float occ = 0.0f;
             for (size_t i = 0; i < a.size(); ++i) occ = std::max(occ, boneShadow(p, a[i], b[i], r[i]));
             col *= 1.0f - 0.7f * std::clamp(occ, 0.0f, 1.0f);
         }
-        col = mix(col, s.skyBottom, smoothstep(4.0f, 14.0f, glm::length(p - center)));
+        col = mix(col, s.skyBottom, fade);
         vec4 clip = vp * vec4(w, 1.0f);
         float* o = px(x, y);
         o[0] = col.r, o[1] = col.g, o[2] = col.b, o[3] = 1.0f;
