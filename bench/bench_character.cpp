@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "core/io/character.h"
+#include "core/io/gltf_accessor.h"
 #include "core/motion/demo_motion.h"
 
 namespace mar::app {
@@ -32,22 +33,7 @@ double medianMs(int runs, const std::function<void()>& fn) {
 
 template <class T>
 int addAccessor(tinygltf::Model& m, const std::vector<T>& v, int type, int comp, size_t count) {
-    auto& bin = m.buffers[0].data;
-    while (bin.size() % 4) bin.push_back(0);
-    tinygltf::BufferView bv;
-    bv.buffer = 0;
-    bv.byteOffset = bin.size();
-    bv.byteLength = v.size() * sizeof(T);
-    const auto* p = reinterpret_cast<const uint8_t*>(v.data());
-    bin.insert(bin.end(), p, p + bv.byteLength);
-    m.bufferViews.push_back(bv);
-    tinygltf::Accessor a;
-    a.bufferView = static_cast<int>(m.bufferViews.size()) - 1;
-    a.componentType = comp;
-    a.type = type;
-    a.count = count;
-    m.accessors.push_back(a);
-    return static_cast<int>(m.accessors.size()) - 1;
+    return appendGltfAccessor(m, v.data(), v.size() * sizeof(T), count, type, comp);
 }
 
 // A 65-bone Mixamo-style character: our rest joints x 1.1 with the arms in an A pose, plus

@@ -14,6 +14,7 @@
 
 #include "core/io/bvh_retarget.h"
 #include "core/io/fbx_writer.h"
+#include "core/io/gltf_accessor.h"
 #include "core/io/gltf_import.h"
 #include "core/motion/kinematics.h"
 
@@ -451,28 +452,14 @@ Result<std::vector<uint8_t>> characterGlbBytes(const Character& c, const Charact
         tinygltf::Model m = *c.model;
         m.animations.clear();
         if (m.buffers.empty()) m.buffers.emplace_back();
-        auto& bin = m.buffers[0].data;
         auto add = [&](const void* data, size_t bytes, size_t count, int type, bool minmax) {
-            while (bin.size() % 4) bin.push_back(0);
-            tinygltf::BufferView v;
-            v.buffer = 0;
-            v.byteOffset = bin.size();
-            v.byteLength = bytes;
-            const auto* p = static_cast<const uint8_t*>(data);
-            bin.insert(bin.end(), p, p + bytes);
-            m.bufferViews.push_back(v);
-            tinygltf::Accessor acc;
-            acc.bufferView = static_cast<int>(m.bufferViews.size()) - 1;
-            acc.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
-            acc.count = count;
-            acc.type = type;
-            if (minmax) {
+            int acc = appendGltfAccessor(m, data, bytes, count, type, TINYGLTF_COMPONENT_TYPE_FLOAT);
+            if (minmax) {  // the time input: glTF requires its range
                 const auto* fl = static_cast<const float*>(data);
-                acc.minValues = {fl[0]};
-                acc.maxValues = {fl[count - 1]};
+                m.accessors[acc].minValues = {fl[0]};
+                m.accessors[acc].maxValues = {fl[count - 1]};
             }
-            m.accessors.push_back(acc);
-            return static_cast<int>(m.accessors.size()) - 1;
+            return acc;
         };
         const size_t nf = a.hipsLocal.size();
         std::vector<float> times(nf);
