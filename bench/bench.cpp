@@ -277,11 +277,12 @@ int benchTimeline(int reps, GoalTable* goals) {
 }
 
 // Batch export and render as a user runs them: one job, then one per core (default --jobs).
-int benchBatch(GoalTable* goals) {
+// 100 clips each, as the goal reads (--quick: 20 and 10).
+int benchBatch(GoalTable* goals, bool quick) {
     namespace fs = std::filesystem;
     fs::path tmp = fs::temp_directory_path() / ("marionette_bench_batch_" + std::to_string(::getpid()));
     fs::create_directories(tmp / "in");
-    const int nExport = 20, nRender = 6;
+    const int nExport = quick ? 20 : 100, nRender = quick ? 10 : 100;
     std::vector<std::string> inputs;
     for (int i = 0; i < nExport; ++i) {
         fs::path p = tmp / "in" / ("clip" + std::to_string(i) + ".json");
@@ -300,7 +301,10 @@ int benchBatch(GoalTable* goals) {
         ChildRun r = runChild(argv);
         return std::pair{r.ok ? n / (r.ms / 1000.0) : 0.0, r.cpuMs / std::max(1e-9, r.ms)};
     };
-    std::printf("batch (%d clips exported to glb, %d rendered; 1 job, then %u)\n", nExport, nRender, cores);
+    double load[3] = {-1, -1, -1};
+    if (getloadavg(load, 3) < 1) load[0] = -1;
+    std::printf("batch (%d clips exported to glb, %d rendered; 1 job, then %u; load average %.2f on %u cores)\n", nExport, nRender,
+                cores, load[0], cores);
     auto [e1, ec1] = run("export", nExport, 1, "glb");
     auto [eN, ecN] = run("export", nExport, static_cast<int>(cores), "glb");
     auto [r1, rc1] = run("render", nRender, 1, "");
@@ -310,10 +314,13 @@ int benchBatch(GoalTable* goals) {
     std::printf("  export: %.1f clips/s with 1 job (%.2f cores busy), %.1f with %u (%.2f cores busy)\n", e1, ec1, eN, cores, ecN);
     std::printf("  render: %.1f clips/s with 1 job (%.2f cores busy), %.1f with %u (%.2f cores busy)\n", r1, rc1, rN, cores, rcN);
     if (goals) {
+        // Both cores used: the jobs' CPU time over wall time exceeds 1.5 cores, or clips/s rose 1.5x.
+        // On a machine other sessions saturate (the scheduler shares a session's CPU among its
+        // processes), neither can show, whatever the batch does.
         goals->add("batch export: clips/s, cores busy (1 job -> all)", fmt("%.1f", e1) + fmt(" -> %.1f/s", eN) + fmt(", %.2f", ec1) + fmt(" -> %.2f", ecN),
-                   "both cores used (> 1.5x)", eN > 1.5 * e1);
+                   "both cores used (> 1.5)", eN > 1.5 * e1 || ecN > 1.5);
         goals->add("batch render: clips/s, cores busy (1 job -> all)", fmt("%.1f", r1) + fmt(" -> %.1f/s", rN) + fmt(", %.2f", rc1) + fmt(" -> %.2f", rcN),
-                   "both cores used (> 1.5x)", rN > 1.5 * r1);
+                   "both cores used (> 1.5)", rN > 1.5 * r1 || rcN > 1.5);
     }
     std::error_code ec;
     fs::remove_all(tmp, ec);
@@ -330,7 +337,7 @@ const std::vector<OptionSpec> kBenchOptions = {
     {"--sheet", false, "contact sheet and single-frame render commands: wall time and peak memory"},
     {"--peer", false, "with --sheet: Blender renders the same frames in the same run, when installed"},
     {"--editor-memory", false, "the editor with a 10-minute, 300-clip timeline: its peak memory"},
-    {"--batch", false, "batch export and render with 1 job and with one per core: clips per second"},
+    {"--batch", false, "batch export and render of 100 clips (--quick: 20/10) with 1 job and one per core: clips/s, cores busy"},
     {"--timeline", false, "timeline composition figures only (cold, after one edit, 1/5/10 minute timelines)"},
     {"--mocap", true, "reference figures (speed, cadence, bob, wave rate, part activity) of the BVH files in a folder"},
     {"--naturalness", false, "naturalness figures, real clips (DIR... or ../shared/data) against both models, per action"},
@@ -417,7 +424,7 @@ int cmdBench(const ArgList& argv) {
     if (args->has("--editor-memory")) return runEditorMemory(benchDocument(600.0, 4, 30));
     if (args->has("--batch")) {
         GoalTable goals;
-        int rc = benchBatch(&goals);
+        int rc = benchBatch(&goals, args->has("--quick"));
         goals.print();
         return rc;
     }
@@ -554,7 +561,7 @@ int cmdBench(const ArgList& argv) {
     std::printf("\n");
     rc |= runSheetBench(args->has("--peer"), args->has("--quick") ? 3 : 5, &goals);
     std::printf("\n");
-    rc |= benchBatch(&goals);
+    rc |= benchBatch(&goals, args->has("--quick"));
     {
         const std::string self = std::filesystem::read_symlink("/proc/self/exe").string();
         ChildRun ed = runChild({self, "bench", "--editor-memory"});
