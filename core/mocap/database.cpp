@@ -321,6 +321,23 @@ void Database::finalize() {
             float& x = features[static_cast<size_t>(g) * kFeatureDim + k];
             x = (x - featureMean[k]) * featureScale[k];
         }
+    computeBlockBounds();
+}
+
+void Database::computeBlockBounds() {
+    const int total = totalFrames(), blocks = (total + kMatchBlock - 1) / kMatchBlock;
+    blockLo.assign(static_cast<size_t>(blocks) * kFeatureDim, 1e30f);
+    blockHi.assign(static_cast<size_t>(blocks) * kFeatureDim, -1e30f);
+    blockAny.assign(blocks, 0);
+    for (int g = 0; g < total; ++g) {
+        if (!matchable[g]) continue;
+        const size_t b = static_cast<size_t>(g / kMatchBlock);
+        blockAny[b] = 1;
+        for (int k = 0; k < kFeatureDim; ++k) {
+            blockLo[b * kFeatureDim + k] = std::min(blockLo[b * kFeatureDim + k], feature(g)[k]);
+            blockHi[b * kFeatureDim + k] = std::max(blockHi[b * kFeatureDim + k], feature(g)[k]);
+        }
+    }
 }
 
 std::string serializeDatabase(const Database& db) {

@@ -28,6 +28,7 @@
 namespace mar::mocap {
 
 constexpr uint32_t kMdbVersion = 1;
+constexpr int kMatchBlock = 16;  // frames per bounding box of the matching search
 constexpr int kFeatureDim = 27;  // feet pos 6, feet vel 6, hip vel 3, future pos 6, future dir 6
 
 struct Clip {
@@ -68,6 +69,11 @@ struct Database {
     std::vector<int> clipStart;             // first global frame of each clip
     std::vector<uint8_t> matchable;
     std::vector<float> featureMean, featureScale;  // raw -> normalised: (x - mean) * scale
+    // Per block of kMatchBlock global frames: the box (per feature min/max) of its matchable
+    // frames, so a search can skip a block whose box is already farther than the best match.
+    std::vector<float> blockLo, blockHi;    // [block * kFeatureDim + k]
+    std::vector<uint8_t> blockAny;          // the block has a matchable frame
+    void computeBlockBounds();              // after features/matchable change (finalize calls it)
 
     int numOriginals() const;
     int totalFrames() const { return static_cast<int>(frameClip.size()); }

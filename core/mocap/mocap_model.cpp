@@ -345,25 +345,52 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
         for (int k = 15; k < kFeatureDim && c < bound; ++k) c += (x[k] - q[k]) * (x[k] - q[k]);
         return c;
     };
+    // Lower bound of cost() over a block's box: the distance from q to the box, per feature.
+    auto blockBound = [&](size_t b) {
+        const float* lo = &db.blockLo[b * kFeatureDim];
+        const float* hi = &db.blockHi[b * kFeatureDim];
+        float c = 0;
+        for (int k = 0; k < kFeatureDim; ++k) {
+            float d = q[k] < lo[k] ? lo[k] - q[k] : q[k] > hi[k] ? q[k] - hi[k] : 0.0f;
+            c += (k < 15 ? poseW : 1.0f) * d * d;
+        }
+        return c;
+    };
+    const bool blocks = db.blockAny.size() == static_cast<size_t>((db.totalFrames() + kMatchBlock - 1) / kMatchBlock);
     // Best matchable frame; with `pick` > 0 the pick-th best distinct clip (seeded variety at the start).
     auto search = [&](int pick) {
         ++gStats.searches;
         std::vector<std::pair<float, int>> best;  // per clip: (cost, frame), a few best clips
         float bound = 1e30f;
-        std::map<int, std::pair<float, int>> perClip;
+        // Per clip (in clip order, as the sort's ties need): its best frame; only clips with a
+        // matchable frame take part.
+        std::vector<std::pair<float, int>> perClip(pick > 0 ? db.clips.size() : 0, {1e30f, -1});
+        std::vector<uint8_t> seen(perClip.size(), 0);
         for (int g = 0; g < db.totalFrames(); ++g) {
+            if (pick == 0 && blocks && g % kMatchBlock == 0) {
+                // Skip blocks that cannot beat the best so far: same frames visited in the same
+                // order otherwise, so the match is the one the full scan finds (the margin
+                // covers rounding between the bound and the cost).
+                const size_t b = static_cast<size_t>(g / kMatchBlock);
+                if (!db.blockAny[b] || (bound < 1e30f && blockBound(b) * 0.999f >= bound)) {
+                    g += kMatchBlock - 1;
+                    continue;
+                }
+            }
             if (!db.matchable[g]) continue;
             float c = cost(g, pick > 0 ? 1e30f : bound);
             if (pick > 0) {
-                auto& e = perClip.try_emplace(db.frameClip[g], 1e30f, -1).first->second;
-                if (c < e.first) e = {c, g};
+                const int k = db.frameClip[g];
+                seen[k] = 1;
+                if (c < perClip[k].first) perClip[k] = {c, g};
             } else if (c < bound) {
                 bound = c;
                 best = {{c, g}};
             }
         }
         if (pick > 0) {
-            for (auto& [clip, e] : perClip) best.push_back(e);
+            for (size_t k = 0; k < perClip.size(); ++k)
+                if (seen[k]) best.push_back(perClip[k]);
             std::sort(best.begin(), best.end());
             if (best.empty()) return std::pair<float, int>{1e30f, -1};
             size_t i = std::min(static_cast<size_t>(pick), best.size() - 1);
