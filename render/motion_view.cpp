@@ -111,10 +111,7 @@ Image contactSheet(OffscreenRenderer& r, const BodyMesh& mesh, int meshHandle, c
             src.castShadow = false;
             s.bodies.push_back(src);
         }
-        Image t = r.render(s);
-        const int ox = (i % cols) * tw, oy = (i / cols) * th;
-        for (int y = 0; y < std::min(t.height, th); ++y)
-            std::copy(t.pixel(0, y), t.pixel(0, y) + std::min(t.width, tw) * 4, sheet.pixel(ox, oy + y));
+        r.renderInto(s, sheet, (i % cols) * tw, (i / cols) * th);
     }
     return sheet;
 }

@@ -1,5 +1,7 @@
 #include "render/offscreen.h"
 
+#include <algorithm>
+
 #include "render/gl_api.h"
 
 namespace mar::render {
@@ -42,6 +44,18 @@ Image OffscreenRenderer::render(const Scene& scene) {
     target_.bind();
     renderer_.render(scene, target_.width(), target_.height());
     return target_.read();
+}
+
+void OffscreenRenderer::renderInto(const Scene& scene, Image& dst, int ox, int oy) {
+    if (cpu_ && ox >= 0 && oy >= 0 && ox + width_ <= dst.width && oy + height_ <= dst.height) {
+        soft_.renderInto(scene, width_, height_, dst, ox, oy);
+        return;
+    }
+    if (ox < 0 || oy < 0) return;
+    Image t = render(scene);
+    for (int y = 0; y < t.height && oy + y < dst.height; ++y)
+        if (ox < dst.width)
+            std::copy(t.pixel(0, y), t.pixel(0, y) + std::min(t.width, dst.width - ox) * 4, dst.pixel(ox, oy + y));
 }
 
 }  // namespace mar::render

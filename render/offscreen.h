@@ -19,6 +19,8 @@ public:
     Status resize(int width, int height, int samples = 4);
     Result<int> addMesh(const BodyMesh& mesh) { return ctx_ ? renderer_.addMesh(mesh) : soft_.addMesh(mesh); }
     Image render(const Scene& scene);
+    // render() into dst at (ox, oy), clipped to dst; the CPU rasteriser writes there directly.
+    void renderInto(const Scene& scene, Image& dst, int ox, int oy);
     // The GL renderer and context (not started with Backend::CPU).
     Renderer& renderer() { return renderer_; }
     Context& context() { return *ctx_; }

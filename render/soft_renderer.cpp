@@ -49,6 +49,7 @@ float boneShadow(glm::vec2 p, const vec3& a, const vec3& b, float r) {
     float h = std::max(q.y, 0.0f);
     float d = glm::length(p - glm::vec2(q.x, q.z));
     float spread = r + 0.35f * h + 0.02f;
+    if (d >= spread) return 0.0f;  // outside the footprint: the falloff below is exactly 0
     float strength = std::exp(-2.2f * h);
     return strength * (1.0f - smoothstep(0.0f, spread, d)) * (0.55f + 0.45f * (1.0f - smoothstep(0.0f, r + 0.1f, d)));
 }
@@ -96,6 +97,13 @@ Result<int> SoftRenderer::addMesh(const BodyMesh& mesh) {
 
 Image SoftRenderer::render(const Scene& s, int W, int H) {
     if (W <= 0 || H <= 0) return {};
+    Image img(W, H);
+    renderInto(s, W, H, img, 0, 0);
+    return img;
+}
+
+void SoftRenderer::renderInto(const Scene& s, int W, int H, Image& dst, int ox, int oy) {
+    if (W <= 0 || H <= 0 || ox < 0 || oy < 0 || ox + W > dst.width || oy + H > dst.height) return;
     const size_t npx = static_cast<size_t>(W) * H;
     depth_.assign(npx, 1.0f);
     color_.resize(npx * 4);
@@ -306,13 +314,11 @@ Image SoftRenderer::render(const Scene& s, int W, int H) {
         }
     }
 
-    Image img(W, H);
     for (int y = 0; y < H; ++y) {
-        uint8_t* row = img.pixel(0, H - 1 - y);
+        uint8_t* row = dst.pixel(ox, oy + H - 1 - y);
         const float* src = px(0, y);
         for (int i = 0; i < W * 4; ++i) row[i] = static_cast<uint8_t>(std::clamp(src[i], 0.0f, 1.0f) * 255.0f + 0.5f);
     }
-    return img;
 }
 
 }  // namespace mar::render

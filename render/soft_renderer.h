@@ -17,6 +17,8 @@ public:
     Result<int> addMesh(const BodyMesh& mesh);
     // Draws the scene into a width x height RGBA image (row 0 at the top, as GL read-back gives it).
     Image render(const Scene& scene, int width, int height);
+    // The same, drawn straight into dst at (ox, oy) (a contact sheet's tile); nothing when it does not fit.
+    void renderInto(const Scene& scene, int width, int height, Image& dst, int ox, int oy);
 
 private:
     struct Mesh {

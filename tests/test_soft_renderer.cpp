@@ -111,3 +111,25 @@ TEST_CASE("the CPU rasteriser draws what the GL renderer draws: ghosts, skeleton
         CHECK(off < 0.005);
     }
 }
+
+TEST_CASE("a tile drawn into a sheet equals the tile drawn alone") {
+    OffscreenRenderer r;
+    REQUIRE(r.init(Backend::CPU, 64, 48));
+    BodyMesh mesh = buildMannequin();
+    auto h = r.addMesh(mesh);
+    REQUIRE(h);
+    Scene s = sceneAt(mesh, *h, single(posed()), 0, 64.0f / 48.0f, ViewOptions{});
+    Image alone = r.render(s);
+    Image sheet(64 * 2 + 3, 48 + 5);
+    r.renderInto(s, sheet, 67, 5);
+    bool same = true;
+    for (int y = 0; y < 48; ++y)
+        for (int x = 0; x < 64 * 4; ++x) same &= alone.pixel(0, y)[x] == sheet.pixel(67, 5 + y)[x];
+    CHECK(same);
+    CHECK(sheet.pixel(0, 0)[3] == 0);  // outside the tile: untouched
+    Image small(10, 10);
+    r.renderInto(s, small, 0, 0);  // does not fit: clipped, nothing written past the image
+    for (int y = 0; y < 10; ++y)
+        for (int x = 0; x < 10 * 4; ++x) same &= alone.pixel(0, y)[x] == small.pixel(0, y)[x];
+    CHECK(same);
+}
