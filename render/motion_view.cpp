@@ -89,8 +89,8 @@ Result<std::vector<int>> parseFrameRange(const std::string& spec, int n) {
 
 Image contactSheet(OffscreenRenderer& r, const BodyMesh& mesh, int meshHandle, const Motion& m,
                    const std::vector<int>& frames, int cols, const ViewOptions& v, const Motion* overlay) {
-    // Each tile goes into the sheet as soon as it is read back (as tile() lays them out), so the
-    // tiles are never all held at once.
+    // Each tile is drawn into its place in the sheet (as tile() lays them out), so the tile
+    // images are never all held at once; only the scenes are.
     if (frames.empty() || cols <= 0) return {};
     const int n = static_cast<int>(frames.size()), tw = r.width(), th = r.height();
     const int rows = (n + cols - 1) / cols;
@@ -100,6 +100,8 @@ Image contactSheet(OffscreenRenderer& r, const BodyMesh& mesh, int meshHandle, c
         sheet.rgba[i + 3] = 255;
     }
     float aspect = static_cast<float>(r.width()) / static_cast<float>(std::max(1, r.height()));
+    std::vector<Scene> scenes;
+    std::vector<std::pair<int, int>> origins;
     for (int i = 0; i < n; ++i) {
         const int f = frames[i];
         Scene s = sceneAt(mesh, meshHandle, m, f, aspect, v);
@@ -111,8 +113,10 @@ Image contactSheet(OffscreenRenderer& r, const BodyMesh& mesh, int meshHandle, c
             src.castShadow = false;
             s.bodies.push_back(src);
         }
-        r.renderInto(s, sheet, (i % cols) * tw, (i / cols) * th);
+        scenes.push_back(std::move(s));
+        origins.emplace_back((i % cols) * tw, (i / cols) * th);
     }
+    r.renderTiles(scenes, sheet, origins);
     return sheet;
 }
 

@@ -1,6 +1,8 @@
 #include "render/offscreen.h"
 
 #include <algorithm>
+#include <atomic>
+#include <thread>
 
 #include "render/gl_api.h"
 
@@ -56,6 +58,28 @@ void OffscreenRenderer::renderInto(const Scene& scene, Image& dst, int ox, int o
     for (int y = 0; y < t.height && oy + y < dst.height; ++y)
         if (ox < dst.width)
             std::copy(t.pixel(0, y), t.pixel(0, y) + std::min(t.width, dst.width - ox) * 4, dst.pixel(ox, oy + y));
+}
+
+void OffscreenRenderer::renderTiles(const std::vector<Scene>& scenes, Image& dst, const std::vector<std::pair<int, int>>& origins) {
+    const size_t n = std::min(scenes.size(), origins.size());
+    const size_t workers = cpu_ ? std::min<size_t>(n, std::max(1u, std::thread::hardware_concurrency())) : 1;
+    if (workers <= 1) {
+        for (size_t i = 0; i < n; ++i) renderInto(scenes[i], dst, origins[i].first, origins[i].second);
+        return;
+    }
+    // Each extra worker draws with its own copy (meshes and scratch buffers); tiles never overlap.
+    std::vector<SoftRenderer> extra(workers - 1, soft_);
+    std::atomic<size_t> next{0};
+    auto run = [&](SoftRenderer& sr) {
+        for (size_t i; (i = next.fetch_add(1)) < n;) {
+            const auto [ox, oy] = origins[i];
+            sr.renderInto(scenes[i], width_, height_, dst, ox, oy);  // no-op for a tile that does not fit
+        }
+    };
+    std::vector<std::thread> pool;
+    for (auto& sr : extra) pool.emplace_back(run, std::ref(sr));
+    run(soft_);
+    for (auto& t : pool) t.join();
 }
 
 }  // namespace mar::render

@@ -21,6 +21,9 @@ public:
     Image render(const Scene& scene);
     // render() into dst at (ox, oy), clipped to dst; the CPU rasteriser writes there directly.
     void renderInto(const Scene& scene, Image& dst, int ox, int oy);
+    // renderInto() for each scene at its origin; the CPU rasteriser draws on every core (tiles
+    // are independent and disjoint), GL one after another.
+    void renderTiles(const std::vector<Scene>& scenes, Image& dst, const std::vector<std::pair<int, int>>& origins);
     // The GL renderer and context (not started with Backend::CPU).
     Renderer& renderer() { return renderer_; }
     Context& context() { return *ctx_; }

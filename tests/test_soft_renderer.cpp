@@ -133,3 +133,24 @@ TEST_CASE("a tile drawn into a sheet equals the tile drawn alone") {
         for (int x = 0; x < 10 * 4; ++x) same &= alone.pixel(0, y)[x] == small.pixel(0, y)[x];
     CHECK(same);
 }
+
+TEST_CASE("tiles drawn on several threads equal tiles drawn one by one") {
+    OffscreenRenderer r;
+    REQUIRE(r.init(Backend::CPU, 48, 40));
+    BodyMesh mesh = buildMannequin();
+    auto h = r.addMesh(mesh);
+    REQUIRE(h);
+    std::vector<Scene> scenes;
+    std::vector<std::pair<int, int>> at;
+    for (int i = 0; i < 7; ++i) {
+        ViewOptions v;
+        v.yaw = 0.5f * i;
+        scenes.push_back(sceneAt(mesh, *h, single(i % 2 ? posed() : Pose::rest()), 0, 48.0f / 40.0f, v));
+        at.emplace_back((i % 4) * 48, (i / 4) * 40);
+    }
+    Image par(4 * 48, 2 * 40), seq(4 * 48, 2 * 40);
+    r.renderTiles(scenes, par, at);
+    for (size_t i = 0; i < scenes.size(); ++i) r.renderInto(scenes[i], seq, at[i].first, at[i].second);
+    CHECK(par.rgba == seq.rgba);
+    CHECK(*meanAbsDifference(par, Image(4 * 48, 2 * 40)) > 0.1);  // something was drawn
+}
