@@ -337,6 +337,7 @@ void copyField(ClipField f, const Clip& c, ClipValue& v) {
         case ClipField::Mute: v.mute = c.mute; break;
         case ClipField::Model: v.model = c.model; break;
         case ClipField::Extend: v.extend = c.extend; break;
+        case ClipField::ExtendBefore: v.extendBefore = c.extendBefore; break;
         case ClipField::Name: v.name = c.name; break;
     }
 }
@@ -352,6 +353,7 @@ void storeField(ClipField f, const ClipValue& v, Clip& c) {
         case ClipField::Mute: c.mute = v.mute; break;
         case ClipField::Model: c.model = v.model; break;
         case ClipField::Extend: c.extend = v.extend; break;
+        case ClipField::ExtendBefore: c.extendBefore = v.extendBefore; break;
         case ClipField::Name: c.name = v.name; break;
     }
 }
@@ -383,6 +385,10 @@ Status checkField(ClipField f, const ClipValue& v) {
         case ClipField::Mute: return Status::ok();
         case ClipField::Extend:
             return extendName(v.extend) == std::string("auto") && v.extend != Extend::Auto ? Status::error("unknown extend mode") : Status::ok();
+        case ClipField::ExtendBefore:
+            return extendBeforeName(v.extendBefore) == std::string("auto") && v.extendBefore != ExtendBefore::Auto
+                       ? Status::error("unknown hold-before mode")
+                       : Status::ok();
     }
     return Status::ok();
 }
@@ -417,6 +423,7 @@ std::string SetClipField::label() const {
         case ClipField::Mute: return value_.mute ? "Mute clip" : "Unmute clip";
         case ClipField::Model: return "Set model";
         case ClipField::Extend: return "Set hold after end";
+        case ClipField::ExtendBefore: return "Set hold before start";
         case ClipField::Name: return value_.name.empty() ? "Clear clip name" : "Rename clip";
     }
     return "Set clip field";
@@ -466,6 +473,11 @@ CommandPtr setClipExtend(ClipId clip, Extend extend) {
     ClipValue v;
     v.extend = extend;
     return std::make_unique<SetClipField>(clip, ClipField::Extend, v);
+}
+CommandPtr setClipExtendBefore(ClipId clip, ExtendBefore before) {
+    ClipValue v;
+    v.extendBefore = before;
+    return std::make_unique<SetClipField>(clip, ClipField::ExtendBefore, v);
 }
 
 CommandPtr setRepeat(ClipId clip, int repeat) {

@@ -250,7 +250,7 @@ private:
 };
 
 // Sets one plain field of a clip. Each kind checks its value's range before changing anything.
-enum class ClipField { Prompt, Parts, Seed, TransitionIn, BlendOverlap, Speed, Repeat, Mute, Model, Extend, Name };
+enum class ClipField { Prompt, Parts, Seed, TransitionIn, BlendOverlap, Speed, Repeat, Mute, Model, Extend, ExtendBefore, Name };
 struct ClipValue {
     std::string prompt;
     std::string model;    // motion model id, "" = the default
@@ -261,6 +261,7 @@ struct ClipValue {
     int repeat = 1;
     bool mute = false;
     Extend extend = Extend::Auto;
+    ExtendBefore extendBefore = ExtendBefore::Auto;
 };
 class SetClipField : public Command {
 public:
@@ -287,6 +288,7 @@ CommandPtr setRepeat(ClipId clip, int repeat);
 CommandPtr setClipMute(ClipId clip, bool mute);
 CommandPtr setClipModel(ClipId clip, std::string model);  // "" = the composer's default
 CommandPtr setClipExtend(ClipId clip, Extend extend);
+CommandPtr setClipExtendBefore(ClipId clip, ExtendBefore before);
 CommandPtr setClipName(ClipId clip, std::string name);  // "" = the automatic name
 
 // Replaces the timeline markers (added, moved, renamed or removed in one step); kept sorted by time.

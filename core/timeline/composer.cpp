@@ -34,6 +34,7 @@ struct Placed {
     bool followsLanePrev;   // starts where its lane predecessor ends
     std::vector<std::pair<int, rig::GroundFrame>> anchors;  // (frame, placement) in frame order
     int holdEnd = 0;        // HoldLast: its parts keep its last pose over [f1, holdEnd) where nothing else plays them
+    int holdStart = 0;      // HoldFirst: its parts keep its first pose over [holdStart, f0) where nothing plays or holds them
     // The clip's pose at frame f, placed by the anchor in effect at frame `placedAt` (default f).
     // A crossfade evaluates a clip outside its own ownership span: it must keep the placement
     // the clip has on its side of the boundary, or the fade runs towards where the clip was
@@ -414,6 +415,26 @@ Composition Composer::composeFresh(const Document& doc, const ComposeOptions& op
         for (const auto& q : placed)
             if (&q != &p && q.clip->lane == p.clip->lane && q.f0 >= p.f1) p.holdEnd = std::min(p.holdEnd, q.f0);
     }
+    // Hold before the start (Clip::extendBefore): from where its lane falls quiet (the previous
+    // clip's end or hold, or the timeline start). Auto holds a lane's first clip when another
+    // lane starts earlier, so its parts do not pop in from the rest pose.
+    for (auto& p : placed) {
+        p.holdStart = p.f0;
+        if (p.f0 <= 0) continue;
+        int laneQuiet = 0;
+        bool first = true, otherEarlier = false;
+        for (const auto& q : placed) {
+            if (&q == &p) continue;
+            if (q.clip->lane == p.clip->lane && q.f0 < p.f0) {
+                first = false;
+                laneQuiet = std::max(laneQuiet, std::max(q.f1, q.holdEnd));
+            }
+            if (q.clip->lane != p.clip->lane && q.f0 < p.f0) otherEarlier = true;
+        }
+        const ExtendBefore e = p.clip->extendBefore == ExtendBefore::Auto ? (first && otherEarlier ? ExtendBefore::HoldFirst : ExtendBefore::None)
+                                                                           : p.clip->extendBefore;
+        if (e == ExtendBefore::HoldFirst) p.holdStart = std::min(p.f0, laneQuiet);
+    }
 
     // 2) Ownership per piece between consecutive clip boundaries (SINC/STMC rules); parts no
     //    playing clip owns go to the most recently ended clip holding its last pose.
@@ -422,6 +443,7 @@ Composition Composer::composeFresh(const Document& doc, const ComposeOptions& op
         cuts.push_back(p.f0);
         cuts.push_back(std::min(p.f1, N));
         cuts.push_back(std::min(p.holdEnd, N));
+        cuts.push_back(p.holdStart);
     }
     std::sort(cuts.begin(), cuts.end());
     cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
@@ -466,6 +488,13 @@ Composition Composer::composeFresh(const Document& doc, const ComposeOptions& op
                 if (best < 0 || p.f1 > placed[best].f1) best = static_cast<int>(i);
             }
             if (best >= 0 && (own[part] < 0 || placed[own[part]].f0 < placed[best].f1)) own[part] = best;
+            // Parts still unplayed go to the clip that starts soonest and holds its first pose.
+            if (own[part] >= 0) continue;
+            for (size_t i = 0; i < placed.size(); ++i) {
+                const Placed& p = placed[i];
+                if (p.holdStart > a || p.f0 < b || !(p.parts & partBit(static_cast<Part>(part)))) continue;
+                if (own[part] < 0 || p.f0 < placed[own[part]].f0) own[part] = static_cast<int>(i);
+            }
         }
         for (int f = a; f < std::min(b, N); ++f) ownerIdx[f] = own;
     }
@@ -486,6 +515,7 @@ Composition Composer::composeFresh(const Document& doc, const ComposeOptions& op
             h.pod(p.f0);
             h.pod(p.f1);
             h.pod(p.holdEnd);
+            if (p.holdStart != p.f0) h.pod(p.holdStart);
             ident[i] = h.h | 1u;  // never 0 (= held)
         }
         for (int f = 0; f < N; ++f)
@@ -501,7 +531,7 @@ Composition Composer::composeFresh(const Document& doc, const ComposeOptions& op
                 break;
             }
         for (size_t i = 0; i < placed.size(); ++i)
-            if (!raw_.anchors.count(placedIds[i])) resume = std::min(resume, placed[i].f0);
+            if (!raw_.anchors.count(placedIds[i])) resume = std::min(resume, placed[i].holdStart);
         for (size_t i = 0; i < placed.size(); ++i) {
             auto it = raw_.anchors.find(placedIds[i]);
             if (it == raw_.anchors.end()) continue;
@@ -515,8 +545,13 @@ Composition Composer::composeFresh(const Document& doc, const ComposeOptions& op
     Pose prev = resume > 0 ? raw[resume - 1] : rig::neutralStance(skel);
     for (int f = resume; f < N; ++f) {
         for (auto& p : placed) {
-            if (f == p.f0 || (f > p.f0 && f < std::max(p.f1, p.holdEnd) && ownerIdx[f][0] == static_cast<int>(&p - &placed[0]) &&
-                              ownerIdx[f - 1][0] != static_cast<int>(&p - &placed[0]))) {
+            // Anchored where its hold before the start begins, again at its start unless it
+            // held the root up to there (it goes on from the held pose), and whenever it
+            // takes over the root.
+            const int me = static_cast<int>(&p - &placed[0]);
+            const bool heldRoot = p.holdStart < p.f0 && f > 0 && ownerIdx[f - 1][0] == me;
+            if (f == p.holdStart || (f == p.f0 && !heldRoot) ||
+                (f > p.holdStart && f < std::max(p.f1, p.holdEnd) && ownerIdx[f][0] == me && ownerIdx[f - 1][0] != me)) {
                 int k = std::clamp(f - p.f0, 0, p.motion->numFrames() - 1);
                 p.anchors.push_back({f, rig::GroundFrame::aligning(p.motion->frames[k], prev)});
             }

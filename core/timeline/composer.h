@@ -82,6 +82,11 @@ public:
     Composer();                                      // the built-in models (models::defaultModels, shared)
     explicit Composer(model::ModelSet models);
     const model::ModelSet& models() const { return models_; }
+    // Swaps the models (a user's motion library); everything generated before is dropped.
+    void setModels(model::ModelSet models) {
+        models_ = std::move(models);
+        clearCache();
+    }
     Composition compose(const Document& doc, const ComposeOptions& opt = {});
     size_t cacheSize() const { return cache_.size(); }
     void clearCache() {

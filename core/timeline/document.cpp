@@ -95,4 +95,19 @@ std::optional<Extend> extendFromName(const std::string& s) {
     return std::nullopt;
 }
 
+const char* extendBeforeName(ExtendBefore e) {
+    switch (e) {
+        case ExtendBefore::Auto: return "auto";
+        case ExtendBefore::None: return "none";
+        case ExtendBefore::HoldFirst: return "hold";
+    }
+    return "auto";
+}
+
+std::optional<ExtendBefore> extendBeforeFromName(const std::string& s) {
+    for (ExtendBefore e : {ExtendBefore::Auto, ExtendBefore::None, ExtendBefore::HoldFirst})
+        if (s == extendBeforeName(e)) return e;
+    return std::nullopt;
+}
+
 }  // namespace mar::timeline

@@ -53,6 +53,15 @@ enum class Extend { Auto, None, HoldLast };
 const char* extendName(Extend e);             // "auto", "none", "hold"
 std::optional<Extend> extendFromName(const std::string& s);
 
+// What a clip's parts do before the clip starts, from the end of the previous clip on its lane
+// (or the timeline start): Auto = HoldFirst when it is its lane's first clip and a clip on
+// another lane starts earlier (the body is already moving, so its parts must not pop in at the
+// start), None otherwise; HoldFirst keeps the clip's first pose where nothing else plays its
+// parts; None leaves them to whatever is there.
+enum class ExtendBefore { Auto, None, HoldFirst };
+const char* extendBeforeName(ExtendBefore e);  // "auto", "none", "hold"
+std::optional<ExtendBefore> extendBeforeFromName(const std::string& s);
+
 struct Clip {
     ClipId id = kNoId;
     LaneId lane = kNoId;
@@ -69,6 +78,7 @@ struct Clip {
     int repeat = 1;                        // the action repeated this many times within the clip
     bool mute = false;
     Extend extend = Extend::Auto;          // after the clip's end (see Extend)
+    ExtendBefore extendBefore = ExtendBefore::Auto;  // before its start (see ExtendBefore)
     std::vector<Version> versions;         // versions[0] is the root
     VersionId currentVersion = kNoId;
     double end() const { return start + duration; }

@@ -212,6 +212,10 @@ Clip readClip(const json& j, const std::string& path, std::vector<std::string>* 
         auto x = extendFromName(e);
         if (!x) fail(at(path, "extend"), "must be \"auto\", \"none\" or \"hold\" (got \"" + e.substr(0, 40) + "\")", Code::InvalidArgument);
         c.extend = *x;
+        std::string eb = o.string("extend_before", std::string("auto"));
+        auto xb = extendBeforeFromName(eb);
+        if (!xb) fail(at(path, "extend_before"), "must be \"auto\", \"none\" or \"hold\" (got \"" + eb.substr(0, 40) + "\")", Code::InvalidArgument);
+        c.extendBefore = xb.value_or(ExtendBefore::Auto);
     }
     const json& versions = o.array("versions", kMaxVersionsPerClip);
     std::string vp = at(path, "versions");
@@ -420,6 +424,7 @@ json clipJson(const Clip& c) {
     j["mute"] = c.mute;
     if (!c.name.empty()) j["name"] = c.name;
     if (c.extend != Extend::Auto) j["extend"] = extendName(c.extend);  // files without it read as auto
+    if (c.extendBefore != ExtendBefore::Auto) j["extend_before"] = extendBeforeName(c.extendBefore);
     j["current_version"] = c.currentVersion;
     json versions = json::array();
     for (const auto& v : c.versions) {
