@@ -1,7 +1,7 @@
 # One doctest binary; one CTest entry per test file (doctest --source-file filter) so a failure
 # names its module.
 file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-add_executable(marionette_tests main.cpp support.cpp synth_checks.cpp ${TEST_SOURCES})
+add_executable(marionette_tests main.cpp support.cpp editor_support.cpp synth_checks.cpp ${TEST_SOURCES})
 target_link_libraries(marionette_tests PRIVATE marionette_ui)
 target_include_directories(marionette_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(marionette_tests PRIVATE

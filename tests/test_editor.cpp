@@ -19,6 +19,7 @@
 #include "core/io/motion_file.h"
 #include "core/format/npz.h"
 #include "core/timeline/project_json.h"
+#include "editor_support.h"
 #include "support.h"
 #include "ui/editor_harness.h"
 
@@ -64,8 +65,7 @@ TEST_CASE("editor: invalid inputs are rejected or survived") {
     // A project that does not exist: non-zero, nothing crashes.
     CHECK(runEditorScreenshot(test::outputDir() / "never.png", 320, 240, test::outputDir() / "does-not-exist.json") != 0);
 
-    EditorHarness h(960, 600);
-    REQUIRE_MESSAGE(h.status(), h.status().message());
+    test::TestEditor h(960, 600, 60.0);
     EditorState& st = h.state();
     // Opening a broken file keeps the document and reports the reason.
     st.replaceDocument(timeline::Document{}, {});
@@ -84,8 +84,7 @@ TEST_CASE("editor: invalid inputs are rejected or survived") {
 }
 
 TEST_CASE("editor: create a lane and a clip by double-click, type a prompt, it is generated") {
-    EditorHarness h(1280, 720);
-    REQUIRE_MESSAGE(h.status(), h.status().message());
+    test::TestEditor h(1280, 720, 60.0);
     EditorState& st = h.state();
     CHECK(st.doc.lanes.empty());
     TimelineView& tv = h.timeline();
@@ -118,8 +117,7 @@ TEST_CASE("editor: create a lane and a clip by double-click, type a prompt, it i
 }
 
 TEST_CASE("editor: drag a clip, undo and redo") {
-    EditorHarness h(1280, 720);
-    REQUIRE_MESSAGE(h.status(), h.status().message());
+    test::TestEditor h(1280, 720, 60.0);
     EditorState& st = h.state();
     st.ensureLane();
     h.frame();
@@ -150,8 +148,7 @@ TEST_CASE("editor: drag a clip, undo and redo") {
 }
 
 TEST_CASE("editor: apply an edit and switch versions") {
-    EditorHarness h(1280, 720);
-    REQUIRE_MESSAGE(h.status(), h.status().message());
+    test::TestEditor h(1280, 720, 60.0);
     EditorState& st = h.state();
     st.ensureLane();
     h.frame();
@@ -182,8 +179,7 @@ TEST_CASE("editor: apply an edit and switch versions") {
 }
 
 TEST_CASE("editor: save, reload and compare; long and odd prompts do not crash") {
-    EditorHarness h(1280, 720);
-    REQUIRE_MESSAGE(h.status(), h.status().message());
+    test::TestEditor h(1280, 720, 60.0);
     EditorState& st = h.state();
     st.ensureLane();
     h.frame();
@@ -382,8 +378,7 @@ TEST_CASE("editor files: recent list, missing entries, bad imports and exports")
         REQUIRE(st.openRecent(0));
         CHECK(st.projectPath.filename() == "p3.json");
     }
-    EditorHarness h(640, 400);
-    REQUIRE_MESSAGE(h.status(), h.status().message());
+    test::TestEditor h(640, 400, 60.0);
     // A broken SMPL file: an error message, the mannequin stays.
     size_t verts = h.app().bodyVertexCount();
     {
@@ -398,8 +393,7 @@ TEST_CASE("editor files: recent list, missing entries, bad imports and exports")
 }
 
 TEST_CASE("editor files: STMC import adds lanes as one undo step; exports of timeline and clip") {
-    EditorHarness h(960, 600);
-    REQUIRE_MESSAGE(h.status(), h.status().message());
+    test::TestEditor h(960, 600, 60.0);
     EditorState& st = h.state();
     ClipId a = composedClip(h, "walk forward", 0.0, 2.0);
     REQUIRE(a != kNoId);
@@ -486,8 +480,7 @@ TEST_CASE("editor files: STMC import adds lanes as one undo step; exports of tim
 }
 
 TEST_CASE("editor: SMPL body import replaces the drawn body") {
-    EditorHarness h(800, 500);
-    REQUIRE_MESSAGE(h.status(), h.status().message());
+    test::TestEditor h(800, 500, 60.0);
     auto path = test::outputDir() / "editor_mannequin_smpl.npz";
     REQUIRE(writeMannequinAsSmpl(path));
     REQUIRE(composedClip(h, "walk forward", 0.0, 2.0) != kNoId);
@@ -501,8 +494,7 @@ TEST_CASE("editor: SMPL body import replaces the drawn body") {
 }
 
 TEST_CASE("editor overlays: source vs edit, ghosts, trajectories, contacts, part colours draw") {
-    EditorHarness h(1280, 720);
-    REQUIRE_MESSAGE(h.status(), h.status().message());
+    test::TestEditor h(1280, 720, 60.0);
     EditorState& st = h.state();
     ClipId id = composedClip(h, "walk forward", 0.0, 3.0);
     REQUIRE(id != kNoId);
@@ -557,8 +549,7 @@ TEST_CASE("editor overlays: source vs edit, ghosts, trajectories, contacts, part
 }
 
 TEST_CASE("editor input: characters typed as the inline editor opens are kept; content scale") {
-    EditorHarness h(1280, 720);
-    REQUIRE_MESSAGE(h.status(), h.status().message());
+    test::TestEditor h(1280, 720, 60.0);
     EditorState& st = h.state();
     st.ensureLane();
     h.frame();

@@ -9,6 +9,7 @@
 #include "core/io/character.h"
 #include "core/io/motion_file.h"
 #include "core/timeline/commands.h"
+#include "editor_support.h"
 #include "support.h"
 #include "core/body/mannequin.h"
 #include "ui/editor_harness.h"
@@ -18,8 +19,7 @@ using namespace mar;
 using namespace mar::ui;
 
 TEST_CASE("editor: File > Character loads a rig and the BVH export is on its skeleton") {
-    EditorHarness h(960, 600);
-    REQUIRE_MESSAGE(h.status(), h.status().message());
+    test::TestEditor h(960, 600, 60.0);
     EditorState& st = h.state();
     LaneId lane = st.ensureLane();
     st.execute(std::make_unique<timeline::AddClip>(lane, 0.0, 2.0, "walk forward"));
@@ -73,8 +73,7 @@ TEST_CASE("editor: File > Character loads a rig and the BVH export is on its ske
 }
 
 TEST_CASE("editor: a loaded character is previewed in the viewport instead of the mannequin, and .fbx exports use it") {
-    EditorHarness h(960, 600);
-    REQUIRE_MESSAGE(h.status(), h.status().message());
+    test::TestEditor h(960, 600, 60.0);
     EditorState& st = h.state();
     LaneId lane = st.ensureLane();
     st.execute(std::make_unique<timeline::AddClip>(lane, 0.0, 2.0, "walk forward"));

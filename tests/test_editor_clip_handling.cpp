@@ -9,6 +9,8 @@
 #include <filesystem>
 
 #include "core/timeline/project_json.h"
+#include "core/motion/kinematics.h"
+#include "editor_support.h"
 #include "support.h"
 #include "ui/editor_harness.h"
 
@@ -96,9 +98,7 @@ TEST_CASE("deleting a re-prompt version: its children keep the prompt they were 
 }
 
 TEST_CASE("new clips take the prompt's natural duration, up to the next clip") {
-    EditorHarness h(1280, 720);
-    REQUIRE_MESSAGE(h.status(), h.status().message());
-    h.setFrameRate(3.0);
+    test::TestEditor h(1280, 720);
     EditorState& st = h.state();
     const double natural = timeline::naturalDuration("walk forward then sit down");
     CHECK(natural > 3.5);  // more than the old fixed 3 s
@@ -127,9 +127,7 @@ TEST_CASE("new clips take the prompt's natural duration, up to the next clip") {
 }
 
 TEST_CASE("resizing keeps the speed; alt-drag time-scales; blend handles drag at 3 fps") {
-    EditorHarness h(1280, 720);
-    REQUIRE_MESSAGE(h.status(), h.status().message());
-    h.setFrameRate(3.0);
+    test::TestEditor h(1280, 720);
     EditorState& st = h.state();
     LaneId lane = st.ensureLane();
     st.execute(std::make_unique<timeline::AddClip>(lane, 0.0, 2.0, "wave"));
@@ -175,15 +173,11 @@ TEST_CASE("resizing keeps the speed; alt-drag time-scales; blend handles drag at
 }
 
 TEST_CASE("layout at 640x400: three lanes and the transport fit; the splitters resize the panels") {
-    EditorHarness h(640, 400);
-    REQUIRE_MESSAGE(h.status(), h.status().message());
-    h.setFrameRate(3.0);
-    EditorState& st = h.state();
+    test::TestEditor h(640, 400);
     timeline::Document d;
     for (const char* n : {"Body", "Arms", "Head"}) timeline::addLane(d, n);
     timeline::addClip(d, d.lanes[0].id, 0.0, 2.0, "walk forward");
-    st.replaceDocument(std::move(d), {});
-    h.frame(2);
+    h.load(std::move(d));
     TimelineView& tv = h.timeline();
     auto& w = tv.widgets;
     CHECK(tv.laneCenterY(2) + tv.laneHeight * 0.5f <= tv.tracksY + tv.tracksH + 1.0f);  // the third lane is whole
@@ -216,4 +210,52 @@ TEST_CASE("layout at 640x400: three lanes and the transport fit; the splitters r
     h.drag(ss[0] + ss[2] * 0.5f, ss[1] + 40, ss[0] + ss[2] * 0.5f - 60, ss[1] + 40, 4);
     h.frame();
     CHECK(h.app().viewportW < vw - 40);
+}
+
+TEST_CASE("hold before the start: the inspector sets it at 3 fps, undoable; the walk joins without a pop") {
+    test::TestEditor h(1280, 720);
+    EditorState& st = h.state();
+    timeline::Document d;  // a sit on the second lane, then after a gap a walk on the first
+    LaneId body = timeline::addLane(d, "Body").id;
+    LaneId arms = timeline::addLane(d, "Arms").id;
+    timeline::addClip(d, arms, 0.0, 2.0, "sit down");
+    const ClipId walk = timeline::addClip(d, body, 2.5, 3.5, "walk forward").id;
+    h.load(std::move(d), walk);
+    h.scroll(1000, 200, -40.0f);  // the inspector's last rows
+    h.frame(2);
+    REQUIRE(h.clickWidget("inspector.extend_before.none"));
+    CHECK(st.doc.clip(walk)->extendBefore == timeline::ExtendBefore::None);
+    CHECK(st.history.undoLabel() == "Set hold before start");
+    auto largest = [](const Motion& m, int a, int b) {  // largest one-frame joint move over [a, b)
+        float best = 0;
+        auto prev = jointPositions(m.skeleton, m.frames[a - 1]);
+        for (int f = a; f < b; ++f) {
+            auto cur = jointPositions(m.skeleton, m.frames[f]);
+            for (size_t j = 0; j < cur.size(); ++j) best = std::max(best, glm::length(cur[j] - prev[j]));
+            prev = cur;
+        }
+        return best;
+    };
+    REQUIRE(h.waitForComposition());
+    const int start = 75, leg = static_cast<int>(Part::LeftLeg);
+    REQUIRE(st.composition()->motion.numFrames() >= 180);
+    CHECK(st.composition()->owner[start - 10][leg] == kNoId);  // none: the old behaviour
+    const float atStartNone = largest(st.composition()->motion, 55, start + 15);
+    st.undo();  // back to auto: hold, as the walk's lane has nothing before it
+    CHECK(st.doc.clip(walk)->extendBefore == timeline::ExtendBefore::Auto);
+    REQUIRE(h.waitForComposition());
+    const Motion& m = st.composition()->motion;
+    REQUIRE(m.numFrames() >= 180);
+    CHECK(st.composition()->owner[start - 10][leg] == walk);
+    const float own = largest(m, start + 15, 178), atStart = largest(m, 55, start + 15);
+    MESSAGE("walk's own largest one-frame move " << own << " m; from the sit's end through its start: held " << atStart << " m, none "
+                                                 << atStartNone << " m");
+    CHECK(atStart < own);
+    // Saved with the project.
+    REQUIRE(h.clickWidget("inspector.extend_before.hold"));
+    const auto path = test::outputDir() / "hold_first.json";
+    REQUIRE(st.save(path));
+    auto back = timeline::loadProject(path);
+    REQUIRE(back);
+    CHECK(back->clip(walk)->extendBefore == timeline::ExtendBefore::HoldFirst);
 }

@@ -7,6 +7,7 @@
 
 #include <filesystem>
 
+#include "editor_support.h"
 #include "support.h"
 #include "ui/editor_harness.h"
 
@@ -14,8 +15,7 @@ using namespace mar;
 using namespace mar::ui;
 
 TEST_CASE("editor feedback: open failure and export success show in the status line and a toast") {
-    EditorHarness h(1280, 720);
-    REQUIRE_MESSAGE(h.status(), h.status().message());
+    test::TestEditor h(1280, 720, 60.0);
     EditorState& st = h.state();
     const auto missing = test::outputDir() / "feedback_missing.json";
     std::filesystem::remove(missing);
@@ -44,8 +44,7 @@ TEST_CASE("editor feedback: open failure and export success show in the status l
 }
 
 TEST_CASE("editor feedback: saving a project with errors asks first; overlaps toast") {
-    EditorHarness h(1280, 720);
-    REQUIRE_MESSAGE(h.status(), h.status().message());
+    test::TestEditor h(1280, 720, 60.0);
     EditorState& st = h.state();
     LaneId lane = st.ensureLane();
     st.execute(std::make_unique<timeline::AddClip>(lane, 0.0, 2.0, "walk forward"));

@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "editor_support.h"
 #include "support.h"
 #include "ui/editor_harness.h"
 #include "ui/file_browser.h"
@@ -88,9 +89,7 @@ TEST_CASE("file browser: folders first, filter by extension, typed paths, overwr
 
 TEST_CASE("file browser in the editor at 3 fps: Save As browses, filters, confirms overwrite; Open shows errors") {
     const fs::path d = freshFolder("browser_ui");
-    EditorHarness h(1280, 720);
-    REQUIRE_MESSAGE(h.status(), h.status().message());
-    h.setFrameRate(3.0);
+    test::TestEditor h(1280, 720);
     EditorState& st = h.state();
     LaneId lane = st.ensureLane();
     st.execute(std::make_unique<timeline::AddClip>(lane, 0.0, 1.0, "jump"));

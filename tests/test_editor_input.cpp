@@ -8,6 +8,7 @@
 
 #include <imgui.h>
 
+#include "editor_support.h"
 #include "ui/editor_harness.h"
 #include "ui/editor_input.h"
 
@@ -39,9 +40,7 @@ TEST_CASE("input queue: a tap inside one frame becomes a press frame and a relea
 }
 
 TEST_CASE("editor input at 3 fps: double-click creates a clip, a tap of Enter commits, ctrl+z held undoes once") {
-    EditorHarness h(1280, 720);
-    REQUIRE_MESSAGE(h.status(), h.status().message());
-    h.setFrameRate(3.0);
+    test::TestEditor h(1280, 720);
     EditorState& st = h.state();
     st.ensureLane();
     h.frame();
@@ -89,9 +88,7 @@ TEST_CASE("editor input at 3 fps: double-click creates a clip, a tap of Enter co
 }
 
 TEST_CASE("editor input at 3 fps: + Clip, N and the menu add a clip at the playhead; Escape on its empty prompt removes it") {
-    EditorHarness h(1280, 720);
-    REQUIRE_MESSAGE(h.status(), h.status().message());
-    h.setFrameRate(3.0);
+    test::TestEditor h(1280, 720);
     EditorState& st = h.state();
     h.frame();
     REQUIRE(h.clickWidget("timeline.add_clip"));

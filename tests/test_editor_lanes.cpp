@@ -12,6 +12,7 @@
 
 #include "core/body/mannequin.h"
 #include "core/timeline/project_json.h"
+#include "editor_support.h"
 #include "support.h"
 #include "ui/editor_harness.h"
 #include "ui/viewport_scene.h"
@@ -30,17 +31,12 @@ TEST_CASE("lanes: distinct colours; lock stops every change; rename, frames rule
     REQUIRE(hist.execute(std::move(add)));
     CHECK(colors.count(d0.lane(raw->createdId())->color) == 0);
 
-    EditorHarness h(1280, 720);
-    REQUIRE_MESSAGE(h.status(), h.status().message());
-    h.setFrameRate(3.0);
+    test::TestEditor h(1280, 720);
     EditorState& st = h.state();
     timeline::Document d;
     for (const char* n : {"Body", "Arms", "Head"}) timeline::addLane(d, n);
-    timeline::addClip(d, d.lanes[0].id, 0.0, 2.0, "walk forward");
-    st.replaceDocument(std::move(d), {});
-    const ClipId id = st.doc.clips[0].id;
-    st.select(id, false);
-    h.frame(2);
+    const ClipId id = timeline::addClip(d, d.lanes[0].id, 0.0, 2.0, "walk forward").id;
+    h.load(std::move(d), id);
     TimelineView& tv = h.timeline();
 
     // Lock lane 1: no move, no new clip, no delete, no prompt change.

@@ -16,7 +16,7 @@
 namespace mar::ui {
 
 enum class FileAction {
-    None, Open, SaveAs, ImportMotion, ImportSmpl, LoadCharacter, ImportStmcAdd, ImportStmcReplace,
+    None, Open, SaveAs, ImportMotion, ImportSmpl, LoadCharacter, MotionLibrary, ImportStmcAdd, ImportStmcReplace,
     ExportMotion, ExportStmc, ExportPng, ExportPngSequence, ExportContactSheet
 };
 enum class AfterConfirm { None, New, Open, Quit, ImportStmc };

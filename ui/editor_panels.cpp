@@ -334,7 +334,7 @@ void EditorApp::inspectorPanel() {
         if (ImGui::Button("New variation")) st.execute(timeline::setSeed(id, nextSeed(c->seed)));
         timeline_.noteWidget("inspector.new_variation");
         // The motion model: the clip's choice ("" = the editor's default) and who made it.
-        const model::ModelSet& models = models::defaultModels();
+        const model::ModelSet& models = st.models();
         std::string current = c->model.empty() ? "default (" + models.defaultModel()->id() + ")" : c->model;
         ImGui::SetNextItemWidth(160);
         if (ImGui::BeginCombo("Model", current.c_str())) {
@@ -343,6 +343,7 @@ void EditorApp::inspectorPanel() {
                 if (ImGui::Selectable(name.c_str(), c->model == name)) st.execute(timeline::setClipModel(id, name));
             ImGui::EndCombo();
         }
+        timeline_.noteWidget("inspector.model");
         if (const timeline::Composition* comp = st.composition())
             if (const timeline::ClipResult* r = comp->result(id)) {
                 ImGui::SameLine();
@@ -372,6 +373,21 @@ void EditorApp::inspectorPanel() {
         if (ImGui::InputInt("Repeat", &rep) && rep >= 1 && rep <= timeline::kMaxRepeat) st.execute(timeline::setRepeat(id, rep));
         bool mute = c->mute;
         if (ImGui::Checkbox("Mute clip", &mute)) st.execute(timeline::setClipMute(id, mute));
+        // Before the start: hold the first pose (default for a lane's first clip starting under
+        // motion on another lane) or leave the parts to what is there.
+        // Three buttons rather than a combo: the choice is seen without opening anything.
+        ImGui::TextUnformatted("Before start");
+        timeline_.noteWidget("inspector.extend_before");
+        const char* beforeLabels[] = {"auto", "none", "hold first pose"};
+        for (int i = 0; i < 3; ++i) {
+            ImGui::SameLine();
+            const auto e = static_cast<timeline::ExtendBefore>(i);
+            if (ImGui::RadioButton(beforeLabels[i], c->extendBefore == e) && c->extendBefore != e) st.execute(timeline::setClipExtendBefore(id, e));
+            if (i == 0 && ImGui::IsItemHovered()) ImGui::SetTooltip("hold the first pose when this is its lane's first clip and another lane moves before it");
+            timeline_.noteWidget(std::string("inspector.extend_before.") + timeline::extendBeforeName(e));
+            c = st.doc.clip(id);
+            if (!c) return;
+        }
         // After the end: hold the last pose (base-lane default) or hand the parts over.
         const char* extendLabels[] = {"auto (hold on the first lane)", "none", "hold last pose"};
         int ext = static_cast<int>(c->extend);
@@ -650,6 +666,16 @@ void EditorApp::menuBar() {
         if (ImGui::MenuItem("New clip at playhead", "N")) newClipAtPlayhead(st, timeline_);
         ImGui::EndMenu();
     }
+    if (ImGui::BeginMenu("Preferences")) {
+        // The user's motion database (remembered in the editor settings).
+        const std::string lib = st.libraryPath().empty() ? std::string("default") : printable(st.libraryPath().filename().string(), 60);
+        if (ImGui::MenuItem(("Motion library... (" + lib + ")").c_str()))
+            askFile(FileAction::MotionLibrary, st.libraryPath().empty() ? "library.mdb" : st.libraryPath().string());
+        timeline_.noteWidget("menu.library");
+        if (ImGui::MenuItem("Use the default motion library", nullptr, false, !st.libraryPath().empty())) st.useDefaultLibrary();
+        ImGui::EndMenu();
+    }
+    timeline_.noteWidget("menu.preferences");
     if (ImGui::BeginMenu("View")) {
         ImGui::MenuItem("Part colours (by lane)", nullptr, &st.view.partColors);
         ImGui::MenuItem("Ghosts (onion skin)", nullptr, &st.view.ghosts);
@@ -753,6 +779,7 @@ std::vector<std::string> browserExtensions(FileAction a) {
         case FileAction::ImportMotion: return {".bvh", ".json", ".glb", ".npz"};
         case FileAction::ImportSmpl: return {".npz"};
         case FileAction::LoadCharacter: return {".glb", ".fbx", ".bvh"};
+        case FileAction::MotionLibrary: return {".mdb"};
         case FileAction::ImportStmcAdd:
         case FileAction::ImportStmcReplace:
         case FileAction::ExportStmc: return {".txt"};
@@ -825,6 +852,7 @@ void EditorApp::runFileAction() {
         case FileAction::ImportMotion: ok = st.importMotion(p); break;
         case FileAction::ImportSmpl: ok = importSmpl(p); break;
         case FileAction::LoadCharacter: ok = st.loadCharacter(p); break;
+        case FileAction::MotionLibrary: ok = st.setLibrary(p); break;
         case FileAction::ImportStmcAdd: ok = st.importStmcAdd(p); break;
         case FileAction::ImportStmcReplace: ok = st.open(p); break;
         case FileAction::ExportMotion: ok = st.exportMotion(p, clip); break;
@@ -986,6 +1014,7 @@ void EditorApp::modals() {
             case FileAction::ImportMotion: what = "Import motion (.bvh, .json, .glb, .npz) onto the current lane"; break;
             case FileAction::ImportSmpl: what = "Import an SMPL body model (.npz): replaces the drawn body"; break;
             case FileAction::LoadCharacter: what = "Character (.glb or .fbx skinned, .bvh skeleton): exports are retargeted onto it"; break;
+            case FileAction::MotionLibrary: what = "Motion library (.mdb, from 'marionette library build'): the mocap model uses it"; break;
             case FileAction::ImportStmcAdd: what = "Import STMC timeline text: its lanes are added (one undo step)"; break;
             case FileAction::ImportStmcReplace: what = "Import STMC timeline text (replaces the project)"; break;
             case FileAction::ExportMotion: what = "Export motion (.json .bvh .glb .fbx .npz, by extension)"; break;

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "core/io/motion_file.h"
+#include "core/models/builtin.h"
 #include "core/timeline/project_json.h"
 #include "core/timeline/stmc_text.h"
 
@@ -49,6 +50,13 @@ std::optional<timeline::Composition> ComposeWorker::take(uint64_t wantRevision, 
     return out;
 }
 
+void ComposeWorker::setModels(model::ModelSet models) {
+    std::lock_guard<std::mutex> lk(m_);
+    newModels_ = std::move(models);
+    ++modelsGeneration_;
+    done_.reset();
+}
+
 bool ComposeWorker::busy() const {
     std::lock_guard<std::mutex> lk(m_);
     return pending_.has_value() || running_;
@@ -64,7 +72,15 @@ void ComposeWorker::loop() {
             job = std::move(*pending_);
             pending_.reset();
             running_ = true;
+            if (newModels_) {
+                composer_.setModels(std::move(*newModels_));
+                newModels_.reset();
+            }
         }
+        const uint64_t generation = [&] {
+            std::lock_guard<std::mutex> lk(m_);
+            return modelsGeneration_;
+        }();
         auto t0 = std::chrono::steady_clock::now();
         timeline::Composition c;
         try {
@@ -80,7 +96,7 @@ void ComposeWorker::loop() {
         double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         {
             std::lock_guard<std::mutex> lk(m_);
-            done_.emplace(std::move(c), job.second);
+            if (generation == modelsGeneration_) done_.emplace(std::move(c), job.second);
             doneSeconds_ = secs;
             running_ = false;
         }
@@ -93,6 +109,55 @@ EditorState::EditorState(EditorOptions opt) : opt_(std::move(opt)) {
     doc.name = "untitled";
     savedRevision_ = autosavedRevision_ = history.revision();
     loadRecent();
+    if (opt_.autosave || !opt_.stateDir.empty()) {
+        std::ifstream in(settingsPath());
+        std::string line;
+        while (std::getline(in, line)) {
+            if (!line.empty() && line.back() == '\r') line.pop_back();
+            if (line.rfind("library=", 0) == 0 && line.size() > 8) setLibrary(line.substr(8));
+        }
+    }
+}
+
+std::filesystem::path EditorState::settingsPath() const { return stateDir() / "settings.txt"; }
+
+const model::ModelSet& EditorState::models() const { return models_ ? *models_ : models::defaultModels(); }
+
+bool EditorState::setLibrary(const std::filesystem::path& p) {
+    auto set = models::modelsWithLibrary(p);
+    if (!set) {
+        notify(Message::Level::Error, "Motion library not changed: " + set.message());
+        return false;
+    }
+    models_ = *set;
+    worker_.setModels(*set);
+    compareWorker_.setModels(*set);
+    libraryPath_ = fullPath(p);
+    postedRevision_ = compositionRevision_ = static_cast<uint64_t>(-1);  // recompose with it
+    compareKey_.clear();
+    saveSettings();
+    notify(Message::Level::Info, "Motion library: " + libraryPath_.string());
+    return true;
+}
+
+void EditorState::useDefaultLibrary() {
+    models_.reset();
+    worker_.setModels(models::defaultModels());
+    compareWorker_.setModels(models::defaultModels());
+    libraryPath_.clear();
+    postedRevision_ = compositionRevision_ = static_cast<uint64_t>(-1);
+    compareKey_.clear();
+    saveSettings();
+    notify(Message::Level::Info, "Motion library: the default");
+}
+
+void EditorState::saveSettings() {
+    if (!opt_.autosave && opt_.stateDir.empty()) return;
+    std::error_code ec;
+    std::filesystem::create_directories(stateDir(), ec);
+    std::ofstream out(settingsPath(), std::ios::trunc);
+    if (!libraryPath_.empty()) out << "library=" << libraryPath_.string() << '\n';
+    if (!out) warn("Cannot write the editor settings " + settingsPath().string());
 }
 
 bool EditorState::isSelected(ClipId c) const { return std::find(selection.begin(), selection.end(), c) != selection.end(); }

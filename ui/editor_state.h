@@ -76,6 +76,9 @@ public:
     void post(const timeline::Document& doc, uint64_t revision);
     std::optional<timeline::Composition> take(uint64_t wantRevision, double* seconds = nullptr);
     bool busy() const;  // a request queued or running
+    // Swaps the composer's models before the next request; a result composed with the old ones
+    // is dropped (the caller posts again).
+    void setModels(model::ModelSet models);
 
 private:
     void loop();
@@ -85,6 +88,8 @@ private:
     std::optional<std::pair<timeline::Composition, uint64_t>> done_;
     double doneSeconds_ = 0;
     bool running_ = false, quit_ = false;
+    std::optional<model::ModelSet> newModels_;
+    uint64_t modelsGeneration_ = 0;
     timeline::Composer composer_;
     std::thread thread_;
 };
@@ -217,6 +222,16 @@ public:
     void discardRecovery();           // removes the current project's autosave
     void discardRecovery(const Recovery& r);
 
+    // The motion library (Preferences > Motion library): a user's .mdb replaces the default
+    // database of the "mocap" and "auto" models. A missing or corrupt file is refused with an
+    // error in the status line; the library in use stays. Remembered in settings.txt next to the
+    // recent-files list and loaded at start. Empty path = the default search.
+    bool setLibrary(const std::filesystem::path& p);
+    void useDefaultLibrary();
+    const std::filesystem::path& libraryPath() const { return libraryPath_; }
+    const model::ModelSet& models() const;  // what the composer uses (the inspector's list)
+    std::filesystem::path settingsPath() const;
+
     // A lane to put new clips on (creates "Lane 1" when the document has none).
     LaneId ensureLane();
 
@@ -224,6 +239,9 @@ private:
     void afterLoad();
     void loadRecent();
     void saveRecent();
+    void saveSettings();
+    std::filesystem::path libraryPath_;
+    std::optional<model::ModelSet> models_;  // none = models::defaultModels()
     void updateCompare();
     void writeOrigin() const;  // the autosave's sidecar: project path and time
     std::filesystem::path stateDir() const;

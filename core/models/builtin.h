@@ -3,7 +3,10 @@
 // covering it (mocap, then procedural).
 // The only place that names the implementations (scripts/check_layers.sh enforces it).
 #pragma once
+#include <filesystem>
+
 #include "core/model/motion_model.h"
+#include "core/util/result.h"
 
 namespace mar::models {
 
@@ -12,6 +15,10 @@ namespace mar::models {
 void setLibraryPath(const std::string& path);
 // Why the mocap model is absent from the last builtinModels() ("" when present).
 const std::string& libraryNote();
+
+// The built-in set with the motion database at `file` (a user's library, read in full so a
+// corrupt file is refused here, not at its first use); an error saying why when it cannot be read.
+Result<model::ModelSet> modelsWithLibrary(const std::filesystem::path& file);
 
 // A fresh set of the built-in models; "auto" is the default. Cheap: models are stateless or
 // share their loaded data.
