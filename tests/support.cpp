@@ -1,5 +1,9 @@
 #include "support.h"
 
+#include <algorithm>
+
+#include "core/motion/kinematics.h"
+
 namespace mar::test {
 std::filesystem::path outputDir() {
     std::filesystem::path p = MARIONETTE_TEST_OUTPUT;
@@ -11,5 +15,18 @@ std::optional<std::filesystem::path> sharedDataDir() {
     std::filesystem::path p = sourceDir() / ".." / "shared" / "data";
     if (std::filesystem::is_directory(p)) return std::filesystem::canonical(p);
     return std::nullopt;
+}
+float largestJointStep(const Motion& m, int a, int b) {
+    float best = 0;
+    a = std::max(a, 1);
+    b = std::min(b, m.numFrames());
+    if (a >= b) return 0;
+    auto prev = jointPositions(m.skeleton, m.frames[a - 1]);
+    for (int f = a; f < b; ++f) {
+        auto cur = jointPositions(m.skeleton, m.frames[f]);
+        for (size_t j = 0; j < cur.size(); ++j) best = std::max(best, glm::length(cur[j] - prev[j]));
+        prev = cur;
+    }
+    return best;
 }
 }  // namespace mar::test

@@ -6,29 +6,15 @@
 #include <algorithm>
 #include <vector>
 
-#include "core/motion/kinematics.h"
 #include "core/timeline/commands.h"
 #include "core/timeline/composer.h"
 #include "core/timeline/project_json.h"
+#include "support.h"
 
 using namespace mar;
 using namespace mar::timeline;
 
 namespace {
-
-// Largest one-frame move of any joint (metres) over frames [a, b).
-float largestStep(const Motion& m, int a, int b) {
-    float best = 0;
-    a = std::max(a, 1);
-    b = std::min(b, m.numFrames());
-    auto prev = jointPositions(m.skeleton, m.frames[a - 1]);
-    for (int f = a; f < b; ++f) {
-        auto cur = jointPositions(m.skeleton, m.frames[f]);
-        for (size_t j = 0; j < cur.size(); ++j) best = std::max(best, glm::length(cur[j] - prev[j]));
-        prev = cur;
-    }
-    return best;
-}
 
 Document sitUnderWave(Extend baseExtend) {
     Document d;
@@ -49,9 +35,9 @@ TEST_CASE("compose hold: the base lane holds its last pose under a continuing ov
     Composition none = composer.compose(sitUnderWave(Extend::None));
     REQUIRE(held.motion.numFrames() > end + 30);
     // The walk-and-sit's own largest one-frame move, inside the clip.
-    const float own = largestStep(held.motion, 1, end - 2);
-    const float atEndHeld = largestStep(held.motion, end - 2, end + 30);
-    const float atEndNone = largestStep(none.motion, end - 2, end + 30);
+    const float own = test::largestJointStep(held.motion, 1, end - 2);
+    const float atEndHeld = test::largestJointStep(held.motion, end - 2, end + 30);
+    const float atEndNone = test::largestJointStep(none.motion, end - 2, end + 30);
     MESSAGE("largest one-frame joint move: clip's own " << own << " m, at its end held " << atEndHeld << " m, without hold " << atEndNone << " m");
     CHECK(atEndHeld < own);
     // Held: the pelvis stays where the sit ended (seated height), one second after the end.
@@ -110,14 +96,14 @@ TEST_CASE("compose hold first: a lane's first clip starting after other motion h
         CHECK(none.owner[start + 5][leg] == walk);
         // The walk's own largest one-frame move, inside it, against the moves from the first
         // clip's end through the walk's start.
-        const float own = largestStep(held.motion, start + 15, end - 2);
-        const float atStartHeld = largestStep(held.motion, 55, start + 15);
-        const float atStartNone = largestStep(none.motion, 55, start + 15);
+        const float own = test::largestJointStep(held.motion, start + 15, end - 2);
+        const float atStartHeld = test::largestJointStep(held.motion, 55, start + 15);
+        const float atStartNone = test::largestJointStep(none.motion, 55, start + 15);
         MESSAGE(std::string(first) << ": largest one-frame joint move: walk's own " << own << " m, at its start held " << atStartHeld
                       << " m, without hold " << atStartNone << " m");
         CHECK(atStartHeld < own);
         // Held: the body stands in the walk's first pose at its start (no pop when it begins).
-        CHECK(largestStep(held.motion, start - 3, start + 3) < 0.5f * own);
+        CHECK(test::largestJointStep(held.motion, start - 3, start + 3) < 0.5f * own);
     }
 }
 

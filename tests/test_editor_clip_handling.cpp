@@ -9,7 +9,6 @@
 #include <filesystem>
 
 #include "core/timeline/project_json.h"
-#include "core/motion/kinematics.h"
 #include "editor_support.h"
 #include "support.h"
 #include "ui/editor_harness.h"
@@ -226,16 +225,7 @@ TEST_CASE("hold before the start: the inspector sets it at 3 fps, undoable; the 
     REQUIRE(h.clickWidget("inspector.extend_before.none"));
     CHECK(st.doc.clip(walk)->extendBefore == timeline::ExtendBefore::None);
     CHECK(st.history.undoLabel() == "Set hold before start");
-    auto largest = [](const Motion& m, int a, int b) {  // largest one-frame joint move over [a, b)
-        float best = 0;
-        auto prev = jointPositions(m.skeleton, m.frames[a - 1]);
-        for (int f = a; f < b; ++f) {
-            auto cur = jointPositions(m.skeleton, m.frames[f]);
-            for (size_t j = 0; j < cur.size(); ++j) best = std::max(best, glm::length(cur[j] - prev[j]));
-            prev = cur;
-        }
-        return best;
-    };
+    auto largest = test::largestJointStep;
     REQUIRE(h.waitForComposition());
     const int start = 75, leg = static_cast<int>(Part::LeftLeg);
     REQUIRE(st.composition()->motion.numFrames() >= 180);
