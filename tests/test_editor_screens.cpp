@@ -73,5 +73,19 @@ TEST_CASE("editor screens at 1600x900 and 640x400") {
         CHECK(ok[1] + ok[3] <= static_cast<float>(hgt));
         CHECK(h.screenshot(dir / ("file_browser_" + tag + ".png")));
         h.key(GLFW_KEY_ESCAPE);
+        h.frame(2);
+        // The inspector's last rows: hold before the start and after the end.
+        h.scroll(static_cast<float>(w) - 100.0f, 120.0f, -40.0f);
+        h.frame(2);
+        CHECK(h.timeline().widgets.count("inspector.extend_before.hold") == 1);
+        CHECK(h.screenshot(dir / ("inspector_hold_" + tag + ".png")));
+        // Preferences > Motion library: the browser lists .mdb files.
+        CHECK(h.clickWidget("menu.preferences"));
+        h.frame();
+        CHECK(h.clickWidget("menu.library"));
+        h.frame(3);
+        CHECK(h.timeline().widgets.count("browser.name") == 1);
+        CHECK(h.screenshot(dir / ("library_browser_" + tag + ".png")));
+        h.key(GLFW_KEY_ESCAPE);
     }
 }
