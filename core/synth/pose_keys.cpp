@@ -167,20 +167,70 @@ ContactSet contactsNear(const Skeleton& s, const Pose& p, float tol) {
     return out;
 }
 
+namespace {
+// Approximate limb radii about each joint (skin below the joint centre).
+constexpr float kJointRadius[kNumJoints] = {0.09f, 0.07f, 0.07f, 0.09f, 0.05f, 0.05f, 0.09f, 0.04f,
+                                            0.04f, 0.09f, 0.025f, 0.025f, 0.05f, 0.05f, 0.05f, 0.09f,
+                                            0.045f, 0.045f, 0.035f, 0.035f, 0.025f, 0.025f, 0.012f, 0.012f};
+}  // namespace
+
 float lowestBodyPoint(const Skeleton& s, const Pose& p) {
     auto j = jointPositions(s, p);
     auto g = globalRotations(p);
-    static const float radius[kNumJoints] = {0.09f, 0.07f, 0.07f, 0.09f, 0.05f, 0.05f, 0.09f, 0.04f,
-                                             0.04f, 0.09f, 0.025f, 0.025f, 0.05f, 0.05f, 0.05f, 0.09f,
-                                             0.045f, 0.045f, 0.035f, 0.035f, 0.025f, 0.025f, 0.012f, 0.012f};
     float low = 1e9f;
-    for (int k = 0; k < kNumJoints; ++k) low = std::min(low, j[k].y - radius[k]);
+    for (int k = 0; k < kNumJoints; ++k) low = std::min(low, j[k].y - kJointRadius[k]);
     for (int c = 0; c < kContacts; ++c) low = std::min(low, contactPoint(s, j, g, static_cast<Contact>(c)).y);
     for (Side sd : {Side::Left, Side::Right}) {
         SolePoints sp = solePoints(s, j, g, sd);
         low = std::min({low, sp.heel.y, sp.toe.y});
     }
     return low;
+}
+
+void liftFreeLimbs(const Skeleton& s, Pose& p, ContactSet held, float floorY) {
+    for (int limb = 0; limb < 4; ++limb) {
+        const bool leg = limb < 2;
+        const Side side = limb % 2 == 0 ? Side::Left : Side::Right;
+        const ContactSet mine = leg ? (sole(side) | knee(side)) : palm(side);
+        if (held & mine) continue;  // a support: its pin decides where it is
+        const int root = sideJoint(side, leg ? LeftHip : LeftShoulder);
+        const int step = leg ? 3 : 2;
+        for (int it = 0; it < 3; ++it) {
+            auto j = jointPositions(s, p);
+            auto g = globalRotations(p);
+            // Lowest skin point of this limb.
+            vec3 P(0.0f, 1e9f, 0.0f);
+            auto consider = [&](const vec3& q) {
+                if (q.y < P.y) P = q;
+            };
+            for (int k = 1; k <= 3; ++k) consider(j[root + k * step] - vec3(0.0f, kJointRadius[root + k * step], 0.0f));
+            if (leg) {
+                SolePoints sp = solePoints(s, j, g, side);
+                consider(sp.heel);
+                consider(sp.toe);
+                consider(contactPoint(s, j, g, side == Side::Left ? Contact::LKnee : Contact::RKnee));
+            } else {
+                consider(contactPoint(s, j, g, side == Side::Left ? Contact::LPalm : Contact::RPalm));
+            }
+            float d = floorY - P.y;
+            if (d <= 1e-4f) break;
+            // Swing the limb about its root joint until that point rises by d.
+            vec3 v = P - j[root];
+            float r = glm::length(v);
+            if (r < 1e-3f) break;
+            vec3 axis = glm::cross(v, vec3(0, 1, 0));
+            if (glm::length(axis) < 1e-5f) axis = g[Pelvis] * vec3(-1, 0, 0);  // straight down: swing it forward
+            axis = glm::normalize(axis);
+            float phi = std::acos(std::clamp(v.y / r, -1.0f, 1.0f));
+            float phi2 = std::acos(std::clamp((v.y + d + 0.002f) / r, -1.0f, 1.0f));
+            float th = std::min(phi - phi2, deg2rad(25.0f));  // bounded: a swing, never a new pose
+            if (th <= 0.0f) break;
+            quat R = glm::angleAxis(th, axis);
+            int parent = kJointParents[root];
+            quat pg = parent >= 0 ? g[parent] : quat(1, 0, 0, 0);
+            p.rot[root] = normalizeSafe(glm::inverse(pg) * R * g[root]);
+        }
+    }
 }
 
 float ease(Ease e, float u) {
@@ -392,7 +442,21 @@ std::vector<Pose> evaluate(const Skeleton& s, const KeyTrack& track, int frames,
         if (track.post) track.post(p, t);
         if (clampPoseToLimits(p) > 2.0f && clamped) ++*clamped;
         float low = lowestBodyPoint(s, p);
-        if (low < -0.004f) p.root.y += -low - 0.004f;
+        if (low < -0.004f) {
+            // A free limb through the floor while a support is held: raise that limb; lifting
+            // the whole root would pull the supports off the floor. The root still rises for
+            // what remains (the trunk, or no support held).
+            ContactSet held = 0;
+            for (int c = 0; c < kContacts; ++c)
+                if (weightOf(static_cast<Contact>(c)) > 0.5f) held |= 1u << c;
+            if (held) {
+                // Limbs taking hold or letting go in this segment are not free: their pins decide.
+                liftFreeLimbs(s, p, held | pinBoth | pinOld | pinNew, -0.004f);
+                clampPoseToLimits(p);
+                low = lowestBodyPoint(s, p);
+            }
+            if (low < -0.004f) p.root.y += -low - 0.004f;
+        }
         out.push_back(p);
     }
     return out;

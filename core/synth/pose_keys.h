@@ -45,6 +45,10 @@ ContactSet contactsNear(const Skeleton& s, const Pose& p, float tol = 0.03f);
 // Lowest skin point of the body (joints with approximate radii; soles, knees, hands, back).
 float lowestBodyPoint(const Skeleton& s, const Pose& p);
 
+// Swings each free limb (arm or leg none of whose contacts are in `held`) about its shoulder or
+// hip so that no skin point of it lies below floorY; supports and the root are left alone.
+void liftFreeLimbs(const Skeleton& s, Pose& p, ContactSet held, float floorY = 0.0f);
+
 enum class Ease { MinJerk, Smooth, Linear, In, Out };  // In: accelerating (falls, stomps); Out: decelerating
 float ease(Ease e, float u);
 
