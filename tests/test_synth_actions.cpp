@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/motion/kinematics.h"
+#include "core/plan/catalog.h"
 #include "core/rig/anatomy.h"
 #include "core/rig/foot_contact.h"
 #include "core/rig/joint_rate.h"
@@ -362,4 +363,33 @@ TEST_CASE("no one-frame joint change above the bound in the rebuilt variants x 3
             CHECK(s.deg <= rig::kMaxJointStepDeg);
         }
     }
+}
+
+TEST_CASE("punch alone steps into a staggered stance: feet apart front to back, the pelvis travels, hips turn") {
+    for (uint32_t seed = 1; seed <= 3; ++seed) {
+        CAPTURE(seed);
+        Motion m = synthOrDie(spec("punch"), seed);
+        Figures g = figures(m);
+        auto J = motionJointPositions(m);
+        vec3 fwd0 = facing(J[0]);
+        float stagger = 0.0f, knee = 0.0f;
+        for (const auto& j : J) {
+            stagger = std::max(stagger, std::fabs(glm::dot(j[LeftAnkle] - j[RightAnkle], fwd0)));
+            for (int s = 0; s < 2; ++s) {
+                int h = s ? RightHip : LeftHip, k = s ? RightKnee : LeftKnee, a = s ? RightAnkle : LeftAnkle;
+                knee = std::max(knee, 180.0f - angleDeg(j[h] - j[k], j[a] - j[k]));
+            }
+        }
+        CHECK(stagger > 0.22f);            // was 0: a square parallel stance
+        CHECK(g.pelvisTravel > 0.14f);     // real ~20 cm; was 4 cm
+        CHECK(g.hipYaw > 30.0f);           // real 35-54 deg; was 0
+        CHECK(g.shoulderYaw > g.hipYaw);   // the shoulders turn further than the hips
+        CHECK(knee > 35.0f);               // bent knees (real peak 54-84)
+        CHECK(stanceSoleDrift(m) < 0.04f); // the feet do not slide
+    }
+    // The catalog keeps the legs optional: composition still sees an upper-body action.
+    const ActionInfo* info = actionCatalog().find("punch");
+    REQUIRE(info);
+    CHECK((actionCatalog().partsFor(*info, std::nullopt) & kLegsAndRoot) == 0u);
+    CHECK((info->optionalParts & kLegsAndRoot) == kLegsAndRoot);
 }

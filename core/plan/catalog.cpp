@@ -64,6 +64,13 @@ Result<ActionCatalog> ActionCatalog::fromJson(const std::string& text) {
                 if (!part) return R::error("action '" + info.id + "' names an unknown part");
                 info.parts |= partBit(*part);
             }
+        if (a.contains("optional_parts") && a["optional_parts"].is_array())
+            for (const auto& p : a["optional_parts"]) {
+                auto part = p.is_string() ? partFromName(p.get<std::string>()) : std::nullopt;
+                if (!part) return R::error("action '" + info.id + "' names an unknown optional part");
+                info.optionalParts |= partBit(*part);
+            }
+        info.optionalParts &= ~info.parts;
         info.sideParts = a.value("side_parts", false);
         std::string side = a.value("default_side", std::string("right"));
         info.defaultSide = side == "left" ? Side::Left : side == "both" ? Side::Both : Side::Right;

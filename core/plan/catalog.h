@@ -14,6 +14,10 @@ namespace mar {
 struct ActionInfo {
     std::string id;
     PartSet parts = 0;               // parts besides the arms for side-dependent actions
+    // Parts the action drives only when nothing else claims them (a punch steps into its
+    // stance alone, but over a walk the walk keeps its legs): not counted as its parts in
+    // composition (SINC ownership), filled in by the generator when the action is on its own.
+    PartSet optionalParts = 0;
     bool sideParts = false;          // the arm(s) named by the side are added to `parts`
     Side defaultSide = Side::Right;
     float duration = 2.0f;           // natural default duration, seconds

@@ -449,7 +449,12 @@ void genPoint(Kit& k, Motion& m) {
 }
 
 // Shared by punch and box: guard, fast min-jerk extension (~0.15 s), short hold, retraction.
-void punchSeries(Kit& k, Motion& m, const std::vector<Side>& order, float period, bool boxing) {
+// `stance` (the punch on its own): the legs step into a staggered stance too — the lead foot
+// (opposite the first punching hand) forward, knees bent, the hips bladed towards the rear
+// side — and each punch turns the hips and drives the pelvis onto the front foot (real punches:
+// pelvis yaw 35-54 deg, knees 54-84 deg). The legs are the catalog's optional parts: a
+// composer gives them to a walk on another lane, and synthesize() holds them when not driven.
+void punchSeries(Kit& k, Motion& m, const std::vector<Side>& order, float period, bool boxing, bool stance) {
     Env env = gestureEnv(k, 0.45f, 0.45f);
     float win = env.window();
     int n = k.reps(win, 1.0f / period, 1);
@@ -460,10 +465,22 @@ void punchSeries(Kit& k, Motion& m, const std::vector<Side>& order, float period
     float reach = std::clamp(0.49f * k.c.var.uniform(0.95f, 1.0f), 0.35f, 0.5f);
     vec3 guard(0.11f, 0.17f + hgt, 0.24f);
     vec3 hit = reach * glm::normalize(k.pt(vec3(0.02f, 0.15f + hgt, 0.6f)));
+    // The stance, seeded: step length, depth, how bladed, how hard the hips drive.
+    const Side rearHand = order.front();
+    const Side leadFoot = rearHand == Side::Right ? Side::Left : Side::Right;
+    const float ls = sideSign(leadFoot);
+    const float stepLen = k.c.var.uniform(0.30f, 0.40f) * std::clamp(k.amp, 0.8f, 1.2f);
+    const float sink = k.c.var.uniform(0.07f, 0.10f), driveSink = k.c.var.uniform(0.03f, 0.05f);
+    const float blade = k.c.var.uniform(20.0f, 25.0f), hipTurn = k.c.var.uniform(34.0f, 40.0f) * k.amp;
+    const float drive = k.c.var.uniform(0.06f, 0.09f);
+    const Skeleton& sk = k.c.skel;
+    const auto j0 = jointPositions(sk, k.c.start);
+    const float ankleH = sk.restPositions()[LeftAnkle].y;
     k.run(m, [&](Body& b, float t) {
         float w = env(t);
         float rot = 0.0f, flex = 0.0f;
         std::array<float, 2> x{0.0f, 0.0f};  // extension per arm
+        float eRear = 0.0f, eLead = 0.0f;
         if (t > env.a1 && t < env.r0) {
             int i = std::min(n - 1, static_cast<int>((t - env.a1) / per));
             float tl = t - env.a1 - i * per;
@@ -471,15 +488,41 @@ void punchSeries(Kit& k, Motion& m, const std::vector<Side>& order, float period
             Side s = order[static_cast<size_t>(i) % order.size()];
             x[s == Side::Right] = e;
             // The punching shoulder drives forward: real punches turn the trunk ~30 deg.
-            rot = -sideSign(s) * (boxing ? 16.0f : 26.0f) * k.amp * e;
+            rot = -sideSign(s) * (boxing ? 16.0f : stance ? 20.0f : 26.0f) * k.amp * e;
             flex = 4.0f * e;
+            (s == rearHand ? eRear : eLead) = e;
+        }
+        float hipYaw = 0.0f;
+        if (stance) {
+            Pose& p = b.pose();
+            // Bladed towards the rear side in the stance; the rear hand's punch turns the hips
+            // square and past it, the lead hand's jab blades them a little more.
+            hipYaw = ls * (-blade * w + hipTurn * eRear - 6.0f * eLead);
+            float dr = eRear + 0.5f * eLead;
+            p.rot[Pelvis] = yawRotation(deg2rad(hipYaw)) * k.c.start.rot[Pelvis];
+            p.root = k.c.start.root + vec3(0.0f, -(sink * w + driveSink * dr), 0.45f * stepLen * w + drive * dr);
+            for (Side sd : {Side::Left, Side::Right}) {
+                const int an = sideJoint(sd, LeftAnkle);
+                const bool isLead = sd == leadFoot;
+                vec3 a(j0[an].x, ankleH, j0[an].z);
+                float heading = 0.0f;
+                if (isLead) {
+                    a += vec3(-ls * 0.02f * w, 0.05f * liftBump(w, 0.45f), stepLen * w);  // steps forward, a little in
+                    heading = deg2rad(-ls * 8.0f * w);
+                } else {
+                    heading = deg2rad(-ls * 28.0f * w);  // the rear foot turns out
+                }
+                float kh = 0.5f * (heading + deg2rad(hipYaw));
+                legIK(sk, p, sd, a, yawRotation(kh) * vec3(0.2f * sideSign(sd), 0.0f, 1.0f));
+                setFootOrientation(p, sd, heading, 0.0f);
+            }
         }
         b.spine(flex + (boxing ? 5.0f * w : 0.0f), 0.0f, rot);
         for (Side s : order) {
             float e = x[s == Side::Right];
             // The fist goes to the target ahead while the chest turns: the hit is turned back by
-            // the trunk rotation (chest frame, about its vertical).
-            vec3 hitS = outward(s, yawRotation(deg2rad(-rot)) * outward(s, hit));
+            // the trunk and hip rotation (chest frame, about its vertical).
+            vec3 hitS = outward(s, yawRotation(deg2rad(-rot - hipYaw)) * outward(s, hit));
             vec3 g = glm::mix(k.pt(guard), hitS, e);
             vec3 pole = glm::mix(vec3(0.5f, -1.0f, -0.2f), vec3(0.6f, -0.6f, -0.5f), e);
             b.arm(s, sweep(k.rest(s), g, w), mixDir(k.restP(s), pole, w));
@@ -491,12 +534,12 @@ void punchSeries(Kit& k, Motion& m, const std::vector<Side>& order, float period
 void genPunch(Kit& k, Motion& m) {
     std::vector<Side> order = k.arms();
     if (order.size() > 1 && k.c.var.uniform(0.0f, 1.0f) < 0.5f) std::swap(order[0], order[1]);
-    punchSeries(k, m, order, 0.7f / k.tempo, false);
+    punchSeries(k, m, order, 0.7f / k.tempo, false, true);
 }
 
 void genBox(Kit& k, Motion& m) {
     std::vector<Side> order{Side::Left, Side::Right};  // jab with the lead (left) hand, then the cross
-    punchSeries(k, m, order, 0.55f / k.tempo, true);
+    punchSeries(k, m, order, 0.55f / k.tempo, true, false);
 }
 
 void genThrow(Kit& k, Motion& m) {

@@ -121,21 +121,24 @@ Result<SynthOutput> synthesize(const SynthRequest& req) {
 
     PartSet parts = actionCatalog().partsFor(*info, req.spec.params.side);
     if (req.spec.parts) parts = req.spec.parts;
+    // On its own the action also drives its optional parts (a punch's stepping legs); the
+    // reported parts leave them out, so a composer gives them to another action that wants them.
+    const PartSet drive = parts | info->optionalParts;
     // Undriven parts hold the start pose, driven ones leave it over the blend-in; then the
     // whole-body layer moves the free parts (weight shift, head, reacting arm, breathing, sway).
     int blend = std::clamp(static_cast<int>(std::lround(req.blendIn * m.fps)), 0, m.numFrames() - 1);
     for (int f = 0; f < m.numFrames(); ++f) {
         Pose& p = m.frames[f];
-        copyParts(p, start, kAllParts & ~parts);
+        copyParts(p, start, kAllParts & ~drive);
         if (f < blend) {
             Pose from = p;
-            copyParts(from, start, parts);
-            p = blendPoses(from, p, JointWeights::of(parts, minJerk(static_cast<float>(f + 1) / (blend + 1))));
+            copyParts(from, start, drive);
+            p = blendPoses(from, p, JointWeights::of(drive, minJerk(static_cast<float>(f + 1) / (blend + 1))));
         }
     }
     // Reference poses (T-pose, A-pose) are for rigging and must land exactly: no layer on them.
     if (info->category != "t-pose" && info->category != "a-pose")
-        addWholeBody(skel, start, {parts, ctx.posture, ctx.var.phase, ctx.var.amp, ctx.var.asym}, m);
+        addWholeBody(skel, start, {drive, ctx.posture, ctx.var.phase, ctx.var.amp, ctx.var.asym}, m);
     sanitize(m);
     // No pops: joint speed and acceleration bounded (the feet are re-pinned just below). A
     // smoothed support (hands in a cartwheel) must not sink the body into the floor.
@@ -153,7 +156,7 @@ Result<SynthOutput> synthesize(const SynthRequest& req) {
         float low = keys::lowestBodyPoint(skel, m.frames[f]);
         if (low < std::min(lowBefore[f], 0.0f)) m.frames[f].root.y += std::min(lowBefore[f], 0.0f) - low;
     }
-    if (parts & kLegsAndRoot) {
+    if (drive & kLegsAndRoot) {
         // Pinning can bend a knee quickly again: bound once more, leaving planted legs alone.
         m.contacts = withTreads(detectContacts(m));
         lockFeet(m, 4, nullptr, ctx.onTreads);
