@@ -265,3 +265,67 @@ TEST_CASE("an edit that swaps sides moves the clip's parts: a left-hand wave ove
     CHECK((r->parts & partBit(Part::LeftArm)) != 0);
     CHECK((r->parts & partBit(Part::RightArm)) == 0);
 }
+
+TEST_CASE("a punch's legs are optional: over a walk on another lane the walk keeps them; alone the punch steps") {
+    Document d;
+    LaneId a = addLane(d, "legs").id;
+    LaneId b = addLane(d, "arms").id;
+    ClipId walk = addClip(d, a, 0.0, 5.0, "walk forward").id;
+    Clip& pc = addClip(d, b, 1.0, 2.0, "punch with the right hand");
+    pc.model = "procedural";  // the procedural punch steps; a captured one is whatever was recorded
+    ClipId punch = pc.id;
+    Composer c;
+    Composition r = c.compose(d);
+    const Motion& m = r.motion;
+    for (int f : {45, 60, 75}) {
+        CHECK(r.owner[f][static_cast<int>(Part::LeftLeg)] == walk);
+        CHECK(r.owner[f][static_cast<int>(Part::Root)] == walk);
+        CHECK(r.owner[f][static_cast<int>(Part::RightArm)] == punch);
+    }
+    // The walk went on under the punch: the body kept travelling.
+    CHECK(m.frames[80].root.z - m.frames[40].root.z > 0.8f);
+    bool legsLost = false;
+    for (const auto& cf : r.conflicts) legsLost |= cf.loser == punch && (cf.parts & kLegsAndRoot);
+    CHECK_FALSE(legsLost);  // optional parts are not asked for, so no conflict is reported
+
+    // The same punch alone: it owns the legs and staggers the feet.
+    Document solo;
+    LaneId l = addLane(solo, "body").id;
+    Clip& sc = addClip(solo, l, 0.0, 2.0, "punch with the right hand");
+    sc.model = "procedural";
+    ClipId p = sc.id;
+    Composition s = c.compose(solo);
+    CHECK(s.owner[30][static_cast<int>(Part::LeftLeg)] == p);
+    float stagger = 0.0f;
+    for (const Pose& q : s.motion.frames) {
+        auto j = jointPositions(s.motion.skeleton, q);
+        stagger = std::max(stagger, std::fabs(j[LeftAnkle].z - j[RightAnkle].z));
+    }
+    CHECK(stagger > 0.2f);
+}
+
+TEST_CASE("stairs down inside a timeline: the ground clamp keeps the clip's own treads") {
+    Document d;
+    LaneId l = addLane(d, "body").id;
+    addClip(d, l, 0.0, 2.0, "walk forward");
+    addClip(d, l, 2.0, 5.0, "go down the stairs");
+    Composer c;
+    Composition r = c.compose(d);
+    const Motion& m = r.motion;
+    REQUIRE(m.numFrames() > 200);
+    float start = m.frames[30].root.y, end = m.frames[200].root.y;
+    CHECK(start - end > 0.4f);  // was lifted back to the floor: the body stayed at walking height
+    // The same clip alone, without the clamp: the clamp changes nothing on its treads.
+    Document solo;
+    LaneId s = addLane(solo, "body").id;
+    addClip(solo, s, 0.0, 5.0, "go down the stairs");
+    ComposeOptions noClamp;
+    noClamp.groundClamp = false;
+    Composer c2;
+    Composition a = c2.compose(solo), b = Composer().compose(solo, noClamp);
+    REQUIRE(a.motion.numFrames() == b.motion.numFrames());
+    float worst = 0.0f;
+    for (int f = 0; f < a.motion.numFrames(); ++f) worst = std::max(worst, std::fabs(a.motion.frames[f].root.y - b.motion.frames[f].root.y));
+    CHECK(worst < 0.02f);
+    CHECK(a.motion.frames.back().root.y < a.motion.frames.front().root.y - 0.4f);
+}

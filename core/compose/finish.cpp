@@ -67,9 +67,25 @@ void updateContacts(const std::vector<Pose>& frames, const std::vector<uint8_t>&
     }
 }
 
+float floorAt(const std::vector<float>* floor, int f) {
+    return floor && f < static_cast<int>(floor->size()) ? (*floor)[f] : 0.0f;
+}
+
+// The ground clamp of frames [s, s + m.numFrames()) of the whole motion.
+void clampSlice(Motion& m, const std::vector<float>* floor, int s) {
+    if (!floor) {
+        rig::clampToGround(m);
+        return;
+    }
+    std::vector<float> part(m.frames.size());
+    for (size_t i = 0; i < part.size(); ++i) part[i] = floorAt(floor, s + static_cast<int>(i));
+    rig::clampToGround(m, part);
+}
+
 }  // namespace
 
-Motion finishMotion(std::vector<Pose> frames, const std::vector<uint8_t>& near, const FinishOptions& opt) {
+Motion finishMotion(std::vector<Pose> frames, const std::vector<uint8_t>& near, const FinishOptions& opt,
+                    const std::vector<float>* floor) {
     Motion m;
     m.fps = 30.0f;
     m.frames = std::move(frames);
@@ -78,13 +94,16 @@ Motion finishMotion(std::vector<Pose> frames, const std::vector<uint8_t>& near, 
         m.contacts = rig::detectContacts(m);
         rig::lockFeet(m, kLockBlend, &near);
     }
-    if (opt.groundClamp) rig::clampToGround(m);
+    if (opt.groundClamp) clampSlice(m, floor, 0);
     m.contacts = rig::detectContacts(m);
     return m;
 }
 
-const Motion& IncrementalFinish::run(const std::vector<Pose>& frames, const std::vector<uint8_t>& near, const FinishOptions& opt) {
+const Motion& IncrementalFinish::run(const std::vector<Pose>& frames, const std::vector<uint8_t>& near, const FinishOptions& opt,
+                                     const std::vector<float>* floor) {
     const int n = static_cast<int>(frames.size());
+    std::vector<float> fl(n);
+    for (int f = 0; f < n; ++f) fl[f] = floorAt(floor, f);
     if (!valid_ || !(opt == opt_) || n == 0) {
         // Cold: the whole-motion stages, keeping what each produced.
         Motion m;
@@ -97,11 +116,12 @@ const Motion& IncrementalFinish::run(const std::vector<Pose>& frames, const std:
             contacts_ = m.contacts;
             rig::lockFeet(m, kLockBlend, &near);
         }
-        if (opt.groundClamp) rig::clampToGround(m);
+        if (opt.groundClamp) clampSlice(m, &fl, 0);
         m.contacts = rig::detectContacts(m);
         out_ = std::move(m);
         in_ = frames;
         near_ = near;
+        floor_ = fl;
         opt_ = opt;
         valid_ = true;
         recomputed_ = n;
@@ -113,6 +133,7 @@ const Motion& IncrementalFinish::run(const std::vector<Pose>& frames, const std:
     const int forceFrom = old == n ? n : std::max(0, std::min(old, n) - 2 * kContactReach - 2);
     in_.resize(n);
     near_.resize(n, 0);
+    floor_.resize(n, 0.0f);
     sane_.resize(n);
     out_.frames.resize(n);
     if (opt.footLock) contacts_.resize(n, FootContact{false, false});
@@ -138,7 +159,7 @@ const Motion& IncrementalFinish::run(const std::vector<Pose>& frames, const std:
         // Frames whose lock input changed; clean frames: unchanged, no contact on either foot.
         std::vector<uint8_t> dirty(n, 0), clean(n, 0);
         for (int f = 0; f < n; ++f) {
-            dirty[f] = dS[f] || dC[f] || near[f] != near_[f] || f >= forceFrom;
+            dirty[f] = dS[f] || dC[f] || near[f] != near_[f] || fl[f] != floor_[f] || f >= forceFrom;
             clean[f] = !dirty[f] && !contacts_[f][0] && !contacts_[f][1];
         }
         // A slice may start or end at p when the kCleanRun frames before p are clean: no contact
@@ -159,7 +180,7 @@ const Motion& IncrementalFinish::run(const std::vector<Pose>& frames, const std:
             m.contacts.assign(contacts_.begin() + s, contacts_.begin() + e);
             std::vector<uint8_t> only(near.begin() + s, near.begin() + e);
             rig::lockFeet(m, kLockBlend, &only);
-            if (opt.groundClamp) rig::clampToGround(m);
+            if (opt.groundClamp) clampSlice(m, &fl, s);
             for (int f = s; f < e; ++f) {
                 const Pose& p = m.frames[f - s];
                 if (f >= forceFrom || !same(p, out_.frames[f])) {
@@ -173,11 +194,11 @@ const Motion& IncrementalFinish::run(const std::vector<Pose>& frames, const std:
         }
     } else {
         for (int f = 0; f < n; ++f) {
-            if (!dS[f] && f < forceFrom) continue;
+            if (!dS[f] && f < forceFrom && fl[f] == floor_[f]) continue;
             Pose p = sane_[f];
             if (opt.groundClamp) {
                 Motion one = slice(sane_, f, f + 1);
-                rig::clampToGround(one);
+                clampSlice(one, &fl, f);
                 p = one.frames[0];
             }
             dL[f] = 1;
@@ -190,6 +211,7 @@ const Motion& IncrementalFinish::run(const std::vector<Pose>& frames, const std:
     for (int f = 0; f < n; ++f)
         if (f >= forceFrom || !same(frames[f], in_[f])) in_[f] = frames[f];
     near_ = near;
+    floor_ = std::move(fl);
     return out_;
 }
 

@@ -25,12 +25,16 @@ struct FinishOptions {
 
 // The whole-motion reference: sanitize, contacts, lockFeet(4 blend frames, only `near` frames),
 // clampToGround, contacts again.
-Motion finishMotion(std::vector<Pose> frames, const std::vector<uint8_t>& near, const FinishOptions& opt);
+// `floor` (optional, one height per frame): the ground the clamp keeps the soles above, lower
+// than 0 where an action stands on its own ground (stair treads); absent = y = 0 everywhere.
+Motion finishMotion(std::vector<Pose> frames, const std::vector<uint8_t>& near, const FinishOptions& opt,
+                    const std::vector<float>* floor = nullptr);
 
 class IncrementalFinish {
 public:
     // Same result as finishMotion(frames, near, opt); `frames` and `near` have one entry per frame.
-    const Motion& run(const std::vector<Pose>& frames, const std::vector<uint8_t>& near, const FinishOptions& opt);
+    const Motion& run(const std::vector<Pose>& frames, const std::vector<uint8_t>& near, const FinishOptions& opt,
+                      const std::vector<float>* floor = nullptr);
     void clear() { valid_ = false; }
     int lastRecomputed() const { return recomputed_; }  // frames foot-locked by the last run (statistics)
 
@@ -39,6 +43,7 @@ private:
     FinishOptions opt_;
     std::vector<Pose> in_;                 // the last input
     std::vector<uint8_t> near_;
+    std::vector<float> floor_;             // the clamp's floor per frame (0 where none was given)
     std::vector<Pose> sane_;               // after sanitize
     std::vector<FootContact> contacts_;    // of sane_
     Motion out_;                           // locked and clamped frames, final contacts

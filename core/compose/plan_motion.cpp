@@ -6,6 +6,7 @@
 #include "core/compose/teach.h"
 #include "core/models/builtin.h"
 #include "core/rig/foot_contact.h"
+#include "core/rig/rig.h"
 
 namespace mar::compose {
 
@@ -90,6 +91,7 @@ Result<PlanMotion> motionFromPlan(const ActionPlan& plan, const PlanOptions& opt
         }
     }
     PlanMotion out;
+    std::vector<uint8_t> onOwnGround;  // per output frame: from a step standing on its own ground
     std::optional<Pose> start = opt.start;
     for (size_t si = 0; si < plan.steps.size(); ++si) {
         const auto& step = plan.steps[si];
@@ -171,8 +173,11 @@ Result<PlanMotion> motionFromPlan(const ActionPlan& plan, const PlanOptions& opt
             st.motion = alignTo(out.motion.frames.back(), st.motion);
             steerTowards(st.motion, flat(out.motion.frames.front().root));
         }
+        const bool standsOwnGround = !rig::ownGround(st.motion).empty();
         AppendReport rep = appendTeach(out.motion, st.motion, si == 0 ? 0 : opt.transitionFrames, true);
         info.firstFrame = rep.boundaryFrame;
+        onOwnGround.resize(out.motion.numFrames(), 0);
+        for (int f = std::max(0, rep.boundaryFrame); f < out.motion.numFrames(); ++f) onOwnGround[f] = standsOwnGround;
         if (carryIn && glm::length(v0) > 1e-3f) {
             const float tau = isTakeOff(step) ? kCarryTauJump : kCarryTau;
             for (int f = rep.boundaryFrame; f < out.motion.numFrames(); ++f) {
@@ -189,6 +194,11 @@ Result<PlanMotion> motionFromPlan(const ActionPlan& plan, const PlanOptions& opt
     // The Slerp transitions interpolate joint angles, which can dip a foot or knee into the floor
     // or slide a planted foot: lock the feet around the boundaries and keep everything above y = 0.
     Motion& m = out.motion;
+    // A step that stands on its own ground (down the stairs) keeps it: the clamp's floor there is
+    // that step's own lowest sole, elsewhere y = 0.
+    std::vector<float> floor(m.numFrames(), 0.0f);
+    for (int f = 0; f < m.numFrames() && f < static_cast<int>(onOwnGround.size()); ++f)
+        if (onOwnGround[f]) floor[f] = std::min(0.0f, rig::lowestSole(m.skeleton, m.frames[f]));
     if (out.steps.size() > 1) {
         std::vector<uint8_t> near(m.numFrames(), 0);
         for (const auto& st : out.steps)
@@ -197,7 +207,7 @@ Result<PlanMotion> motionFromPlan(const ActionPlan& plan, const PlanOptions& opt
         m.contacts = rig::detectContacts(m);
         rig::lockFeet(m, 4, &near);
     }
-    rig::clampToGround(m);
+    rig::clampToGround(m, floor);
     m.contacts = rig::detectContacts(m);
     return out;
 }

@@ -133,6 +133,26 @@ void clampToGround(Motion& m) {
     }
 }
 
+void clampToGround(Motion& m, const std::vector<float>& floor) {
+    for (size_t f = 0; f < m.frames.size(); ++f) {
+        Pose& p = m.frames[f];
+        float ground = f < floor.size() ? floor[f] : 0.0f;
+        float low = lowestSole(m.skeleton, p);
+        if (low < ground) p.root.y += ground - low;
+    }
+}
+
+std::vector<float> ownGround(const Motion& m) {
+    std::vector<float> low(m.frames.size());
+    float lowest = 0.0f;
+    for (size_t f = 0; f < low.size(); ++f) {
+        low[f] = std::min(0.0f, lowestSole(m.skeleton, m.frames[f]));
+        lowest = std::min(lowest, low[f]);
+    }
+    if (lowest > -0.10f) low.clear();
+    return low;
+}
+
 float meanFootSlide(const Motion& m) {
     if (m.numFrames() < 2) return 0.0f;
     std::vector<FootContact> c = m.hasContacts() ? m.contacts : detectContacts(m);

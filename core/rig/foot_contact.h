@@ -25,6 +25,13 @@ float lockFeet(Motion& m, int blendFrames = 4, const std::vector<uint8_t>* only 
 
 // Lifts the root on frames where a sole point is below the floor, so nothing penetrates.
 void clampToGround(Motion& m);
+// The same with a floor height per frame (`floor[f]`, frames past its end use 0): an action
+// that stands on its own ground (stair treads below the start) is not lifted back to y = 0.
+void clampToGround(Motion& m, const std::vector<float>& floor);
+// The ground a motion stands on by itself: empty when its soles stay above -10 cm (the floor,
+// give or take a real capture's penetration), else per frame min(0, its lowest sole) — the
+// treads of a stair descent — for clampToGround to keep.
+std::vector<float> ownGround(const Motion& m);
 
 // Mean horizontal sole speed during contact, metres per frame (the foot-slide metric).
 float meanFootSlide(const Motion& m);

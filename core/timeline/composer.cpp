@@ -216,6 +216,7 @@ Composer::Entry Composer::generateEntry(const Clip& c, const model::MotionModel*
         }
     }
     sanitize(e.motion);
+    e.floor = rig::ownGround(e.motion);
     return e;
 }
 
@@ -605,7 +606,16 @@ Composition Composer::composeFresh(const Document& doc, const ComposeOptions& op
             if (ownerIdx[f][static_cast<int>(p)] != ownerIdx[f - 1][static_cast<int>(p)]) mark(f);
     for (const auto& p : placed)
         for (const auto& a : p.anchors) mark(a.first);
-    out.motion = finish_.run(frames, near, compose::FinishOptions{opt.footLock, opt.groundClamp});
+    // The ground clamp keeps the floor of whoever owns the legs: a clip standing on its own
+    // ground (down the stairs) is not lifted back to y = 0.
+    std::vector<float> floor(N, 0.0f);
+    for (int f = 0; f < N; ++f) {
+        int o = ownerIdx[f][static_cast<int>(Part::LeftLeg)];
+        if (o < 0) continue;
+        const auto& fl = static_cast<const Entry*>(placed[o].entry)->floor;
+        if (!fl.empty()) floor[f] = fl[std::clamp(f - placed[o].f0, 0, static_cast<int>(fl.size()) - 1)];
+    }
+    out.motion = finish_.run(frames, near, compose::FinishOptions{opt.footLock, opt.groundClamp}, &floor);
     out.rawFrom = resume;
     out.relocked = finish_.lastRecomputed();
     raw_.raw = std::move(raw);

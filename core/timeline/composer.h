@@ -97,6 +97,7 @@ private:
     struct Entry {
         Motion motion;                // canonical: starts at the origin facing +Z
         PartSet parts = 0;
+        std::vector<float> floor;     // rig::ownGround of motion: its own ground (stairs down), empty = y 0
         bool fallback = false;
         std::vector<std::string> unused, notes;
         std::string error;
