@@ -4,7 +4,9 @@
 #include "core/compose/plan_motion.h"
 #include "core/compose/teach.h"
 #include "core/models/builtin.h"
+#include "core/motion/kinematics.h"
 #include "core/rig/rig.h"
+#include "core/text/prompt_parser.h"
 #include "synth_checks.h"
 
 using namespace mar;
@@ -216,5 +218,29 @@ TEST_CASE("across steps: a walk decelerates into a sit, a run takes off into a j
         rd.y = 0;
         REQUIRE(glm::length(rd) > 1e-3f);
         CHECK(glm::dot(r.frames.back().root - r.frames[jb].root, glm::normalize(rd)) > 0.5f);  // carried forward
+    }
+}
+
+TEST_CASE("\"leap forward twice\" leaps twice with the procedural model (two flights, seeds 1-3)") {
+    const model::MotionModel* proc = models::defaultModels().find("procedural");
+    REQUIRE(proc);
+    ActionPlan plan = parsePrompt("leap forward twice");
+    REQUIRE(plan.steps.size() == 1);
+    for (uint32_t seed = 1; seed <= 3; ++seed) {
+        CAPTURE(seed);
+        PlanOptions o;
+        o.seed = seed;
+        o.model = proc;
+        auto r = motionFromPlan(plan, o);
+        REQUIRE(r);
+        auto J = motionJointPositions(r->motion);
+        const float ankleRest = r->motion.skeleton.restPositions()[LeftAnkle].y;
+        int flights = 0, run = 0;
+        for (const auto& j : J) {
+            bool air = std::min(j[LeftAnkle].y, j[RightAnkle].y) - ankleRest > 0.04f;
+            if (air && run++ == 0) ++flights;
+            if (!air) run = 0;
+        }
+        CHECK(flights == 2);  // was 1 on seeds 2-3: the second leap did not fit the time
     }
 }

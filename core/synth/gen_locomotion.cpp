@@ -173,7 +173,18 @@ void jump(GenContext& c, Motion& m) {
     bool backward = c.spec.params.direction == Direction::Backward;
     float amp = (c.spec.params.amplitude ? *c.spec.params.amplitude : 1.0f) * c.var.amp;
     const float g = 9.81f;
-    float height = std::clamp(0.3f * amp, 0.08f, 0.7f);
+    const float lead = 0.15f;
+    float avail = c.duration - lead - 0.3f;
+    const bool travelFwd = forward && 0.8f * amp > 0.01f;
+    // A counted series ("leap forward twice") that does not fit the time is quickened rather
+    // than cut short: every phase, the flight included (a lower jump), down to 60 % of its time.
+    float quick = 1.0f;
+    if (c.spec.params.count) {
+        float h0 = std::clamp(0.3f * amp, 0.08f, 0.7f);
+        float natural = 0.4f + 0.22f + 2.0f * std::sqrt(2.0f * h0 / g) + (travelFwd ? 0.6f : 0.4f);
+        if (n * natural > avail) quick = std::clamp(avail / (n * natural), 0.6f, 1.0f);
+    }
+    float height = std::clamp(0.3f * amp, 0.08f, 0.7f) * quick * quick;
     float v0 = std::sqrt(2.0f * g * height);
     float flightT = 2.0f * v0 / g;
     float dist = forward ? 0.8f * amp : backward ? -0.35f * amp : 0.0f;
@@ -185,15 +196,12 @@ void jump(GenContext& c, Motion& m) {
                                      (c.spec.params.direction == Direction::Clockwise ? -1.0f : 1.0f)
                                : 0.0f;
     // A jump forward crouches deeper, lands deeper (real: up to ~44 cm) and takes longer to absorb it.
-    const bool travelFwd = dist > 0.01f;
-    const float prep = 0.4f, push = 0.22f, land = travelFwd ? 0.6f : 0.4f;
+    const float prep = 0.4f * quick, push = 0.22f * quick, land = (travelFwd ? 0.6f : 0.4f) * quick;
     const float drop = (travelFwd ? 0.22f : 0.16f) * c.var.jitter(1.0f, 0.1f);
     const float landDrop = travelFwd ? std::clamp(0.3f * amp, 0.18f, 0.4f) : 0.12f;
     const float lean = travelFwd ? 0.13f : 0.0f;  // pelvis ahead of the feet at take-off, behind them at landing
     const float vx = travelFwd ? (dist - 2.0f * lean) / std::max(flightT, 0.05f) : 0.0f;
     float cycle = prep + push + flightT + land;
-    const float lead = 0.15f;
-    float avail = c.duration - lead - 0.3f;
     if (n * cycle > avail) n = std::max(1, static_cast<int>(avail / cycle));
     Pose base = neutralStance(sk);
     auto j0 = jointPositions(sk, c.start);
