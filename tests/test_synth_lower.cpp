@@ -332,7 +332,7 @@ TEST_CASE("acrobatics: the handstand inverts the body, the cartwheel travels sid
     CHECK(Jr.back()[Pelvis].x - Jr[0][Pelvis].x < -1.0f);
 }
 
-TEST_CASE("dance steps side to side on a ~2 Hz beat with the arms moving") {
+TEST_CASE("dance steps side to side on the beat with the arms moving") {
     Motion m = make("dance").motion;
     auto J = motionJointPositions(m);
     // Pelvis lateral velocity changes sign about twice per step-touch pair (every ~1 s).
@@ -344,7 +344,9 @@ TEST_CASE("dance steps side to side on a ~2 Hz beat with the arms moving") {
         if (prev != 0.0f && (v > 0) != (prev > 0)) ++flips;
         prev = v;
     }
-    CHECK(flips >= 4);
+    // A foot move every other beat (real dances: 67-71 steps/min), so fewer sways than a
+    // step on every beat gave (4).
+    CHECK(flips >= 3);
     CHECK(ankleTravel(J, LeftWrist) > 0.2f);
 }
 
@@ -430,5 +432,33 @@ TEST_CASE("non-neutral starts (seated, lying, kneeling, arms raised) work withou
             CHECK(gap < 0.15f);
             CHECK_MESSAGE(firstViolation(raw).empty(), firstViolation(raw));
         }
+    }
+}
+
+TEST_CASE("evaluate: a free leg through the floor is swung up; the held support foot stays on the floor") {
+    // The left leg bends deep under the body while the right one stays straight: the straight
+    // leg would end 10+ cm below the floor. Lifting the root would pull the left sole up.
+    const Skeleton& sk = defaultSkeleton();
+    keys::KeyTrack tr;
+    keys::Key k0;
+    k0.pose = neutralStance(sk);
+    k0.anchors = keys::kFeet;
+    keys::Key k1 = k0;
+    k1.t = 1.0f;
+    keys::pb::leg(k1.pose, Side::Left, 30.0f, 60.0f, 15.0f);
+    keys::pb::footFlat(k1.pose, Side::Left);
+    keys::pb::leg(k1.pose, Side::Right, 0.0f, 0.0f);
+    k1.anchors = keys::sole(Side::Left);
+    tr.keys = {k0, k1};
+    auto frames = keys::evaluate(sk, tr, 45, 30.0f);
+    REQUIRE(frames.size() == 45);
+    for (int f : {35, 44}) {
+        const Pose& p = frames[f];
+        auto j = jointPositions(sk, p);
+        auto g = globalRotations(p);
+        float sole = keys::contactPoint(sk, j, g, keys::Contact::LSole).y;
+        CHECK_MESSAGE(std::fabs(sole) < 0.01f, "frame " << f << ": support sole at " << sole);
+        CHECK(keys::lowestBodyPoint(sk, p) > -0.006f);
+        CHECK(j[Pelvis].y < sk.offsets[0].y - 0.08f);  // the body went down with the bent leg
     }
 }

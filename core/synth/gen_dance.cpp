@@ -38,9 +38,9 @@ const std::vector<Figure>& figures() {
         // grapevine: side, behind, side, touch; and back
         {{0, 0.40f, 0.0f, 0, 0.07f}, {1, 0.16f, -0.16f, 0, 0.07f}, {0, 0.40f, 0.14f, 0, 0.07f}, {1, -0.16f, 0.0f, 0, 0.12f},
          {1, -0.40f, 0.0f, 0, 0.07f}, {0, -0.16f, -0.16f, 0, 0.07f}, {1, -0.40f, 0.14f, 0, 0.07f}, {0, 0.16f, 0.0f, 0, 0.12f}},
-        // box step
-        {{0, 0.14f, 0.40f, 0, 0.07f}, {1, -0.34f, 0.0f, 0, 0.07f}, {0, 0.17f, -0.40f, 0, 0.07f}, {1, -0.17f, 0.0f, 0, 0.07f},
-         {0, 0.14f, 0.40f, 0, 0.07f}, {1, -0.34f, 0.0f, 0, 0.07f}, {0, 0.17f, -0.40f, 0, 0.07f}, {1, -0.17f, 0.0f, 0, 0.07f}},
+        // box step, turning a quarter and back
+        {{0, 0.14f, 0.40f, 22, 0.07f}, {1, -0.34f, 0.0f, 22, 0.07f}, {0, 0.17f, -0.40f, 22, 0.07f}, {1, -0.17f, 0.0f, 22, 0.07f},
+         {0, 0.14f, 0.40f, -22, 0.07f}, {1, -0.34f, 0.0f, -22, 0.07f}, {0, 0.17f, -0.40f, -22, 0.07f}, {1, -0.17f, 0.0f, -22, 0.07f}},
         // kick-ball-change and a half turn on the spot in four steps
         {{0, 0.17f, 0.10f, 0, 0.30f, 0.35f}, {0, 0.17f, -0.12f, 0, 0.05f}, {1, -0.17f, 0.10f, 0, 0.05f},
          {1, -0.17f, 0.0f, 0, 0.06f}, {0, 0.26f, 0.0f, 45, 0.07f}, {1, -0.20f, 0.0f, 45, 0.07f},
@@ -80,10 +80,14 @@ void genDance(GenContext& c, Motion& m) {
     const float speed = c.spec.params.speed ? std::clamp(*c.spec.params.speed, 0.5f, 2.0f) : 1.0f;
     const float amp = std::clamp(c.spec.params.amplitude.value_or(1.0f) * v.amp, 0.5f, 1.5f);
     // The seed's style: tempo, bounce, which figures in which order, arm motifs, lead side.
-    const float beat = 60.0f / (v.uniform(118.0f, 136.0f) * speed);
-    const float reach = v.uniform(1.25f, 1.5f);  // step size of this dancer
-    const float bounce = v.uniform(0.025f, 0.05f) * amp;
-    const float twistAmp = v.uniform(22.0f, 32.0f) * amp;
+    // Real dances (CMU 05_*) step on every other beat (67-71 steps/min) with big steps and a
+    // flick of the free foot on the way (feet 0.73-0.80 m/s), hips turning ~100 deg.
+    const float beat = 60.0f / (v.uniform(128.0f, 142.0f) * speed);
+    const float moveT = 2.0f * beat;               // one foot move per two beats
+    const float reach = v.uniform(1.5f, 1.8f);     // step size of this dancer
+    const float flick = v.uniform(0.16f, 0.26f) * amp;  // the free foot reaches past its landing and back
+    const float bounce = v.uniform(0.035f, 0.06f) * amp;
+    const float twistAmp = v.uniform(34.0f, 46.0f) * amp;
     const int nFig = static_cast<int>(figures().size());
     std::array<int, 4> order{0, 1, 2, 3};
     for (int i = 3; i > 0; --i) std::swap(order[i], order[static_cast<int>(v.uniform(0.0f, i + 0.999f))]);
@@ -98,7 +102,7 @@ void genDance(GenContext& c, Motion& m) {
     std::array<vec3, 2> foot{vec3(j0[LeftAnkle].x, ankleH, j0[LeftAnkle].z), vec3(j0[RightAnkle].x, ankleH, j0[RightAnkle].z)};
     float heading = 0.0f;
     const float lead = 0.3f, tail = 0.6f;
-    const int beats = std::max(4, static_cast<int>((c.duration - lead - tail) / beat));
+    const int beats = std::max(4, static_cast<int>((c.duration - lead - tail) / moveT));  // foot moves
 
     // Plan: per beat, which foot moves from where to where, and the heading over it.
     struct Step {
@@ -108,9 +112,10 @@ void genDance(GenContext& c, Motion& m) {
     };
     std::vector<Step> steps;
     for (int b = 0; b < beats; ++b) {
-        int fig = order[(b / 8) % 4] % nFig;
+        // Half a figure at a time (four moves), so a short dance still shows several.
+        int fig = order[(b / 4) % 4] % nFig;
         int leadFoot = ((b / 8) % 2 == 0) ? lead0 : 1 - lead0;
-        const Move& mv = figures()[fig][b % 8];
+        const Move& mv = figures()[fig][b % 4 + 4 * ((b / 4) % 2)];
         int fm = mv.foot == 0 ? leadFoot : 1 - leadFoot;
         float out = leadFoot == 0 ? 1.0f : -1.0f;  // +x is the left side
         float turn = deg2rad(mv.turn) * out;
@@ -140,8 +145,8 @@ void genDance(GenContext& c, Motion& m) {
     vec3 smooth(0.0f);
     for (int f = 0; f < c.frames; ++f) {
         const float t = c.t(f);
-        const float tb = (t - lead) / beat;
-        const float on = window(t, lead - 0.2f, lead + beats * beat + 0.1f, 0.35f);  // dancing at all
+        const float tb = (t - lead) / moveT;  // in foot moves
+        const float on = window(t, lead - 0.2f, lead + beats * moveT + 0.1f, 0.35f);  // dancing at all
         Pose p = base;
         std::array<vec3, 2> ank{vec3(j0[LeftAnkle].x, ankleH, j0[LeftAnkle].z), vec3(j0[RightAnkle].x, ankleH, j0[RightAnkle].z)};
         std::array<float, 2> fh{0.0f, 0.0f}, pitch{0.0f, 0.0f};
@@ -151,9 +156,12 @@ void genDance(GenContext& c, Motion& m) {
         int cur = std::clamp(static_cast<int>(std::floor(tb)), -1, beats - 1);
         for (int b = 0; b <= cur && b < beats; ++b) {
             const Step& st = steps[b];
-            float u = b < cur ? 1.0f : clamp01((tb - b) / 0.7f);  // swing over 70% of the beat
+            float u = b < cur ? 1.0f : clamp01((tb - b) / 0.75f);  // swing over 75% of the move
             float e = minJerk(u);
             ank[st.foot] = glm::mix(st.from, st.to, e);
+            vec3 away = st.to - st.from;
+            away.y = 0.0f;
+            if (glm::length(away) > 1e-3f) ank[st.foot] += glm::normalize(away) * (flick * liftBump(u, 0.55f));
             ank[st.foot].y = ankleH + st.lift * liftBump(u, 0.45f);
             if (st.kick > 0.0f) ank[st.foot] += yawRotation(st.h0) * vec3(0, 0, st.kick * liftBump(u, 0.5f));
             fh[st.foot] = st.h0 + (st.h1 - st.h0) * e;
@@ -178,7 +186,8 @@ void genDance(GenContext& c, Motion& m) {
         centre.y = 0.0f;
         if (f == 0) smooth = vec3(mid.x, 0.0f, mid.z);
         smooth += (centre - smooth) * 0.3f;  // the body lags the footwork a little
-        float phase = tb - std::floor(tb);
+        const float tBeat = (t - lead) / beat;
+        float phase = tBeat - std::floor(tBeat);
         float down = bounce * on * (0.6f + 0.4f * std::cos(2.0f * kPi * phase));
         p.root = vec3(smooth.x, standY - 0.02f * on - down, smooth.z);
         // Hips twist with the footwork, shoulders against them; a side lean over the stance leg.
@@ -197,10 +206,10 @@ void genDance(GenContext& c, Motion& m) {
             setFootOrientation(p, sd, fh[s], pitch[s]);
         }
         // Arms: one motif per eight-beat phrase, blended across phrase changes.
-        int phrase = std::max(0, static_cast<int>(std::floor(tb / 8.0f)));
-        float inPhrase = tb / 8.0f - phrase;
+        int phrase = std::max(0, static_cast<int>(std::floor(tBeat / 8.0f)));
+        float inPhrase = tBeat / 8.0f - phrase;
         float blend = minJerk(clamp01((inPhrase - 0.9f) / 0.1f));
-        float u2 = 0.5f * tb;  // two-beat cycle
+        float u2 = 0.5f * tBeat;  // two-beat cycle
         for (int s = 0; s < 2; ++s) {
             Side sd = s == 0 ? Side::Left : Side::Right;
             float lat = s == 0 ? 1.0f : -1.0f, sgn = (s == lead0) ? 1.0f : -1.0f;
