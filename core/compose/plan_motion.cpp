@@ -92,6 +92,7 @@ Result<PlanMotion> motionFromPlan(const ActionPlan& plan, const PlanOptions& opt
     }
     PlanMotion out;
     std::vector<uint8_t> onOwnGround;  // per output frame: from a step standing on its own ground
+    bool planRises = false;
     std::optional<Pose> start = opt.start;
     for (size_t si = 0; si < plan.steps.size(); ++si) {
         const auto& step = plan.steps[si];
@@ -173,7 +174,16 @@ Result<PlanMotion> motionFromPlan(const ActionPlan& plan, const PlanOptions& opt
             st.motion = alignTo(out.motion.frames.back(), st.motion);
             steerTowards(st.motion, flat(out.motion.frames.front().root));
         }
-        const bool standsOwnGround = !rig::ownGround(st.motion).empty();
+        // Its own ground: the step goes > 10 cm below the floor (down the stairs). A step that
+        // rises (up the stairs) does not yet carry its height to the next step, so a plan with
+        // one keeps the floor clamp everywhere, as before.
+        float lo = 0.0f;
+        for (const Pose& p : st.motion.frames) {
+            float l = rig::lowestSole(st.motion.skeleton, p);
+            lo = std::min(lo, l);
+            if (l > 0.10f) planRises = true;
+        }
+        const bool standsOwnGround = lo < -0.10f;
         AppendReport rep = appendTeach(out.motion, st.motion, si == 0 ? 0 : opt.transitionFrames, true);
         info.firstFrame = rep.boundaryFrame;
         onOwnGround.resize(out.motion.numFrames(), 0);
@@ -198,7 +208,7 @@ Result<PlanMotion> motionFromPlan(const ActionPlan& plan, const PlanOptions& opt
     // that step's own lowest sole, elsewhere y = 0.
     std::vector<float> floor(m.numFrames(), 0.0f);
     for (int f = 0; f < m.numFrames() && f < static_cast<int>(onOwnGround.size()); ++f)
-        if (onOwnGround[f]) floor[f] = std::min(0.0f, rig::lowestSole(m.skeleton, m.frames[f]));
+        if (onOwnGround[f] && !planRises) floor[f] = std::min(0.0f, rig::lowestSole(m.skeleton, m.frames[f]));
     if (out.steps.size() > 1) {
         std::vector<uint8_t> near(m.numFrames(), 0);
         for (const auto& st : out.steps)

@@ -80,10 +80,11 @@ void genDance(GenContext& c, Motion& m) {
     const float speed = c.spec.params.speed ? std::clamp(*c.spec.params.speed, 0.5f, 2.0f) : 1.0f;
     const float amp = std::clamp(c.spec.params.amplitude.value_or(1.0f) * v.amp, 0.5f, 1.5f);
     // The seed's style: tempo, bounce, which figures in which order, arm motifs, lead side.
-    // Real dances (CMU 05_*) step on every other beat (67-71 steps/min) with big steps and a
-    // flick of the free foot on the way (feet 0.73-0.80 m/s), hips turning ~100 deg.
-    const float beat = 60.0f / (v.uniform(128.0f, 142.0f) * speed);
-    const float moveT = 2.0f * beat;               // one foot move per two beats
+    // Real dances (CMU 05_*) take big steps (0.38 m) with a flick of the free foot on the way
+    // (feet 0.73-0.80 m/s) at 67-71 steps/min, hips turning ~100 deg. A foot move every other
+    // beat halved the foot speed (0.24-0.28 m/s): one per beat at a slower tempo instead.
+    const float beat = 60.0f / (v.uniform(100.0f, 112.0f) * speed);
+    const float moveT = beat;                      // one foot move per beat
     const float reach = v.uniform(1.5f, 1.8f);     // step size of this dancer
     const float flick = v.uniform(0.16f, 0.26f) * amp;  // the free foot reaches past its landing and back
     const float bounce = v.uniform(0.035f, 0.06f) * amp;

@@ -510,11 +510,12 @@ void punchSeries(Kit& k, Motion& m, const std::vector<Side>& order, float period
                     a += vec3(-ls * 0.02f * w, 0.05f * liftBump(w, 0.45f), stepLen * w);  // steps forward, a little in
                     heading = deg2rad(-ls * 8.0f * w);
                 } else {
-                    heading = deg2rad(-ls * 28.0f * w);  // the rear foot turns out
+                    heading = deg2rad(-ls * 20.0f * w);  // the rear foot turns out
                 }
                 float kh = 0.5f * (heading + deg2rad(hipYaw));
                 legIK(sk, p, sd, a, yawRotation(kh) * vec3(0.2f * sideSign(sd), 0.0f, 1.0f));
                 setFootOrientation(p, sd, heading, 0.0f);
+                for (int j : {sideJoint(sd, LeftHip), sideJoint(sd, LeftKnee), an}) p.rot[j] = clampToLimits(j, p.rot[j]);
             }
         }
         b.spine(flex + (boxing ? 5.0f * w : 0.0f), 0.0f, rot);
