@@ -86,7 +86,7 @@ const GaitFieldInfo kGaitFields[] = {
     {"rise", &GaitStyle::rise, 0.0, 0.5},             {"limp", &GaitStyle::limp, 0.0, 1.0},
     {"swingKnee", &GaitStyle::swingKnee, 0.0, 150.0}, {"pelvisYaw", &GaitStyle::pelvisYaw, 0.0, 30.0},
     {"shoulderYaw", &GaitStyle::shoulderYaw, 0.0, 30.0}, {"speedSurge", &GaitStyle::speedSurge, 0.0, 0.6},
-    {"armBack", &GaitStyle::armBack, -30.0, 45.0},
+    {"armBack", &GaitStyle::armBack, -30.0, 45.0},    {"strikeKnee", &GaitStyle::strikeKnee, 0.0, 45.0},
 };
 const GaitFieldInfo* gaitField(const std::string& name) {
     for (const auto& f : kGaitFields)

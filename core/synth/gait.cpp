@@ -216,7 +216,7 @@ void generateGait(GenContext& ctx, const GaitPlan& plan, Motion& m) {
         Pose p = start;
         FootContact contact{false, false};
         vec3 ankleT[2];
-        float pitch[2], footHead[2], swingFold[2] = {0.0f, 0.0f};
+        float pitch[2], footHead[2], swingFold[2] = {0.0f, 0.0f}, swingPhi[2] = {-1.0f, -1.0f}, stanceU[2] = {0.0f, 0.0f};
         bool toePivot[2] = {false, false};
         for (int s = 0; s < 2; ++s) {
             const auto& pl = plants[s];
@@ -230,6 +230,7 @@ void generateGait(GenContext& ctx, const GaitPlan& plan, Motion& m) {
                 float since = t - cur.tLand;
                 float until = cur.tLift - t;
                 float pch = 0.0f;
+                stanceU[s] = cur.tLand >= 0.0f && !std::isinf(cur.tLift) ? clamp01(since / std::max(stance, 1e-3f)) : 0.5f;
                 if (cur.tLand >= 0.0f && since < 0.15f * stance) pch = st.heelStrike * (1.0f - minJerk(since / (0.15f * stance)));
                 float roll = std::min(0.3f * stance, Ts * 0.55f);
                 if (!std::isinf(cur.tLift) && until < roll) pch = -st.toeOff * minJerk(1.0f - until / roll);
@@ -244,7 +245,20 @@ void generateGait(GenContext& ctx, const GaitPlan& plan, Motion& m) {
                 vec3 from = pivotAnkle(cur, fg, -st.toeOff);
                 vec3 to = pivotAnkle(nxt, fg, st.heelStrike);
                 float e = minJerk(phi);
-                vec3 a = glm::mix(from, to, e);
+                // The foot leaves the ground already moving forward with the body (a minimum-jerk
+                // start from rest left it trailing 0.5 m behind the hip, and the swing fold then
+                // lifted it 0.25 m): a Hermite ease with the body's share of the swing as its
+                // initial slope, arriving at rest for the strike.
+                float travel = path.at(cur.tLift).speed01 * stepLen * (nxt.tLand - cur.tLift) / Ts;
+                float span = glm::length(vec2(to.x - from.x, to.z - from.z));
+                float s0 = span > 0.05f ? std::clamp(travel / span, 0.0f, 0.9f) : 0.0f;
+                // The toe clears the floor before the foot moves, and the foot arrives over its
+                // plant before it sets down: moving along the floor counts as sliding (it did, up
+                // to 5 cm a frame at the strike and the toe-off of running).
+                float ph = phi;
+                float eh = s0 * ph * (1.0f - ph) * (1.0f - ph) + ph * ph * (3.0f - 2.0f * ph);
+                vec3 a = glm::mix(from, to, eh);
+                a.y = glm::mix(from.y, to.y, e);
                 if (st.rise != 0.0f) {
                     // Stairs: going up the foot rises first and then moves over the tread (the toe
                     // clears the riser); going down it moves out over the edge first, then lowers.
@@ -263,6 +277,7 @@ void generateGait(GenContext& ctx, const GaitPlan& plan, Motion& m) {
                 }
                 ankleT[s] = a;
                 swingFold[s] = liftBump(phi, flight ? 0.36f : 0.3f);
+                swingPhi[s] = phi;
                 pitch[s] = glm::mix(-st.toeOff, st.heelStrike, minJerk(phi)) + 12.0f * liftBump(phi) * (flight ? -0.5f : 0.6f);
                 footHead[s] = cur.heading + (nxt.heading - cur.heading) * e;
             }
@@ -302,6 +317,33 @@ void generateGait(GenContext& ctx, const GaitPlan& plan, Motion& m) {
         quat tilt = glm::angleAxis(deg2rad(0.6f * st.trunkLean + (flight ? 12.0f : 6.0f)) * moving, vec3(1, 0, 0)) *
                     glm::angleAxis(list, vec3(0, 0, 1));
         p.rot[Pelvis] = yawRotation(ps.heading + yawOff) * tilt;
+        // Reach: a foot landing out of reach of the hip strikes with a locked knee (7 degrees in
+        // running) and the knee then snaps to 30+ degrees in one frame, while the heel slides as the
+        // limiter spreads the snap. The pelvis comes down instead, so the knee keeps at least
+        // `strikeKnee` of flexion on a landing foot (joggers land on a bent knee); the landing foot's
+        // share fades in over late swing, so the lowering starts before the strike.
+        if (st.strikeKnee > 0.0f) {
+            const float kneeMin = deg2rad(st.strikeKnee);
+            float need = 0.0f;
+            for (int s = 0; s < 2; ++s) {
+                // Only around the strike: late in stance the heel rises and the toe pivot reaches back.
+                float w = contact[s] ? 1.0f - minJerk(clamp01((stanceU[s] - 0.25f) / 0.3f))
+                                     : swingPhi[s] >= 0.0f ? minJerk(clamp01((swingPhi[s] - 0.55f) / 0.45f)) : 0.0f;
+                if (w <= 0.0f) continue;
+                int hip = s == 0 ? LeftHip : RightHip;
+                vec3 hipW = p.root + p.rot[Pelvis] * sk.offsets[hip];
+                float l1 = glm::length(sk.offsets[hip + 3]), l2 = glm::length(sk.offsets[hip + 6]);
+                float reach = std::sqrt(l1 * l1 + l2 * l2 + 2.0f * l1 * l2 * std::cos(kneeMin));
+                vec3 d = ankleT[s] - hipW;
+                float horiz2 = std::min(d.x * d.x + d.z * d.z, 0.95f * reach * reach);
+                float over = hipW.y - (ankleT[s].y + std::sqrt(reach * reach - horiz2));
+                // Soft maximum with zero (8 mm knee), so the lowering eases in and out.
+                const float k = 0.008f;
+                float soft = over > 8.0f * k ? over : k * std::log1p(std::exp(over / k));
+                need = std::max(need, w * soft);
+            }
+            p.root.y -= need * moving;
+        }
 
         // Legs by IK, feet oriented by their plant / swing pitch, toes flat during heel-off.
         for (int s = 0; s < 2; ++s) {

@@ -30,6 +30,7 @@ struct GaitStyle {
     float shoulderYaw = 6.0f;     // shoulder-line rotation amplitude, against the pelvis (deg)
     float speedSurge = 0.26f;     // root speed variation within a step (fraction of cruise, +/-)
     float armBack = 0.0f;         // arm swing centre behind the body (deg; runners swing further back)
+    float strikeKnee = 4.0f;      // knee flexion a landing foot keeps at least (deg): the pelvis lowers to reach
     Side limpSide = Side::Right;
 };
 
