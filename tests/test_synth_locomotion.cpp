@@ -2,6 +2,11 @@
 // flight) and plausibility over every action and several seeds.
 #include <doctest/doctest.h>
 
+#include <algorithm>
+#include <cmath>
+
+#include "core/metrics/naturalness.h"
+#include "core/motion/kinematics.h"
 #include "core/rig/foot_contact.h"
 #include "core/rig/rig.h"
 #include "synth_checks.h"
@@ -175,4 +180,78 @@ TEST_CASE("locomotion continues from a non-neutral start pose") {
     CHECK(rad2deg(diff) < 25.0f);
     Plausibility p = checkPlausibility(m);
     CHECK(p.penetration < kMaxPenetration);
+}
+
+// The procedural gaits against real captures (issue 12): each figure measured the way
+// `bench --naturalness` measures it (core/metrics/naturalness, steady part, 6 s, seeds 1-3) and
+// held to the real range that bench prints for the dev and held-back clips (bandai, CMU), widened
+// by its 15 % of the range centre: walk foot_clear 0.12-0.20 m; run speed_var 10.1 %, pelvis_yaw
+// 4.0-14.7 deg, knee_peak 76.7-110 deg, foot_clear 0.13-0.32 m, arm_swing 0.43-0.56 m.
+namespace {
+metrics::Figures gaitFigures(const std::string& action, uint32_t seed, Motion* out = nullptr) {
+    Motion m = synthOrDie(spec(action), seed, std::nullopt, 6.0f);
+    if (out) *out = m;
+    return metrics::measureNaturalness(m, 0, true);
+}
+float fig(const metrics::Figures& f, metrics::Figure k) { return f[static_cast<int>(k)]; }
+// Share of frames with both soles off the floor (4 mm: the jog's feet skim low; walking never
+// leaves it by 2 cm, tested above), and the mean elbow flexion (arm carriage).
+float flightShare(const Motion& m) {
+    int n = 0;
+    for (const Pose& p : m.frames) {
+        auto l = rig::solePoints(m.skeleton, p, Side::Left), r = rig::solePoints(m.skeleton, p, Side::Right);
+        n += std::min(l.heel.y, l.toe.y) > 0.004f && std::min(r.heel.y, r.toe.y) > 0.004f;
+    }
+    return static_cast<float>(n) / static_cast<float>(m.frames.size());
+}
+float meanElbowDeg(const Motion& m) {
+    double s = 0.0;
+    for (const Pose& p : m.frames) {
+        auto j = jointPositions(m.skeleton, p);
+        for (int e : {LeftElbow, RightElbow}) {
+            vec3 a = glm::normalize(j[e] - j[e - 2]), b = glm::normalize(j[e + 2] - j[e]);
+            s += rad2deg(std::acos(std::clamp(glm::dot(a, b), -1.0f, 1.0f)));
+        }
+    }
+    return static_cast<float>(s / (2.0 * m.frames.size()));
+}
+}  // namespace
+
+TEST_CASE("procedural walk and run figures lie in the real range on every seed") {
+    using metrics::Figure;
+    for (uint32_t seed : {1u, 2u, 3u}) {
+        CAPTURE(seed);
+        metrics::Figures w = gaitFigures("walk", seed);
+        CHECK(fig(w, Figure::FootClearance) >= 0.096f);  // the swing fold lifted it to 0.22-0.27 m
+        CHECK(fig(w, Figure::FootClearance) <= 0.224f);
+        metrics::Figures r = gaitFigures("run", seed);
+        CHECK(fig(r, Figure::SpeedVariation) >= 8.6f);
+        CHECK(fig(r, Figure::SpeedVariation) <= 11.6f);
+        CHECK(fig(r, Figure::PelvisYaw) >= 2.6f);
+        CHECK(fig(r, Figure::PelvisYaw) <= 16.1f);
+        CHECK(fig(r, Figure::KneePeak) >= 62.7f);
+        CHECK(fig(r, Figure::KneePeak) <= 124.0f);
+        CHECK(fig(r, Figure::FootClearance) >= 0.096f);
+        CHECK(fig(r, Figure::FootClearance) <= 0.354f);
+        CHECK(fig(r, Figure::ArmSwing) >= 0.356f);
+        CHECK(fig(r, Figure::ArmSwing) <= 0.634f);
+    }
+}
+
+TEST_CASE("jog keeps its bounds and sits between walk and run in flight, knee lift and arm carriage") {
+    using metrics::Figure;
+    for (uint32_t seed : {1u, 2u, 3u}) {
+        CAPTURE(seed);
+        Motion mw, mj, mr;  // the walk's flight is covered at 2 cm by the test above
+        metrics::Figures w = gaitFigures("walk", seed, &mw), j = gaitFigures("jog", seed, &mj), r = gaitFigures("run", seed, &mr);
+        // Landing on a bent knee: the straight-knee strike slid the heel 2-4 cm a frame (0.50-0.83 cm/frame).
+        CHECK(fig(j, Figure::FootSlide) <= metrics::absoluteBound(Figure::FootSlide));
+        CHECK(fig(j, Figure::KneeStepMax) <= metrics::absoluteBound(Figure::KneeStepMax));
+        CHECK(flightShare(mj) > 0.02f);
+        CHECK(flightShare(mj) < flightShare(mr));
+        CHECK(fig(j, Figure::KneePeak) > fig(w, Figure::KneePeak) + 10.0f);
+        CHECK(fig(j, Figure::KneePeak) < fig(r, Figure::KneePeak) - 10.0f);
+        CHECK(meanElbowDeg(mj) > meanElbowDeg(mw) + 10.0f);
+        CHECK(meanElbowDeg(mj) < meanElbowDeg(mr));
+    }
 }
