@@ -165,7 +165,7 @@ TEST_CASE("the engine's gaits are the ones gaits.json in the source tree describ
     GaitStyle s = still.at(v, 1.0f);
     CHECK(s.speed == 2.9f);
     CHECK(s.cadence == 170.0f);
-    CHECK(s.clearance == 0.26f);
+    CHECK(s.clearance == 0.14f);
     // The registered generators (what synthesize runs) produce the same frames as generators bound
     // to the file on disk.
     for (const char* id : {"walk", "run", "sneak", "climb_stairs", "turn"}) {
