@@ -3,9 +3,12 @@
 // sample of the test set with a floor on its pass rate far below the benchmark goal.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 
+#include "core/compose/plan_motion.h"
 #include "core/math/rotation.h"
+#include "core/motion/kinematics.h"
 #include "core/metrics/semantic_suite.h"
 #include "core/models/builtin.h"
 #include "core/text/prompt_parser.h"
@@ -100,6 +103,54 @@ TEST_CASE("which hand moves, wrist heights, cycles") {
     CHECK(holds("cycles:L == 0", m));
     Motion st = still(10);
     CHECK_FALSE(holds("hand R", st));
+}
+
+TEST_CASE("which hand moves: a hand that takes up a guard and holds it is not the working hand") {
+    Motion m = still(61);
+    for (int f = 0; f <= 60; ++f) {
+        // The right arm works (raised and lowered 4 times); the left goes up 50 deg, holds, and comes back.
+        m.frames[f].rot[RightShoulder] = glm::angleAxis(deg2rad(-60.0f + 30.0f * std::sin(f / 60.0f * 4.0f * 6.28318f)), vec3(0, 0, 1));
+        float up = std::clamp(std::min(f, 60 - f) / 8.0f, 0.0f, 1.0f);
+        m.frames[f].rot[LeftShoulder] = glm::angleAxis(deg2rad(50.0f * up), vec3(0, 0, 1));
+    }
+    SemanticFeatures f = semanticFeatures(m);
+    INFO("travel " << f.handTravel[0] << "/" << f.handTravel[1] << " held " << f.handHeldTravel[0] << "/" << f.handHeldTravel[1]);
+    CHECK(f.handTravel[0] > 0.5f * f.handTravel[1]);  // the guard hand travels: frame-0 travel alone calls it working
+    CHECK(f.handHeldTravel[0] < 0.02f);
+    CHECK(holds("hand R", m));
+    CHECK_FALSE(holds("hand L", m));
+    // The left hand working as well (out of phase) makes it no one-hand action.
+    for (int f2 = 0; f2 <= 60; ++f2)
+        m.frames[f2].rot[LeftShoulder] = glm::angleAxis(deg2rad(60.0f + 30.0f * std::cos(f2 / 60.0f * 4.0f * 6.28318f)), vec3(0, 0, 1));
+    CHECK_FALSE(holds("hand R", m));
+}
+
+TEST_CASE("the procedural punch keeps the other fist up as a guard and still reads as that hand's punch") {
+    const model::MotionModel* proc = models::defaultModels().find("procedural");
+    REQUIRE(proc);
+    for (const char* prompt : {"punch with the right hand", "a person throws a left punch"}) {
+        for (uint32_t seed = 1; seed <= 3; ++seed) {
+            CAPTURE(prompt);
+            CAPTURE(seed);
+            SemanticCase c;
+            c.prompt = prompt;
+            bool left = std::string(prompt).find("left") != std::string::npos;
+            c.predicates = parsePredicates(left ? "hand L" : "hand R").value();
+            SemanticOutcome o = runSemanticCase(c, seed, proc);
+            CHECK_MESSAGE(o.pass, o.error << (o.predicates.empty() ? "" : o.predicates[0].detail));
+            // The guard: the other wrist goes up near the chin and stays there.
+            compose::PlanOptions po;
+            po.seed = seed;
+            po.model = proc;
+            auto pm = compose::motionFromPlan(parsePrompt(prompt), po);
+            REQUIRE(pm);
+            auto J = motionJointPositions(pm->motion);
+            const int other = left ? RightWrist : LeftWrist;
+            int nearChin = 0;
+            for (const auto& j : J) nearChin += glm::length(j[other] - j[Head]) < 0.3f;
+            CHECK(nearChin > static_cast<int>(J.size()) / 3);
+        }
+    }
 }
 
 TEST_CASE("edit relations compare with the source") {

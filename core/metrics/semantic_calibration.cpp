@@ -33,6 +33,8 @@ const Clip kClips[] = {
     {"bvh/bandai2_raise-up-left-hand_normal_001.bvh", "raise the left hand", "hand L; wrist:L-shoulder >= 0",
      "hand R; wrist:R-shoulder >= 0; fwd >= 0.5"},
     {"bvh/bandai1_bow_normal_001.bvh", "bow", "tilt >= 15", "flights >= 1; fwd >= 0.5; wrist:both-head >= 0; low <= 0.8"},
+    // A real jab with the other fist held up as a guard: the guard must not count as the punch.
+    {"bvh/bandai1_punch_normal_001.bvh", "left punch (guard up)", "hand L; flights == 0", "hand R; hand both; flights >= 1"},
     {"bvh/bandai1_kick_normal_001.bvh", "kick", "foot:R >= -0.3", "flights >= 1; wrist:both-head >= 0"},
 };
 

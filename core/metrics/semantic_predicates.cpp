@@ -157,6 +157,7 @@ SemanticFeatures features(const Motion& m, bool halves) {
     r.wristHead = r.wristShoulder = r.wristPelvis = r.foot = {-FLT_MAX, -FLT_MAX};
     r.bothWristsHead = r.bothWristsShoulder = r.bothWristsPelvis = -FLT_MAX;
     std::array<std::vector<float>, 2> lateral;
+    std::array<std::vector<vec3>, 2> bodyWrist;
     const int wristJ[2] = {LeftWrist, RightWrist}, shoulderJ[2] = {LeftShoulder, RightShoulder}, ankleJ[2] = {LeftAnkle, RightAnkle};
     float tilt0 = 0.0f;
     for (int f = 0; f < n; ++f) {
@@ -165,6 +166,7 @@ SemanticFeatures features(const Motion& m, bool halves) {
         for (int s = 0; s < 2; ++s) {
             vec3 w = P[f][wristJ[s]];
             vec3 q = unyaw * (w - P[f][Pelvis]);
+            bodyWrist[s].push_back(q);
             if (f == 0) wrist0[s] = q;
             r.handTravel[s] = std::max(r.handTravel[s], glm::length(q - wrist0[s]));
             lateral[s].push_back(q.x);
@@ -185,6 +187,26 @@ SemanticFeatures features(const Motion& m, bool halves) {
         r.tilt = std::max(r.tilt, tilt - tilt0);
     }
     for (int s = 0; s < 2; ++s) r.cycles[s] = reversals(smooth3(lateral[s]), 0.04f) / 2;
+    // The place each wrist holds longest (most frames within kHeldRadius, at least a third of the
+    // clip), and how far it goes from there between its first and last visit.
+    constexpr float kHeldRadius = 0.08f;
+    for (int s = 0; s < 2; ++s) {
+        r.handHeldTravel[s] = r.handTravel[s];
+        const std::vector<vec3>& q = bodyWrist[s];
+        int best = -1, bestCount = 0;
+        for (int c = 0; c < n; c += 2) {
+            int k = 0;
+            for (int f = 0; f < n; ++f) k += glm::length(q[f] - q[c]) <= kHeldRadius;
+            if (k > bestCount) best = c, bestCount = k;
+        }
+        if (best < 0 || 3 * bestCount < n) continue;
+        int a = 0, b = n - 1;
+        while (glm::length(q[a] - q[best]) > kHeldRadius) ++a;
+        while (glm::length(q[b] - q[best]) > kHeldRadius) --b;
+        float most = 0.0f;
+        for (int f = a; f <= b; ++f) most = std::max(most, glm::length(q[f] - q[best]));
+        r.handHeldTravel[s] = most;
+    }
 
     // Foot speed and tempo.
     const int footJ[4] = {LeftAnkle, RightAnkle, LeftFoot, RightFoot};
@@ -331,9 +353,12 @@ PredicateOutcome evaluatePredicate(const Predicate& p, const SemanticFeatures& f
         } else {
             float mine = p.arg == "L" ? l : r, other = p.arg == "L" ? r : l;
             o.measured = mine;
-            o.pass = mine >= kHandMoves && other <= 0.5f * mine;
+            int me = p.arg == "L" ? 0 : 1;
+            bool held = f.handHeldTravel[1 - me] <= 0.5f * mine;  // the other hand only takes up a guard
+            o.pass = mine >= kHandMoves && (other <= 0.5f * mine || held);
         }
-        o.detail = "hand " + p.arg + ": travel L " + format("%.2f%s%.2f", l, " R ", r);
+        o.detail = "hand " + p.arg + ": travel L " + format("%.2f%s%.2f", l, " R ", r) + ", from its held place L " +
+                   format("%.2f%s%.2f", f.handHeldTravel[0], " R ", f.handHeldTravel[1]);
         return o;
     }
     float v = 0;

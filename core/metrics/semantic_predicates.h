@@ -26,7 +26,9 @@
 //   lowm                  lowest pelvis height above the floor, m
 //   h1.M / h2.M           measure M of the first / second half of the clip on its own
 // `hand S`: wrist S travels (body frame, from its frame-0 place) at least kHandMoves m and the
-// other at most half as far (`both`: each at least kHandMoves and within a factor 2.5).
+// other at most half as far, or the other only takes up a place and holds it (a boxer's guard,
+// a hand on the hip: it moves at most half as far while it is there) (`both`: each at least
+// kHandMoves and within a factor 2.5).
 #pragma once
 #include <array>
 #include <string>
@@ -47,6 +49,9 @@ struct SemanticFeatures {
     float low = 1, crouched = 0, tilt = 0, speed = 0, footSpeed = 0, tempo = 0;
     // [0] left, [1] right
     std::array<float, 2> wristHead{}, wristShoulder{}, wristPelvis{}, handTravel{}, lift{}, foot{};
+    // Wrist travel (body frame) from the place it holds longest, over the stretch from its first to
+    // its last visit there: ~0 for a hand that goes to a guard and stays (handTravel without one).
+    std::array<float, 2> handHeldTravel{};
     std::array<int, 2> cycles{};
     float bothWristsHead = 0, bothWristsShoulder = 0, bothWristsPelvis = 0;
     float lowMetres = 1;                 // lowest pelvis height above the floor, m

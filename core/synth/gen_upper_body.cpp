@@ -530,6 +530,12 @@ void punchSeries(Kit& k, Motion& m, const std::vector<Side>& order, float period
             b.arm(s, sweep(k.rest(s), g, w), mixDir(k.restP(s), pole, w));
             b.palm(s, glm::mix(vec3(-1.0f, 0.0f, 0.0f), vec3(0.0f, -1.0f, 0.0f), e), w);
         }
+        if (stance && order.size() == 1) {
+            // The other hand keeps its guard up by the chin (an optional part too).
+            Side o = order.front() == Side::Right ? Side::Left : Side::Right;
+            b.arm(o, sweep(k.rest(o), k.pt(guard + vec3(0.0f, 0.02f, 0.0f)), w), mixDir(k.restP(o), vec3(0.5f, -1.0f, -0.2f), w));
+            b.palm(o, vec3(-1.0f, 0.0f, 0.0f), w);
+        }
     });
 }
 
