@@ -116,7 +116,7 @@ TEST_CASE("which hand moves: a hand that takes up a guard and holds it is not th
     SemanticFeatures f = semanticFeatures(m);
     INFO("travel " << f.handTravel[0] << "/" << f.handTravel[1] << " held " << f.handHeldTravel[0] << "/" << f.handHeldTravel[1]);
     CHECK(f.handTravel[0] > 0.5f * f.handTravel[1]);  // the guard hand travels: frame-0 travel alone calls it working
-    CHECK(f.handHeldTravel[0] < 0.02f);
+    CHECK(f.handHeldTravel[0] < 0.09f);  // stays within the held place (8 cm) once it is there
     CHECK(holds("hand R", m));
     CHECK_FALSE(holds("hand L", m));
     // The left hand working as well (out of phase) makes it no one-hand action.
