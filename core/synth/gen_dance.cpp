@@ -29,22 +29,23 @@ struct Move {
 
 using Figure = std::vector<Move>;
 
-// Figures of eight beats (x is along the lead foot's side: + = further out on that side).
+// Figures of eight beats (x is along the lead foot's side: + = further out on that side). Real
+// dances (CMU 05_*, 60_*) travel: long steps that carry the body, broken by pivots and spins of
+// 180-360 deg, so every figure travels and each half of it holds a sharp turn.
 const std::vector<Figure>& figures() {
     static const std::vector<Figure> f = {
-        // step-touch, out and back
-        {{0, 0.42f, 0.02f, 0, 0.08f}, {1, -0.16f, 0.0f, 0, 0.06f}, {1, -0.42f, 0.02f, 0, 0.08f}, {0, 0.16f, 0.0f, 0, 0.06f},
-         {0, 0.42f, 0.05f, 0, 0.08f}, {1, -0.16f, 0.0f, 0, 0.06f}, {1, -0.42f, -0.05f, 0, 0.08f}, {0, 0.16f, 0.0f, 0, 0.06f}},
-        // grapevine: side, behind, side, touch; and back
-        {{0, 0.40f, 0.0f, 0, 0.07f}, {1, 0.16f, -0.16f, 0, 0.07f}, {0, 0.40f, 0.14f, 0, 0.07f}, {1, -0.16f, 0.0f, 0, 0.12f},
-         {1, -0.40f, 0.0f, 0, 0.07f}, {0, -0.16f, -0.16f, 0, 0.07f}, {1, -0.40f, 0.14f, 0, 0.07f}, {0, 0.16f, 0.0f, 0, 0.12f}},
-        // box step, turning a quarter and back
-        {{0, 0.14f, 0.40f, 22, 0.07f}, {1, -0.34f, 0.0f, 22, 0.07f}, {0, 0.17f, -0.40f, 22, 0.07f}, {1, -0.17f, 0.0f, 22, 0.07f},
-         {0, 0.14f, 0.40f, -22, 0.07f}, {1, -0.34f, 0.0f, -22, 0.07f}, {0, 0.17f, -0.40f, -22, 0.07f}, {1, -0.17f, 0.0f, -22, 0.07f}},
-        // kick-ball-change and a half turn on the spot in four steps
-        {{0, 0.17f, 0.10f, 0, 0.30f, 0.35f}, {0, 0.17f, -0.12f, 0, 0.05f}, {1, -0.17f, 0.10f, 0, 0.05f},
-         {1, -0.17f, 0.0f, 0, 0.06f}, {0, 0.26f, 0.0f, 45, 0.07f}, {1, -0.20f, 0.0f, 45, 0.07f},
-         {0, 0.26f, 0.0f, 45, 0.07f}, {1, -0.20f, 0.0f, 45, 0.07f}},
+        // walk forward, pivot half round; walk back, pivot the other way
+        {{0, 0.12f, 0.44f, 0, 0.09f}, {1, -0.12f, 0.44f, 0, 0.09f}, {0, 0.12f, 0.44f, 0, 0.09f}, {1, -0.16f, 0.06f, 180, 0.14f},
+         {0, 0.12f, 0.44f, 0, 0.09f}, {1, -0.12f, 0.44f, 0, 0.09f}, {0, 0.12f, 0.44f, 0, 0.09f}, {1, -0.16f, 0.06f, -180, 0.14f}},
+        // grapevine (side, behind, side) and a full spin on the lead foot; and back
+        {{0, 0.46f, 0.0f, 0, 0.08f}, {1, 0.18f, -0.18f, 0, 0.08f}, {0, 0.46f, 0.10f, 0, 0.08f}, {1, -0.16f, 0.0f, 360, 0.22f},
+         {1, -0.46f, 0.0f, 0, 0.08f}, {0, -0.18f, -0.18f, 0, 0.08f}, {1, -0.46f, 0.10f, 0, 0.08f}, {0, 0.16f, 0.0f, -360, 0.22f}},
+        // promenade: long steps curving round, a half turn to close the arc
+        {{0, 0.10f, 0.44f, 45, 0.09f}, {1, -0.10f, 0.44f, 45, 0.09f}, {0, 0.10f, 0.44f, 45, 0.09f}, {1, -0.16f, 0.06f, 180, 0.14f},
+         {0, 0.10f, 0.44f, -45, 0.09f}, {1, -0.10f, 0.44f, -45, 0.09f}, {0, 0.10f, 0.44f, -45, 0.09f}, {1, -0.16f, 0.06f, -180, 0.14f}},
+        // kick-ball-change, travel out of it, and a turn in two steps
+        {{0, 0.17f, 0.10f, 0, 0.30f, 0.35f}, {0, 0.17f, -0.12f, 0, 0.05f}, {1, -0.17f, 0.10f, 0, 0.05f}, {0, 0.12f, 0.44f, 0, 0.09f},
+         {1, -0.12f, 0.44f, 0, 0.09f}, {0, 0.12f, 0.44f, 0, 0.09f}, {1, -0.18f, 0.06f, 180, 0.14f}, {0, 0.18f, 0.06f, 180, 0.12f}},
     };
     return f;
 }
@@ -58,16 +59,16 @@ struct ArmShape {
 ArmShape armShape(int motif, float u, float s, float lat) {
     float c = std::cos(2.0f * kPi * u), sn = std::sin(2.0f * kPi * u);
     switch (motif) {
-        case 0:  // forearms pumping in front, elbows bent
-            return {vec3(lat * 0.35f, -0.85f, 0.35f + 0.3f * c * s), 95.0f + 20.0f * c * s};
-        case 1:  // disco: one arm points up across, the other down
-            return {vec3(lat * 0.5f, -0.8f + 1.6f * (0.5f + 0.5f * c * s), 0.35f), 25.0f + 40.0f * (0.5f - 0.5f * c * s)};
-        case 2:  // arms swing side to side in front of the chest
-            return {vec3(lat * 0.4f + 0.6f * sn, -0.45f, 0.65f), 70.0f};
-        case 3:  // both hands up, swaying overhead
-            return {vec3(lat * 0.45f + 0.25f * sn, 1.0f, 0.2f), 45.0f + 15.0f * c};
-        default:  // open arms, rolling, elbows soft
-            return {vec3(lat * 0.7f, -0.45f + 0.3f * c * s, 0.5f), 50.0f + 20.0f * sn};
+        case 0:  // long arms sweeping forward-up and back-down against each other (real: wrists ~0.9 m)
+            return {vec3(lat * 0.25f, -0.3f + 0.35f * c * s, 0.95f * c * s), 20.0f + 10.0f * (0.5f - 0.5f * c * s)};
+        case 1:  // disco: one arm points up and forward across, the other down and back
+            return {vec3(lat * 0.5f, -0.8f + 1.6f * (0.5f + 0.5f * c * s), 0.9f * c * s), 25.0f + 40.0f * (0.5f - 0.5f * c * s)};
+        case 2:  // arms swing side to side, reaching out in front and drawing back
+            return {vec3(lat * 0.4f + 0.6f * sn, -0.4f, 0.25f + 0.8f * c * s), 55.0f};
+        case 3:  // both hands up, swaying overhead forward and back
+            return {vec3(lat * 0.45f + 0.25f * sn, 1.0f, 0.2f + 0.8f * c * s), 45.0f + 15.0f * c};
+        default:  // open arms reaching out and in front, rolling, elbows soft
+            return {vec3(lat * (0.45f + 0.35f * sn), -0.35f + 0.3f * c * s, 0.35f + 0.6f * c * s), 35.0f + 20.0f * sn};
     }
 }
 
@@ -80,15 +81,15 @@ void genDance(GenContext& c, Motion& m) {
     const float speed = c.spec.params.speed ? std::clamp(*c.spec.params.speed, 0.5f, 2.0f) : 1.0f;
     const float amp = std::clamp(c.spec.params.amplitude.value_or(1.0f) * v.amp, 0.5f, 1.5f);
     // The seed's style: tempo, bounce, which figures in which order, arm motifs, lead side.
-    // Real dances (CMU 05_*) take big steps (0.38 m) with a flick of the free foot on the way
-    // (feet 0.73-0.80 m/s) at 67-71 steps/min, hips turning ~100 deg. A foot move every other
-    // beat halved the foot speed (0.24-0.28 m/s): one per beat at a slower tempo instead.
-    const float beat = 60.0f / (v.uniform(100.0f, 112.0f) * speed);
+    // Real dances (CMU 05_*, salsa 60_*) travel in long steps at 67-71 steps/min, the pelvis
+    // 0.73-0.80 m/s, hips and shoulders swinging through ~90-118 deg with the turns, wrists
+    // sweeping ~0.9 m: one foot move per beat at that slow tempo, each move carrying the body.
+    const float beat = 60.0f / (v.uniform(66.0f, 74.0f) * speed);
     const float moveT = beat;                      // one foot move per beat
-    const float reach = v.uniform(1.5f, 1.8f);     // step size of this dancer
+    const float reach = v.uniform(1.6f, 1.8f);     // step size of this dancer (real: 0.38 m a step)
     const float flick = v.uniform(0.16f, 0.26f) * amp;  // the free foot reaches past its landing and back
-    const float bounce = v.uniform(0.035f, 0.06f) * amp;
-    const float twistAmp = v.uniform(34.0f, 46.0f) * amp;
+    const float bounce = v.uniform(0.06f, 0.09f) * amp;  // real pelvis bob 5-18 cm
+    const float twistAmp = v.uniform(50.0f, 60.0f) * amp;
     const int nFig = static_cast<int>(figures().size());
     std::array<int, 4> order{0, 1, 2, 3};
     for (int i = 3; i > 0; --i) std::swap(order[i], order[static_cast<int>(v.uniform(0.0f, i + 0.999f))]);
@@ -102,8 +103,8 @@ void genDance(GenContext& c, Motion& m) {
     auto j0 = jointPositions(sk, c.start);
     std::array<vec3, 2> foot{vec3(j0[LeftAnkle].x, ankleH, j0[LeftAnkle].z), vec3(j0[RightAnkle].x, ankleH, j0[RightAnkle].z)};
     float heading = 0.0f;
-    const float lead = 0.3f, tail = 0.6f;
-    const int beats = std::max(4, static_cast<int>((c.duration - lead - tail) / moveT));  // foot moves
+    const float lead = 0.3f, tail = 0.5f;
+    const int beats = std::max(4, static_cast<int>(std::lround((c.duration - lead - tail) / moveT)));  // foot moves
 
     // Plan: per beat, which foot moves from where to where, and the heading over it.
     struct Step {
@@ -121,8 +122,8 @@ void genDance(GenContext& c, Motion& m) {
         float out = leadFoot == 0 ? 1.0f : -1.0f;  // +x is the left side
         float turn = deg2rad(mv.turn) * out;
         float h1 = heading + turn;
-        // The last beats come home: feet side by side under the hips.
-        bool closing = b >= beats - 2;
+        // The last beat comes home: feet side by side under the hips.
+        bool closing = b >= beats - 1;
         vec3 stance = foot[1 - fm];
         vec3 off = yawRotation(h1) * vec3(mv.x * out * amp * reach, 0.0f, mv.z * amp * reach);
         if (closing) {
@@ -167,7 +168,7 @@ void genDance(GenContext& c, Motion& m) {
             if (st.kick > 0.0f) ank[st.foot] += yawRotation(st.h0) * vec3(0, 0, st.kick * liftBump(u, 0.5f));
             fh[st.foot] = st.h0 + (st.h1 - st.h0) * e;
             fh[1 - st.foot] = b < cur ? st.h1 : fh[1 - st.foot];
-            hd = st.h0 + (st.h1 - st.h0) * minJerk(clamp01((tb - b) / 1.0f));
+            hd = st.h0 + (st.h1 - st.h0) * minJerk(clamp01((tb - b) / 0.75f));  // turns with the swing
             if (b == cur && u < 1.0f) {
                 contact[st.foot] = false;
                 pitch[st.foot] = -20.0f * liftBump(u, 0.3f) + (st.kick > 0.0f ? 25.0f * liftBump(u, 0.5f) : 0.0f);
@@ -191,26 +192,27 @@ void genDance(GenContext& c, Motion& m) {
         float phase = tBeat - std::floor(tBeat);
         float down = bounce * on * (0.6f + 0.4f * std::cos(2.0f * kPi * phase));
         p.root = vec3(smooth.x, standY - 0.02f * on - down, smooth.z);
-        // Hips twist with the footwork, shoulders against them; a side lean over the stance leg.
+        // Hips twist with the footwork, the shoulders further the other way (real shoulder and hip
+        // yaw are alike, 88-118 deg, carried mostly by the turns); a side lean over the stance leg.
         float tw = twistAmp * on * std::sin(kPi * tb + v.phase * 2.0f * kPi);
         float lean = 6.0f * amp * on * std::sin(kPi * tb);
-        p.rot[Pelvis] = yawRotation(hd + deg2rad(0.45f * tw)) * glm::angleAxis(deg2rad(4.0f * on), vec3(1, 0, 0)) *
+        p.rot[Pelvis] = yawRotation(hd + deg2rad(0.55f * tw)) * glm::angleAxis(deg2rad(4.0f * on), vec3(1, 0, 0)) *
                         glm::angleAxis(deg2rad(0.3f * lean), vec3(0, 0, 1));
-        keys::pb::spine(p, 4.0f * on + 4.0f * on * std::cos(2.0f * kPi * phase), -lean, -1.0f * tw);
+        keys::pb::spine(p, 4.0f * on + 4.0f * on * std::cos(2.0f * kPi * phase), -lean, -1.3f * tw);
         keys::pb::neck(p, -2.0f + 6.0f * on * std::fabs(std::sin(kPi * tb)), 0.55f * tw, 0.5f * lean);
         for (int s = 0; s < 2; ++s) {
             Side sd = s == 0 ? Side::Left : Side::Right;
             // Knees point between the foot and the hips' heading, so crossing steps stay in the hip's range.
-            float kh = 0.5f * (fh[s] + hd + deg2rad(0.45f * tw));
+            float kh = 0.5f * (fh[s] + hd + deg2rad(0.55f * tw));
             vec3 kneeDir = yawRotation(kh) * vec3(0.25f * (s == 0 ? 1.0f : -1.0f), 0.0f, 1.0f);
             legIK(sk, p, sd, ank[s], kneeDir);
             setFootOrientation(p, sd, fh[s], pitch[s]);
         }
-        // Arms: one motif per eight-beat phrase, blended across phrase changes.
-        int phrase = std::max(0, static_cast<int>(std::floor(tBeat / 8.0f)));
-        float inPhrase = tBeat / 8.0f - phrase;
+        // Arms: one motif per four-beat phrase (the slow tempo leaves ~6 beats), blended across changes.
+        int phrase = std::max(0, static_cast<int>(std::floor(tBeat / 4.0f)));
+        float inPhrase = tBeat / 4.0f - phrase;
         float blend = minJerk(clamp01((inPhrase - 0.9f) / 0.1f));
-        float u2 = 0.5f * tBeat;  // two-beat cycle
+        float u2 = tBeat;  // an arm cycle every beat (real arms move fast: joints 595-1304 deg/s)
         for (int s = 0; s < 2; ++s) {
             Side sd = s == 0 ? Side::Left : Side::Right;
             float lat = s == 0 ? 1.0f : -1.0f, sgn = (s == lead0) ? 1.0f : -1.0f;
