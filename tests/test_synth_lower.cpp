@@ -332,21 +332,23 @@ TEST_CASE("acrobatics: the handstand inverts the body, the cartwheel travels sid
     CHECK(Jr.back()[Pelvis].x - Jr[0][Pelvis].x < -1.0f);
 }
 
-TEST_CASE("dance steps side to side on the beat with the arms moving") {
+TEST_CASE("dance travels on the beat, shifting its weight, with the arms moving") {
     Motion m = make("dance").motion;
     auto J = motionJointPositions(m);
-    // Pelvis lateral velocity changes sign about twice per step-touch pair (every ~1 s).
+    // The pelvis' sideways velocity changes sign with the weight shifts, and the body travels.
     int flips = 0;
-    float prev = 0.0f;
+    float prev = 0.0f, path = 0.0f;
     for (size_t f = 1; f < J.size(); ++f) {
         float v = J[f][Pelvis].x - J[f - 1][Pelvis].x;
+        path += std::hypot(v, J[f][Pelvis].z - J[f - 1][Pelvis].z);
         if (std::fabs(v) < 1e-4f) continue;
         if (prev != 0.0f && (v > 0) != (prev > 0)) ++flips;
         prev = v;
     }
-    // A foot move every other beat (real dances: 67-71 steps/min), so fewer sways than a
-    // step on every beat gave (4).
-    CHECK(flips >= 3);
+    // The figures travel (walks, promenades, grapevines with pivots and spins: real dances move
+    // the pelvis 0.19-0.45 m/s) rather than swaying in place, so fewer sideways reversals (was 3).
+    CHECK(flips >= 2);
+    CHECK(path > 1.0f);
     CHECK(ankleTravel(J, LeftWrist) > 0.2f);
 }
 

@@ -38,8 +38,8 @@ const std::vector<Figure>& figures() {
         {{0, 0.12f, 0.44f, 0, 0.09f}, {1, -0.12f, 0.44f, 0, 0.09f}, {0, 0.12f, 0.44f, 0, 0.09f}, {1, -0.16f, 0.06f, 180, 0.14f},
          {0, 0.12f, 0.44f, 0, 0.09f}, {1, -0.12f, 0.44f, 0, 0.09f}, {0, 0.12f, 0.44f, 0, 0.09f}, {1, -0.16f, 0.06f, -180, 0.14f}},
         // grapevine (side, behind, side) and a full spin on the lead foot; and back
-        {{0, 0.46f, 0.0f, 0, 0.08f}, {1, 0.18f, -0.18f, 0, 0.08f}, {0, 0.46f, 0.10f, 0, 0.08f}, {1, -0.16f, 0.0f, 360, 0.22f},
-         {1, -0.46f, 0.0f, 0, 0.08f}, {0, -0.18f, -0.18f, 0, 0.08f}, {1, -0.46f, 0.10f, 0, 0.08f}, {0, 0.16f, 0.0f, -360, 0.22f}},
+        {{0, 0.46f, 0.0f, 0, 0.08f}, {1, 0.18f, -0.18f, 0, 0.08f}, {0, 0.46f, 0.10f, 0, 0.08f}, {1, -0.16f, 0.0f, 360, 0.16f},
+         {1, -0.46f, 0.0f, 0, 0.08f}, {0, -0.18f, -0.18f, 0, 0.08f}, {1, -0.46f, 0.10f, 0, 0.08f}, {0, 0.16f, 0.0f, -360, 0.16f}},
         // promenade: long steps curving round, a half turn to close the arc
         {{0, 0.10f, 0.44f, 45, 0.09f}, {1, -0.10f, 0.44f, 45, 0.09f}, {0, 0.10f, 0.44f, 45, 0.09f}, {1, -0.16f, 0.06f, 180, 0.14f},
          {0, 0.10f, 0.44f, -45, 0.09f}, {1, -0.10f, 0.44f, -45, 0.09f}, {0, 0.10f, 0.44f, -45, 0.09f}, {1, -0.16f, 0.06f, -180, 0.14f}},
@@ -63,8 +63,8 @@ ArmShape armShape(int motif, float u, float s, float lat) {
             return {vec3(lat * 0.25f, -0.3f + 0.35f * c * s, 0.95f * c * s), 20.0f + 10.0f * (0.5f - 0.5f * c * s)};
         case 1:  // disco: one arm points up and forward across, the other down and back
             return {vec3(lat * 0.5f, -0.8f + 1.6f * (0.5f + 0.5f * c * s), 0.9f * c * s), 25.0f + 40.0f * (0.5f - 0.5f * c * s)};
-        case 2:  // arms swing side to side, reaching out in front and drawing back
-            return {vec3(lat * 0.4f + 0.6f * sn, -0.4f, 0.25f + 0.8f * c * s), 55.0f};
+        case 2:  // arms swing side to side in front of the chest
+            return {vec3(lat * 0.4f + 0.6f * sn, -0.45f, 0.65f), 70.0f};
         case 3:  // both hands up, swaying overhead forward and back
             return {vec3(lat * 0.45f + 0.25f * sn, 1.0f, 0.2f + 0.8f * c * s), 45.0f + 15.0f * c};
         default:  // open arms reaching out and in front, rolling, elbows soft
@@ -167,11 +167,13 @@ void genDance(GenContext& c, Motion& m) {
             ank[st.foot].y = ankleH + st.lift * liftBump(u, 0.45f);
             if (st.kick > 0.0f) ank[st.foot] += yawRotation(st.h0) * vec3(0, 0, st.kick * liftBump(u, 0.5f));
             fh[st.foot] = st.h0 + (st.h1 - st.h0) * e;
-            fh[1 - st.foot] = b < cur ? st.h1 : fh[1 - st.foot];
+            // The stance foot has pivoted to the new heading once the swing is done (it snapped back
+            // to the old one for the rest of the beat: knees pointing backwards after a spin).
+            fh[1 - st.foot] = (b < cur || u >= 1.0f) ? st.h1 : fh[1 - st.foot];
             hd = st.h0 + (st.h1 - st.h0) * minJerk(clamp01((tb - b) / 0.75f));  // turns with the swing
             if (b == cur && u < 1.0f) {
                 contact[st.foot] = false;
-                pitch[st.foot] = -20.0f * liftBump(u, 0.3f) + (st.kick > 0.0f ? 25.0f * liftBump(u, 0.5f) : 0.0f);
+                pitch[st.foot] = -12.0f * liftBump(u, 0.3f) + (st.kick > 0.0f ? 25.0f * liftBump(u, 0.5f) : 0.0f);
                 fh[1 - st.foot] = st.h0 + (st.h1 - st.h0) * e;  // pivot on the stance foot while turning
             }
         }
