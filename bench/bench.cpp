@@ -34,6 +34,7 @@
 #include "core/motion/demo_motion.h"
 #include "core/plan/catalog.h"
 #include "core/synth/synth.h"
+#include "core/timeline/compose_profile.h"
 #include "core/timeline/composer.h"
 #include "render/motion_view.h"
 
@@ -209,10 +210,22 @@ int benchIo(int reps) {
 int benchTimeline(int reps, GoalTable* goals) {
     timeline::Document d = benchDocument(60.0, 4, 30);
     std::printf("timeline composition (%zu clips on %zu lanes, %.0f s)\n", d.clips.size(), d.lanes.size(), d.duration());
+    std::vector<timeline::ComposeProfile> split;
     auto [cold, coldCpu] = medianWallCpuMs(std::max(3, reps / 5), [&] {
         timeline::Composer c;
         (void)c.compose(d);
+        split.push_back(timeline::lastComposeProfile());
     });
+    auto median = [&](double timeline::ComposeProfile::*field) {
+        std::vector<double> v;
+        for (const auto& p : split) v.push_back(p.*field);
+        std::sort(v.begin(), v.end());
+        return v.empty() ? 0.0 : v[v.size() / 2];
+    };
+    double genWall = median(&timeline::ComposeProfile::generateWallMs), genCpu = median(&timeline::ComposeProfile::generateCpuMs);
+    double finWall = median(&timeline::ComposeProfile::composeWallMs), finCpu = median(&timeline::ComposeProfile::composeCpuMs);
+    double coldLoad[3] = {-1, -1, -1};
+    if (getloadavg(coldLoad, 3) < 1) coldLoad[0] = -1;
     timeline::Composer warm;
     (void)warm.compose(d);
     auto [cached, cachedCpu] = medianWallCpuMs(reps, [&] { (void)warm.compose(d); });
@@ -241,6 +254,11 @@ int benchTimeline(int reps, GoalTable* goals) {
     auto goal = [](double v, double target) { return v < target ? "met" : "NOT met"; };
     std::printf("  (wall ms, and CPU ms of the process: the machine may be shared)\n");
     std::printf("  cold compose                    %8.2f ms  CPU %8.2f ms  (goal < 30: %s)\n", cold, coldCpu, goal(cold, 30));
+    std::printf("    of which generation           %8.2f ms  CPU %8.2f ms  (%d lanes in parallel, CPU/wall %.2f)\n", genWall, genCpu,
+                split.empty() ? 0 : split.back().lanesGenerated, genCpu / std::max(1e-9, genWall));
+    std::printf("    of which composition          %8.2f ms  CPU %8.2f ms  (blend, contacts, foot lock, clamp)\n", finWall, finCpu);
+    std::printf("    cold CPU/wall %.2f on %u cores, load average %.2f %.2f %.2f\n", coldCpu / std::max(1e-9, cold),
+                std::thread::hardware_concurrency(), coldLoad[0], coldLoad[1], coldLoad[2]);
     std::printf("  recompose, nothing changed      %8.3f ms  CPU %8.3f ms  (goal < 0.5: %s)\n", cached, cachedCpu, goal(std::min(cached, cachedCpu), 0.5));
     std::printf("  recompose after editing 1 clip  %8.2f ms  CPU %8.2f ms  (goal < 3: %s)\n", edited, editedCpu, goal(std::min(edited, editedCpu), 3));
     std::printf("  recompose after dragging 1 clip %8.2f ms  CPU %8.2f ms  (goal < 2: %s)\n", dragged, draggedCpu, goal(std::min(dragged, draggedCpu), 2));

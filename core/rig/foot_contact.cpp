@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/rig/anatomy.h"
+#include "core/rig/leg_fk.h"
 #include "core/rig/rig.h"
 
 namespace mar::rig {
@@ -15,9 +16,12 @@ struct FootTrack {
 
 std::array<FootTrack, 2> trackFeet(const Motion& m) {
     std::array<FootTrack, 2> t;
+    t[0].sole.reserve(m.frames.size());
+    t[1].sole.reserve(m.frames.size());
+    JointPositions j;
+    std::array<quat, kNumJoints> g;
     for (const Pose& p : m.frames) {
-        auto j = jointPositions(m.skeleton, p);
-        auto g = globalRotations(p);
+        legChainFK(m.skeleton, p, j, g);
         t[0].sole.push_back(solePoints(m.skeleton, j, g, Side::Left));
         t[1].sole.push_back(solePoints(m.skeleton, j, g, Side::Right));
     }
@@ -105,8 +109,9 @@ float lockFeet(Motion& m, int blendFrames, const std::vector<uint8_t>* only, boo
             vec3 off = offset[f] * weight[f];
             if (glm::length(off) < 5e-4f) continue;
             Pose& p = m.frames[f];
-            auto j = jointPositions(m.skeleton, p);
-            auto g = globalRotations(p);
+            JointPositions j;
+            std::array<quat, kNumJoints> g;
+            legChainFK(m.skeleton, p, j, g);
             quat footG = g[ankle];
             // Keep the leg's own twist: the pole that reproduces the knee hinge's current
             // world axis (pole = leg axis x hinge), defined even for a straight leg.
@@ -117,8 +122,8 @@ float lockFeet(Motion& m, int blendFrames, const std::vector<uint8_t>* only, boo
             if (glm::length(kneeDir) < 1e-4f) kneeDir = footG * vec3(0, 0, 1);
             legIK(m.skeleton, p, sd, j[ankle] + off, glm::normalize(kneeDir));
             // Keep the foot's world orientation through the IK change.
-            auto g2 = globalRotations(p);
-            p.rot[ankle] = normalizeSafe(glm::inverse(g2[ankle - 3]) * footG);
+            legChainFK(m.skeleton, p, j, g);
+            p.rot[ankle] = normalizeSafe(glm::inverse(g[ankle - 3]) * footG);
             total += glm::length(off);
             ++count;
         }

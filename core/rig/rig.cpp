@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "core/rig/anatomy.h"
+#include "core/rig/leg_fk.h"
 
 namespace mar::rig {
 
@@ -101,12 +102,16 @@ SolePoints solePoints(const Skeleton& s, const JointPositions& j, const std::arr
 }
 
 SolePoints solePoints(const Skeleton& s, const Pose& p, Side side) {
-    return solePoints(s, jointPositions(s, p), globalRotations(p), side);
+    JointPositions j;
+    std::array<quat, kNumJoints> g;
+    legChainFK(s, p, j, g);
+    return solePoints(s, j, g, side);
 }
 
 float lowestSole(const Skeleton& s, const Pose& p) {
-    auto j = jointPositions(s, p);
-    auto g = globalRotations(p);
+    JointPositions j;
+    std::array<quat, kNumJoints> g;
+    legChainFK(s, p, j, g);
     float low = 1e9f;
     for (Side sd : {Side::Left, Side::Right}) {
         SolePoints sp = solePoints(s, j, g, sd);

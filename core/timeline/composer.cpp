@@ -1,9 +1,13 @@
 #include "core/timeline/composer.h"
+#include "core/timeline/compose_profile.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <chrono>
+#include <ctime>
 #include <future>
+#include <mutex>
 
 #include "core/compose/finish.h"
 #include "core/compose/plan_motion.h"
@@ -281,6 +285,25 @@ void Composer::trimCache() {
         it = it->second.lastUse + 2 < tick_ ? cache_.erase(it) : std::next(it);
 }
 
+namespace {
+std::mutex gProfileMutex;
+ComposeProfile gProfile;
+
+double threadCpuMs() {
+    timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return t.tv_sec * 1e3 + t.tv_nsec / 1e6;
+}
+double wallMs() {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+}  // namespace
+
+ComposeProfile lastComposeProfile() {
+    std::lock_guard<std::mutex> lock(gProfileMutex);
+    return gProfile;
+}
+
 Composition Composer::compose(const Document& doc, const ComposeOptions& opt) {
     if (last_ && last_->opt == opt && last_->doc == doc) {
         Composition out = last_->result;
@@ -360,18 +383,29 @@ Composition Composer::composeFresh(const Document& doc, const ComposeOptions& op
         return true;
     };
     std::vector<LaneWork> work(lanes.size());
+    ComposeProfile profile;
+    const double wall0 = wallMs();
     {
         // Lanes served from the cache are done here; only lanes with a clip to generate get a
         // thread (starting one costs more than a whole cached lane).
         std::vector<size_t> toGenerate;
         for (size_t i = 0; i < lanes.size(); ++i)
             if (!runLane(lanes[i], work[i], false)) toGenerate.push_back(i);
+        std::vector<double> laneCpu(toGenerate.size(), 0.0);
+        auto generateLane = [&](size_t k) {
+            double c0 = threadCpuMs();
+            runLane(lanes[toGenerate[k]], work[toGenerate[k]], true);
+            laneCpu[k] = threadCpuMs() - c0;
+        };
         std::vector<std::future<void>> tasks;
-        for (size_t k = 1; k < toGenerate.size(); ++k)
-            tasks.push_back(std::async(std::launch::async, [&, i = toGenerate[k]] { runLane(lanes[i], work[i], true); }));
-        if (!toGenerate.empty()) runLane(lanes[toGenerate[0]], work[toGenerate[0]], true);
+        for (size_t k = 1; k < toGenerate.size(); ++k) tasks.push_back(std::async(std::launch::async, generateLane, k));
+        if (!toGenerate.empty()) generateLane(0);
         for (auto& t : tasks) t.get();
+        profile.generateWallMs = wallMs() - wall0;
+        for (double c : laneCpu) profile.generateCpuMs += c;
+        profile.lanesGenerated = static_cast<int>(toGenerate.size());
     }
+    const double wall1 = wallMs(), cpu1 = threadCpuMs();
     std::vector<Placed> placed;
     std::vector<uint64_t> keyOf, placedIds;  // per placed clip: its cache key, its identity (step 3)
     for (auto& w : work) {
@@ -662,6 +696,12 @@ Composition Composer::composeFresh(const Document& doc, const ComposeOptions& op
     out.owner.resize(N);
     for (int f = 0; f < N; ++f)
         for (int p = 0; p < kNumParts; ++p) out.owner[f][p] = ownerIdx[f][p] >= 0 ? placed[ownerIdx[f][p]].clip->id : kNoId;
+    profile.composeWallMs = wallMs() - wall1;
+    profile.composeCpuMs = threadCpuMs() - cpu1;
+    {
+        std::lock_guard<std::mutex> lock(gProfileMutex);
+        gProfile = profile;
+    }
     return out;
 }
 
