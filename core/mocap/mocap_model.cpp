@@ -366,16 +366,24 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
         for (int k = 15; k < kFeatureDim && c < bound; ++k) c += (x[k] - q[k]) * (x[k] - q[k]);
         return c;
     };
-    // Lower bound of cost() over a block's box: the distance from q to the box, per feature.
-    auto blockBound = [&](size_t b) {
+    // Whether a block cannot beat `bound`: c, a lower bound of cost() over the block's box (the
+    // distance from q to the box, per feature), has c * 0.999 >= bound. The partial sums only
+    // grow, so stopping once one reaches that gives the decision the full sum gives.
+    auto blockPruned = [&](size_t b, float bound) {
         const float* lo = &db.blockLo[b * kFeatureDim];
         const float* hi = &db.blockHi[b * kFeatureDim];
+        auto gap = [&](int k) { return q[k] < lo[k] ? lo[k] - q[k] : q[k] > hi[k] ? q[k] - hi[k] : 0.0f; };
         float c = 0;
-        for (int k = 0; k < kFeatureDim; ++k) {
-            float d = q[k] < lo[k] ? lo[k] - q[k] : q[k] > hi[k] ? q[k] - hi[k] : 0.0f;
-            c += (k < 15 ? poseW : 1.0f) * d * d;
+        for (int k = 0; k < 15; ++k) {
+            float d = gap(k);
+            c += poseW * d * d;
         }
-        return c;
+        if (c * 0.999f >= bound) return true;
+        for (int k = 15; k < kFeatureDim; ++k) {
+            float d = gap(k);
+            c += d * d;  // weight 1 (the pose features' poseW only)
+        }
+        return c * 0.999f >= bound;
     };
     const bool blocks = db.blockAny.size() == static_cast<size_t>((db.totalFrames() + kMatchBlock - 1) / kMatchBlock);
     // Best matchable frame; with `pick` > 0 the pick-th best distinct clip (seeded variety at the start).
@@ -395,7 +403,7 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
                 // order otherwise, so the match is the one the full scan finds (the margin
                 // covers rounding between the bound and the cost).
                 const size_t b = static_cast<size_t>(g / kMatchBlock);
-                if (!db.blockAny[b] || (bound < 1e30f && blockBound(b) * 0.999f >= bound)) {
+                if (!db.blockAny[b] || (bound < 1e30f && blockPruned(b, bound))) {
                     g += kMatchBlock - 1;
                     continue;
                 }

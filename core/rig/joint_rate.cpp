@@ -50,10 +50,12 @@ int limitJointRates(Motion& m, const RateLimits& lim, const std::vector<FootCont
         };
         for (int f = 0; f < n; ++f) q[f] = f ? aligned(q[f - 1], m.frames[f].rot[j]) : m.frames[f].rot[j];
         bool touched = false;
+        // w[f]: the change f-1 -> f. A pass changes only marked frames, so afterwards only the
+        // changes next to them are recomputed (the others would come out the same).
+        for (int f = 1; f < n; ++f) w[f] = delta(q[f - 1], q[f]);
         for (int pass = 0; pass < lim.maxPasses; ++pass) {
-            // w[f]: the change f-1 -> f; a frame is marked when a change next to it is too fast
-            // or the change of velocity across it too large.
-            for (int f = 1; f < n; ++f) w[f] = delta(q[f - 1], q[f]);
+            // A frame is marked when a change next to it is too fast or the change of velocity
+            // across it too large.
             std::fill(mark.begin(), mark.end(), 0);
             bool any = false;
             for (int f = 1; f + 1 < n; ++f) {
@@ -73,6 +75,9 @@ int limitJointRates(Motion& m, const RateLimits& lim, const std::vector<FootCont
             }
             for (int f = 1; f + 1 < n; ++f)
                 if (mark[f]) q[f] = next[f];
+            for (int f = 1; f + 1 < n; ++f)
+                if (mark[f] || mark[f - 1]) w[f] = delta(q[f - 1], q[f]);
+            if (mark[n - 2]) w[n - 1] = delta(q[n - 2], q[n - 1]);
         }
         if (touched)
             for (int f = 0; f < n; ++f) m.frames[f].rot[j] = q[f];
