@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <map>
 
 #include "core/edit/operators.h"
 #include "core/metrics/naturalness.h"
@@ -507,6 +508,54 @@ TEST_CASE("the committed library: what auto sends to mocap stays an upright walk
                 lowestHead = std::min(lowestHead, j[Head].y - j[Pelvis].y);
             }
             CHECK(lowestHead > 0.4f);
+        }
+    }
+}
+
+TEST_CASE("mocap run from the committed library: run frames preferred, the stride's speed variation kept") {
+    std::string note;
+    auto db = mocap::loadLibrary({}, &note);
+    if (!db) {
+        MESSAGE("skipped: " << note);
+        return;
+    }
+    mocap::MocapModel mm(db);
+    using metrics::Figure;
+    for (const char* gait : {"run", "walk"}) {
+        for (uint32_t seed = 1; seed <= 3; ++seed) {
+            CAPTURE(gait);
+            CAPTURE(seed);
+            model::StepRequest r;
+            r.spec = spec(gait);
+            r.duration = 6.0f;
+            r.seed = seed;
+            auto out = mm.generate(r);
+            REQUIRE(out);
+            const auto played = mocap::MocapModel::lastStats().played;
+            REQUIRE(played.size() == out->motion.frames.size());
+            // The gait label's cost: most frames come from segments of the requested gait (a run
+            // played the brisk walk 07_12 before it).
+            std::map<int, int> perClip;
+            int same = 0;
+            for (int g : played) {
+                same += db->frameGait[g] == mocap::gaitOf(gait);
+                ++perClip[db->frameClip[g]];
+            }
+            CHECK(same * 2 > static_cast<int>(played.size()));
+            if (std::string(gait) != "run") continue;
+            // The played root speed varies within a stride as its source clip's does: a rate set
+            // from the last few frames' speed flattened it (+-7.6% against the capture's 10%).
+            int src = std::max_element(perClip.begin(), perClip.end(), [](auto& a, auto& b) { return a.second < b.second; })->first;
+            mocap::Clip scratch;
+            Motion m;
+            m.fps = kDefaultFps;
+            m.frames = db->clipFrames(src, scratch).frames;
+            float have = metrics::measureNaturalness(m, 0, true)[static_cast<int>(Figure::SpeedVariation)];
+            float got = metrics::measureNaturalness(out->motion, partBit(Part::Head), true)[static_cast<int>(Figure::SpeedVariation)];
+            CAPTURE(db->clips[src].name);
+            CAPTURE(have);
+            CHECK(std::isfinite(have));
+            CHECK(got >= 0.85f * have);
         }
     }
 }

@@ -31,7 +31,8 @@ constexpr uint32_t kMaxPayload = 1u << 30;       // 1 GiB uncompressed
 constexpr size_t kFrameBytes = 12 + kNumJoints * 8 + 1;
 constexpr int kFuture[3] = {10, 20, 30};         // 0.33, 0.67, 1.0 s at 30 fps
 
-// Feature groups: [begin, end) and weight (the matcher's priorities, DESIGN §5b).
+// Feature groups: [begin, end) and weight (the matcher's priorities, DESIGN §5b). The gait label's
+// cost, kGaitMismatchCost (database.h), is added on top of them.
 struct Group { int a, b; float w; };
 constexpr Group kGroups[] = {{0, 6, 0.75f}, {6, 12, 1.0f}, {12, 15, 1.0f}, {15, 21, 1.0f}, {21, 27, 1.5f}};
 
@@ -95,6 +96,8 @@ std::string hex64(uint64_t v) {
 }
 
 }  // namespace
+
+Gait gaitOf(const std::string& a) { return a == "walk" ? Gait::Walk : a == "run" || a == "jog" ? Gait::Fast : Gait::None; }
 
 bool isLocomotion(const std::string& a) {
     return a == "walk" || a == "run" || a == "jog" || a == "side_step" || a == "turn" || a == "idle";
@@ -284,6 +287,14 @@ void Database::finalize() {
     }
     for (int g = 0; g < total; ++g)
         if (frameIndex[g] + 10 >= clips[frameClip[g]].numFrames()) matchable[g] = 0;
+    frameGait.assign(total, Gait::None);
+    for (const Segment& s : segments) {
+        Gait k = gaitOf(s.action);
+        if (k == Gait::None || s.quality == Quality::Poor) continue;
+        int a = std::max(0, static_cast<int>(std::floor(s.start * kDefaultFps)));
+        int b = std::min(clips[s.clip].numFrames() - 1, static_cast<int>(std::ceil(s.end * kDefaultFps)));
+        for (int f = a; f <= b; ++f) frameGait[clipStart[s.clip] + f] = k;
+    }
     features.assign(static_cast<size_t>(total) * kFeatureDim, 0.0f);
     // Playback never leaves the clip it jumped into, so only clips with matchable frames need features.
     for (size_t c = 0; c < clips.size(); ++c) {

@@ -30,6 +30,14 @@ namespace mar::mocap {
 constexpr uint32_t kMdbVersion = 1;
 constexpr int kMatchBlock = 16;  // frames per bounding box of the matching search
 constexpr int kFeatureDim = 27;  // feet pos 6, feet vel 6, hip vel 3, future pos 6, future dir 6
+// Added to a locomotion match's cost (next to the feature weights, kGroups in database.cpp) when
+// the frame's gait label is another gait than the request's: a run prefers frames labelled run or
+// jog, a walk frames labelled walk. Of the order of a typical best match's feature cost, so it tips
+// a choice between a run and a brisk walk (07_12) of like features, but never forces a frame whose
+// feet or trajectory do not fit.
+constexpr float kGaitMismatchCost = 1.0f;
+enum class Gait : uint8_t { None = 0, Walk = 1, Fast = 2 };  // Fast: run or jog
+Gait gaitOf(const std::string& action);
 
 struct Clip {
     std::string name;                       // trial stem ("07_01")
@@ -68,6 +76,7 @@ struct Database {
     std::vector<int> frameClip, frameIndex;
     std::vector<int> clipStart;             // first global frame of each clip
     std::vector<uint8_t> matchable;
+    std::vector<Gait> frameGait;            // the gait of the locomotion segment holding the frame
     std::vector<float> featureMean, featureScale;  // raw -> normalised: (x - mean) * scale
     // Per block of kMatchBlock global frames: the box (per feature min/max) of its matchable
     // frames, so a search can skip a block whose box is already farther than the best match.

@@ -117,7 +117,10 @@ LocalPose localPose(const Clip& c, int i) {
     int cnt = 0;
     // About one walking stride either side: a shorter window follows the pelvis' yaw and sway
     // oscillation (a half-stride average keeps ~60% of it) and playback would lose that part.
-    for (int k = -kPathHalfWindow; k <= kPathHalfWindow; ++k) {
+    // Symmetric near the clip's ends (a window clamped there lags the path, and that lag became
+    // a forward offset that a jump away decayed into a speed dip to 0.4 m/s on a run).
+    const int hw = std::max(0, std::min({kPathHalfWindow, i, n - 1 - i}));
+    for (int k = -hw; k <= hw; ++k) {
         const Pose& q = c.frames[std::clamp(i + k, 0, n - 1)];
         float h = headingOf(q.rot[0]);
         sx += std::sin(h);
@@ -146,9 +149,28 @@ LocalPose localPoseAt(const Clip& c, int i, float t) {
     return a;
 }
 
-// Horizontal root speed of a clip around frame i (m/s), over +-4 frames.
-float clipSpeed(const Clip& c, int i) {
-    int a = std::max(0, i - 4), b = std::min(c.numFrames() - 1, i + 4);
+// Mean horizontal root speed (m/s) of the stride of a clip that holds frame i: from the last
+// touch-down of a foot at or before i to its next one (both steps), taken from the clip's contact
+// flags; *next is that next touch-down. Without one there (a stand, a clip's end), +-15 frames.
+float strideSpeed(const Clip& c, int i, int* next) {
+    const int n = c.numFrames();
+    auto down = [&](int f, int s) { return f > 0 && f < n && c.contacts[f][s] && !c.contacts[f - 1][s]; };
+    int a = -1, b = -1;
+    if (static_cast<int>(c.contacts.size()) == n) {
+        for (int s = 0; s < 2; ++s) {
+            int lo = i, hi = i + 1;
+            while (lo > 0 && i - lo < 45 && !down(lo, s)) --lo;
+            while (hi < n && hi - i < 45 && !down(hi, s)) ++hi;
+            if (down(lo, s) && down(hi, s) && hi - lo >= 10 && (b < 0 || hi < b)) { a = lo; b = hi; }
+        }
+    }
+    if (b < 0) {
+        a = std::max(0, i - 15);
+        b = std::min(n - 1, i + 15);
+        *next = i + 15;
+    } else {
+        *next = b;
+    }
     if (b <= a) return 0.0f;
     vec3 d = c.frames[b].root - c.frames[a].root;
     return std::hypot(d.x, d.z) * kDefaultFps / static_cast<float>(b - a);
@@ -359,9 +381,12 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
         for (int j = 15; j < kFeatureDim; ++j) q[j] = (q[j] - db.featureMean[j]) * db.featureScale[j];
     };
     float poseW = 1.0f;  // extra weight of the pose features (feet, hip) for the first search
+    const Gait gait = db.frameGait.size() == static_cast<size_t>(db.totalFrames()) ? gaitOf(req.spec.action) : Gait::None;
     auto cost = [&](int g, float bound) {
         const float* x = db.feature(g);
-        float c = 0;
+        // A frame of another gait costs more (kGaitMismatchCost); blockBound() leaves it out,
+        // which keeps it a lower bound.
+        float c = gait != Gait::None && db.frameGait[g] != gait ? kGaitMismatchCost : 0.0f;
         for (int k = 0; k < 15; ++k) c += poseW * (x[k] - q[k]) * (x[k] - q[k]);
         for (int k = 15; k < kFeatureDim && c < bound; ++k) c += (x[k] - q[k]) * (x[k] - q[k]);
         return c;
@@ -457,12 +482,26 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
     // Root speed normalisation: the clip plays faster or slower (within kMinRate..kMaxRate) so
     // its legs cover the ground the trajectory does; what is left over is foot locking's, whose
     // corrections (released in a few frames after each contact) would otherwise pop the knees.
+    // The rate is set once per stride, from the stride's mean speed, and held to its next
+    // touch-down (or the next jump): a rate from the speed of the last few frames played the
+    // slow part of each stride fast and the fast part slow, flattening the speed's variation
+    // within the stride (a run at +-7.6% where its capture has +-10%, issue 11).
     constexpr float kMinRate = 0.8f, kMaxRate = 1.15f;
     float phase = 0.0f;  // fraction of the way from idx to idx + 1
+    float rate = 1.0f;
+    int rateClip = -1, rateUntil = 0;  // the clip and frame the rate holds to
     for (int f = 0; f < N; ++f) {
         if (f > 0) {
-            float want = glm::length(tr.pos[f + 1] - tr.pos[f]) * kDefaultFps, have = clipSpeed(db.clips[clip], idx);
-            float rate = want > 0.4f && have > 0.4f ? std::clamp(want / have, kMinRate, kMaxRate) : 1.0f;
+            if (clip != rateClip || idx >= rateUntil) {
+                int next = idx;
+                float have = strideSpeed(db.clips[clip], idx, &next);
+                // The trajectory's mean speed over the frames this stride will take to play.
+                const int span = std::clamp(static_cast<int>(std::lround((next - idx) / std::max(rate, kMinRate))), 4, 30);
+                float want = glm::length(tr.pos[f + span] - tr.pos[f]) * kDefaultFps / static_cast<float>(span);
+                rate = want > 0.4f && have > 0.4f ? std::clamp(want / have, kMinRate, kMaxRate) : 1.0f;
+                rateClip = clip;
+                rateUntil = std::max(idx + 1, next);
+            }
             phase += rate;
             int adv = static_cast<int>(phase);
             phase -= static_cast<float>(adv);
@@ -475,7 +514,15 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
             idx = c.numFrames() - 1;
             phase = 0.0f;
         }
-        if (f > 0 && (f % std::max(1, opt_.searchEvery) == 0 || atEnd)) {
+        // A run plays a whole stride before it may jump again: the library's one captured run
+        // (02_03, 1.4 s) has a valid second of future only in its first half, so matching jumped
+        // back every step from the fast part of a stride to its start, skipping the slow part
+        // (the played speed varied +-6% where the capture's varies +-10%). Frames of another
+        // gait (a brisk walk at the start) are left at the next search.
+        constexpr float kFastStrideS = 0.75f;  // two running steps at 160 steps/min
+        const int gNow = db.clipStart[clip] + idx;
+        const bool dwell = gait == Gait::Fast && sinceJump < kFastStrideS && db.frameGait[gNow] == gait && db.matchable[gNow];
+        if (f > 0 && ((f % std::max(1, opt_.searchEvery) == 0 && !dwell) || atEnd)) {
             int g = db.clipStart[clip] + idx;
             std::copy(db.feature(g), db.feature(g) + 15, q);
             setTrajectory(f);
@@ -509,6 +556,7 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
         p.rot[0] = normalizeSafe(yawRotation(tr.face[f]) * l.rot[0]);
         p.root = tr.pos[f] + yawed(tr.face[f], l.root.x, l.root.z) + vec3(0, l.root.y, 0);
         out.push_back(p);
+        gStats.played.push_back(db.clipStart[clip] + idx);
         contacts.push_back(db.clips[clip].contacts[std::min(db.clips[clip].numFrames() - 1, idx + (phase >= 0.5f ? 1 : 0))]);
     }
     gStats.searchMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <memory>
 #include <mutex>
+#include <vector>
 
 #include "core/mocap/database.h"
 #include "core/model/motion_model.h"
@@ -35,7 +36,11 @@ public:
     Result<model::StepMotion> generate(const model::StepRequest& req) const override;
 
     // Statistics of the last locomotion generate on this thread (bench, tests).
-    struct Stats { int searches = 0, jumps = 0; double searchMs = 0; };
+    struct Stats {
+        int searches = 0, jumps = 0;
+        double searchMs = 0;
+        std::vector<int> played;  // per output frame: the database's global frame it plays
+    };
     static Stats lastStats();
 
 private:
