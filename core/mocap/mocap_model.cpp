@@ -482,17 +482,19 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
     // Root speed normalisation: the clip plays faster or slower (within kMinRate..kMaxRate) so
     // its legs cover the ground the trajectory does; what is left over is foot locking's, whose
     // corrections (released in a few frames after each contact) would otherwise pop the knees.
-    // The rate is set once per stride, from the stride's mean speed, and held to its next
-    // touch-down (or the next jump): a rate from the speed of the last few frames played the
-    // slow part of each stride fast and the fast part slow, flattening the speed's variation
-    // within the stride (a run at +-7.6% where its capture has +-10%, issue 11).
+    // The rate comes from the stride's mean speed: a rate from the speed of the last few frames
+    // played the slow part of each stride fast and the fast part slow, flattening the speed's
+    // variation within the stride (a run at +-7.6% where its capture has +-10%, issue 11). A run
+    // holds it to the stride's next touch-down (or the next jump), which keeps its feet planted
+    // (slide 0.46 against 0.54 cm/frame); a walk follows the trajectory's start every frame (held
+    // over a stride there, a walk from standing got a flight phase).
     constexpr float kMinRate = 0.8f, kMaxRate = 1.15f;
     float phase = 0.0f;  // fraction of the way from idx to idx + 1
     float rate = 1.0f;
     int rateClip = -1, rateUntil = 0;  // the clip and frame the rate holds to
     for (int f = 0; f < N; ++f) {
         if (f > 0) {
-            if (clip != rateClip || idx >= rateUntil) {
+            if (gait != Gait::Fast || clip != rateClip || idx >= rateUntil) {
                 int next = idx;
                 float have = strideSpeed(db.clips[clip], idx, &next);
                 // The trajectory's mean speed over the frames this stride will take to play.
