@@ -512,6 +512,20 @@ TEST_CASE("editor overlays: source vs edit, ghosts, trajectories, contacts, part
         st.view.follow = false;
         if (flag) st.view.*flag = true;
     };
+    // Look at a frame with a foot down (near 1.5 s): the contacts toggle marks planted feet,
+    // and a frame with both feet in swing would have none to draw.
+    {
+        const timeline::Composition* c = st.composition();
+        REQUIRE(c != nullptr);
+        const Motion& m = c->motion;
+        REQUIRE(m.hasContacts());
+        int best = -1;
+        for (int f = 0; f < m.numFrames(); ++f)
+            if ((m.contacts[f][0] || m.contacts[f][1]) && (best < 0 || std::abs(f - 45) < std::abs(best - 45))) best = f;
+        REQUIRE(best >= 0);
+        st.playhead = best / static_cast<double>(m.fps);
+        h.frame(2);
+    }
     only(nullptr);
     st.frameRequest = true;
     render::Image base = h.app().renderViewportImage(640, 360);
@@ -535,7 +549,11 @@ TEST_CASE("editor overlays: source vs edit, ghosts, trajectories, contacts, part
     for (auto flag : {&ViewToggles::ghosts, &ViewToggles::trajectories, &ViewToggles::contacts, &ViewToggles::partColors}) {
         only(flag);
         render::Image img = h.app().renderViewportImage(640, 360);
-        INFO("toggle " << (flag == &ViewToggles::ghosts ? "ghosts" : flag == &ViewToggles::trajectories ? "trajectories" : flag == &ViewToggles::contacts ? "contacts" : "part colours"));
+        const std::string name = flag == &ViewToggles::ghosts         ? "ghosts"
+                                 : flag == &ViewToggles::trajectories ? "trajectories"
+                                 : flag == &ViewToggles::contacts     ? "contacts"
+                                                                      : "part colours";
+        INFO("toggle " << name);
         CHECK(differingPixels(img, base) > 200);
     }
     only(&ViewToggles::trajectories);
