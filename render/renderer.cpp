@@ -41,6 +41,19 @@ float boneRadius(int child) {
 
 }  // namespace
 
+ShadowCapsules shadowCapsules(const Scene& s) {
+    ShadowCapsules c;
+    for (const BodyDraw& b : s.bodies) {
+        if (!b.castShadow || b.alpha < 0.99f || c.a.size() + 23 > 48) continue;
+        for (int j = 1; j < kNumJoints; ++j) {
+            c.a.push_back(b.joints[jointParent(j)]);
+            c.b.push_back(b.joints[j]);
+            c.r.push_back(boneRadius(j));
+        }
+    }
+    return c;
+}
+
 const std::array<vec3, kNumParts>& defaultPartColors() {
     static const std::array<vec3, kNumParts> c = {{
         {0.55f, 0.55f, 0.58f},  // root
@@ -188,16 +201,9 @@ void Renderer::drawGround(const Scene& s, const mat4& viewProj) {
     gl::Uniform3fv(loc(groundProg_, "uGridCenter"), 1, glm::value_ptr(center));
     gl::Uniform1i(loc(groundProg_, "uGrid"), s.grid ? 1 : 0);
     // Shadow casters: bones of the first two opaque bodies (the uniform arrays hold 48).
-    std::vector<vec3> a, bb;
-    std::vector<float> r;
-    for (const BodyDraw& b : s.bodies) {
-        if (!b.castShadow || b.alpha < 0.99f || a.size() + 23 > 48) continue;
-        for (int c = 1; c < kNumJoints; ++c) {
-            a.push_back(b.joints[jointParent(c)]);
-            bb.push_back(b.joints[c]);
-            r.push_back(boneRadius(c));
-        }
-    }
+    const ShadowCapsules caps = shadowCapsules(s);
+    const std::vector<vec3>&a = caps.a, &bb = caps.b;
+    const std::vector<float>& r = caps.r;
     gl::Uniform1i(loc(groundProg_, "uShadow"), s.shadow && !a.empty() ? 1 : 0);
     if (!a.empty()) {
         // Footprint bound: shadows spread ~0.35 m per metre of height plus the bone radius.

@@ -36,6 +36,15 @@ struct Scene {
     vec3 floor{0.72f, 0.72f, 0.70f};                                   // sRGB
 };
 
+// The contact shadow's casters: one capsule per bone (parent -> child) of the opaque bodies that
+// cast a shadow, at most 48 (the GL ground shader's uniform arrays). The CPU rasteriser draws the
+// same shadow from the same capsules.
+struct ShadowCapsules {
+    std::vector<vec3> a, b;
+    std::vector<float> r;
+};
+ShadowCapsules shadowCapsules(const Scene& s);
+
 class Renderer {
 public:
     Renderer() = default;

@@ -14,22 +14,6 @@ float smoothstep(float e0, float e1, float x) {
 vec3 mix(const vec3& a, const vec3& b, float t) { return a + (b - a) * t; }
 float fract(float x) { return x - std::floor(x); }
 
-// Same capsule radii as the GL renderer's contact shadow (render/renderer.cpp).
-float boneRadius(int child) {
-    switch (child) {
-        case LeftKnee: case RightKnee: return 0.075f;
-        case LeftAnkle: case RightAnkle: return 0.055f;
-        case LeftFoot: case RightFoot: return 0.05f;
-        case Spine1: case Spine2: case Spine3: return 0.13f;
-        case Neck: return 0.06f;
-        case Head: return 0.1f;
-        case LeftElbow: case RightElbow: return 0.05f;
-        case LeftWrist: case RightWrist: return 0.04f;
-        case LeftHand: case RightHand: return 0.045f;
-        case LeftHip: case RightHip: return 0.1f;
-        default: return 0.06f;
-    }
-}
 
 // shaders/ground.frag gridLine, with fwidth given.
 float gridLine(glm::vec2 p, glm::vec2 fw, float spacing, float width) {
@@ -124,16 +108,9 @@ void SoftRenderer::renderInto(const Scene& s, int W, int H, Image& dst, int ox, 
 
     // Ground: the 120 m quad at y = 0 is found per pixel by intersecting its view ray with the
     // plane, which is exactly the perspective-correct interpolation GL does.
-    std::vector<vec3> a, b;
-    std::vector<float> r;
-    for (const BodyDraw& d : s.bodies) {
-        if (!d.castShadow || d.alpha < 0.99f || a.size() + 23 > 48) continue;
-        for (int c = 1; c < kNumJoints; ++c) {
-            a.push_back(d.joints[jointParent(c)]);
-            b.push_back(d.joints[c]);
-            r.push_back(boneRadius(c));
-        }
-    }
+    const ShadowCapsules caps = shadowCapsules(s);
+    const std::vector<vec3>&a = caps.a, &b = caps.b;
+    const std::vector<float>& r = caps.r;
     glm::vec2 shadowC(0.0f);
     float shadowR = -1.0f;
     if (s.shadow && !a.empty()) {

@@ -6,6 +6,7 @@
 
 namespace mar {
 struct Motion;
+struct Pose;
 }
 
 namespace mar::test {
@@ -17,4 +18,8 @@ std::filesystem::path sourceDir();
 // The largest one-frame move of any joint (metres) over frames [a, b) (a clamped to >= 1): the
 // "pop" measure of the hold tests, compared against a clip's own largest move.
 float largestJointStep(const Motion& m, int a, int b);
+// The posed mannequin of the renderer golden image (arms, a bent knee, a turned chest), and a
+// one-frame motion of a pose: the GL and the CPU renderer tests draw the same scene.
+Pose goldenPose();
+Motion oneFrame(const Pose& p);
 }  // namespace mar::test

@@ -14,24 +14,6 @@ using namespace mar::render;
 
 namespace {
 
-Pose testPose() {
-    Pose p = Pose::rest();
-    p.rot[LeftShoulder] = axisAngle(vec3(0, 0, 1), deg2rad(-70)) * axisAngle(vec3(0, 1, 0), deg2rad(-30));
-    p.rot[RightShoulder] = axisAngle(vec3(0, 0, 1), deg2rad(40));
-    p.rot[RightElbow] = axisAngle(vec3(0, 1, 0), deg2rad(80));
-    p.rot[LeftHip] = axisAngle(vec3(1, 0, 0), deg2rad(-50));
-    p.rot[LeftKnee] = axisAngle(vec3(1, 0, 0), deg2rad(70));
-    p.rot[Spine2] = axisAngle(vec3(0, 1, 0), deg2rad(15));
-    p.rot[Head] = axisAngle(vec3(1, 0, 0), deg2rad(10));
-    p.root = defaultSkeleton().offsets[0];
-    return p;
-}
-
-Motion singleFrame(const Pose& p) {
-    Motion m;
-    m.frames.push_back(p);
-    return m;
-}
 
 OffscreenRenderer* sharedRenderer(Backend b) {
     static std::unique_ptr<OffscreenRenderer> egl, osm;
@@ -79,7 +61,7 @@ TEST_CASE("both headless backends start a GL 3.3+ core context") {
 
 TEST_CASE("GPU skinning agrees with CPU skinning") {
     BodyMesh mesh = buildMannequin();
-    Pose pose = testPose();
+    Pose pose = test::goldenPose();
     JointMatrices skin = skinningMatrices(mesh.skeleton, pose);
     std::vector<vec3> cpu;
     skinCPU(mesh, skin, cpu);
@@ -107,7 +89,7 @@ TEST_CASE("GPU skinning agrees with CPU skinning") {
         baked.normals = nrm;
         auto hb = r->addMesh(baked);
         REQUIRE(hb);
-        Motion m = singleFrame(pose);
+        Motion m = test::oneFrame(pose);
         ViewOptions v;
         Scene gpuScene = sceneAt(mesh, *h, m, 0, 320.0f / 240.0f, v);
         Scene cpuScene = gpuScene;
@@ -118,7 +100,7 @@ TEST_CASE("GPU skinning agrees with CPU skinning") {
         REQUIRE(d);
         CHECK(*d < 2e-3);
         // A different pose must be visibly different, or the comparison proves nothing.
-        Scene restScene = sceneAt(mesh, *h, singleFrame(Pose::rest()), 0, 320.0f / 240.0f, v);
+        Scene restScene = sceneAt(mesh, *h, test::oneFrame(Pose::rest()), 0, 320.0f / 240.0f, v);
         CHECK(*meanAbsDifference(a, r->render(restScene)) > 5e-3);
     }
 }
@@ -130,7 +112,7 @@ TEST_CASE("golden image of a posed mannequin") {
     auto h = r->addMesh(mesh);
     REQUIRE(h);
     ViewOptions v;
-    Image img = r->render(sceneAt(mesh, *h, singleFrame(testPose()), 0, 320.0f / 240.0f, v));
+    Image img = r->render(sceneAt(mesh, *h, test::oneFrame(test::goldenPose()), 0, 320.0f / 240.0f, v));
     auto golden = readPng(test::sourceDir() / "tests/golden/posed_mannequin_320x240.png");
     auto out = test::outputDir();
     if (!golden) {
@@ -146,7 +128,7 @@ TEST_CASE("golden image of a posed mannequin") {
     CHECK_MESSAGE(*d < 2e-2, "mean abs difference ", *d, "; see ", out.string());
     // The figure is actually there: the centre column differs from an empty scene.
     Scene empty;
-    empty.camera = cameraFor(singleFrame(testPose()), 0, 320.0f / 240.0f, v);
+    empty.camera = cameraFor(test::oneFrame(test::goldenPose()), 0, 320.0f / 240.0f, v);
     CHECK(*meanAbsDifference(img, r->render(empty)) > 0.01);
 }
 

@@ -14,24 +14,6 @@ using namespace mar::render;
 
 namespace {
 
-Pose posed() {
-    Pose p = Pose::rest();
-    p.rot[LeftShoulder] = axisAngle(vec3(0, 0, 1), deg2rad(-70)) * axisAngle(vec3(0, 1, 0), deg2rad(-30));
-    p.rot[RightShoulder] = axisAngle(vec3(0, 0, 1), deg2rad(40));
-    p.rot[RightElbow] = axisAngle(vec3(0, 1, 0), deg2rad(80));
-    p.rot[LeftHip] = axisAngle(vec3(1, 0, 0), deg2rad(-50));
-    p.rot[LeftKnee] = axisAngle(vec3(1, 0, 0), deg2rad(70));
-    p.rot[Spine2] = axisAngle(vec3(0, 1, 0), deg2rad(15));
-    p.rot[Head] = axisAngle(vec3(1, 0, 0), deg2rad(10));
-    p.root = defaultSkeleton().offsets[0];
-    return p;
-}
-
-Motion single(const Pose& p) {
-    Motion m;
-    m.frames.push_back(p);
-    return m;
-}
 
 // Share of pixels whose largest channel difference exceeds 8/255.
 double offPixels(const Image& a, const Image& b) {
@@ -54,7 +36,7 @@ TEST_CASE("the CPU rasteriser matches the GL golden image of a posed mannequin")
     auto h = r.addMesh(mesh);
     REQUIRE(h);
     ViewOptions v;
-    Image img = r.render(sceneAt(mesh, *h, single(posed()), 0, 320.0f / 240.0f, v));
+    Image img = r.render(sceneAt(mesh, *h, test::oneFrame(test::goldenPose()), 0, 320.0f / 240.0f, v));
     REQUIRE(img.width == 320);
     REQUIRE(img.height == 240);
     auto golden = readPng(test::sourceDir() / "tests/golden/posed_mannequin_320x240.png");
@@ -66,9 +48,9 @@ TEST_CASE("the CPU rasteriser matches the GL golden image of a posed mannequin")
     CHECK(off < 0.005);
     // The figure is drawn: an empty scene and another pose differ clearly.
     Scene empty;
-    empty.camera = cameraFor(single(posed()), 0, 320.0f / 240.0f, v);
+    empty.camera = cameraFor(test::oneFrame(test::goldenPose()), 0, 320.0f / 240.0f, v);
     CHECK(*meanAbsDifference(img, r.render(empty)) > 0.01);
-    CHECK(*meanAbsDifference(img, r.render(sceneAt(mesh, *h, single(Pose::rest()), 0, 320.0f / 240.0f, v))) > 5e-3);
+    CHECK(*meanAbsDifference(img, r.render(sceneAt(mesh, *h, test::oneFrame(Pose::rest()), 0, 320.0f / 240.0f, v))) > 5e-3);
 }
 
 TEST_CASE("the CPU rasteriser draws what the GL renderer draws: ghosts, skeleton, no grid") {
@@ -90,10 +72,10 @@ TEST_CASE("the CPU rasteriser draws what the GL renderer draws: ghosts, skeleton
         v.grid = variant != 3;
         v.yaw = 0.4f * variant;
         auto scene = [&](int handle) {
-            Scene s = sceneAt(mesh, handle, single(posed()), 0, aspect, v);
+            Scene s = sceneAt(mesh, handle, test::oneFrame(test::goldenPose()), 0, aspect, v);
             if (variant == 1) {  // the edit overlay: blue source, translucent red edit
                 s.bodies[0].color = vec3(0.15f, 0.35f, 0.9f);
-                BodyDraw ghost = bodyAt(mesh, handle, single(Pose::rest()), 0);
+                BodyDraw ghost = bodyAt(mesh, handle, test::oneFrame(Pose::rest()), 0);
                 ghost.color = vec3(0.9f, 0.15f, 0.12f);
                 ghost.alpha = 0.45f;
                 ghost.castShadow = false;
@@ -118,7 +100,7 @@ TEST_CASE("a tile drawn into a sheet equals the tile drawn alone") {
     BodyMesh mesh = buildMannequin();
     auto h = r.addMesh(mesh);
     REQUIRE(h);
-    Scene s = sceneAt(mesh, *h, single(posed()), 0, 64.0f / 48.0f, ViewOptions{});
+    Scene s = sceneAt(mesh, *h, test::oneFrame(test::goldenPose()), 0, 64.0f / 48.0f, ViewOptions{});
     Image alone = r.render(s);
     Image sheet(64 * 2 + 3, 48 + 5);
     r.renderInto(s, sheet, 67, 5);
@@ -145,7 +127,7 @@ TEST_CASE("tiles drawn on several threads equal tiles drawn one by one") {
     for (int i = 0; i < 7; ++i) {
         ViewOptions v;
         v.yaw = 0.5f * i;
-        scenes.push_back(sceneAt(mesh, *h, single(i % 2 ? posed() : Pose::rest()), 0, 48.0f / 40.0f, v));
+        scenes.push_back(sceneAt(mesh, *h, test::oneFrame(i % 2 ? test::goldenPose() : Pose::rest()), 0, 48.0f / 40.0f, v));
         at.emplace_back((i % 4) * 48, (i / 4) * 40);
     }
     Image par(4 * 48, 2 * 40), seq(4 * 48, 2 * 40);
