@@ -393,11 +393,7 @@ TEST_CASE("mocap walk from the committed library keeps the captured trunk motion
     using metrics::Figure;
     for (uint32_t seed = 1; seed <= 3; ++seed) {
         CAPTURE(seed);
-        model::StepRequest r;
-        r.spec = spec("walk");
-        r.duration = 6.0f;
-        r.seed = seed;
-        auto out = mm.generate(r);
+        auto out = gen(mm, spec("walk"), 6.0f, seed);
         REQUIRE(out);
         metrics::Figures f = metrics::measureNaturalness(out->motion, partBit(Part::Head));
         auto at = [&](Figure k) { return f[static_cast<int>(k)]; };
@@ -425,11 +421,7 @@ TEST_CASE("mocap run and jog from the committed library: no knee pop beyond the 
         for (uint32_t seed = 1; seed <= 3; ++seed) {
             CAPTURE(gait);
             CAPTURE(seed);
-            model::StepRequest r;
-            r.spec = spec(gait);
-            r.duration = 6.0f;
-            r.seed = seed;
-            auto out = mm.generate(r);
+            auto out = gen(mm, spec(gait), 6.0f, seed);
             REQUIRE(out);
             // The library has few fast frames: a run borrows brisk walks (toe-off 31 deg/frame)
             // and jumps often; before the leg rate limit it popped 31 (run) and 59 (jog) deg/frame.
@@ -462,11 +454,7 @@ TEST_CASE("mocap circles from the committed library keep walking: a foot stays o
     for (Direction d : {Direction::Clockwise, Direction::CounterClockwise}) {
         for (float T : {4.0f, 9.0f, 12.0f}) {
             CAPTURE(T);
-            model::StepRequest r;
-            r.spec = spec("walk", d);
-            r.duration = T;
-            r.seed = 2;
-            auto out = mm.generate(r);
+            auto out = gen(mm, spec("walk", d), T, 2);
             REQUIRE(out);
             float highestLowerAnkle = 0, lowestPelvis = 1e9f;
             for (const Pose& p : out->motion.frames) {
@@ -525,11 +513,7 @@ TEST_CASE("mocap run from the committed library: run frames preferred, the strid
         for (uint32_t seed = 1; seed <= 3; ++seed) {
             CAPTURE(gait);
             CAPTURE(seed);
-            model::StepRequest r;
-            r.spec = spec(gait);
-            r.duration = 6.0f;
-            r.seed = seed;
-            auto out = mm.generate(r);
+            auto out = gen(mm, spec(gait), 6.0f, seed);
             REQUIRE(out);
             const auto played = mocap::MocapModel::lastStats().played;
             REQUIRE(played.size() == out->motion.frames.size());
