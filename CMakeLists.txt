@@ -93,6 +93,12 @@ target_link_libraries(marionette_ui PUBLIC marionette_render PkgConfig::IMGUI Th
 file(GLOB APP_SOURCES CONFIGURE_DEPENDS app/*.cpp bench/*.cpp)
 add_executable(marionette ${APP_SOURCES})
 target_link_libraries(marionette PRIVATE marionette_ui)
+# Relative relocations packed (DT_RELR, glibc >= 2.36): the loader walked ~46k of them at every start.
+include(CheckLinkerFlag)
+check_linker_flag(CXX "-Wl,-z,pack-relative-relocs" MARIONETTE_HAVE_RELR)
+if(MARIONETTE_HAVE_RELR)
+  target_link_options(marionette PRIVATE "-Wl,-z,pack-relative-relocs")
+endif()
 set_property(SOURCE bench/bench.cpp APPEND PROPERTY COMPILE_DEFINITIONS MARIONETTE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 if(MARIONETTE_TESTS)

@@ -5,12 +5,13 @@
 #include <vector>
 
 #include "core/util/result.h"
+#include "render/huge_page_allocator.h"
 
 namespace mar::render {
 
 struct Image {
     int width = 0, height = 0;
-    std::vector<uint8_t> rgba;  // row 0 is the TOP row
+    std::vector<uint8_t, HugePageAllocator<uint8_t>> rgba;  // row 0 is the TOP row
     Image() = default;
     Image(int w, int h) : width(w), height(h), rgba(static_cast<size_t>(w) * h * 4, 0) {}
     uint8_t* pixel(int x, int y) { return &rgba[(static_cast<size_t>(y) * width + x) * 4]; }

@@ -75,7 +75,7 @@ Result<int> SoftRenderer::addMesh(const BodyMesh& mesh) {
             if (mesh.weights[i][k] > mesh.weights[i][best]) best = k;
         m.part[i] = static_cast<int>(partOfJoint(mesh.joints[i][best]));
     }
-    meshes_.push_back(std::move(m));
+    meshes_.push_back(std::make_shared<const Mesh>(std::move(m)));
     return static_cast<int>(meshes_.size() - 1);
 }
 
@@ -125,6 +125,14 @@ void SoftRenderer::renderInto(const Scene& s, int W, int H, Image& dst, int ox, 
         shadowC = 0.5f * (lo + hi);
         shadowR = 0.5f * glm::length(hi - lo) + reach;
     }
+    // Each capsule's footprint box on the ground: boneShadow is exactly 0 outside it (its spread is
+    // largest at the higher end), so the per-pixel loop skips most capsules with four compares.
+    std::vector<glm::vec4> boxes(a.size());
+    for (size_t i = 0; i < a.size(); ++i) {
+        const float spread = r[i] + 0.35f * std::max({a[i].y, b[i].y, 0.0f}) + 0.02f;
+        boxes[i] = glm::vec4(std::min(a[i].x, b[i].x) - spread, std::min(a[i].z, b[i].z) - spread, std::max(a[i].x, b[i].x) + spread,
+                             std::max(a[i].z, b[i].z) + spread);
+    }
     // Hit of the ray through window point (wx, wy) with y = 0; false when it misses between the
     // planes. The unprojected near/far points are affine in the window position.
     const vec4 n0 = inv * vec4(-1.0f, -1.0f, -1.0f, 1.0f), f0 = inv * vec4(-1.0f, -1.0f, 1.0f, 1.0f);
@@ -157,7 +165,8 @@ void SoftRenderer::renderInto(const Scene& s, int W, int H, Image& dst, int ox, 
         }
         if (fade < 1.0f && shadowR > 0.0f && glm::length(p - shadowC) < shadowR) {
             float occ = 0.0f;
-            for (size_t i = 0; i < a.size(); ++i) occ = std::max(occ, boneShadow(p, a[i], b[i], r[i]));
+            for (size_t i = 0; i < a.size(); ++i)
+                if (p.x > boxes[i].x && p.y > boxes[i].y && p.x < boxes[i].z && p.y < boxes[i].w) occ = std::max(occ, boneShadow(p, a[i], b[i], r[i]));
             col *= 1.0f - 0.7f * std::clamp(occ, 0.0f, 1.0f);
         }
         col = mix(col, s.skyBottom, fade);
@@ -186,7 +195,7 @@ void SoftRenderer::renderInto(const Scene& s, int W, int H, Image& dst, int ox, 
     // then ghosts blended without writing depth.
     auto drawBody = [&](const BodyDraw& d) {
         if (d.mesh < 0 || d.mesh >= static_cast<int>(meshes_.size())) return;
-        const Mesh& m = meshes_[d.mesh];
+        const Mesh& m = *meshes_[d.mesh];
         const size_t nv = m.mesh.positions.size();
         pos_.resize(nv);
         nrm_.resize(nv);

@@ -3,6 +3,7 @@
 // Mesa. Loading Mesa and LLVM and compiling shaders was ~0.3 s of CPU before the first pixel; a
 // 480x270 mannequin frame costs a few milliseconds here.
 #pragma once
+#include <memory>
 #include <vector>
 
 #include "core/body/body_mesh.h"
@@ -25,9 +26,9 @@ private:
         BodyMesh mesh;
         std::vector<int> part;  // per vertex: body part of its strongest joint
     };
-    std::vector<Mesh> meshes_;
-    std::vector<float> depth_;
-    std::vector<float> color_;  // linear-free working colour, RGBA floats in [0, 1]
+    std::vector<std::shared_ptr<const Mesh>> meshes_;  // shared by the copies that draw a sheet's tiles on threads
+    std::vector<float, HugePageAllocator<float>> depth_;
+    std::vector<float, HugePageAllocator<float>> color_;  // linear-free working colour, RGBA floats in [0, 1]
     std::vector<vec3> pos_, nrm_;
 };
 

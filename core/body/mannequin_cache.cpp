@@ -5,7 +5,6 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
-#include <sstream>
 #include <unistd.h>
 
 #include "core/body/mannequin.h"
@@ -60,11 +59,15 @@ uint64_t checksum(const char* p, size_t n) {
 }
 
 std::optional<BodyMesh> readCache(const fs::path& file) {
-    std::ifstream in(file, std::ios::binary);
+    // Straight into one string: a stringstream copy of the ~0.8 MB file cost page faults in every command.
+    std::ifstream in(file, std::ios::binary | std::ios::ate);
     if (!in) return std::nullopt;
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return decodeBodyMesh(ss.str());
+    const std::streamoff size = in.tellg();
+    if (size <= 0 || size > (std::streamoff(1) << 30)) return std::nullopt;
+    std::string bytes(static_cast<size_t>(size), '\0');
+    in.seekg(0);
+    if (!in.read(bytes.data(), size)) return std::nullopt;
+    return decodeBodyMesh(bytes);
 }
 
 // Temp file then rename in the same folder: a reader sees the old file, the new one, or none.
