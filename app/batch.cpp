@@ -47,6 +47,21 @@ void parallelFor(size_t n, int jobs, const std::function<void(size_t)>& fn) {
     for (auto& t : pool) t.join();
 }
 
+Concurrency concurrency(const std::vector<std::pair<double, double>>& spans) {
+    std::vector<std::pair<double, int>> ev;
+    for (const auto& [a, b] : spans)
+        if (b > a) ev.push_back({a, +1}), ev.push_back({b, -1});
+    std::sort(ev.begin(), ev.end());  // at equal times the end (-1) sorts first: touching spans do not overlap
+    Concurrency c;
+    int running = 0;
+    for (size_t i = 0; i < ev.size(); ++i) {
+        running += ev[i].second;
+        c.peak = std::max(c.peak, running);
+        if (running >= 2 && i + 1 < ev.size()) c.severalSecs += ev[i + 1].first - ev[i].first;
+    }
+    return c;
+}
+
 Result<int> parseJobs(const std::string& s) {
     if (s.empty()) return 0;
     return parseInt(s, "--jobs", 1, 256);

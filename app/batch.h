@@ -24,6 +24,14 @@ Result<std::filesystem::path> outputFor(const std::filesystem::path& in, const s
 // Runs fn(0..n-1) on `jobs` threads (0 = one per core, at most n); each index exactly once. Work is
 // handed out one index at a time, so a slow item does not hold back the others.
 void parallelFor(size_t n, int jobs, const std::function<void(size_t)>& fn);
+// How much a batch's items overlapped: spans are (start, end) seconds of each item. peak = most
+// items running at once; severalSecs = time with two or more running. Printed by export and
+// render batches, so a run on a loaded machine still shows whether the workers ran side by side.
+struct Concurrency {
+    int peak = 0;
+    double severalSecs = 0;
+};
+Concurrency concurrency(const std::vector<std::pair<double, double>>& spans);
 // The worker count --jobs asks for: "" = one per core; else 1..256.
 Result<int> parseJobs(const std::string& s);
 

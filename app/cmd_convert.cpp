@@ -112,11 +112,15 @@ int cmdExport(const ArgList& argv) {
     size_t done = 0, failed = 0;
     std::string firstError;
     const auto t0 = std::chrono::steady_clock::now();
+    std::vector<std::pair<double, double>> spans(mine.size());
+    auto since = [&t0] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
     parallelFor(mine.size(), *jobs, [&](size_t k) {
+        const double start = since();
         const std::string& in = inputs[mine[k]];
         auto m = loadMotionOrTimeline(in, *models);
         Status st = m ? writeWithOptions(*m, dst[k], *args) : m.status();
         std::lock_guard<std::mutex> lock(mu);
+        spans[k] = {start, since()};
         ++done;
         if (!st) {
             ++failed;
@@ -129,8 +133,11 @@ int cmdExport(const ArgList& argv) {
     });
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (mine.size() > 1 && !args->has("--quiet"))
-        std::printf("exported %zu of %zu in %.2f s (%.1f clips/s)\n", done - failed, mine.size(), secs,
-                    secs > 0 ? static_cast<double>(done - failed) / secs : 0.0);
+    {
+        const Concurrency c = concurrency(spans);
+        std::printf("exported %zu of %zu in %.2f s (%.1f clips/s; up to %d at once, several at once %.0f%% of the time)\n", done - failed, mine.size(),
+                    secs, secs > 0 ? static_cast<double>(done - failed) / secs : 0.0, c.peak, secs > 0 ? 100.0 * c.severalSecs / secs : 0.0);
+    }
     if (failed) return fail(std::to_string(failed) + " of " + std::to_string(done) + " exports failed (first: " + firstError + ")");
     return 0;
 }

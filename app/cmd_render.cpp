@@ -104,13 +104,19 @@ int cmdRender(const ArgList& argv) {
         struct Shared {
             std::atomic<size_t> next, done, failed;
         };
-        void* mem = mmap(nullptr, sizeof(Shared), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+        // The counters, then each input's (start, end) seconds, which show whether workers overlapped.
+        const size_t bytes = sizeof(Shared) + calls.size() * sizeof(std::pair<double, double>);
+        void* mem = mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
         if (mem == MAP_FAILED) return fail("cannot share the batch counter between render processes");
         auto* sh = new (mem) Shared{{0}, {0}, {0}};
+        auto* spans = reinterpret_cast<std::pair<double, double>*>(static_cast<char*>(mem) + sizeof(Shared));
         const auto t0 = std::chrono::steady_clock::now();
+        auto since = [&t0] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
         auto work = [&] {
             for (size_t k; (k = sh->next.fetch_add(1)) < calls.size();) {
+                const double start = since();
                 int rc = cmdRender(calls[k]);  // prints its own "wrote ..." line
+                spans[k] = {start, since()};
                 size_t d = sh->done.fetch_add(1) + 1;
                 if (rc != 0) sh->failed.fetch_add(1);
                 std::printf("  [%zu/%zu] %s\n", d, calls.size(), args->positional[mine[k]].c_str());
@@ -136,11 +142,13 @@ int cmdRender(const ArgList& argv) {
             crashed |= !WIFEXITED(status) || WEXITSTATUS(status) != 0;
         }
         const size_t failed = sh->failed.load(), done = sh->done.load();
-        munmap(mem, sizeof(Shared));
-        const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const Concurrency c = concurrency(std::vector<std::pair<double, double>>(spans, spans + calls.size()));
+        munmap(mem, bytes);
+        const double secs = since();
         if (crashed || done < calls.size()) return fail("a render worker stopped early: " + std::to_string(calls.size() - done) + " inputs not rendered");
-        std::printf("rendered %zu of %zu in %.2f s (%.1f clips/s, %zu processes)\n", done - failed, calls.size(), secs,
-                    secs > 0 ? static_cast<double>(done - failed) / secs : 0.0, kids.empty() ? size_t(1) : kids.size());
+        std::printf("rendered %zu of %zu in %.2f s (%.1f clips/s, %zu processes; up to %d at once, several at once %.0f%% of the time)\n", done - failed,
+                    calls.size(), secs, secs > 0 ? static_cast<double>(done - failed) / secs : 0.0, kids.empty() ? size_t(1) : kids.size(), c.peak,
+                    secs > 0 ? 100.0 * c.severalSecs / secs : 0.0);
         if (failed) return fail(std::to_string(failed) + " of " + std::to_string(calls.size()) + " renders failed");
         return 0;
     }

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <fstream>
 #include <chrono>
 #include <cstdio>
 #include <functional>
@@ -17,6 +18,7 @@
 #include "app/mocap_reference.h"
 #include "bench/bench_character.h"
 #include "bench/bench_editor.h"
+#include "app/batch.h"
 #include "bench/bench_goals.h"
 #include "bench/bench_sheet.h"
 #include "bench/bench_semantics.h"
@@ -309,6 +311,11 @@ int benchBatch(GoalTable* goals, bool quick) {
     }
     const std::string self = fs::read_symlink("/proc/self/exe").string();
     const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+    struct Batch {
+        double perSec, busy;
+        int peak;
+        double severalPct;
+    };
     auto run = [&](const char* cmd, int n, int jobs, const char* ext) {
         std::vector<std::string> argv{self, cmd};
         argv.insert(argv.end(), inputs.begin(), inputs.begin() + n);
@@ -316,29 +323,40 @@ int benchBatch(GoalTable* goals, bool quick) {
         fs::create_directories(out);
         for (auto s : {std::string("-o"), out.string(), std::string("--jobs"), std::to_string(jobs)}) argv.push_back(s);
         if (std::string(cmd) == "export") argv.insert(argv.end(), {"--format", ext});
-        ChildRun r = runChild(argv);
-        return std::pair{r.ok ? n / (r.ms / 1000.0) : 0.0, r.cpuMs / std::max(1e-9, r.ms)};
+        const std::string log = (out / "stdout.txt").string();
+        ChildRun r = runChild(argv, log);
+        // The command's own summary: how many items ran at once, and for how long several did.
+        Concurrency c;
+        std::ifstream in(log);
+        for (std::string line; std::getline(in, line);) {
+            double pct = 0;
+            if (auto at = line.find("up to "); at != std::string::npos && std::sscanf(line.c_str() + at, "up to %d at once, several at once %lf%%", &c.peak, &pct) == 2)
+                c.severalSecs = pct;
+        }
+        return Batch{r.ok ? n / (r.ms / 1000.0) : 0.0, r.cpuMs / std::max(1e-9, r.ms), c.peak, c.severalSecs};
     };
     double load[3] = {-1, -1, -1};
     if (getloadavg(load, 3) < 1) load[0] = -1;
     std::printf("batch (%d clips exported to glb, %d rendered; 1 job, then %u; load average %.2f on %u cores)\n", nExport, nRender,
                 cores, load[0], cores);
-    auto [e1, ec1] = run("export", nExport, 1, "glb");
-    auto [eN, ecN] = run("export", nExport, static_cast<int>(cores), "glb");
-    auto [r1, rc1] = run("render", nRender, 1, "");
-    auto [rN, rcN] = run("render", nRender, static_cast<int>(cores), "");
-    // Cores busy = CPU time / wall time: above 1 only when the work really ran on several cores
-    // (on a machine other jobs saturate, the wall-time ratio cannot show it).
-    std::printf("  export: %.1f clips/s with 1 job (%.2f cores busy), %.1f with %u (%.2f cores busy)\n", e1, ec1, eN, cores, ecN);
-    std::printf("  render: %.1f clips/s with 1 job (%.2f cores busy), %.1f with %u (%.2f cores busy)\n", r1, rc1, rN, cores, rcN);
+    const Batch e1 = run("export", nExport, 1, "glb"), eN = run("export", nExport, static_cast<int>(cores), "glb");
+    const Batch r1 = run("render", nRender, 1, ""), rN = run("render", nRender, static_cast<int>(cores), "");
+    // Cores busy = CPU time / wall time: above 1 only when the work really ran on several cores. On
+    // a loaded machine with sched_autogroup the whole session gets about one core, so the overlap
+    // (items running at once, from the command's own clock) is what shows the workers side by side.
+    for (auto [name, one, all] : {std::tuple{"export", e1, eN}, std::tuple{"render", r1, rN}})
+        std::printf("  %s: %.1f clips/s with 1 job (%.2f cores busy), %.1f with %u (%.2f cores busy; up to %d at once, several at once %.0f%% of the wall time)\n",
+                    name, one.perSec, one.busy, all.perSec, cores, all.busy, all.peak, all.severalPct);
+    const double e1v = e1.perSec, eNv = eN.perSec, ec1 = e1.busy, ecN = eN.busy, r1v = r1.perSec, rNv = rN.perSec, rc1 = r1.busy, rcN = rN.busy;
     if (goals) {
-        // Both cores used: the jobs' CPU time over wall time exceeds 1.5 cores, or clips/s rose 1.5x.
-        // On a machine other sessions saturate (the scheduler shares a session's CPU among its
-        // processes), neither can show, whatever the batch does.
-        goals->add("batch export: clips/s, cores busy (1 job -> all)", fmt("%.1f", e1) + fmt(" -> %.1f/s", eN) + fmt(", %.2f", ec1) + fmt(" -> %.2f", ecN),
-                   "both cores used (> 1.5)", eN > 1.5 * e1 || ecN > 1.5);
-        goals->add("batch render: clips/s, cores busy (1 job -> all)", fmt("%.1f", r1) + fmt(" -> %.1f/s", rN) + fmt(", %.2f", rc1) + fmt(" -> %.2f", rcN),
-                   "both cores used (> 1.5)", rN > 1.5 * r1 || rcN > 1.5);
+        // Both cores used: CPU over wall above 1.5 cores, or clips/s up 1.5x (a quiet machine); the
+        // overlap column says whether two workers ran at once even when the machine was not quiet.
+        goals->add("batch export: clips/s, cores busy (1 job -> all)",
+                   fmt("%.1f", e1v) + fmt(" -> %.1f/s", eNv) + fmt(", %.2f", ec1) + fmt(" -> %.2f", ecN) + fmt(", 2+ at once %.0f%%", eN.severalPct),
+                   "both cores used (> 1.5)", eNv > 1.5 * e1v || ecN > 1.5);
+        goals->add("batch render: clips/s, cores busy (1 job -> all)",
+                   fmt("%.1f", r1v) + fmt(" -> %.1f/s", rNv) + fmt(", %.2f", rc1) + fmt(" -> %.2f", rcN) + fmt(", 2+ at once %.0f%%", rN.severalPct),
+                   "both cores used (> 1.5)", rNv > 1.5 * r1v || rcN > 1.5);
     }
     std::error_code ec;
     fs::remove_all(tmp, ec);

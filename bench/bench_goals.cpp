@@ -24,7 +24,7 @@ void GoalTable::print() const {
                     static_cast<int>(wg), r.goal.c_str(), r.ok ? "ok" : "MISS");
 }
 
-ChildRun runChild(const std::vector<std::string>& argv) {
+ChildRun runChild(const std::vector<std::string>& argv, const std::string& stdoutPath) {
     ChildRun r;
     std::vector<char*> a;
     for (const auto& s : argv) a.push_back(const_cast<char*>(s.c_str()));
@@ -33,10 +33,9 @@ ChildRun runChild(const std::vector<std::string>& argv) {
     pid_t pid = fork();
     if (pid == 0) {
         FILE* devnull = std::fopen("/dev/null", "w");
-        if (devnull) {
-            dup2(fileno(devnull), 1);
-            dup2(fileno(devnull), 2);
-        }
+        FILE* out = stdoutPath.empty() ? devnull : std::fopen(stdoutPath.c_str(), "w");
+        if (out) dup2(fileno(out), 1);
+        if (devnull) dup2(fileno(devnull), 2);
         execvp(a[0], a.data());
         _exit(127);
     }

@@ -25,7 +25,8 @@ struct ChildRun {
     double cpuMs = 0;  // user + system CPU of the child and its waited-for children
     bool ok = false;
 };
-ChildRun runChild(const std::vector<std::string>& argv);
+// stdoutPath: where the child's output goes (default: nowhere).
+ChildRun runChild(const std::vector<std::string>& argv, const std::string& stdoutPath = "");
 ChildRun medianChild(int reps, const std::vector<std::string>& argv);  // median wall time; ok when all were
 
 std::string fmt(const char* format, double v);  // snprintf of one number
