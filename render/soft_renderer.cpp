@@ -18,9 +18,12 @@ float fract(float x) { return x - std::floor(x); }
 // shaders/ground.frag gridLine, with fwidth given.
 float gridLine(glm::vec2 p, glm::vec2 fw, float spacing, float width) {
     float best = 0.0f;
+    const float inv = 1.0f / spacing;  // exact for the power-of-two spacings used (0.25 m, 1 m): same bits as dividing
     for (int k = 0; k < 2; ++k) {
-        float g = std::abs(fract(p[k] / spacing - 0.5f) - 0.5f) * spacing;
-        best = std::max(best, 1.0f - smoothstep(0.0f, fw[k] * width, g));
+        float g = std::abs(fract(p[k] * inv - 0.5f) - 0.5f) * spacing;
+        const float edge = fw[k] * width;
+        if (edge > 0.0f && g >= edge) continue;  // off the line: the term below is exactly 0
+        best = std::max(best, 1.0f - smoothstep(0.0f, edge, g));
     }
     return best;
 }
@@ -239,15 +242,22 @@ void SoftRenderer::renderInto(const Scene& s, int W, int H, Image& dst, int ox, 
                 topLeft[k] = (ey == 0.0f && ex < 0.0f) || ey > 0.0f;
             }
             const vec3 base = d.partColors ? d.partColor[std::clamp(m.part[i[2]], 0, kNumParts - 1)] : d.color;
+            // The edge functions' per-triangle and per-row factors, hoisted: the same float operations
+            // in the same order as evaluating each edge from scratch, so the same bits.
+            float ex[3], ey[3], ox0[3], rowTerm[3];
+            for (int k = 0; k < 3; ++k) {
+                const int a0 = (k + 1) % 3, a1 = (k + 2) % 3;
+                ex[k] = sx[a1] - sx[a0], ey[k] = sy[a1] - sy[a0], ox0[k] = sx[a0];
+            }
             for (int y = y0; y <= y1; ++y) {
                 const float cy = y + 0.5f;
+                for (int k = 0; k < 3; ++k) rowTerm[k] = ex[k] * (cy - sy[(k + 1) % 3]);
                 for (int x = x0; x <= x1; ++x) {
                     const float cx = x + 0.5f;
                     float e[3];
                     bool in = true;
                     for (int k = 0; k < 3 && in; ++k) {
-                        int a0 = (k + 1) % 3, a1 = (k + 2) % 3;
-                        e[k] = sign * ((sx[a1] - sx[a0]) * (cy - sy[a0]) - (sy[a1] - sy[a0]) * (cx - sx[a0]));
+                        e[k] = sign * (rowTerm[k] - ey[k] * (cx - ox0[k]));
                         in = e[k] > 0.0f || (e[k] == 0.0f && topLeft[k]);
                     }
                     if (!in) continue;
