@@ -18,12 +18,17 @@ using namespace mar::timeline;
 
 namespace {
 
-// Faster than any joint of a person (a boxer's fist peaks ~10 m/s); a teleport shows 60+.
+// Faster than any joint of a person moves against their own pelvis (a boxer's fist peaks
+// ~10 m/s); a teleport shows 60+. Measured against the pelvis, so that a golf swing's hands
+// over a run on another lane (each real) do not add up to a false teleport.
 constexpr float kMaxJointSpeed = 15.0f;  // m/s
+// The pelvis itself: faster than a sprint, far above any clip here (runs ~2.5-4 m/s, a jump's
+// take-off ~3 m/s), far below a jump of the body between frames (0.3 m in a frame is 9 m/s).
+constexpr float kMaxRootSpeed = 8.0f;  // m/s
 
 struct Peak {
-    float joint = 0, rootHorizontal = 0;  // m/s
-    int frame = -1, joint_index = -1;
+    float joint = 0, root = 0;  // m/s: a joint against the pelvis; the pelvis in the world
+    int frame = -1, joint_index = -1, rootFrame = -1;
 };
 
 Peak peakSpeed(const Motion& m) {
@@ -32,16 +37,19 @@ Peak peakSpeed(const Motion& m) {
     auto prev = jointPositions(m.skeleton, m.frames[0]);
     for (int f = 1; f < m.numFrames(); ++f) {
         auto cur = jointPositions(m.skeleton, m.frames[f]);
+        const vec3 pelvisStep = cur[Pelvis] - prev[Pelvis];
         for (size_t j = 0; j < cur.size(); ++j) {
-            float v = glm::length(cur[j] - prev[j]) * m.fps;
+            float v = glm::length(cur[j] - prev[j] - pelvisStep) * m.fps;
             if (v > p.joint) {
                 p.joint = v;
                 p.frame = f;
                 p.joint_index = static_cast<int>(j);
             }
         }
-        vec3 d = m.frames[f].root - m.frames[f - 1].root;
-        p.rootHorizontal = std::max(p.rootHorizontal, glm::length(vec2(d.x, d.z)) * m.fps);
+        if (glm::length(pelvisStep) * m.fps > p.root) {
+            p.root = glm::length(pelvisStep) * m.fps;
+            p.rootFrame = f;
+        }
         prev = cur;
     }
     return p;
@@ -116,12 +124,41 @@ TEST_CASE("regression: a walk backwards on the legs ending before the arm lanes 
     CAPTURE(p.frame);
     CAPTURE(p.joint_index);
     CHECK(p.joint < kMaxJointSpeed);
-    CHECK(p.rootHorizontal < 3.0f);  // walking backwards, then standing
+    CHECK(p.root < 3.0f);  // walking backwards, then standing
     // The body stays where the walk took it: it does not jump back (or on) once the walk ends.
     vec3 endOfWalk = m.frames[89].root, last = m.frames.back().root;
     CHECK(glm::length(vec2(endOfWalk.x - last.x, endOfWalk.z - last.z)) < 0.3f);
     // ... and it did walk backwards (about a metre or more in 3 s).
     CHECK(glm::length(vec2(endOfWalk.x - m.frames[0].root.x, endOfWalk.z - m.frames[0].root.z)) > 0.8f);
+}
+
+// The lane's next clip (the wave) continues from the stairs' top while a gap with no owner holds
+// the body lower: the fade out of the gap used the new owner on both sides and did nothing, so
+// the pelvis jumped 0.5 m in one frame (found once the pelvis got its own bound).
+TEST_CASE("regression: a gap with no owner fades into the next clip instead of jumping to it") {
+    struct C { int lane; double start, end; const char* text; uint32_t seed; double speed, blend, tr; };
+    const C clips[] = {{0, 0.55, 3.70, "push up", 1330103397u, 1.0, 0.5, 0.27},
+                       {0, 3.70, 5.77, "bend", 2109035144u, 1.0, 0.5, 0.27},
+                       {1, 0.05, 3.76, "wipe", 1605657272u, 1.0, 0.5, 0.27},
+                       {1, 3.76, 6.18, "spin", 4218618620u, 1.08, 0.5, 0.07},
+                       {2, 0.96, 5.96, "climb stairs", 929417012u, 1.06, 0.5, 0.27},
+                       {2, 6.29, 10.70, "wave with the right hand", 4023452192u, 1.0, 0.5, 0.27}};
+    Document d;
+    LaneId lanes[3] = {addLane(d, "a").id, addLane(d, "b").id, addLane(d, "c").id};
+    for (const C& c : clips) {
+        Clip& k = addClip(d, lanes[c.lane], c.start, c.end - c.start, c.text);
+        k.seed = c.seed;
+        k.speed = c.speed;
+        k.blendOverlap = c.blend;
+        k.transitionIn = c.tr;
+    }
+    Composer composer;
+    Composition r = composer.compose(d);
+    Peak p = peakSpeed(r.motion);
+    CAPTURE(p.frame);
+    CAPTURE(p.rootFrame);
+    CHECK(p.root < kMaxRootSpeed);
+    CHECK(p.joint < kMaxJointSpeed);
 }
 
 TEST_CASE("no joint moves faster than a person can in generated multi-lane timelines") {
@@ -139,7 +176,7 @@ TEST_CASE("no joint moves faster than a person can in generated multi-lane timel
     auto uni = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
     auto pick = [&](int n) { return std::uniform_int_distribution<int>(0, n - 1)(rng); };
     int worstCase = -1, allowed = 0;
-    float worst = 0;
+    float worst = 0, worstRoot = 0;
     for (int t = 0; t < kTimelines; ++t) {
         Document d;
         int lanes = 1 + pick(4);
@@ -182,7 +219,8 @@ TEST_CASE("no joint moves faster than a person can in generated multi-lane timel
         CAPTURE(p.frame);
         CAPTURE(p.joint_index);
         CHECK(p.joint < limit);
-        CHECK(p.rootHorizontal < kMaxJointSpeed);
+        CHECK(p.root < kMaxRootSpeed);
+        worstRoot = std::max(worstRoot, p.root);
         if (p.joint > worst) {
             worst = p.joint;
             worstCase = t;
@@ -190,6 +228,7 @@ TEST_CASE("no joint moves faster than a person can in generated multi-lane timel
         composer.clearCache();  // each timeline is new; keep the cache from growing
     }
     MESSAGE("worst peak joint speed " << worst << " m/s in timeline " << worstCase << "; " << allowed
-                                        << " timelines with a clip faster than the limit alone");
+                                        << " timelines with a clip faster than the limit alone; worst pelvis speed "
+                                        << worstRoot << " m/s");
     CHECK(allowed < kTimelines / 10);  // the allowance stays an exception
 }

@@ -13,6 +13,7 @@
 #include "core/compose/plan_motion.h"
 #include "core/compose/sinc.h"
 #include "core/models/builtin.h"
+#include "core/motion/kinematics.h"
 #include "core/util/hash.h"
 #include "core/edit/operators.h"
 #include "core/text/edit_parser.h"
@@ -28,6 +29,9 @@ namespace {
 
 constexpr double kFps = 30.0;
 constexpr int kMinFadeHalf = 3;  // frames each side of a cross-lane handover (0.2 s in all)
+// The most a cross-lane fade may add to a joint's speed at its fastest: a short fade between two
+// far-apart poses (a golf finish handing the arms back to a run) is widened to stay under it.
+constexpr float kMaxFadeSpeed = 2.5f;  // m/s
 
 struct Placed {
     const Clip* clip;
@@ -57,6 +61,20 @@ struct Placed {
 void blendPart(Pose& dst, const Pose& a, const Pose& b, int part, float w) {
     PartSet bit = partBit(static_cast<Part>(part));
     rig::copyParts(dst, rig::blendPoses(a, b, rig::JointWeights::of(bit, w)), bit);
+}
+
+// Half-width (frames) a cross-lane fade of `part` needs so that going from pose `a` to pose `b`
+// on the body `around` moves no joint of the part faster than kMaxFadeSpeed. The fade's weight
+// is a smoothstep over 2*half frames, whose steepest slope is 1.5 times its mean.
+int fadeHalfForGap(const Skeleton& skel, const Pose& around, const Pose& a, const Pose& b, int part) {
+    PartSet bit = partBit(static_cast<Part>(part));
+    Pose pa = around, pb = around;
+    rig::copyParts(pa, a, bit);
+    rig::copyParts(pb, b, bit);
+    JointPositions ja = jointPositions(skel, pa), jb = jointPositions(skel, pb);
+    float gap = 0.0f;
+    for (int j : partJoints(static_cast<Part>(part))) gap = std::max(gap, glm::length(ja[j] - jb[j]));
+    return static_cast<int>(std::ceil(1.5f * gap * kFps / (2.0f * kMaxFadeSpeed)));
 }
 
 }  // namespace
@@ -617,7 +635,9 @@ Composition Composer::composeFresh(const Document& doc, const ComposeOptions& op
             int from = ownerIdx[b - 1][part], to = ownerIdx[b][part];
             if (from == to) continue;
             auto srcPose = [&](int idx, int f, std::optional<int> placedAt = std::nullopt) {
-                return idx >= 0 ? placed[idx].at(f, placedAt) : raw[std::clamp(f, 0, N - 1)];
+                // No owner: the part holds its last pose, which is raw at the placing frame (raw
+                // at f would be the other side's owner, and that half of the fade would do nothing).
+                return idx >= 0 ? placed[idx].at(f, placedAt) : raw[std::clamp(placedAt.value_or(f), 0, N - 1)];
             };
             const Placed* tp = to >= 0 ? &placed[to] : nullptr;
             const Placed* fp = from >= 0 ? &placed[from] : nullptr;
@@ -647,6 +667,7 @@ Composition Composer::composeFresh(const Document& doc, const ComposeOptions& op
                 // Across lanes the two poses are unrelated: a cut would pop every joint of the
                 // part in one frame, so even a zero blend fades over kMinFadeHalf frames a side.
                 int half = std::clamp(static_cast<int>(std::lround(std::clamp(ov, 0.0, 5.0) * kFps * 0.5)), kMinFadeHalf, 90);
+                half = std::clamp(fadeHalfForGap(skel, raw[b], srcPose(from, b - 1), srcPose(to, b, b), part), half, 90);
                 for (int f = std::max(0, b - half); f < std::min(N, b + half); ++f) {
                     float w = rig::smooth(static_cast<float>(f - (b - half) + 0.5f) / (2.0f * half));
                     // Before the boundary "to" may not have started and after it "from" may have
