@@ -304,6 +304,38 @@ TEST_CASE("a punch's legs are optional: over a walk on another lane the walk kee
     CHECK(stagger > 0.2f);
 }
 
+TEST_CASE("a throw and a golf swing ride on a walk: its legs and root are optional; alone they own them") {
+    for (const char* text : {"throw a ball", "swing a golf club"}) {
+        CAPTURE(text);
+        Document d;
+        LaneId a = addLane(d, "legs").id;
+        LaneId b = addLane(d, "arms").id;
+        ClipId walk = addClip(d, a, 0.0, 6.0, "walk forward").id;
+        Clip& tc = addClip(d, b, 1.0, 3.0, text);
+        tc.model = "procedural";
+        ClipId act = tc.id;
+        Composer c;
+        Composition r = c.compose(d);
+        for (int f : {45, 75, 100}) {
+            CHECK(r.owner[f][static_cast<int>(Part::RightLeg)] == walk);
+            CHECK(r.owner[f][static_cast<int>(Part::Root)] == walk);
+            CHECK(r.owner[f][static_cast<int>(Part::RightArm)] == act);
+        }
+        CHECK(r.motion.frames[110].root.z - r.motion.frames[40].root.z > 1.5f);  // still walking under it
+        bool legsLost = false;
+        for (const auto& cf : r.conflicts) legsLost |= cf.loser == act && (cf.parts & kLegsAndRoot);
+        CHECK_FALSE(legsLost);
+
+        Document solo;
+        Clip& sc = addClip(solo, addLane(solo, "body").id, 0.0, 3.0, text);
+        sc.model = "procedural";
+        ClipId own = sc.id;
+        Composition s = c.compose(solo);
+        CHECK(s.owner[45][static_cast<int>(Part::LeftLeg)] == own);
+        CHECK(s.owner[45][static_cast<int>(Part::Root)] == own);
+    }
+}
+
 TEST_CASE("stairs down inside a timeline: the ground clamp keeps the clip's own treads") {
     Document d;
     LaneId l = addLane(d, "body").id;
