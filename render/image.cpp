@@ -1,53 +1,43 @@
 #include "render/image.h"
 
 #include <stb_image.h>
+#include <png.h>
 #include <zlib.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <cstdio>
-#include <thread>
 
 namespace mar::render {
 
 namespace {
 
-using Bytes = std::vector<uint8_t, HugePageAllocator<uint8_t>>;
-
-void putU32(uint8_t* p, uint32_t v) {
-    for (int k = 0; k < 4; ++k) p[k] = static_cast<uint8_t>(v >> (24 - 8 * k));
-}
-
-// Rows [y0, y1) with PNG's Sub filter, deflated at level 1 with run-length matches (sky, ground and
-// the sheet's background are long runs) into `out`. All but the last part end on a sync flush, so
-// the parts concatenate into one deflate stream, as pigz does it.
-bool deflateRows(const Image& img, int channels, int y0, int y1, bool last, Bytes& out, uLong& adler) {
-    z_stream z{};
-    if (deflateInit2(&z, 1, Z_DEFLATED, -15, 8, Z_RLE) != Z_OK) return false;
-    const size_t rowBytes = static_cast<size_t>(img.width) * channels + 1;
-    out.resize(deflateBound(&z, static_cast<uLong>(rowBytes * (y1 - y0))) + 64);
-    z.next_out = out.data();
-    z.avail_out = static_cast<uInt>(out.size());
-    std::vector<uint8_t> row(rowBytes);
-    adler = adler32(0, nullptr, 0);
-    bool ok = true;
-    for (int y = y0; y < y1 && ok; ++y) {
-        const uint8_t* src = img.pixel(0, y);
-        row[0] = 1;  // Sub
-        uint8_t* d = row.data() + 1;
-        for (int x = 0; x < img.width; ++x, src += 4, d += channels)
-            for (int c = 0; c < channels; ++c) d[c] = static_cast<uint8_t>(src[c] - (x ? src[c - 4] : 0));
-        adler = adler32(adler, row.data(), static_cast<uInt>(rowBytes));
-        z.next_in = row.data();
-        z.avail_in = static_cast<uInt>(rowBytes);
-        const int flush = y + 1 < y1 ? Z_NO_FLUSH : last ? Z_FINISH : Z_SYNC_FLUSH;
-        const int rc = deflate(&z, flush);
-        ok = z.avail_in == 0 && (flush == Z_FINISH ? rc == Z_STREAM_END : rc == Z_OK);  // the bound leaves room
+// libpng reports errors by longjmp; only trivially destructible state lives across it.
+bool writeRows(std::FILE* f, const Image& img, bool opaque) {
+    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+    if (!png) return false;
+    png_infop info = png_create_info_struct(png);
+    if (!info || setjmp(png_jmpbuf(png))) {
+        png_destroy_write_struct(&png, &info);
+        return false;
     }
-    out.resize(out.size() - z.avail_out);
-    deflateEnd(&z);
-    return ok;
+    png_init_io(png, f);
+    png_set_IHDR(png, info, static_cast<png_uint_32>(img.width), static_cast<png_uint_32>(img.height), 8,
+                 opaque ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_RGBA, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+                 PNG_FILTER_TYPE_DEFAULT);
+    // Renders are long runs (sky, ground, the sheet's background): the Sub filter with zlib's
+    // fastest level and run-length matches is ~3 % bigger than libpng's defaults at a fraction of
+    // the time, which was ~15 % of a contact sheet's CPU.
+    png_set_filter(png, 0, PNG_FILTER_SUB);
+    png_set_compression_level(png, 1);
+    png_set_compression_strategy(png, Z_RLE);
+    png_write_info(png, info);
+    if (opaque) png_set_filler(png, 0, PNG_FILLER_AFTER);  // the rows carry alpha: drop it
+    for (int y = 0; y < img.height; ++y) png_write_row(png, img.pixel(0, y));
+    png_write_end(png, nullptr);
+    png_destroy_write_struct(&png, &info);
+    return true;
 }
 
 }  // namespace
@@ -57,49 +47,11 @@ Status writePng(const std::filesystem::path& path, const Image& img) {
         return Status::error("cannot write an empty image");
     std::error_code ec;
     if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path(), ec);
-    // Our own encoder: RGB when every pixel is opaque, zlib level 1 with run-length matches, the rows
-    // split over the cores. libpng's fast setting (level 3, RGBA, one thread) was ~15 % of a
-    // contact sheet's CPU, all of it on one core.
-    bool opaque = true;
+    bool opaque = true;  // RGB files when every pixel is opaque: a quarter less to compress
     for (size_t i = 3; i < img.rgba.size() && opaque; i += 4) opaque = img.rgba[i] == 255;
-    const int channels = opaque ? 3 : 4;
-    const size_t rowBytes = static_cast<size_t>(img.width) * channels + 1;
-    const size_t bytes = rowBytes * img.height;
-    const int parts = static_cast<int>(std::clamp<size_t>(bytes / (size_t(1) << 20), 1, std::max(1u, std::thread::hardware_concurrency())));
-    std::vector<Bytes> out(parts);
-    std::vector<uLong> adler(parts);
-    std::vector<char> ok(parts, 0);
-    auto rowOf = [&](int k) { return static_cast<int>(static_cast<long>(img.height) * k / parts); };
-    auto part = [&](int k) { ok[k] = deflateRows(img, channels, rowOf(k), rowOf(k + 1), k + 1 == parts, out[k], adler[k]); };
-    std::vector<std::thread> pool;
-    for (int k = 1; k < parts; ++k) pool.emplace_back(part, k);
-    part(0);
-    for (auto& t : pool) t.join();
-    uLong sum = adler[0];
-    size_t idatLen = 2 + 4;  // zlib header and Adler-32 around the deflate stream
-    for (int k = 0; k < parts; ++k) {
-        if (!ok[k]) return Status::error("cannot compress PNG '" + path.string() + "'");
-        if (k) sum = adler32_combine(sum, adler[k], static_cast<z_off_t>(rowBytes * (rowOf(k + 1) - rowOf(k))));
-        idatLen += out[k].size();
-    }
-    uint8_t head[8 + 25 + 10] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n', 0, 0, 0, 13, 'I', 'H', 'D', 'R'};
-    putU32(head + 16, static_cast<uint32_t>(img.width));
-    putU32(head + 20, static_cast<uint32_t>(img.height));
-    head[24] = 8, head[25] = opaque ? 2 : 6;  // 8 bits, RGB or RGBA; deflate, adaptive filters, no interlace
-    putU32(head + 29, static_cast<uint32_t>(crc32(0, head + 12, 17)));
-    putU32(head + 33, static_cast<uint32_t>(idatLen));
-    head[37] = 'I', head[38] = 'D', head[39] = 'A', head[40] = 'T', head[41] = 0x78, head[42] = 0x01;  // zlib: 32 KiB window, fastest
-    uLong crc = crc32(0, head + 37, 6);
-    for (const Bytes& o : out) crc = crc32(crc, o.data(), static_cast<uInt>(o.size()));
-    uint8_t tail[4 + 4 + 12] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xae, 0x42, 0x60, 0x82};
-    putU32(tail, static_cast<uint32_t>(sum));
-    crc = crc32(crc, tail, 4);
-    putU32(tail + 4, static_cast<uint32_t>(crc));
     std::FILE* f = std::fopen(path.c_str(), "wb");
     if (!f) return Status::error("cannot write PNG '" + path.string() + "'");
-    bool written = std::fwrite(head, 1, sizeof head, f) == sizeof head;
-    for (const Bytes& o : out) written = written && std::fwrite(o.data(), 1, o.size(), f) == o.size();
-    written = written && std::fwrite(tail, 1, sizeof tail, f) == sizeof tail;
+    bool written = writeRows(f, img, opaque);
     written = std::fclose(f) == 0 && written;
     if (!written) return Status::error("cannot write PNG '" + path.string() + "'");
     return Status::ok();

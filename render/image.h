@@ -1,4 +1,4 @@
-// RGBA8 images: PNG read/write (stb), comparison for golden tests, contact-sheet tiling.
+// RGBA8 images: PNG write (libpng) and read (stb), comparison for golden tests, contact-sheet tiling.
 #pragma once
 #include <cstdint>
 #include <filesystem>

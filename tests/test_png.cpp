@@ -1,4 +1,4 @@
-// writePng: our encoder (RGB when opaque, rows deflated in parts on threads) reads back exactly.
+// writePng (libpng: RGB when opaque, fast settings) reads back exactly through stb.
 #include <doctest/doctest.h>
 
 #include <unistd.h>
@@ -11,7 +11,7 @@
 using namespace mar::render;
 
 namespace {
-// Runs, gradients and noise, so every deflate path (matches, literals, part joins) is exercised.
+// Runs, gradients and noise, so every deflate path (matches, literals) is exercised.
 Image pattern(int w, int h, bool translucent) {
     Image img(w, h);
     uint32_t s = 12345;
@@ -32,7 +32,7 @@ std::filesystem::path tempPng(const char* name) {
 }
 }  // namespace
 
-TEST_CASE("writePng round-trips opaque and translucent images, small and split into parts") {
+TEST_CASE("writePng round-trips opaque and translucent images, small and large") {
     for (bool translucent : {false, true})
         for (auto [w, h] : {std::pair{1, 1}, std::pair{37, 5}, std::pair{1200, 700}}) {
             CAPTURE(translucent);
