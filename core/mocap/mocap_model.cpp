@@ -411,40 +411,61 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
         return c * 0.999f >= bound;
     };
     const bool blocks = db.blockAny.size() == static_cast<size_t>((db.totalFrames() + kMatchBlock - 1) / kMatchBlock);
-    // Best matchable frame; with `pick` > 0 the pick-th best distinct clip (seeded variety at the start).
+    // Best matchable frame: the lowest cost, the earliest frame among equal costs; with `pick` > 0
+    // the pick-th best distinct clip (seeded variety at the start). `seed` (pick 0), a frame
+    // likely to be close (the one playing), is costed first so the bound prunes from the start;
+    // the frames before it then win ties, the order a plain scan gives. Pruning only skips frames
+    // that cannot win, so the result is the full scan's.
     // Global frames a search may not return: those just played (see kNoReturn below).
     int avoidLo = -1, avoidHi = -1;
-    auto search = [&](int pick) {
+    auto search = [&](int pick, int seed) {
         ++gStats.searches;
-        std::vector<std::pair<float, int>> best;  // per clip: (cost, frame), a few best clips
-        float bound = 1e30f;
+        const int total = db.totalFrames();
+        float bound = 1e30f, tieBound = 1e30f;  // tieBound: the bound for frames before bestG (c <= bound wins)
+        int bestG = -1;
+        auto take = [&](float c, int g) {
+            bound = c;
+            tieBound = std::nextafter(c, 1e31f);
+            bestG = g;
+        };
+        if (pick == 0 && seed >= 0 && seed < total && db.matchable[seed] && !(seed >= avoidLo && seed <= avoidHi)) {
+            float c = cost(seed, 1e30f);
+            if (c < 1e30f) take(c, seed);
+        }
         // Per clip (in clip order, as the sort's ties need): its best frame; only clips with a
         // matchable frame take part.
         std::vector<std::pair<float, int>> perClip(pick > 0 ? db.clips.size() : 0, {1e30f, -1});
         std::vector<uint8_t> seen(perClip.size(), 0);
-        for (int g = 0; g < db.totalFrames(); ++g) {
-            if (pick == 0 && blocks && g % kMatchBlock == 0) {
-                // Skip blocks that cannot beat the best so far: same frames visited in the same
-                // order otherwise, so the match is the one the full scan finds (the margin
-                // covers rounding between the bound and the cost).
+        for (int g = 0; g < total; ++g) {
+            if (blocks && g % kMatchBlock == 0) {
+                // Skip blocks that cannot beat the best so far (per clip when picking): the
+                // same frames visited in the same order otherwise.
                 const size_t b = static_cast<size_t>(g / kMatchBlock);
-                if (!db.blockAny[b] || (bound < 1e30f && blockPruned(b, bound))) {
+                bool skip = !db.blockAny[b];
+                if (!skip && pick == 0 && bound < 1e30f) skip = blockPruned(b, g < bestG ? tieBound : bound);
+                if (!skip && pick > 0) {
+                    const int last = std::min(g + kMatchBlock, total) - 1, k = db.frameClip[g];
+                    skip = db.frameClip[last] == k && perClip[k].first < 1e30f && blockPruned(b, perClip[k].first);
+                }
+                if (skip) {
                     g += kMatchBlock - 1;
                     continue;
                 }
             }
             if (!db.matchable[g] || (g >= avoidLo && g <= avoidHi)) continue;
-            float c = cost(g, pick > 0 ? 1e30f : bound);
             if (pick > 0) {
                 const int k = db.frameClip[g];
                 seen[k] = 1;
+                float c = cost(g, perClip[k].first);
                 if (c < perClip[k].first) perClip[k] = {c, g};
-            } else if (c < bound) {
-                bound = c;
-                best = {{c, g}};
+            } else if (g != bestG) {
+                const float limit = g < bestG ? tieBound : bound;
+                float c = cost(g, limit);
+                if (c < limit) take(c, g);
             }
         }
         if (pick > 0) {
+            std::vector<std::pair<float, int>> best;  // per clip: (cost, frame)
             for (size_t k = 0; k < perClip.size(); ++k)
                 if (seen[k]) best.push_back(perClip[k]);
             std::sort(best.begin(), best.end());
@@ -453,7 +474,7 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
             while (i > 0 && best[i].first > 1.5f * best[0].first + 0.5f) --i;
             return best[i];
         }
-        return best.empty() ? std::pair<float, int>{1e30f, -1} : best[0];
+        return bestG < 0 ? std::pair<float, int>{1e30f, -1} : std::pair<float, int>{bound, bestG};
     };
 
     // Initial query: the start pose's feet and velocity, the plan's trajectory.
@@ -467,7 +488,7 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
     }
     // The first frame must continue the start pose (usually standing): its pose weighs more.
     poseW = 4.0f;
-    auto first = search(static_cast<int>(req.seed % 3));
+    auto first = search(static_cast<int>(req.seed % 3), -1);
     poseW = 1.0f;
     if (first.second < 0) return Result<model::StepMotion>::error("the motion library has no locomotion frames");
     int clip = db.frameClip[first.second], idx = db.frameIndex[first.second];
@@ -544,7 +565,7 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
             constexpr int kNoReturn = 30;
             avoidLo = g - std::min(idx, kNoReturn);
             avoidHi = g - 4;
-            auto b = search(0);
+            auto b = search(0, g);
             avoidLo = avoidHi = -1;
             bool near = b.second >= 0 && db.frameClip[b.second] == clip && std::abs(db.frameIndex[b.second] - idx) <= 3;
             if (b.second >= 0 && !near && b.first < curCost * 0.9f) {
