@@ -387,8 +387,11 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
         // A frame of another gait costs more (kGaitMismatchCost); blockBound() leaves it out,
         // which keeps it a lower bound.
         float c = gait != Gait::None && db.frameGait[g] != gait ? kGaitMismatchCost : 0.0f;
-        for (int k = 0; k < 15; ++k) c += poseW * (x[k] - q[k]) * (x[k] - q[k]);
-        for (int k = 15; k < kFeatureDim && c < bound; ++k) c += (x[k] - q[k]) * (x[k] - q[k]);
+        // Stops once the partial sum reaches the bound: such a frame cannot win, and the sum of
+        // one that can is the full one, added in the same order.
+        int k = 0;
+        for (; k < 15 && c < bound; ++k) c += poseW * (x[k] - q[k]) * (x[k] - q[k]);
+        for (; k < kFeatureDim && c < bound; ++k) c += (x[k] - q[k]) * (x[k] - q[k]);
         return c;
     };
     // Whether a block cannot beat `bound`: c, a lower bound of cost() over the block's box (the
@@ -397,18 +400,21 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
     auto blockPruned = [&](size_t b, float bound) {
         const float* lo = &db.blockLo[b * kFeatureDim];
         const float* hi = &db.blockHi[b * kFeatureDim];
-        auto gap = [&](int k) { return q[k] < lo[k] ? lo[k] - q[k] : q[k] > hi[k] ? q[k] - hi[k] : 0.0f; };
+        // max(0, lo - q) + max(0, q - hi): the gap to the box without branches (one term is 0; a
+        // NaN gives 0, as the comparisons did).
+        auto gap = [&](int k) { return std::max(0.0f, lo[k] - q[k]) + std::max(0.0f, q[k] - hi[k]); };
         float c = 0;
         for (int k = 0; k < 15; ++k) {
             float d = gap(k);
             c += poseW * d * d;
+            if (c * 0.999f >= bound) return true;
         }
-        if (c * 0.999f >= bound) return true;
         for (int k = 15; k < kFeatureDim; ++k) {
             float d = gap(k);
             c += d * d;  // weight 1 (the pose features' poseW only)
+            if (c * 0.999f >= bound) return true;
         }
-        return c * 0.999f >= bound;
+        return false;
     };
     const bool blocks = db.blockAny.size() == static_cast<size_t>((db.totalFrames() + kMatchBlock - 1) / kMatchBlock);
     // Best matchable frame: the lowest cost, the earliest frame among equal costs; with `pick` > 0
