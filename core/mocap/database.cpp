@@ -337,16 +337,22 @@ void Database::finalize() {
 
 void Database::computeBlockBounds() {
     const int total = totalFrames(), blocks = (total + kMatchBlock - 1) / kMatchBlock;
+    const int groups = (blocks + kMatchGroup - 1) / kMatchGroup;
     blockLo.assign(static_cast<size_t>(blocks) * kFeatureDim, 1e30f);
     blockHi.assign(static_cast<size_t>(blocks) * kFeatureDim, -1e30f);
     blockAny.assign(blocks, 0);
+    groupLo.assign(static_cast<size_t>(groups) * kFeatureDim, 1e30f);
+    groupHi.assign(static_cast<size_t>(groups) * kFeatureDim, -1e30f);
+    groupAny.assign(groups, 0);
     for (int g = 0; g < total; ++g) {
         if (!matchable[g]) continue;
-        const size_t b = static_cast<size_t>(g / kMatchBlock);
-        blockAny[b] = 1;
+        const size_t b = static_cast<size_t>(g / kMatchBlock), s = b / kMatchGroup;
+        blockAny[b] = groupAny[s] = 1;
         for (int k = 0; k < kFeatureDim; ++k) {
             blockLo[b * kFeatureDim + k] = std::min(blockLo[b * kFeatureDim + k], feature(g)[k]);
             blockHi[b * kFeatureDim + k] = std::max(blockHi[b * kFeatureDim + k], feature(g)[k]);
+            groupLo[s * kFeatureDim + k] = std::min(groupLo[s * kFeatureDim + k], feature(g)[k]);
+            groupHi[s * kFeatureDim + k] = std::max(groupHi[s * kFeatureDim + k], feature(g)[k]);
         }
     }
 }

@@ -29,6 +29,7 @@ namespace mar::mocap {
 
 constexpr uint32_t kMdbVersion = 1;
 constexpr int kMatchBlock = 16;  // frames per bounding box of the matching search
+constexpr int kMatchGroup = 8;   // blocks per group box (kMatchBlock * kMatchGroup frames)
 constexpr int kFeatureDim = 27;  // feet pos 6, feet vel 6, hip vel 3, future pos 6, future dir 6
 // Added to a locomotion match's cost (next to the feature weights, kGroups in database.cpp) when
 // the frame's gait label is another gait than the request's: a run prefers frames labelled run or
@@ -82,6 +83,9 @@ struct Database {
     // frames, so a search can skip a block whose box is already farther than the best match.
     std::vector<float> blockLo, blockHi;    // [block * kFeatureDim + k]
     std::vector<uint8_t> blockAny;          // the block has a matchable frame
+    // The same per group of kMatchGroup blocks (the union of their boxes): one test skips them all.
+    std::vector<float> groupLo, groupHi;    // [group * kFeatureDim + k]
+    std::vector<uint8_t> groupAny;
     void computeBlockBounds();              // after features/matchable change (finalize calls it)
 
     int numOriginals() const;

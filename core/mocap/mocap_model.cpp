@@ -394,12 +394,10 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
         for (; k < kFeatureDim && c < bound; ++k) c += (x[k] - q[k]) * (x[k] - q[k]);
         return c;
     };
-    // Whether a block cannot beat `bound`: c, a lower bound of cost() over the block's box (the
+    // Whether a box (a block's, a group's) cannot beat `bound`: c, a lower bound of cost() over it (the
     // distance from q to the box, per feature), has c * 0.999 >= bound. The partial sums only
     // grow, so stopping once one reaches that gives the decision the full sum gives.
-    auto blockPruned = [&](size_t b, float bound) {
-        const float* lo = &db.blockLo[b * kFeatureDim];
-        const float* hi = &db.blockHi[b * kFeatureDim];
+    auto boxPruned = [&](const float* lo, const float* hi, float bound) {
         // max(0, lo - q) + max(0, q - hi): the gap to the box without branches (one term is 0; a
         // NaN gives 0, as the comparisons did).
         auto gap = [&](int k) { return std::max(0.0f, lo[k] - q[k]) + std::max(0.0f, q[k] - hi[k]); };
@@ -416,7 +414,8 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
         }
         return false;
     };
-    const bool blocks = db.blockAny.size() == static_cast<size_t>((db.totalFrames() + kMatchBlock - 1) / kMatchBlock);
+    const size_t numBlocks = static_cast<size_t>((db.totalFrames() + kMatchBlock - 1) / kMatchBlock);
+    const bool blocks = db.blockAny.size() == numBlocks && db.groupAny.size() == (numBlocks + kMatchGroup - 1) / kMatchGroup;
     // Best matchable frame: the lowest cost, the earliest frame among equal costs; with `pick` > 0
     // the pick-th best distinct clip (seeded variety at the start). `seed` (pick 0), a frame
     // likely to be close (the one playing), is costed first so the bound prunes from the start;
@@ -444,16 +443,22 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
         std::vector<uint8_t> seen(perClip.size(), 0);
         for (int g = 0; g < total; ++g) {
             if (blocks && g % kMatchBlock == 0) {
-                // Skip blocks that cannot beat the best so far (per clip when picking): the
-                // same frames visited in the same order otherwise.
-                const size_t b = static_cast<size_t>(g / kMatchBlock);
-                bool skip = !db.blockAny[b];
-                if (!skip && pick == 0 && bound < 1e30f) skip = blockPruned(b, g < bestG ? tieBound : bound);
-                if (!skip && pick > 0) {
-                    const int last = std::min(g + kMatchBlock, total) - 1, k = db.frameClip[g];
-                    skip = db.frameClip[last] == k && perClip[k].first < 1e30f && blockPruned(b, perClip[k].first);
+                // Skip a group of blocks, or a block, that cannot beat the best so far (per clip
+                // when picking): the same frames visited in the same order otherwise.
+                auto pruned = [&](int len, const uint8_t* any, const float* lo, const float* hi) {
+                    if (!*any) return true;
+                    if (pick == 0) return bound < 1e30f && boxPruned(lo, hi, g < bestG ? tieBound : bound);
+                    const int last = std::min(g + len, total) - 1, k = db.frameClip[g];
+                    return db.frameClip[last] == k && perClip[k].first < 1e30f && boxPruned(lo, hi, perClip[k].first);
+                };
+                const size_t b = static_cast<size_t>(g / kMatchBlock), s = b / kMatchGroup;
+                constexpr int kGroupFrames = kMatchBlock * kMatchGroup;
+                if (g % kGroupFrames == 0 &&
+                    pruned(kGroupFrames, &db.groupAny[s], &db.groupLo[s * kFeatureDim], &db.groupHi[s * kFeatureDim])) {
+                    g += kGroupFrames - 1;
+                    continue;
                 }
-                if (skip) {
+                if (pruned(kMatchBlock, &db.blockAny[b], &db.blockLo[b * kFeatureDim], &db.blockHi[b * kFeatureDim])) {
                     g += kMatchBlock - 1;
                     continue;
                 }
