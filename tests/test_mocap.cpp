@@ -543,3 +543,39 @@ TEST_CASE("mocap run from the committed library: run frames preferred, the strid
         }
     }
 }
+
+TEST_CASE("motion matching: the box-pruned, seeded search picks the frames a plain scan picks") {
+    // A copy without block and group boxes makes every search a plain scan of every frame; the
+    // pruned searches must play the same database frames and give bit-identical poses.
+    std::string note;
+    std::shared_ptr<const mocap::Database> db = mocap::loadLibrary({}, &note);
+    if (!db) {
+        MESSAGE("committed library absent (" << note << "): the fixture only");
+        db = fixtureDb();
+    }
+    auto plainDb = std::make_shared<mocap::Database>(*db);
+    plainDb->blockAny.clear();
+    plainDb->groupAny.clear();
+    mocap::MocapModel pruned(db), plain(plainDb);
+    ActionSpec turn = spec("turn", Direction::Left);
+    turn.params.angleDeg = 120.0f;
+    for (const ActionSpec& s : {spec("walk"), spec("jog"), spec("walk", Direction::Clockwise), turn}) {
+        for (uint32_t seed = 1; seed <= 3; ++seed) {  // seed % 3 > 0: the first search picks among clips
+            CAPTURE(s.action);
+            CAPTURE(seed);
+            auto a = gen(pruned, s, 5.0f, seed);
+            auto statsA = mocap::MocapModel::lastStats();
+            auto b = gen(plain, s, 5.0f, seed);
+            auto statsB = mocap::MocapModel::lastStats();
+            REQUIRE(a.isOk() == b.isOk());
+            if (!a) continue;
+            CHECK(statsA.searches > 3);
+            CHECK(statsA.played == statsB.played);
+            REQUIRE(a->motion.numFrames() == b->motion.numFrames());
+            bool same = true;
+            for (int f = 0; f < a->motion.numFrames(); ++f)
+                same = same && a->motion.frames[f].root == b->motion.frames[f].root && a->motion.frames[f].rot == b->motion.frames[f].rot;
+            CHECK(same);
+        }
+    }
+}
