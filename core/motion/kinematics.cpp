@@ -1,5 +1,6 @@
 #include "core/motion/kinematics.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -201,8 +202,14 @@ float solveTwoBoneIKHinge(const Skeleton& s, Pose& p, int a, int b, int c, const
         float base = std::acos(want);
         // Candidates theta = phi +- base; pick the one inside the range (prefer the smaller bend).
         float best = INFINITY;
+        float tried[6];
+        int numTried = 0;
         for (float cand : {phi + base, phi - base, phi + base - 2 * kPi, phi - base + 2 * kPi, phi + base + 2 * kPi, phi - base - 2 * kPi}) {
             float cl = glm::clamp(cand, lo, hi);
+            // Candidates clamped onto one already tried (a range end, mostly) have its error,
+            // which cannot beat the best by 1e-6: skipping them spares their sin/cos.
+            if (std::find(tried, tried + numTried, cl) != tried + numTried) continue;
+            tried[numTried++] = cl;
             auto lenAt = [&](float t) {
                 vec3 v = ab + bcPar + bcPerp * std::cos(t) + glm::cross(ax, bcPerp) * std::sin(t);
                 return glm::length(v);

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/rig/anatomy.h"
+#include "core/rig/leg_fk.h"
 
 namespace mar::synth {
 namespace {
@@ -170,7 +171,10 @@ void addWholeBody(const Skeleton& sk, const Pose& start, const WholeBodyInput& i
             // Lower the pelvis until each ankle is within the leg's start reach, so IK lands the
             // feet exactly where they were (a drifting foot would be re-pinned differently by
             // every later pass, and a mirror edit would no longer be its own inverse).
-            auto jp = jointPositions(sk, p);
+            // Leg-chain FK (rig/leg_fk.h): the same values as full FK for the joints read here.
+            JointPositions jp;
+            std::array<quat, kNumJoints> gl;
+            rig::legChainFK(sk, p, jp, gl);
             float drop = 0.0f;
             for (Side sd : {Side::Left, Side::Right}) {
                 int hip = sideJoint(sd, LeftHip), ak = hip + 6;
@@ -186,13 +190,14 @@ void addWholeBody(const Skeleton& sk, const Pose& start, const WholeBodyInput& i
                 vec3 aim = j0[ak];
                 for (int it = 0; it < 4; ++it) {
                     legIK(sk, p, sd, aim, g0[Pelvis] * vec3(0, 0, 1));
-                    vec3 miss = j0[ak] - jointPositions(sk, p)[ak];
+                    rig::legChainFK(sk, p, jp, gl);
+                    vec3 miss = j0[ak] - jp[ak];
                     if (glm::length(miss) < 2e-5f) break;
                     aim += miss;
                 }
                 // Keep the foot's global orientation: the sole stays flat where it was.
-                auto g = globalRotations(p);
-                p.rot[ak] = normalizeSafe(glm::inverse(g[ak - 3]) * g0[ak]);
+                rig::legChainFK(sk, p, jp, gl);
+                p.rot[ak] = normalizeSafe(glm::inverse(gl[ak - 3]) * g0[ak]);
                 int ft = ak + 3;
                 p.rot[ft] = start.rot[ft];
             }
