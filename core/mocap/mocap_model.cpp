@@ -387,64 +387,96 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
         // A frame of another gait costs more (kGaitMismatchCost); blockBound() leaves it out,
         // which keeps it a lower bound.
         float c = gait != Gait::None && db.frameGait[g] != gait ? kGaitMismatchCost : 0.0f;
-        for (int k = 0; k < 15; ++k) c += poseW * (x[k] - q[k]) * (x[k] - q[k]);
-        for (int k = 15; k < kFeatureDim && c < bound; ++k) c += (x[k] - q[k]) * (x[k] - q[k]);
+        // Stops once the partial sum reaches the bound: such a frame cannot win, and the sum of
+        // one that can is the full one, added in the same order.
+        int k = 0;
+        for (; k < 15 && c < bound; ++k) c += poseW * (x[k] - q[k]) * (x[k] - q[k]);
+        for (; k < kFeatureDim && c < bound; ++k) c += (x[k] - q[k]) * (x[k] - q[k]);
         return c;
     };
-    // Whether a block cannot beat `bound`: c, a lower bound of cost() over the block's box (the
+    // Whether a box (a block's, a group's) cannot beat `bound`: c, a lower bound of cost() over it (the
     // distance from q to the box, per feature), has c * 0.999 >= bound. The partial sums only
     // grow, so stopping once one reaches that gives the decision the full sum gives.
-    auto blockPruned = [&](size_t b, float bound) {
-        const float* lo = &db.blockLo[b * kFeatureDim];
-        const float* hi = &db.blockHi[b * kFeatureDim];
-        auto gap = [&](int k) { return q[k] < lo[k] ? lo[k] - q[k] : q[k] > hi[k] ? q[k] - hi[k] : 0.0f; };
+    auto boxPruned = [&](const float* lo, const float* hi, float bound) {
+        // max(0, lo - q) + max(0, q - hi): the gap to the box without branches (one term is 0; a
+        // NaN gives 0, as the comparisons did).
+        auto gap = [&](int k) { return std::max(0.0f, lo[k] - q[k]) + std::max(0.0f, q[k] - hi[k]); };
         float c = 0;
         for (int k = 0; k < 15; ++k) {
             float d = gap(k);
             c += poseW * d * d;
+            if (c * 0.999f >= bound) return true;
         }
-        if (c * 0.999f >= bound) return true;
         for (int k = 15; k < kFeatureDim; ++k) {
             float d = gap(k);
             c += d * d;  // weight 1 (the pose features' poseW only)
+            if (c * 0.999f >= bound) return true;
         }
-        return c * 0.999f >= bound;
+        return false;
     };
-    const bool blocks = db.blockAny.size() == static_cast<size_t>((db.totalFrames() + kMatchBlock - 1) / kMatchBlock);
-    // Best matchable frame; with `pick` > 0 the pick-th best distinct clip (seeded variety at the start).
+    const size_t numBlocks = static_cast<size_t>((db.totalFrames() + kMatchBlock - 1) / kMatchBlock);
+    const bool blocks = db.blockAny.size() == numBlocks && db.groupAny.size() == (numBlocks + kMatchGroup - 1) / kMatchGroup;
+    // Best matchable frame: the lowest cost, the earliest frame among equal costs; with `pick` > 0
+    // the pick-th best distinct clip (seeded variety at the start). `seed` (pick 0), a frame
+    // likely to be close (the one playing), is costed first so the bound prunes from the start;
+    // the frames before it then win ties, the order a plain scan gives. Pruning only skips frames
+    // that cannot win, so the result is the full scan's.
     // Global frames a search may not return: those just played (see kNoReturn below).
     int avoidLo = -1, avoidHi = -1;
-    auto search = [&](int pick) {
+    auto search = [&](int pick, int seed) {
         ++gStats.searches;
-        std::vector<std::pair<float, int>> best;  // per clip: (cost, frame), a few best clips
-        float bound = 1e30f;
+        const int total = db.totalFrames();
+        float bound = 1e30f, tieBound = 1e30f;  // tieBound: the bound for frames before bestG (c <= bound wins)
+        int bestG = -1;
+        auto take = [&](float c, int g) {
+            bound = c;
+            tieBound = std::nextafter(c, 1e31f);
+            bestG = g;
+        };
+        if (pick == 0 && seed >= 0 && seed < total && db.matchable[seed] && !(seed >= avoidLo && seed <= avoidHi)) {
+            float c = cost(seed, 1e30f);
+            if (c < 1e30f) take(c, seed);
+        }
         // Per clip (in clip order, as the sort's ties need): its best frame; only clips with a
         // matchable frame take part.
         std::vector<std::pair<float, int>> perClip(pick > 0 ? db.clips.size() : 0, {1e30f, -1});
         std::vector<uint8_t> seen(perClip.size(), 0);
-        for (int g = 0; g < db.totalFrames(); ++g) {
-            if (pick == 0 && blocks && g % kMatchBlock == 0) {
-                // Skip blocks that cannot beat the best so far: same frames visited in the same
-                // order otherwise, so the match is the one the full scan finds (the margin
-                // covers rounding between the bound and the cost).
-                const size_t b = static_cast<size_t>(g / kMatchBlock);
-                if (!db.blockAny[b] || (bound < 1e30f && blockPruned(b, bound))) {
+        for (int g = 0; g < total; ++g) {
+            if (blocks && g % kMatchBlock == 0) {
+                // Skip a group of blocks, or a block, that cannot beat the best so far (per clip
+                // when picking): the same frames visited in the same order otherwise.
+                auto pruned = [&](int len, const uint8_t* any, const float* lo, const float* hi) {
+                    if (!*any) return true;
+                    if (pick == 0) return bound < 1e30f && boxPruned(lo, hi, g < bestG ? tieBound : bound);
+                    const int last = std::min(g + len, total) - 1, k = db.frameClip[g];
+                    return db.frameClip[last] == k && perClip[k].first < 1e30f && boxPruned(lo, hi, perClip[k].first);
+                };
+                const size_t b = static_cast<size_t>(g / kMatchBlock), s = b / kMatchGroup;
+                constexpr int kGroupFrames = kMatchBlock * kMatchGroup;
+                if (g % kGroupFrames == 0 &&
+                    pruned(kGroupFrames, &db.groupAny[s], &db.groupLo[s * kFeatureDim], &db.groupHi[s * kFeatureDim])) {
+                    g += kGroupFrames - 1;
+                    continue;
+                }
+                if (pruned(kMatchBlock, &db.blockAny[b], &db.blockLo[b * kFeatureDim], &db.blockHi[b * kFeatureDim])) {
                     g += kMatchBlock - 1;
                     continue;
                 }
             }
             if (!db.matchable[g] || (g >= avoidLo && g <= avoidHi)) continue;
-            float c = cost(g, pick > 0 ? 1e30f : bound);
             if (pick > 0) {
                 const int k = db.frameClip[g];
                 seen[k] = 1;
+                float c = cost(g, perClip[k].first);
                 if (c < perClip[k].first) perClip[k] = {c, g};
-            } else if (c < bound) {
-                bound = c;
-                best = {{c, g}};
+            } else if (g != bestG) {
+                const float limit = g < bestG ? tieBound : bound;
+                float c = cost(g, limit);
+                if (c < limit) take(c, g);
             }
         }
         if (pick > 0) {
+            std::vector<std::pair<float, int>> best;  // per clip: (cost, frame)
             for (size_t k = 0; k < perClip.size(); ++k)
                 if (seen[k]) best.push_back(perClip[k]);
             std::sort(best.begin(), best.end());
@@ -453,7 +485,7 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
             while (i > 0 && best[i].first > 1.5f * best[0].first + 0.5f) --i;
             return best[i];
         }
-        return best.empty() ? std::pair<float, int>{1e30f, -1} : best[0];
+        return bestG < 0 ? std::pair<float, int>{1e30f, -1} : std::pair<float, int>{bound, bestG};
     };
 
     // Initial query: the start pose's feet and velocity, the plan's trajectory.
@@ -467,7 +499,7 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
     }
     // The first frame must continue the start pose (usually standing): its pose weighs more.
     poseW = 4.0f;
-    auto first = search(static_cast<int>(req.seed % 3));
+    auto first = search(static_cast<int>(req.seed % 3), -1);
     poseW = 1.0f;
     if (first.second < 0) return Result<model::StepMotion>::error("the motion library has no locomotion frames");
     int clip = db.frameClip[first.second], idx = db.frameIndex[first.second];
@@ -544,7 +576,7 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
             constexpr int kNoReturn = 30;
             avoidLo = g - std::min(idx, kNoReturn);
             avoidHi = g - 4;
-            auto b = search(0);
+            auto b = search(0, g);
             avoidLo = avoidHi = -1;
             bool near = b.second >= 0 && db.frameClip[b.second] == clip && std::abs(db.frameIndex[b.second] - idx) <= 3;
             if (b.second >= 0 && !near && b.first < curCost * 0.9f) {
