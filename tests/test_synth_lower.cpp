@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/metrics/naturalness.h"
 #include "core/motion/kinematics.h"
 #include "core/rig/anatomy.h"
 #include "core/plan/catalog.h"
@@ -155,12 +156,21 @@ TEST_CASE("kick with the right leg lifts the right foot above 0.4 m while the le
     ActionParams p;
     p.side = Side::Right;
     for (uint32_t seed : {1u, 2u, 3u}) {
+        CAPTURE(seed);
         Motion m = make("kick", seed, p).motion;
         auto J = motionJointPositions(m);
         float top = 0.0f;
         for (const auto& j : J) top = std::max(top, j[RightAnkle].y);
         CHECK(top - J[0][RightAnkle].y > 0.4f);
-        CHECK(ankleTravel(J, LeftAnkle) < 0.03f);  // the support foot pivots a little with the hip turn (issue 12)
+        // While the kicking foot is off the floor (back-swing to landing), the support foot is
+        // planted; it pivots a little with the hip turn (issue 12).
+        int first = -1, last = -1;
+        for (int f = 0; f < static_cast<int>(J.size()); ++f)
+            if (J[f][RightAnkle].y - J[0][RightAnkle].y > 0.15f) last = f, first = first < 0 ? f : first;
+        REQUIRE(first >= 0);
+        float support = 0.0f;
+        for (int f = first; f <= last; ++f) support = std::max(support, glm::length(J[f][LeftAnkle] - J[first][LeftAnkle]));
+        CHECK(support < 0.03f);
     }
     // A side kick (direction right) swings the foot out to the right (-X) and up.
     ActionParams sk;
@@ -171,6 +181,32 @@ TEST_CASE("kick with the right leg lifts the right foot above 0.4 m while the le
     CHECK(out > 0.3f);
     CHECK(top > 0.4f);
     CHECK(ankleTravel(J, LeftAnkle) < 0.02f);
+}
+
+TEST_CASE("a front kick steps into the kick with the support foot and lands in front (real kicks step)") {
+    for (uint32_t seed : {1u, 2u, 3u}) {
+        CAPTURE(seed);
+        Motion m = make("kick", seed).motion;  // the right leg kicks by default
+        auto J = motionJointPositions(m);
+        int peak = 0;
+        for (int f = 0; f < static_cast<int>(J.size()); ++f)
+            if (J[f][RightAnkle].y > J[peak][RightAnkle].y) peak = f;
+        // The support (left) foot has stepped forward by the time the kicking foot is at its top.
+        CHECK(J[peak][LeftAnkle].z - J[0][LeftAnkle].z > 0.2f);
+        // The kicking foot lands ahead of where it started, and the body ends forward.
+        CHECK(J.back()[RightAnkle].z - J[0][RightAnkle].z > 0.2f);
+        CHECK(m.frames.back().root.z - m.frames[0].root.z > 0.3f);
+        // Steps the gait figures see: the step in, the kick, the close.
+        CHECK(metrics::stepFrames(m, J).size() >= 3);
+        // Knee at the back-swing: real kicks bend it 82-97 deg (it was 118).
+        float knee = 0.0f;
+        for (const auto& j : J) {
+            vec3 a = j[RightHip] - j[RightKnee], b = j[RightAnkle] - j[RightKnee];
+            knee = std::max(knee, 180.0f - rad2deg(std::acos(std::clamp(glm::dot(a, b) / (glm::length(a) * glm::length(b)), -1.0f, 1.0f))));
+        }
+        CHECK(knee > 75.0f);
+        CHECK(knee < 105.0f);
+    }
 }
 
 TEST_CASE("squat lowers the pelvis by more than 0.3 m count times, heels staying down") {

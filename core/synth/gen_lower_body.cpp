@@ -694,6 +694,127 @@ void genBalance(GenContext& c, Motion& m) {
     q.finish(m);
 }
 
+// Arms of a kick key: the kicking side's arm and the other one, chest-frame directions.
+void kickArms(BodyAngles& b, Side k, vec3 kDir, float kElbow, vec3 oDir, float oElbow) {
+    float ks = sideSign(k);
+    ArmAngles& ka = b.A(k);
+    ArmAngles& oa = b.A(other(k));
+    ka.relaxed = oa.relaxed = false;
+    ka.dir = vec3(ks * kDir.x, kDir.y, kDir.z);
+    ka.elbow = kElbow;
+    oa.dir = vec3(-ks * oDir.x, oDir.y, oDir.z);
+    oa.elbow = oElbow;
+}
+
+// A front kick as real ones are kicked (Bandai kick, CMU 10_0x soccer kicks): the body steps into
+// it with the support foot, the kicking thigh swings back with the knee bent (~95 deg), whips
+// through to a straight-knee extension with the trunk leaning back ~30 deg and the shoulders
+// turning against the hips, the arms out for balance (the kicking side's arm back, the other
+// forward across); then the kicking foot lands in front and the support foot closes up.
+void frontKickKeys(Seq& q, Side k, int n, float a, bool stepIn) {
+    Side sp = other(k);
+    float P = q.pace, ks = sideSign(k);
+    Variation& v = q.c.var;
+    // Seeded style: the length of the step in, the back-lift, the lean and the arm carriage.
+    const float stride = v.uniform(16.0f, 24.0f) * std::min(a, 1.15f);  // hip angle of the steps (deg)
+    const float backLift = v.uniform(88.0f, 100.0f);                       // knee at the back-swing
+    // Squeezed in after getting up (no room for the step): a smaller, quicker kick.
+    const float big = stepIn ? 1.0f : 0.75f;
+    const float lean = v.uniform(-22.0f, -17.0f) * std::min(a, 1.1f) * big;
+    const float armOut = v.uniform(0.0f, 1.0f);
+    // The step in: the support foot goes forward, the kicking leg trails with its heel up.
+    BodyAngles lift = stepLift(sp, 36.0f, 55.0f);
+    lift.pitch = 3.0f;
+    lift.L(k).knee = 10.0f;
+    kickArms(lift, k, vec3(0.15f, -0.85f, 0.45f), 30.0f, vec3(0.2f, -0.9f, -0.35f), 20.0f);
+    if (stepIn) q.add(0.2f * P, vary(q, lift), sole(k), Ease::In);
+    BodyAngles plant = standAngles();
+    plant.pitch = 2.0f;
+    plant.L(sp).hip = stride;
+    plant.L(sp).knee = 14.0f;
+    plant.L(k).hip = -stride;
+    plant.L(k).knee = 16.0f;
+    plant.L(k).footPitch = -20.0f;  // on the ball, ready to swing
+    plant.yaw = -6.0f * ks;
+    kickArms(plant, k, vec3(0.2f, -0.7f, 0.55f), 35.0f, vec3(0.45f, -0.6f, -0.4f), 20.0f);
+    if (stepIn) q.add(0.18f * P, plant, kFeet, Ease::Out);
+    for (int i = 0; i < n; ++i) {
+        // Back-swing: the thigh behind, the knee bent, the other arm out and back.
+        BodyAngles back = standAngles();
+        back.pitch = 4.0f;
+        back.yaw = 10.0f * ks;
+        back.spineTwist = -20.0f * ks;  // wound up: the shoulders turn with the kicking hip going back
+        back.L(sp).abd = -3.0f;
+        // The body glides on over the planted foot through the kick (support thigh 10 deg ahead of
+        // the pelvis at the back-swing, -2 at the extension, -10 at the follow-through); hip
+        // flexion is relative to the pelvis, so it follows the trunk's pitch.
+        back.L(sp).hip = back.pitch + 10.0f;
+        back.L(sp).knee = 22.0f;
+        back.L(k).flat = false;
+        back.L(k).hip = i == 0 && stepIn ? -22.0f : 10.0f;  // from the stance (or a re-chamber): a shorter back-lift
+        back.L(k).knee = backLift;
+        back.L(k).ankle = -30.0f;
+        kickArms(back, k, vec3(0.05f, -0.45f, 0.85f), 40.0f, vec3(0.8f + 0.2f * armOut, 0.05f + 0.2f * armOut, -0.5f), 25.0f);
+        q.add((i == 0 ? 0.26f : 0.28f) * P, vary(q, back), sole(sp), Ease::MinJerk);
+        // The thigh drives through, the knee still bent: the swing accelerates into the extension.
+        BodyAngles ch = back;
+        ch.pitch = -4.0f;
+        ch.yaw = 0.0f;
+        ch.spineTwist = 8.0f * ks;
+        ch.L(sp).hip = ch.pitch + 4.0f;
+        ch.L(sp).knee = 16.0f;
+        ch.L(k).hip = 50.0f;
+        ch.L(k).knee = 88.0f;  // the knee opens late, in one snap
+        ch.L(k).ankle = -30.0f;
+        kickArms(ch, k, vec3(0.4f, -0.5f, 0.2f), 35.0f, vec3(0.6f, 0.05f, 0.3f), 30.0f);
+        q.add(0.22f * P, ch, sole(sp), Ease::In);
+        // Extension: the foot ~1 m up at full speed, the trunk back, the shoulders against the hips.
+        BodyAngles ex = standAngles();
+        ex.pitch = lean;
+        ex.spineFlex = -12.0f;
+        ex.neckFlex = 14.0f;  // the eyes stay on the target
+        ex.yaw = -22.0f * ks * a;
+        ex.spineTwist = 46.0f * ks * a;
+        ex.L(sp).abd = -3.0f;
+        ex.L(sp).hip = ex.pitch - 2.0f;  // at 6 deg the pelvis slid 20 cm back behind the foot
+        ex.L(sp).knee = 8.0f;
+        ex.L(k).flat = false;
+        ex.L(k).hip = std::min(112.0f * a, 118.0f) * big;
+        ex.L(k).knee = 4.0f;
+        ex.L(k).ankle = -35.0f;
+        kickArms(ex, k, vec3(0.6f, -0.4f - 0.15f * armOut, -0.7f), 30.0f, vec3(0.3f, -0.05f + 0.15f * armOut, 0.9f), 40.0f);
+        q.add(0.16f * P, ex, sole(sp), Ease::Out);
+        q.hold(0.05f * P);
+        if (i + 1 < n) continue;
+        // Follow through and land in front; the support foot, now behind on its ball, closes up.
+        BodyAngles fall = ex;
+        fall.pitch = -6.0f;
+        fall.spineFlex = -4.0f;
+        fall.neckFlex = 6.0f;
+        fall.yaw = -8.0f * ks;
+        fall.spineTwist = 12.0f * ks;
+        fall.L(sp).hip = fall.pitch - 10.0f;
+        fall.L(sp).knee = 14.0f;
+        fall.L(k).hip = 45.0f;
+        fall.L(k).knee = 40.0f;
+        fall.L(k).ankle = -10.0f;
+        kickArms(fall, k, vec3(0.45f, -0.6f, -0.45f), 30.0f, vec3(0.25f, -0.5f, 0.6f), 35.0f);
+        q.add(0.2f * P, fall, sole(sp), Ease::MinJerk);
+        BodyAngles land = standAngles();
+        land.pitch = 2.0f;
+        land.L(k).hip = 0.8f * stride;
+        land.L(k).knee = 16.0f;
+        land.L(sp).hip = -0.8f * stride;
+        land.L(sp).knee = 12.0f;
+        land.L(sp).footPitch = -18.0f;
+        kickArms(land, k, vec3(0.3f, -0.8f, -0.3f), 25.0f, vec3(0.2f, -0.8f, 0.35f), 25.0f);
+        q.add(0.18f * P, land, kFeet, Ease::Out);
+        BodyAngles close = stepLift(sp, 18.0f, 38.0f);
+        close.L(k).knee = 8.0f;
+        q.add(0.18f * P, close, sole(k), Ease::MinJerk);
+    }
+}
+
 void genKick(GenContext& c, Motion& m) {
     Seq q(c);
     standFirst(q);
@@ -701,13 +822,24 @@ void genKick(GenContext& c, Motion& m) {
     bool sideKick = dir && (*dir == Direction::Left || *dir == Direction::Right);
     Side def = sideKick ? (*dir == Direction::Left ? kL : kR) : kR;
     Side k = sideOr(c, def), sp = other(k);
-    const float per = 1.2f;
+    const float per = sideKick ? 1.2f : 0.72f;
+    const float extra = sideKick ? 0.3f : 0.9f;  // the side kick's weight shift; the front kick's step in, landing and close
     int n = c.spec.params.count ? std::clamp(*c.spec.params.count, 1, 50)
-                                : std::max(1, static_cast<int>(std::floor((q.remaining() - 0.5f) / (per * q.pace))));
+                                : std::max(1, static_cast<int>(std::floor((q.remaining() - 0.5f - extra) / (per * q.pace))));
     n = std::min(n, 1 + static_cast<int>(c.duration / 1.0f));
-    q.pace = q.fit(n * per + 0.3f);
+    // The front kick's step in needs 0.38 s (at pace 1); without the room (a kick after getting
+    // up from the floor), it kicks from the stance rather than squeezing everything in.
+    const bool stepIn = !sideKick && q.remaining() - 0.2f >= 0.85f * (n * per + extra) * q.pace;
+    q.pace = q.fit(n * per + extra - (sideKick || stepIn ? 0.0f : 0.38f), 0.2f);
     float a = std::clamp(q.amp, 0.6f, 1.25f);
     float P = q.pace;
+    if (!sideKick) {
+        frontKickKeys(q, k, n, a, stepIn);
+        q.add(0.2f * P, vary(q, standAngles(), 0.5f), kFeet, Ease::MinJerk);
+        q.kt.smoothing = 0.035f;  // keep the snap of the extension
+        q.finish(m);
+        return;
+    }
     BodyAngles prep = standAngles();
     prep.L(sp).abd = -3.0f;
     prep.L(k).abd = 7.0f;
@@ -720,53 +852,20 @@ void genKick(GenContext& c, Motion& m) {
         ch.L(sp).hip = 6.0f;
         ch.L(k).flat = false;
         BodyAngles ex = ch;
-        if (!sideKick) {
-            // Real front kicks: the trunk leans back ~33 deg, the pelvis turns the kicking hip
-            // forward while the shoulders turn against it (~44 deg of twist), the foot reaches
-            // ~1 m; the arms go out for balance, the kicking side's arm back.
-            float ks = sideSign(k);
-            ch.pitch = -10.0f;
-            ch.spineFlex = -4.0f;
-            ch.yaw = -10.0f * ks;
-            ch.spineTwist = 14.0f * ks;
-            ch.L(k).hip = std::min(96.0f * a, 112.0f);
-            ch.L(k).knee = 118.0f;
-            ch.L(k).ankle = -20.0f;
-            ex = ch;
-            ex.pitch = -20.0f * std::min(a, 1.1f);
-            ex.spineFlex = -12.0f;
-            ex.neckFlex = 14.0f;  // the eyes stay on the target
-            ex.yaw = -22.0f * ks * a;
-            ex.spineTwist = 38.0f * ks * a;  // the shoulders turn against the hips
-            ex.L(k).hip = std::min(112.0f * a, 118.0f);
-            ex.L(k).knee = 4.0f;
-            ex.L(k).ankle = -35.0f;
-            for (BodyAngles* b : {&ch, &ex}) {
-                float w = b == &ex ? 1.0f : 0.6f;
-                ArmAngles& ka = b->A(k);
-                ArmAngles& oa = b->A(sp);
-                ka.relaxed = oa.relaxed = false;
-                ka.dir = vec3(ks * 0.75f, -0.45f * w - 0.3f, -0.45f * w);  // out and back
-                ka.elbow = 30.0f;
-                oa.dir = vec3(-ks * 0.7f, -0.15f * w - 0.35f, 0.55f * w);  // out and forward
-                oa.elbow = 45.0f;
-            }
-        } else {
-            float away = sideSign(sp);  // lean towards the support side
-            ch.roll = 10.0f * away;
-            ch.L(k).hip = 60.0f;
-            ch.L(k).knee = 110.0f;
-            ch.L(k).abd = 30.0f;
-            ch.L(k).rot = 20.0f;
-            ch.L(k).ankle = -10.0f;
-            ex.roll = 24.0f * away * a;
-            ex.L(k).hip = 18.0f;
-            ex.L(k).knee = 6.0f;
-            ex.L(k).abd = 46.0f;
-            ex.L(k).rot = 15.0f;
-            ex.L(k).ankle = 5.0f;
-            ex.L(sp).abd = 4.0f;
-        }
+        float away = sideSign(sp);  // lean towards the support side
+        ch.roll = 10.0f * away;
+        ch.L(k).hip = 60.0f;
+        ch.L(k).knee = 110.0f;
+        ch.L(k).abd = 30.0f;
+        ch.L(k).rot = 20.0f;
+        ch.L(k).ankle = -10.0f;
+        ex.roll = 24.0f * away * a;
+        ex.L(k).hip = 18.0f;
+        ex.L(k).knee = 6.0f;
+        ex.L(k).abd = 46.0f;
+        ex.L(k).rot = 15.0f;
+        ex.L(k).ankle = 5.0f;
+        ex.L(sp).abd = 4.0f;
         ex.L(sp).knee = 10.0f;
         q.add(0.3f * P, vary(q, ch), sole(sp), Ease::MinJerk);
         q.add(0.14f * P, ex, sole(sp), Ease::Out);
