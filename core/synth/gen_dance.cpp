@@ -17,6 +17,13 @@ namespace {
 
 using anat::Dof;
 
+// The forward-back part of every arm figure, stretched: real dancers' wrists sweep 0.91-0.94 m
+// (ours 0.69-0.79 before).
+constexpr float kArmReach = 1.4f;
+// The hips' share of the twist (the shoulders turn 0.9 of it further the other way): with 0.55
+// a dance without a spin turned its pelvis 52-74 deg (real 93-118).
+constexpr float kHipTwist = 0.7f;
+
 // One foot move on one beat, in the body frame of the moment (x left, z forward), relative to
 // the foot that stays down: where the moving foot lands, how the body turns, how high it lifts.
 struct Move {
@@ -86,7 +93,7 @@ void genDance(GenContext& c, Motion& m) {
     // sweeping ~0.9 m: one foot move per beat at that slow tempo, each move carrying the body.
     const float beat = 60.0f / (v.uniform(66.0f, 74.0f) * speed);
     const float moveT = beat;                      // one foot move per beat
-    const float reach = v.uniform(1.6f, 1.8f);     // step size of this dancer (real: 0.38 m a step)
+    const float reach = v.uniform(1.8f, 2.0f);     // step size of this dancer (real: 0.38-0.39 m a step)
     const float flick = v.uniform(0.16f, 0.26f) * amp;  // the free foot reaches past its landing and back
     const float bounce = v.uniform(0.06f, 0.09f) * amp;  // real pelvis bob 5-18 cm
     const float twistAmp = v.uniform(50.0f, 60.0f) * amp;
@@ -135,7 +142,7 @@ void genDance(GenContext& c, Motion& m) {
         vec3 d = to - stance;
         if (glm::length(d) < 0.12f) to = stance + (glm::length(d) > 1e-4f ? d / glm::length(d) : vec3(0.12f, 0, 0)) * 0.12f;
         to.y = ankleH;
-        steps.push_back({fm, foot[fm], to, heading, h1, 1.6f * mv.lift * amp, 1.3f * mv.kick * amp});
+        steps.push_back({fm, foot[fm], to, heading, h1, (0.03f + 0.6f * mv.lift) * amp, 1.3f * mv.kick * amp});
         foot[fm] = to;
         heading = h1;
     }
@@ -198,14 +205,14 @@ void genDance(GenContext& c, Motion& m) {
         // yaw are alike, 88-118 deg, carried mostly by the turns); a side lean over the stance leg.
         float tw = twistAmp * on * std::sin(kPi * tb + v.phase * 2.0f * kPi);
         float lean = 6.0f * amp * on * std::sin(kPi * tb);
-        p.rot[Pelvis] = yawRotation(hd + deg2rad(0.55f * tw)) * glm::angleAxis(deg2rad(4.0f * on), vec3(1, 0, 0)) *
+        p.rot[Pelvis] = yawRotation(hd + deg2rad(kHipTwist * tw)) * glm::angleAxis(deg2rad(4.0f * on), vec3(1, 0, 0)) *
                         glm::angleAxis(deg2rad(0.3f * lean), vec3(0, 0, 1));
-        keys::pb::spine(p, 4.0f * on + 4.0f * on * std::cos(2.0f * kPi * phase), -lean, -1.3f * tw);
+        keys::pb::spine(p, 4.0f * on + 4.0f * on * std::cos(2.0f * kPi * phase), -lean, -(kHipTwist + 0.9f) * tw);
         keys::pb::neck(p, -2.0f + 6.0f * on * std::fabs(std::sin(kPi * tb)), 0.55f * tw, 0.5f * lean);
         for (int s = 0; s < 2; ++s) {
             Side sd = s == 0 ? Side::Left : Side::Right;
             // Knees point between the foot and the hips' heading, so crossing steps stay in the hip's range.
-            float kh = 0.5f * (fh[s] + hd + deg2rad(0.55f * tw));
+            float kh = 0.5f * (fh[s] + hd + deg2rad(kHipTwist * tw));
             vec3 kneeDir = yawRotation(kh) * vec3(0.25f * (s == 0 ? 1.0f : -1.0f), 0.0f, 1.0f);
             legIK(sk, p, sd, ank[s], kneeDir);
             setFootOrientation(p, sd, fh[s], pitch[s]);
@@ -219,6 +226,8 @@ void genDance(GenContext& c, Motion& m) {
             Side sd = s == 0 ? Side::Left : Side::Right;
             float lat = s == 0 ? 1.0f : -1.0f, sgn = (s == lead0) ? 1.0f : -1.0f;
             ArmShape a0 = armShape(motifs[phrase % 4], u2, sgn, lat), a1 = armShape(motifs[(phrase + 1) % 4], u2, sgn, lat);
+            a0.dir.z *= kArmReach;
+            a1.dir.z *= kArmReach;
             Pose pa = p, pb2 = p, pr = p;
             keys::pb::arm(pa, sd, a0.dir, a0.elbow, -lat * 35.0f, 10.0f);
             keys::pb::arm(pb2, sd, a1.dir, a1.elbow, -lat * 35.0f, 10.0f);
