@@ -34,20 +34,29 @@ using metrics::Figure;
 
 // The trials scripts/build_library.sh holds back from assets/mocap/cmu.mdb.
 const std::vector<std::string> kHeldBack = {"07_06", "131_11", "16_05", "118_10", "118_20"};
-const std::vector<std::string> kActions = {"walk", "run", "jog", "jump", "punch", "kick", "dance"};
+const std::vector<std::string> kActions = {"walk", "run", "jog", "jump", "punch", "kick", "dance", "wave", "bow", "raise_arm"};
 constexpr float kMargin = 0.15f;  // the real range is widened by 15% of its centre on both sides
 constexpr int kSeeds = 3;
 constexpr int kThinExtra = 3;     // in-database trials added per action short of independent clips
 
-// The action a description names (one of kActions), "" for none or for variants that are not the
-// plain action (backwards, sideways, hopping on one foot).
-std::string actionOfText(std::string d) {
+// The lower-case words of a description.
+std::set<std::string> wordsOf(std::string d) {
     for (char& c : d) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     for (char& c : d)
         if (!std::isalnum(static_cast<unsigned char>(c))) c = ' ';
     std::set<std::string> w;
     std::stringstream ss(d);
     for (std::string t; ss >> t;) w.insert(t);
+    return w;
+}
+
+bool isGesture(const std::string& action) { return action == "wave" || action == "bow" || action == "raise_arm"; }
+
+// The action a description names (one of kActions), "" for none or for variants that are not the
+// plain action (backwards, sideways, hopping on one foot). Gestures come last: a clip that also
+// walks or strikes is not a gesture standing still.
+std::string actionOfText(const std::string& d) {
+    std::set<std::string> w = wordsOf(d);
     auto has = [&](std::initializer_list<const char*> ws) {
         return std::any_of(ws.begin(), ws.end(), [&](const char* x) { return w.count(x) > 0; });
     };
@@ -59,7 +68,22 @@ std::string actionOfText(std::string d) {
     if (has({"run", "running"})) return "run";  // "run/jog" is a run
     if (has({"jog", "jogging"})) return "jog";
     if (has({"walk", "walking"})) return "walk";
+    if (has({"wave", "waves", "waving"})) return "wave";
+    if (has({"bow", "bows", "bowing"})) return "bow";
+    if (has({"raise", "raises", "raising"}) && has({"hand", "hands", "arm", "arms"})) return "raise_arm";
     return "";
+}
+
+// The side and direction a description names ("wave the right hand", "raise up the left hand"),
+// so ours is generated with the same ones and the free parts are the same.
+ActionParams paramsOfText(const std::string& d) {
+    std::set<std::string> w = wordsOf(d);
+    ActionParams p;
+    if (w.count("both")) p.side = Side::Both;
+    else if (w.count("left")) p.side = Side::Left;
+    else if (w.count("right")) p.side = Side::Right;
+    if (w.count("up")) p.direction = Direction::Up;
+    return p;
 }
 
 // Columns of a tab-separated table with a header, by the first column.
@@ -85,16 +109,25 @@ std::map<std::string, std::string> tsvColumn(const fs::path& p, const std::strin
 
 struct RealClip {
     std::string name, action;
+    ActionParams params;
     metrics::Figures fig;
     bool inDatabase = false;  // a trial the committed database holds (the mocap model may play it)
 };
 
 bool isGait(const std::string& action) { return action == "walk" || action == "run" || action == "jog"; }
 
-PartSet freePartsOf(const std::string& action) {
+PartSet freePartsOf(const std::string& action, std::optional<Side> side) {
     const ActionInfo* info = actionCatalog().find(action);
     if (!info) return 0;
-    return kAllParts & ~actionCatalog().partsFor(*info, std::nullopt);
+    return kAllParts & ~actionCatalog().partsFor(*info, side);
+}
+
+// The figures of one clip; the gesture figures only in the gesture tables.
+metrics::Figures figuresOf(const Motion& m, const std::string& action, const ActionParams& params) {
+    metrics::Figures f = metrics::measureNaturalness(m, freePartsOf(action, params.side), isGait(action));
+    if (!isGesture(action))
+        for (Figure g : {Figure::FreeWrist, Figure::HeadTravel, Figure::PelvisSway}) f[static_cast<int>(g)] = NAN;
+    return f;
 }
 
 // Real clips of `dir` (recursive .bvh/.amc); `only`: trial stems to keep (empty = all); `skip`:
@@ -128,7 +161,8 @@ void collectReal(const fs::path& dir, const std::vector<std::string>& only, std:
             std::printf("  %s: not imported: %s\n", p.filename().string().c_str(), m.message().c_str());
             continue;
         }
-        out.push_back({stem, action, metrics::measureNaturalness(*m, freePartsOf(action), isGait(action)), inDatabase});
+        ActionParams params = paramsOfText(text);
+        out.push_back({stem, action, params, figuresOf(*m, action, params), inDatabase});
     }
 }
 
@@ -148,10 +182,12 @@ struct Ours {
     int seeds = 0;
 };
 
-Ours measureOurs(const model::MotionModel& mdl, const std::string& action, const std::map<int, metrics::FigureRange>& ranges) {
+Ours measureOurs(const model::MotionModel& mdl, const std::string& action, const ActionParams& params,
+                 const std::map<int, metrics::FigureRange>& ranges) {
     Ours o;
     ActionSpec spec;
     spec.action = action;
+    spec.params = params;
     bool gait = isGait(action);
     std::array<double, metrics::kNumFigures> sum{};
     std::array<int, metrics::kNumFigures> cnt{};
@@ -165,7 +201,7 @@ Ours measureOurs(const model::MotionModel& mdl, const std::string& action, const
             o.note = out.message();
             return o;
         }
-        metrics::Figures f = metrics::measureNaturalness(out->motion, freePartsOf(action), gait);
+        metrics::Figures f = figuresOf(out->motion, action, params);
         for (int k = 0; k < metrics::kNumFigures; ++k) {
             if (!std::isfinite(f[k])) continue;
             sum[k] += f[k];
@@ -249,8 +285,13 @@ int runNaturalness(const std::vector<std::string>& dirs) {
             }
             ranges[k] = r;
         }
-        Ours p = proc ? measureOurs(*proc, action, ranges) : Ours{};
-        Ours m = moc ? measureOurs(*moc, action, ranges) : Ours{};
+        // Ours does what the first real clip does (its side and direction).
+        ActionParams params = mine.empty() ? ActionParams{} : mine.front()->params;
+        Ours p = proc ? measureOurs(*proc, action, params, ranges) : Ours{};
+        Ours m = moc ? measureOurs(*moc, action, params, ranges) : Ours{};
+        if (params.side || params.direction)
+            std::printf("  ours with the real clip's%s%s%s%s\n", params.side ? " side " : "", params.side ? sideName(*params.side) : "",
+                        params.direction ? " direction " : "", params.direction ? directionName(*params.direction) : "");
         if (!p.ran) std::printf("  procedural: %s\n", p.note.empty() ? "unavailable" : p.note.c_str());
         if (!m.ran) std::printf("  mocap: %s\n", m.note.empty() ? "unavailable" : m.note.c_str());
         std::printf("  %-13s %-7s %17s | %10s %4s | %10s %4s | %s\n", "figure", "unit", "real range", "procedural", "in", "mocap", "in",

@@ -19,6 +19,7 @@ constexpr FigureInfo kInfo[kNumFigures] = {
     {"shoulder_yaw", "deg", false, NAN},   {"arm_swing", "m", false, NAN},       {"knee_peak", "deg", false, NAN},
     {"foot_clear", "m", false, NAN},       {"free_motion", "cm", false, NAN},    {"angvel_p99", "deg/s", false, NAN},
     {"knee_step", "deg/fr", true, 20.0f},  {"foot_slide", "cm/fr", true, 0.5f},  {"penetration", "cm", true, 1.0f},
+    {"free_wrist", "cm", false, NAN},      {"head_travel", "cm", false, NAN},    {"pelvis_sway", "cm", false, NAN},
 };
 
 // Unwraps a sequence of angles (radians) so consecutive values differ by less than pi.
@@ -250,23 +251,33 @@ Figures measureNaturalness(const Motion& m, PartSet freeParts, bool steadyGait) 
 
     // Parts the action does not drive: how far their end joint travels relative to the pelvis
     // (the root itself: in the world), in the travel frame.
+    // 5-95% extent of a joint's path (the pelvis: in the world; others: relative to the pelvis).
+    auto extentOf = [&](int j, bool horizontalOnly) {
+        std::array<std::vector<float>, 3> c;
+        for (int f = 0; f < n; ++f) {
+            vec3 w = j == Pelvis ? P[f][Pelvis] - P[0][Pelvis] : P[f][j] - P[f][Pelvis];
+            vec3 t = inTravel(f, w);
+            for (int k = 0; k < 3; ++k) c[k].push_back(t[k]);
+        }
+        vec3 ext;
+        for (int k = 0; k < 3; ++k) ext[k] = percentile(c[k], 0.95f) - percentile(c[k], 0.05f);
+        if (horizontalOnly) ext.y = 0.0f;
+        return glm::length(ext);
+    };
     if (freeParts) {
-        float most = 0.0f;
+        float most = 0.0f, wrist = NAN;
         for (int pi = 0; pi < kNumParts; ++pi) {
             if (!(freeParts & (1u << pi))) continue;
-            int j = partEndJoint(static_cast<Part>(pi));
-            std::array<std::vector<float>, 3> c;
-            for (int f = 0; f < n; ++f) {
-                vec3 w = j == Pelvis ? P[f][Pelvis] - P[0][Pelvis] : P[f][j] - P[f][Pelvis];
-                vec3 t = inTravel(f, w);
-                for (int k = 0; k < 3; ++k) c[k].push_back(t[k]);
-            }
-            vec3 ext;
-            for (int k = 0; k < 3; ++k) ext[k] = percentile(c[k], 0.95f) - percentile(c[k], 0.05f);
-            most = std::max(most, glm::length(ext));
+            Part part = static_cast<Part>(pi);
+            float e = extentOf(partEndJoint(part), false);
+            most = std::max(most, e);
+            if (part == Part::LeftArm || part == Part::RightArm) wrist = std::isfinite(wrist) ? std::max(wrist, e) : e;
         }
         set(Figure::FreeMotion, 100.0f * most);
+        set(Figure::FreeWrist, 100.0f * wrist);
     }
+    set(Figure::HeadTravel, 100.0f * extentOf(Head, false));
+    set(Figure::PelvisSway, 100.0f * extentOf(Pelvis, true));
 
     // Joint angular speed (local rotations, every joint).
     std::vector<float> w;

@@ -32,6 +32,10 @@ enum class Figure : int {
     KneeStepMax,      // largest one-frame change of knee flexion, deg
     FootSlide,        // mean horizontal sole slide in (detected) contact, cm/frame
     Penetration,      // deepest sole point below the floor, cm
+    // Gestures (the bench prints them for wave, bow, raise_arm): the parts around the working arm.
+    FreeWrist,        // largest 5-95% path extent of a free arm's wrist relative to the pelvis, cm
+    HeadTravel,       // 5-95% path extent of the head relative to the pelvis, cm
+    PelvisSway,       // 5-95% horizontal extent of the pelvis in the world (weight shift, sway), cm
     Count
 };
 constexpr int kNumFigures = static_cast<int>(Figure::Count);
@@ -44,7 +48,8 @@ bool figureIsUpperBound(Figure f);
 
 using Figures = std::array<float, kNumFigures>;
 
-// `freeParts`: parts the action does not drive (bit i = Part(i)); 0 = FreeMotion is NaN.
+// `freeParts`: parts the action does not drive (bit i = Part(i)); 0 = FreeMotion is NaN, and
+// FreeWrist is NaN without a free arm.
 // Foot contacts are always detected from the motion (ignoring its flags), so real clips and ours
 // are judged alike. An empty or one-frame motion gives all NaN.
 // `steadyGait` (walks, runs, jogs): SpeedVariation only where the stride-average speed is within

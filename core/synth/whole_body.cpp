@@ -77,7 +77,12 @@ void addWholeBody(const Skeleton& sk, const Pose& start, const WholeBodyInput& i
 
     // Effort: how far the working effector is from its start (0..1), smoothed; its speed adds
     // the quick reactions (a kick's arms fly out with the leg).
-    std::vector<float> effort(n, 0.0f), speed(n, 0.0f);
+    // `outward`: how far out from its shoulder, horizontally, the working hand is where it works
+    // (0..1, over the frames of full effort): the chest turns towards a hand working in front or
+    // to the side, not under one raised overhead (real: the other wrist moves 5 cm in a wave,
+    // 3.7 cm when a hand goes up).
+    std::vector<float> effort(n, 0.0f), speed(n, 0.0f), out(n, 1.0f);
+    float outward = 1.0f;
     if (work >= 0) {
         int e = effectors[work];
         vec3 r0 = glm::inverse(m.frames[0].rot[Pelvis]) * (J[0][e] - J[0][Pelvis]);
@@ -85,14 +90,27 @@ void addWholeBody(const Skeleton& sk, const Pose& start, const WholeBodyInput& i
             vec3 r = glm::inverse(m.frames[f].rot[Pelvis]) * (J[f][e] - J[f][Pelvis]);
             effort[f] = std::clamp(glm::length(r - r0) / std::max(0.35f, 0.8f * ex[work]), 0.0f, 1.0f);
             if (f > 0) speed[f] = glm::length(J[f][e] - J[f - 1][e]) * fps;
+            if (work < 2) {
+                vec3 h = glm::inverse(m.frames[f].rot[Pelvis]) * (J[f][e] - J[f][sideJoint(workSide, LeftShoulder)]);
+                out[f] = std::clamp(std::hypot(h.x, h.z) / 0.3f, 0.0f, 1.0f);
+            }
         }
+
         speed[0] = speed[std::min(1, n - 1)];
         effort = smoothSignal(effort, static_cast<int>(0.12f * fps));
         speed = smoothSignal(speed, static_cast<int>(0.08f * fps));
         for (float& s : speed) s = std::clamp(s / 4.0f, 0.0f, 1.0f);
+        double os = 0.0;
+        int oc = 0;
+        for (int f = 0; f < n; ++f)
+            if (effort[f] > 0.8f) os += out[f], ++oc;
+        if (oc) outward = static_cast<float>(os / oc);
     }
 
-    const float a = std::clamp(in.amp, 0.6f, 1.4f);
+    // A gesture's idle parts vary little between performers (the real one-arm gestures: other
+    // wrist 4-6 cm, head 2-3.5 cm, pelvis 1.5-2 cm): a third of the seeded amplitude spread; a kick's
+    // balance reaction keeps all of it.
+    const float a = legAction ? std::clamp(in.amp, 0.6f, 1.4f) : 1.0f + 0.3f * (std::clamp(in.amp, 0.6f, 1.4f) - 1.0f);
     const float breathP = 3.6f + 1.2f * std::fabs(std::sin(7.1f * in.phase + 1.0f));
     const float swayP = 5.5f + 2.0f * std::fabs(std::sin(3.3f * in.phase + 0.4f));
     const bool standing = in.posture == Posture::Standing;
@@ -118,9 +136,9 @@ void addWholeBody(const Skeleton& sk, const Pose& start, const WholeBodyInput& i
 
         if (spineFree) {
             // Seeded posture: some performers stand a little more upright or slumped.
-            float flex = -0.8f * b + 1.2f * sway2 * a + 2.5f * in.lean * in0;
+            float flex = -0.8f * b + 1.2f * sway2 * a + 1.0f * in.lean * in0;
             float lat = ws * 1.0f * sway * a - ws * (work >= 0 && !legAction ? 2.0f * e * (0.8f + 0.4f * in.lean) : 0.0f);
-            float rot = ws * (work >= 0 ? (legAction ? -6.0f : 5.0f) * e : 0.0f) * a;
+            float rot = ws * (work >= 0 ? (legAction ? -6.0f * e : 3.5f * e * outward) : 0.0f) * a;
             if (legAction) flex -= 4.0f * e;  // the trunk counters a kick
             p.rot[Spine1] = normalizeSafe(p.rot[Spine1] * anat::joint3(Spine1, 0.4f * flex, 0.0f, 0.3f * rot) *
                                           anat::rot(Spine1, Dof::LateralBend, 0.4f * lat));
@@ -130,7 +148,7 @@ void addWholeBody(const Skeleton& sk, const Pose& start, const WholeBodyInput& i
                                           anat::rot(Spine3, Dof::LateralBend, 0.3f * lat));
         }
         if (headFree) {
-            float yaw = ws * 1.5f * sway2 * a, pitch = 0.6f * b - 2.0f * in.lean * in0;
+            float yaw = ws * 1.5f * sway2 * a, pitch = 0.6f * b - 1.0f * in.lean * in0;
             if (target && !legAction) {
                 // Look part of the way towards the working hand.
                 auto jp = jointPositions(sk, p);
@@ -138,8 +156,9 @@ void addWholeBody(const Skeleton& sk, const Pose& start, const WholeBodyInput& i
                 vec3 d = glm::inverse(gr[Neck]) * (*target - jp[Head]);
                 float wantYaw = rad2deg(std::atan2(d.x, std::max(d.z, 0.05f)));
                 float wantPitch = rad2deg(std::atan2(d.y, std::sqrt(d.x * d.x + d.z * d.z)));
-                yaw += std::clamp(0.35f * wantYaw, -25.0f, 25.0f) * e;
-                pitch -= std::clamp(0.3f * wantPitch, -15.0f, 20.0f) * e;
+                yaw += std::clamp(0.28f * wantYaw, -25.0f, 25.0f) * e;
+                // A hand raised overhead (not out in front) draws the eyes up a little more.
+                pitch -= std::clamp((0.3f + 0.07f * (1.0f - outward)) * wantPitch, -15.0f, 30.0f) * e;
             }
             p.rot[Neck] = normalizeSafe(p.rot[Neck] * anat::joint3(Neck, 0.5f * pitch, 0.0f, 0.5f * yaw));
             p.rot[Head] = normalizeSafe(p.rot[Head] * anat::joint3(Head, 0.5f * pitch, 0.0f, 0.5f * yaw));
@@ -150,9 +169,10 @@ void addWholeBody(const Skeleton& sk, const Pose& start, const WholeBodyInput& i
             int sh = sideJoint(sd, LeftShoulder), el = sh + 2;
             // Reacting arm: away from the body and bent with the effort (for balance when the
             // legs work), plus a slow pendulum with the sway.
-            float abd = (legAction ? 22.0f * std::max(e, sp) + 6.0f * sp : 3.5f * e) * a + 1.0f * sway;
-            float fwd = (legAction ? 8.0f * e : 3.0f * e) * a + 1.5f * sway2;
-            float bend = (legAction ? 20.0f : 8.0f) * e * a;
+            // A gesture's other arm only follows the trunk a little (real: 4-6 cm at the wrist).
+            float abd = (legAction ? 22.0f * std::max(e, sp) + 6.0f * sp : 0.8f * e) * a + (legAction ? 1.0f : 0.6f) * sway;
+            float fwd = (legAction ? 8.0f * e : 0.7f * e) * a + (legAction ? 1.5f : 0.8f) * sway2;
+            float bend = (legAction ? 20.0f * e : 1.0f * e + 12.0f * sp) * a;
             p.rot[sh] = normalizeSafe(glm::angleAxis(deg2rad(-fwd), vec3(1, 0, 0)) * p.rot[sh] * anat::rot(sh, Dof::Abduction, abd));
             p.rot[el] = normalizeSafe(p.rot[el] * anat::rot(el, Dof::Flexion, bend));
             p.rot[sh] = anat::clampToLimits(sh, p.rot[sh]);
@@ -162,8 +182,9 @@ void addWholeBody(const Skeleton& sk, const Pose& start, const WholeBodyInput& i
             // Weight shift towards the working side and a slow sway; the feet stay where they are.
             vec3 lat = g0[Pelvis] * vec3(1, 0, 0);
             vec3 fwdDir = g0[Pelvis] * vec3(0, 0, 1);
-            float shift = ((work >= 0 ? ws * 0.034f * e * (0.8f + 0.3f * in.lean) : 0.0f) + ws * 0.010f * sway * a) * in0;
-            float fore = 0.006f * sway2 * a;
+            // Real standing gestures move the pelvis 1.5-2 cm (wave, raise a hand).
+            float shift = ((work >= 0 ? ws * 0.0152f * e * (0.9f + 0.15f * in.lean) : 0.0f) + ws * 0.00475f * sway * a) * in0;
+            float fore = 0.004f * sway2 * a;
             p.root = p.root + lat * shift + fwdDir * fore + vec3(0, (-0.003f * (1.0f + b) - 0.004f * e) * in0, 0);
             // The hip over the loaded foot rises, the other side drops (its knee unlocks).
             p.rot[Pelvis] = normalizeSafe(glm::angleAxis(deg2rad(0.6f * shift / 0.03f), g0[Pelvis] * vec3(0, 0, 1)) * p.rot[Pelvis]);
