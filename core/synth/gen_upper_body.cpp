@@ -119,7 +119,9 @@ void genLean(Kit& k, Motion& m) {
 }
 
 void genBow(Kit& k, Motion& m) {
-    float F = std::clamp(60.0f * k.amp, 25.0f, 90.0f);  // real bows: trunk ~34 deg from vertical
+    // Real bows: trunk ~34 deg from vertical, the head 50 cm from where it stood relative to the
+    // pelvis, the pelvis 6 cm back (Bandai bow); the spine's flexion reaches the chest only in part.
+    float F = std::clamp(72.0f * k.amp, 25.0f, 95.0f);
     Env env = gestureEnv(k, 0.75f, 0.9f);
     // Hold at the bottom about half a second, the rest of the time stays upright.
     float holdS = std::min(0.5f / k.tempo, 0.3f * env.window());
@@ -128,12 +130,12 @@ void genBow(Kit& k, Motion& m) {
     // The arms hang straight down from the shoulders (or, seeded, the hands clasp in front of the
     // thighs) instead of turning with the chest; the pelvis shifts back to balance the trunk.
     const bool clasp = k.c.var.uniform(0.0f, 1.0f) < 0.45f;
-    const float back = k.c.var.uniform(0.04f, 0.07f) * std::min(k.amp, 1.3f);
+    const float back = k.c.var.uniform(0.055f, 0.07f) * std::min(k.amp, 1.3f);
     k.run(m, [&](Body& b, float t) {
         float w = bow(t);
         b.pose().root.z -= back * w;
         b.spine(F * w, 0.0f, 0.0f);
-        b.head(14.0f * w, 0.0f, 0.0f);
+        b.head(16.0f * w, 0.0f, 0.0f);
         for (Side s : {Side::Left, Side::Right}) {
             vec3 sh = b.chestPoint(s, k.shoulder);
             vec3 target = sh + vec3(-0.04f * sideSign(s), -0.5f, 0.05f);
@@ -471,7 +473,8 @@ void punchSeries(Kit& k, Motion& m, const std::vector<Side>& order, float period
     const Side leadFoot = rearHand == Side::Right ? Side::Left : Side::Right;
     const float ls = sideSign(leadFoot);
     const float stepLen = k.c.var.uniform(0.30f, 0.40f) * std::clamp(k.amp, 0.8f, 1.2f);
-    const float sink = k.c.var.uniform(0.07f, 0.10f), driveSink = k.c.var.uniform(0.03f, 0.05f);
+    // Real punches bob the pelvis ~6 cm (Bandai jab): the drive sinks it 1-2.5 cm more.
+    const float sink = k.c.var.uniform(0.065f, 0.08f), driveSink = k.c.var.uniform(0.01f, 0.025f);
     const float blade = k.c.var.uniform(20.0f, 25.0f), hipTurn = k.c.var.uniform(34.0f, 40.0f) * k.amp;
     const float drive = k.c.var.uniform(0.06f, 0.09f);
     const Skeleton& sk = k.c.skel;
@@ -489,7 +492,7 @@ void punchSeries(Kit& k, Motion& m, const std::vector<Side>& order, float period
             Side s = order[static_cast<size_t>(i) % order.size()];
             x[s == Side::Right] = e;
             // The punching shoulder drives forward: real punches turn the trunk ~30 deg.
-            rot = -sideSign(s) * (boxing ? 16.0f : stance ? 20.0f : 26.0f) * k.amp * e;
+            rot = -sideSign(s) * (boxing ? 16.0f : 26.0f) * k.amp * e;
             flex = 4.0f * e;
             (s == rearHand ? eRear : eLead) = e;
         }
@@ -531,9 +534,10 @@ void punchSeries(Kit& k, Motion& m, const std::vector<Side>& order, float period
             b.palm(s, glm::mix(vec3(-1.0f, 0.0f, 0.0f), vec3(0.0f, -1.0f, 0.0f), e), w);
         }
         if (stance && order.size() == 1) {
-            // The other hand keeps its guard up by the chin (an optional part too).
+            // The other hand keeps its guard up by the jaw, close in (an optional part too): real
+            // punches move the free parts 41-53 cm, the guard coming up from the hip included.
             Side o = order.front() == Side::Right ? Side::Left : Side::Right;
-            b.arm(o, sweep(k.rest(o), k.pt(guard + vec3(0.0f, 0.02f, 0.0f)), w), mixDir(k.restP(o), vec3(0.5f, -1.0f, -0.2f), w));
+            b.arm(o, sweep(k.rest(o), k.pt(guard + vec3(-0.01f, -0.06f, -0.05f)), w), mixDir(k.restP(o), vec3(0.5f, -1.0f, -0.2f), w));
             b.palm(o, vec3(-1.0f, 0.0f, 0.0f), w);
         }
     });
