@@ -5,14 +5,19 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <vector>
 
 #include "core/metrics/metrics.h"
+#include "core/metrics/naturalness.h"
+#include "core/mocap/database.h"
 #include "core/motion/kinematics.h"
 #include "core/plan/catalog.h"
 #include "core/rig/anatomy.h"
 #include "core/rig/joint_rate.h"
 #include "core/synth/synth.h"
+#include "support.h"
 #include "synth_checks.h"
 
 using namespace mar;
@@ -190,4 +195,68 @@ TEST_CASE("seeds choose a different posture, not only a different timing") {
     for (int a = 0; a < 3; ++a)
         for (int b = a + 1; b < 3; ++b) best = std::max(best, glm::length(mean[a] - mean[b]));
     CHECK(best > 0.01f);
+}
+
+namespace {
+
+// A one-arm gesture and the figures of its real Bandai capture (`bench --naturalness`): the other
+// wrist's path extent, the head's (both relative to the pelvis) and the pelvis' sway, cm.
+struct GestureRef {
+    const char* action;
+    Side side;
+    std::optional<Direction> dir;
+    const char* clip;  // ../shared/data/bvh
+    float wrist, head, sway;
+};
+const GestureRef kGestureRefs[] = {
+    {"wave", Side::Right, std::nullopt, "bandai2_wave-right-hand_normal_001.bvh", 5.12f, 2.44f, 1.95f},
+    {"raise_arm", Side::Left, Direction::Up, "bandai2_raise-up-left-hand_normal_001.bvh", 3.66f, 3.07f, 1.64f},
+};
+
+metrics::Figures gestureFigures(const Motion& m, const GestureRef& g) {
+    const ActionInfo* info = actionCatalog().find(g.action);
+    REQUIRE(info);
+    return metrics::measureNaturalness(m, kAllParts & ~actionCatalog().partsFor(*info, g.side));
+}
+
+float figureOf(const metrics::Figures& f, metrics::Figure k) { return f[static_cast<int>(k)]; }
+
+}  // namespace
+
+TEST_CASE("gestures: the free parts move within the real capture's range on seeds 1-3 (wave, raise a hand)") {
+    using metrics::Figure;
+    for (const GestureRef& g : kGestureRefs)
+        for (uint32_t seed = 1; seed <= 3; ++seed) {
+            CAPTURE(g.action);
+            CAPTURE(seed);
+            ActionSpec s = spec(g.action);
+            s.params.side = g.side;
+            s.params.direction = g.dir;
+            metrics::Figures f = gestureFigures(synthOrDie(s, seed), g);
+            // The bench's range: the real value widened by 15% either side.
+            for (auto [k, real] : {std::pair{Figure::FreeWrist, g.wrist}, {Figure::HeadTravel, g.head}, {Figure::PelvisSway, g.sway}}) {
+                CAPTURE(metrics::figureName(k));
+                CHECK(figureOf(f, k) >= 0.85f * real);
+                CHECK(figureOf(f, k) <= 1.15f * real);
+            }
+        }
+}
+
+TEST_CASE("gestures: the reference figures are those of the real Bandai clips") {
+    std::optional<std::filesystem::path> data;
+    if (const char* env = std::getenv("MARIONETTE_SHARED_DATA")) data = std::filesystem::path(env);
+    else data = test::sharedDataDir();
+    if (!data || !std::filesystem::is_regular_file(*data / "bvh" / kGestureRefs[0].clip)) {
+        MESSAGE("skipped: ../shared/data/bvh is absent (or set MARIONETTE_SHARED_DATA)");
+        return;
+    }
+    for (const GestureRef& g : kGestureRefs) {
+        CAPTURE(g.clip);
+        auto m = mocap::importLibraryClip(*data / "bvh" / g.clip);
+        REQUIRE(m);
+        metrics::Figures f = gestureFigures(*m, g);
+        CHECK(figureOf(f, metrics::Figure::FreeWrist) == doctest::Approx(g.wrist).epsilon(0.01));
+        CHECK(figureOf(f, metrics::Figure::HeadTravel) == doctest::Approx(g.head).epsilon(0.01));
+        CHECK(figureOf(f, metrics::Figure::PelvisSway) == doctest::Approx(g.sway).epsilon(0.01));
+    }
 }

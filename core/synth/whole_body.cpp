@@ -108,9 +108,9 @@ void addWholeBody(const Skeleton& sk, const Pose& start, const WholeBodyInput& i
     }
 
     // A gesture's idle parts vary little between performers (the real one-arm gestures: other
-    // wrist 4-6 cm, head 2-3.5 cm, pelvis 1.5-2 cm): a third of the seeded amplitude spread; a kick's
+    // wrist 4-6 cm, head 2-3.5 cm, pelvis 1.5-2 cm): a tenth of the seeded amplitude spread; a kick's
     // balance reaction keeps all of it.
-    const float a = legAction ? std::clamp(in.amp, 0.6f, 1.4f) : 1.0f + 0.3f * (std::clamp(in.amp, 0.6f, 1.4f) - 1.0f);
+    const float a = legAction ? std::clamp(in.amp, 0.6f, 1.4f) : 1.0f + 0.1f * (std::clamp(in.amp, 0.6f, 1.4f) - 1.0f);
     const float breathP = 3.6f + 1.2f * std::fabs(std::sin(7.1f * in.phase + 1.0f));
     const float swayP = 5.5f + 2.0f * std::fabs(std::sin(3.3f * in.phase + 0.4f));
     const bool standing = in.posture == Posture::Standing;
@@ -136,9 +136,9 @@ void addWholeBody(const Skeleton& sk, const Pose& start, const WholeBodyInput& i
 
         if (spineFree) {
             // Seeded posture: some performers stand a little more upright or slumped.
-            float flex = -0.8f * b + 1.2f * sway2 * a + 1.0f * in.lean * in0;
-            float lat = ws * 1.0f * sway * a - ws * (work >= 0 && !legAction ? 2.0f * e * (0.8f + 0.4f * in.lean) : 0.0f);
-            float rot = ws * (work >= 0 ? (legAction ? -6.0f * e : 3.5f * e * outward) : 0.0f) * a;
+            float flex = -0.8f * b + 1.2f * sway2 * a + 1.5f * in.lean * in0;
+            float lat = ws * 1.0f * sway * a + ws * (work >= 0 && !legAction ? 0.35f * e * (0.8f + 0.4f * in.lean) : 0.0f);
+            float rot = ws * (work >= 0 ? (legAction ? -6.0f * e : 3.2f * e * outward) : 0.0f) * a;
             if (legAction) flex -= 4.0f * e;  // the trunk counters a kick
             p.rot[Spine1] = normalizeSafe(p.rot[Spine1] * anat::joint3(Spine1, 0.4f * flex, 0.0f, 0.3f * rot) *
                                           anat::rot(Spine1, Dof::LateralBend, 0.4f * lat));
@@ -148,7 +148,7 @@ void addWholeBody(const Skeleton& sk, const Pose& start, const WholeBodyInput& i
                                           anat::rot(Spine3, Dof::LateralBend, 0.3f * lat));
         }
         if (headFree) {
-            float yaw = ws * 1.5f * sway2 * a, pitch = 0.6f * b - 1.0f * in.lean * in0;
+            float yaw = ws * 1.5f * sway2 * a, pitch = 0.6f * b - 3.4f * in.lean * in0;
             if (target && !legAction) {
                 // Look part of the way towards the working hand.
                 auto jp = jointPositions(sk, p);
@@ -156,9 +156,9 @@ void addWholeBody(const Skeleton& sk, const Pose& start, const WholeBodyInput& i
                 vec3 d = glm::inverse(gr[Neck]) * (*target - jp[Head]);
                 float wantYaw = rad2deg(std::atan2(d.x, std::max(d.z, 0.05f)));
                 float wantPitch = rad2deg(std::atan2(d.y, std::sqrt(d.x * d.x + d.z * d.z)));
-                yaw += std::clamp(0.28f * wantYaw, -25.0f, 25.0f) * e;
+                yaw += std::clamp(0.1f * wantYaw, -25.0f, 25.0f) * e;
                 // A hand raised overhead (not out in front) draws the eyes up a little more.
-                pitch -= std::clamp((0.3f + 0.07f * (1.0f - outward)) * wantPitch, -15.0f, 30.0f) * e;
+                pitch -= std::clamp((0.3f + 0.08f * (1.0f - outward)) * wantPitch, -15.0f, 30.0f) * e;
             }
             p.rot[Neck] = normalizeSafe(p.rot[Neck] * anat::joint3(Neck, 0.5f * pitch, 0.0f, 0.5f * yaw));
             p.rot[Head] = normalizeSafe(p.rot[Head] * anat::joint3(Head, 0.5f * pitch, 0.0f, 0.5f * yaw));
