@@ -68,6 +68,9 @@ void addWholeBody(const Skeleton& sk, const Pose& start, const WholeBodyInput& i
     const bool spineFree = !driven(Part::Spine);
     const bool headFree = !driven(Part::Head);
     const bool legAction = work >= 2;
+    // A working arm: its gesture's seeded lean is smaller and compensated at the neck (the real
+    // one-arm gestures keep the head within 2-3.5 cm of the pelvis).
+    const bool armWork = work >= 0 && !legAction;
     const Side workSide = work < 0 ? Side::Right : (work % 2 == 0 ? Side::Left : Side::Right);
     const float ws = sideSign(workSide);  // +1: working side is the left (+X)
     // Looking at the hand means nothing when it works at the head (salute, phone call).
@@ -109,8 +112,8 @@ void addWholeBody(const Skeleton& sk, const Pose& start, const WholeBodyInput& i
 
     // A gesture's idle parts vary little between performers (the real one-arm gestures: other
     // wrist 4-6 cm, head 2-3.5 cm, pelvis 1.5-2 cm): a tenth of the seeded amplitude spread; a kick's
-    // balance reaction keeps all of it.
-    const float a = legAction ? std::clamp(in.amp, 0.6f, 1.4f) : 1.0f + 0.1f * (std::clamp(in.amp, 0.6f, 1.4f) - 1.0f);
+    // balance reaction and an action without a working limb (a nod) keep all of it.
+    const float a = work < 0 || legAction ? std::clamp(in.amp, 0.6f, 1.4f) : 1.0f + 0.1f * (std::clamp(in.amp, 0.6f, 1.4f) - 1.0f);
     const float breathP = 3.6f + 1.2f * std::fabs(std::sin(7.1f * in.phase + 1.0f));
     const float swayP = 5.5f + 2.0f * std::fabs(std::sin(3.3f * in.phase + 0.4f));
     const bool standing = in.posture == Posture::Standing;
@@ -136,7 +139,7 @@ void addWholeBody(const Skeleton& sk, const Pose& start, const WholeBodyInput& i
 
         if (spineFree) {
             // Seeded posture: some performers stand a little more upright or slumped.
-            float flex = -0.8f * b + 1.2f * sway2 * a + 1.5f * in.lean * in0;
+            float flex = -0.8f * b + 1.2f * sway2 * a + (armWork ? 1.5f : 2.5f) * in.lean * in0;
             float lat = ws * 1.0f * sway * a + ws * (work >= 0 && !legAction ? 0.35f * e * (0.8f + 0.4f * in.lean) : 0.0f);
             float rot = ws * (work >= 0 ? (legAction ? -6.0f * e : 3.2f * e * outward) : 0.0f) * a;
             if (legAction) flex -= 4.0f * e;  // the trunk counters a kick
@@ -148,7 +151,7 @@ void addWholeBody(const Skeleton& sk, const Pose& start, const WholeBodyInput& i
                                           anat::rot(Spine3, Dof::LateralBend, 0.3f * lat));
         }
         if (headFree) {
-            float yaw = ws * 1.5f * sway2 * a, pitch = 0.6f * b - 3.4f * in.lean * in0;
+            float yaw = ws * 1.5f * sway2 * a, pitch = 0.6f * b - (armWork ? 3.4f : 2.0f) * in.lean * in0;
             if (target && !legAction) {
                 // Look part of the way towards the working hand.
                 auto jp = jointPositions(sk, p);
