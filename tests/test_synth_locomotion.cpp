@@ -233,8 +233,15 @@ TEST_CASE("procedural walk and run figures lie in the real range on every seed")
         CHECK(fig(r, Figure::KneePeak) <= 124.0f);
         CHECK(fig(r, Figure::FootClearance) >= 0.096f);
         CHECK(fig(r, Figure::FootClearance) <= 0.354f);
-        CHECK(fig(r, Figure::ArmSwing) >= 0.356f);
-        CHECK(fig(r, Figure::ArmSwing) <= 0.634f);
+        // Inside the real clips' own range now, not only through the margin (0.37 m on seeds 1 and 3).
+        CHECK(fig(r, Figure::ArmSwing) >= 0.43f);
+        CHECK(fig(r, Figure::ArmSwing) <= 0.56f);
+        CHECK(fig(r, Figure::ShoulderYaw) >= 13.1f);
+        CHECK(fig(r, Figure::ShoulderYaw) <= 27.6f);
+        // The swing knee folds to ~100 degrees, peaking later, so the joint-rate bound no longer lags
+        // its extension before the strike: 0.73 cm/frame on seed 1 against the widened real 0.71.
+        CHECK(fig(r, Figure::KneePeak) <= 110.0f);
+        CHECK(fig(r, Figure::FootSlide) <= 0.71f);
     }
 }
 

@@ -87,6 +87,7 @@ const GaitFieldInfo kGaitFields[] = {
     {"swingKnee", &GaitStyle::swingKnee, 0.0, 150.0}, {"pelvisYaw", &GaitStyle::pelvisYaw, 0.0, 30.0},
     {"shoulderYaw", &GaitStyle::shoulderYaw, 0.0, 30.0}, {"speedSurge", &GaitStyle::speedSurge, 0.0, 0.6},
     {"armBack", &GaitStyle::armBack, -30.0, 45.0},    {"strikeKnee", &GaitStyle::strikeKnee, 0.0, 45.0},
+    {"swingFoldPeak", &GaitStyle::swingFoldPeak, 0.0, 0.8},
 };
 const GaitFieldInfo* gaitField(const std::string& name) {
     for (const auto& f : kGaitFields)

@@ -276,7 +276,7 @@ void generateGait(GenContext& ctx, const GaitPlan& plan, Motion& m) {
                     a += back * (0.12f * liftBump(phi, 0.3f));
                 }
                 ankleT[s] = a;
-                swingFold[s] = liftBump(phi, flight ? 0.36f : 0.3f);
+                swingFold[s] = liftBump(phi, st.swingFoldPeak > 0.0f ? st.swingFoldPeak : flight ? 0.36f : 0.3f);
                 swingPhi[s] = phi;
                 pitch[s] = glm::mix(-st.toeOff, st.heelStrike, minJerk(phi)) + 12.0f * liftBump(phi) * (flight ? -0.5f : 0.6f);
                 footHead[s] = cur.heading + (nxt.heading - cur.heading) * e;
@@ -312,7 +312,10 @@ void generateGait(GenContext& ctx, const GaitPlan& plan, Motion& m) {
         // Transverse pelvis rotation with the legs: the hip of the leading leg forward.
         float yawOff = -deg2rad(st.pelvisYaw) * std::clamp(dz / std::max(stepLen, 0.2f), -1.0f, 1.0f) * activity *
                        (plan.dir == MoveDir::Forward ? 1.0f : 0.5f);
-        float list = std::clamp(deg2rad(3.0f) * (contact[0] ? -1.0f : 0.0f) + deg2rad(3.0f) * (contact[1] ? 1.0f : 0.0f), -0.06f, 0.06f) * activity;
+        // A run's list is smaller (2 degrees): it switches three times a stride (stance, flight,
+        // stance), and at 3 degrees it swayed the free head 12.8 cm (real runs: 4.8-11.5).
+        const float listDeg = flight ? 2.0f : 3.0f;
+        float list = std::clamp(deg2rad(listDeg) * (contact[0] ? -1.0f : 0.0f) + deg2rad(listDeg) * (contact[1] ? 1.0f : 0.0f), -0.06f, 0.06f) * activity;
         // Anterior pelvic tilt (~5-10 degrees in gait) keeps the trailing hip's extension in range.
         quat tilt = glm::angleAxis(deg2rad(0.6f * st.trunkLean + (flight ? 12.0f : 6.0f)) * moving, vec3(1, 0, 0)) *
                     glm::angleAxis(list, vec3(0, 0, 1));

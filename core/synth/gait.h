@@ -30,6 +30,10 @@ struct GaitStyle {
     float shoulderYaw = 6.0f;     // shoulder-line rotation amplitude, against the pelvis (deg)
     float speedSurge = 0.26f;     // root speed variation within a step (fraction of cruise, +/-)
     float armBack = 0.0f;         // arm swing centre behind the body (deg; runners swing further back)
+    // Where in the swing the knee fold peaks (0..1; 0 = 0.36 with a flight phase, else 0.3). A later
+    // peak leaves the knee more frames to extend before the strike: the joint-rate bound lagged a
+    // fast extension and the landing foot slid.
+    float swingFoldPeak = 0.0f;
     float strikeKnee = 4.0f;      // knee flexion a landing foot keeps at least (deg): the pelvis lowers to reach
     Side limpSide = Side::Right;
 };
