@@ -262,3 +262,31 @@ TEST_CASE("jog keeps its bounds and sits between walk and run in flight, knee li
         CHECK(meanElbowDeg(mj) < meanElbowDeg(mr));
     }
 }
+
+// A walk that starts at the foot of a stair descent walks on that floor: the synthesizer runs the
+// action on the start's own floor (its soles more than 10 cm below y = 0) instead of the gait and
+// the ground clamp lifting the body back to the upper floor (0.68 m in the first second).
+TEST_CASE("a walk after a stair descent stays on the lower floor") {
+    ActionSpec down = spec("climb_stairs");
+    down.params.direction = Direction::Down;
+    for (uint32_t seed : {1u, 2u, 3u}) {
+        CAPTURE(seed);
+        Motion d = synthOrDie(down, seed);
+        const float floorY = rig::lowestSole(d.skeleton, d.frames.back());
+        REQUIRE(floorY < -0.4f);
+        Motion w = synthOrDie(spec("walk"), seed, d.frames.back(), 3.0f);
+        const float y0 = w.frames.front().root.y;
+        CHECK(y0 == doctest::Approx(d.frames.back().root.y).epsilon(0.001));
+        float high = -1e9f, lowest = 1e9f;
+        for (const Pose& p : w.frames) {
+            high = std::max(high, p.root.y);
+            lowest = std::min(lowest, rig::lowestSole(w.skeleton, p));
+        }
+        // The pelvis stays at walking height over the lower floor (0.95 m standing), no climb.
+        CHECK(high - floorY < 0.96f);
+        CHECK(lowest > floorY - 0.01f);       // nothing sinks through the lower floor
+        CHECK(lowest < floorY + 0.01f);       // and the feet stand on it
+        vec3 travel = rootDelta(w);
+        CHECK(std::hypot(travel.x, travel.z) > 1.5f);  // still a walk
+    }
+}

@@ -96,6 +96,13 @@ Result<SynthOutput> synthesize(const SynthRequest& req) {
 
     const GroundFrame frame = GroundFrame::of(startW);
     Pose start = frame.toLocal(startW);
+    // A start standing well below the floor (the foot of a stair descent) is on its own floor: the
+    // generators and the ground clamp work at y = 0, so the action runs on a floor raised to y = 0
+    // and is lowered back at the end (the same 10 cm rule as the composer's rig::ownGround). Else a
+    // walk after "walk down the stairs" climbed back to the upper floor in its first second.
+    const float startSole = lowestSole(skel, start);
+    const float floorY = startSole < -0.10f ? startSole : 0.0f;
+    start.root.y -= floorY;
 
     GenContext ctx{req.spec, skel, start, classifyPosture(skel, start), duration,
                    static_cast<int>(std::lround(duration * kDefaultFps)) + 1, kDefaultFps, Variation(req.seed), {}};
@@ -166,7 +173,10 @@ Result<SynthOutput> synthesize(const SynthRequest& req) {
     }
     if (!ctx.belowFloor) clampToGround(m);
     if (ctx.onTreads) m.contacts = withTreads(detectContacts(m));
-    for (Pose& p : m.frames) p = frame.toWorld(p);
+    for (Pose& p : m.frames) {
+        p.root.y += floorY;
+        p = frame.toWorld(p);
+    }
     sanitize(m);
     if (!ctx.onTreads) m.contacts = detectContacts(m);
     SynthOutput out;
