@@ -157,7 +157,8 @@ TEST_CASE("the engine's gaits are the ones gaits.json in the source tree describ
     REQUIRE(run);
     CHECK(run->style.speed == 2.9f);
     CHECK(run->style.cadence == 170.0f);
-    CHECK(run->style.swingFrac == 0.7f);
+    CHECK(run->style.swingFrac == 0.685f);
+    CHECK(run->style.swingFoldPeak == 0.42f);  // read from the file (0 = the engine's default)
     // At unit speed with no jitter drawn the style is the preset's own.
     GaitPreset still = *run;
     still.speedJitter = still.armSwingJitter = -1.0f;
