@@ -233,8 +233,15 @@ TEST_CASE("procedural walk and run figures lie in the real range on every seed")
         CHECK(fig(r, Figure::KneePeak) <= 124.0f);
         CHECK(fig(r, Figure::FootClearance) >= 0.096f);
         CHECK(fig(r, Figure::FootClearance) <= 0.354f);
-        CHECK(fig(r, Figure::ArmSwing) >= 0.356f);
-        CHECK(fig(r, Figure::ArmSwing) <= 0.634f);
+        // Inside the real clips' own range now, not only through the margin (0.37 m on seeds 1 and 3).
+        CHECK(fig(r, Figure::ArmSwing) >= 0.43f);
+        CHECK(fig(r, Figure::ArmSwing) <= 0.56f);
+        CHECK(fig(r, Figure::ShoulderYaw) >= 13.1f);
+        CHECK(fig(r, Figure::ShoulderYaw) <= 27.6f);
+        // The swing knee folds to ~100 degrees, peaking later, so the joint-rate bound no longer lags
+        // its extension before the strike: 0.73 cm/frame on seed 1 against the widened real 0.71.
+        CHECK(fig(r, Figure::KneePeak) <= 110.0f);
+        CHECK(fig(r, Figure::FootSlide) <= 0.71f);
     }
 }
 
@@ -253,5 +260,33 @@ TEST_CASE("jog keeps its bounds and sits between walk and run in flight, knee li
         CHECK(fig(j, Figure::KneePeak) < fig(r, Figure::KneePeak) - 10.0f);
         CHECK(meanElbowDeg(mj) > meanElbowDeg(mw) + 10.0f);
         CHECK(meanElbowDeg(mj) < meanElbowDeg(mr));
+    }
+}
+
+// A walk that starts at the foot of a stair descent walks on that floor: the synthesizer runs the
+// action on the start's own floor (its soles more than 10 cm below y = 0) instead of the gait and
+// the ground clamp lifting the body back to the upper floor (0.68 m in the first second).
+TEST_CASE("a walk after a stair descent stays on the lower floor") {
+    ActionSpec down = spec("climb_stairs");
+    down.params.direction = Direction::Down;
+    for (uint32_t seed : {1u, 2u, 3u}) {
+        CAPTURE(seed);
+        Motion d = synthOrDie(down, seed);
+        const float floorY = rig::lowestSole(d.skeleton, d.frames.back());
+        REQUIRE(floorY < -0.4f);
+        Motion w = synthOrDie(spec("walk"), seed, d.frames.back(), 3.0f);
+        const float y0 = w.frames.front().root.y;
+        CHECK(y0 == doctest::Approx(d.frames.back().root.y).epsilon(0.001));
+        float high = -1e9f, lowest = 1e9f;
+        for (const Pose& p : w.frames) {
+            high = std::max(high, p.root.y);
+            lowest = std::min(lowest, rig::lowestSole(w.skeleton, p));
+        }
+        // The pelvis stays at walking height over the lower floor (0.95 m standing), no climb.
+        CHECK(high - floorY < 0.96f);
+        CHECK(lowest > floorY - 0.01f);       // nothing sinks through the lower floor
+        CHECK(lowest < floorY + 0.01f);       // and the feet stand on it
+        vec3 travel = rootDelta(w);
+        CHECK(std::hypot(travel.x, travel.z) > 1.5f);  // still a walk
     }
 }
