@@ -492,16 +492,21 @@ int cmdBench(const ArgList& argv) {
         Motion one = demoMotion(1.0f / 30.0f);
         (void)writeMotionFile(one, tmp / "one.json");
         const std::string self = fs::read_symlink("/proc/self/exe").string();
-        auto run = [&](const std::string& cmd) {
-            return medianMs(std::max(3, reps / 5), [&] { (void)!std::system((self + " " + cmd + " > /dev/null 2>&1").c_str()); });
-        };
-        double help = run("--help");
-        double exportMs = run("export " + (tmp / "one.json").string() + " -o " + (tmp / "one.glb").string());
-        double renderMs = run("render " + (tmp / "one.json").string() + " -o " + (tmp / "one.png").string());
-        std::printf("  command: --help                 %8.1f ms\n", help);
-        std::printf("  command: export 1 frame to glb  %8.1f ms  (goal < 150: %s)\n", exportMs, exportMs < 150 ? "met" : "NOT met");
-        goals.add("start-up: export 1 frame to glb (whole command)", fmt("%.0f ms", exportMs), "< 150 ms", exportMs < 150);
-        std::printf("  command: render 1 frame 640x480 %8.1f ms  (goal < 400: %s)\n", renderMs, renderMs < 400 ? "met" : "NOT met");
+        // Whole child processes: wall time, and their CPU time (on a shared machine the wall time
+        // mostly measures the wait for a core; the CPU time is what the command costs).
+        const int n = std::max(3, reps / 5);
+        ChildRun help = medianChild(n, {self, "--help"});
+        ChildRun exp = medianChild(n, {self, "export", (tmp / "one.json").string(), "-o", (tmp / "one.glb").string()});
+        ChildRun ren = medianChild(n, {self, "render", (tmp / "one.json").string(), "-o", (tmp / "one.png").string()});
+        double load[1] = {-1};
+        if (getloadavg(load, 1) < 1) load[0] = -1;
+        std::printf("  command: --help                 %8.1f ms  (CPU %5.1f ms)\n", help.ms, help.cpuMs);
+        std::printf("  command: export 1 frame to glb  %8.1f ms  (CPU %5.1f ms; goal < 150: %s; load average %.2f)\n", exp.ms, exp.cpuMs,
+                    exp.ms < 150 ? "met" : exp.cpuMs < 150 ? "met in CPU time only" : "NOT met", load[0]);
+        goals.add("start-up: export 1 frame to glb (whole command)", fmt("%.0f ms", exp.ms) + fmt(" (CPU %.0f ms)", exp.cpuMs), "< 150 ms",
+                  exp.ms < 150);
+        std::printf("  command: render 1 frame 640x480 %8.1f ms  (CPU %5.1f ms; goal < 400: %s)\n", ren.ms, ren.cpuMs,
+                    ren.ms < 400 ? "met" : ren.cpuMs < 400 ? "met in CPU time only" : "NOT met");
         std::error_code ec;
         fs::remove_all(tmp, ec);
     }
