@@ -39,7 +39,9 @@ int runMocapReference(const std::string& dir);
 
 // `bench --naturalness [DIR...]` (bench/naturalness.cpp): real clips against both models, per
 // action, figure by figure. No DIR: ../shared/data (or $MARIONETTE_SHARED_DATA) bvh/ and the
-// held-back CMU trials; skipped with a message (exit 0) when absent.
-int runNaturalness(const std::vector<std::string>& dirs);
+// held-back CMU trials; skipped with a message (exit 0) when absent. `perSeed`: each seed's value
+// next to the mean (out of range marked), so a failing seed is named; `actions`: only these
+// (empty = all).
+int runNaturalness(const std::vector<std::string>& dirs, bool perSeed = false, const std::vector<std::string>& actions = {});
 
 }  // namespace mar::app

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <random>
+#include <sstream>
 #include <thread>
 
 #include "app/cli.h"
@@ -377,6 +378,8 @@ const std::vector<OptionSpec> kBenchOptions = {
     {"--timeline", false, "timeline composition figures only (cold, after one edit, 1/5/10 minute timelines)"},
     {"--mocap", true, "reference figures (speed, cadence, bob, wave rate, part activity) of the BVH files in a folder"},
     {"--naturalness", false, "naturalness figures, real clips (DIR... or ../shared/data) against both models, per action"},
+    {"--per-seed", false, "with --naturalness: every seed's value next to the mean, '!' when out of the real range"},
+    {"--action", true, "with --naturalness: only these actions, comma-separated (walk,run,jog,jump,punch,kick,dance,...)"},
     {"--semantics", false, "semantic checker: calibration on real captures, pass rate per category of the test set"},
     {"--seeds", true, "with --semantics: seeds, comma-separated (default 1,2,3)"},
     {"--every", true, "with --semantics: run every n-th case (default 1)"},
@@ -425,7 +428,15 @@ int cmdBench(const ArgList& argv) {
         std::printf("usage: marionette bench [--quick] | --naturalness [DIR...] | ...\nPrints median timings of the hot paths.\n\n%s", formatOptions(kBenchOptions).c_str());
         return 0;
     }
-    if (args->has("--naturalness")) return runNaturalness(args->positional);
+    if (args->has("--naturalness")) {
+        std::vector<std::string> actions;
+        if (auto a = args->get("--action")) {
+            std::stringstream ss(*a);
+            for (std::string x; std::getline(ss, x, ',');)
+                if (!x.empty()) actions.push_back(x);
+        }
+        return runNaturalness(args->positional, args->has("--per-seed"), actions);
+    }
     if (!args->positional.empty()) return fail("bench takes no positional arguments (except --naturalness DIR...)");
     if (args->has("--semantics")) return semanticsBench(*args);
     if (auto p = args->get("--prompts")) return runPromptCoverage(*p);

@@ -180,6 +180,8 @@ struct Ours {
     metrics::Figures mean{};
     std::array<int, metrics::kNumFigures> inCount{};
     int seeds = 0;
+    std::vector<metrics::Figures> each;                       // per seed
+    std::vector<std::array<bool, metrics::kNumFigures>> in;  // per seed: inside the real range
 };
 
 Ours measureOurs(const model::MotionModel& mdl, const std::string& action, const ActionParams& params,
@@ -202,14 +204,17 @@ Ours measureOurs(const model::MotionModel& mdl, const std::string& action, const
             return o;
         }
         metrics::Figures f = figuresOf(out->motion, action, params);
+        std::array<bool, metrics::kNumFigures> in{};
         for (int k = 0; k < metrics::kNumFigures; ++k) {
             if (!std::isfinite(f[k])) continue;
             sum[k] += f[k];
             ++cnt[k];
             auto it = ranges.find(k);
-            if (metrics::figureInRange(static_cast<Figure>(k), f[k], it == ranges.end() ? metrics::FigureRange{} : it->second, kMargin))
-                ++o.inCount[k];
+            in[k] = metrics::figureInRange(static_cast<Figure>(k), f[k], it == ranges.end() ? metrics::FigureRange{} : it->second, kMargin);
+            if (in[k]) ++o.inCount[k];
         }
+        o.each.push_back(f);
+        o.in.push_back(in);
         ++o.seeds;
     }
     for (int k = 0; k < metrics::kNumFigures; ++k) o.mean[k] = cnt[k] ? static_cast<float>(sum[k] / cnt[k]) : NAN;
@@ -219,7 +224,7 @@ Ours measureOurs(const model::MotionModel& mdl, const std::string& action, const
 
 }  // namespace
 
-int runNaturalness(const std::vector<std::string>& dirs) {
+int runNaturalness(const std::vector<std::string>& dirs, bool perSeed, const std::vector<std::string>& only) {
     std::vector<RealClip> real;
     if (dirs.empty()) {
         fs::path data;
@@ -234,14 +239,17 @@ int runNaturalness(const std::vector<std::string>& dirs) {
         std::printf("real clips: %s/bvh (all) and %s/cmu (held-back trials only: ", data.string().c_str(), data.string().c_str());
         for (size_t i = 0; i < kHeldBack.size(); ++i) std::printf("%s%s", i ? " " : "", kHeldBack[i].c_str());
         std::printf(")\n");
-        if (fs::is_directory(data / "bvh", ec)) collectReal(data / "bvh", {}, real);
+        const std::set<std::string> want(only.begin(), only.end());  // empty = every action
+        if (fs::is_directory(data / "bvh", ec)) collectReal(data / "bvh", {}, real, {}, want);
         if (fs::is_directory(data / "cmu", ec)) {
-            collectReal(data / "cmu", kHeldBack, real);
+            collectReal(data / "cmu", kHeldBack, real, {}, want);
             // Actions with fewer than two independent clips (CMU has one short run, no held-back
             // dance, punch or kick): add up to kThinExtra trials the database was built from, marked.
             std::set<std::string> thin;
             for (const std::string& a : kActions)
-                if (std::count_if(real.begin(), real.end(), [&](const RealClip& c) { return c.action == a; }) < 2) thin.insert(a);
+                if ((want.empty() || want.count(a)) &&
+                    std::count_if(real.begin(), real.end(), [&](const RealClip& c) { return c.action == a; }) < 2)
+                    thin.insert(a);
             if (!thin.empty()) collectReal(data / "cmu", {}, real, kHeldBack, thin, kThinExtra, true);
         }
     } else {
@@ -252,7 +260,7 @@ int runNaturalness(const std::vector<std::string>& dirs) {
                 return 1;
             }
             std::printf("real clips: %s (all .bvh/.amc)\n", d.c_str());
-            collectReal(d, {}, real);
+            collectReal(d, {}, real, {}, std::set<std::string>(only.begin(), only.end()));
         }
     }
     model::ModelSet set = models::builtinModels();
@@ -264,7 +272,9 @@ int runNaturalness(const std::vector<std::string>& dirs) {
     std::printf("real range: min-max over the real clips, widened by %.0f%% of its centre; knee_step, foot_slide and\n"
                 "penetration are bounds (in = at most the widened real maximum or 20 deg/frame, 0.5 cm/frame, 1 cm).\n",
                 static_cast<double>(100 * kMargin));
+    if (perSeed) std::printf("per seed: seeds 1-%d in order, '!' = out of the real range.\n", kSeeds);
     for (const std::string& action : kActions) {
+        if (!only.empty() && std::find(only.begin(), only.end(), action) == only.end()) continue;
         std::vector<const RealClip*> mine;
         for (const RealClip& c : real)
             if (c.action == action) mine.push_back(&c);
@@ -294,8 +304,24 @@ int runNaturalness(const std::vector<std::string>& dirs) {
                         params.direction ? " direction " : "", params.direction ? directionName(*params.direction) : "");
         if (!p.ran) std::printf("  procedural: %s\n", p.note.empty() ? "unavailable" : p.note.c_str());
         if (!m.ran) std::printf("  mocap: %s\n", m.note.empty() ? "unavailable" : m.note.c_str());
-        std::printf("  %-13s %-7s %17s | %10s %4s | %10s %4s | %s\n", "figure", "unit", "real range", "procedural", "in", "mocap", "in",
-                    "real clips, in the order above");
+        // Per seed: each seed's value, '!' when it is out of the real range (only where judged).
+        const int seedW = 7 * kSeeds;
+        auto seedCells = [&](const Ours& o, int k, bool judge) {
+            std::string s;
+            for (size_t i = 0; i < o.each.size(); ++i) {
+                char b[32];
+                std::snprintf(b, sizeof b, " %5s%s", num(o.each[i][k]).c_str(), judge && std::isfinite(o.each[i][k]) && !o.in[i][k] ? "!" : " ");
+                s += b;
+            }
+            s.resize(static_cast<size_t>(seedW), ' ');
+            return s;
+        };
+        if (perSeed)
+            std::printf("  %-13s %-7s %17s | %10s %4s %-*s | %10s %4s %-*s | %s\n", "figure", "unit", "real range", "procedural", "in", seedW,
+                        " per seed", "mocap", "in", seedW, " per seed", "real clips, in the order above");
+        else
+            std::printf("  %-13s %-7s %17s | %10s %4s | %10s %4s | %s\n", "figure", "unit", "real range", "procedural", "in", "mocap", "in",
+                        "real clips, in the order above");
         int pin = 0, min = 0, judged = 0;
         for (int k = 0; k < metrics::kNumFigures; ++k) {
             Figure f = static_cast<Figure>(k);
@@ -315,6 +341,10 @@ int runNaturalness(const std::vector<std::string>& dirs) {
             if (!anyOurs && !hasReal) continue;
             if ((hasReal || bound) && anyOurs) ++judged;
             std::string pc = cell(p, pin), mc = cell(m, min);
+            if (perSeed) {
+                pc += seedCells(p, k, hasReal || bound);
+                mc += seedCells(m, k, hasReal || bound);
+            }
             std::string each;
             for (const RealClip* c : mine) each += " " + num(c->fig[k]);
             std::printf("  %-13s %-7s %17s | %s | %s |%s\n", metrics::figureName(f), metrics::figureUnit(f), range.c_str(), pc.c_str(),
