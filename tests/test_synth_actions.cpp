@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/metrics/naturalness.h"
 #include "core/motion/kinematics.h"
 #include "core/plan/catalog.h"
 #include "core/rig/anatomy.h"
@@ -273,6 +274,44 @@ TEST_CASE("dance: steps that travel, weight over the stance foot, hips and shoul
         for (int b = a + 1; b < 3; ++b)
             best = std::max(best, glm::length(wrists[a][0] - wrists[b][0]) + glm::length(wrists[a][1] - wrists[b][1]));
     CHECK(best > 0.08f);
+}
+
+// The dance against CMU 05_02/05_05/05_06 the way `bench --naturalness` measures it (6 s, seeds
+// 1-3), on every seed: the real range widened by 15 % of its centre. A 6 s dance plays ~6 beats,
+// so a seed used to get its turning (and arm speed) from whichever figure came first: pelvis yaw
+// 177 / 66 / 93 deg (real 93-118), a ball-change step too low for the step detector (cadence 55).
+TEST_CASE("dance: comparable turning, every step seen, arms sweeping at speed, on every seed") {
+    using metrics::Figure;
+    float yawLo = 1e9f, yawHi = -1e9f;
+    for (uint32_t seed = 1; seed <= 3; ++seed) {
+        CAPTURE(seed);
+        Motion m = synthOrDie(spec("dance"), seed, std::nullopt, 6.0f);
+        metrics::Figures f = metrics::measureNaturalness(m);
+        auto at = [&](Figure k) { return f[static_cast<int>(k)]; };
+        CHECK(at(Figure::PelvisYaw) > 77.0f);     // real 93-118
+        CHECK(at(Figure::PelvisYaw) < 134.0f);
+        CHECK(at(Figure::ShoulderYaw) > 73.0f);   // real 88-106
+        CHECK(at(Figure::ShoulderYaw) < 120.0f);
+        CHECK(at(Figure::Cadence) > 57.0f);       // real 67-71 steps/min
+        CHECK(at(Figure::Cadence) < 81.0f);
+        CHECK(at(Figure::StepLength) > 0.33f);    // real 0.38-0.39 m
+        CHECK(at(Figure::StepLength) < 0.44f);
+        CHECK(at(Figure::ArmSwing) > 0.77f);      // real 0.91-0.94 m
+        CHECK(at(Figure::FootClearance) > 0.092f);  // real 0.11-0.13 m
+        CHECK(at(Figure::FootClearance) < 0.148f);
+        CHECK(at(Figure::AngularSpeedP99) > 452.0f);  // real 595-1304 deg/s
+        yawLo = std::min(yawLo, at(Figure::PelvisYaw));
+        yawHi = std::max(yawHi, at(Figure::PelvisYaw));
+        // A step on every beat, each one seen by the step detector: no gap between detected steps
+        // is much longer than the mean one (a missed step doubles a gap).
+        std::vector<int> st = metrics::stepFrames(m, motionJointPositions(m));
+        REQUIRE(st.size() >= 5);
+        std::vector<int> gaps;
+        for (size_t k = 1; k < st.size(); ++k) gaps.push_back(st[k] - st[k - 1]);
+        float mean = static_cast<float>(st.back() - st.front()) / static_cast<float>(gaps.size());
+        CHECK(static_cast<float>(*std::max_element(gaps.begin(), gaps.end())) < 1.5f * mean);
+    }
+    CHECK(yawHi - yawLo < 25.0f);  // the seeds turn alike (was 66-177 deg)
 }
 
 TEST_CASE("hop: a clear flight each hop (~25 cm foot clearance), the stance knee absorbing the landing") {

@@ -371,19 +371,22 @@ TEST_CASE("acrobatics: the handstand inverts the body, the cartwheel travels sid
 TEST_CASE("dance travels on the beat, shifting its weight, with the arms moving") {
     Motion m = make("dance").motion;
     auto J = motionJointPositions(m);
-    // The pelvis' sideways velocity changes sign with the weight shifts, and the body travels.
-    int flips = 0;
-    float prev = 0.0f, path = 0.0f;
-    for (size_t f = 1; f < J.size(); ++f) {
-        float v = J[f][Pelvis].x - J[f - 1][Pelvis].x;
-        path += std::hypot(v, J[f][Pelvis].z - J[f - 1][Pelvis].z);
-        if (std::fabs(v) < 1e-4f) continue;
-        if (prev != 0.0f && (v > 0) != (prev > 0)) ++flips;
-        prev = v;
+    float path = 0.0f;
+    for (size_t f = 1; f < J.size(); ++f) path += std::hypot(J[f][Pelvis].x - J[f - 1][Pelvis].x, J[f][Pelvis].z - J[f - 1][Pelvis].z);
+    // The weight shifts: at every swing peak the pelvis is nearer the foot that is down. (This
+    // counted reversals of the pelvis' world-x velocity, >= 2; a dance opening with a grapevine
+    // travels sideways the whole time, weight shifts and all, and reverses once.)
+    auto flat = [](vec3 v) { return vec2(v.x, v.z); };
+    int steps = 0;
+    for (int f : metrics::stepFrames(m, J)) {
+        int up = J[f][LeftAnkle].y > J[f][RightAnkle].y ? LeftAnkle : RightAnkle, down = up == LeftAnkle ? RightAnkle : LeftAnkle;
+        CAPTURE(f);
+        CHECK(glm::length(flat(J[f][Pelvis]) - flat(J[f][down])) < glm::length(flat(J[f][Pelvis]) - flat(J[f][up])));
+        ++steps;
     }
-    // The figures travel (walks, promenades, grapevines with pivots and spins: real dances move
-    // the pelvis 0.19-0.45 m/s) rather than swaying in place, so fewer sideways reversals (was 3).
-    CHECK(flips >= 2);
+    CHECK(steps >= 5);
+    // The figures travel (walks, promenades, grapevines with pivots: real dances move the pelvis
+    // 0.19-0.45 m/s) rather than swaying in place.
     CHECK(path > 1.0f);
     CHECK(ankleTravel(J, LeftWrist) > 0.2f);
 }

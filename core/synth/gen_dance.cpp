@@ -20,9 +20,11 @@ using anat::Dof;
 // The forward-back part of every arm figure, stretched: real dancers' wrists sweep 0.91-0.94 m
 // (ours 0.69-0.79 before).
 constexpr float kArmReach = 1.4f;
-// The hips' share of the twist (the shoulders turn 0.9 of it further the other way): with 0.55
-// a dance without a spin turned its pelvis 52-74 deg (real 93-118).
-constexpr float kHipTwist = 0.7f;
+// The hips' share of the twist, which keeps one phase against the beat on every seed (a seeded
+// phase made the twist add to one seed's half turn and cancel another's: pelvis yaw 68-155 deg).
+constexpr float kHipTwist = 0.8f;
+// The shoulders' share, the other way: with 0.9 the chest swung 137-141 deg (real 88-106).
+constexpr float kShoulderTwist = 0.35f;
 
 // One foot move on one beat, in the body frame of the moment (x left, z forward), relative to
 // the foot that stays down: where the moving foot lands, how the body turns, how high it lifts.
@@ -37,45 +39,56 @@ struct Move {
 using Figure = std::vector<Move>;
 
 // Figures of eight beats (x is along the lead foot's side: + = further out on that side). Real
-// dances (CMU 05_*, 60_*) travel: long steps that carry the body, broken by pivots and spins of
-// 180-360 deg, so every figure travels and each half of it holds a sharp turn.
+// dances (CMU 05_*, 60_*) travel: long steps that carry the body, broken by sharp turns. A 6 s
+// dance plays only ~6 beats, so which half-figure a seed starts with decides its turning: every
+// half-figure holds the same one half turn (a spin in one of them gave one seed 177 deg of pelvis
+// yaw and a turnless kick-ball-change another 66; real 93-118). Lifts are ankle heights (m): every
+// step clears the floor by ~11 cm (real 0.11-0.13) so the step is seen; a small ball-change step
+// dropped under the step detector's 4 cm.
 const std::vector<Figure>& figures() {
     static const std::vector<Figure> f = {
         // walk forward, pivot half round; walk back, pivot the other way
-        {{0, 0.12f, 0.44f, 0, 0.09f}, {1, -0.12f, 0.44f, 0, 0.09f}, {0, 0.12f, 0.44f, 0, 0.09f}, {1, -0.16f, 0.06f, 180, 0.14f},
-         {0, 0.12f, 0.44f, 0, 0.09f}, {1, -0.12f, 0.44f, 0, 0.09f}, {0, 0.12f, 0.44f, 0, 0.09f}, {1, -0.16f, 0.06f, -180, 0.14f}},
-        // grapevine (side, behind, side) and a full spin on the lead foot; and back
-        {{0, 0.46f, 0.0f, 0, 0.08f}, {1, 0.18f, -0.18f, 0, 0.08f}, {0, 0.46f, 0.10f, 0, 0.08f}, {1, -0.16f, 0.0f, 360, 0.16f},
-         {1, -0.46f, 0.0f, 0, 0.08f}, {0, -0.18f, -0.18f, 0, 0.08f}, {1, -0.46f, 0.10f, 0, 0.08f}, {0, 0.16f, 0.0f, -360, 0.16f}},
+        {{0, 0.12f, 0.44f, 0, 0.10f}, {1, -0.12f, 0.44f, 0, 0.10f}, {0, 0.12f, 0.44f, 0, 0.10f}, {1, -0.16f, 0.06f, 180, 0.11f},
+         {0, 0.12f, 0.44f, 0, 0.10f}, {1, -0.12f, 0.44f, 0, 0.10f}, {0, 0.12f, 0.44f, 0, 0.10f}, {1, -0.16f, 0.06f, -180, 0.11f}},
+        // grapevine (side, behind, side) closed by a half turn on the lead foot; and back
+        {{0, 0.42f, 0.0f, 0, 0.10f}, {1, 0.16f, -0.18f, 0, 0.10f}, {0, 0.42f, 0.10f, 0, 0.10f}, {1, -0.16f, 0.0f, 180, 0.11f},
+         {1, -0.42f, 0.0f, 0, 0.10f}, {0, -0.16f, -0.18f, 0, 0.10f}, {1, -0.42f, 0.10f, 0, 0.10f}, {0, 0.16f, 0.0f, -180, 0.11f}},
         // promenade: long steps curving round, a half turn to close the arc
-        {{0, 0.10f, 0.44f, 45, 0.09f}, {1, -0.10f, 0.44f, 45, 0.09f}, {0, 0.10f, 0.44f, 45, 0.09f}, {1, -0.16f, 0.06f, 180, 0.14f},
-         {0, 0.10f, 0.44f, -45, 0.09f}, {1, -0.10f, 0.44f, -45, 0.09f}, {0, 0.10f, 0.44f, -45, 0.09f}, {1, -0.16f, 0.06f, -180, 0.14f}},
-        // kick-ball-change, travel out of it, and a turn in two steps
-        {{0, 0.17f, 0.10f, 0, 0.30f, 0.35f}, {0, 0.17f, -0.12f, 0, 0.05f}, {1, -0.17f, 0.10f, 0, 0.05f}, {0, 0.12f, 0.44f, 0, 0.09f},
-         {1, -0.12f, 0.44f, 0, 0.09f}, {0, 0.12f, 0.44f, 0, 0.09f}, {1, -0.18f, 0.06f, 180, 0.14f}, {0, 0.18f, 0.06f, 180, 0.12f}},
+        {{0, 0.10f, 0.44f, 30, 0.10f}, {1, -0.10f, 0.44f, 30, 0.10f}, {0, 0.10f, 0.44f, 30, 0.10f}, {1, -0.16f, 0.06f, 180, 0.11f},
+         {0, 0.10f, 0.44f, -30, 0.10f}, {1, -0.10f, 0.44f, -30, 0.10f}, {0, 0.10f, 0.44f, -30, 0.10f}, {1, -0.16f, 0.06f, -180, 0.11f}},
+        // kick-ball-change travelling forward and a half turn out of it; travel and turn back
+        {{0, 0.15f, 0.34f, 0, 0.22f, 0.35f}, {0, 0.15f, -0.06f, 0, 0.09f}, {1, -0.14f, 0.44f, 0, 0.10f}, {0, 0.16f, 0.06f, 180, 0.11f},
+         {1, -0.12f, 0.44f, 0, 0.10f}, {0, 0.12f, 0.44f, 0, 0.10f}, {1, -0.12f, 0.44f, 0, 0.10f}, {0, 0.16f, 0.06f, -180, 0.11f}},
     };
     return f;
 }
 
 // Arm carriage of a figure (chest frame directions per arm at the beat phase u in [0,1) of a
-// two-beat cycle); `s` = +1 for the lead arm, -1 for the other.
+// one-beat cycle); `s` = +1 for the lead arm, -1 for the other. Every figure sweeps the wrist
+// forward and back (real wrists 0.91-0.94 m; arms swinging side to side in front of the chest, or
+// held overhead, gave one seed 0.58 m and joint speeds under the real 595 deg/s). The sweeps stay
+// in the arm's own sagittal half (never towards the other shoulder), where the shoulder's shortest
+// arc from the T-pose is well defined: an arm swinging across and forward-back at once flipped.
 struct ArmShape {
     vec3 dir;
     float elbow;
 };
+// A direction at `phi` degrees in the arm's sagittal plane (0 = down, 90 = forward, 180 = up),
+// `k` out to the side.
+vec3 sagittal(float phi, float k) { return vec3(k, -std::cos(deg2rad(phi)), std::sin(deg2rad(phi))); }
 ArmShape armShape(int motif, float u, float s, float lat) {
-    float c = std::cos(2.0f * kPi * u), sn = std::sin(2.0f * kPi * u);
+    float c = std::cos(2.0f * kPi * u), sn = std::sin(2.0f * kPi * u), cs = c * s;
     switch (motif) {
-        case 0:  // long arms sweeping forward-up and back-down against each other (real: wrists ~0.9 m)
-            return {vec3(lat * 0.25f, -0.3f + 0.35f * c * s, 0.95f * c * s), 20.0f + 10.0f * (0.5f - 0.5f * c * s)};
-        case 1:  // disco: one arm points up and forward across, the other down and back
-            return {vec3(lat * 0.5f, -0.8f + 1.6f * (0.5f + 0.5f * c * s), 0.9f * c * s), 25.0f + 40.0f * (0.5f - 0.5f * c * s)};
-        case 2:  // arms swing side to side in front of the chest
-            return {vec3(lat * 0.4f + 0.6f * sn, -0.45f, 0.65f), 70.0f};
-        case 3:  // both hands up, swaying overhead forward and back
-            return {vec3(lat * 0.45f + 0.25f * sn, 1.0f, 0.2f + 0.8f * c * s), 45.0f + 15.0f * c};
+        case 0:  // long arms sweeping forward-up and back-down against each other
+            return {sagittal(30.0f + 70.0f * cs, lat * 0.3f), 20.0f + 25.0f * (0.5f - 0.5f * cs)};
+        case 1:  // disco: one arm points up and forward, the other down and back
+            return {vec3(lat * 0.5f, -0.8f + 1.6f * (0.5f + 0.5f * cs), kArmReach * 0.9f * cs), 25.0f + 40.0f * (0.5f - 0.5f * cs)};
+        case 2:  // pumping: the arm drives forward straight and pulls back bent
+            return {sagittal(25.0f + 65.0f * cs, lat * 0.25f), 20.0f + 70.0f * (0.5f - 0.5f * cs)};
+        case 3:  // high sweeps: forward up over the head and back down behind
+            return {sagittal(60.0f + 85.0f * cs, lat * 0.35f), 30.0f + 20.0f * c};
         default:  // open arms reaching out and in front, rolling, elbows soft
-            return {vec3(lat * (0.45f + 0.35f * sn), -0.35f + 0.3f * c * s, 0.35f + 0.6f * c * s), 35.0f + 20.0f * sn};
+            return {vec3(lat * (0.45f + 0.35f * sn), -0.35f + 0.3f * cs, kArmReach * (0.35f + 0.6f * cs)), 35.0f + 20.0f * sn};
     }
 }
 
@@ -94,7 +107,9 @@ void genDance(GenContext& c, Motion& m) {
     const float beat = 60.0f / (v.uniform(66.0f, 74.0f) * speed);
     const float moveT = beat;                      // one foot move per beat
     const float reach = v.uniform(1.8f, 2.0f);     // step size of this dancer (real: 0.38-0.39 m a step)
-    const float flick = v.uniform(0.16f, 0.26f) * amp;  // the free foot reaches past its landing and back
+    // The free foot reaches past its landing and back; more (0.16-0.26 m) put the swing ankle out of
+    // the leg's reach, so the IK lifted it: foot clearance 0.15-0.16 m on long steps (real 0.11-0.13).
+    const float flick = v.uniform(0.06f, 0.10f) * amp;
     const float bounce = v.uniform(0.06f, 0.09f) * amp;  // real pelvis bob 5-18 cm
     const float twistAmp = v.uniform(50.0f, 60.0f) * amp;
     const int nFig = static_cast<int>(figures().size());
@@ -142,7 +157,7 @@ void genDance(GenContext& c, Motion& m) {
         vec3 d = to - stance;
         if (glm::length(d) < 0.12f) to = stance + (glm::length(d) > 1e-4f ? d / glm::length(d) : vec3(0.12f, 0, 0)) * 0.12f;
         to.y = ankleH;
-        steps.push_back({fm, foot[fm], to, heading, h1, (0.03f + 0.6f * mv.lift) * amp, 1.3f * mv.kick * amp});
+        steps.push_back({fm, foot[fm], to, heading, h1, mv.lift * (0.9f + 0.1f * amp), 1.3f * mv.kick * amp});
         foot[fm] = to;
         heading = h1;
     }
@@ -191,23 +206,23 @@ void genDance(GenContext& c, Motion& m) {
             const Step& st = steps[cur];
             float u = clamp01(tb - cur);
             vec3 stance = ank[1 - st.foot];
-            float over = 0.55f * std::sin(kPi * clamp01(u / 0.8f));
+            float over = 0.7f * std::sin(kPi * clamp01(u / 0.8f));
             centre = glm::mix(mid, stance, over);
         }
         centre.y = 0.0f;
         if (f == 0) smooth = vec3(mid.x, 0.0f, mid.z);
-        smooth += (centre - smooth) * 0.3f;  // the body lags the footwork a little
+        smooth += (centre - smooth) * 0.25f;  // the body lags the footwork a little (speed var: real +-82-84 %)
         const float tBeat = (t - lead) / beat;
         float phase = tBeat - std::floor(tBeat);
         float down = bounce * on * (0.6f + 0.4f * std::cos(2.0f * kPi * phase));
         p.root = vec3(smooth.x, standY - 0.02f * on - down, smooth.z);
         // Hips twist with the footwork, the shoulders further the other way (real shoulder and hip
         // yaw are alike, 88-118 deg, carried mostly by the turns); a side lean over the stance leg.
-        float tw = twistAmp * on * std::sin(kPi * tb + v.phase * 2.0f * kPi);
+        float tw = twistAmp * on * std::sin(kPi * tb) * (lead0 == 0 ? 1.0f : -1.0f);
         float lean = 6.0f * amp * on * std::sin(kPi * tb);
         p.rot[Pelvis] = yawRotation(hd + deg2rad(kHipTwist * tw)) * glm::angleAxis(deg2rad(4.0f * on), vec3(1, 0, 0)) *
                         glm::angleAxis(deg2rad(0.3f * lean), vec3(0, 0, 1));
-        keys::pb::spine(p, 4.0f * on + 4.0f * on * std::cos(2.0f * kPi * phase), -lean, -(kHipTwist + 0.9f) * tw);
+        keys::pb::spine(p, 4.0f * on + 4.0f * on * std::cos(2.0f * kPi * phase), -lean, -(kHipTwist + kShoulderTwist) * tw);
         keys::pb::neck(p, -2.0f + 6.0f * on * std::fabs(std::sin(kPi * tb)), 0.55f * tw, 0.5f * lean);
         for (int s = 0; s < 2; ++s) {
             Side sd = s == 0 ? Side::Left : Side::Right;
@@ -226,8 +241,6 @@ void genDance(GenContext& c, Motion& m) {
             Side sd = s == 0 ? Side::Left : Side::Right;
             float lat = s == 0 ? 1.0f : -1.0f, sgn = (s == lead0) ? 1.0f : -1.0f;
             ArmShape a0 = armShape(motifs[phrase % 4], u2, sgn, lat), a1 = armShape(motifs[(phrase + 1) % 4], u2, sgn, lat);
-            a0.dir.z *= kArmReach;
-            a1.dir.z *= kArmReach;
             Pose pa = p, pb2 = p, pr = p;
             keys::pb::arm(pa, sd, a0.dir, a0.elbow, -lat * 35.0f, 10.0f);
             keys::pb::arm(pb2, sd, a1.dir, a1.elbow, -lat * 35.0f, 10.0f);
