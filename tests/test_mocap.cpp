@@ -194,6 +194,29 @@ TEST_CASE("library build: missing folders, empty folders and bad label files are
     CHECK(unmatched == 1);
 }
 
+TEST_CASE("mdb reader: a rotation is unit exactly where |sqrt(sum of squares) / 32767 - 1| <= 1e-3") {
+    // The reader checks an integer range found once; it must agree with the expression at both edges
+    // (squared length 1071530011 .. 1075824715) and on either side of them.
+    auto u32 = [](uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
+    const std::string index = u32(1) + u32(0) + std::string("\x01\x00" "a", 3) + u32(1);
+    auto unitByFormula = [](double sq) { return !(std::fabs(std::sqrt(sq) / 32767.0 - 1.0) > 1e-3); };
+    int passed = 0, failed = 0;
+    for (int w : {32734, 32767})
+        for (int x = w == 32767 ? 1455 : 110; x < (w == 32767 ? 1475 : 135); ++x)
+            for (int y = 0; y < 4; ++y) {
+                std::string frame(12, '\0');
+                int16_t q[4] = {static_cast<int16_t>(w), static_cast<int16_t>(x), static_cast<int16_t>(y), 0};
+                frame.append(reinterpret_cast<const char*>(q), 8);
+                for (int j = 1; j < kNumJoints; ++j) frame += std::string("\xff\x7f\0\0\0\0\0\0", 8);
+                frame += '\0';
+                bool expect = unitByFormula(double(w) * w + double(x) * x + double(y) * y);
+                CHECK(static_cast<bool>(mocap::parseDatabase(wrap(index, frame))) == expect);
+                (expect ? passed : failed) += 1;
+            }
+    CHECK(passed > 0);  // both sides of both edges were tried
+    CHECK(failed > 0);
+}
+
 TEST_CASE("mdb reader: hostile bytes give errors, never a crash") {
     std::string good = mocap::serializeDatabase(*fixtureDb());
     REQUIRE(mocap::parseDatabase(good));

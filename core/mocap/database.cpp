@@ -10,6 +10,8 @@
 #include <map>
 #include <memory>
 #include <sstream>
+#include <system_error>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -21,6 +23,7 @@
 #include "core/rig/foot_contact.h"
 #include "core/util/file_io.h"
 #include "core/util/hash.h"
+#include "core/util/page_buffer.h"
 
 namespace mar::mocap {
 
@@ -448,6 +451,42 @@ void decodeFrames(Clip& c) {
 }  // namespace
 
 namespace {
+// The squared lengths (sums of four squared int16) that pass |sqrt(sq) / 32767 - 1| <= 1e-3 in
+// double: an interval, the test being monotone in sq. Found once with that very expression, so the
+// integer range check decides every frame exactly as the expression would.
+struct UnitRange { int64_t lo, hi; };
+UnitRange unitRange() {
+    auto ok = [](int64_t sq) { return !(std::fabs(std::sqrt(static_cast<double>(sq)) / 32767.0 - 1.0) > 1e-3); };
+    auto edge = [&](int64_t in, int64_t out) {  // ok(in) && !ok(out): the last ok from in toward out
+        while (in - out > 1 || out - in > 1) {
+            int64_t mid = in + (out - in) / 2;
+            (ok(mid) ? in : out) = mid;
+        }
+        return in;
+    };
+    const int64_t unit = int64_t{32767} * 32767;
+    return {edge(unit, 0), edge(unit, int64_t{4} * 32768 * 32768)};
+}
+
+// Every packed frame: unit rotations and contact flags; "" or the first problem.
+std::string checkFrames(std::string_view payload) {
+    static const UnitRange range = unitRange();
+    const char* p = payload.data();
+    for (size_t at = 0; at < payload.size(); at += kFrameBytes) {
+        int16_t v[kNumJoints * 4];
+        std::memcpy(v, p + at + 12, sizeof v);
+        bool unit = true;
+        for (int j = 0; j < kNumJoints; ++j) {
+            int64_t sq = 0;
+            for (int k = 0; k < 4; ++k) sq += int32_t{v[j * 4 + k]} * v[j * 4 + k];
+            unit &= sq >= range.lo && sq <= range.hi;
+        }
+        if (!unit) return "motion database: a non-unit rotation in frame " + std::to_string(at / kFrameBytes);
+        if (static_cast<uint8_t>(p[at + kFrameBytes - 1]) > 3) return "motion database: bad contact flags";
+    }
+    return {};
+}
+
 constexpr size_t kHeaderBytes = sizeof kMagic + 4 * sizeof(uint32_t) + sizeof(uint64_t);
 
 // `fileSize`: the size of the whole file when `bytes` holds only its header and index (an
@@ -508,31 +547,34 @@ Result<Database> parseDatabaseBytes(std::string_view bytes, bool indexOnly, uint
     }
     if (r.left() != 0) return R::error("motion database: trailing bytes in the index");
     if (indexOnly) return db;  // the frames (and the checksum) are read when the model first needs them
-    std::shared_ptr<char[]> buf(new char[std::max<uint32_t>(raw, 1)]);  // uninitialised: zlib fills it
+    std::shared_ptr<char[]> buf = allocatePageBuffer(raw);  // uninitialised: zlib fills it
+    if (!buf) return R::error("motion database: out of memory");
     uLongf got = raw;
     if (uncompress(reinterpret_cast<Bytef*>(buf.get()), &got, reinterpret_cast<const Bytef*>(compView.data()), comp) != Z_OK ||
         got != raw)
         return R::error("motion database: corrupt compressed data");
     std::string_view payload(buf.get(), raw);
-    Fnv1a h;
-    h.bytes(ixView.data(), ixView.size());
-    h.bytes(payload.data(), payload.size());
-    if (h.h != hash) return R::error("motion database: checksum mismatch");
-    // Validate every frame on the packed bytes; decode only the clips motion matching searches
-    // (the others when a segment of theirs is played: Database::clipFrames).
-    for (size_t at = 0; at < raw; at += kFrameBytes) {
-        for (int j = 0; j < kNumJoints; ++j) {
-            double sq = 0;
-            for (int k = 0; k < 4; ++k) {
-                int16_t v;
-                std::memcpy(&v, payload.data() + at + 12 + j * 8 + k * 2, 2);
-                sq += static_cast<double>(v) * v;
-            }
-            double len = std::sqrt(sq) / 32767.0;
-            if (std::fabs(len - 1.0) > 1e-3) return R::error("motion database: a non-unit rotation in frame " + std::to_string(at / kFrameBytes));
-        }
-        if (static_cast<uint8_t>(payload[at + kFrameBytes - 1]) > 3) return R::error("motion database: bad contact flags");
+    // The checksum is one serial multiply chain over every byte; it runs beside the frame checks
+    // (and is still the first error reported).
+    uint64_t sum = 0;
+    auto checksum = [&] {
+        Fnv1a h;
+        h.bytes(ixView.data(), ixView.size());
+        h.bytes(payload.data(), payload.size());
+        sum = h.h;
+    };
+    std::thread summer;
+    try {
+        summer = std::thread(checksum);
+    } catch (const std::system_error&) {
+        checksum();  // no thread to be had: in line
     }
+    std::string bad = checkFrames(payload);
+    if (summer.joinable()) summer.join();
+    if (sum != hash) return R::error("motion database: checksum mismatch");
+    if (!bad.empty()) return R::error(bad);
+    // Decode only the clips motion matching searches (the others when a segment of theirs is
+    // played: Database::clipFrames).
     std::shared_ptr<const char[]> packed = buf;
     bool anyLoco = std::any_of(db.segments.begin(), db.segments.end(), [](const Segment& s) { return isLocomotion(s.action); });
     std::vector<uint8_t> eager(n, anyLoco ? 0 : 1);
@@ -580,7 +622,8 @@ Result<Database> readDatabase(const std::filesystem::path& path, bool indexOnly)
             return r;
         }
     }
-    std::unique_ptr<char[]> bytes(new char[static_cast<size_t>(size) + 1]);  // uninitialised: read fills it
+    std::shared_ptr<char[]> bytes = allocatePageBuffer(static_cast<size_t>(size));  // uninitialised: read fills it
+    if (!bytes) return Result<Database>::error("motion database '" + path.string() + "': out of memory");
     in.seekg(0);
     if (!in.read(bytes.get(), size)) return Result<Database>::error("cannot read motion database '" + path.string() + "'");
     auto r = parseDatabase(std::string_view(bytes.get(), static_cast<size_t>(size)), indexOnly);
