@@ -563,9 +563,9 @@ Result<Database> parseDatabaseBytes(std::string_view bytes, bool indexOnly, uint
         h.bytes(payload.data(), payload.size());
         sum = h.h;
     };
-    std::thread summer;
+    std::jthread summer;  // joins on every way out
     try {
-        summer = std::thread(checksum);
+        summer = std::jthread(checksum);
     } catch (const std::system_error&) {
         checksum();  // no thread to be had: in line
     }
