@@ -10,6 +10,7 @@
 
 #include "core/motion/kinematics.h"
 #include "core/rig/anatomy.h"
+#include "core/rig/leg_fk.h"
 #include "core/synth/gesture_kit.h"
 #include "core/synth/synth.h"
 
@@ -119,27 +120,74 @@ void genLean(Kit& k, Motion& m) {
 }
 
 void genBow(Kit& k, Motion& m) {
-    // Real bows: trunk ~34 deg from vertical, the head 50 cm from where it stood relative to the
-    // pelvis, the pelvis 6 cm back (Bandai bow); the spine's flexion reaches the chest only in part.
-    float F = std::clamp(72.0f * k.amp, 25.0f, 95.0f);
-    Env env = gestureEnv(k, 0.75f, 0.9f);
+    // A bow is a hip hinge (Bandai bow, side view): the pelvis tips forward and shifts back ~6 cm
+    // over planted feet, the back stays fairly flat (trunk ~34 deg, the head ~50 cm from where it
+    // stood relative to the pelvis) and the head stays nearly in line with it, not dropped.
+    const float tilt = std::clamp(52.0f * k.amp, 20.0f, 80.0f);  // trunk pitch, hip + spine
+    // Seeded style: how much of the bow comes from the hips, how much the back rounds, the gaze.
+    const float hingeFrac = k.c.var.uniform(0.55f, 0.7f);
+    const float H = hingeFrac * tilt, F = 1.15f * (1.0f - hingeFrac) * tilt;
+    const float headF = k.c.var.uniform(-2.0f, 8.0f) * std::min(k.amp, 1.3f);
+    // Nobody bows perfectly square: the hips and the shoulder line turn a degree or two as the
+    // weight settles (real: pelvis 1.5 deg, shoulders 3 deg, 5-95% range).
+    const float yawP = 1.45f * k.c.var.uniform(0.95f, 1.05f), yawS = 0.9f * k.c.var.uniform(0.95f, 1.05f);
+    const float ph = k.c.var.phase;
+    Env env = gestureEnv(k, 0.5f, 0.65f);
     // Hold at the bottom about half a second, the rest of the time stays upright.
     float holdS = std::min(0.5f / k.tempo, 0.3f * env.window());
     float down0 = std::max(env.a0, env.r0 - holdS - (env.a1 - env.a0));
     Env bow{down0, down0 + (env.a1 - env.a0), env.r0, env.r1};
     // The arms hang straight down from the shoulders (or, seeded, the hands clasp in front of the
-    // thighs) instead of turning with the chest; the pelvis shifts back to balance the trunk.
+    // thighs) instead of turning with the chest; the pelvis shifts back to balance the trunk and
+    // the knees soften a little (real peak knee flexion 16 deg).
     const bool clasp = k.c.var.uniform(0.0f, 1.0f) < 0.45f;
     const float back = k.c.var.uniform(0.055f, 0.07f) * std::min(k.amp, 1.3f);
+    const float sink = k.c.var.uniform(0.016f, 0.022f) * std::min(k.amp, 1.3f);
+    const Skeleton& sk = k.c.skel;
+    const auto j0 = jointPositions(sk, k.c.start);
+    const auto g0 = globalRotations(k.c.start);
+    float reach[2];
+    for (int s = 0; s < 2; ++s) {
+        int hip = s == 0 ? LeftHip : RightHip;
+        float l1 = glm::length(sk.offsets[hip + 3]), l2 = glm::length(sk.offsets[hip + 6]);
+        reach[s] = std::min(glm::length(j0[hip] - j0[hip + 6]), 0.999f * (l1 + l2));
+    }
+    const vec3 fwdDir = g0[Pelvis] * vec3(0, 0, 1);
     k.run(m, [&](Body& b, float t) {
         float w = bow(t);
-        b.pose().root.z -= back * w;
-        b.spine(F * w, 0.0f, 0.0f);
-        b.head(16.0f * w, 0.0f, 0.0f);
+        Pose& p = b.pose();
+        p.root = k.c.start.root - fwdDir * (back * w) - vec3(0.0f, sink * w, 0.0f);
+        float on = window(t, env.a0, env.r1, 0.4f);
+        float turnP = yawP * on * std::sin(kTwoPi * (t / 1.7f + ph));
+        float turnS = yawS * on * std::sin(kTwoPi * (t / 1.3f + 0.6f * ph + 0.25f));
+        p.rot[Pelvis] = normalizeSafe(glm::angleAxis(deg2rad(turnP), vec3(0, 1, 0)) * k.c.start.rot[Pelvis] *
+                                      anat::rot(Pelvis, anat::Dof::Flexion, H * w));
+        // Lower the pelvis until both ankles are within the legs' start reach, then re-solve the
+        // legs onto the planted ankles with the feet keeping their global orientation.
+        JointPositions jp;
+        std::array<quat, kNumJoints> gl;
+        rig::legChainFK(sk, p, jp, gl);
+        float drop = 0.0f;
+        for (int s = 0; s < 2; ++s) {
+            int hip = s == 0 ? LeftHip : RightHip, ak = hip + 6;
+            vec3 d = jp[hip] - j0[ak];
+            float h2 = reach[s] * reach[s] - d.x * d.x - d.z * d.z;
+            if (h2 > 0.0f && d.y > std::sqrt(h2)) drop = std::max(drop, d.y - std::sqrt(h2));
+        }
+        p.root.y -= drop;
+        for (Side sd : {Side::Left, Side::Right}) {
+            int ak = sideJoint(sd, LeftAnkle);
+            legIK(sk, p, sd, j0[ak], fwdDir);
+            rig::legChainFK(sk, p, jp, gl);
+            p.rot[ak] = normalizeSafe(glm::inverse(gl[ak - 3]) * g0[ak]);
+        }
+        b.spine(F * w, 0.0f, turnS);
+        b.head(headF * w, 0.0f, -0.5f * turnS);
         for (Side s : {Side::Left, Side::Right}) {
             vec3 sh = b.chestPoint(s, k.shoulder);
-            vec3 target = sh + vec3(-0.04f * sideSign(s), -0.5f, 0.05f);
-            if (clasp) target = b.pose().root + vec3(0.025f * sideSign(s), -0.12f, 0.2f);
+            // Hanging arms fall a little back towards the thighs (real wrist travel 0.18 m).
+            vec3 target = sh + vec3(-0.04f * sideSign(s), -0.5f, -0.08f);
+            if (clasp) target = p.root + vec3(0.025f * sideSign(s), -0.12f, 0.2f);
             b.arm(s, sweep(k.rest(s), b.armVecToWorld(s, target), w), mixDir(k.restP(s), vec3(0.4f, -0.6f, -0.6f), w));
         }
     });
