@@ -260,3 +260,42 @@ TEST_CASE("gestures: the reference figures are those of the real Bandai clips") 
         CHECK(figureOf(f, metrics::Figure::PelvisSway) == doctest::Approx(g.sway).epsilon(0.01));
     }
 }
+
+TEST_CASE("bow: a hip hinge over planted feet, the back flatter than a curl, seeded styles (seeds 1-3)") {
+    // Real bow (Bandai): the pelvis tips forward and shifts back ~6 cm, the trunk ~34 deg.
+    auto pitchDeg = [](const quat& g) {  // forward tilt of a bone frame's up axis from vertical
+        vec3 up = g * vec3(0, 1, 0);
+        return rad2deg(std::atan2(up.z, up.y));
+    };
+    std::vector<float> hinges;
+    for (uint32_t seed = 1; seed <= 3; ++seed) {
+        CAPTURE(seed);
+        Motion m = gen("bow", seed);
+        auto J = motionJointPositions(m);
+        int deep = 0;
+        float most = -1e9f;
+        for (int f = 0; f < m.numFrames(); ++f) {
+            float tilt = pitchDeg(globalRotations(m.frames[f])[Spine3]);
+            if (tilt > most) most = tilt, deep = f;
+        }
+        auto g = globalRotations(m.frames[deep]);
+        const float hip = pitchDeg(g[Pelvis]);
+        // The pelvis carries most of the bow, the spine adds the rest (a curl is all spine).
+        CHECK(hip > 15.0f);
+        CHECK(hip > 0.5f * most);
+        CHECK(most > 30.0f);
+        CHECK(most < 75.0f);
+        // Trunk line pelvis -> neck about 34 deg from vertical (the real bow), not folded over.
+        vec3 trunk = J[deep][Neck] - J[deep][Pelvis];
+        float trunkDeg = rad2deg(std::atan2(trunk.z, trunk.y));
+        CHECK(trunkDeg > 25.0f);
+        CHECK(trunkDeg < 55.0f);
+        // The pelvis shifts back, the feet stay where they stood.
+        CHECK(J[deep][Pelvis].z < J[0][Pelvis].z - 0.04f);
+        for (int a : {LeftAnkle, RightAnkle})
+            for (const auto& j : J) CHECK(glm::length(j[a] - J[0][a]) < 0.005f);
+        hinges.push_back(hip);
+    }
+    // Seeds choose how much of the bow comes from the hips.
+    CHECK(*std::max_element(hinges.begin(), hinges.end()) - *std::min_element(hinges.begin(), hinges.end()) > 2.0f);
+}
