@@ -367,7 +367,8 @@ TEST_CASE("edit: timing, posture, suppress, add action, style, stride") {
         flexBefore = std::max(flexBefore, anat::decompose(Spine2, bow.frames[f].rot[Spine2]).flex);
         flexAfter = std::max(flexAfter, anat::decompose(Spine2, straight.motion.frames[f].rot[Spine2]).flex);
     }
-    CHECK(flexBefore > 10.0f);
+    // The bow is a hip hinge with a fairly flat back (issue 12): its spine still rounds a little.
+    CHECK(flexBefore > 6.0f);
     CHECK(flexAfter < 2.0f);
     // The bow now hinges at the hips: feet and pelvis stay, the head still goes down.
     CHECK(jointsDiff(straight.motion, bow, {LeftAnkle, RightAnkle, LeftFoot, RightFoot}) < 0.002f);
