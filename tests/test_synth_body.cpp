@@ -207,10 +207,11 @@ struct GestureRef {
     std::optional<Direction> dir;
     const char* clip;  // ../shared/data/bvh
     float wrist, head, sway;
+    float pelvisYaw;  // deg, the hips' turn; NaN where ours does not reach it yet (a hand going up)
 };
 const GestureRef kGestureRefs[] = {
-    {"wave", Side::Right, std::nullopt, "bandai2_wave-right-hand_normal_001.bvh", 5.12f, 2.44f, 1.95f},
-    {"raise_arm", Side::Left, Direction::Up, "bandai2_raise-up-left-hand_normal_001.bvh", 3.66f, 3.07f, 1.64f},
+    {"wave", Side::Right, std::nullopt, "bandai2_wave-right-hand_normal_001.bvh", 5.12f, 2.44f, 1.95f, 1.91f},
+    {"raise_arm", Side::Left, Direction::Up, "bandai2_raise-up-left-hand_normal_001.bvh", 3.66f, 3.07f, 1.64f, NAN},
 };
 
 metrics::Figures gestureFigures(const Motion& m, const GestureRef& g) {
@@ -223,7 +224,7 @@ float figureOf(const metrics::Figures& f, metrics::Figure k) { return f[static_c
 
 }  // namespace
 
-TEST_CASE("gestures: the free parts move within the real capture's range on seeds 1-3 (wave, raise a hand)") {
+TEST_CASE("gestures: the free parts (and a wave's hip turn) move within the real capture's range on seeds 1-3 (wave, raise a hand)") {
     using metrics::Figure;
     for (const GestureRef& g : kGestureRefs)
         for (uint32_t seed = 1; seed <= 3; ++seed) {
@@ -234,7 +235,9 @@ TEST_CASE("gestures: the free parts move within the real capture's range on seed
             s.params.direction = g.dir;
             metrics::Figures f = gestureFigures(synthOrDie(s, seed), g);
             // The bench's range: the real value widened by 15% either side.
-            for (auto [k, real] : {std::pair{Figure::FreeWrist, g.wrist}, {Figure::HeadTravel, g.head}, {Figure::PelvisSway, g.sway}}) {
+            for (auto [k, real] : {std::pair{Figure::FreeWrist, g.wrist}, {Figure::HeadTravel, g.head}, {Figure::PelvisSway, g.sway},
+                                   {Figure::PelvisYaw, g.pelvisYaw}}) {
+                if (std::isnan(real)) continue;
                 CAPTURE(metrics::figureName(k));
                 CHECK(figureOf(f, k) >= 0.85f * real);
                 CHECK(figureOf(f, k) <= 1.15f * real);
@@ -258,6 +261,7 @@ TEST_CASE("gestures: the reference figures are those of the real Bandai clips") 
         CHECK(figureOf(f, metrics::Figure::FreeWrist) == doctest::Approx(g.wrist).epsilon(0.01));
         CHECK(figureOf(f, metrics::Figure::HeadTravel) == doctest::Approx(g.head).epsilon(0.01));
         CHECK(figureOf(f, metrics::Figure::PelvisSway) == doctest::Approx(g.sway).epsilon(0.01));
+        if (!std::isnan(g.pelvisYaw)) CHECK(figureOf(f, metrics::Figure::PelvisYaw) == doctest::Approx(g.pelvisYaw).epsilon(0.01));
     }
 }
 

@@ -11,6 +11,8 @@ namespace {
 
 using anat::Dof;
 
+constexpr float kHipTurn = 3.0f;  // deg, a one-arm gesture's hip turn at full effort
+
 // Smoothed copy of a signal (centred moving average twice ~ a short Gaussian), so the layer
 // follows the gesture without its fast detail.
 std::vector<float> smoothSignal(std::vector<float> v, int r) {
@@ -85,8 +87,9 @@ void addWholeBody(const Skeleton& sk, const Pose& start, const WholeBodyInput& i
     // (0..1, over the frames of full effort): the chest turns towards a hand working in front or
     // to the side, not under one raised overhead (real: the other wrist moves 5 cm in a wave,
     // 3.7 cm when a hand goes up).
-    std::vector<float> effort(n, 0.0f), speed(n, 0.0f), out(n, 1.0f);
-    float outward = 1.0f;
+    // `handHeight`: the working hand's mean height above its shoulder there (m).
+    std::vector<float> effort(n, 0.0f), speed(n, 0.0f), out(n, 1.0f), up(n, 0.0f);
+    float outward = 1.0f, handHeight = 0.0f;
     if (work >= 0) {
         int e = effectors[work];
         vec3 r0 = glm::inverse(m.frames[0].rot[Pelvis]) * (J[0][e] - J[0][Pelvis]);
@@ -97,6 +100,7 @@ void addWholeBody(const Skeleton& sk, const Pose& start, const WholeBodyInput& i
             if (work < 2) {
                 vec3 h = glm::inverse(m.frames[f].rot[Pelvis]) * (J[f][e] - J[f][sideJoint(workSide, LeftShoulder)]);
                 out[f] = std::clamp(std::hypot(h.x, h.z) / 0.3f, 0.0f, 1.0f);
+                up[f] = h.y;
             }
         }
 
@@ -106,9 +110,10 @@ void addWholeBody(const Skeleton& sk, const Pose& start, const WholeBodyInput& i
         for (float& s : speed) s = std::clamp(s / 4.0f, 0.0f, 1.0f);
         double os = 0.0;
         int oc = 0;
+        double us = 0.0;
         for (int f = 0; f < n; ++f)
-            if (effort[f] > 0.8f) os += out[f], ++oc;
-        if (oc) outward = static_cast<float>(os / oc);
+            if (effort[f] > 0.8f) os += out[f], us += up[f], ++oc;
+        if (oc) outward = static_cast<float>(os / oc), handHeight = static_cast<float>(us / oc);
     }
 
     // A gesture's idle parts vary little between performers (the real one-arm gestures: other
@@ -192,6 +197,15 @@ void addWholeBody(const Skeleton& sk, const Pose& start, const WholeBodyInput& i
             p.root = p.root + lat * shift + fwdDir * fore + vec3(0, (-0.003f * (1.0f + b) - 0.004f * e) * in0, 0);
             // The hip over the loaded foot rises, the other side drops (its knee unlocks).
             p.rot[Pelvis] = normalizeSafe(glm::angleAxis(deg2rad(0.6f * shift / 0.03f), g0[Pelvis] * vec3(0, 0, 1)) * p.rot[Pelvis]);
+            // The hips turn a little with the weight of a hand working in front or to the side
+            // (real wave: 1.9 deg); a free spine turns back by as much, so the chest and the
+            // gesture stay put. Raising a hand overhead is not covered yet.
+            if (spineFree && armWork && handHeight < 0.3f) {
+                float yaw = ws * kHipTurn * (e + 0.35f * sway2) * in0;
+                const quat chest = p.rot[Pelvis] * p.rot[Spine1];
+                p.rot[Pelvis] = normalizeSafe(glm::angleAxis(deg2rad(yaw), vec3(0, 1, 0)) * p.rot[Pelvis]);
+                p.rot[Spine1] = normalizeSafe(glm::inverse(p.rot[Pelvis]) * chest);
+            }
             // Lower the pelvis until each ankle is within the leg's start reach, so IK lands the
             // feet exactly where they were (a drifting foot would be re-pinned differently by
             // every later pass, and a mirror edit would no longer be its own inverse).
