@@ -3,6 +3,7 @@
 
 #include "core/compose/teach.h"
 #include "core/metrics/metrics.h"
+#include "core/rig/rig.h"
 #include "core/timeline/composer.h"
 #include "synth_checks.h"
 
@@ -360,4 +361,30 @@ TEST_CASE("stairs down inside a timeline: the ground clamp keeps the clip's own 
     for (int f = 0; f < a.motion.numFrames(); ++f) worst = std::max(worst, std::fabs(a.motion.frames[f].root.y - b.motion.frames[f].root.y));
     CHECK(worst < 0.02f);
     CHECK(a.motion.frames.back().root.y < a.motion.frames.front().root.y - 0.4f);
+}
+
+// Stairs down on a lane, then a walk: the walk (the mocap model under auto when the library is
+// found, else the procedural one) carries on along the lower floor instead of climbing back to the
+// upper one in its first second.
+TEST_CASE("a walk after stairs down inside a timeline stays on the lower floor") {
+    Document d;
+    LaneId l = addLane(d, "body").id;
+    addClip(d, l, 0.0, 5.0, "walk down the stairs");
+    addClip(d, l, 5.0, 8.0, "walk forward");
+    Composer c;
+    Composition r = c.compose(d);
+    const Motion& m = r.motion;
+    REQUIRE(m.numFrames() >= 240);
+    float floorY = 0.0f;  // the lower floor: the lowest sole of the whole timeline
+    for (const Pose& p : m.frames) floorY = std::min(floorY, rig::lowestSole(m.skeleton, p));
+    REQUIRE(floorY < -0.4f);
+    float high = -1e9f, lowest = 1e9f;
+    for (int f = 160; f < m.numFrames(); ++f) {
+        high = std::max(high, m.frames[f].root.y);
+        lowest = std::min(lowest, rig::lowestSole(m.skeleton, m.frames[f]));
+    }
+    CHECK(high - floorY < 1.0f);     // walking height over the lower floor (0.94 m over the upper was the bug)
+    CHECK(lowest < floorY + 0.03f);  // the feet stay on that floor
+    const vec3 travel = m.frames.back().root - m.frames[160].root;
+    CHECK(std::hypot(travel.x, travel.z) > 1.0f);  // and it walks
 }

@@ -17,6 +17,7 @@
 #include "core/mocap/database.h"
 #include "core/mocap/mocap_model.h"
 #include "core/models/builtin.h"
+#include "core/rig/rig.h"
 #include "core/synth/procedural_model.h"
 #include "core/util/hash.h"
 #include "support.h"
@@ -576,6 +577,47 @@ TEST_CASE("motion matching: the box-pruned, seeded search picks the frames a pla
             for (int f = 0; f < a->motion.numFrames(); ++f)
                 same = same && a->motion.frames[f].root == b->motion.frames[f].root && a->motion.frames[f].rot == b->motion.frames[f].rot;
             CHECK(same);
+        }
+    }
+}
+
+// A walk from the foot of a stair descent walks on that lower floor: the mocap model plays its
+// captured heights on a floor raised to the start's own (rig::startFloor) instead of putting the
+// pelvis back at its captured 0.94 m over y = 0. The fixture library always runs; the committed one
+// (what auto plays) when it is found.
+TEST_CASE("mocap walk after a stair descent stays on the lower floor") {
+    ActionSpec down = spec("climb_stairs", Direction::Down);
+    std::string note;
+    auto committed = mocap::loadLibrary({}, &note);
+    std::vector<std::shared_ptr<const mocap::Database>> dbs = {fixtureDb()};
+    if (committed) dbs.push_back(committed);
+    else MESSAGE("committed library skipped: " << note);
+    for (const auto& db : dbs) {
+        mocap::MocapModel mm(db);
+        for (uint32_t seed : {1u, 2u, 3u}) {
+            CAPTURE(seed);
+            Motion d = procedural(down, 5.0f, seed);
+            const float floorY = rig::lowestSole(d.skeleton, d.frames.back());
+            REQUIRE(floorY < -0.4f);
+            model::StepRequest r;
+            r.spec = spec("walk");
+            r.duration = 3.0f;
+            r.seed = seed;
+            r.start = d.frames.back();
+            auto w = mm.generate(r);
+            REQUIRE(w);
+            const Motion& m = w->motion;
+            CHECK(m.frames.front().root.y == doctest::Approx(d.frames.back().root.y).epsilon(0.01));
+            float high = -1e9f, lowest = 1e9f;
+            for (const Pose& p : m.frames) {
+                high = std::max(high, p.root.y);
+                lowest = std::min(lowest, rig::lowestSole(m.skeleton, p));
+            }
+            CHECK(high - floorY < 1.0f);       // walking height over the lower floor, no climb back
+            CHECK(lowest > floorY - 0.01f);    // nothing sinks through it
+            CHECK(lowest < floorY + 0.02f);    // and the feet stand on it
+            const vec3 travel = m.frames.back().root - m.frames.front().root;
+            CHECK(std::hypot(travel.x, travel.z) > 1.5f);  // still a walk
         }
     }
 }

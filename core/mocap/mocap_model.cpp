@@ -350,8 +350,19 @@ Result<model::StepMotion> MocapModel::generate(const model::StepRequest& req) co
     }
     const Database* db = full();
     if (!db) return Result<model::StepMotion>::error(loadError_);
-    if (isLocomotion(req.spec.action)) return locomotion(*db, req, T);
-    return segment(*db, req, T);
+    // A start on its own floor (the foot of a stair descent, rig::startFloor) plays on a floor
+    // raised to y = 0, where the captured heights, the foot lock and the ground clamp belong, and
+    // is lowered back. Else the captured pelvis height put a walk after "walk down the stairs"
+    // back at 0.94 m above the upper floor.
+    const float floorY = req.start ? rig::startFloor(defaultSkeleton(), *req.start) : 0.0f;
+    if (floorY == 0.0f) return isLocomotion(req.spec.action) ? locomotion(*db, req, T) : segment(*db, req, T);
+    model::StepRequest raised = req;
+    raised.start->root.y -= floorY;
+    for (Pose& p : raised.past) p.root.y -= floorY;
+    auto r = isLocomotion(req.spec.action) ? locomotion(*db, raised, T) : segment(*db, raised, T);
+    if (r)
+        for (Pose& p : r->motion.frames) p.root.y += floorY;
+    return r;
 }
 
 Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model::StepRequest& req, float T) const {

@@ -147,6 +147,11 @@ void clampToGround(Motion& m, const std::vector<float>& floor) {
     }
 }
 
+namespace {
+// Deeper than a real capture's sole penetration (up to 5.75 cm in the dev walks): a floor of its own.
+constexpr float kOwnFloorDepth = 0.10f;
+}  // namespace
+
 std::vector<float> ownGround(const Motion& m) {
     std::vector<float> low(m.frames.size());
     float lowest = 0.0f;
@@ -154,8 +159,13 @@ std::vector<float> ownGround(const Motion& m) {
         low[f] = std::min(0.0f, lowestSole(m.skeleton, m.frames[f]));
         lowest = std::min(lowest, low[f]);
     }
-    if (lowest > -0.10f) low.clear();
+    if (lowest > -kOwnFloorDepth) low.clear();
     return low;
+}
+
+float startFloor(const Skeleton& s, const Pose& start) {
+    const float low = lowestSole(s, start);
+    return low < -kOwnFloorDepth ? low : 0.0f;
 }
 
 float meanFootSlide(const Motion& m) {

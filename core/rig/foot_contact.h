@@ -32,6 +32,11 @@ void clampToGround(Motion& m, const std::vector<float>& floor);
 // give or take a real capture's penetration), else per frame min(0, its lowest sole) — the
 // treads of a stair descent — for clampToGround to keep.
 std::vector<float> ownGround(const Motion& m);
+// The floor a start pose stands on, by the same 10 cm rule: its lowest sole when that is more than
+// 10 cm below y = 0 (the foot of a stair descent), else 0. Models generate from such a start on a
+// floor raised to y = 0 (their clips, generators and clamps all work at y = 0) and lower the
+// result back by this much.
+float startFloor(const Skeleton& s, const Pose& start);
 
 // Mean horizontal sole speed during contact, metres per frame (the foot-slide metric).
 float meanFootSlide(const Motion& m);

@@ -98,10 +98,9 @@ Result<SynthOutput> synthesize(const SynthRequest& req) {
     Pose start = frame.toLocal(startW);
     // A start standing well below the floor (the foot of a stair descent) is on its own floor: the
     // generators and the ground clamp work at y = 0, so the action runs on a floor raised to y = 0
-    // and is lowered back at the end (the same 10 cm rule as the composer's rig::ownGround). Else a
-    // walk after "walk down the stairs" climbed back to the upper floor in its first second.
-    const float startSole = lowestSole(skel, start);
-    const float floorY = startSole < -0.10f ? startSole : 0.0f;
+    // and is lowered back at the end (rig::startFloor). Else a walk after "walk down the stairs"
+    // climbed back to the upper floor in its first second.
+    const float floorY = rig::startFloor(skel, start);
     start.root.y -= floorY;
 
     GenContext ctx{req.spec, skel, start, classifyPosture(skel, start), duration,
