@@ -621,3 +621,40 @@ TEST_CASE("mocap walk after a stair descent stays on the lower floor") {
         }
     }
 }
+
+// The side is kept when no segment has the asked direction: "raise up the left hand" (direction up,
+// which no captured raise is labelled with) played the right-hand raises, the free right wrist
+// rising ~1 m, because the fallback dropped the side with the direction.
+TEST_CASE("mocap raise_arm keeps the side when the data lacks the direction") {
+    std::string note;
+    auto db = mocap::loadLibrary({}, &note);
+    if (!db) {
+        MESSAGE("skipped: " << note);
+        return;
+    }
+    mocap::MocapModel mm(db);
+    for (Side side : {Side::Left, Side::Right}) {
+        for (std::optional<Direction> dir : {std::optional<Direction>{}, std::optional<Direction>{Direction::Up}}) {
+            ActionSpec s = spec("raise_arm", dir);
+            s.params.side = side;
+            for (uint32_t seed : {1u, 2u, 3u}) {
+                CAPTURE(seed);
+                CAPTURE(static_cast<int>(side));
+                CAPTURE(dir.has_value());
+                auto out = gen(mm, s, {}, seed);
+                REQUIRE(out);
+                const Motion& m = out->motion;
+                const int work = side == Side::Left ? LeftWrist : RightWrist, free = side == Side::Left ? RightWrist : LeftWrist;
+                const auto p0 = jointPositions(m.skeleton, m.frames.front());
+                float riseWork = 0.0f, riseFree = 0.0f;
+                for (const Pose& p : m.frames) {
+                    const auto j = jointPositions(m.skeleton, p);
+                    riseWork = std::max(riseWork, j[work].y - p0[work].y);
+                    riseFree = std::max(riseFree, j[free].y - p0[free].y);
+                }
+                CHECK(riseWork > 0.5f);   // the asked hand goes up (above the head in the capture)
+                CHECK(riseFree < 0.1f);   // the other one does not
+            }
+        }
+    }
+}

@@ -254,18 +254,22 @@ std::string MocapModel::description() const {
 }
 
 namespace {
-// Segments that can play `spec`: its action, not poor; those matching its side/direction if any.
+// Segments that can play `spec`: its action, not poor; of those, the ones on its side, and of
+// those the ones in its direction when the data has them. The side is kept when no segment has
+// the direction: "raise up the left hand" (direction up, which no raise is labelled with) fell
+// back to every raise, so it played the right-hand ones and the free right wrist rose 70 cm.
 std::vector<int> candidates(const Database& db, const ActionSpec& spec) {
-    std::vector<int> all, sided;
+    std::vector<int> all, sided, aimed;
     for (int i = 0; i < static_cast<int>(db.segments.size()); ++i) {
         const Segment& s = db.segments[i];
         if (s.action != spec.action || s.quality == Quality::Poor || s.end - s.start < 0.3f) continue;
         all.push_back(i);
         bool sideOk = !spec.params.side || *spec.params.side == Side::Both || s.side == spec.params.side;
         bool dirOk = !spec.params.direction || s.direction == spec.params.direction;
-        if (sideOk && dirOk) sided.push_back(i);
+        if (sideOk) sided.push_back(i);
+        if (sideOk && dirOk) aimed.push_back(i);
     }
-    return sided.empty() ? all : sided;
+    return !aimed.empty() ? aimed : !sided.empty() ? sided : all;
 }
 }  // namespace
 
