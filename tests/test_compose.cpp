@@ -244,3 +244,41 @@ TEST_CASE("\"leap forward twice\" leaps twice with the procedural model (two fli
         CHECK(flights == 2);  // was 1 on seeds 2-3: the second leap did not fit the time
     }
 }
+
+// "walk down the stairs then walk forward": the boundary's foot lock keeps the feet on the lower
+// floor. It pinned them to y = 0, pulling them 0.5 m up in one frame into a squat for ~25 frames.
+TEST_CASE("stairs down then a walk: the feet stay on the lower floor across the boundary (both models)") {
+    auto set = models::builtinModels();
+    for (const char* name : {"procedural", "auto"}) {
+        const model::MotionModel* mdl = set.find(name);
+        if (!mdl) {
+            MESSAGE("no " << name << " model: " << models::libraryNote());
+            continue;
+        }
+        CAPTURE(name);
+        ActionSpec down = spec("climb_stairs");
+        down.params.direction = Direction::Down;
+        ActionPlan plan;
+        plan.steps = {{down}, {spec("walk")}};
+        for (uint32_t seed : {1u, 2u, 3u}) {
+            CAPTURE(seed);
+            PlanOptions o;
+            o.model = mdl;
+            o.seed = seed;
+            auto pm = motionFromPlan(plan, o);
+            REQUIRE(pm);
+            const Motion& m = pm->motion;
+            const int b = pm->steps[1].firstFrame;
+            const float floorY = rig::lowestSole(m.skeleton, m.frames[b - 1]);
+            REQUIRE(floorY < -0.4f);
+            float worstJump = 0.0f, highest = -1e9f;
+            for (int f = b - 15; f < std::min(m.numFrames(), b + 40); ++f) {
+                const float l = rig::lowestSole(m.skeleton, m.frames[f]);
+                worstJump = std::max(worstJump, std::fabs(l - rig::lowestSole(m.skeleton, m.frames[f - 1])));
+                highest = std::max(highest, l);
+            }
+            CHECK(worstJump < 0.1f);          // no foot pulled up in one frame
+            CHECK(highest < floorY + 0.15f);  // one foot always near the lower floor: no squat over it
+        }
+    }
+}

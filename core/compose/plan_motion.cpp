@@ -215,7 +215,11 @@ Result<PlanMotion> motionFromPlan(const ActionPlan& plan, const PlanOptions& opt
             for (int f = std::max(0, st.firstFrame - 12); f < std::min(m.numFrames(), st.firstFrame + opt.transitionFrames + 12); ++f)
                 near[f] = 1;
         m.contacts = rig::detectContacts(m);
-        rig::lockFeet(m, 4, &near);
+        // On a step's own ground the feet are pinned where they stand (keepLevel): pinned to
+        // y = 0, the feet at the foot of a stair descent were pulled 0.5 m up in one frame into a
+        // squat under the lowered pelvis for the whole boundary window.
+        const bool ownLevel = !planRises && std::any_of(onOwnGround.begin(), onOwnGround.end(), [](uint8_t o) { return o != 0; });
+        rig::lockFeet(m, 4, &near, ownLevel);
     }
     rig::clampToGround(m, floor);
     m.contacts = rig::detectContacts(m);
