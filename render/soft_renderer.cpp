@@ -96,7 +96,6 @@ void SoftRenderer::renderInto(const Scene& s, int W, int H, Image& dst, int ox, 
     color_.resize(npx * 4);
     const float aspect = static_cast<float>(W) / static_cast<float>(H);
     const mat4 vp = s.camera.viewProjection(aspect);
-    const mat4 inv = glm::inverse(vp);
     const vec3 eye = s.camera.eye();
     auto px = [&](int x, int y) { return &color_[(static_cast<size_t>(y) * W + x) * 4]; };  // y from the bottom
 
@@ -136,81 +135,149 @@ void SoftRenderer::renderInto(const Scene& s, int W, int H, Image& dst, int ox, 
         boxes[i] = glm::vec4(std::min(a[i].x, b[i].x) - spread, std::min(a[i].z, b[i].z) - spread, std::max(a[i].x, b[i].x) + spread,
                              std::max(a[i].z, b[i].z) + spread);
     }
-    // Hit of the ray through window point (wx, wy) with y = 0; false when it misses between the
-    // planes. The unprojected near/far points are affine in the window position.
-    const vec4 n0 = inv * vec4(-1.0f, -1.0f, -1.0f, 1.0f), f0 = inv * vec4(-1.0f, -1.0f, 1.0f, 1.0f);
-    const vec4 ndx = inv[0] * (2.0f / W), ndy = inv[1] * (2.0f / H);
-    auto hit = [&](float wx, float wy, vec3& out) {
-        const vec4 d = ndx * wx + ndy * wy;
-        const vec4 p0 = n0 + d, p1 = f0 + d;
-        const vec3 q0 = vec3(p0) / p0.w, q1 = vec3(p1) / p1.w;
-        const float den = q0.y - q1.y;
-        if (std::abs(den) < 1e-12f) return false;
-        const float t = q0.y / den;
-        out = q0 + (q1 - q0) * t;
-        return t >= 0.0f && t <= 1.0f && std::abs(out.x) <= 60.0f && std::abs(out.z) <= 60.0f;
+    // The ground plane y = 0 seen through the camera is a homography: (u, v, 1) ~ G (nx, ny, 1) from
+    // normalised device coordinates to ground coordinates (x, z), with the last component 1/w_clip.
+    // So u*S, v*S, S and the NDC depth are affine in the window position and are stepped along each
+    // row: one division per pixel instead of unprojecting a ray (GL interpolates the same way).
+    const glm::mat3 hom(vec3(vp[0][0], vp[0][1], vp[0][3]), vec3(vp[2][0], vp[2][1], vp[2][3]), vec3(vp[3][0], vp[3][1], vp[3][3]));
+    const glm::mat3 g = glm::inverse(hom);
+    // Per window x and y: the affine coefficients of (U, V, S) and of the NDC depth Z = m20 U + m22 V + m23 S.
+    const vec3 gx = g[0] * (2.0f / W), gy = g[1] * (2.0f / H), g0 = g[2] - g[0] - g[1];
+    const vec3 zrow(vp[0][2], vp[2][2], vp[3][2]);
+    struct GroundPt {
+        float u, v, depth;
+        bool ok;
+    };
+    auto hit = [&](const vec3& a, float wx) {
+        const vec3 q = a + gx * wx;  // (U, V, S) at this pixel
+        GroundPt r{0.0f, 0.0f, 1.0f, false};
+        if (q.z <= 1e-12f) return r;  // behind the eye or on the horizon
+        const float iS = 1.0f / q.z;
+        r.u = q.x * iS, r.v = q.y * iS;
+        const float zn = glm::dot(zrow, q);  // NDC depth
+        r.depth = 0.5f * zn + 0.5f;
+        r.ok = zn >= -1.0f && zn <= 1.0f && std::abs(r.u) <= 60.0f && std::abs(r.v) <= 60.0f;
+        return r;
     };
     const glm::vec2 center(s.camera.target.x, s.camera.target.z);
-    auto shadeGround = [&](int x, int y, const vec3& w, glm::vec2 fw) {
-        glm::vec2 p(w.x, w.z);
+    std::vector<int> near;  // the capsules whose footprint box meets the current run of quads
+    near.reserve(a.size());
+    auto shadeGround = [&](int x, int y, const GroundPt& w, glm::vec2 fw) {
+        glm::vec2 p(w.u, w.v);
         vec3 col = s.floor;
         const float fade = smoothstep(4.0f, 14.0f, glm::length(p - center));
         if (fade >= 1.0f) col = s.skyBottom;  // fully faded into the horizon: grid and shadow unseen
         else if (s.grid) {
             float minor = gridLine(p, fw, 0.25f, 1.0f);
             float major = gridLine(p, fw, 1.0f, 1.5f);
-            col = mix(col, col * 0.86f, minor * 0.6f);
-            col = mix(col, col * 0.72f, major * 0.8f);
-            float ax = 1.0f - smoothstep(0.0f, fw.y * 1.5f, std::abs(p.y));
-            float az = 1.0f - smoothstep(0.0f, fw.x * 1.5f, std::abs(p.x));
-            col = mix(col, vec3(0.62f, 0.33f, 0.30f), ax * (p.x >= 0.0f ? 0.7f : 0.0f));
-            col = mix(col, vec3(0.30f, 0.40f, 0.62f), az * (p.y >= 0.0f ? 0.7f : 0.0f));
+            // A zero weight leaves the colour exactly as it is (a + (b - a) * 0 = a), so most pixels,
+            // away from every line and axis, skip the blends and smoothsteps.
+            if (minor > 0.0f) col = mix(col, col * 0.86f, minor * 0.6f);
+            if (major > 0.0f) col = mix(col, col * 0.72f, major * 0.8f);
+            const float axW = fw.y * 1.5f, azW = fw.x * 1.5f;
+            if (p.x >= 0.0f && !(axW > 0.0f && std::abs(p.y) >= axW)) {
+                float ax = 1.0f - smoothstep(0.0f, axW, std::abs(p.y));
+                col = mix(col, vec3(0.62f, 0.33f, 0.30f), ax * 0.7f);
+            }
+            if (p.y >= 0.0f && !(azW > 0.0f && std::abs(p.x) >= azW)) {
+                float az = 1.0f - smoothstep(0.0f, azW, std::abs(p.x));
+                col = mix(col, vec3(0.30f, 0.40f, 0.62f), az * 0.7f);
+            }
         }
-        if (fade < 1.0f && shadowR > 0.0f && glm::length(p - shadowC) < shadowR) {
+        if (fade < 1.0f && shadowR > 0.0f && !near.empty() && glm::length(p - shadowC) < shadowR) {
             float occ = 0.0f;
-            for (size_t i = 0; i < a.size(); ++i)
+            for (int i : near)
                 if (p.x > boxes[i].x && p.y > boxes[i].y && p.x < boxes[i].z && p.y < boxes[i].w) occ = std::max(occ, boneShadow(p, a[i], b[i], r[i]));
             col *= 1.0f - 0.7f * std::clamp(occ, 0.0f, 1.0f);
         }
-        col = mix(col, s.skyBottom, fade);
-        vec4 clip = vp * vec4(w, 1.0f);
+        if (fade > 0.0f) col = mix(col, s.skyBottom, fade);
         float* o = px(x, y);
         o[0] = col.r, o[1] = col.g, o[2] = col.b, o[3] = 1.0f;
-        depth_[static_cast<size_t>(y) * W + x] = 0.5f * clip.z / clip.w + 0.5f;
+        depth_[static_cast<size_t>(y) * W + x] = w.depth;
     };
     // Shaded in 2x2 quads: fwidth comes from the differences inside a quad, as a GPU derives it.
-    for (int qy = 0; qy < H; qy += 2)
-        for (int qx = 0; qx < W; qx += 2) {
-            vec3 w[4];
-            bool ok[4];
-            for (int k = 0; k < 4; ++k) ok[k] = hit(qx + (k & 1) + 0.5f, qy + (k >> 1) + 0.5f, w[k]);
-            if (!ok[0] && !ok[1] && !ok[2] && !ok[3]) continue;
-            glm::vec2 fw(1e3f);
-            if (ok[0] && ok[1] && ok[2])
-                fw = glm::abs(glm::vec2(w[1].x - w[0].x, w[1].z - w[0].z)) + glm::abs(glm::vec2(w[2].x - w[0].x, w[2].z - w[0].z));
-            for (int k = 0; k < 4; ++k) {
-                int x = qx + (k & 1), y = qy + (k >> 1);
-                if (ok[k] && x < W && y < H) shadeGround(x, y, w[k], fw);
+    // Quads go in runs of kRun pixels; a run's capsule list is those whose box meets the bounding
+    // box of the run's ground points (a projective map keeps the run's corners as its extremes).
+    constexpr int kRun = 32;
+    for (int qy = 0; qy < H; qy += 2) {
+        const vec3 row0 = g0 + gy * (qy + 0.5f) + gx * 0.5f, row1 = g0 + gy * (qy + 1.5f) + gx * 0.5f;
+        for (int rx = 0; rx < W; rx += kRun) {
+            const int rEnd = std::min(W, rx + kRun);
+            near.clear();
+            if (shadowR > 0.0f) {
+                glm::vec2 lo(1e30f), hi(-1e30f);
+                bool bounded = true;
+                for (const vec3* rw : {&row0, &row1})
+                    for (float wx : {static_cast<float>(rx), static_cast<float>(rEnd - 1)}) {
+                        const vec3 q = *rw + gx * wx;
+                        if (q.z <= 1e-12f) bounded = false;
+                        else lo = glm::min(lo, glm::vec2(q.x, q.y) / q.z), hi = glm::max(hi, glm::vec2(q.x, q.y) / q.z);
+                    }
+                const float pad = 1e-3f;  // rounding between the corner and the per-pixel divisions
+                for (size_t i = 0; i < a.size(); ++i)
+                    if (!bounded || (boxes[i].x < hi.x + pad && boxes[i].z > lo.x - pad && boxes[i].y < hi.y + pad && boxes[i].w > lo.y - pad))
+                        near.push_back(static_cast<int>(i));
+            }
+            for (int qx = rx; qx < rEnd; qx += 2) {
+                GroundPt w[4];
+                for (int k = 0; k < 4; ++k) w[k] = hit(k >> 1 ? row1 : row0, static_cast<float>(qx + (k & 1)));
+                if (!w[0].ok && !w[1].ok && !w[2].ok && !w[3].ok) continue;
+                glm::vec2 fw(1e3f);
+                if (w[0].ok && w[1].ok && w[2].ok)
+                    fw = glm::abs(glm::vec2(w[1].u - w[0].u, w[1].v - w[0].v)) + glm::abs(glm::vec2(w[2].u - w[0].u, w[2].v - w[0].v));
+                for (int k = 0; k < 4; ++k) {
+                    int x = qx + (k & 1), y = qy + (k >> 1);
+                    if (w[k].ok && x < W && y < H) shadeGround(x, y, w[k], fw);
+                }
             }
         }
+    }
 
-    // Bodies: skinned on the CPU, rasterised with perspective-correct attributes; opaque first,
-    // then ghosts blended without writing depth.
-    auto drawBody = [&](const BodyDraw& d) {
-        if (d.mesh < 0 || d.mesh >= static_cast<int>(meshes_.size())) return;
+    // Bodies: skinned on the CPU, rasterised with perspective-correct attributes. Opaque bodies go
+    // through a visibility buffer: rasterising stores each pixel's nearest triangle and its
+    // barycentrics, and only the survivors are shaded afterwards, once per pixel (the mesh is
+    // two-sided, so about half the fragments that passed the depth test were shaded and then
+    // covered). The last fragment to pass wins, as before, so the image is the same. Ghosts follow,
+    // blended in draw order without writing depth.
+    skinned_.resize(s.bodies.size());
+    int bx0 = W, by0 = H, bx1 = -1, by1 = -1;  // pixels the opaque bodies may cover
+    for (size_t bi = 0; bi < s.bodies.size(); ++bi) {
+        const BodyDraw& d = s.bodies[bi];
+        if (d.mesh < 0 || d.mesh >= static_cast<int>(meshes_.size())) continue;
         const Mesh& m = *meshes_[d.mesh];
+        Skinned& sk = skinned_[bi];
         const size_t nv = m.mesh.positions.size();
-        pos_.resize(nv);
-        nrm_.resize(nv);
-        std::vector<vec4> clip(nv);
+        sk.pos.resize(nv);
+        sk.nrm.resize(nv);
+        sk.clip.resize(nv);
         for (size_t v = 0; v < nv; ++v) {
             const auto& jw = m.mesh.joints[v];
             const vec4& wt = m.mesh.weights[v];
             mat4 k = d.skin[jw[0]] * wt.x + d.skin[jw[1]] * wt.y + d.skin[jw[2]] * wt.z + d.skin[jw[3]] * wt.w;
-            pos_[v] = vec3(k * vec4(m.mesh.positions[v], 1.0f));
-            nrm_[v] = mat3(k) * m.mesh.normals[v];
-            clip[v] = vp * vec4(pos_[v], 1.0f);
+            sk.pos[v] = vec3(k * vec4(m.mesh.positions[v], 1.0f));
+            sk.nrm[v] = mat3(k) * m.mesh.normals[v];
+            sk.clip[v] = vp * vec4(sk.pos[v], 1.0f);
         }
+        if (d.alpha < 0.99f) continue;
+        for (const vec4& c : sk.clip) {
+            if (c.w <= 1e-6f) continue;  // such triangles are not drawn
+            const float sx = (c.x / c.w * 0.5f + 0.5f) * W, sy = (c.y / c.w * 0.5f + 0.5f) * H;
+            bx0 = std::min(bx0, static_cast<int>(std::floor(sx)) - 1), bx1 = std::max(bx1, static_cast<int>(std::ceil(sx)) + 1);
+            by0 = std::min(by0, static_cast<int>(std::floor(sy)) - 1), by1 = std::max(by1, static_cast<int>(std::ceil(sy)) + 1);
+        }
+    }
+    bx0 = std::max(bx0, 0), by0 = std::max(by0, 0), bx1 = std::min(bx1, W - 1), by1 = std::min(by1, H - 1);
+    if (bx0 <= bx1 && by0 <= by1) {
+        frags_.resize(npx);
+        for (int y = by0; y <= by1; ++y)
+            for (int x = bx0; x <= bx1; ++x) frags_[static_cast<size_t>(y) * W + x].body = -1;
+    }
+    auto drawBody = [&](size_t bi) {
+        const BodyDraw& d = s.bodies[bi];
+        if (d.mesh < 0 || d.mesh >= static_cast<int>(meshes_.size())) return;
+        const Mesh& m = *meshes_[d.mesh];
+        const Skinned& sk = skinned_[bi];
+        const std::vector<vec4>& clip = sk.clip;
         const bool blend = d.alpha < 0.99f;
         const auto& idx = m.mesh.indices;
         for (size_t t = 0; t + 2 < idx.size(); t += 3) {
@@ -268,26 +335,42 @@ void SoftRenderer::renderInto(const Scene& s, int W, int H, Image& dst, int ox, 
                     float p0 = l0 * iw[0], p1 = l1 * iw[1], p2 = l2 * iw[2];
                     const float norm = 1.0f / (p0 + p1 + p2);
                     p0 *= norm, p1 *= norm, p2 *= norm;
-                    vec3 wp = pos_[i[0]] * p0 + pos_[i[1]] * p1 + pos_[i[2]] * p2;
-                    vec3 n = nrm_[i[0]] * p0 + nrm_[i[1]] * p1 + nrm_[i[2]] * p2;
+                    if (!blend) {  // remembered, shaded once the nearest triangle is known
+                        dz = z;
+                        frags_[static_cast<size_t>(y) * W + x] = Frag{static_cast<int>(bi), static_cast<uint32_t>(t), {p0, p1, p2}};
+                        continue;
+                    }
+                    vec3 wp = sk.pos[i[0]] * p0 + sk.pos[i[1]] * p1 + sk.pos[i[2]] * p2;
+                    vec3 n = sk.nrm[i[0]] * p0 + sk.nrm[i[1]] * p1 + sk.nrm[i[2]] * p2;
                     vec3 c = shadeBody(n, wp, eye, base);
                     float* o = px(x, y);
-                    if (blend) {
-                        const float al = d.alpha;
-                        for (int k = 0; k < 3; ++k) o[k] = c[k] * al + o[k] * (1.0f - al);
-                        o[3] = al * al + o[3] * (1.0f - al);
-                    } else {
-                        o[0] = c.r, o[1] = c.g, o[2] = c.b, o[3] = d.alpha;
-                        dz = z;
-                    }
+                    const float al = d.alpha;
+                    for (int k = 0; k < 3; ++k) o[k] = c[k] * al + o[k] * (1.0f - al);
+                    o[3] = al * al + o[3] * (1.0f - al);
                 }
             }
         }
     };
-    for (const BodyDraw& d : s.bodies)
-        if (d.alpha >= 0.99f) drawBody(d);
-    for (const BodyDraw& d : s.bodies)
-        if (d.alpha < 0.99f) drawBody(d);
+    for (size_t bi = 0; bi < s.bodies.size(); ++bi)
+        if (s.bodies[bi].alpha >= 0.99f) drawBody(bi);
+    // Shade the visible opaque fragments.
+    for (int y = by0; y <= by1; ++y)
+        for (int x = bx0; x <= bx1; ++x) {
+            const Frag& f = frags_[static_cast<size_t>(y) * W + x];
+            if (f.body < 0) continue;
+            const BodyDraw& d = s.bodies[f.body];
+            const Mesh& m = *meshes_[d.mesh];
+            const Skinned& sk = skinned_[f.body];
+            const uint32_t i[3] = {m.mesh.indices[f.tri], m.mesh.indices[f.tri + 1], m.mesh.indices[f.tri + 2]};
+            const vec3 base = d.partColors ? d.partColor[std::clamp(m.part[i[2]], 0, kNumParts - 1)] : d.color;
+            vec3 wp = sk.pos[i[0]] * f.p[0] + sk.pos[i[1]] * f.p[1] + sk.pos[i[2]] * f.p[2];
+            vec3 n = sk.nrm[i[0]] * f.p[0] + sk.nrm[i[1]] * f.p[1] + sk.nrm[i[2]] * f.p[2];
+            vec3 c = shadeBody(n, wp, eye, base);
+            float* o = px(x, y);
+            o[0] = c.r, o[1] = c.g, o[2] = c.b, o[3] = d.alpha;
+        }
+    for (size_t bi = 0; bi < s.bodies.size(); ++bi)
+        if (s.bodies[bi].alpha < 0.99f) drawBody(bi);
 
     // Lines over everything, one pixel wide, blended.
     std::vector<LineVertex> lines = s.lines;

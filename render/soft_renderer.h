@@ -3,6 +3,7 @@
 // Mesa. Loading Mesa and LLVM and compiling shaders was ~0.3 s of CPU before the first pixel; a
 // 480x270 mannequin frame costs a few milliseconds here.
 #pragma once
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -29,7 +30,17 @@ private:
     std::vector<std::shared_ptr<const Mesh>> meshes_;  // shared by the copies that draw a sheet's tiles on threads
     std::vector<float, HugePageAllocator<float>> depth_;
     std::vector<float, HugePageAllocator<float>> color_;  // linear-free working colour, RGBA floats in [0, 1]
-    std::vector<vec3> pos_, nrm_;
+    struct Skinned {  // one body of the scene, skinned: world positions, normals, clip positions
+        std::vector<vec3> pos, nrm;
+        std::vector<vec4> clip;
+    };
+    std::vector<Skinned> skinned_;
+    struct Frag {  // the visibility buffer: nearest opaque triangle (first index) and its barycentrics
+        int body;
+        uint32_t tri;
+        float p[3];
+    };
+    std::vector<Frag, HugePageAllocator<Frag>> frags_;
 };
 
 }  // namespace mar::render
