@@ -136,3 +136,24 @@ TEST_CASE("tiles drawn on several threads equal tiles drawn one by one") {
     CHECK(par.rgba == seq.rgba);
     CHECK(*meanAbsDifference(par, Image(4 * 48, 2 * 40)) > 0.1);  // something was drawn
 }
+
+TEST_CASE("a render into reused buffers equals a render by a fresh renderer") {
+    // The visibility buffer and depth are reset only where bodies can be: a second scene whose body
+    // stands elsewhere must not see the first one's fragments.
+    BodyMesh mesh = buildMannequin();
+    auto draw = [&](OffscreenRenderer& r, int h, float yaw, bool pose) {
+        ViewOptions v;
+        v.yaw = yaw;
+        return r.render(sceneAt(mesh, h, test::oneFrame(pose ? test::goldenPose() : Pose::rest()), 0, 80.0f / 60.0f, v));
+    };
+    OffscreenRenderer used, fresh;
+    REQUIRE(used.init(Backend::CPU, 80, 60));
+    REQUIRE(fresh.init(Backend::CPU, 80, 60));
+    auto hu = used.addMesh(mesh), hf = fresh.addMesh(mesh);
+    REQUIRE(hu);
+    REQUIRE(hf);
+    Image first = draw(used, *hu, 0.0f, true);
+    Image second = draw(used, *hu, 2.0f, false);
+    CHECK(second.rgba == draw(fresh, *hf, 2.0f, false).rgba);
+    CHECK(first.rgba != second.rgba);
+}
