@@ -10,6 +10,7 @@
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <memory>
 
 #include "core/edit/operators.h"
 #include "core/metrics/naturalness.h"
@@ -108,6 +109,17 @@ Result<model::StepMotion> gen(const model::MotionModel& m, const ActionSpec& s, 
     r.duration = dur;
     r.seed = seed;
     return m.generate(r);
+}
+
+// The model over the committed library, or nothing (the test says it skipped) when it is absent.
+std::unique_ptr<mocap::MocapModel> committedModel() {
+    std::string note;
+    auto db = mocap::loadLibrary({}, &note);
+    if (!db) {
+        MESSAGE("skipped: " << note);
+        return nullptr;
+    }
+    return std::make_unique<mocap::MocapModel>(db);
 }
 
 // An .mdb around an arbitrary index and payload (valid header and checksum), for the reader's own checks.
@@ -407,13 +419,9 @@ TEST_CASE("auto routes to mocap where the library covers the action and to proce
 }
 
 TEST_CASE("mocap walk from the committed library keeps the captured trunk motion and covers the ground") {
-    std::string note;
-    auto db = mocap::loadLibrary({}, &note);
-    if (!db) {
-        MESSAGE("skipped: " << note);
-        return;
-    }
-    mocap::MocapModel mm(db);
+    auto committed = committedModel();
+    if (!committed) return;
+    mocap::MocapModel& mm = *committed;
     using metrics::Figure;
     for (uint32_t seed = 1; seed <= 3; ++seed) {
         CAPTURE(seed);
@@ -434,13 +442,9 @@ TEST_CASE("mocap walk from the committed library keeps the captured trunk motion
 }
 
 TEST_CASE("mocap run and jog from the committed library: no knee pop beyond the captured runs' largest") {
-    std::string note;
-    auto db = mocap::loadLibrary({}, &note);
-    if (!db) {
-        MESSAGE("skipped: " << note);
-        return;
-    }
-    mocap::MocapModel mm(db);
+    auto committed = committedModel();
+    if (!committed) return;
+    mocap::MocapModel& mm = *committed;
     for (const char* gait : {"run", "jog"}) {
         for (uint32_t seed = 1; seed <= 3; ++seed) {
             CAPTURE(gait);
@@ -464,13 +468,9 @@ TEST_CASE("mocap run and jog from the committed library: no knee pop beyond the 
 }
 
 TEST_CASE("mocap circles from the committed library keep walking: a foot stays on the floor") {
-    std::string note;
-    auto db = mocap::loadLibrary({}, &note);
-    if (!db) {
-        MESSAGE("skipped: " << note);
-        return;
-    }
-    mocap::MocapModel mm(db);
+    auto committed = committedModel();
+    if (!committed) return;
+    mocap::MocapModel& mm = *committed;
     // Forced (auto does not send circles here): before the no-return rule, every search at the
     // end of a short island of turning frames jumped back to its start, the body replayed those
     // frames and the re-applied offsets folded the legs up (lower ankle 0.4-0.7 m off the floor
@@ -493,13 +493,9 @@ TEST_CASE("mocap circles from the committed library keep walking: a foot stays o
 }
 
 TEST_CASE("the committed library: what auto sends to mocap stays an upright walker at every length") {
-    std::string note;
-    auto db = mocap::loadLibrary({}, &note);
-    if (!db) {
-        MESSAGE("skipped: " << note);
-        return;
-    }
-    mocap::MocapModel mm(db);
+    auto committed = committedModel();
+    if (!committed) return;
+    mocap::MocapModel& mm = *committed;
     // Curved paths need walking-while-turning data the library lacks: matching them froze the
     // body on one captured frame and let it drift to lying on the floor (a 9 s circle).
     ActionSpec circle = spec("walk", Direction::CounterClockwise);
@@ -649,13 +645,9 @@ TEST_CASE("mocap walk after a stair descent stays on the lower floor") {
 // which no captured raise is labelled with) played the right-hand raises, the free right wrist
 // rising ~1 m, because the fallback dropped the side with the direction.
 TEST_CASE("mocap raise_arm keeps the side when the data lacks the direction") {
-    std::string note;
-    auto db = mocap::loadLibrary({}, &note);
-    if (!db) {
-        MESSAGE("skipped: " << note);
-        return;
-    }
-    mocap::MocapModel mm(db);
+    auto committed = committedModel();
+    if (!committed) return;
+    mocap::MocapModel& mm = *committed;
     for (Side side : {Side::Left, Side::Right}) {
         for (std::optional<Direction> dir : {std::optional<Direction>{}, std::optional<Direction>{Direction::Up}}) {
             ActionSpec s = spec("raise_arm", dir);
