@@ -1,3 +1,5 @@
+#include <malloc.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <string>
@@ -22,6 +24,14 @@ int cmdBenchMocapSearch(const ArgList& args);   // bench/bench_mocap.cpp
 
 int main(int argc, char** argv) {
     using namespace mar::app;
+#if defined(__GLIBC__)
+    // A compose frees and makes again vectors of ~1 MB (the frames). glibc raises its mmap and trim
+    // thresholds only after freeing a large malloc'd block; the library now loads into its own
+    // mapping, so nothing raised them, and every compose got fresh pages back from the kernel (page
+    // faults were ~12 ms of a 60 s compose on this VM, against ~3 ms for the whole composition).
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);
+    mallopt(M_TRIM_THRESHOLD, 64 << 20);
+#endif
     ArgList args(argv + 1, argv + argc);
     // --library FILE.mdb (any command): the motion database of the "mocap" model.
     for (size_t i = 0; i + 1 < args.size(); ++i)
