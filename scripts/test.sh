@@ -10,7 +10,9 @@ bash scripts/build.sh release
 ctest --test-dir build --output-on-failure -j"$jobs"
 if [ "${MARIONETTE_SKIP_ASAN:-0}" != "1" ]; then
   bash scripts/build.sh asan
-  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 LSAN_OPTIONS=suppressions=$PWD/tests/lsan.supp \
+  # intercept_tls_get_addr=0: LeakSanitizer's tracer crashed (signal 11) scanning a stale dynamic-TLS
+  # entry left by a GL driver library the editor tests load and unload; the test itself had passed.
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:intercept_tls_get_addr=0 LSAN_OPTIONS=suppressions=$PWD/tests/lsan.supp \
     UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
     ctest --test-dir build-asan --output-on-failure -j"$jobs"
 fi
