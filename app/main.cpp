@@ -1,7 +1,10 @@
 #include <malloc.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -11,6 +14,7 @@
 #include "app/cmd_parse.h"
 #include "app/cmd_validate.h"
 #include "app/commands.h"
+#include "bench/bench_goals.h"
 #include "core/models/builtin.h"
 
 namespace mar::app {
@@ -22,6 +26,21 @@ int cmdLibrary(const ArgList& args);            // app/cmd_library.cpp
 int cmdBenchMocapSearch(const ArgList& args);   // bench/bench_mocap.cpp
 }  // namespace mar::app
 
+namespace {
+// For `marionette bench`, which starts commands as children and cannot read their own peak:
+// this process's VmHWM, or a waited-for child's peak when that is larger.
+std::string gPeakFile;
+void writePeak() {
+    long kib = 0;
+    std::ifstream status("/proc/self/status");
+    for (std::string line; std::getline(status, line);)
+        if (line.rfind("VmHWM:", 0) == 0) kib = std::atol(line.c_str() + 6);
+    rusage ru{};
+    if (getrusage(RUSAGE_CHILDREN, &ru) == 0) kib = std::max(kib, ru.ru_maxrss);
+    if (kib > 0) std::ofstream(gPeakFile) << kib << "\n";
+}
+}  // namespace
+
 int main(int argc, char** argv) {
     using namespace mar::app;
 #if defined(__GLIBC__)
@@ -32,6 +51,11 @@ int main(int argc, char** argv) {
     mallopt(M_MMAP_THRESHOLD, 32 << 20);
     mallopt(M_TRIM_THRESHOLD, 64 << 20);
 #endif
+    if (const char* p = std::getenv(mar::app::kPeakFileEnv); p && *p) {
+        gPeakFile = p;
+        unsetenv(mar::app::kPeakFileEnv);  // this command's own children report through it
+        std::atexit(writePeak);
+    }
     ArgList args(argv + 1, argv + argc);
     // --library FILE.mdb (any command): the motion database of the "mocap" model.
     for (size_t i = 0; i + 1 < args.size(); ++i)

@@ -6,6 +6,10 @@
 
 namespace mar::app {
 
+// Set by runChild: a marionette command writes its peak RSS in KiB (VmHWM, and its waited-for
+// children's) to the file this names when it exits.
+inline constexpr const char* kPeakFileEnv = "MARIONETTE_PEAK_FILE";
+
 struct GoalTable {
     struct Row {
         std::string figure, value, goal;
@@ -18,10 +22,11 @@ struct GoalTable {
     void print() const;  // "figure  value  goal  ok/MISS", aligned
 };
 
-// A whole command run as a child: its wall time and its own peak RSS (wait4), quiet.
+// A whole command run as a child: its wall time and its own peak RSS, quiet.
 struct ChildRun {
     double ms = 0;
-    double peakMiB = 0;
+    double peakMiB = 0;  // the child's own VmHWM when it reported one (ownPeak), else wait4's ru_maxrss
+    bool ownPeak = false;
     double cpuMs = 0;  // user + system CPU of the child and its waited-for children
     bool ok = false;
 };
