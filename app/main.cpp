@@ -1,4 +1,8 @@
 #include <malloc.h>
+#include <sys/mman.h>
+#include <unistd.h>
+
+#include <cstdint>
 
 #include <algorithm>
 #include <cstdio>
@@ -22,6 +26,25 @@ int cmdLibrary(const ArgList& args);            // app/cmd_library.cpp
 int cmdBenchMocapSearch(const ArgList& args);   // bench/bench_mocap.cpp
 }  // namespace mar::app
 
+#if defined(__GLIBC__)
+// The heap (brk) in 32 MiB steps marked for transparent huge pages. On this VM a 4 KiB page fault
+// costs ~14 us, and a contact sheet's heap (the motion's JSON tree, the mannequin, the skinned
+// vertices) was ~600 of them; 2 MiB pages take a few. The heap is grown once here and the range
+// advised: a later growth is a new mapping without the advice, and pages never touched cost nothing.
+void hugePageHeap() {
+    constexpr uintptr_t kHuge = uintptr_t(2) << 20;
+    constexpr size_t kPad = size_t(32) << 20;
+    mallopt(M_TOP_PAD, static_cast<int>(kPad));
+    const auto before = reinterpret_cast<uintptr_t>(sbrk(0));
+    void* volatile block = malloc(size_t(1) << 20);  // more than the top chunk holds: the heap grows by it and the pad
+    free(block);  // (volatile: the compiler would drop a malloc/free pair)
+    const auto after = reinterpret_cast<uintptr_t>(sbrk(0));
+    mallopt(M_TOP_PAD, 128 << 10);  // glibc's default again
+    const uintptr_t lo = (before + kHuge - 1) & ~(kHuge - 1), hi = after & ~(kHuge - 1);
+    if (after > before && hi > lo) (void)madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);  // advice only
+}
+#endif
+
 int main(int argc, char** argv) {
     using namespace mar::app;
 #if defined(__GLIBC__)
@@ -31,6 +54,7 @@ int main(int argc, char** argv) {
     // faults were ~12 ms of a 60 s compose on this VM, against ~3 ms for the whole composition).
     mallopt(M_MMAP_THRESHOLD, 32 << 20);
     mallopt(M_TRIM_THRESHOLD, 64 << 20);
+    hugePageHeap();
 #endif
     ArgList args(argv + 1, argv + argc);
     // --library FILE.mdb (any command): the motion database of the "mocap" model.

@@ -1,4 +1,4 @@
-// An allocator for the large pixel buffers (sheets, tile colour and depth): blocks of 1 MiB or
+// An allocator for the large pixel buffers (sheets, tile colour and depth): blocks of 256 KiB or
 // more are 2 MiB aligned and marked for transparent huge pages. On this kind of VM a 4 KiB page
 // fault costs ~14 us, so first-touching a 6 MiB sheet page by page was ~7 % of a contact sheet's
 // CPU; with huge pages it is three faults. Small blocks use operator new as usual.
@@ -53,7 +53,7 @@ inline HugeBlockCache& hugeBlockCache() {
 template <class T>
 struct HugePageAllocator {
     using value_type = T;
-    static constexpr size_t kHuge = size_t(2) << 20, kMin = size_t(1) << 20;
+    static constexpr size_t kHuge = size_t(2) << 20, kMin = size_t(256) << 10;  // a 480x270 tile's depth (506 KiB) was 127 faults per thread
     HugePageAllocator() = default;
     template <class U>
     HugePageAllocator(const HugePageAllocator<U>&) {}
