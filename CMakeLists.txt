@@ -61,8 +61,12 @@ target_link_libraries(marionette_core PUBLIC glm::glm nlohmann_json::nlohmann_js
 # assimp (libassimp-dev) reads FBX characters (--character RIG.fbx); optional: without it the reader says so.
 find_package(assimp QUIET)
 if(assimp_FOUND)
-  target_link_libraries(marionette_core PRIVATE assimp::assimp)
+  # Headers only: core/io/character_fbx.cpp opens the library when an FBX is first read, so the
+  # commands that never read one do not load and relocate it at start-up.
+  target_include_directories(marionette_core PRIVATE $<TARGET_PROPERTY:assimp::assimp,INTERFACE_INCLUDE_DIRECTORIES>)
+  target_link_libraries(marionette_core PRIVATE ${CMAKE_DL_LIBS})
   target_compile_definitions(marionette_core PUBLIC MARIONETTE_HAVE_ASSIMP)
+  set_property(SOURCE core/io/character_fbx.cpp APPEND PROPERTY COMPILE_DEFINITIONS MARIONETTE_ASSIMP_SONAME="$<TARGET_SONAME_FILE_NAME:assimp::assimp>")
   message(STATUS "assimp ${assimp_VERSION}: FBX characters enabled")
 else()
   message(STATUS "assimp not found: FBX characters disabled (install libassimp-dev)")

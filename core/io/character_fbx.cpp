@@ -5,7 +5,9 @@
 #include "core/io/character.h"
 
 #ifdef MARIONETTE_HAVE_ASSIMP
-#include <assimp/Importer.hpp>
+#include <dlfcn.h>
+
+#include <assimp/cimport.h>
 #include <assimp/config.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
@@ -14,6 +16,9 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <memory>
+#include <string>
+#include <type_traits>
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -30,9 +35,46 @@ Result<Character> readCharacterFbx(const std::filesystem::path& path) {
 
 #else
 
-bool characterFbxSupported() { return true; }
-
 namespace {
+
+// assimp is opened when an FBX character is first read, not linked: its ~42k relocations and the
+// pages they touch were most of the loader's work in every command (a contact sheet included).
+// Only its C entry points are looked up; the scene structs come from its headers.
+struct Assimp {
+    decltype(&aiCreatePropertyStore) createStore = nullptr;
+    decltype(&aiReleasePropertyStore) releaseStore = nullptr;
+    decltype(&aiSetImportPropertyInteger) setInteger = nullptr;
+    decltype(&aiImportFileExWithProperties) importFile = nullptr;
+    decltype(&aiReleaseImport) release = nullptr;
+    decltype(&aiGetErrorString) errorString = nullptr;
+    std::string error;  // why it could not be opened, or empty
+};
+
+const Assimp& assimp() {
+    static const Assimp a = [] {
+        Assimp r;
+        void* lib = dlopen(MARIONETTE_ASSIMP_SONAME, RTLD_NOW | RTLD_LOCAL);
+        if (!lib) {
+            const char* e = dlerror();
+            r.error = std::string("cannot open ") + MARIONETTE_ASSIMP_SONAME + (e ? std::string(": ") + e : std::string());
+            return r;
+        }
+        bool ok = true;
+        auto sym = [&](auto& fn, const char* name) {
+            fn = reinterpret_cast<std::remove_reference_t<decltype(fn)>>(dlsym(lib, name));
+            ok = ok && fn;
+        };
+        sym(r.createStore, "aiCreatePropertyStore");
+        sym(r.releaseStore, "aiReleasePropertyStore");
+        sym(r.setInteger, "aiSetImportPropertyInteger");
+        sym(r.importFile, "aiImportFileExWithProperties");
+        sym(r.release, "aiReleaseImport");
+        sym(r.errorString, "aiGetErrorString");
+        if (!ok) r.error = std::string(MARIONETTE_ASSIMP_SONAME) + " lacks assimp's C import functions";
+        return r;
+    }();
+    return a;
+}
 
 mat4 toGlm(const aiMatrix4x4& a) {  // assimp is row-major with the translation in a4, b4, c4
     mat4 m;
@@ -75,14 +117,25 @@ Result<mat4> fileToOurs(const aiScene* s) {
 
 }  // namespace
 
+bool characterFbxSupported() { return assimp().error.empty(); }
+
 Result<Character> readCharacterFbx(const std::filesystem::path& path) {
     using R = Result<Character>;
     const std::string name = path.filename().string();
-    Assimp::Importer im;
-    im.SetPropertyBool(AI_CONFIG_IMPORT_FBX_PRESERVE_PIVOTS, false);  // no $AssimpFbx$ helper nodes
-    im.SetPropertyInteger(AI_CONFIG_PP_LBW_MAX_WEIGHTS, 4);  // FBX meshes come per face corner: weld them back
-    const aiScene* s = im.ReadFile(path.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_LimitBoneWeights);
-    if (!s || !s->mRootNode) return R::error(name + ": " + (im.GetErrorString()[0] ? im.GetErrorString() : "cannot read the FBX file"));
+    const Assimp& ai = assimp();
+    if (!ai.error.empty()) return R::error(name + ": FBX characters need assimp (Debian package libassimp5): " + ai.error);
+    aiPropertyStore* props = ai.createStore();
+    ai.setInteger(props, AI_CONFIG_IMPORT_FBX_PRESERVE_PIVOTS, 0);  // no $AssimpFbx$ helper nodes
+    ai.setInteger(props, AI_CONFIG_PP_LBW_MAX_WEIGHTS, 4);  // FBX meshes come per face corner: weld them back
+    const aiScene* s = ai.importFile(path.string().c_str(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_LimitBoneWeights,
+                                     nullptr, props);
+    ai.releaseStore(props);
+    // The scene is released on every way out, as the C++ Importer did when it went out of scope.
+    std::unique_ptr<const aiScene, void (*)(const aiScene*)> own(s, [](const aiScene* p) { if (p) assimp().release(p); });
+    if (!s || !s->mRootNode) {
+        const char* e = ai.errorString();
+        return R::error(name + ": " + (e && e[0] ? e : "cannot read the FBX file"));
+    }
     auto conv = fileToOurs(s);
     if (!conv) return R::error(name + ": " + conv.message());
 
