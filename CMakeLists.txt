@@ -87,6 +87,9 @@ add_custom_command(
 file(GLOB RENDER_SOURCES CONFIGURE_DEPENDS render/*.cpp)
 add_library(marionette_render STATIC ${RENDER_SOURCES} ${SHADER_CPP})
 target_link_libraries(marionette_render PUBLIC marionette_core glfw PkgConfig::STB PNG::PNG ${CMAKE_DL_LIBS})
+# The CPU rasteriser's per-pixel loops vectorise at -O3 (GCC's -O2 leaves loops of unknown length
+# scalar). No fast-math: the same float operations, so the same pixels.
+set_property(SOURCE render/soft_renderer.cpp render/antialias.cpp APPEND PROPERTY COMPILE_OPTIONS $<$<CONFIG:Release,RelWithDebInfo>:-O3>)
 
 # ---- ui: the editor (Dear ImGui) ----
 file(GLOB UI_SOURCES CONFIGURE_DEPENDS ui/*.cpp)

@@ -95,10 +95,12 @@ Image contactSheet(OffscreenRenderer& r, const BodyMesh& mesh, int meshHandle, c
     const int n = static_cast<int>(frames.size()), tw = r.width(), th = r.height();
     const int rows = (n + cols - 1) / cols;
     Image sheet(std::min(cols, n) * tw, rows * th);
-    for (size_t i = 0; i < sheet.rgba.size(); i += 4) {
-        sheet.rgba[i] = sheet.rgba[i + 1] = sheet.rgba[i + 2] = 40;
-        sheet.rgba[i + 3] = 255;
-    }
+    // Only the empty places of the last row get the background: every tile overwrites its own.
+    for (int i = n; i < rows * std::min(cols, n); ++i)
+        for (int y = (i / cols) * th; y < (i / cols + 1) * th; ++y) {
+            uint8_t* p = sheet.pixel((i % cols) * tw, y);
+            for (int x = 0; x < tw; ++x, p += 4) p[0] = p[1] = p[2] = 40, p[3] = 255;
+        }
     float aspect = static_cast<float>(r.width()) / static_cast<float>(std::max(1, r.height()));
     std::vector<Scene> scenes;
     std::vector<std::pair<int, int>> origins;

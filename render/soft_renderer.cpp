@@ -15,8 +15,8 @@ vec3 mix(const vec3& a, const vec3& b, float t) { return a + (b - a) * t; }
 float fract(float x) { return x - std::floor(x); }
 
 
-// shaders/ground.frag gridLine, with fwidth given.
-float gridLine(glm::vec2 p, glm::vec2 fw, float spacing, float width) {
+// shaders/ground.frag gridLine, with fwidth given. Inlined: the spacing is a constant at each call.
+[[gnu::always_inline]] inline float gridLine(glm::vec2 p, glm::vec2 fw, float spacing, float width) {
     float best = 0.0f;
     const float inv = 1.0f / spacing;  // exact for the power-of-two spacings used (0.25 m, 1 m): same bits as dividing
     for (int k = 0; k < 2; ++k) {
@@ -78,6 +78,26 @@ Result<int> SoftRenderer::addMesh(const BodyMesh& mesh) {
             if (mesh.weights[i][k] > mesh.weights[i][best]) best = k;
         m.part[i] = static_cast<int>(partOfJoint(mesh.joints[i][best]));
     }
+    // Closed and consistently wound: each directed edge a->b has its reverse b->a, so a hash summed
+    // over directed edges equals the sum over reversed ones (two hashes against a chance match).
+    // Outward: the enclosed signed volume is positive.
+    uint64_t fwd[2] = {0, 0}, rev[2] = {0, 0};
+    auto mixh = [](uint64_t a, uint64_t b, uint64_t k) {
+        uint64_t x = (a * 0x9E3779B97F4A7C15ull) ^ (b + k) * 0xC2B2AE3D27D4EB4Full;
+        x ^= x >> 31, x *= 0xBF58476D1CE4E5B9ull, x ^= x >> 29;
+        return x;
+    };
+    double volume = 0.0;
+    const auto& idx = mesh.indices;
+    for (size_t t = 0; t + 2 < idx.size(); t += 3) {
+        for (int k = 0; k < 3; ++k) {
+            const uint64_t a = idx[t + k], b = idx[t + (k + 1) % 3];
+            for (int h = 0; h < 2; ++h) fwd[h] += mixh(a, b, h), rev[h] += mixh(b, a, h);
+        }
+        const vec3 &p0 = mesh.positions[idx[t]], &p1 = mesh.positions[idx[t + 1]], &p2 = mesh.positions[idx[t + 2]];
+        volume += static_cast<double>(glm::dot(p0, glm::cross(p1, p2)));
+    }
+    m.closedOutward = idx.size() >= 12 && fwd[0] == rev[0] && fwd[1] == rev[1] && volume > 0.0;
     meshes_.push_back(std::make_shared<const Mesh>(std::move(m)));
     return static_cast<int>(meshes_.size() - 1);
 }
@@ -165,7 +185,11 @@ void SoftRenderer::renderInto(const Scene& s, int W, int H, Image& dst, int ox, 
     auto shadeGround = [&](int x, int y, const GroundPt& w, glm::vec2 fw) {
         glm::vec2 p(w.u, w.v);
         vec3 col = s.floor;
-        const float fade = smoothstep(4.0f, 14.0f, glm::length(p - center));
+        // The fade is exactly 0 nearer than 4 m and exactly 1 beyond 14 m: the square root and the
+        // smoothstep only in between (sqrt is correctly rounded, so the comparisons agree).
+        const glm::vec2 dc = p - center;
+        const float d2 = glm::dot(dc, dc);
+        const float fade = d2 < 16.0f ? 0.0f : d2 >= 196.0f ? 1.0f : smoothstep(4.0f, 14.0f, std::sqrt(d2));
         if (fade >= 1.0f) col = s.skyBottom;  // fully faded into the horizon: grid and shadow unseen
         else if (s.grid) {
             float minor = gridLine(p, fw, 0.25f, 1.0f);
@@ -295,6 +319,7 @@ void SoftRenderer::renderInto(const Scene& s, int W, int H, Image& dst, int ox, 
             if (!inside) continue;
             float area = (sx[1] - sx[0]) * (sy[2] - sy[0]) - (sx[2] - sx[0]) * (sy[1] - sy[0]);
             if (std::abs(area) < 1e-12f) continue;
+            if (!blend && m.closedOutward && area < 0.0f) continue;  // a back face of a closed body: covered by its front
             int x0 = std::max(0, static_cast<int>(std::floor(std::min({sx[0], sx[1], sx[2]}))));
             int x1 = std::min(W - 1, static_cast<int>(std::ceil(std::max({sx[0], sx[1], sx[2]}))));
             int y0 = std::max(0, static_cast<int>(std::floor(std::min({sy[0], sy[1], sy[2]}))));
@@ -396,7 +421,8 @@ void SoftRenderer::renderInto(const Scene& s, int W, int H, Image& dst, int ox, 
     for (int y = 0; y < H; ++y) {
         uint8_t* row = dst.pixel(ox, oy + H - 1 - y);
         const float* src = px(0, y);
-        for (int i = 0; i < W * 4; ++i) row[i] = static_cast<uint8_t>(std::clamp(src[i], 0.0f, 1.0f) * 255.0f + 0.5f);
+        // min/max rather than std::clamp, so the loop vectorises (same values for every non-NaN input).
+        for (int i = 0; i < W * 4; ++i) row[i] = static_cast<uint8_t>(std::min(std::max(src[i], 0.0f), 1.0f) * 255.0f + 0.5f);
     }
 }
 

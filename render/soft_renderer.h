@@ -26,6 +26,10 @@ private:
     struct Mesh {
         BodyMesh mesh;
         std::vector<int> part;  // per vertex: body part of its strongest joint
+        // Every edge is met once in each direction and the triangles turn counter-clockwise seen from
+        // outside (the mannequin is built so): an opaque body's back faces are then always behind
+        // its front faces, and the rasteriser skips them.
+        bool closedOutward = false;
     };
     std::vector<std::shared_ptr<const Mesh>> meshes_;  // shared by the copies that draw a sheet's tiles on threads
     std::vector<float, HugePageAllocator<float>> depth_;
