@@ -3,6 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace mar::render {
 namespace {
 
@@ -119,14 +123,6 @@ void SoftRenderer::renderInto(const Scene& s, int W, int H, Image& dst, int ox, 
     const vec3 eye = s.camera.eye();
     auto px = [&](int x, int y) { return &color_[(static_cast<size_t>(y) * W + x) * 4]; };  // y from the bottom
 
-    // Background gradient (drawn without depth), as ground.frag with uBackground.
-    for (int y = 0; y < H; ++y) {
-        vec3 c = mix(s.skyBottom, s.skyTop, smoothstep(0.0f, 1.0f, (y + 0.5f) / H));
-        for (int x = 0; x < W; ++x) {
-            float* p = px(x, y);
-            p[0] = c.r, p[1] = c.g, p[2] = c.b, p[3] = 1.0f;
-        }
-    }
 
     // Ground: the 120 m quad at y = 0 is found per pixel by intersecting its view ray with the
     // plane, which is exactly the perspective-correct interpolation GL does.
@@ -179,6 +175,28 @@ void SoftRenderer::renderInto(const Scene& s, int W, int H, Image& dst, int ox, 
         r.ok = zn >= -1.0f && zn <= 1.0f && std::abs(r.u) <= 60.0f && std::abs(r.v) <= 60.0f;
         return r;
     };
+    // Background gradient (drawn without depth), as ground.frag with uBackground. A row whose end
+    // pixels both hit the ground is all ground (along a row each test in hit() holds on one
+    // interval), so its gradient is skipped; a pixel of such a row that the ground still misses
+    // gets its gradient in the ground loop.
+    auto sky = [&](int x, int y) {
+        const vec3 c = mix(s.skyBottom, s.skyTop, smoothstep(0.0f, 1.0f, (y + 0.5f) / H));
+        float* p = px(x, y);
+        p[0] = c.r, p[1] = c.g, p[2] = c.b, p[3] = 1.0f;
+    };
+    std::vector<uint8_t> skyLater(static_cast<size_t>(H), 0);
+    for (int y = 0; y < H; ++y) {
+        const vec3 row = g0 + gy * (y + 0.5f) + gx * 0.5f;
+        if (hit(row, 0.0f).ok && hit(row, static_cast<float>(W - 1)).ok) {
+            skyLater[y] = 1;
+            continue;
+        }
+        vec3 c = mix(s.skyBottom, s.skyTop, smoothstep(0.0f, 1.0f, (y + 0.5f) / H));
+        for (int x = 0; x < W; ++x) {
+            float* p = px(x, y);
+            p[0] = c.r, p[1] = c.g, p[2] = c.b, p[3] = 1.0f;
+        }
+    }
     const glm::vec2 center(s.camera.target.x, s.camera.target.z);
     std::vector<int> near;  // the capsules whose footprint box meets the current run of quads
     near.reserve(a.size());
@@ -245,13 +263,21 @@ void SoftRenderer::renderInto(const Scene& s, int W, int H, Image& dst, int ox, 
             for (int qx = rx; qx < rEnd; qx += 2) {
                 GroundPt w[4];
                 for (int k = 0; k < 4; ++k) w[k] = hit(k >> 1 ? row1 : row0, static_cast<float>(qx + (k & 1)));
-                if (!w[0].ok && !w[1].ok && !w[2].ok && !w[3].ok) continue;
+                if (!w[0].ok && !w[1].ok && !w[2].ok && !w[3].ok) {
+                    for (int k = 0; k < 4; ++k) {
+                        const int x = qx + (k & 1), y = qy + (k >> 1);
+                        if (x < W && y < H && skyLater[y]) sky(x, y);
+                    }
+                    continue;
+                }
                 glm::vec2 fw(1e3f);
                 if (w[0].ok && w[1].ok && w[2].ok)
                     fw = glm::abs(glm::vec2(w[1].u - w[0].u, w[1].v - w[0].v)) + glm::abs(glm::vec2(w[2].u - w[0].u, w[2].v - w[0].v));
                 for (int k = 0; k < 4; ++k) {
                     int x = qx + (k & 1), y = qy + (k >> 1);
-                    if (w[k].ok && x < W && y < H) shadeGround(x, y, w[k], fw);
+                    if (x >= W || y >= H) continue;
+                    if (w[k].ok) shadeGround(x, y, w[k], fw);
+                    else if (skyLater[y]) sky(x, y);
                 }
             }
         }
@@ -422,7 +448,21 @@ void SoftRenderer::renderInto(const Scene& s, int W, int H, Image& dst, int ox, 
         uint8_t* row = dst.pixel(ox, oy + H - 1 - y);
         const float* src = px(0, y);
         // min/max rather than std::clamp, so the loop vectorises (same values for every non-NaN input).
-        for (int i = 0; i < W * 4; ++i) row[i] = static_cast<uint8_t>(std::min(std::max(src[i], 0.0f), 1.0f) * 255.0f + 0.5f);
+        int i = 0;
+#if defined(__SSE2__)
+        // 16 channels at a time (GCC leaves this loop scalar): the same clamp, multiply, add and
+        // truncation as the scalar line below, so the same bytes; it was ~4 % of a sheet's CPU.
+        const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f), k255 = _mm_set1_ps(255.0f), half = _mm_set1_ps(0.5f);
+        for (; i + 16 <= W * 4; i += 16) {
+            __m128i v[4];
+            for (int j = 0; j < 4; ++j) {
+                const __m128 c = _mm_min_ps(_mm_max_ps(_mm_loadu_ps(src + i + 4 * j), zero), one);
+                v[j] = _mm_cvttps_epi32(_mm_add_ps(_mm_mul_ps(c, k255), half));
+            }
+            _mm_storeu_si128(reinterpret_cast<__m128i*>(row + i), _mm_packus_epi16(_mm_packs_epi32(v[0], v[1]), _mm_packs_epi32(v[2], v[3])));
+        }
+#endif
+        for (; i < W * 4; ++i) row[i] = static_cast<uint8_t>(std::clamp(src[i], 0.0f, 1.0f) * 255.0f + 0.5f);
     }
 }
 
