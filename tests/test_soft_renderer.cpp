@@ -157,3 +157,45 @@ TEST_CASE("a render into reused buffers equals a render by a fresh renderer") {
     CHECK(second.rgba == draw(fresh, *hf, 2.0f, false).rgba);
     CHECK(first.rgba != second.rgba);
 }
+
+TEST_CASE("skipping a closed body's back faces leaves the image as drawing both sides") {
+    // The mannequin is closed and wound outward, so its back faces are skipped. One extra triangle
+    // far below the ground opens the mesh: that copy is drawn with both sides, as GL draws it.
+    BodyMesh closed = buildMannequin();
+    BodyMesh open = closed;
+    const uint32_t base = static_cast<uint32_t>(open.positions.size());
+    for (const vec3& p : {vec3(0.0f, -50.0f, 0.0f), vec3(0.1f, -50.0f, 0.0f), vec3(0.0f, -50.0f, 0.1f)}) {
+        open.positions.push_back(p);
+        open.normals.push_back(vec3(0.0f, 1.0f, 0.0f));
+        open.joints.push_back(open.joints[0]);
+        open.weights.push_back(open.weights[0]);
+    }
+    open.indices.insert(open.indices.end(), {base, base + 1, base + 2});
+    REQUIRE(open.validate());
+    for (float yaw : {0.0f, 2.3f}) {
+        ViewOptions v;
+        v.yaw = yaw;
+        auto draw = [&](const BodyMesh& m) {
+            OffscreenRenderer r;
+            REQUIRE(r.init(Backend::CPU, 160, 120));
+            auto h = r.addMesh(m);
+            REQUIRE(h);
+            return r.render(sceneAt(m, *h, test::oneFrame(test::goldenPose()), 0, 160.0f / 120.0f, v));
+        };
+        const Image a = draw(closed), b = draw(open);
+        CHECK(offPixels(a, b) < 0.001);
+    }
+    // Turned inside out (wound inward), the body is not taken for closed-outward: its faces seen
+    // from the camera are drawn, so it still covers the same pixels as the mannequin.
+    BodyMesh inward = closed;
+    for (size_t t = 0; t + 2 < inward.indices.size(); t += 3) std::swap(inward.indices[t + 1], inward.indices[t + 2]);
+    OffscreenRenderer r;
+    REQUIRE(r.init(Backend::CPU, 160, 120));
+    auto hc = r.addMesh(closed), hi = r.addMesh(inward);
+    REQUIRE(hc);
+    REQUIRE(hi);
+    const Scene sc = sceneAt(closed, *hc, test::oneFrame(test::goldenPose()), 0, 160.0f / 120.0f, ViewOptions{});
+    Scene si = sc;
+    si.bodies[0].mesh = *hi;
+    CHECK(offPixels(r.render(sc), r.render(si)) < 0.005);
+}
