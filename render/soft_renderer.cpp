@@ -3,6 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace mar::render {
 namespace {
 
@@ -15,8 +19,8 @@ vec3 mix(const vec3& a, const vec3& b, float t) { return a + (b - a) * t; }
 float fract(float x) { return x - std::floor(x); }
 
 
-// shaders/ground.frag gridLine, with fwidth given.
-float gridLine(glm::vec2 p, glm::vec2 fw, float spacing, float width) {
+// shaders/ground.frag gridLine, with fwidth given. Inlined: the spacing is a constant at each call.
+[[gnu::always_inline]] inline float gridLine(glm::vec2 p, glm::vec2 fw, float spacing, float width) {
     float best = 0.0f;
     const float inv = 1.0f / spacing;  // exact for the power-of-two spacings used (0.25 m, 1 m): same bits as dividing
     for (int k = 0; k < 2; ++k) {
@@ -78,6 +82,26 @@ Result<int> SoftRenderer::addMesh(const BodyMesh& mesh) {
             if (mesh.weights[i][k] > mesh.weights[i][best]) best = k;
         m.part[i] = static_cast<int>(partOfJoint(mesh.joints[i][best]));
     }
+    // Closed and consistently wound: each directed edge a->b has its reverse b->a, so a hash summed
+    // over directed edges equals the sum over reversed ones (two hashes against a chance match).
+    // Outward: the enclosed signed volume is positive.
+    uint64_t fwd[2] = {0, 0}, rev[2] = {0, 0};
+    auto mixh = [](uint64_t a, uint64_t b, uint64_t k) {
+        uint64_t x = (a * 0x9E3779B97F4A7C15ull) ^ (b + k) * 0xC2B2AE3D27D4EB4Full;
+        x ^= x >> 31, x *= 0xBF58476D1CE4E5B9ull, x ^= x >> 29;
+        return x;
+    };
+    double volume = 0.0;
+    const auto& idx = mesh.indices;
+    for (size_t t = 0; t + 2 < idx.size(); t += 3) {
+        for (int k = 0; k < 3; ++k) {
+            const uint64_t a = idx[t + k], b = idx[t + (k + 1) % 3];
+            for (int h = 0; h < 2; ++h) fwd[h] += mixh(a, b, h), rev[h] += mixh(b, a, h);
+        }
+        const vec3 &p0 = mesh.positions[idx[t]], &p1 = mesh.positions[idx[t + 1]], &p2 = mesh.positions[idx[t + 2]];
+        volume += static_cast<double>(glm::dot(p0, glm::cross(p1, p2)));
+    }
+    m.closedOutward = idx.size() >= 12 && fwd[0] == rev[0] && fwd[1] == rev[1] && volume > 0.0;
     meshes_.push_back(std::make_shared<const Mesh>(std::move(m)));
     return static_cast<int>(meshes_.size() - 1);
 }
@@ -99,14 +123,6 @@ void SoftRenderer::renderInto(const Scene& s, int W, int H, Image& dst, int ox, 
     const vec3 eye = s.camera.eye();
     auto px = [&](int x, int y) { return &color_[(static_cast<size_t>(y) * W + x) * 4]; };  // y from the bottom
 
-    // Background gradient (drawn without depth), as ground.frag with uBackground.
-    for (int y = 0; y < H; ++y) {
-        vec3 c = mix(s.skyBottom, s.skyTop, smoothstep(0.0f, 1.0f, (y + 0.5f) / H));
-        for (int x = 0; x < W; ++x) {
-            float* p = px(x, y);
-            p[0] = c.r, p[1] = c.g, p[2] = c.b, p[3] = 1.0f;
-        }
-    }
 
     // Ground: the 120 m quad at y = 0 is found per pixel by intersecting its view ray with the
     // plane, which is exactly the perspective-correct interpolation GL does.
@@ -159,13 +175,39 @@ void SoftRenderer::renderInto(const Scene& s, int W, int H, Image& dst, int ox, 
         r.ok = zn >= -1.0f && zn <= 1.0f && std::abs(r.u) <= 60.0f && std::abs(r.v) <= 60.0f;
         return r;
     };
+    // Background gradient (drawn without depth), as ground.frag with uBackground. A row whose end
+    // pixels both hit the ground is all ground (along a row each test in hit() holds on one
+    // interval), so its gradient is skipped; a pixel of such a row that the ground still misses
+    // gets its gradient in the ground loop.
+    auto sky = [&](int x, int y) {
+        const vec3 c = mix(s.skyBottom, s.skyTop, smoothstep(0.0f, 1.0f, (y + 0.5f) / H));
+        float* p = px(x, y);
+        p[0] = c.r, p[1] = c.g, p[2] = c.b, p[3] = 1.0f;
+    };
+    std::vector<uint8_t> skyLater(static_cast<size_t>(H), 0);
+    for (int y = 0; y < H; ++y) {
+        const vec3 row = g0 + gy * (y + 0.5f) + gx * 0.5f;
+        if (hit(row, 0.0f).ok && hit(row, static_cast<float>(W - 1)).ok) {
+            skyLater[y] = 1;
+            continue;
+        }
+        vec3 c = mix(s.skyBottom, s.skyTop, smoothstep(0.0f, 1.0f, (y + 0.5f) / H));
+        for (int x = 0; x < W; ++x) {
+            float* p = px(x, y);
+            p[0] = c.r, p[1] = c.g, p[2] = c.b, p[3] = 1.0f;
+        }
+    }
     const glm::vec2 center(s.camera.target.x, s.camera.target.z);
     std::vector<int> near;  // the capsules whose footprint box meets the current run of quads
     near.reserve(a.size());
     auto shadeGround = [&](int x, int y, const GroundPt& w, glm::vec2 fw) {
         glm::vec2 p(w.u, w.v);
         vec3 col = s.floor;
-        const float fade = smoothstep(4.0f, 14.0f, glm::length(p - center));
+        // The fade is exactly 0 nearer than 4 m and exactly 1 beyond 14 m: the square root and the
+        // smoothstep only in between (sqrt is correctly rounded, so the comparisons agree).
+        const glm::vec2 dc = p - center;
+        const float d2 = glm::dot(dc, dc);
+        const float fade = d2 < 16.0f ? 0.0f : d2 >= 196.0f ? 1.0f : smoothstep(4.0f, 14.0f, std::sqrt(d2));
         if (fade >= 1.0f) col = s.skyBottom;  // fully faded into the horizon: grid and shadow unseen
         else if (s.grid) {
             float minor = gridLine(p, fw, 0.25f, 1.0f);
@@ -221,13 +263,21 @@ void SoftRenderer::renderInto(const Scene& s, int W, int H, Image& dst, int ox, 
             for (int qx = rx; qx < rEnd; qx += 2) {
                 GroundPt w[4];
                 for (int k = 0; k < 4; ++k) w[k] = hit(k >> 1 ? row1 : row0, static_cast<float>(qx + (k & 1)));
-                if (!w[0].ok && !w[1].ok && !w[2].ok && !w[3].ok) continue;
+                if (!w[0].ok && !w[1].ok && !w[2].ok && !w[3].ok) {
+                    for (int k = 0; k < 4; ++k) {
+                        const int x = qx + (k & 1), y = qy + (k >> 1);
+                        if (x < W && y < H && skyLater[y]) sky(x, y);
+                    }
+                    continue;
+                }
                 glm::vec2 fw(1e3f);
                 if (w[0].ok && w[1].ok && w[2].ok)
                     fw = glm::abs(glm::vec2(w[1].u - w[0].u, w[1].v - w[0].v)) + glm::abs(glm::vec2(w[2].u - w[0].u, w[2].v - w[0].v));
                 for (int k = 0; k < 4; ++k) {
                     int x = qx + (k & 1), y = qy + (k >> 1);
-                    if (w[k].ok && x < W && y < H) shadeGround(x, y, w[k], fw);
+                    if (x >= W || y >= H) continue;
+                    if (w[k].ok) shadeGround(x, y, w[k], fw);
+                    else if (skyLater[y]) sky(x, y);
                 }
             }
         }
@@ -295,6 +345,7 @@ void SoftRenderer::renderInto(const Scene& s, int W, int H, Image& dst, int ox, 
             if (!inside) continue;
             float area = (sx[1] - sx[0]) * (sy[2] - sy[0]) - (sx[2] - sx[0]) * (sy[1] - sy[0]);
             if (std::abs(area) < 1e-12f) continue;
+            if (!blend && m.closedOutward && area < 0.0f) continue;  // a back face of a closed body: covered by its front
             int x0 = std::max(0, static_cast<int>(std::floor(std::min({sx[0], sx[1], sx[2]}))));
             int x1 = std::min(W - 1, static_cast<int>(std::ceil(std::max({sx[0], sx[1], sx[2]}))));
             int y0 = std::max(0, static_cast<int>(std::floor(std::min({sy[0], sy[1], sy[2]}))));
@@ -396,7 +447,22 @@ void SoftRenderer::renderInto(const Scene& s, int W, int H, Image& dst, int ox, 
     for (int y = 0; y < H; ++y) {
         uint8_t* row = dst.pixel(ox, oy + H - 1 - y);
         const float* src = px(0, y);
-        for (int i = 0; i < W * 4; ++i) row[i] = static_cast<uint8_t>(std::clamp(src[i], 0.0f, 1.0f) * 255.0f + 0.5f);
+        // min/max rather than std::clamp, so the loop vectorises (same values for every non-NaN input).
+        int i = 0;
+#if defined(__SSE2__)
+        // 16 channels at a time (GCC leaves this loop scalar): the same clamp, multiply, add and
+        // truncation as the scalar line below, so the same bytes; it was ~4 % of a sheet's CPU.
+        const __m128 zero = _mm_setzero_ps(), one = _mm_set1_ps(1.0f), k255 = _mm_set1_ps(255.0f), half = _mm_set1_ps(0.5f);
+        for (; i + 16 <= W * 4; i += 16) {
+            __m128i v[4];
+            for (int j = 0; j < 4; ++j) {
+                const __m128 c = _mm_min_ps(_mm_max_ps(_mm_loadu_ps(src + i + 4 * j), zero), one);
+                v[j] = _mm_cvttps_epi32(_mm_add_ps(_mm_mul_ps(c, k255), half));
+            }
+            _mm_storeu_si128(reinterpret_cast<__m128i*>(row + i), _mm_packus_epi16(_mm_packs_epi32(v[0], v[1]), _mm_packs_epi32(v[2], v[3])));
+        }
+#endif
+        for (; i < W * 4; ++i) row[i] = static_cast<uint8_t>(std::clamp(src[i], 0.0f, 1.0f) * 255.0f + 0.5f);
     }
 }
 
