@@ -347,6 +347,11 @@ void Database::computeBlockBounds() {
     groupLo.assign(static_cast<size_t>(groups) * kFeatureDim, 1e30f);
     groupHi.assign(static_cast<size_t>(groups) * kFeatureDim, -1e30f);
     groupAny.assign(groups, 0);
+    blockFeatures.assign(static_cast<size_t>(blocks) * kFeatureDim * kMatchBlock, 0.0f);
+    for (int g = 0; g < total; ++g) {
+        const size_t b = static_cast<size_t>(g / kMatchBlock), i = static_cast<size_t>(g % kMatchBlock);
+        for (int k = 0; k < kFeatureDim; ++k) blockFeatures[(b * kFeatureDim + k) * kMatchBlock + i] = feature(g)[k];
+    }
     for (int g = 0; g < total; ++g) {
         if (!matchable[g]) continue;
         const size_t b = static_cast<size_t>(g / kMatchBlock), s = b / kMatchGroup;

@@ -86,6 +86,9 @@ struct Database {
     // The same per group of kMatchGroup blocks (the union of their boxes): one test skips them all.
     std::vector<float> groupLo, groupHi;    // [group * kFeatureDim + k]
     std::vector<uint8_t> groupAny;
+    // The features again, a block's frames side by side per feature (0 past the last frame):
+    // a search costs a block's frames together, each with the scalar sum's operations.
+    std::vector<float> blockFeatures;       // [(block * kFeatureDim + k) * kMatchBlock + i]
     void computeBlockBounds();              // after features/matchable change (finalize calls it)
 
     int numOriginals() const;

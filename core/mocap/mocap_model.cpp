@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
+#include <limits>
 #include <map>
 #include <mutex>
 
@@ -454,6 +456,56 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
         }
         // Per clip (in clip order, as the sort's ties need): its best frame; only clips with a
         // matchable frame take part.
+        // The nearest-frame search costs a block's frames together (lanes of 4), each lane with
+        // the scalar cost()'s operations in its order, so each full sum is cost()'s; the frames
+        // are then taken in frame order, as the scan does.
+        const bool lanes = pick == 0 && blocks && db.blockFeatures.size() == numBlocks * kFeatureDim * kMatchBlock;
+        auto costBlock = [&](int g0) {
+            using V4 = float __attribute__((vector_size(16)));
+            static_assert(kMatchBlock == 16, "a block is 4 lanes of 4");
+            constexpr float kInf = std::numeric_limits<float>::infinity();
+            alignas(16) float c[kMatchBlock];
+            for (int i = 0; i < kMatchBlock; ++i) {
+                const int g = g0 + i;
+                const bool open = g < total && db.matchable[g] && !(g >= avoidLo && g <= avoidHi) && g != bestG;
+                c[i] = !open ? kInf : gait != Gait::None && db.frameGait[g] != gait ? kGaitMismatchCost : 0.0f;
+            }
+            V4 acc[4];
+            std::memcpy(acc, c, sizeof c);
+            // Whether every lane has reached tieBound (>= bound): none can win, as cost()'s stop.
+            auto allOut = [&] {
+                const V4 t = {tieBound, tieBound, tieBound, tieBound};
+                auto m = (acc[0] < t) | (acc[1] < t) | (acc[2] < t) | (acc[3] < t);
+                return (m[0] | m[1] | m[2] | m[3]) == 0;
+            };
+            const float* x = &db.blockFeatures[static_cast<size_t>(g0 / kMatchBlock) * kFeatureDim * kMatchBlock];
+            const V4 pw = {poseW, poseW, poseW, poseW};
+            for (int k = 0; k < 15; ++k, x += kMatchBlock) {
+                const V4 qk = {q[k], q[k], q[k], q[k]};
+                for (int v = 0; v < 4; ++v) {
+                    V4 xv;
+                    std::memcpy(&xv, x + 4 * v, sizeof xv);
+                    const V4 d = xv - qk;
+                    acc[v] += pw * d * d;
+                }
+            }
+            if (allOut()) return;
+            for (int k = 15; k < kFeatureDim; ++k, x += kMatchBlock) {
+                const V4 qk = {q[k], q[k], q[k], q[k]};
+                for (int v = 0; v < 4; ++v) {
+                    V4 xv;
+                    std::memcpy(&xv, x + 4 * v, sizeof xv);
+                    const V4 d = xv - qk;
+                    acc[v] += d * d;
+                }
+                if (k == 20 && allOut()) return;
+            }
+            std::memcpy(c, acc, sizeof c);
+            for (int i = 0; i < kMatchBlock; ++i) {
+                const int g = g0 + i;
+                if (c[i] < (g < bestG ? tieBound : bound)) take(c[i], g);
+            }
+        };
         std::vector<std::pair<float, int>> perClip(pick > 0 ? db.clips.size() : 0, {1e30f, -1});
         std::vector<uint8_t> seen(perClip.size(), 0);
         for (int g = 0; g < total; ++g) {
@@ -474,6 +526,11 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
                     continue;
                 }
                 if (pruned(kMatchBlock, &db.blockAny[b], &db.blockLo[b * kFeatureDim], &db.blockHi[b * kFeatureDim])) {
+                    g += kMatchBlock - 1;
+                    continue;
+                }
+                if (lanes) {
+                    costBlock(g);
                     g += kMatchBlock - 1;
                     continue;
                 }
