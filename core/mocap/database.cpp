@@ -341,11 +341,11 @@ void Database::finalize() {
 void Database::computeBlockBounds() {
     const int total = totalFrames(), blocks = (total + kMatchBlock - 1) / kMatchBlock;
     const int groups = (blocks + kMatchGroup - 1) / kMatchGroup;
-    blockLo.assign(static_cast<size_t>(blocks) * kFeatureDim, 1e30f);
-    blockHi.assign(static_cast<size_t>(blocks) * kFeatureDim, -1e30f);
+    blockLo.assign(static_cast<size_t>(blocks) * kBoxStride, 1e30f);
+    blockHi.assign(static_cast<size_t>(blocks) * kBoxStride, -1e30f);
     blockAny.assign(blocks, 0);
-    groupLo.assign(static_cast<size_t>(groups) * kFeatureDim, 1e30f);
-    groupHi.assign(static_cast<size_t>(groups) * kFeatureDim, -1e30f);
+    groupLo.assign(static_cast<size_t>(groups) * kBoxStride, 1e30f);
+    groupHi.assign(static_cast<size_t>(groups) * kBoxStride, -1e30f);
     groupAny.assign(groups, 0);
     blockFeatures.assign(static_cast<size_t>(blocks) * kFeatureDim * kMatchBlock, 0.0f);
     for (int g = 0; g < total; ++g) {
@@ -357,12 +357,17 @@ void Database::computeBlockBounds() {
         const size_t b = static_cast<size_t>(g / kMatchBlock), s = b / kMatchGroup;
         blockAny[b] = groupAny[s] = 1;
         for (int k = 0; k < kFeatureDim; ++k) {
-            blockLo[b * kFeatureDim + k] = std::min(blockLo[b * kFeatureDim + k], feature(g)[k]);
-            blockHi[b * kFeatureDim + k] = std::max(blockHi[b * kFeatureDim + k], feature(g)[k]);
-            groupLo[s * kFeatureDim + k] = std::min(groupLo[s * kFeatureDim + k], feature(g)[k]);
-            groupHi[s * kFeatureDim + k] = std::max(groupHi[s * kFeatureDim + k], feature(g)[k]);
+            blockLo[b * kBoxStride + k] = std::min(blockLo[b * kBoxStride + k], feature(g)[k]);
+            blockHi[b * kBoxStride + k] = std::max(blockHi[b * kBoxStride + k], feature(g)[k]);
+            groupLo[s * kBoxStride + k] = std::min(groupLo[s * kBoxStride + k], feature(g)[k]);
+            groupHi[s * kBoxStride + k] = std::max(groupHi[s * kBoxStride + k], feature(g)[k]);
         }
     }
+    // The padding: an empty gap (lo = hi = 0 against the query's 0).
+    for (int b = 0; b < blocks; ++b)
+        for (int k = kFeatureDim; k < kBoxStride; ++k) blockLo[b * kBoxStride + k] = blockHi[b * kBoxStride + k] = 0.0f;
+    for (int s = 0; s < groups; ++s)
+        for (int k = kFeatureDim; k < kBoxStride; ++k) groupLo[s * kBoxStride + k] = groupHi[s * kBoxStride + k] = 0.0f;
 }
 
 std::string serializeDatabase(const Database& db) {

@@ -31,6 +31,7 @@ constexpr uint32_t kMdbVersion = 1;
 constexpr int kMatchBlock = 16;  // frames per bounding box of the matching search
 constexpr int kMatchGroup = 8;   // blocks per group box (kMatchBlock * kMatchGroup frames)
 constexpr int kFeatureDim = 27;  // feet pos 6, feet vel 6, hip vel 3, future pos 6, future dir 6
+constexpr int kBoxStride = 28;   // floats per block/group box row: kFeatureDim padded to lanes of 4 (pad 0)
 // Added to a locomotion match's cost (next to the feature weights, kGroups in database.cpp) when
 // the frame's gait label is another gait than the request's: a run prefers frames labelled run or
 // jog, a walk frames labelled walk. Of the order of a typical best match's feature cost, so it tips
@@ -81,10 +82,10 @@ struct Database {
     std::vector<float> featureMean, featureScale;  // raw -> normalised: (x - mean) * scale
     // Per block of kMatchBlock global frames: the box (per feature min/max) of its matchable
     // frames, so a search can skip a block whose box is already farther than the best match.
-    std::vector<float> blockLo, blockHi;    // [block * kFeatureDim + k]
+    std::vector<float> blockLo, blockHi;    // [block * kBoxStride + k]
     std::vector<uint8_t> blockAny;          // the block has a matchable frame
     // The same per group of kMatchGroup blocks (the union of their boxes): one test skips them all.
-    std::vector<float> groupLo, groupHi;    // [group * kFeatureDim + k]
+    std::vector<float> groupLo, groupHi;    // [group * kBoxStride + k]
     std::vector<uint8_t> groupAny;
     // The features again, a block's frames side by side per feature (0 past the last frame):
     // a search costs a block's frames together, each with the scalar sum's operations.

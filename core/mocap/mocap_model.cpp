@@ -381,7 +381,7 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
     gStats = {};
     auto t0 = std::chrono::steady_clock::now();
 
-    float q[kFeatureDim];
+    float q[kBoxStride] = {};  // the query; its padding stays 0
     auto setTrajectory = [&](int f) {
         int k = 15;
         float h = tr.face[f];
@@ -412,24 +412,27 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
         return c;
     };
     // Whether a box (a block's, a group's) cannot beat `bound`: c, a lower bound of cost() over it (the
-    // distance from q to the box, per feature), has c * 0.999 >= bound. The partial sums only
-    // grow, so stopping once one reaches that gives the decision the full sum gives.
+    // weighted distance from q to the box, per feature), has c * 0.998 >= bound. c is summed in lanes
+    // of 4, another order than cost()'s, so within a few 1e-6 of the sequential sum; the margin
+    // (0.998, where the sequential sum needed 0.999 for cost()'s rounding) covers both.
+    using V4 = float __attribute__((vector_size(16)));
+    static_assert(kBoxStride % 4 == 0 && kBoxStride >= kFeatureDim, "box rows are lanes of 4");
+    alignas(16) float boxW[kBoxStride];  // per feature: poseW for the pose features, else 1
     auto boxPruned = [&](const float* lo, const float* hi, float bound) {
-        // max(0, lo - q) + max(0, q - hi): the gap to the box without branches (one term is 0; a
-        // NaN gives 0, as the comparisons did).
-        auto gap = [&](int k) { return std::max(0.0f, lo[k] - q[k]) + std::max(0.0f, q[k] - hi[k]); };
-        float c = 0;
-        for (int k = 0; k < 15; ++k) {
-            float d = gap(k);
-            c += poseW * d * d;
-            if (c * 0.999f >= bound) return true;
+        // max(0, lo - q) + max(0, q - hi): the gap to the box (one term is 0; a NaN gives 0).
+        const V4 zero = {0, 0, 0, 0};
+        V4 acc = zero;
+        for (int k = 0; k < kBoxStride; k += 4) {
+            V4 l, h, qq, w;
+            std::memcpy(&l, lo + k, sizeof l);
+            std::memcpy(&h, hi + k, sizeof h);
+            std::memcpy(&qq, q + k, sizeof qq);
+            std::memcpy(&w, boxW + k, sizeof w);
+            const V4 a = l - qq, b = qq - h;
+            const V4 d = (a > zero ? a : zero) + (b > zero ? b : zero);
+            acc += w * d * d;
         }
-        for (int k = 15; k < kFeatureDim; ++k) {
-            float d = gap(k);
-            c += d * d;  // weight 1 (the pose features' poseW only)
-            if (c * 0.999f >= bound) return true;
-        }
-        return false;
+        return ((acc[0] + acc[1]) + (acc[2] + acc[3])) * 0.998f >= bound;
     };
     const size_t numBlocks = static_cast<size_t>((db.totalFrames() + kMatchBlock - 1) / kMatchBlock);
     const bool blocks = db.blockAny.size() == numBlocks && db.groupAny.size() == (numBlocks + kMatchGroup - 1) / kMatchGroup;
@@ -442,6 +445,7 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
     int avoidLo = -1, avoidHi = -1;
     auto search = [&](int pick, int seed) {
         ++gStats.searches;
+        for (int k = 0; k < kBoxStride; ++k) boxW[k] = k < 15 ? poseW : 1.0f;
         const int total = db.totalFrames();
         float bound = 1e30f, tieBound = 1e30f;  // tieBound: the bound for frames before bestG (c <= bound wins)
         int bestG = -1;
@@ -461,7 +465,6 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
         // are then taken in frame order, as the scan does.
         const bool lanes = pick == 0 && blocks && db.blockFeatures.size() == numBlocks * kFeatureDim * kMatchBlock;
         auto costBlock = [&](int g0) {
-            using V4 = float __attribute__((vector_size(16)));
             static_assert(kMatchBlock == 16, "a block is 4 lanes of 4");
             constexpr float kInf = std::numeric_limits<float>::infinity();
             alignas(16) float c[kMatchBlock];
@@ -521,11 +524,11 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
                 const size_t b = static_cast<size_t>(g / kMatchBlock), s = b / kMatchGroup;
                 constexpr int kGroupFrames = kMatchBlock * kMatchGroup;
                 if (g % kGroupFrames == 0 &&
-                    pruned(kGroupFrames, &db.groupAny[s], &db.groupLo[s * kFeatureDim], &db.groupHi[s * kFeatureDim])) {
+                    pruned(kGroupFrames, &db.groupAny[s], &db.groupLo[s * kBoxStride], &db.groupHi[s * kBoxStride])) {
                     g += kGroupFrames - 1;
                     continue;
                 }
-                if (pruned(kMatchBlock, &db.blockAny[b], &db.blockLo[b * kFeatureDim], &db.blockHi[b * kFeatureDim])) {
+                if (pruned(kMatchBlock, &db.blockAny[b], &db.blockLo[b * kBoxStride], &db.blockHi[b * kBoxStride])) {
                     g += kMatchBlock - 1;
                     continue;
                 }
