@@ -460,24 +460,32 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
         }
         // Per clip (in clip order, as the sort's ties need): its best frame; only clips with a
         // matchable frame take part.
-        // The nearest-frame search costs a block's frames together (lanes of 4), each lane with
-        // the scalar cost()'s operations in its order, so each full sum is cost()'s; the frames
-        // are then taken in frame order, as the scan does.
-        const bool lanes = pick == 0 && blocks && db.blockFeatures.size() == numBlocks * kFeatureDim * kMatchBlock;
+        std::vector<std::pair<float, int>> perClip(pick > 0 ? db.clips.size() : 0, {1e30f, -1});
+        std::vector<uint8_t> seen(perClip.size(), 0);
+        // A block's frames are costed together (lanes of 4), each lane with cost()'s operations in
+        // its order, so each full sum is cost()'s; they are then taken in frame order, as the scan
+        // takes them.
+        const bool lanes = blocks && db.blockFeatures.size() == numBlocks * kFeatureDim * kMatchBlock;
         auto costBlock = [&](int g0) {
             static_assert(kMatchBlock == 16, "a block is 4 lanes of 4");
             constexpr float kInf = std::numeric_limits<float>::infinity();
             alignas(16) float c[kMatchBlock];
+            // Frames at or above `out` cannot win (the largest bound any of the block's frames has).
+            float out = pick == 0 ? tieBound : 0.0f;
             for (int i = 0; i < kMatchBlock; ++i) {
                 const int g = g0 + i;
-                const bool open = g < total && db.matchable[g] && !(g >= avoidLo && g <= avoidHi) && g != bestG;
+                const bool open = g < total && db.matchable[g] && !(g >= avoidLo && g <= avoidHi) && (pick > 0 || g != bestG);
                 c[i] = !open ? kInf : gait != Gait::None && db.frameGait[g] != gait ? kGaitMismatchCost : 0.0f;
+                if (open && pick > 0) {
+                    seen[db.frameClip[g]] = 1;
+                    out = std::max(out, perClip[db.frameClip[g]].first);
+                }
             }
             V4 acc[4];
             std::memcpy(acc, c, sizeof c);
-            // Whether every lane has reached tieBound (>= bound): none can win, as cost()'s stop.
+            // Whether every lane has reached `out`: none can win, as cost()'s stop.
             auto allOut = [&] {
-                const V4 t = {tieBound, tieBound, tieBound, tieBound};
+                const V4 t = {out, out, out, out};
                 auto m = (acc[0] < t) | (acc[1] < t) | (acc[2] < t) | (acc[3] < t);
                 return (m[0] | m[1] | m[2] | m[3]) == 0;
             };
@@ -506,11 +514,15 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
             std::memcpy(c, acc, sizeof c);
             for (int i = 0; i < kMatchBlock; ++i) {
                 const int g = g0 + i;
-                if (c[i] < (g < bestG ? tieBound : bound)) take(c[i], g);
+                if (c[i] == kInf) continue;  // not open (an open frame's sum of finite features is finite)
+                if (pick > 0) {
+                    auto& best = perClip[db.frameClip[g]];
+                    if (c[i] < best.first) best = {c[i], g};
+                } else if (c[i] < (g < bestG ? tieBound : bound)) {
+                    take(c[i], g);
+                }
             }
         };
-        std::vector<std::pair<float, int>> perClip(pick > 0 ? db.clips.size() : 0, {1e30f, -1});
-        std::vector<uint8_t> seen(perClip.size(), 0);
         for (int g = 0; g < total; ++g) {
             if (blocks && g % kMatchBlock == 0) {
                 // Skip a group of blocks, or a block, that cannot beat the best so far (per clip
