@@ -112,44 +112,88 @@ struct LocalPose {
     vec3 root;                         // x, z: sway off the smoothed path (path frame); y: height
 };
 
-LocalPose localPose(const Clip& c, int i) {
-    const int n = c.numFrames();
-    float sx = 0, sz = 0;
-    vec3 mean(0.0f);
-    int cnt = 0;
-    // About one walking stride either side: a shorter window follows the pelvis' yaw and sway
-    // oscillation (a half-stride average keeps ~60% of it) and playback would lose that part.
-    // Symmetric near the clip's ends (a window clamped there lags the path, and that lag became
-    // a forward offset that a jump away decayed into a speed dip to 0.4 m/s on a run).
-    const int hw = std::max(0, std::min({kPathHalfWindow, i, n - 1 - i}));
-    for (int k = -hw; k <= hw; ++k) {
-        const Pose& q = c.frames[std::clamp(i + k, 0, n - 1)];
-        float h = headingOf(q.rot[0]);
-        sx += std::sin(h);
-        sz += std::cos(h);
-        mean += q.root;
-        ++cnt;
+// localPose() for one playback: each frame's heading (its sin and cos) is computed once, not
+// once per window holding it, and the last poses are kept (a frame between i and i + 1 needs
+// both, the next one i + 1 again). The sums are the same, in the same order.
+class PathFrames {
+public:
+    LocalPose localPose(const Clip& c, int i) {
+        for (const Memo& m : memo_)
+            if (m.clip == &c && m.i == i) return m.pose;
+        LocalPose l = compute(c, i);
+        memo_[next_] = {&c, i, l};
+        next_ = (next_ + 1) % memo_.size();
+        return l;
     }
-    float hs = std::atan2(sx, sz);
-    mean /= static_cast<float>(cnt);
-    const Pose& p = c.frames[i];
-    LocalPose l;
-    l.rot = p.rot;
-    l.rot[0] = normalizeSafe(yawRotation(-hs) * p.rot[0]);
-    vec3 d = yawRotation(-hs) * vec3(p.root.x - mean.x, 0.0f, p.root.z - mean.z);
-    l.root = vec3(d.x, p.root.y, d.z);
-    return l;
-}
+    // Between frames i and i+1 (t in [0, 1)): played at a rate other than the capture's.
+    LocalPose localPoseAt(const Clip& c, int i, float t) {
+        LocalPose a = localPose(c, i);
+        if (t <= 1e-4f || i + 1 >= c.numFrames()) return a;
+        LocalPose b = localPose(c, i + 1);
+        for (int j = 0; j < kNumJoints; ++j) a.rot[j] = normalizeSafe(slerpShortest(a.rot[j], b.rot[j], t));
+        a.root = a.root + (b.root - a.root) * t;
+        return a;
+    }
 
-// Between frames i and i+1 (t in [0, 1)): played at a rate other than the capture's.
-LocalPose localPoseAt(const Clip& c, int i, float t) {
-    LocalPose a = localPose(c, i);
-    if (t <= 1e-4f || i + 1 >= c.numFrames()) return a;
-    LocalPose b = localPose(c, i + 1);
-    for (int j = 0; j < kNumJoints; ++j) a.rot[j] = normalizeSafe(slerpShortest(a.rot[j], b.rot[j], t));
-    a.root = a.root + (b.root - a.root) * t;
-    return a;
-}
+private:
+    struct Memo {
+        const Clip* clip = nullptr;
+        int i = -1;
+        LocalPose pose;
+    };
+    std::array<Memo, 3> memo_;
+    size_t next_ = 0;
+    struct Trig {
+        const Clip* clip;
+        std::vector<std::array<float, 2>> sc;  // sin, cos of the heading; NaN: not yet computed
+    };
+    std::vector<Trig> trig_;
+
+    const std::array<float, 2>& headingTrig(const Clip& c, int f) {
+        Trig* t = nullptr;
+        for (Trig& x : trig_)
+            if (x.clip == &c) t = &x;
+        if (!t) {
+            trig_.push_back({&c, std::vector<std::array<float, 2>>(c.numFrames(), {std::nanf(""), 0.0f})});
+            t = &trig_.back();
+        }
+        std::array<float, 2>& e = t->sc[f];
+        if (std::isnan(e[0])) {
+            float h = headingOf(c.frames[f].rot[0]);
+            e = {std::sin(h), std::cos(h)};
+        }
+        return e;
+    }
+
+    LocalPose compute(const Clip& c, int i) {
+        const int n = c.numFrames();
+        float sx = 0, sz = 0;
+        vec3 mean(0.0f);
+        int cnt = 0;
+        // About one walking stride either side: a shorter window follows the pelvis' yaw and sway
+        // oscillation (a half-stride average keeps ~60% of it) and playback would lose that part.
+        // Symmetric near the clip's ends (a window clamped there lags the path, and that lag became
+        // a forward offset that a jump away decayed into a speed dip to 0.4 m/s on a run).
+        const int hw = std::max(0, std::min({kPathHalfWindow, i, n - 1 - i}));
+        for (int k = -hw; k <= hw; ++k) {
+            const int f = std::clamp(i + k, 0, n - 1);
+            const std::array<float, 2>& h = headingTrig(c, f);
+            sx += h[0];
+            sz += h[1];
+            mean += c.frames[f].root;
+            ++cnt;
+        }
+        float hs = std::atan2(sx, sz);
+        mean /= static_cast<float>(cnt);
+        const Pose& p = c.frames[i];
+        LocalPose l;
+        l.rot = p.rot;
+        l.rot[0] = normalizeSafe(yawRotation(-hs) * p.rot[0]);
+        vec3 d = yawRotation(-hs) * vec3(p.root.x - mean.x, 0.0f, p.root.z - mean.z);
+        l.root = vec3(d.x, p.root.y, d.z);
+        return l;
+    }
+};
 
 // Mean horizontal root speed (m/s) of the stride of a clip that holds frame i: from the last
 // touch-down of a foot at or before i to its next one (both steps), taken from the clip's contact
@@ -603,6 +647,7 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
         return o;
     };
     auto decay = [&](float t) { return 1.0f - smoothstep(t / tau); };
+    PathFrames path;
     std::vector<Pose> out;
     std::vector<FootContact> contacts;
     out.reserve(N);
@@ -668,18 +713,18 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
             bool near = b.second >= 0 && db.frameClip[b.second] == clip && std::abs(db.frameIndex[b.second] - idx) <= 3;
             if (b.second >= 0 && !near && b.first < curCost * 0.9f) {
                 // Inertialize: the offset from the new source to what would have played now.
-                LocalPose cont = apply(localPoseAt(c, idx, phase), decay(sinceJump));
+                LocalPose cont = apply(path.localPoseAt(c, idx, phase), decay(sinceJump));
                 clip = db.frameClip[b.second];
                 idx = db.frameIndex[b.second];
                 phase = 0.0f;
-                LocalPose nw = localPose(db.clips[clip], idx);
+                LocalPose nw = path.localPose(db.clips[clip], idx);
                 for (int j = 0; j < kNumJoints; ++j) offR[j] = normalizeSafe(alignSign(cont.rot[j], nw.rot[j]) * glm::inverse(nw.rot[j]));
                 offP = cont.root - nw.root;
                 sinceJump = 0;
                 ++gStats.jumps;
             }
         }
-        LocalPose l = apply(localPoseAt(db.clips[clip], idx, phase), decay(sinceJump));
+        LocalPose l = apply(path.localPoseAt(db.clips[clip], idx, phase), decay(sinceJump));
         Pose p;
         p.rot = l.rot;
         p.rot[0] = normalizeSafe(yawRotation(tr.face[f]) * l.rot[0]);
