@@ -326,15 +326,19 @@ std::vector<Pose> evaluate(const Skeleton& s, const KeyTrack& track, int frames,
     std::vector<Pose> smoothed = raw;
     const float sigma = std::max(0.0f, track.smoothing) * fps;
     if (sigma > 0.3f) {
+        std::vector<float> wts;
         for (int f = 1; f < frames; ++f) {
             float sf = sigma * std::min(1.0f, f / (3.0f * sigma));  // frame 0 stays the start pose
             if (sf < 0.3f) continue;
             int r = static_cast<int>(std::ceil(2.5f * sf));
+            // The kernel's weights, the same for every joint.
+            wts.resize(2 * r + 1);
+            for (int d = -r; d <= r; ++d) wts[d + r] = std::exp(-0.5f * d * d / (sf * sf));
             for (int j = 0; j < kNumJoints; ++j) {
                 quat acc(0, 0, 0, 0);
                 for (int d = -r; d <= r; ++d) {
                     int g = std::clamp(f + d, 0, frames - 1);
-                    float wt = std::exp(-0.5f * d * d / (sf * sf));
+                    float wt = wts[d + r];
                     quat q = alignSign(raw[g].rot[j], raw[f].rot[j]);
                     acc = quat(acc.w + wt * q.w, acc.x + wt * q.x, acc.y + wt * q.y, acc.z + wt * q.z);
                 }
@@ -345,6 +349,8 @@ std::vector<Pose> evaluate(const Skeleton& s, const KeyTrack& track, int frames,
 
     out.reserve(frames);
     int seg = 1;
+    int keyRootsSeg = -1;
+    std::array<std::optional<vec3>, 2> keyRoots;
     for (int f = 0; f < frames; ++f) {
         float t = f / fps;
         Pose p;
@@ -380,8 +386,13 @@ std::vector<Pose> evaluate(const Skeleton& s, const KeyTrack& track, int frames,
             std::optional<vec3> sr, s0, s1;
             if (!b.flight && held) {
                 sr = solveRoot(s, p, held, tgOld);
-                s0 = solveRoot(s, keyPose[seg - 1], held, tgOld);
-                s1 = solveRoot(s, keyPose[seg], held, tgOld);
+                // The key poses' roots depend on the segment only.
+                if (keyRootsSeg != seg) {
+                    keyRoots = {solveRoot(s, keyPose[seg - 1], held, tgOld), solveRoot(s, keyPose[seg], held, tgOld)};
+                    keyRootsSeg = seg;
+                }
+                s0 = keyRoots[0];
+                s1 = keyRoots[1];
             }
             if (sr) {
                 p.root = *sr + (1.0f - w) * (rootK[seg - 1] - *s0) + w * (rootK[seg] - *s1);
