@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/rig/anatomy.h"
+#include "core/rig/leg_fk.h"
 
 namespace mar::synth::keys {
 namespace {
@@ -58,9 +59,11 @@ void pinFoot(const Skeleton& s, Pose& p, Side side, const vec3& toe, float w) {
     if (w <= 0.0f) return;
     int hip = sideJoint(side, LeftHip), kn = hip + 3, an = hip + 6;
     Pose q = p;
+    // Only the leg chains are read: their FK alone (the same values as the full pass).
+    JointPositions j;
+    std::array<quat, kNumJoints> g, g2;
     for (int it = 0; it < 2; ++it) {
-        auto j = jointPositions(s, q);
-        auto g = globalRotations(q);
+        rig::legChainFK(s, q, j, g);
         vec3 cur = solePoints(s, j, g, side).toe;
         vec3 fwd = g[an] * vec3(0, 0, 1);
         fwd.y = 0.0f;
@@ -74,7 +77,7 @@ void pinFoot(const Skeleton& s, Pose& p, Side side, const vec3& toe, float w) {
         pole = (glm::length(pole) > 1e-5f ? glm::normalize(pole) : vec3(0.0f)) + 0.3f * fwd;
         quat footG = g[an];
         legIK(s, q, side, j[an] + (toe - cur), pole);
-        auto g2 = globalRotations(q);
+        rig::legChainFK(s, q, j, g2);
         q.rot[an] = normalizeSafe(glm::inverse(g2[kn]) * footG);
     }
     blendJoints(p, q, {hip, kn, an}, w);
@@ -124,8 +127,9 @@ void pinHand(const Skeleton& s, Pose& p, Side side, const vec3& palmAt, float w,
 void pinKnee(const Skeleton& s, Pose& p, Side side, const vec3& kneeAt, float w) {
     if (w <= 0.0f) return;
     int hip = sideJoint(side, LeftHip), kn = hip + 3;
-    auto j = jointPositions(s, p);
-    auto g = globalRotations(p);
+    JointPositions j;
+    std::array<quat, kNumJoints> g, g2;
+    rig::legChainFK(s, p, j, g);  // the knee contact reads the leg chain only
     Contact c = side == Side::Left ? Contact::LKnee : Contact::RKnee;
     vec3 cur = contactPoint(s, j, g, c);
     vec3 want = kneeAt - (cur - j[kn]);
@@ -135,7 +139,7 @@ void pinKnee(const Skeleton& s, Pose& p, Side side, const vec3& kneeAt, float w)
     Pose q = p;
     q.rot[hip] = normalizeSafe(glm::inverse(g[Pelvis]) * sw * g[hip]);
     // Keep the shank's world direction (it lies on the floor) by counter-rotating the knee.
-    auto g2 = globalRotations(q);
+    rig::legChainFK(s, q, j, g2);
     q.rot[kn] = normalizeSafe(glm::inverse(g2[hip]) * g[kn]);
     blendJoints(p, q, {hip, kn}, w);
 }
