@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
+#include <limits>
 #include <map>
 #include <mutex>
 
@@ -110,44 +112,88 @@ struct LocalPose {
     vec3 root;                         // x, z: sway off the smoothed path (path frame); y: height
 };
 
-LocalPose localPose(const Clip& c, int i) {
-    const int n = c.numFrames();
-    float sx = 0, sz = 0;
-    vec3 mean(0.0f);
-    int cnt = 0;
-    // About one walking stride either side: a shorter window follows the pelvis' yaw and sway
-    // oscillation (a half-stride average keeps ~60% of it) and playback would lose that part.
-    // Symmetric near the clip's ends (a window clamped there lags the path, and that lag became
-    // a forward offset that a jump away decayed into a speed dip to 0.4 m/s on a run).
-    const int hw = std::max(0, std::min({kPathHalfWindow, i, n - 1 - i}));
-    for (int k = -hw; k <= hw; ++k) {
-        const Pose& q = c.frames[std::clamp(i + k, 0, n - 1)];
-        float h = headingOf(q.rot[0]);
-        sx += std::sin(h);
-        sz += std::cos(h);
-        mean += q.root;
-        ++cnt;
+// localPose() for one playback: each frame's heading (its sin and cos) is computed once, not
+// once per window holding it, and the last poses are kept (a frame between i and i + 1 needs
+// both, the next one i + 1 again). The sums are the same, in the same order.
+class PathFrames {
+public:
+    LocalPose localPose(const Clip& c, int i) {
+        for (const Memo& m : memo_)
+            if (m.clip == &c && m.i == i) return m.pose;
+        LocalPose l = compute(c, i);
+        memo_[next_] = {&c, i, l};
+        next_ = (next_ + 1) % memo_.size();
+        return l;
     }
-    float hs = std::atan2(sx, sz);
-    mean /= static_cast<float>(cnt);
-    const Pose& p = c.frames[i];
-    LocalPose l;
-    l.rot = p.rot;
-    l.rot[0] = normalizeSafe(yawRotation(-hs) * p.rot[0]);
-    vec3 d = yawRotation(-hs) * vec3(p.root.x - mean.x, 0.0f, p.root.z - mean.z);
-    l.root = vec3(d.x, p.root.y, d.z);
-    return l;
-}
+    // Between frames i and i+1 (t in [0, 1)): played at a rate other than the capture's.
+    LocalPose localPoseAt(const Clip& c, int i, float t) {
+        LocalPose a = localPose(c, i);
+        if (t <= 1e-4f || i + 1 >= c.numFrames()) return a;
+        LocalPose b = localPose(c, i + 1);
+        for (int j = 0; j < kNumJoints; ++j) a.rot[j] = normalizeSafe(slerpShortest(a.rot[j], b.rot[j], t));
+        a.root = a.root + (b.root - a.root) * t;
+        return a;
+    }
 
-// Between frames i and i+1 (t in [0, 1)): played at a rate other than the capture's.
-LocalPose localPoseAt(const Clip& c, int i, float t) {
-    LocalPose a = localPose(c, i);
-    if (t <= 1e-4f || i + 1 >= c.numFrames()) return a;
-    LocalPose b = localPose(c, i + 1);
-    for (int j = 0; j < kNumJoints; ++j) a.rot[j] = normalizeSafe(slerpShortest(a.rot[j], b.rot[j], t));
-    a.root = a.root + (b.root - a.root) * t;
-    return a;
-}
+private:
+    struct Memo {
+        const Clip* clip = nullptr;
+        int i = -1;
+        LocalPose pose;
+    };
+    std::array<Memo, 3> memo_;
+    size_t next_ = 0;
+    struct Trig {
+        const Clip* clip;
+        std::vector<std::array<float, 2>> sc;  // sin, cos of the heading; NaN: not yet computed
+    };
+    std::vector<Trig> trig_;
+
+    const std::array<float, 2>& headingTrig(const Clip& c, int f) {
+        Trig* t = nullptr;
+        for (Trig& x : trig_)
+            if (x.clip == &c) t = &x;
+        if (!t) {
+            trig_.push_back({&c, std::vector<std::array<float, 2>>(c.numFrames(), {std::nanf(""), 0.0f})});
+            t = &trig_.back();
+        }
+        std::array<float, 2>& e = t->sc[f];
+        if (std::isnan(e[0])) {
+            float h = headingOf(c.frames[f].rot[0]);
+            e = {std::sin(h), std::cos(h)};
+        }
+        return e;
+    }
+
+    LocalPose compute(const Clip& c, int i) {
+        const int n = c.numFrames();
+        float sx = 0, sz = 0;
+        vec3 mean(0.0f);
+        int cnt = 0;
+        // About one walking stride either side: a shorter window follows the pelvis' yaw and sway
+        // oscillation (a half-stride average keeps ~60% of it) and playback would lose that part.
+        // Symmetric near the clip's ends (a window clamped there lags the path, and that lag became
+        // a forward offset that a jump away decayed into a speed dip to 0.4 m/s on a run).
+        const int hw = std::max(0, std::min({kPathHalfWindow, i, n - 1 - i}));
+        for (int k = -hw; k <= hw; ++k) {
+            const int f = std::clamp(i + k, 0, n - 1);
+            const std::array<float, 2>& h = headingTrig(c, f);
+            sx += h[0];
+            sz += h[1];
+            mean += c.frames[f].root;
+            ++cnt;
+        }
+        float hs = std::atan2(sx, sz);
+        mean /= static_cast<float>(cnt);
+        const Pose& p = c.frames[i];
+        LocalPose l;
+        l.rot = p.rot;
+        l.rot[0] = normalizeSafe(yawRotation(-hs) * p.rot[0]);
+        vec3 d = yawRotation(-hs) * vec3(p.root.x - mean.x, 0.0f, p.root.z - mean.z);
+        l.root = vec3(d.x, p.root.y, d.z);
+        return l;
+    }
+};
 
 // Mean horizontal root speed (m/s) of the stride of a clip that holds frame i: from the last
 // touch-down of a foot at or before i to its next one (both steps), taken from the clip's contact
@@ -379,7 +425,7 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
     gStats = {};
     auto t0 = std::chrono::steady_clock::now();
 
-    float q[kFeatureDim];
+    float q[kBoxStride] = {};  // the query; its padding stays 0
     auto setTrajectory = [&](int f) {
         int k = 15;
         float h = tr.face[f];
@@ -410,24 +456,27 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
         return c;
     };
     // Whether a box (a block's, a group's) cannot beat `bound`: c, a lower bound of cost() over it (the
-    // distance from q to the box, per feature), has c * 0.999 >= bound. The partial sums only
-    // grow, so stopping once one reaches that gives the decision the full sum gives.
+    // weighted distance from q to the box, per feature), has c * 0.998 >= bound. c is summed in lanes
+    // of 4, another order than cost()'s, so within a few 1e-6 of the sequential sum; the margin
+    // (0.998, where the sequential sum needed 0.999 for cost()'s rounding) covers both.
+    using V4 = float __attribute__((vector_size(16)));
+    static_assert(kBoxStride % 4 == 0 && kBoxStride >= kFeatureDim, "box rows are lanes of 4");
+    alignas(16) float boxW[kBoxStride];  // per feature: poseW for the pose features, else 1
     auto boxPruned = [&](const float* lo, const float* hi, float bound) {
-        // max(0, lo - q) + max(0, q - hi): the gap to the box without branches (one term is 0; a
-        // NaN gives 0, as the comparisons did).
-        auto gap = [&](int k) { return std::max(0.0f, lo[k] - q[k]) + std::max(0.0f, q[k] - hi[k]); };
-        float c = 0;
-        for (int k = 0; k < 15; ++k) {
-            float d = gap(k);
-            c += poseW * d * d;
-            if (c * 0.999f >= bound) return true;
+        // max(0, lo - q) + max(0, q - hi): the gap to the box (one term is 0; a NaN gives 0).
+        const V4 zero = {0, 0, 0, 0};
+        V4 acc = zero;
+        for (int k = 0; k < kBoxStride; k += 4) {
+            V4 l, h, qq, w;
+            std::memcpy(&l, lo + k, sizeof l);
+            std::memcpy(&h, hi + k, sizeof h);
+            std::memcpy(&qq, q + k, sizeof qq);
+            std::memcpy(&w, boxW + k, sizeof w);
+            const V4 a = l - qq, b = qq - h;
+            const V4 d = (a > zero ? a : zero) + (b > zero ? b : zero);
+            acc += w * d * d;
         }
-        for (int k = 15; k < kFeatureDim; ++k) {
-            float d = gap(k);
-            c += d * d;  // weight 1 (the pose features' poseW only)
-            if (c * 0.999f >= bound) return true;
-        }
-        return false;
+        return ((acc[0] + acc[1]) + (acc[2] + acc[3])) * 0.998f >= bound;
     };
     const size_t numBlocks = static_cast<size_t>((db.totalFrames() + kMatchBlock - 1) / kMatchBlock);
     const bool blocks = db.blockAny.size() == numBlocks && db.groupAny.size() == (numBlocks + kMatchGroup - 1) / kMatchGroup;
@@ -440,6 +489,7 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
     int avoidLo = -1, avoidHi = -1;
     auto search = [&](int pick, int seed) {
         ++gStats.searches;
+        for (int k = 0; k < kBoxStride; ++k) boxW[k] = k < 15 ? poseW : 1.0f;
         const int total = db.totalFrames();
         float bound = 1e30f, tieBound = 1e30f;  // tieBound: the bound for frames before bestG (c <= bound wins)
         int bestG = -1;
@@ -456,6 +506,67 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
         // matchable frame take part.
         std::vector<std::pair<float, int>> perClip(pick > 0 ? db.clips.size() : 0, {1e30f, -1});
         std::vector<uint8_t> seen(perClip.size(), 0);
+        // A block's frames are costed together (lanes of 4), each lane with cost()'s operations in
+        // its order, so each full sum is cost()'s; they are then taken in frame order, as the scan
+        // takes them.
+        const bool lanes = blocks && db.blockFeatures.size() == numBlocks * kFeatureDim * kMatchBlock;
+        auto costBlock = [&](int g0) {
+            static_assert(kMatchBlock == 16, "a block is 4 lanes of 4");
+            constexpr float kInf = std::numeric_limits<float>::infinity();
+            alignas(16) float c[kMatchBlock];
+            // Frames at or above `out` cannot win (the largest bound any of the block's frames has).
+            float out = pick == 0 ? tieBound : 0.0f;
+            for (int i = 0; i < kMatchBlock; ++i) {
+                const int g = g0 + i;
+                const bool open = g < total && db.matchable[g] && !(g >= avoidLo && g <= avoidHi) && (pick > 0 || g != bestG);
+                c[i] = !open ? kInf : gait != Gait::None && db.frameGait[g] != gait ? kGaitMismatchCost : 0.0f;
+                if (open && pick > 0) {
+                    seen[db.frameClip[g]] = 1;
+                    out = std::max(out, perClip[db.frameClip[g]].first);
+                }
+            }
+            V4 acc[4];
+            std::memcpy(acc, c, sizeof c);
+            // Whether every lane has reached `out`: none can win, as cost()'s stop.
+            auto allOut = [&] {
+                const V4 t = {out, out, out, out};
+                auto m = (acc[0] < t) | (acc[1] < t) | (acc[2] < t) | (acc[3] < t);
+                return (m[0] | m[1] | m[2] | m[3]) == 0;
+            };
+            const float* x = &db.blockFeatures[static_cast<size_t>(g0 / kMatchBlock) * kFeatureDim * kMatchBlock];
+            const V4 pw = {poseW, poseW, poseW, poseW};
+            for (int k = 0; k < 15; ++k, x += kMatchBlock) {
+                const V4 qk = {q[k], q[k], q[k], q[k]};
+                for (int v = 0; v < 4; ++v) {
+                    V4 xv;
+                    std::memcpy(&xv, x + 4 * v, sizeof xv);
+                    const V4 d = xv - qk;
+                    acc[v] += pw * d * d;
+                }
+            }
+            if (allOut()) return;
+            for (int k = 15; k < kFeatureDim; ++k, x += kMatchBlock) {
+                const V4 qk = {q[k], q[k], q[k], q[k]};
+                for (int v = 0; v < 4; ++v) {
+                    V4 xv;
+                    std::memcpy(&xv, x + 4 * v, sizeof xv);
+                    const V4 d = xv - qk;
+                    acc[v] += d * d;
+                }
+                if (k == 20 && allOut()) return;
+            }
+            std::memcpy(c, acc, sizeof c);
+            for (int i = 0; i < kMatchBlock; ++i) {
+                const int g = g0 + i;
+                if (c[i] == kInf) continue;  // not open (an open frame's sum of finite features is finite)
+                if (pick > 0) {
+                    auto& best = perClip[db.frameClip[g]];
+                    if (c[i] < best.first) best = {c[i], g};
+                } else if (c[i] < (g < bestG ? tieBound : bound)) {
+                    take(c[i], g);
+                }
+            }
+        };
         for (int g = 0; g < total; ++g) {
             if (blocks && g % kMatchBlock == 0) {
                 // Skip a group of blocks, or a block, that cannot beat the best so far (per clip
@@ -469,11 +580,16 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
                 const size_t b = static_cast<size_t>(g / kMatchBlock), s = b / kMatchGroup;
                 constexpr int kGroupFrames = kMatchBlock * kMatchGroup;
                 if (g % kGroupFrames == 0 &&
-                    pruned(kGroupFrames, &db.groupAny[s], &db.groupLo[s * kFeatureDim], &db.groupHi[s * kFeatureDim])) {
+                    pruned(kGroupFrames, &db.groupAny[s], &db.groupLo[s * kBoxStride], &db.groupHi[s * kBoxStride])) {
                     g += kGroupFrames - 1;
                     continue;
                 }
-                if (pruned(kMatchBlock, &db.blockAny[b], &db.blockLo[b * kFeatureDim], &db.blockHi[b * kFeatureDim])) {
+                if (pruned(kMatchBlock, &db.blockAny[b], &db.blockLo[b * kBoxStride], &db.blockHi[b * kBoxStride])) {
+                    g += kMatchBlock - 1;
+                    continue;
+                }
+                if (lanes) {
+                    costBlock(g);
                     g += kMatchBlock - 1;
                     continue;
                 }
@@ -531,6 +647,7 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
         return o;
     };
     auto decay = [&](float t) { return 1.0f - smoothstep(t / tau); };
+    PathFrames path;
     std::vector<Pose> out;
     std::vector<FootContact> contacts;
     out.reserve(N);
@@ -596,18 +713,18 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
             bool near = b.second >= 0 && db.frameClip[b.second] == clip && std::abs(db.frameIndex[b.second] - idx) <= 3;
             if (b.second >= 0 && !near && b.first < curCost * 0.9f) {
                 // Inertialize: the offset from the new source to what would have played now.
-                LocalPose cont = apply(localPoseAt(c, idx, phase), decay(sinceJump));
+                LocalPose cont = apply(path.localPoseAt(c, idx, phase), decay(sinceJump));
                 clip = db.frameClip[b.second];
                 idx = db.frameIndex[b.second];
                 phase = 0.0f;
-                LocalPose nw = localPose(db.clips[clip], idx);
+                LocalPose nw = path.localPose(db.clips[clip], idx);
                 for (int j = 0; j < kNumJoints; ++j) offR[j] = normalizeSafe(alignSign(cont.rot[j], nw.rot[j]) * glm::inverse(nw.rot[j]));
                 offP = cont.root - nw.root;
                 sinceJump = 0;
                 ++gStats.jumps;
             }
         }
-        LocalPose l = apply(localPoseAt(db.clips[clip], idx, phase), decay(sinceJump));
+        LocalPose l = apply(path.localPoseAt(db.clips[clip], idx, phase), decay(sinceJump));
         Pose p;
         p.rot = l.rot;
         p.rot[0] = normalizeSafe(yawRotation(tr.face[f]) * l.rot[0]);

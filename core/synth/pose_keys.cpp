@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/rig/anatomy.h"
+#include "core/rig/leg_fk.h"
 
 namespace mar::synth::keys {
 namespace {
@@ -58,9 +59,11 @@ void pinFoot(const Skeleton& s, Pose& p, Side side, const vec3& toe, float w) {
     if (w <= 0.0f) return;
     int hip = sideJoint(side, LeftHip), kn = hip + 3, an = hip + 6;
     Pose q = p;
+    // Only the leg chains are read: their FK alone (the same values as the full pass).
+    JointPositions j;
+    std::array<quat, kNumJoints> g, g2;
     for (int it = 0; it < 2; ++it) {
-        auto j = jointPositions(s, q);
-        auto g = globalRotations(q);
+        rig::legChainFK(s, q, j, g);
         vec3 cur = solePoints(s, j, g, side).toe;
         vec3 fwd = g[an] * vec3(0, 0, 1);
         fwd.y = 0.0f;
@@ -74,7 +77,7 @@ void pinFoot(const Skeleton& s, Pose& p, Side side, const vec3& toe, float w) {
         pole = (glm::length(pole) > 1e-5f ? glm::normalize(pole) : vec3(0.0f)) + 0.3f * fwd;
         quat footG = g[an];
         legIK(s, q, side, j[an] + (toe - cur), pole);
-        auto g2 = globalRotations(q);
+        rig::legChainFK(s, q, j, g2);
         q.rot[an] = normalizeSafe(glm::inverse(g2[kn]) * footG);
     }
     blendJoints(p, q, {hip, kn, an}, w);
@@ -124,8 +127,9 @@ void pinHand(const Skeleton& s, Pose& p, Side side, const vec3& palmAt, float w,
 void pinKnee(const Skeleton& s, Pose& p, Side side, const vec3& kneeAt, float w) {
     if (w <= 0.0f) return;
     int hip = sideJoint(side, LeftHip), kn = hip + 3;
-    auto j = jointPositions(s, p);
-    auto g = globalRotations(p);
+    JointPositions j;
+    std::array<quat, kNumJoints> g, g2;
+    rig::legChainFK(s, p, j, g);  // the knee contact reads the leg chain only
     Contact c = side == Side::Left ? Contact::LKnee : Contact::RKnee;
     vec3 cur = contactPoint(s, j, g, c);
     vec3 want = kneeAt - (cur - j[kn]);
@@ -135,7 +139,7 @@ void pinKnee(const Skeleton& s, Pose& p, Side side, const vec3& kneeAt, float w)
     Pose q = p;
     q.rot[hip] = normalizeSafe(glm::inverse(g[Pelvis]) * sw * g[hip]);
     // Keep the shank's world direction (it lies on the floor) by counter-rotating the knee.
-    auto g2 = globalRotations(q);
+    rig::legChainFK(s, q, j, g2);
     q.rot[kn] = normalizeSafe(glm::inverse(g2[hip]) * g[kn]);
     blendJoints(p, q, {hip, kn}, w);
 }
@@ -326,15 +330,19 @@ std::vector<Pose> evaluate(const Skeleton& s, const KeyTrack& track, int frames,
     std::vector<Pose> smoothed = raw;
     const float sigma = std::max(0.0f, track.smoothing) * fps;
     if (sigma > 0.3f) {
+        std::vector<float> wts;
         for (int f = 1; f < frames; ++f) {
             float sf = sigma * std::min(1.0f, f / (3.0f * sigma));  // frame 0 stays the start pose
             if (sf < 0.3f) continue;
             int r = static_cast<int>(std::ceil(2.5f * sf));
+            // The kernel's weights, the same for every joint.
+            wts.resize(2 * r + 1);
+            for (int d = -r; d <= r; ++d) wts[d + r] = std::exp(-0.5f * d * d / (sf * sf));
             for (int j = 0; j < kNumJoints; ++j) {
                 quat acc(0, 0, 0, 0);
                 for (int d = -r; d <= r; ++d) {
                     int g = std::clamp(f + d, 0, frames - 1);
-                    float wt = std::exp(-0.5f * d * d / (sf * sf));
+                    float wt = wts[d + r];
                     quat q = alignSign(raw[g].rot[j], raw[f].rot[j]);
                     acc = quat(acc.w + wt * q.w, acc.x + wt * q.x, acc.y + wt * q.y, acc.z + wt * q.z);
                 }
@@ -345,6 +353,8 @@ std::vector<Pose> evaluate(const Skeleton& s, const KeyTrack& track, int frames,
 
     out.reserve(frames);
     int seg = 1;
+    int keyRootsSeg = -1;
+    std::array<std::optional<vec3>, 2> keyRoots;
     for (int f = 0; f < frames; ++f) {
         float t = f / fps;
         Pose p;
@@ -380,8 +390,13 @@ std::vector<Pose> evaluate(const Skeleton& s, const KeyTrack& track, int frames,
             std::optional<vec3> sr, s0, s1;
             if (!b.flight && held) {
                 sr = solveRoot(s, p, held, tgOld);
-                s0 = solveRoot(s, keyPose[seg - 1], held, tgOld);
-                s1 = solveRoot(s, keyPose[seg], held, tgOld);
+                // The key poses' roots depend on the segment only.
+                if (keyRootsSeg != seg) {
+                    keyRoots = {solveRoot(s, keyPose[seg - 1], held, tgOld), solveRoot(s, keyPose[seg], held, tgOld)};
+                    keyRootsSeg = seg;
+                }
+                s0 = keyRoots[0];
+                s1 = keyRoots[1];
             }
             if (sr) {
                 p.root = *sr + (1.0f - w) * (rootK[seg - 1] - *s0) + w * (rootK[seg] - *s1);
