@@ -153,7 +153,30 @@ void setHandDirection(const Skeleton& s, Pose& p, Side side, const vec3& dir) {
     p.rot[wr] = normalizeSafe(glm::inverse(g[elbow]) * delta * g[wr]);
 }
 
-mat4 chestFrame(const Skeleton& s, const Pose& p) { return forwardKinematics(s, p)[Spine3]; }
+mat4 jointWorldMatrix(const Skeleton& s, const Pose& p, int j) {
+    int chain[kNumJoints];
+    int n = 0;
+    for (int k = j; k >= 0; k = kJointParents[k]) chain[n++] = k;
+    mat4 g(1.0f);
+    for (int i = n - 1; i >= 0; --i) {
+        const int k = chain[i];
+        mat4 local = glm::mat4_cast(p.rot[k]);
+        local[3] = vec4(k == 0 ? p.root : s.offsets[k], 1.0f);
+        g = k == 0 ? local : g * local;
+    }
+    return g;
+}
+
+quat jointWorldRotation(const Pose& p, int j) {
+    int chain[kNumJoints];
+    int n = 0;
+    for (int k = j; k >= 0; k = kJointParents[k]) chain[n++] = k;
+    quat g = p.rot[0];
+    for (int i = n - 2; i >= 0; --i) g = g * p.rot[chain[i]];
+    return g;
+}
+
+mat4 chestFrame(const Skeleton& s, const Pose& p) { return jointWorldMatrix(s, p, Spine3); }
 
 vec3 inChest(const Skeleton& s, const Pose& p, const vec3& local) { return vec3(chestFrame(s, p) * vec4(local, 1.0f)); }
 

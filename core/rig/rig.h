@@ -63,6 +63,10 @@ float armIK(const Skeleton& s, Pose& p, Side side, const vec3& wrist, const vec3
 // Orients the wrist joint (local) so that the hand points along `dir` (world) as best it can.
 void setHandDirection(const Skeleton& s, Pose& p, Side side, const vec3& dir);
 
+// World transform / rotation of joint j alone: the same products in the same order as
+// forwardKinematics / globalRotations (so bit-identical entries), along j's chain only.
+mat4 jointWorldMatrix(const Skeleton& s, const Pose& p, int j);
+quat jointWorldRotation(const Pose& p, int j);
 // Global transform of the chest (spine3), for expressing hand targets relative to the torso.
 mat4 chestFrame(const Skeleton& s, const Pose& p);
 vec3 inChest(const Skeleton& s, const Pose& p, const vec3& local);  // chest-local point -> world

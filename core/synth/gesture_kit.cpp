@@ -103,17 +103,27 @@ vec3 sweep(const vec3& a, const vec3& b, float w) {
     return mixDir(a, b, w) * l;
 }
 
-float solveArm(const Skeleton& s, Pose& p, Side side, const vec3& target, const vec3& pole, float pronationDeg) {
-    if (side == Side::Both || !isFinite(target) || !isFinite(pole) || !std::isfinite(pronationDeg)) return INFINITY;
+namespace {
+
+// solveArm without the final error (Body::arm never reads it: one full FK less per arm).
+bool placeArm(const Skeleton& s, Pose& p, Side side, const vec3& target, const vec3& pole, float pronationDeg) {
+    if (side == Side::Both || !isFinite(target) || !isFinite(pole) || !std::isfinite(pronationDeg)) return false;
     int col = sideJoint(side, LeftCollar), sh = sideJoint(side, LeftShoulder);
     int el = sideJoint(side, LeftElbow), wr = sideJoint(side, LeftWrist);
-    auto G = forwardKinematics(s, p);
-    vec3 S(G[sh][3]);
-    quat gc = normalizeSafe(glm::quat_cast(mat3(G[col])));
+    // The collar and shoulder frames only (the shoulder's parent is the collar).
+    const mat4 Gcol = rig::jointWorldMatrix(s, p, col);
+    mat4 Lsh = glm::mat4_cast(p.rot[sh]);
+    Lsh[3] = vec4(s.offsets[sh], 1.0f);
+    const mat4 Gsh = Gcol * Lsh;
+    vec3 S(Gsh[3]);
+    quat gc = normalizeSafe(glm::quat_cast(mat3(Gcol)));
     // Wrist in the shoulder's local frame for an elbow flexion th (the real, slightly off-axis
     // rest bones): the shoulder-wrist distance shrinks monotonically as the elbow flexes.
+    // joint3(el, th, 0, pron) with its two constant factors made once (same products, same order).
     const vec3 o1 = s.offsets[el], o2 = s.offsets[wr];
-    auto wristLocal = [&](float th) { return o1 + anat::joint3(el, th, 0.0f, pronationDeg) * o2; };
+    const quat qAbd = anat::rot(el, anat::Dof::Abduction, 0.0f), qPron = anat::rot(el, anat::Dof::Rotation, pronationDeg);
+    auto elbowRot = [&](float th) { return anat::rot(el, anat::Dof::Flexion, th) * qAbd * qPron; };
+    auto wristLocal = [&](float th) { return o1 + elbowRot(th) * o2; };
     const float thMin = 4.0f, thMax = 145.0f;
     float dMax = glm::length(wristLocal(thMin)), dMin = glm::length(wristLocal(thMax));
     vec3 d = target - S;
@@ -122,11 +132,17 @@ float solveArm(const Skeleton& s, Pose& p, Side side, const vec3& target, const 
     float lo = thMin, hi = thMax;
     for (int i = 0; i < 32; ++i) {
         float mid = 0.5f * (lo + hi);
-        if (glm::length(wristLocal(mid)) > D) lo = mid;
-        else hi = mid;
+        float nlo = lo, nhi = hi;
+        if (glm::length(wristLocal(mid)) > D) nlo = mid;
+        else nhi = mid;
+        // A step that changes nothing is a fixed point: the remaining steps would repeat it.
+        if (nlo == lo && nhi == hi) break;
+        lo = nlo;
+        hi = nhi;
     }
     float th = 0.5f * (lo + hi);
-    vec3 wl = wristLocal(th);
+    const quat qEl = elbowRot(th);
+    vec3 wl = o1 + qEl * o2;
     // Align the local (wrist, elbow) pair with the world (target direction, pole side).
     vec3 x1 = glm::normalize(wl);
     vec3 y1 = o1 - glm::dot(o1, x1) * x1;
@@ -138,17 +154,25 @@ float solveArm(const Skeleton& s, Pose& p, Side side, const vec3& target, const 
     mat3 A(x1, y1, glm::cross(x1, y1)), B(u, y2, glm::cross(u, y2));
     quat gsh = normalizeSafe(glm::quat_cast(B * glm::transpose(A)));
     p.rot[sh] = normalizeSafe(glm::inverse(gc) * gsh);
-    p.rot[el] = anat::joint3(el, th, 0.0f, pronationDeg);
-    return glm::length(jointPositions(s, p)[wr] - target);
+    p.rot[el] = qEl;
+    (void)wr;
+    return true;
+}
+
+}  // namespace
+
+float solveArm(const Skeleton& s, Pose& p, Side side, const vec3& target, const vec3& pole, float pronationDeg) {
+    if (!placeArm(s, p, side, target, pole, pronationDeg)) return INFINITY;
+    return glm::length(jointPositions(s, p)[sideJoint(side, LeftWrist)] - target);
 }
 
 void aimPalm(const Skeleton& s, Pose& p, Side side, const vec3& normal, float weight) {
     if (side == Side::Both || weight <= 0.0f || glm::length(normal) < 1e-6f) return;
     (void)s;
     int el = sideJoint(side, LeftElbow), wr = sideJoint(side, LeftWrist);
-    auto g = globalRotations(p);
-    vec3 ax = glm::normalize(g[el] * anat::axis(el, anat::Dof::Rotation));
-    vec3 cur = g[wr] * vec3(0, -1, 0);
+    const quat gEl = rig::jointWorldRotation(p, el), gWr = gEl * p.rot[wr];  // the wrist's parent is the elbow
+    vec3 ax = glm::normalize(gEl * anat::axis(el, anat::Dof::Rotation));
+    vec3 cur = gWr * vec3(0, -1, 0);
     vec3 a = cur - glm::dot(cur, ax) * ax, b = normal - glm::dot(normal, ax) * ax;
     if (glm::length(a) < 1e-4f || glm::length(b) < 1e-4f) return;
     a = glm::normalize(a);
@@ -182,7 +206,7 @@ vec3 Body::chestPoint(Side s, const vec3& local) const {
 }
 
 vec3 Body::chestDir(Side s, const vec3& local) const {
-    quat g = globalRotations(p_)[Spine3];
+    quat g = rig::jointWorldRotation(p_, Spine3);
     return g * outward(s, local);
 }
 
@@ -192,7 +216,7 @@ void Body::arm(Side s, const vec3& armVec, const vec3& pole, float pron) {
     float w = minJerk(t_ / std::max(k_.startBlend[i], 1e-3f));
     vec3 v = w < 1.0f ? sweep(k_.startVec[i], armVec, w) : armVec;
     vec3 pl = w < 1.0f ? mixDir(k_.startPole[i], pole, w) : pole;
-    solveArm(k_.c.skel, p_, s, chestPoint(s, k_.shoulder + v), chestDir(s, pl), pron);
+    placeArm(k_.c.skel, p_, s, chestPoint(s, k_.shoulder + v), chestDir(s, pl), pron);
 }
 
 vec3 Body::armVecToWorld(Side s, const vec3& world) const {
