@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 #include "core/rig/anatomy.h"
 #include "core/plan/catalog.h"
@@ -268,6 +269,7 @@ Kit::Kit(GenContext& ctx) : c(ctx) {
         vec3 mid = 0.5f * (S + W);
         restPole[sd == Side::Right] = safeNormal(E - mid, vec3(0.2f, 0.0f, -1.0f));
     }
+    for (int j = 1; j < kNumJoints; ++j) startClamped_[j] = clampToLimits(j, normalizeSafe(c.start.rot[j]));
     // Where the start pose holds each arm, in its own chest frame.
     mat4 invS = glm::inverse(chestFrame(sk, c.start));
     auto js = jointPositions(sk, c.start);
@@ -300,7 +302,9 @@ void Kit::finish(Pose& p, float t) const {
     for (int j = 1; j < kNumJoints; ++j) {
         Part pt = partOfJoint(j);
         if (pt == Part::LeftLeg || pt == Part::RightLeg) continue;
-        p.rot[j] = clampToLimits(j, normalizeSafe(p.rot[j]));
+        // A joint the action left at the start pose clamps to what the start pose clamps to.
+        p.rot[j] = std::memcmp(&p.rot[j], &c.start.rot[j], sizeof(quat)) == 0 ? startClamped_[j]
+                                                                               : clampToLimits(j, normalizeSafe(p.rot[j]));
     }
     const float tIn = 0.3f;
     if (t < tIn) {

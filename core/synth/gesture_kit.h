@@ -162,6 +162,7 @@ public:
 
 private:
     void finish(Pose& p, float t) const;
+    std::array<quat, kNumJoints> startClamped_{};  // finish()'s result for joints still at the start pose
 };
 
 }  // namespace mar::synth::gesture
