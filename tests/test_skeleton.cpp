@@ -42,6 +42,16 @@ TEST_CASE("mirroring swaps sides, is an involution and keeps the tree") {
     }
 }
 
+TEST_CASE("kJointHasChildren marks exactly the joints that are some joint's parent") {
+    for (int j = 0; j < kNumJoints; ++j) {
+        bool parent = false;
+        for (int k = 0; k < kNumJoints; ++k) parent = parent || kJointParents[k] == j;
+        CHECK(kJointHasChildren[j] == parent);
+    }
+    CHECK(partOfJoint(-1) == Part::Root);
+    CHECK(partOfJoint(kNumJoints) == Part::Root);
+}
+
 TEST_CASE("the seven parts partition the 24 joints; names and aliases") {
     int count[kNumJoints] = {};
     for (int p = 0; p < kNumParts; ++p)

@@ -25,29 +25,6 @@ vec3 toRotationVector(const quat& qIn) {
     return vec3(q.x, q.y, q.z) * (angle / s);
 }
 
-bool isFinite(const quat& q) {
-    return std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z) && std::isfinite(q.w);
-}
-bool isFinite(const vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
-
-quat normalizeSafe(const quat& q) {
-    if (!isFinite(q)) return quat(1, 0, 0, 0);
-    float n = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
-    if (!(n > 1e-12f) || !std::isfinite(n)) return quat(1, 0, 0, 0);
-    return quat(q.w / n, q.x / n, q.y / n, q.z / n);
-}
-
-quat alignSign(const quat& q, const quat& ref) { return glm::dot(q, ref) < 0.0f ? -q : q; }
-
-quat slerpShortest(const quat& a, const quat& b, float t) {
-    quat bb = alignSign(b, a);
-    float d = glm::dot(a, bb);
-    if (d > 0.9995f) return normalizeSafe(a * (1.0f - t) + bb * t);  // nlerp where slerp is unstable
-    float th = std::acos(glm::clamp(d, -1.0f, 1.0f));
-    float s = std::sin(th);
-    return normalizeSafe(a * (std::sin((1.0f - t) * th) / s) + bb * (std::sin(t * th) / s));
-}
-
 void makeSignContinuous(std::vector<quat>& seq) {
     for (size_t i = 1; i < seq.size(); ++i) seq[i] = alignSign(seq[i], seq[i - 1]);
 }

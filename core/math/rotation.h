@@ -2,6 +2,7 @@
 // always read .x .y .z .w by name when serialising, never rely on memory order).
 #pragma once
 #include <array>
+#include <cmath>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -26,16 +27,33 @@ quat axisAngle(const vec3& axis, float angle);
 quat fromRotationVector(const vec3& rv);
 vec3 toRotationVector(const quat& q);
 
+// The small primitives below sit in every per-frame and per-joint loop, so they are inline.
+// No -ffast-math and no FMA on the target: inlined, they compute the same bits as out of line.
+
 // True when every component is finite.
-bool isFinite(const quat& q);
-bool isFinite(const vec3& v);
+inline bool isFinite(const quat& q) {
+    return std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z) && std::isfinite(q.w);
+}
+inline bool isFinite(const vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 // Normalises q; a zero, NaN or infinite quaternion becomes identity.
-quat normalizeSafe(const quat& q);
+inline quat normalizeSafe(const quat& q) {
+    if (!isFinite(q)) return quat(1, 0, 0, 0);
+    float n = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
+    if (!(n > 1e-12f) || !std::isfinite(n)) return quat(1, 0, 0, 0);
+    return quat(q.w / n, q.x / n, q.y / n, q.z / n);
+}
 
 // Returns q or -q, whichever is closer to `ref` (same rotation, continuous sign).
-quat alignSign(const quat& q, const quat& ref);
+inline quat alignSign(const quat& q, const quat& ref) { return glm::dot(q, ref) < 0.0f ? -q : q; }
 // Shortest-path slerp that first aligns b's sign to a; t in [0,1].
-quat slerpShortest(const quat& a, const quat& b, float t);
+inline quat slerpShortest(const quat& a, const quat& b, float t) {
+    quat bb = alignSign(b, a);
+    float d = glm::dot(a, bb);
+    if (d > 0.9995f) return normalizeSafe(a * (1.0f - t) + bb * t);  // nlerp where slerp is unstable
+    float th = std::acos(glm::clamp(d, -1.0f, 1.0f));
+    float s = std::sin(th);
+    return normalizeSafe(a * (std::sin((1.0f - t) * th) / s) + bb * (std::sin(t * th) / s));
+}
 // Flips signs along a sequence so that consecutive quaternions have a non-negative dot.
 void makeSignContinuous(std::vector<quat>& seq);
 

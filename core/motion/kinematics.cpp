@@ -27,7 +27,7 @@ JointPositions jointPositions(const Skeleton& s, const Pose& p) {
             gr[j] = p.rot[0];
             pos[j] = p.root;
         } else {
-            gr[j] = gr[par] * p.rot[j];
+            if (kJointHasChildren[j]) gr[j] = gr[par] * p.rot[j];  // a leaf's rotation moves no joint
             pos[j] = pos[par] + gr[par] * s.offsets[j];
         }
     }

@@ -64,13 +64,6 @@ const std::vector<int>& partJoints(Part p) {
     return table[static_cast<int>(p)];
 }
 
-Part partOfJoint(int j) {
-    for (int i = 0; i < kNumParts; ++i)
-        for (int k : partJoints(static_cast<Part>(i)))
-            if (k == j) return static_cast<Part>(i);
-    return Part::Root;
-}
-
 Part mirrorPart(Part p) {
     switch (p) {
         case Part::LeftArm: return Part::RightArm;

@@ -13,6 +13,8 @@ namespace mar {
 
 constexpr int kNumJoints = 24;
 
+enum class Part : int { Root = 0, Spine, Head, LeftArm, RightArm, LeftLeg, RightLeg };
+
 enum Joint : int {
     Pelvis = 0, LeftHip, RightHip, Spine1, LeftKnee, RightKnee, Spine2, LeftAnkle, RightAnkle,
     Spine3, LeftFoot, RightFoot, Neck, LeftCollar, RightCollar, Head, LeftShoulder, RightShoulder,
@@ -22,6 +24,9 @@ enum Joint : int {
 // Parent of each joint (-1 for the pelvis), for tight loops that index it directly.
 inline constexpr int kJointParents[kNumJoints] = {-1, 0, 0, 0, 1, 2, 3, 4, 5, 6, 7, 8,
                                                   9, 9, 9, 12, 13, 14, 16, 17, 18, 19, 20, 21};
+// Whether a joint is some joint's parent (false for the feet, the head and the hands).
+inline constexpr bool kJointHasChildren[kNumJoints] = {true, true, true, true, true, true, true, true, true, true, false, false,
+                                                       true, true, true, false, true, true, true, true, true, true, false, false};
 
 const char* jointName(int j);                       // "pelvis", "left_hip", ...
 int jointParent(int j);                             // -1 for the pelvis (and for invalid indices)
@@ -32,7 +37,6 @@ int mirrorJoint(int j);
 // The character's left or right (+X is the left), or both sides.
 enum class Side { Left, Right, Both };
 
-enum class Part : int { Root = 0, Spine, Head, LeftArm, RightArm, LeftLeg, RightLeg };
 constexpr int kNumParts = 7;
 using PartSet = unsigned;  // bit i = Part(i)
 constexpr PartSet partBit(Part p) { return 1u << static_cast<int>(p); }
@@ -42,7 +46,13 @@ constexpr PartSet kLegsAndRoot = partBit(Part::Root) | partBit(Part::LeftLeg) | 
 const char* partName(Part p);                       // "root", "spine", "head", "left_arm", ...
 std::optional<Part> partFromName(std::string_view name);  // accepts "left arm" and "left_arm"
 const std::vector<int>& partJoints(Part p);         // DESIGN §4.2 table
-Part partOfJoint(int j);
+// The part each joint belongs to (the inverse of partJoints), for per-joint loops.
+inline constexpr Part kJointParts[kNumJoints] = {
+    Part::Root,     Part::LeftLeg,  Part::RightLeg, Part::Spine,   Part::LeftLeg,  Part::RightLeg,
+    Part::Spine,    Part::LeftLeg,  Part::RightLeg, Part::Spine,   Part::LeftLeg,  Part::RightLeg,
+    Part::Head,     Part::LeftArm,  Part::RightArm, Part::Head,    Part::LeftArm,  Part::RightArm,
+    Part::LeftArm,  Part::RightArm, Part::LeftArm,  Part::RightArm, Part::LeftArm, Part::RightArm};
+inline Part partOfJoint(int j) { return (j >= 0 && j < kNumJoints) ? kJointParts[j] : Part::Root; }
 Part mirrorPart(Part p);
 int partCount(PartSet s);
 std::string partSetToString(PartSet s);             // "left_arm+right_arm"
