@@ -99,7 +99,7 @@ Motion finishMotion(std::vector<Pose> frames, const std::vector<uint8_t>& near, 
     return m;
 }
 
-const Motion& IncrementalFinish::run(const std::vector<Pose>& frames, const std::vector<uint8_t>& near, const FinishOptions& opt,
+const Motion& IncrementalFinish::run(std::vector<Pose> frames, const std::vector<uint8_t>& near, const FinishOptions& opt,
                                      const std::vector<float>* floor) {
     const int n = static_cast<int>(frames.size());
     std::vector<float> fl(n);
@@ -119,7 +119,7 @@ const Motion& IncrementalFinish::run(const std::vector<Pose>& frames, const std:
         if (opt.groundClamp) clampSlice(m, &fl, 0);
         m.contacts = rig::detectContacts(m);
         out_ = std::move(m);
-        in_ = frames;
+        in_ = std::move(frames);
         near_ = near;
         floor_ = fl;
         opt_ = opt;
@@ -208,8 +208,7 @@ const Motion& IncrementalFinish::run(const std::vector<Pose>& frames, const std:
     }
     std::vector<uint8_t> dFinal;
     updateContacts(out_.frames, dL, forceFrom, out_.contacts, dFinal);
-    for (int f = 0; f < n; ++f)
-        if (f >= forceFrom || !same(frames[f], in_[f])) in_[f] = frames[f];
+    in_ = std::move(frames);  // the same values as updating the changed frames in place
     near_ = near;
     floor_ = std::move(fl);
     return out_;

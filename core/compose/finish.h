@@ -33,7 +33,8 @@ Motion finishMotion(std::vector<Pose> frames, const std::vector<uint8_t>& near, 
 class IncrementalFinish {
 public:
     // Same result as finishMotion(frames, near, opt); `frames` and `near` have one entry per frame.
-    const Motion& run(const std::vector<Pose>& frames, const std::vector<uint8_t>& near, const FinishOptions& opt,
+    // `frames` is kept as the next call's reference input: pass it by move where the caller is done with it.
+    const Motion& run(std::vector<Pose> frames, const std::vector<uint8_t>& near, const FinishOptions& opt,
                       const std::vector<float>* floor = nullptr);
     void clear() { valid_ = false; }
     int lastRecomputed() const { return recomputed_; }  // frames foot-locked by the last run (statistics)

@@ -58,9 +58,11 @@ struct Placed {
 };
 
 // Part `part` of dst becomes the blend of a and b at weight w (0 = a, 1 = b).
+// (The same as copying the part of blendPoses(a, b, w) into dst, without the two whole-pose copies.)
 void blendPart(Pose& dst, const Pose& a, const Pose& b, int part, float w) {
     PartSet bit = partBit(static_cast<Part>(part));
-    rig::copyParts(dst, rig::blendPoses(a, b, rig::JointWeights::of(bit, w)), bit);
+    if (&dst != &a) rig::copyParts(dst, a, bit);
+    rig::blendInto(dst, b, rig::JointWeights::of(bit, w));
 }
 
 // Half-width (frames) a cross-lane fade of `part` needs so that going from pose `a` to pose `b`
@@ -677,7 +679,7 @@ Composition Composer::composeFresh(const Document& doc, const ComposeOptions& op
                     // over; after it, from "from" placed as it was when it let go towards what is
                     // there. So each fade is continuous at both of its ends and at the boundary,
                     // also when fades overlap.
-                    if (f < b) blendPart(frames[f], Pose(frames[f]), srcPose(to, f, b), part, w);
+                    if (f < b) blendPart(frames[f], frames[f], srcPose(to, f, b), part, w);
                     else blendPart(frames[f], srcPose(from, f, b - 1), Pose(frames[f]), part, w);
                 }
             }
@@ -705,7 +707,7 @@ Composition Composer::composeFresh(const Document& doc, const ComposeOptions& op
         const auto& fl = static_cast<const Entry*>(placed[o].entry)->floor;
         if (!fl.empty()) floor[f] = fl[std::clamp(f - placed[o].f0, 0, static_cast<int>(fl.size()) - 1)];
     }
-    out.motion = finish_.run(frames, near, compose::FinishOptions{opt.footLock, opt.groundClamp}, &floor);
+    out.motion = finish_.run(std::move(frames), near, compose::FinishOptions{opt.footLock, opt.groundClamp}, &floor);
     out.rawFrom = resume;
     out.relocked = finish_.lastRecomputed();
     raw_.raw = std::move(raw);
