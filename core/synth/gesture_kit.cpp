@@ -6,6 +6,7 @@
 
 #include "core/rig/anatomy.h"
 #include "core/plan/catalog.h"
+#include "core/synth/elbow_reach.h"
 
 namespace mar::synth::gesture {
 namespace {
@@ -36,7 +37,33 @@ float slope(float d0, float d1) {
     return std::clamp(m, -lim, lim);
 }
 
+// Per joint, cos²(θ0/2) for the largest rotation angle θ0 that cannot reach clampToLimits'
+// inset limits: no Euler (Tait–Bryan) angle of a rotation exceeds its rotation angle, so when
+// every inset limit lies more than θ0 (+1 degree for float error) from zero, such a rotation is
+// returned unchanged. 2 (never met) where a limit is too close to zero to gain anything.
+const std::array<float, kNumJoints>& quickInside() {
+    static const std::array<float, kNumJoints> t = [] {
+        std::array<float, kNumJoints> out{};
+        out.fill(2.0f);
+        const float inset = 1.0f;
+        for (int j = 1; j < kNumJoints; ++j) {
+            const anat::JointLimits& l = anat::limits(j);
+            float m = 1e9f;
+            for (anat::Range r : {l.flex, l.abd, l.rot}) m = std::min({m, r.hi - inset, -(r.lo + inset)});
+            float th0 = m - 1.0f;
+            if (th0 >= 2.0f) out[j] = std::pow(std::cos(0.5f * deg2rad(th0)), 2.0f);
+        }
+        return out;
+    }();
+    return t;
+}
+
 }  // namespace
+
+quat clampToLimitsQuick(int j, const quat& q) {
+    if (j > 0 && j < kNumJoints && q.w * q.w > quickInside()[j] * glm::dot(q, q)) return q;  // NaN: the full check
+    return clampToLimits(j, q);
+}
 
 VTrack& VTrack::key(float t, const vec3& v) {
     if (!t_.empty() && t < t_.back()) t = t_.back();  // keep time order
@@ -107,12 +134,11 @@ vec3 sweep(const vec3& a, const vec3& b, float w) {
 namespace {
 
 // solveArm without the final error (Body::arm never reads it: one full FK less per arm).
-bool placeArm(const Skeleton& s, Pose& p, Side side, const vec3& target, const vec3& pole, float pronationDeg) {
-    if (side == Side::Both || !isFinite(target) || !isFinite(pole) || !std::isfinite(pronationDeg)) return false;
-    int col = sideJoint(side, LeftCollar), sh = sideJoint(side, LeftShoulder);
-    int el = sideJoint(side, LeftElbow), wr = sideJoint(side, LeftWrist);
-    // The collar and shoulder frames only (the shoulder's parent is the collar).
-    const mat4 Gcol = rig::jointWorldMatrix(s, p, col);
+// Gcol: the collar's world matrix (rig::jointWorldMatrix of the pose).
+bool placeArm(const Skeleton& s, Pose& p, Side side, const vec3& target, const vec3& pole, float pronationDeg,
+              const mat4& Gcol) {
+    int sh = sideJoint(side, LeftShoulder), el = sideJoint(side, LeftElbow);
+    // The shoulder frame only (the shoulder's parent is the collar).
     mat4 Lsh = glm::mat4_cast(p.rot[sh]);
     Lsh[3] = vec4(s.offsets[sh], 1.0f);
     const mat4 Gsh = Gcol * Lsh;
@@ -120,29 +146,12 @@ bool placeArm(const Skeleton& s, Pose& p, Side side, const vec3& target, const v
     quat gc = normalizeSafe(glm::quat_cast(mat3(Gcol)));
     // Wrist in the shoulder's local frame for an elbow flexion th (the real, slightly off-axis
     // rest bones): the shoulder-wrist distance shrinks monotonically as the elbow flexes.
-    // joint3(el, th, 0, pron) with its two constant factors made once (same products, same order).
-    const vec3 o1 = s.offsets[el], o2 = s.offsets[wr];
-    const quat qAbd = anat::rot(el, anat::Dof::Abduction, 0.0f), qPron = anat::rot(el, anat::Dof::Rotation, pronationDeg);
-    auto elbowRot = [&](float th) { return anat::rot(el, anat::Dof::Flexion, th) * qAbd * qPron; };
-    auto wristLocal = [&](float th) { return o1 + elbowRot(th) * o2; };
-    const float thMin = 4.0f, thMax = 145.0f;
-    float dMax = glm::length(wristLocal(thMin)), dMin = glm::length(wristLocal(thMax));
+    const ElbowReach reach(s, side, pronationDeg);
+    const vec3 o1 = s.offsets[el], o2 = s.offsets[sideJoint(side, LeftWrist)];
     vec3 d = target - S;
     vec3 u = safeNormal(d, vec3(0, -1, 0));
-    float D = std::clamp(glm::length(d), dMin, dMax);
-    float lo = thMin, hi = thMax;
-    for (int i = 0; i < 32; ++i) {
-        float mid = 0.5f * (lo + hi);
-        float nlo = lo, nhi = hi;
-        if (glm::length(wristLocal(mid)) > D) nlo = mid;
-        else nhi = mid;
-        // A step that changes nothing is a fixed point: the remaining steps would repeat it.
-        if (nlo == lo && nhi == hi) break;
-        lo = nlo;
-        hi = nhi;
-    }
-    float th = 0.5f * (lo + hi);
-    const quat qEl = elbowRot(th);
+    float th = reach.solve(glm::length(d));
+    const quat qEl = reach.rot(th);
     vec3 wl = o1 + qEl * o2;
     // Align the local (wrist, elbow) pair with the world (target direction, pole side).
     vec3 x1 = glm::normalize(wl);
@@ -156,14 +165,27 @@ bool placeArm(const Skeleton& s, Pose& p, Side side, const vec3& target, const v
     quat gsh = normalizeSafe(glm::quat_cast(B * glm::transpose(A)));
     p.rot[sh] = normalizeSafe(glm::inverse(gc) * gsh);
     p.rot[el] = qEl;
-    (void)wr;
     return true;
+}
+
+bool validArmRequest(Side side, const vec3& target, const vec3& pole, float pronationDeg) {
+    return side != Side::Both && isFinite(target) && isFinite(pole) && std::isfinite(pronationDeg);
+}
+
+// The collar's world matrix from its parent's (spine3, the chest): the same products, in the
+// same order, as rig::jointWorldMatrix.
+mat4 collarFrame(const Skeleton& s, const Pose& p, Side side, const mat4& chest) {
+    int col = sideJoint(side, LeftCollar);
+    mat4 L = glm::mat4_cast(p.rot[col]);
+    L[3] = vec4(s.offsets[col], 1.0f);
+    return chest * L;
 }
 
 }  // namespace
 
 float solveArm(const Skeleton& s, Pose& p, Side side, const vec3& target, const vec3& pole, float pronationDeg) {
-    if (!placeArm(s, p, side, target, pole, pronationDeg)) return INFINITY;
+    if (!validArmRequest(side, target, pole, pronationDeg)) return INFINITY;
+    placeArm(s, p, side, target, pole, pronationDeg, rig::jointWorldMatrix(s, p, sideJoint(side, LeftCollar)));
     return glm::length(jointPositions(s, p)[sideJoint(side, LeftWrist)] - target);
 }
 
@@ -203,12 +225,11 @@ void Body::collar(Side s, float elev, float protract) {
 }
 
 vec3 Body::chestPoint(Side s, const vec3& local) const {
-    return inChest(k_.c.skel, p_, outward(s, local));
+    return vec3(k_.chest(p_).m * vec4(outward(s, local), 1.0f));
 }
 
 vec3 Body::chestDir(Side s, const vec3& local) const {
-    quat g = rig::jointWorldRotation(p_, Spine3);
-    return g * outward(s, local);
+    return k_.chest(p_).g * outward(s, local);
 }
 
 void Body::arm(Side s, const vec3& armVec, const vec3& pole, float pron) {
@@ -217,11 +238,13 @@ void Body::arm(Side s, const vec3& armVec, const vec3& pole, float pron) {
     float w = minJerk(t_ / std::max(k_.startBlend[i], 1e-3f));
     vec3 v = w < 1.0f ? sweep(k_.startVec[i], armVec, w) : armVec;
     vec3 pl = w < 1.0f ? mixDir(k_.startPole[i], pole, w) : pole;
-    placeArm(k_.c.skel, p_, s, chestPoint(s, k_.shoulder + v), chestDir(s, pl), pron);
+    vec3 target = chestPoint(s, k_.shoulder + v), poleW = chestDir(s, pl);
+    if (!validArmRequest(s, target, poleW, pron)) return;
+    placeArm(k_.c.skel, p_, s, target, poleW, pron, collarFrame(k_.c.skel, p_, s, k_.chest(p_).m));
 }
 
 vec3 Body::armVecToWorld(Side s, const vec3& world) const {
-    mat4 inv = glm::inverse(chestFrame(k_.c.skel, p_));
+    mat4 inv = glm::inverse(k_.chest(p_).m);
     vec3 local = outward(s, vec3(inv * vec4(world, 1.0f)));
     return local - k_.shoulder;
 }
@@ -244,6 +267,20 @@ void Body::wrist(Side s, float flex, float dev) {
 }
 
 // ---- Kit ----
+
+const Kit::Chest& Kit::chest(const Pose& p) const {
+    static constexpr int js[4] = {Pelvis, Spine1, Spine2, Spine3};  // spine3's chain
+    bool hit = chest_.valid && std::memcmp(&chest_.root, &p.root, sizeof(vec3)) == 0;
+    for (int i = 0; hit && i < 4; ++i) hit = std::memcmp(&chest_.rot[i], &p.rot[js[i]], sizeof(quat)) == 0;
+    if (!hit) {
+        chest_.root = p.root;
+        for (int i = 0; i < 4; ++i) chest_.rot[i] = p.rot[js[i]];
+        chest_.m = chestFrame(c.skel, p);
+        chest_.g = rig::jointWorldRotation(p, Spine3);
+        chest_.valid = true;
+    }
+    return chest_;
+}
 
 Kit::Kit(GenContext& ctx) : c(ctx) {
     const ActionInfo* info = actionCatalog().find(c.spec.action);
@@ -304,7 +341,7 @@ void Kit::finish(Pose& p, float t) const {
         if (pt == Part::LeftLeg || pt == Part::RightLeg) continue;
         // A joint the action left at the start pose clamps to what the start pose clamps to.
         p.rot[j] = std::memcmp(&p.rot[j], &c.start.rot[j], sizeof(quat)) == 0 ? startClamped_[j]
-                                                                               : clampToLimits(j, normalizeSafe(p.rot[j]));
+                                                                               : clampToLimitsQuick(j, normalizeSafe(p.rot[j]));
     }
     const float tIn = 0.3f;
     if (t < tIn) {

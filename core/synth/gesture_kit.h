@@ -59,6 +59,9 @@ float solveArm(const Skeleton& s, Pose& p, Side side, const vec3& target, const 
 void aimPalm(const Skeleton& s, Pose& p, Side side, const vec3& normal, float weight = 1.0f);
 
 using anat::clampToLimits;
+// anat::clampToLimits (default inset) with the same result, skipping the Euler decomposition
+// when the rotation is too small to reach any of the joint's limits.
+quat clampToLimitsQuick(int joint, const quat& q);
 
 // A path of arm vectors: direction and length interpolate separately (so a sweep from the side
 // to overhead swings round instead of folding the elbow through the shoulder); poles likewise.
@@ -160,8 +163,21 @@ public:
         }
     }
 
+    // The chest (spine3) frame of a pose, matrix and world rotation, cached against what it
+    // depends on (root, pelvis and spine rotations): Body asks for it several times a frame, and
+    // many actions keep the trunk still for many frames.
+    struct Chest {
+        bool valid = false;
+        vec3 root{0.0f};
+        quat rot[4];
+        mat4 m{1.0f};
+        quat g{1, 0, 0, 0};
+    };
+    const Chest& chest(const Pose& p) const;
+
 private:
     void finish(Pose& p, float t) const;
+    mutable Chest chest_;
     std::array<quat, kNumJoints> startClamped_{};  // finish()'s result for joints still at the start pose
 };
 
