@@ -29,7 +29,7 @@ TEST_CASE("clamp quick: no Euler angle of decompose exceeds the rotation angle")
     float worst = 0.0f;
     for (int j = 1; j < kNumJoints; ++j) {
         for (int i = 0; i < 4000; ++i) {
-            quat q = randomRotation(rng, 120.0f);
+            quat q = randomRotation(rng, 60.0f);  // above every quick threshold (<= 38 degrees)
             float ang = rad2deg(2.0f * std::acos(std::min(1.0f, std::fabs(q.w))));
             anat::Angles a = anat::decompose(j, q);
             float mx = std::max({std::fabs(a.flex), std::fabs(a.abd), std::fabs(a.rot)});

@@ -112,6 +112,32 @@ struct LocalPose {
     vec3 root;                         // x, z: sway off the smoothed path (path frame); y: height
 };
 
+// slerpShortest(identity, off[j], w) for every joint and many w: the sign alignment, the dot,
+// the angle and its sine depend only on the offsets, so they are made once per jump. The same
+// floats in the same order as slerpShortest's.
+class OffsetSlerp {
+public:
+    void set(const std::array<quat, kNumJoints>& off) {
+        const quat a(1, 0, 0, 0);
+        for (int j = 0; j < kNumJoints; ++j) {
+            b_[j] = alignSign(off[j], a);
+            d_[j] = glm::dot(a, b_[j]);
+            if (d_[j] > 0.9995f) continue;
+            th_[j] = std::acos(glm::clamp(d_[j], -1.0f, 1.0f));
+            s_[j] = std::sin(th_[j]);
+        }
+    }
+    quat at(int j, float t) const {
+        const quat a(1, 0, 0, 0);
+        if (d_[j] > 0.9995f) return normalizeSafe(a * (1.0f - t) + b_[j] * t);
+        return normalizeSafe(a * (std::sin((1.0f - t) * th_[j]) / s_[j]) + b_[j] * (std::sin(t * th_[j]) / s_[j]));
+    }
+
+private:
+    std::array<quat, kNumJoints> b_{};
+    std::array<float, kNumJoints> d_{}, th_{}, s_{};
+};
+
 // localPose() for one playback: each frame's heading (its sin and cos) is computed once, not
 // once per window holding it, and the last poses are kept (a frame between i and i + 1 needs
 // both, the next one i + 1 again). The sums are the same, in the same order.
@@ -636,13 +662,15 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
     int clip = db.frameClip[first.second], idx = db.frameIndex[first.second];
     std::array<quat, kNumJoints> offR;
     offR.fill(quat(1, 0, 0, 0));
+    OffsetSlerp offS;
+    offS.set(offR);
     vec3 offP(0.0f);
     float sinceJump = 1e9f;
     const float tau = std::max(0.05f, opt_.blendTime);
     auto apply = [&](const LocalPose& src, float w) {
         LocalPose o = src;
         if (w <= 0) return o;
-        for (int j = 0; j < kNumJoints; ++j) o.rot[j] = normalizeSafe(slerpShortest(quat(1, 0, 0, 0), offR[j], w) * src.rot[j]);
+        for (int j = 0; j < kNumJoints; ++j) o.rot[j] = normalizeSafe(offS.at(j, w) * src.rot[j]);
         o.root = src.root + offP * w;
         return o;
     };
@@ -719,6 +747,7 @@ Result<model::StepMotion> MocapModel::locomotion(const Database& db, const model
                 phase = 0.0f;
                 LocalPose nw = path.localPose(db.clips[clip], idx);
                 for (int j = 0; j < kNumJoints; ++j) offR[j] = normalizeSafe(alignSign(cont.rot[j], nw.rot[j]) * glm::inverse(nw.rot[j]));
+                offS.set(offR);
                 offP = cont.root - nw.root;
                 sinceJump = 0;
                 ++gStats.jumps;
