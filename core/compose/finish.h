@@ -37,6 +37,9 @@ public:
     const Motion& run(std::vector<Pose> frames, const std::vector<uint8_t>& near, const FinishOptions& opt,
                       const std::vector<float>* floor = nullptr);
     void clear() { valid_ = false; }
+    // The last call's input frames (null before the first call or after clear()).
+    const std::vector<Pose>* lastInput() const { return valid_ ? &in_ : nullptr; }
+    const Motion& output() const { return out_; }  // the last call's result
     int lastRecomputed() const { return recomputed_; }  // frames foot-locked by the last run (statistics)
 
 private:

@@ -6,12 +6,12 @@
 #include <cstring>
 #include <chrono>
 #include <ctime>
-#include <future>
 #include <mutex>
 
 #include "core/compose/finish.h"
 #include "core/compose/plan_motion.h"
 #include "core/compose/sinc.h"
+#include "core/compose/workers.h"
 #include "core/models/builtin.h"
 #include "core/motion/kinematics.h"
 #include "core/util/hash.h"
@@ -327,13 +327,19 @@ ComposeProfile lastComposeProfile() {
 Composition Composer::compose(const Document& doc, const ComposeOptions& opt) {
     if (last_ && last_->opt == opt && last_->doc == doc) {
         Composition out = last_->result;
+        out.motion = finish_.output();
+        out.motion.skeleton = defaultSkeleton();
         out.reused = static_cast<int>(out.clips.size());
         out.generated = 0;
         for (ClipResult& r : out.clips) r.cached = true;
         return out;
     }
     Composition out = composeFresh(doc, opt);
+    // The motion stays with the finishing stage (its output is out.motion's frames): the copy kept
+    // here leaves it out.
+    Motion motion = std::move(out.motion);
     last_.emplace(Last{doc, opt, out});
+    out.motion = std::move(motion);
     return out;
 }
 
@@ -417,10 +423,7 @@ Composition Composer::composeFresh(const Document& doc, const ComposeOptions& op
             runLane(lanes[toGenerate[k]], work[toGenerate[k]], true);
             laneCpu[k] = threadCpuMs() - c0;
         };
-        std::vector<std::future<void>> tasks;
-        for (size_t k = 1; k < toGenerate.size(); ++k) tasks.push_back(std::async(std::launch::async, generateLane, k));
-        if (!toGenerate.empty()) generateLane(0);
-        for (auto& t : tasks) t.get();
+        compose::runParallel(static_cast<int>(toGenerate.size()), [&](int k) { generateLane(static_cast<size_t>(k)); });
         profile.generateWallMs = wallMs() - wall0;
         for (double c : laneCpu) profile.generateCpuMs += c;
         profile.lanesGenerated = static_cast<int>(toGenerate.size());
@@ -597,8 +600,13 @@ Composition Composer::composeFresh(const Document& doc, const ComposeOptions& op
     std::vector<Pose> raw = raw_.valid ? std::move(raw_.raw) : std::vector<Pose>();
     raw.resize(N);
     raw_.valid = false;
-    Pose prev = resume > 0 ? raw[resume - 1] : rig::neutralStance(skel);
+    // Built in place: raw[f] starts as raw[f - 1] (parts nobody owns keep it) and takes each
+    // owner's parts from its placed pose, computed once per frame (parts usually share one or two owners).
+    const Pose start = resume > 0 ? Pose() : rig::neutralStance(skel);
+    std::array<int, kNumParts> srcOf;
+    std::array<Pose, kNumParts> src;
     for (int f = resume; f < N; ++f) {
+        const Pose& prev = f > 0 ? raw[f - 1] : start;
         for (auto& p : placed) {
             // Anchored where its hold before the start begins, again at its start unless it
             // held the root up to there (it goes on from the held pose), and whenever it
@@ -611,10 +619,8 @@ Composition Composer::composeFresh(const Document& doc, const ComposeOptions& op
                 p.anchors.push_back({f, rig::GroundFrame::aligning(p.motion->frames[k], prev)});
             }
         }
-        Pose cur = prev;
-        // Each owner's placed pose once per frame (parts usually share one or two owners).
-        std::array<int, kNumParts> srcOf;
-        std::array<Pose, kNumParts> src;
+        Pose& cur = raw[f];
+        cur = prev;
         int nSrc = 0;
         for (int part = 0; part < kNumParts; ++part) {
             int o = ownerIdx[f][part];
@@ -627,36 +633,45 @@ Composition Composer::composeFresh(const Document& doc, const ComposeOptions& op
             }
             rig::copyParts(cur, src[k], partBit(static_cast<Part>(part)));
         }
-        raw[f] = cur;
-        prev = cur;
     }
     // 4) Handovers: TEACH Slerp after a lane predecessor, else a crossfade around the boundary.
-    std::vector<Pose> frames = raw;
+    //    Each handover reads and writes only its window [lo, hi) of one part. Kept between
+    //    calls: below a frame C that no window crosses, where the raw pass kept its frames and
+    //    the handovers are the last call's, the frames are the last call's output; only the
+    //    handovers at or after C run again.
+    auto srcPose = [&](int idx, int f, std::optional<int> placedAt = std::nullopt) {
+        // No owner: the part holds its last pose, which is raw at the placing frame (raw
+        // at f would be the other side's owner, and that half of the fade would do nothing).
+        return idx >= 0 ? placed[idx].at(f, placedAt) : raw[std::clamp(placedAt.value_or(f), 0, N - 1)];
+    };
+    std::vector<Handover> handovers;
+    std::unordered_map<uint64_t, int> gapHalf;  // fadeHalfForGap per handover key, for the next call
     for (int part = 0; part < kNumParts; ++part) {
         for (int b = 1; b < N; ++b) {
             int from = ownerIdx[b - 1][part], to = ownerIdx[b][part];
             if (from == to) continue;
-            auto srcPose = [&](int idx, int f, std::optional<int> placedAt = std::nullopt) {
-                // No owner: the part holds its last pose, which is raw at the placing frame (raw
-                // at f would be the other side's owner, and that half of the fade would do nothing).
-                return idx >= 0 ? placed[idx].at(f, placedAt) : raw[std::clamp(placedAt.value_or(f), 0, N - 1)];
-            };
             const Placed* tp = to >= 0 ? &placed[to] : nullptr;
             const Placed* fp = from >= 0 ? &placed[from] : nullptr;
-            bool teach = tp && fp && tp->clip->lane == fp->clip->lane && tp->f0 == b;
-            if (teach) {
+            Handover h;
+            h.part = part;
+            h.b = b;
+            h.from = from;
+            h.to = to;
+            h.teach = tp && fp && tp->clip->lane == fp->clip->lane && tp->f0 == b;
+            Fnv1a key;  // what the handover depends on besides raw frames and placements before C
+            key.pod(part);
+            key.pod(b);
+            key.pod(from >= 0 ? placedIds[from] : 0);
+            key.pod(to >= 0 ? placedIds[to] : 0);
+            if (h.teach) {
                 // The transition ends while "to" still owns the part (another clip may take it
                 // over sooner than the clip ends), so its last frame meets the owner's pose.
                 int owned = 0;
                 while (b + owned < N && ownerIdx[b + owned][part] == to) ++owned;
-                int n = std::clamp(static_cast<int>(std::lround(tp->clip->transitionIn * kFps)), 0, std::max(0, owned - 1));
-                if (n <= 0) continue;
-                Pose last = frames[b - 1];  // raw, or an earlier fade ending here
-                Pose target = srcPose(to, b + n);
-                for (int i = 0; i < n && b + i < N; ++i) {
-                    float w = static_cast<float>(i + 1) / static_cast<float>(n + 1);
-                    blendPart(frames[b + i], last, target, part, w);
-                }
+                h.len = std::clamp(static_cast<int>(std::lround(tp->clip->transitionIn * kFps)), 0, std::max(0, owned - 1));
+                if (h.len <= 0) continue;
+                h.lo = b - 1;
+                h.hi = b + h.len + 1;
             } else {
                 // The clip whose edge makes the handover sets the crossfade: the one starting
                 // here (its blend in), else the one ending here (its blend out, the editor's
@@ -669,22 +684,84 @@ Composition Composer::composeFresh(const Document& doc, const ComposeOptions& op
                 // Across lanes the two poses are unrelated: a cut would pop every joint of the
                 // part in one frame, so even a zero blend fades over kMinFadeHalf frames a side.
                 int half = std::clamp(static_cast<int>(std::lround(std::clamp(ov, 0.0, 5.0) * kFps * 0.5)), kMinFadeHalf, 90);
-                half = std::clamp(fadeHalfForGap(skel, raw[b], srcPose(from, b - 1), srcPose(to, b, b), part), half, 90);
-                for (int f = std::max(0, b - half); f < std::min(N, b + half); ++f) {
-                    float w = rig::smooth(static_cast<float>(f - (b - half) + 0.5f) / (2.0f * half));
-                    // Before the boundary "to" may not have started and after it "from" may have
-                    // ended: sources clamp to their ends, so the fade stays continuous.
-                    // Before the boundary the fade starts from what is there (the owner, or an
-                    // earlier fade still running) towards "to" placed as it will be when it takes
-                    // over; after it, from "from" placed as it was when it let go towards what is
-                    // there. So each fade is continuous at both of its ends and at the boundary,
-                    // also when fades overlap.
-                    if (f < b) blendPart(frames[f], frames[f], srcPose(to, f, b), part, w);
-                    else blendPart(frames[f], srcPose(from, f, b - 1), Pose(frames[f]), part, w);
+                key.pod(half);
+                // The gap's width needs raw[b] and both sides placed at b: the last call's below resume.
+                auto it = b < resume ? raw_.gapHalf.find(key.h) : raw_.gapHalf.end();
+                int gap = it != raw_.gapHalf.end() ? it->second
+                                                   : fadeHalfForGap(skel, raw[b], srcPose(from, b - 1), srcPose(to, b, b), part);
+                gapHalf[key.h] = gap;
+                h.len = std::clamp(gap, half, 90);
+                h.lo = std::max(0, b - h.len);
+                h.hi = std::min(N, b + h.len);
+            }
+            key.pod(h.teach);
+            key.pod(h.len);
+            key.pod(h.lo);
+            key.pod(h.hi);
+            h.key = key.h;
+            handovers.push_back(h);
+        }
+    }
+    const std::vector<Pose>* before = finish_.lastInput();
+    int keep = std::min(resume, before ? static_cast<int>(before->size()) : 0);
+    for (bool moved = true; moved && keep > 0;) {
+        moved = false;
+        auto cross = [&](const std::vector<Handover>& list) {
+            for (const Handover& h : list)
+                if (h.lo < keep && h.hi > keep) {
+                    keep = h.lo;
+                    moved = true;
                 }
+        };
+        cross(handovers);
+        cross(raw_.handovers);
+        // The handovers wholly below keep must be the last call's.
+        auto below = [&](const std::vector<Handover>& list) {
+            std::vector<std::array<uint64_t, 3>> v;
+            for (const Handover& h : list)
+                if (h.hi <= keep) v.push_back({static_cast<uint64_t>(h.lo), static_cast<uint64_t>(h.hi), h.key});
+            std::sort(v.begin(), v.end());
+            return v;
+        };
+        auto now = below(handovers), then = below(raw_.handovers);
+        if (now != then) {
+            std::vector<std::array<uint64_t, 3>> diff;
+            std::set_symmetric_difference(now.begin(), now.end(), then.begin(), then.end(), std::back_inserter(diff));
+            keep = static_cast<int>(diff.front()[0]);
+            moved = true;
+        }
+    }
+    std::vector<Pose> frames(N);
+    if (keep > 0) std::copy(before->begin(), before->begin() + keep, frames.begin());
+    std::copy(raw.begin() + keep, raw.end(), frames.begin() + keep);
+    for (const Handover& h : handovers) {
+        if (h.hi <= keep) continue;
+        const int part = h.part, b = h.b, from = h.from, to = h.to;
+        if (h.teach) {
+            const int n = h.len;
+            Pose last = frames[b - 1];  // raw, or an earlier fade ending here
+            Pose target = srcPose(to, b + n);
+            for (int i = 0; i < n && b + i < N; ++i) {
+                float w = static_cast<float>(i + 1) / static_cast<float>(n + 1);
+                blendPart(frames[b + i], last, target, part, w);
+            }
+        } else {
+            const int half = h.len;
+            for (int f = h.lo; f < h.hi; ++f) {
+                float w = rig::smooth(static_cast<float>(f - (b - half) + 0.5f) / (2.0f * half));
+                // Before the boundary "to" may not have started and after it "from" may have
+                // ended: sources clamp to their ends, so the fade stays continuous.
+                // Before the boundary the fade starts from what is there (the owner, or an
+                // earlier fade still running) towards "to" placed as it will be when it takes
+                // over; after it, from "from" placed as it was when it let go towards what is
+                // there. So each fade is continuous at both of its ends and at the boundary,
+                // also when fades overlap.
+                if (f < b) blendPart(frames[f], frames[f], srcPose(to, f, b), part, w);
+                else blendPart(frames[f], srcPose(from, f, b - 1), Pose(frames[f]), part, w);
             }
         }
     }
+    out.handoverFrom = keep;
     // 5) Finish (sign continuity, foot locking around handovers, ground, contacts): kept
     //    between calls, so only the frames a change reaches are recomputed.
     // Clips arrive with planted feet; sliding can only appear where the legs or the root
@@ -714,6 +791,8 @@ Composition Composer::composeFresh(const Document& doc, const ComposeOptions& op
     raw_.owners = std::move(ownerIds);
     raw_.anchors.clear();
     for (size_t i = 0; i < placed.size(); ++i) raw_.anchors[placedIds[i]] = placed[i].anchors;
+    raw_.handovers = std::move(handovers);
+    raw_.gapHalf = std::move(gapHalf);
     raw_.valid = true;
     out.motion.skeleton = skel;
     out.owner.resize(N);

@@ -65,6 +65,7 @@ struct Composition {
     std::vector<int> boundaries;                     // frames where a clip starts (for metrics)
     int generated = 0, reused = 0;                   // cache statistics of this call
     int rawFrom = 0;                                 // first frame the raw pass recomputed (N: none)
+    int handoverFrom = 0;                            // first frame the handover pass recomputed
     int relocked = 0;                                // frames the foot-lock stage recomputed
     const ClipResult* result(ClipId id) const;
 };
@@ -125,11 +126,20 @@ private:
     std::optional<Last> last_;
     // The last call's raw frames (before handovers), per-frame owner identities and each placed
     // clip's anchors, by identity: the next call resumes the raw pass where they differ.
+    // One handover of one part at frame b (step 4 of composeFresh): it reads and writes frames [lo, hi).
+    struct Handover {
+        int part = 0, b = 0, from = -1, to = -1;  // owners as indices into the placed clips
+        bool teach = false;                       // TEACH Slerp (len frames) or crossfade (len frames a side)
+        int len = 0, lo = 0, hi = 0;
+        uint64_t key = 0;                         // part, frame, owners' identities, len, window
+    };
     struct RawState {
         bool valid = false;
         std::vector<Pose> raw;
         std::vector<std::array<uint64_t, kNumParts>> owners;
         std::unordered_map<uint64_t, std::vector<std::pair<int, rig::GroundFrame>>> anchors;
+        std::vector<Handover> handovers;            // in the order they ran
+        std::unordered_map<uint64_t, int> gapHalf;  // each crossfade's gap width, by handover key
     };
     RawState raw_;
     compose::IncrementalFinish finish_;  // the last call's finishing stages (compose/finish.h)
