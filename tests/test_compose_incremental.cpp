@@ -149,3 +149,61 @@ TEST_CASE("incremental composer: dragging or editing an overlay near the end rec
     CHECK(edited.relocked < n / 2);
     CHECK(sameMotion(edited.motion, Composer().compose(d).motion));
 }
+
+TEST_CASE("incremental finish: the cold run on two threads equals the whole-motion stages on long motions") {
+    // Walks with jumps between them: the foot lock can be cut in two where both feet are off
+    // the ground; a plain walk has no such frame and locks in one piece.
+    std::vector<Pose> frames = walkFrames(6.0f, 3);
+    synth::SynthRequest r;
+    r.spec.action = "jump";
+    r.duration = 2.0f;
+    r.seed = 4;
+    auto jump = synth::synthesize(r);
+    REQUIRE(jump);
+    frames.insert(frames.end(), jump->motion.frames.begin(), jump->motion.frames.end());
+    const std::vector<Pose> walk = walkFrames(7.0f, 5);
+    frames.insert(frames.end(), walk.begin(), walk.end());
+    for (const std::vector<Pose>* fr : {&frames, &walk}) {
+        std::vector<uint8_t> near(fr->size(), 0);
+        for (size_t f = 0; f < fr->size(); ++f) near[f] = (f / 50) % 2;
+        for (int o = 0; o < 4; ++o) {
+            compose::FinishOptions opt;
+            opt.footLock = o & 1;
+            opt.groundClamp = o & 2;
+            compose::IncrementalFinish inc;
+            CHECK_MESSAGE(sameMotion(inc.run(*fr, near, opt), compose::finishMotion(*fr, near, opt)), "options ", o, " frames ", fr->size());
+        }
+    }
+}
+
+TEST_CASE("incremental composer: a changed blend or transition reruns the handovers from its window on, as a fresh composition") {
+    Document d;
+    LaneId l1 = addLane(d, "body").id;
+    LaneId l2 = addLane(d, "upper").id;
+    for (int k = 0; k < 5; ++k) addClip(d, l1, 3.0 * k, 3.0, k % 2 ? "turn left" : "walk forward");
+    addClip(d, l2, 1.0, 2.0, "clap");
+    ClipId wave = addClip(d, l2, 11.0, 2.0, "wave with the right hand").id;
+    ClipId last = d.clips[4].id;
+    Composer c;
+    Composition first = c.compose(d);
+    const int n = first.motion.numFrames();
+    CHECK(first.handoverFrom == 0);
+    // The wave's blend overlap: no raw frame changes, only the handovers around the wave.
+    d.clip(wave)->blendOverlap = 1.2;
+    Composition blended = c.compose(d);
+    CHECK(blended.rawFrom == n);
+    CHECK(blended.handoverFrom >= 11 * 30 - 90);  // a crossfade is at most 90 frames a side
+    CHECK(blended.handoverFrom < 11 * 30);
+    CHECK(sameMotion(blended.motion, Composer().compose(d).motion));
+    // The last body clip's transition in.
+    d.clip(last)->transitionIn = 0.5;
+    Composition slower = c.compose(d);
+    CHECK(slower.handoverFrom >= 11 * 30 - 90);
+    CHECK(sameMotion(slower.motion, Composer().compose(d).motion));
+    // An edit early on: the handovers rerun from before it.
+    d.clips[1].seed = 77;
+    Composition early = c.compose(d);
+    CHECK(early.handoverFrom <= 3 * 30);
+    CHECK(sameMotion(early.motion, Composer().compose(d).motion));
+    CHECK(early.owner == Composer().compose(d).owner);
+}

@@ -89,22 +89,24 @@ constexpr int kMinParallelFrames = 240;
 
 // Motion::sanitize, with the normalising (per frame) in two halves on two threads and the sign
 // pass (sequential) after it: the same operations on the same values.
-void sanitizeInHalves(std::vector<Pose>& frames) {
+// Each of these returns the CPU (ms) its second thread used.
+double sanitizeInHalves(std::vector<Pose>& frames) {
     const int n = static_cast<int>(frames.size()), h = n / 2;
-    runParallel(2, [&](int i) {
+    const double other = runParallel(2, [&](int i) {
         for (int f = i ? h : 0; f < (i ? n : h); ++f)
             for (quat& q : frames[f].rot) q = normalizeSafe(q);
     });
     for (int f = 1; f < n; ++f)
         for (int j = 0; j < kNumJoints; ++j) frames[f].rot[j] = alignSign(frames[f].rot[j], frames[f - 1].rot[j]);
+    return other;
 }
 
 // rig::detectContacts of the whole motion in two halves on two threads: each half's flags come
 // from its frames and kContactReach + 1 more on the inner side, as updateContacts slices them.
-std::vector<FootContact> contactsInHalves(const std::vector<Pose>& frames) {
+std::vector<FootContact> contactsInHalves(const std::vector<Pose>& frames, double& cpu) {
     const int n = static_cast<int>(frames.size()), h = n / 2;
     std::vector<FootContact> c(n, FootContact{false, false});
-    runParallel(2, [&](int i) {
+    cpu += runParallel(2, [&](int i) {
         const int a = i ? h : 0, b = i ? n : h;
         const int s = std::max(0, a - kContactReach - 1), e = std::min(n, b + kContactReach + 1);
         auto part = rig::detectContacts(slice(frames, s, e));
@@ -136,15 +138,15 @@ int lockCut(const std::vector<FootContact>& c) {
 
 // lockFeet (only `near` frames) and the ground clamp of the whole motion; in two pieces on two
 // threads when lockCut finds a frame to cut at (locking each piece alone is then exact).
-void lockAndClamp(Motion& m, const std::vector<uint8_t>& near, const FinishOptions& opt, const std::vector<float>& fl) {
+double lockAndClamp(Motion& m, const std::vector<uint8_t>& near, const FinishOptions& opt, const std::vector<float>& fl) {
     const int n = m.numFrames();
     const int p = opt.footLock ? lockCut(m.contacts) : n / 2;
     if (p <= 0) {
         rig::lockFeet(m, kLockBlend, &near);
         if (opt.groundClamp) clampSlice(m, &fl, 0);
-        return;
+        return 0.0;
     }
-    runParallel(2, [&](int i) {
+    return runParallel(2, [&](int i) {
         const int s = i ? p : 0, e = i ? n : p;
         Motion piece = slice(m.frames, s, e);
         if (opt.footLock) {
@@ -176,6 +178,7 @@ Motion finishMotion(std::vector<Pose> frames, const std::vector<uint8_t>& near, 
 const Motion& IncrementalFinish::run(std::vector<Pose> frames, const std::vector<uint8_t>& near, const FinishOptions& opt,
                                      const std::vector<float>* floor) {
     const int n = static_cast<int>(frames.size());
+    helperCpuMs_ = 0;
     std::vector<float> fl(n);
     for (int f = 0; f < n; ++f) fl[f] = floorAt(floor, f);
     if (!valid_ || !(opt == opt_) || n == 0) {
@@ -195,14 +198,14 @@ const Motion& IncrementalFinish::run(std::vector<Pose> frames, const std::vector
             if (opt.groundClamp) clampSlice(m, &fl, 0);
             m.contacts = rig::detectContacts(m);
         } else {
-            sanitizeInHalves(m.frames);
+            helperCpuMs_ += sanitizeInHalves(m.frames);
             sane_ = m.frames;
             if (opt.footLock) {
-                m.contacts = contactsInHalves(m.frames);
+                m.contacts = contactsInHalves(m.frames, helperCpuMs_);
                 contacts_ = m.contacts;
             }
-            if (opt.footLock || opt.groundClamp) lockAndClamp(m, near, opt, fl);
-            m.contacts = contactsInHalves(m.frames);
+            if (opt.footLock || opt.groundClamp) helperCpuMs_ += lockAndClamp(m, near, opt, fl);
+            m.contacts = contactsInHalves(m.frames, helperCpuMs_);
         }
         out_ = std::move(m);
         in_ = std::move(frames);

@@ -41,6 +41,7 @@ public:
     const std::vector<Pose>* lastInput() const { return valid_ ? &in_ : nullptr; }
     const Motion& output() const { return out_; }  // the last call's result
     int lastRecomputed() const { return recomputed_; }  // frames foot-locked by the last run (statistics)
+    double lastHelperCpuMs() const { return helperCpuMs_; }  // CPU the last run used on a second thread (statistics)
 
 private:
     bool valid_ = false;
@@ -52,6 +53,7 @@ private:
     std::vector<FootContact> contacts_;    // of sane_
     Motion out_;                           // locked and clamped frames, final contacts
     int recomputed_ = 0;
+    double helperCpuMs_ = 0;
 };
 
 }  // namespace mar::compose

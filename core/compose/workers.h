@@ -9,7 +9,8 @@ namespace mar::compose {
 // Runs task(0) ... task(n - 1) and returns when all are done; task(0) runs on the calling thread
 // first, the others on the shared workers. A call made while the workers serve another call (or
 // in a forked child) runs its items on threads of its own. The first exception an item throws is
-// rethrown here, after every item has finished.
-void runParallel(int n, const std::function<void(int)>& task);
+// rethrown here, after every item has finished. Returns the CPU time (ms) of the items that ran on
+// other threads than the caller's (the caller's own shows in its thread clock).
+double runParallel(int n, const std::function<void(int)>& task);
 
 }  // namespace mar::compose
