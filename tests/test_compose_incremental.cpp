@@ -163,7 +163,7 @@ TEST_CASE("incremental finish: the cold run on two threads equals the whole-moti
     frames.insert(frames.end(), jump->motion.frames.begin(), jump->motion.frames.end());
     const std::vector<Pose> walk = walkFrames(7.0f, 5);
     frames.insert(frames.end(), walk.begin(), walk.end());
-    for (const std::vector<Pose>* fr : {&frames, &walk}) {
+    for (const std::vector<Pose>* fr : std::vector<const std::vector<Pose>*>{&frames, &walk}) {
         std::vector<uint8_t> near(fr->size(), 0);
         for (size_t f = 0; f < fr->size(); ++f) near[f] = (f / 50) % 2;
         for (int o = 0; o < 4; ++o) {
