@@ -37,7 +37,11 @@ public:
     const Motion& run(std::vector<Pose> frames, const std::vector<uint8_t>& near, const FinishOptions& opt,
                       const std::vector<float>* floor = nullptr);
     void clear() { valid_ = false; }
+    // The last call's input frames (null before the first call or after clear()).
+    const std::vector<Pose>* lastInput() const { return valid_ ? &in_ : nullptr; }
+    const Motion& output() const { return out_; }  // the last call's result
     int lastRecomputed() const { return recomputed_; }  // frames foot-locked by the last run (statistics)
+    double lastHelperCpuMs() const { return helperCpuMs_; }  // CPU the last run used on a second thread (statistics)
 
 private:
     bool valid_ = false;
@@ -49,6 +53,7 @@ private:
     std::vector<FootContact> contacts_;    // of sane_
     Motion out_;                           // locked and clamped frames, final contacts
     int recomputed_ = 0;
+    double helperCpuMs_ = 0;
 };
 
 }  // namespace mar::compose
