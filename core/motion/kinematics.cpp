@@ -138,30 +138,54 @@ float solveTwoBoneIK(const Skeleton& s, Pose& p, int a, int b, int c, const vec3
 }
 
 namespace {
+// The three joints a -> b -> c of a solve above a's parent, whose world rotation and position stay
+// fixed while the solver edits a and b: its FK runs once, each re-evaluation redoes a, b and c
+// only, with the same operations in the same order as chainFK (so the values are bit-identical).
+struct Limb {
+    const Skeleton& s;
+    const Pose& p;
+    int a, b, c;
+    quat parentG{1, 0, 0, 0};  // identity for the root, as aimChain's parentG
+    vec3 pa{0.0f};
+    Limb(const Skeleton& sk, const Pose& pose, int ja, int jb, int jc) : s(sk), p(pose), a(ja), b(jb), c(jc) {
+        const int par = kJointParents[a];
+        if (par < 0) {
+            pa = p.root;
+            return;
+        }
+        JointPositions pos;
+        std::array<quat, kNumJoints> rot;
+        chainFK(s, p, par, pos, rot);
+        parentG = rot[par];
+        pa = pos[par] + rot[par] * s.offsets[a];
+    }
+    quat rotA() const { return kJointParents[a] < 0 ? p.rot[a] : parentG * p.rot[a]; }
+    vec3 posB(const quat& ga) const { return pa + ga * s.offsets[b]; }
+    vec3 posC(const quat& ga) const { return posB(ga) + (ga * p.rot[b]) * s.offsets[c]; }
+};
+
 // Swing `a` so c lies on the ray a->target, then twist about that ray so the bend faces the
 // pole. With a hinge, the twist aligns the hinge axis with pole x (a->target), which is defined
 // even when the chain is straight (the midpoint method is not).
-void aimChain(const Skeleton& s, Pose& p, int a, int b, int c, const vec3& target, const vec3& pole,
-              const vec3* hingeLocal = nullptr) {
-    JointPositions pos;
-    std::array<quat, kNumJoints> gr;
-    chainFK(s, p, c, pos, gr);
-    vec3 pa = pos[a];
-    vec3 dirC = pos[c] - pa, dirT = target - pa;
-    quat parentG = a == 0 ? quat(1, 0, 0, 0) : gr[jointParent(a)];
+void aimChain(const Limb& L, Pose& p, const vec3& target, const vec3& pole, const vec3* hingeLocal = nullptr) {
+    const int a = L.a;
+    quat ga = L.rotA();
+    const vec3 pa = L.pa;
+    vec3 dirC = L.posC(ga) - pa, dirT = target - pa;
+    const quat& parentG = L.parentG;
     if (glm::length(dirC) > 1e-6f && glm::length(dirT) > 1e-6f) {
         quat swing = rotationBetween(glm::normalize(dirC), glm::normalize(dirT));
-        p.rot[a] = normalizeSafe(glm::inverse(parentG) * swing * gr[a]);
+        p.rot[a] = normalizeSafe(glm::inverse(parentG) * swing * ga);
     }
-    chainFK(s, p, c, pos, gr);
+    ga = L.rotA();
     if (glm::length(dirT) < 1e-6f) return;
     vec3 axisT = glm::normalize(dirT);
     vec3 cur, want;
     if (hingeLocal) {
-        cur = gr[a] * *hingeLocal;
+        cur = ga * *hingeLocal;
         want = glm::cross(pole, axisT);
     } else {
-        cur = pos[b] - pa;
+        cur = L.posB(ga) - pa;
         want = pole;
     }
     vec3 curPerp = cur - glm::dot(cur, axisT) * axisT;
@@ -170,7 +194,7 @@ void aimChain(const Skeleton& s, Pose& p, int a, int b, int c, const vec3& targe
         curPerp = glm::normalize(curPerp);
         wantPerp = glm::normalize(wantPerp);
         float ang = std::atan2(glm::dot(glm::cross(curPerp, wantPerp), axisT), glm::dot(curPerp, wantPerp));
-        p.rot[a] = normalizeSafe(glm::inverse(parentG) * glm::angleAxis(ang, axisT) * gr[a]);
+        p.rot[a] = normalizeSafe(glm::inverse(parentG) * glm::angleAxis(ang, axisT) * ga);
     }
 }
 }  // namespace
@@ -189,10 +213,8 @@ float solveTwoBoneIKHinge(const Skeleton& s, Pose& p, int a, int b, int c, const
     // R(theta) v = v cos + (ax x v) sin (v perpendicular to ax)
     float A = glm::dot(abPerp, bcPerp), B = glm::dot(abPerp, glm::cross(ax, bcPerp));
     float R = std::sqrt(A * A + B * B);
-    JointPositions cpos;
-    std::array<quat, kNumJoints> crot;
-    chainFK(s, p, a, cpos, crot);
-    vec3 pa = cpos[a];
+    const Limb limb(s, p, a, b, c);
+    const vec3 pa = limb.pa;
     float d = glm::length(target - pa);
     float lo = deg2rad(minDeg), hi = deg2rad(maxDeg);
     float theta = lo;
@@ -222,9 +244,8 @@ float solveTwoBoneIKHinge(const Skeleton& s, Pose& p, int a, int b, int c, const
         }
     }
     p.rot[b] = glm::angleAxis(theta, ax);
-    aimChain(s, p, a, b, c, target, pole, &ax);
-    chainFK(s, p, c, cpos, crot);
-    return glm::length(cpos[c] - target);
+    aimChain(limb, p, target, pole, &ax);
+    return glm::length(limb.posC(limb.rotA()) - target);
 }
 
 }  // namespace mar
