@@ -40,6 +40,16 @@ std::array<quat, kNumJoints> globalRotations(const Pose& p) {
     return gr;
 }
 
+void poseFK(const Skeleton& s, const Pose& p, JointPositions& pos, std::array<quat, kNumJoints>& rot) {
+    rot[0] = p.rot[0];
+    pos[0] = p.root;
+    for (int j = 1; j < kNumJoints; ++j) {
+        int par = kJointParents[j];
+        rot[j] = rot[par] * p.rot[j];
+        pos[j] = pos[par] + rot[par] * s.offsets[j];
+    }
+}
+
 JointMatrices skinningMatrices(const Skeleton& s, const Pose& p) {
     JointMatrices g = forwardKinematics(s, p);
     auto rest = s.restPositions();

@@ -14,6 +14,8 @@ JointMatrices forwardKinematics(const Skeleton& s, const Pose& p);
 JointPositions jointPositions(const Skeleton& s, const Pose& p);
 // Global joint rotations only (cheaper than full matrices).
 std::array<quat, kNumJoints> globalRotations(const Pose& p);
+// Both in one pass, bit-identical to jointPositions and globalRotations (same operations).
+void poseFK(const Skeleton& s, const Pose& p, JointPositions& pos, std::array<quat, kNumJoints>& rot);
 
 // Skinning matrices: G[j] * inverse(restGlobal[j]); rest globals are pure translations (SMPL).
 JointMatrices skinningMatrices(const Skeleton& s, const Pose& p);

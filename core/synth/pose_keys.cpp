@@ -18,7 +18,9 @@ struct Fk {
 Fk fkAt(const Skeleton& s, const Pose& p, const vec3& root) {
     Pose q = p;
     q.root = root;
-    return {jointPositions(s, q), globalRotations(q)};
+    Fk f;
+    poseFK(s, q, f.j, f.g);
+    return f;
 }
 
 quat between(const vec3& u, const vec3& v) {
@@ -88,8 +90,9 @@ void pinHand(const Skeleton& s, Pose& p, Side side, const vec3& palmAt, float w,
     int sh = sideJoint(side, LeftShoulder), el = sh + 2, wr = sh + 4;
     Pose q = p;
     for (int it = 0; it < 2; ++it) {
-        auto j = jointPositions(s, q);
-        auto g = globalRotations(q);
+        JointPositions j;
+        std::array<quat, kNumJoints> g;
+        poseFK(s, q, j, g);
         vec3 cur = isPalm ? contactPoint(s, j, g, side == Side::Left ? Contact::LPalm : Contact::RPalm) : j[wr];
         vec3 pole = j[el] - j[sh];
         vec3 axis = j[wr] - j[sh];
@@ -103,8 +106,9 @@ void pinHand(const Skeleton& s, Pose& p, Side side, const vec3& palmAt, float w,
         if (isPalm) {
             // Palm flat on the floor; fingers along the forearm's ground direction, biased
             // away from the chest's back (forward when crawling, behind when leaning back).
-            auto g2 = globalRotations(q);
-            auto j2 = jointPositions(s, q);
+            JointPositions j2;
+            std::array<quat, kNumJoints> g2;
+            poseFK(s, q, j2, g2);
             vec3 fa = j2[wr] - j2[el];
             vec3 fingers = vec3(fa.x, 0.0f, fa.z) + 0.5f * (g2[Spine3] * vec3(0, 1, 0)) - 0.5f * (g2[Spine3] * vec3(0, 0, 1));
             fingers.y = 0.0f;
@@ -163,8 +167,9 @@ vec3 contactPoint(const Skeleton& s, const JointPositions& j, const std::array<q
 }
 
 ContactSet contactsNear(const Skeleton& s, const Pose& p, float tol) {
-    auto j = jointPositions(s, p);
-    auto g = globalRotations(p);
+    JointPositions j;
+    std::array<quat, kNumJoints> g;
+    poseFK(s, p, j, g);
     ContactSet out = 0;
     for (int c = 0; c < kContacts; ++c)
         if (contactPoint(s, j, g, static_cast<Contact>(c)).y < tol) out |= 1u << c;
@@ -179,8 +184,9 @@ constexpr float kJointRadius[kNumJoints] = {0.09f, 0.07f, 0.07f, 0.09f, 0.05f, 0
 }  // namespace
 
 float lowestBodyPoint(const Skeleton& s, const Pose& p) {
-    auto j = jointPositions(s, p);
-    auto g = globalRotations(p);
+    JointPositions j;
+    std::array<quat, kNumJoints> g;
+    poseFK(s, p, j, g);
     float low = 1e9f;
     for (int k = 0; k < kNumJoints; ++k) low = std::min(low, j[k].y - kJointRadius[k]);
     for (int c = 0; c < kContacts; ++c) low = std::min(low, contactPoint(s, j, g, static_cast<Contact>(c)).y);
@@ -200,8 +206,9 @@ void liftFreeLimbs(const Skeleton& s, Pose& p, ContactSet held, float floorY) {
         const int root = sideJoint(side, leg ? LeftHip : LeftShoulder);
         const int step = leg ? 3 : 2;
         for (int it = 0; it < 3; ++it) {
-            auto j = jointPositions(s, p);
-            auto g = globalRotations(p);
+            JointPositions j;
+            std::array<quat, kNumJoints> g;
+            poseFK(s, p, j, g);
             // Lowest skin point of this limb.
             vec3 P(0.0f, 1e9f, 0.0f);
             auto consider = [&](const vec3& q) {
