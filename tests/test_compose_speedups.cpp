@@ -67,6 +67,62 @@ void referenceLimit(Motion& m, const rig::RateLimits& lim) {
     }
 }
 
+// solveTwoBoneIKHinge as it was before the limb's FK was shared: full FK before each step.
+quat refBetween(const vec3& u, const vec3& v) {
+    float d = glm::clamp(glm::dot(u, v), -1.0f, 1.0f);
+    if (d > 0.999999f) return quat(1, 0, 0, 0);
+    vec3 axis = glm::cross(u, v);
+    if (glm::length(axis) < 1e-6f) {
+        axis = glm::cross(u, vec3(1, 0, 0));
+        if (glm::length(axis) < 1e-6f) axis = glm::cross(u, vec3(0, 1, 0));
+    }
+    return glm::angleAxis(std::acos(d), glm::normalize(axis));
+}
+float referenceHinge(const Skeleton& s, Pose& p, int a, int b, int c, const vec3& target, const vec3& pole,
+                     const vec3& hingeAxisLocal, float minDeg, float maxDeg) {
+    vec3 ax = glm::normalize(hingeAxisLocal);
+    vec3 ab = s.offsets[b], bc = s.offsets[c];
+    vec3 bcPar = glm::dot(bc, ax) * ax, bcPerp = bc - bcPar;
+    vec3 abPerp = ab - glm::dot(ab, ax) * ax;
+    float K = glm::dot(ab, ab) + glm::dot(bc, bc) + 2.0f * glm::dot(ab, bcPar);
+    float A = glm::dot(abPerp, bcPerp), B = glm::dot(abPerp, glm::cross(ax, bcPerp));
+    float R = std::sqrt(A * A + B * B);
+    vec3 pa = jointPositions(s, p)[a];
+    float d = glm::length(target - pa);
+    float lo = deg2rad(minDeg), hi = deg2rad(maxDeg), theta = lo;
+    if (R > 1e-9f) {
+        float phi = std::atan2(B, A);
+        float base = std::acos(glm::clamp((d * d - K) / (2.0f * R), -1.0f, 1.0f));
+        float best = INFINITY;
+        for (float cand : {phi + base, phi - base, phi + base - 2 * kPi, phi - base + 2 * kPi, phi + base + 2 * kPi, phi - base - 2 * kPi}) {
+            float cl = glm::clamp(cand, lo, hi);
+            vec3 v = ab + bcPar + bcPerp * std::cos(cl) + glm::cross(ax, bcPerp) * std::sin(cl);
+            float err = std::fabs(glm::length(v) - d);
+            if (err < best - 1e-6f) best = err, theta = cl;
+        }
+    }
+    p.rot[b] = glm::angleAxis(theta, ax);
+    auto pos = jointPositions(s, p);
+    auto gr = globalRotations(p);
+    vec3 dirC = pos[c] - pa, dirT = target - pa;
+    quat parentG = gr[jointParent(a)];
+    if (glm::length(dirC) > 1e-6f && glm::length(dirT) > 1e-6f)
+        p.rot[a] = normalizeSafe(glm::inverse(parentG) * refBetween(glm::normalize(dirC), glm::normalize(dirT)) * gr[a]);
+    gr = globalRotations(p);
+    if (glm::length(dirT) >= 1e-6f) {
+        vec3 axisT = glm::normalize(dirT);
+        vec3 cur = gr[a] * ax, want = glm::cross(pole, axisT);
+        vec3 curPerp = cur - glm::dot(cur, axisT) * axisT, wantPerp = want - glm::dot(want, axisT) * axisT;
+        if (glm::length(curPerp) > 1e-5f && glm::length(wantPerp) > 1e-6f) {
+            curPerp = glm::normalize(curPerp);
+            wantPerp = glm::normalize(wantPerp);
+            float ang = std::atan2(glm::dot(glm::cross(curPerp, wantPerp), axisT), glm::dot(curPerp, wantPerp));
+            p.rot[a] = normalizeSafe(glm::inverse(parentG) * glm::angleAxis(ang, axisT) * gr[a]);
+        }
+    }
+    return glm::length(jointPositions(s, p)[c] - target);
+}
+
 }  // namespace
 
 TEST_CASE("leg-chain FK equals the full FK on the leg joints, bit for bit") {
@@ -86,6 +142,51 @@ TEST_CASE("leg-chain FK equals the full FK on the leg joints, bit for bit") {
             CHECK(std::memcmp(&rot[j], &fullRot[j], sizeof(quat)) == 0);
         }
     }
+}
+
+TEST_CASE("poseFK equals jointPositions and globalRotations, bit for bit") {
+    std::mt19937 rng(5);
+    const Skeleton& s = defaultSkeleton();
+    for (int trial = 0; trial < 200; ++trial) {
+        Pose p;
+        p.root = vec3(0.2f * trial, 0.9f, 0.1f * trial);
+        for (auto& q : p.rot) q = randomRotation(rng, 1.5f);
+        JointPositions pos{};
+        std::array<quat, kNumJoints> rot{};
+        poseFK(s, p, pos, rot);
+        auto fullPos = jointPositions(s, p);
+        auto fullRot = globalRotations(p);
+        CHECK(std::memcmp(&pos, &fullPos, sizeof(pos)) == 0);
+        CHECK(std::memcmp(&rot, &fullRot, sizeof(rot)) == 0);
+    }
+}
+
+TEST_CASE("hinge IK with the limb's FK shared gives the full-FK solve, bit for bit") {
+    std::mt19937 rng(9);
+    std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+    const Skeleton& s = defaultSkeleton();
+    int reached = 0;
+    for (int trial = 0; trial < 400; ++trial) {
+        Pose p;
+        p.root = vec3(u(rng), 0.9f, u(rng));
+        for (auto& q : p.rot) q = randomRotation(rng, 1.2f);
+        const bool leg = trial % 2 == 0;
+        const int a = leg ? (trial % 4 == 0 ? LeftHip : RightHip) : (trial % 4 == 1 ? LeftShoulder : RightShoulder);
+        const int b = leg ? a + 3 : a + 2, c = leg ? b + 3 : b + 2;
+        const vec3 start = jointPositions(s, p)[a];
+        const vec3 target = start + vec3(u(rng), u(rng), u(rng)) * (leg ? 0.8f : 0.6f);
+        vec3 pole(u(rng), u(rng), u(rng));
+        if (glm::length(pole) < 1e-3f) pole = vec3(0, 0, 1);
+        pole = glm::normalize(pole);
+        const vec3 hinge = glm::normalize(vec3(1.0f, 0.1f * u(rng), 0.1f * u(rng)));
+        Pose q = p;
+        float got = solveTwoBoneIKHinge(s, p, a, b, c, target, pole, hinge, 0.0f, 145.0f);
+        float want = referenceHinge(s, q, a, b, c, target, pole, hinge, 0.0f, 145.0f);
+        CHECK(std::memcmp(&got, &want, sizeof(float)) == 0);
+        CHECK(std::memcmp(p.rot.data(), q.rot.data(), sizeof(quat) * kNumJoints) == 0);
+        reached += got < 1e-3f;
+    }
+    CHECK(reached > 60);   // the random targets exercise real solves, not only unreachable ones
 }
 
 TEST_CASE("rate limiter: updating only the velocities next to changed frames gives the full recomputation") {
