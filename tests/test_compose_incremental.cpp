@@ -170,6 +170,7 @@ TEST_CASE("incremental finish: the cold run on two threads equals the whole-moti
             compose::FinishOptions opt;
             opt.footLock = o & 1;
             opt.groundClamp = o & 2;
+            opt.twoThreads = true;
             compose::IncrementalFinish inc;
             CHECK_MESSAGE(sameMotion(inc.run(*fr, near, opt), compose::finishMotion(*fr, near, opt)), "options ", o, " frames ", fr->size());
         }

@@ -84,7 +84,7 @@ void clampSlice(Motion& m, const std::vector<float>* floor, int s) {
 }
 
 
-// Below this many frames the cold stages run on one thread (waking a worker costs more).
+// With FinishOptions::twoThreads, below this many frames the cold stages still run on one thread.
 constexpr int kMinParallelFrames = 240;
 
 // Motion::sanitize, with the normalising (per frame) in two halves on two threads and the sign
@@ -187,7 +187,7 @@ const Motion& IncrementalFinish::run(std::vector<Pose> frames, const std::vector
         Motion m;
         m.fps = 30.0f;
         m.frames = frames;
-        if (n < kMinParallelFrames) {
+        if (n < kMinParallelFrames || !opt.twoThreads) {
             sanitize(m);
             sane_ = m.frames;
             if (opt.footLock) {

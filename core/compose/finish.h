@@ -20,6 +20,10 @@ namespace mar::compose {
 struct FinishOptions {
     bool footLock = true;
     bool groundClamp = true;
+    // IncrementalFinish's cold run in two halves on two threads (exact). Off: on 2 cores, with the
+    // lanes' threads just finished, waking a worker and slicing the motion cost more than they
+    // saved (60 s, 4 lanes: composition 2.2 ms on one thread, 2.4-4.2 ms on two).
+    bool twoThreads = false;
     bool operator==(const FinishOptions&) const = default;
 };
 
