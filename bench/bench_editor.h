@@ -8,7 +8,7 @@ namespace mar::app {
 // the composition times out.
 int runEditorBench();
 // `bench --editor-memory`: the editor (headless harness, 1280x720, OSMesa) with `doc` composed and
-// played for 60 UI frames; prints its peak RSS. The default bench runs it as a child process and
-// reads the child's own peak from wait4.
+// played for 60 UI frames; prints its peak RSS. The default bench runs it as a child process,
+// which reports its own peak at exit (runChild).
 int runEditorMemory(timeline::Document doc);
 }  // namespace mar::app
