@@ -124,13 +124,19 @@ TEST_CASE("incremental composer: random edits, drags, mutes and deletes equal a 
     CHECK(changedFrames > 0);
 }
 
-TEST_CASE("incremental composer: dragging or editing an overlay near the end recomposes only from there") {
-    Document d;
+// Five body clips (walks and turns, 3 s each) and, on a second lane, a clap at 1 s and a wave at
+// 11 s; returns the wave.
+static ClipId walksWithOverlays(Document& d) {
     LaneId l1 = addLane(d, "body").id;
     LaneId l2 = addLane(d, "upper").id;
     for (int k = 0; k < 5; ++k) addClip(d, l1, 3.0 * k, 3.0, k % 2 ? "turn left" : "walk forward");
     addClip(d, l2, 1.0, 2.0, "clap");
-    ClipId wave = addClip(d, l2, 11.0, 2.0, "wave with the right hand").id;
+    return addClip(d, l2, 11.0, 2.0, "wave with the right hand").id;
+}
+
+TEST_CASE("incremental composer: dragging or editing an overlay near the end recomposes only from there") {
+    Document d;
+    const ClipId wave = walksWithOverlays(d);
     Composer c;
     Composition first = c.compose(d);
     const int n = first.motion.numFrames();
@@ -150,9 +156,8 @@ TEST_CASE("incremental composer: dragging or editing an overlay near the end rec
     CHECK(sameMotion(edited.motion, Composer().compose(d).motion));
 }
 
-TEST_CASE("incremental finish: the cold run on two threads equals the whole-motion stages on long motions") {
-    // Walks with jumps between them: the foot lock can be cut in two where both feet are off
-    // the ground; a plain walk has no such frame and locks in one piece.
+TEST_CASE("incremental finish: a cold run on a long motion equals the whole-motion stages, under every option") {
+    // Walks with a jump between them (both feet off the ground), and a plain walk.
     std::vector<Pose> frames = walkFrames(6.0f, 3);
     synth::SynthRequest r;
     r.spec.action = "jump";
@@ -170,7 +175,6 @@ TEST_CASE("incremental finish: the cold run on two threads equals the whole-moti
             compose::FinishOptions opt;
             opt.footLock = o & 1;
             opt.groundClamp = o & 2;
-            opt.twoThreads = true;
             compose::IncrementalFinish inc;
             CHECK_MESSAGE(sameMotion(inc.run(*fr, near, opt), compose::finishMotion(*fr, near, opt)), "options ", o, " frames ", fr->size());
         }
@@ -179,11 +183,7 @@ TEST_CASE("incremental finish: the cold run on two threads equals the whole-moti
 
 TEST_CASE("incremental composer: a changed blend or transition reruns the handovers from its window on, as a fresh composition") {
     Document d;
-    LaneId l1 = addLane(d, "body").id;
-    LaneId l2 = addLane(d, "upper").id;
-    for (int k = 0; k < 5; ++k) addClip(d, l1, 3.0 * k, 3.0, k % 2 ? "turn left" : "walk forward");
-    addClip(d, l2, 1.0, 2.0, "clap");
-    ClipId wave = addClip(d, l2, 11.0, 2.0, "wave with the right hand").id;
+    const ClipId wave = walksWithOverlays(d);
     ClipId last = d.clips[4].id;
     Composer c;
     Composition first = c.compose(d);

@@ -4,7 +4,6 @@
 #include <cstring>
 
 #include "core/math/rotation.h"
-#include "core/compose/workers.h"
 #include "core/rig/foot_contact.h"
 
 namespace mar::compose {
@@ -83,81 +82,6 @@ void clampSlice(Motion& m, const std::vector<float>* floor, int s) {
     rig::clampToGround(m, part);
 }
 
-
-// With FinishOptions::twoThreads, below this many frames the cold stages still run on one thread.
-constexpr int kMinParallelFrames = 240;
-
-// Motion::sanitize, with the normalising (per frame) in two halves on two threads and the sign
-// pass (sequential) after it: the same operations on the same values.
-// Each of these returns the CPU (ms) its second thread used.
-double sanitizeInHalves(std::vector<Pose>& frames) {
-    const int n = static_cast<int>(frames.size()), h = n / 2;
-    const double other = runParallel(2, [&](int i) {
-        for (int f = i ? h : 0; f < (i ? n : h); ++f)
-            for (quat& q : frames[f].rot) q = normalizeSafe(q);
-    });
-    for (int f = 1; f < n; ++f)
-        for (int j = 0; j < kNumJoints; ++j) frames[f].rot[j] = alignSign(frames[f].rot[j], frames[f - 1].rot[j]);
-    return other;
-}
-
-// rig::detectContacts of the whole motion in two halves on two threads: each half's flags come
-// from its frames and kContactReach + 1 more on the inner side, as updateContacts slices them.
-std::vector<FootContact> contactsInHalves(const std::vector<Pose>& frames, double& cpu) {
-    const int n = static_cast<int>(frames.size()), h = n / 2;
-    std::vector<FootContact> c(n, FootContact{false, false});
-    cpu += runParallel(2, [&](int i) {
-        const int a = i ? h : 0, b = i ? n : h;
-        const int s = std::max(0, a - kContactReach - 1), e = std::min(n, b + kContactReach + 1);
-        auto part = rig::detectContacts(slice(frames, s, e));
-        std::copy(part.begin() + (a - s), part.begin() + (b - s), c.begin() + a);
-    });
-    return c;
-}
-
-// A frame p where lockFeet may cut the motion in two: on each foot no contact interval crosses
-// p (no contact at p - 1) and no blend-out from before p reaches it (a contact starts at p, or
-// none in the kLockBlend frames before it). The one nearest the middle; 0 when there is none.
-int lockCut(const std::vector<FootContact>& c) {
-    const int n = static_cast<int>(c.size());
-    auto ok = [&](int p) {
-        for (int side = 0; side < 2; ++side) {
-            if (c[p - 1][side]) return false;
-            if (c[p][side]) continue;
-            for (int k = std::max(0, p - kLockBlend); k < p; ++k)
-                if (c[k][side]) return false;
-        }
-        return true;
-    };
-    for (int d = 0; d < n / 2; ++d) {
-        if (n / 2 - d >= 1 && ok(n / 2 - d)) return n / 2 - d;
-        if (n / 2 + d < n && ok(n / 2 + d)) return n / 2 + d;
-    }
-    return 0;
-}
-
-// lockFeet (only `near` frames) and the ground clamp of the whole motion; in two pieces on two
-// threads when lockCut finds a frame to cut at (locking each piece alone is then exact).
-double lockAndClamp(Motion& m, const std::vector<uint8_t>& near, const FinishOptions& opt, const std::vector<float>& fl) {
-    const int n = m.numFrames();
-    const int p = opt.footLock ? lockCut(m.contacts) : n / 2;
-    if (p <= 0) {
-        rig::lockFeet(m, kLockBlend, &near);
-        if (opt.groundClamp) clampSlice(m, &fl, 0);
-        return 0.0;
-    }
-    return runParallel(2, [&](int i) {
-        const int s = i ? p : 0, e = i ? n : p;
-        Motion piece = slice(m.frames, s, e);
-        if (opt.footLock) {
-            piece.contacts.assign(m.contacts.begin() + s, m.contacts.begin() + e);
-            std::vector<uint8_t> only(near.begin() + s, near.begin() + e);
-            rig::lockFeet(piece, kLockBlend, &only);
-        }
-        if (opt.groundClamp) clampSlice(piece, &fl, s);
-        std::copy(piece.frames.begin(), piece.frames.end(), m.frames.begin() + s);
-    });
-}
 }  // namespace
 
 Motion finishMotion(std::vector<Pose> frames, const std::vector<uint8_t>& near, const FinishOptions& opt,
@@ -178,35 +102,22 @@ Motion finishMotion(std::vector<Pose> frames, const std::vector<uint8_t>& near, 
 const Motion& IncrementalFinish::run(std::vector<Pose> frames, const std::vector<uint8_t>& near, const FinishOptions& opt,
                                      const std::vector<float>* floor) {
     const int n = static_cast<int>(frames.size());
-    helperCpuMs_ = 0;
     std::vector<float> fl(n);
     for (int f = 0; f < n; ++f) fl[f] = floorAt(floor, f);
     if (!valid_ || !(opt == opt_) || n == 0) {
         // Cold: the whole-motion stages, keeping what each produced.
-        // Long motions take two threads where the split is exact.
         Motion m;
         m.fps = 30.0f;
         m.frames = frames;
-        if (n < kMinParallelFrames || !opt.twoThreads) {
-            sanitize(m);
-            sane_ = m.frames;
-            if (opt.footLock) {
-                m.contacts = rig::detectContacts(m);
-                contacts_ = m.contacts;
-                rig::lockFeet(m, kLockBlend, &near);
-            }
-            if (opt.groundClamp) clampSlice(m, &fl, 0);
+        sanitize(m);
+        sane_ = m.frames;
+        if (opt.footLock) {
             m.contacts = rig::detectContacts(m);
-        } else {
-            helperCpuMs_ += sanitizeInHalves(m.frames);
-            sane_ = m.frames;
-            if (opt.footLock) {
-                m.contacts = contactsInHalves(m.frames, helperCpuMs_);
-                contacts_ = m.contacts;
-            }
-            if (opt.footLock || opt.groundClamp) helperCpuMs_ += lockAndClamp(m, near, opt, fl);
-            m.contacts = contactsInHalves(m.frames, helperCpuMs_);
+            contacts_ = m.contacts;
+            rig::lockFeet(m, kLockBlend, &near);
         }
+        if (opt.groundClamp) clampSlice(m, &fl, 0);
+        m.contacts = rig::detectContacts(m);
         out_ = std::move(m);
         in_ = std::move(frames);
         near_ = near;

@@ -20,10 +20,6 @@ namespace mar::compose {
 struct FinishOptions {
     bool footLock = true;
     bool groundClamp = true;
-    // IncrementalFinish's cold run in two halves on two threads (exact). Off: on 2 cores, with the
-    // lanes' threads just finished, waking a worker and slicing the motion cost more than they
-    // saved (60 s, 4 lanes: composition 2.2 ms on one thread, 2.4-4.2 ms on two).
-    bool twoThreads = false;
     bool operator==(const FinishOptions&) const = default;
 };
 
@@ -45,7 +41,6 @@ public:
     const std::vector<Pose>* lastInput() const { return valid_ ? &in_ : nullptr; }
     const Motion& output() const { return out_; }  // the last call's result
     int lastRecomputed() const { return recomputed_; }  // frames foot-locked by the last run (statistics)
-    double lastHelperCpuMs() const { return helperCpuMs_; }  // CPU the last run used on a second thread (statistics)
 
 private:
     bool valid_ = false;
@@ -57,7 +52,6 @@ private:
     std::vector<FootContact> contacts_;    // of sane_
     Motion out_;                           // locked and clamped frames, final contacts
     int recomputed_ = 0;
-    double helperCpuMs_ = 0;
 };
 
 }  // namespace mar::compose

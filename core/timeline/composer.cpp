@@ -799,7 +799,7 @@ Composition Composer::composeFresh(const Document& doc, const ComposeOptions& op
     for (int f = 0; f < N; ++f)
         for (int p = 0; p < kNumParts; ++p) out.owner[f][p] = ownerIdx[f][p] >= 0 ? placed[ownerIdx[f][p]].clip->id : kNoId;
     profile.composeWallMs = wallMs() - wall1;
-    profile.composeCpuMs = threadCpuMs() - cpu1 + finish_.lastHelperCpuMs();
+    profile.composeCpuMs = threadCpuMs() - cpu1;
     {
         std::lock_guard<std::mutex> lock(gProfileMutex);
         gProfile = profile;
